@@ -1,0 +1,307 @@
+//! Maze files: the arena, its obstacles, the RF emitter and the robot's start, loaded from JSON and validated.
+//!
+//! Frame: the maze frame has its origin at the arena's bottom-left corner, x to the right, y up,
+//! lengths in metres; headings are in degrees, 0° along +x, counter-clockwise positive.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::robot::KheperaGeometry;
+
+/// The paper's wall height (30 mm); kept for the record, the simulation is planar.
+pub const PAPER_WALL_HEIGHT_M: f64 = 0.03;
+/// The paper's emitter range (0.3 m): the receiver hears nothing farther away.
+pub const PAPER_EMITTER_RANGE_M: f64 = 0.3;
+/// The paper's evaluation time (60 s of simulated time).
+pub const PAPER_TIME_LIMIT_SECS: f64 = 60.0;
+
+/// A whole environment: what one maze file holds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Maze {
+    /// Short name shown in the UI and the reports.
+    pub name: String,
+    /// How the layout was derived (for bundled mazes: how it follows the paper's text).
+    #[serde(default)]
+    pub description: String,
+    /// The arena's size and its boundary walls.
+    pub arena: Arena,
+    /// Rectangular obstacles inside the arena.
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
+    /// The RF emitter.
+    pub emitter: Emitter,
+    /// Where and how the robot starts.
+    pub robot_start: StartPose,
+    /// The length of an episode in simulated seconds.
+    #[serde(default = "default_time_limit")]
+    pub time_limit_secs: f64,
+}
+
+fn default_time_limit() -> f64 {
+    PAPER_TIME_LIMIT_SECS
+}
+
+fn default_wall_height() -> f64 {
+    PAPER_WALL_HEIGHT_M
+}
+
+fn default_range() -> f64 {
+    PAPER_EMITTER_RANGE_M
+}
+
+/// The arena: a rectangle `[0, width_m] × [0, height_m]` closed by four boundary walls.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Arena {
+    /// Inner width along x, in metres.
+    pub width_m: f64,
+    /// Inner height along y, in metres.
+    pub height_m: f64,
+    /// Height of the boundary walls (the paper: 0.03 m); informative only in a planar simulation.
+    #[serde(default = "default_wall_height")]
+    pub wall_height_m: f64,
+}
+
+/// A rectangular obstacle.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Obstacle {
+    /// Centre in the maze frame, metres.
+    pub center_m: [f64; 2],
+    /// Full size (along its own x, along its own y), metres.
+    pub size_m: [f64; 2],
+    /// Rotation about its centre, degrees counter-clockwise.
+    #[serde(default)]
+    pub rotation_deg: f64,
+}
+
+/// The RF emitter.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Emitter {
+    /// Position in the maze frame, metres.
+    pub position_m: [f64; 2],
+    /// Radio range: nothing is received beyond it (the paper: 0.3 m).
+    #[serde(default = "default_range")]
+    pub range_m: f64,
+}
+
+/// The robot's start pose.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartPose {
+    /// Centre of the robot in the maze frame, metres.
+    pub position_m: [f64; 2],
+    /// Heading, degrees counter-clockwise from +x.
+    pub heading_deg: f64,
+}
+
+/// A maze that could not be read or is not valid; its message names the file and the problem.
+#[derive(Debug, thiserror::Error)]
+pub enum MazeError {
+    /// The file could not be read.
+    #[error("maze file '{path}': cannot read it: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not a maze in JSON (syntax, types, unknown or missing fields).
+    #[error("maze file '{path}': {source}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// What serde said, with line and column.
+        source: serde_json::Error,
+    },
+    /// The maze parsed but breaks a rule.
+    #[error("maze file '{path}': {problems}", problems = .problems.join("; "))]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Every rule it breaks.
+        problems: Vec<String>,
+    },
+}
+
+impl Obstacle {
+    /// The four corners in the maze frame, counter-clockwise.
+    pub fn corners_m(&self) -> [[f64; 2]; 4] {
+        let (s, c) = self.rotation_deg.to_radians().sin_cos();
+        let hx = self.size_m[0] / 2.0;
+        let hy = self.size_m[1] / 2.0;
+        [[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]].map(|[x, y]| {
+            [
+                self.center_m[0] + c * x - s * y,
+                self.center_m[1] + s * x + c * y,
+            ]
+        })
+    }
+
+    /// Distance from a point to the obstacle's boundary (0 inside).
+    pub fn distance_to_m(&self, point_m: [f64; 2]) -> f64 {
+        let (s, c) = self.rotation_deg.to_radians().sin_cos();
+        let dx = point_m[0] - self.center_m[0];
+        let dy = point_m[1] - self.center_m[1];
+        // Into the obstacle's own frame.
+        let lx = c * dx + s * dy;
+        let ly = -s * dx + c * dy;
+        let qx = (lx.abs() - self.size_m[0] / 2.0).max(0.0);
+        let qy = (ly.abs() - self.size_m[1] / 2.0).max(0.0);
+        qx.hypot(qy)
+    }
+}
+
+impl Maze {
+    /// Reads and validates a maze file.
+    ///
+    /// # Errors
+    /// A [`MazeError`] naming the file when it cannot be read, parsed or validated.
+    pub fn load(path: &Path) -> Result<Self, MazeError> {
+        let text = std::fs::read_to_string(path).map_err(|source| MazeError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::from_json_str(&text, path)
+    }
+
+    /// Parses and validates a maze from JSON text; `path` names it in errors.
+    ///
+    /// # Errors
+    /// A [`MazeError`] when the text is not a valid maze.
+    pub fn from_json_str(text: &str, path: &Path) -> Result<Self, MazeError> {
+        let maze: Self = serde_json::from_str(text).map_err(|source| MazeError::Parse {
+            path: path.to_owned(),
+            source,
+        })?;
+        let problems = maze.problems();
+        if problems.is_empty() {
+            Ok(maze)
+        } else {
+            Err(MazeError::Invalid {
+                path: path.to_owned(),
+                problems,
+            })
+        }
+    }
+
+    /// Writes the maze as pretty JSON.
+    ///
+    /// # Errors
+    /// The I/O error, if any.
+    pub fn save(&self, path: &Path) -> std::io::Result<()> {
+        let text = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
+        std::fs::write(path, text + "\n")
+    }
+
+    /// Every rule the maze breaks, in words (empty when valid). The same rules serve
+    /// `check-maze`, loading, and the editor's live validation.
+    pub fn problems(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        let robot_radius_m = KheperaGeometry::default().body_radius_m;
+        let a = self.arena;
+        if self.name.trim().is_empty() {
+            out.push("name is empty".to_owned());
+        }
+        check_positive(&mut out, "arena.width_m", a.width_m);
+        check_positive(&mut out, "arena.height_m", a.height_m);
+        check_non_negative(&mut out, "arena.wall_height_m", a.wall_height_m);
+        check_positive(&mut out, "time_limit_secs", self.time_limit_secs);
+        check_positive(&mut out, "emitter.range_m", self.emitter.range_m);
+        let arena_ok =
+            a.width_m.is_finite() && a.height_m.is_finite() && a.width_m > 0.0 && a.height_m > 0.0;
+        for (i, o) in self.obstacles.iter().enumerate() {
+            check_finite2(&mut out, &format!("obstacles[{i}].center_m"), o.center_m);
+            check_positive(&mut out, &format!("obstacles[{i}].size_m[0]"), o.size_m[0]);
+            check_positive(&mut out, &format!("obstacles[{i}].size_m[1]"), o.size_m[1]);
+            if !o.rotation_deg.is_finite() {
+                out.push(format!(
+                    "obstacles[{i}].rotation_deg is not a finite number"
+                ));
+            }
+            if arena_ok && o.center_m.iter().all(|v| v.is_finite()) && !inside(a, o.center_m, 0.0) {
+                out.push(format!(
+                    "obstacles[{i}] has its centre ({:.3}, {:.3}) m outside the {:.3} × {:.3} m arena",
+                    o.center_m[0], o.center_m[1], a.width_m, a.height_m
+                ));
+            }
+        }
+        let e = self.emitter.position_m;
+        if check_finite2(&mut out, "emitter.position_m", e) && arena_ok && !inside(a, e, 0.0) {
+            out.push(format!(
+                "the emitter at ({:.3}, {:.3}) m is outside the {:.3} × {:.3} m arena",
+                e[0], e[1], a.width_m, a.height_m
+            ));
+        }
+        let r = self.robot_start.position_m;
+        let r_ok = check_finite2(&mut out, "robot_start.position_m", r);
+        if !self.robot_start.heading_deg.is_finite() {
+            out.push("robot_start.heading_deg is not a finite number".to_owned());
+        }
+        if r_ok && arena_ok {
+            if !inside(a, r, 0.0) {
+                out.push(format!(
+                    "the robot's start ({:.3}, {:.3}) m is outside the {:.3} × {:.3} m arena",
+                    r[0], r[1], a.width_m, a.height_m
+                ));
+            } else if !inside(a, r, robot_radius_m) {
+                out.push(format!(
+                    "the robot's start ({:.3}, {:.3}) m overlaps a boundary wall (its body is {robot_radius_m} m in radius)",
+                    r[0], r[1]
+                ));
+            }
+            for (i, o) in self.obstacles.iter().enumerate() {
+                if o.center_m.iter().chain(&o.size_m).all(|v| v.is_finite())
+                    && o.distance_to_m(r) < robot_radius_m
+                {
+                    out.push(format!(
+                        "the robot's start ({:.3}, {:.3}) m overlaps obstacles[{i}]",
+                        r[0], r[1]
+                    ));
+                }
+            }
+        }
+        out
+    }
+
+    /// Distance from the emitter to a point, metres.
+    pub fn distance_to_emitter_m(&self, point_m: [f64; 2]) -> f64 {
+        (point_m[0] - self.emitter.position_m[0]).hypot(point_m[1] - self.emitter.position_m[1])
+    }
+}
+
+fn inside(a: Arena, p: [f64; 2], margin: f64) -> bool {
+    p[0] >= margin && p[0] <= a.width_m - margin && p[1] >= margin && p[1] <= a.height_m - margin
+}
+
+fn check_positive(out: &mut Vec<String>, field: &str, v: f64) {
+    if !v.is_finite() {
+        out.push(format!("{field} is not a finite number"));
+    } else if v <= 0.0 {
+        out.push(format!("{field} must be positive, got {v}"));
+    }
+}
+
+fn check_non_negative(out: &mut Vec<String>, field: &str, v: f64) {
+    if !v.is_finite() {
+        out.push(format!("{field} is not a finite number"));
+    } else if v < 0.0 {
+        out.push(format!("{field} must not be negative, got {v}"));
+    }
+}
+
+fn check_finite2(out: &mut Vec<String>, field: &str, v: [f64; 2]) -> bool {
+    let ok = v.iter().all(|x| x.is_finite());
+    if !ok {
+        out.push(format!("{field} is not a pair of finite numbers"));
+    }
+    ok
+}
+
+/// Checks maze files; returns one line per file, `Ok` or the error, in the order given.
+pub fn check_files(paths: &[PathBuf]) -> Vec<Result<Maze, MazeError>> {
+    paths.iter().map(|p| Maze::load(p)).collect()
+}

@@ -1,0 +1,362 @@
+//! The simulation core against geometry: IR readings, the radio, walls that hold, determinism, and the maze files.
+
+use std::path::{Path, PathBuf};
+
+use rf_homing::maze::{Emitter, Maze, StartPose};
+use rf_homing::rng::{derive_seed, rng_from_seed};
+use rf_homing::robot::{IrTable, NoiseConfig, RadioModel, RobotModel};
+use rf_homing::sim::{Controller, Episode, Observation, WheelSpeeds, World, run_episode};
+
+fn bundled(stem: &str) -> Maze {
+    Maze::load(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("mazes/{stem}.json")))
+        .expect("bundled maze loads")
+}
+
+/// An empty 1 m arena with the robot at a pose.
+fn empty_arena_with_robot(x_m: f64, y_m: f64, heading_deg: f64) -> Maze {
+    let mut maze = bundled("arena");
+    maze.robot_start = StartPose {
+        position_m: [x_m, y_m],
+        heading_deg,
+    };
+    maze.emitter = Emitter {
+        position_m: [0.05, 0.95],
+        range_m: 0.3,
+    };
+    maze
+}
+
+fn quiet_model() -> RobotModel {
+    RobotModel {
+        noise: NoiseConfig::off(),
+        ..RobotModel::default()
+    }
+}
+
+fn read_sensors(maze: &Maze, model: &RobotModel, seed: u64) -> Observation {
+    let world = World::new(maze, &model.geometry, model.control_step_secs);
+    let pose = world.robot_pose();
+    rf_homing::sim::sensors::sense(&world, maze, model, pose, &mut rng_from_seed(seed))
+}
+
+#[test]
+fn front_ir_readings_follow_the_lookup_table_at_known_distances() {
+    let model = quiet_model();
+    let table = IrTable::default();
+    // Facing the right wall (x = 1) head-on: ds2 and ds3 sit 0.027 m ahead of the centre.
+    for gap_m in [0.005, 0.01, 0.02, 0.03, 0.04, 0.049] {
+        let x = 1.0 - 0.027 - gap_m;
+        let obs = read_sensors(&empty_arena_with_robot(x, 0.5, 0.0), &model, 1);
+        let expected = 1023.0 * (1.0 - gap_m / 0.05);
+        for k in [2, 3] {
+            assert!(
+                (obs.ir_raw[k] - expected).abs() < 1.0,
+                "gap {gap_m} m: ds{k} read {} but the table says {expected}",
+                obs.ir_raw[k]
+            );
+        }
+        // The rear sensors see nothing within 5 cm.
+        assert_eq!(obs.ir_raw[6], 0.0);
+        assert_eq!(obs.ir_raw[7], 0.0);
+    }
+    assert_eq!(table.lookup(None).0, 0.0);
+}
+
+#[test]
+fn angled_ir_sensor_measures_along_its_own_ray() {
+    let model = quiet_model();
+    // Heading 45°: ds4 looks at −45°, i.e. straight along +x, towards the right wall.
+    // ds4 sits at (forward 0.021, left −0.0185) in the robot frame.
+    let (s, c) = 45f64.to_radians().sin_cos();
+    let sensor_x_offset = c * 0.021 - s * (-0.0185);
+    let gap_m = 0.02;
+    let x = 1.0 - sensor_x_offset - gap_m;
+    let obs = read_sensors(&empty_arena_with_robot(x, 0.5, 45.0), &model, 1);
+    let expected = 1023.0 * (1.0 - gap_m / 0.05);
+    assert!(
+        (obs.ir_raw[4] - expected).abs() < 1.0,
+        "ds4 read {} expected {expected}",
+        obs.ir_raw[4]
+    );
+}
+
+#[test]
+fn ir_noise_stays_within_the_tables_relative_level() {
+    let model = RobotModel::default();
+    let gap_m = 0.025;
+    let maze = empty_arena_with_robot(1.0 - 0.027 - gap_m, 0.5, 0.0);
+    let expected = 1023.0 * 0.5;
+    let readings: Vec<f64> = (0..200)
+        .map(|s| read_sensors(&maze, &model, s).ir_raw[2])
+        .collect();
+    let mean = readings.iter().sum::<f64>() / readings.len() as f64;
+    let sd =
+        (readings.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / readings.len() as f64).sqrt();
+    // Relative noise at half range: 0.005 → σ ≈ 2.6 units.
+    assert!((mean - expected).abs() < 1.0, "mean {mean}");
+    assert!(sd > 1.0 && sd < 5.0, "sd {sd}");
+}
+
+#[test]
+fn radio_follows_inverse_square_inside_range_and_is_silent_outside() {
+    let radio = RadioModel::default();
+    assert!((radio.signal(0.25, 0.3) - 16.0).abs() < 1e-9);
+    assert!((radio.signal(0.2, 0.3) - 25.0).abs() < 1e-9);
+    assert_eq!(radio.signal(0.1, 0.3), 50.0, "capped at 50 within 0.141 m");
+    assert_eq!(radio.signal(0.31, 0.3), 1.0, "nothing beyond the range");
+    assert_eq!(radio.signal(0.9, 0.3), 1.0);
+    assert_eq!(radio.normalise(1.0), 0.0);
+    assert_eq!(radio.normalise(50.0), 1.0);
+    // Through the sensors: robot 0.2 m from the emitter.
+    let mut maze = empty_arena_with_robot(0.5, 0.5, 0.0);
+    maze.emitter.position_m = [0.5, 0.7];
+    let obs = read_sensors(&maze, &quiet_model(), 3);
+    assert!((obs.rf_signal - 25.0).abs() < 1e-6, "S = {}", obs.rf_signal);
+    maze.emitter.position_m = [0.5, 0.85];
+    assert_eq!(read_sensors(&maze, &quiet_model(), 3).rf_signal, 1.0);
+}
+
+/// Random wheel commands, changed every few steps.
+struct RandomDriver {
+    rng: rf_homing::rng::SimRng,
+    current: WheelSpeeds,
+    steps: u32,
+}
+
+impl Controller for RandomDriver {
+    fn wheel_speeds(&mut self, _: &Observation) -> WheelSpeeds {
+        use rand::RngExt;
+        if self.steps.is_multiple_of(10) {
+            self.current = WheelSpeeds {
+                left_rad_per_s: self.rng.random_range(-12.0..12.0),
+                right_rad_per_s: self.rng.random_range(-12.0..12.0),
+            };
+        }
+        self.steps += 1;
+        self.current
+    }
+}
+
+#[test]
+fn random_driving_never_leaves_the_arena_nor_sinks_into_obstacles() {
+    let model = RobotModel::default();
+    let r = model.geometry.body_radius_m;
+    let tolerance_m = 0.003;
+    for stem in ["arena", "o-maze", "t-maze", "8-maze", "s-maze"] {
+        let maze = bundled(stem);
+        for seed in 0..12 {
+            let mut driver = RandomDriver {
+                rng: rng_from_seed(derive_seed(seed, &[1])),
+                current: WheelSpeeds::default(),
+                steps: 0,
+            };
+            let mut episode = Episode::new(&maze, &model, seed);
+            while !episode.is_done() {
+                episode.step(&mut driver);
+                let p = episode.pose();
+                assert!(
+                    p.x_m >= r - tolerance_m
+                        && p.x_m <= maze.arena.width_m - r + tolerance_m
+                        && p.y_m >= r - tolerance_m
+                        && p.y_m <= maze.arena.height_m - r + tolerance_m,
+                    "{stem} seed {seed}: robot at ({}, {}) left the arena",
+                    p.x_m,
+                    p.y_m
+                );
+                for (i, o) in maze.obstacles.iter().enumerate() {
+                    let d = o.distance_to_m([p.x_m, p.y_m]);
+                    assert!(
+                        d >= r - tolerance_m,
+                        "{stem} seed {seed}: robot sank {} m into obstacle {i}",
+                        r - d
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn same_seed_same_trajectory_other_seed_differs_with_noise() {
+    let model = RobotModel::default();
+    let maze = bundled("o-maze");
+    let run = |seed| {
+        run_episode(
+            &maze,
+            &model,
+            &mut rf_homing::sim::BraitenbergAvoider::new(10.0),
+            seed,
+            4,
+        )
+    };
+    let a = run(11);
+    let b = run(11);
+    let c = run(12);
+    assert_eq!(a, b, "same seed, same episode");
+    assert_ne!(
+        a.trajectory, c.trajectory,
+        "noise makes another seed differ"
+    );
+    // Without noise the seed does not matter.
+    let quiet = quiet_model();
+    let q = |seed| {
+        run_episode(
+            &maze,
+            &quiet,
+            &mut rf_homing::sim::BraitenbergAvoider::new(10.0),
+            seed,
+            4,
+        )
+    };
+    assert_eq!(q(1).trajectory, q(2).trajectory);
+}
+
+#[test]
+fn driving_straight_into_a_wall_stops_at_the_wall_and_counts_a_collision() {
+    struct Ahead;
+    impl Controller for Ahead {
+        fn wheel_speeds(&mut self, _: &Observation) -> WheelSpeeds {
+            WheelSpeeds {
+                left_rad_per_s: 10.0,
+                right_rad_per_s: 10.0,
+            }
+        }
+    }
+    let model = quiet_model();
+    let maze = empty_arena_with_robot(0.5, 0.5, 0.0);
+    let out = run_episode(&maze, &model, &mut Ahead, 0, 1);
+    let last = out.trajectory.last().copied().expect("trajectory");
+    assert!(
+        (last.x_m - (1.0 - model.geometry.body_radius_m)).abs() < 0.003,
+        "stopped at x = {}",
+        last.x_m
+    );
+    assert_eq!(out.collisions, 1);
+    // Full speed ahead until the wall: F1 terms are (1 − i)·1·1·1·1 while i = 0.
+    assert!(
+        out.fitness_f1 > 0.0 && out.fitness_f1 < 31.25,
+        "F1 = {}",
+        out.fitness_f1
+    );
+    assert!(out.reached_at_secs.is_none());
+}
+
+#[test]
+fn the_baseline_avoider_finds_the_emitter_in_the_arena() {
+    let model = RobotModel::default();
+    let maze = bundled("arena");
+    let reached = (0..10)
+        .filter(|&s| {
+            run_episode(
+                &maze,
+                &model,
+                &mut rf_homing::sim::BraitenbergAvoider::new(10.0),
+                s,
+                8,
+            )
+            .reached_at_secs
+            .is_some()
+        })
+        .count();
+    assert!(
+        reached >= 8,
+        "the baseline reached the emitter in {reached}/10 episodes"
+    );
+}
+
+#[test]
+fn every_bundled_maze_loads_and_validates() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("mazes");
+    let mut stems = Vec::new();
+    for entry in std::fs::read_dir(&dir).expect("mazes/") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let maze = Maze::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            assert!(maze.problems().is_empty());
+            assert!(
+                !maze.description.is_empty(),
+                "{} says how it follows the paper",
+                path.display()
+            );
+            stems.push(
+                path.file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+            );
+        }
+    }
+    stems.sort();
+    assert_eq!(stems, ["8-maze", "arena", "o-maze", "s-maze", "t-maze"]);
+}
+
+fn refused(text: &str) -> String {
+    let path = Path::new("bad/maze.json");
+    match Maze::from_json_str(text, path) {
+        Ok(_) => panic!("accepted a bad maze: {text}"),
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                msg.contains("bad/maze.json"),
+                "the error names the file: {msg}"
+            );
+            msg
+        }
+    }
+}
+
+#[test]
+fn malformed_mazes_are_refused_with_messages_naming_file_and_problem() {
+    let good = include_str!("../mazes/o-maze.json");
+    assert!(Maze::from_json_str(good, Path::new("o.json")).is_ok());
+    assert!(refused("{ not json").contains("line 1"));
+    assert!(refused(&good.replacen("\"name\"", "\"nmae\"", 1)).contains("unknown field"));
+    assert!(
+        refused(&good.replacen("\"width_m\": 1.0", "\"width_m\": \"wide\"", 1))
+            .contains("invalid type")
+    );
+    assert!(
+        refused(&good.replacen("\"width_m\": 1.0", "\"width_m\": -1.0", 1))
+            .contains("arena.width_m must be positive")
+    );
+    assert!(
+        refused(&good.replacen("\"size_m\": [0.3, 0.3]", "\"size_m\": [0.3, 0.0]", 1))
+            .contains("obstacles[0].size_m[1]")
+    );
+    assert!(
+        refused(&good.replacen(
+            "\"position_m\": [0.1, 0.9]",
+            "\"position_m\": [1.5, 0.9]",
+            1
+        ))
+        .contains("emitter")
+    );
+    assert!(
+        refused(&good.replacen(
+            "\"position_m\": [0.9, 0.1]",
+            "\"position_m\": [0.5, 0.5]",
+            1
+        ))
+        .contains("overlaps obstacles[0]")
+    );
+    assert!(
+        refused(&good.replacen(
+            "\"position_m\": [0.9, 0.1]",
+            "\"position_m\": [0.99, 0.1]",
+            1
+        ))
+        .contains("boundary wall")
+    );
+    assert!(
+        refused(&good.replacen(
+            "\"position_m\": [0.9, 0.1]",
+            "\"position_m\": [2.0, 0.1]",
+            1
+        ))
+        .contains("outside")
+    );
+    assert!(
+        refused(&good.replacen("\"heading_deg\": 315.0", "\"heading_deg\": 1e999", 1))
+            .contains("out of range"),
+        "a non-finite number is refused"
+    );
+}

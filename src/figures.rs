@@ -9,6 +9,10 @@ use crate::experiment::Outcome;
 ///
 /// # Errors
 /// I/O errors.
-pub fn write_all(_dir: &Path, _experiment: &Experiment, _outcome: &Outcome) -> anyhow::Result<Vec<(String, String)>> {
+pub fn write_all(
+    _dir: &Path,
+    _experiment: &Experiment,
+    _outcome: &Outcome,
+) -> anyhow::Result<Vec<(String, String)>> {
     Ok(Vec::new())
 }

@@ -29,7 +29,9 @@ pub enum Exit {
 
 /// The results folder for an experiment.
 pub fn out_dir(cli: &Cli, experiment: &Experiment) -> PathBuf {
-    cli.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&experiment.config.name))
+    cli.out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(&experiment.config.name))
 }
 
 /// Loads the experiment named by the command line, or says why not.
@@ -61,7 +63,9 @@ pub fn open_logger(cli: &Cli) -> Result<Option<RerunLogger>, String> {
         Err(e) => match d {
             Destination::Save(p) => Err(format!("--rerun-save '{}': {e}", p.display())),
             _ => {
-                eprintln!("warning: no Rerun viewer reached ({e}); going on without live streaming");
+                eprintln!(
+                    "warning: no Rerun viewer reached ({e}); going on without live streaming"
+                );
                 Ok(None)
             }
         },
@@ -104,21 +108,36 @@ pub fn run(cli: &Cli) -> Exit {
     }
     if let Some(l) = &logger {
         let mut all = experiment.evolution_mazes.clone();
-        all.extend(experiment.test_mazes.iter().filter(|m| !experiment.evolution_mazes.iter().any(|e| e.stem == m.stem)).cloned());
+        all.extend(
+            experiment
+                .test_mazes
+                .iter()
+                .filter(|m| !experiment.evolution_mazes.iter().any(|e| e.stem == m.stem))
+                .cloned(),
+        );
         if let Err(e) = l.log_mazes(&all) {
             eprintln!("warning: Rerun: {e}");
         }
     }
     let cfg = &experiment.config;
     let total = (cfg.runs * (cfg.generations + 1)) as u64;
-    let bar = if cli.quiet { ProgressBar::hidden() } else { ProgressBar::new(total) };
+    let bar = if cli.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(total)
+    };
     bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} generations, ETA {eta} {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:30}] {pos}/{len} generations, ETA {eta} {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
     );
     let started = Instant::now();
-    let evolution_stem = experiment.evolution_mazes.first().map_or_else(String::new, |m| m.stem.clone());
+    let evolution_stem = experiment
+        .evolution_mazes
+        .first()
+        .map_or_else(String::new, |m| m.stem.clone());
     let mut best_f1 = f64::NEG_INFINITY;
     let mut evaluations = vec![0u64; cfg.runs];
     let mut log_failed = false;
@@ -136,17 +155,32 @@ pub fn run(cli: &Cli) -> Exit {
         match event {
             Event::Generation { run, report } => {
                 evaluations[*run] = report.evaluations;
-                best_f1 = report.front.iter().map(|m| m.objectives[0]).fold(best_f1, f64::max);
+                best_f1 = report
+                    .front
+                    .iter()
+                    .map(|m| m.objectives[0])
+                    .fold(best_f1, f64::max);
                 bar.inc(1);
-                bar.set_message(format!("run {} gen {} · {} evaluations · best F1 {best_f1:.1}", run, report.generation, evaluations.iter().sum::<u64>()));
+                bar.set_message(format!(
+                    "run {} gen {} · {} evaluations · best F1 {best_f1:.1}",
+                    run,
+                    report.generation,
+                    evaluations.iter().sum::<u64>()
+                ));
                 if cli.quiet && report.generation % 10 == 0 {
-                    eprintln!("run {run} generation {} evaluations {} best F1 {best_f1:.2}", report.generation, report.evaluations);
+                    eprintln!(
+                        "run {run} generation {} evaluations {} best F1 {best_f1:.2}",
+                        report.generation, report.evaluations
+                    );
                 }
             }
             Event::RunFinished { .. } | Event::RunStarted { .. } => {}
             Event::Robustness(_) => bar.set_message("robustness tests done"),
         }
-        if !cli.quiet && matches!(event, Event::RunFinished { run } if *run + 1 == cfg.runs) && cfg.robustness.enabled {
+        if !cli.quiet
+            && matches!(event, Event::RunFinished { run } if *run + 1 == cfg.runs)
+            && cfg.robustness.enabled
+        {
             bar.set_message("robustness tests…");
         }
     });
@@ -181,13 +215,19 @@ pub fn run(cli: &Cli) -> Exit {
         eprintln!("warning: figures: {e}");
         Vec::new()
     });
-    let figure_refs: Vec<(&str, &str)> = figures.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+    let figure_refs: Vec<(&str, &str)> = figures
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
     if let Err(e) = report::write_report(&dir, &summary, &figure_refs) {
         eprintln!("warning: REPORT.md: {e}");
     }
     println!("\n{}", report::global_front_markdown(&summary));
     if let Some(r) = &outcome.robustness {
-        println!("Robustness (the paper's Table 3):\n\n{}", report::robustness_markdown(r));
+        println!(
+            "Robustness (the paper's Table 3):\n\n{}",
+            report::robustness_markdown(r)
+        );
     }
     println!(
         "{} episodes in {:.1} s ({:.0} episodes/s); results in {}",
@@ -196,5 +236,9 @@ pub fn run(cli: &Cli) -> Exit {
         outcome.episodes as f64 / started.elapsed().as_secs_f64().max(1e-9),
         dir.display()
     );
-    if outcome.interrupted { Exit::Interrupted } else { Exit::Done }
+    if outcome.interrupted {
+        Exit::Interrupted
+    } else {
+        Exit::Done
+    }
 }

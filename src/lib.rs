@@ -5,18 +5,18 @@
 //! events that the GUI, the Rerun logger and the results writer consume.
 
 pub mod ann;
-pub mod cli;
-pub mod figures;
-pub mod gui;
-pub mod headless;
-pub mod report;
-pub mod rerun_log;
-pub mod results;
 pub mod bundled;
+pub mod cli;
 pub mod config;
 pub mod evo;
 pub mod experiment;
+pub mod figures;
+pub mod gui;
+pub mod headless;
 pub mod maze;
+pub mod report;
+pub mod rerun_log;
+pub mod results;
 pub mod rng;
 pub mod robot;
 pub mod robustness;

@@ -18,7 +18,12 @@ fn check_mazes(files: &[std::path::PathBuf]) -> ExitCode {
     let mut bad = 0;
     for (path, result) in files.iter().zip(rf_homing::maze::check_files(files)) {
         match result {
-            Ok(maze) => println!("ok: {} ({}: {} obstacles)", path.display(), maze.name, maze.obstacles.len()),
+            Ok(maze) => println!(
+                "ok: {} ({}: {} obstacles)",
+                path.display(),
+                maze.name,
+                maze.obstacles.len()
+            ),
             Err(e) => {
                 bad += 1;
                 eprintln!("error: {e}");

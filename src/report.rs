@@ -24,7 +24,9 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
 
 /// Table 3 beside the paper's: success rate and mean time per environment.
 pub fn robustness_markdown(results: &RobustnessResults) -> String {
-    let mut s = String::from("| environment | success % | time s (successes) | time s (failures = limit) | trials | paper success % | paper time s |\n|---|---|---|---|---|---|---|\n");
+    let mut s = String::from(
+        "| environment | success % | time s (successes) | time s (failures = limit) | trials | paper success % | paper time s |\n|---|---|---|---|---|---|---|\n",
+    );
     for m in &results.per_maze {
         let paper = PAPER_TABLE3.iter().find(|(stem, _, _)| *stem == m.maze);
         let _ = writeln!(
@@ -44,27 +46,58 @@ pub fn robustness_markdown(results: &RobustnessResults) -> String {
 
 /// Table 2 beside the paper's: the global front.
 pub fn global_front_markdown(summary: &Summary) -> String {
-    let mut s = String::from("| no | hidden neurons | F1 (ours) | run | id | paper F1 at that size |\n|---|---|---|---|---|---|\n");
+    let mut s = String::from(
+        "| no | hidden neurons | F1 (ours) | run | id | paper F1 at that size |\n|---|---|---|---|---|---|\n",
+    );
     let mut front = summary.global_front.clone();
-    front.sort_by(|a, b| a.hidden.cmp(&b.hidden).then(a.fitness.total_cmp(&b.fitness)));
+    front.sort_by(|a, b| {
+        a.hidden
+            .cmp(&b.hidden)
+            .then(a.fitness.total_cmp(&b.fitness))
+    });
     for (k, e) in front.iter().enumerate() {
         let paper = PAPER_TABLE2.iter().find(|p| p.1 == e.hidden).map(|p| p.0);
-        let _ = writeln!(s, "| {} | {} | {:.2} | {} | {} | {} |", k + 1, e.hidden, e.fitness, e.run, e.id, fmt_opt(paper, 2));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.2} | {} | {} | {} |",
+            k + 1,
+            e.hidden,
+            e.fitness,
+            e.run,
+            e.id,
+            fmt_opt(paper, 2)
+        );
     }
     s.push_str("\nThe paper's global front (its Table 2): ");
-    s.push_str(&PAPER_TABLE2.iter().map(|(f, h)| format!("{h} hidden → F1 {f}")).collect::<Vec<_>>().join(", "));
+    s.push_str(
+        &PAPER_TABLE2
+            .iter()
+            .map(|(f, h)| format!("{h} hidden → F1 {f}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
     s.push('\n');
     s
 }
 
 /// Per-run summary: evaluations and final fronts.
 pub fn runs_markdown(summary: &Summary) -> String {
-    let mut s = String::from("| run | seed | generations | evaluations | final front (hidden: F1) |\n|---|---|---|---|---|\n");
+    let mut s = String::from(
+        "| run | seed | generations | evaluations | final front (hidden: F1) |\n|---|---|---|---|---|\n",
+    );
     for r in &summary.runs {
         let mut f = r.front.clone();
         f.sort_by_key(|e| e.hidden);
-        let front = f.iter().map(|e| format!("{}: {:.1}", e.hidden, e.fitness)).collect::<Vec<_>>().join(", ");
-        let _ = writeln!(s, "| {} | {} | {} | {} | {front} |", r.run, r.seed, r.generations, r.evaluations);
+        let front = f
+            .iter()
+            .map(|e| format!("{}: {:.1}", e.hidden, e.fitness))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {front} |",
+            r.run, r.seed, r.generations, r.evaluations
+        );
     }
     s
 }
@@ -88,9 +121,17 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
         c.evolution.mazes,
         summary.episodes,
         summary.wall_time_secs,
-        if summary.interrupted { " (interrupted: partial results)" } else { "" }
+        if summary.interrupted {
+            " (interrupted: partial results)"
+        } else {
+            ""
+        }
     );
-    let _ = writeln!(s, "## Global Pareto front (the paper's Table 2)\n\n{}", global_front_markdown(summary));
+    let _ = writeln!(
+        s,
+        "## Global Pareto front (the paper's Table 2)\n\n{}",
+        global_front_markdown(summary)
+    );
     let _ = writeln!(s, "## Runs\n\n{}", runs_markdown(summary));
     if !summary.robustness_summary.is_empty() {
         let r = RobustnessResults {
@@ -98,7 +139,13 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
             per_maze: summary.robustness_summary.clone(),
             per_controller: Vec::new(),
         };
-        let _ = writeln!(s, "## Robustness (the paper's Table 3)\n\n{} controllers × {} trials per environment.\n\n{}", summary.robustness_per_controller.len(), c.robustness.trials, robustness_markdown(&r));
+        let _ = writeln!(
+            s,
+            "## Robustness (the paper's Table 3)\n\n{} controllers × {} trials per environment.\n\n{}",
+            summary.robustness_per_controller.len(),
+            c.robustness.trials,
+            robustness_markdown(&r)
+        );
     }
     if !figures.is_empty() {
         let _ = writeln!(s, "## Figures\n");

@@ -95,10 +95,18 @@ impl RerunLogger {
     fn log_maze(&self, stem: &str, maze: &Maze) -> anyhow::Result<()> {
         let base = format!("maze/{stem}");
         let (w, h) = (maze.arena.width_m, maze.arena.height_m);
-        let walls = vec![view(0.0, 0.0), view(w, 0.0), view(w, h), view(0.0, h), view(0.0, 0.0)];
+        let walls = vec![
+            view(0.0, 0.0),
+            view(w, 0.0),
+            view(w, h),
+            view(0.0, h),
+            view(0.0, 0.0),
+        ];
         self.rec.log_static(
             format!("{base}/walls"),
-            &rerun::LineStrips2D::new([walls]).with_colors([Color::from_rgb(90, 90, 90)]).with_radii([0.005]),
+            &rerun::LineStrips2D::new([walls])
+                .with_colors([Color::from_rgb(90, 90, 90)])
+                .with_radii([0.005]),
         )?;
         if !maze.obstacles.is_empty() {
             let polys: Vec<Vec<[f32; 2]>> = maze
@@ -113,7 +121,9 @@ impl RerunLogger {
                 .collect();
             self.rec.log_static(
                 format!("{base}/obstacles"),
-                &rerun::LineStrips2D::new(polys).with_colors([Color::from_rgb(120, 72, 40)]).with_radii([0.004]),
+                &rerun::LineStrips2D::new(polys)
+                    .with_colors([Color::from_rgb(120, 72, 40)])
+                    .with_radii([0.004]),
             )?;
         }
         let e = maze.emitter;
@@ -126,18 +136,24 @@ impl RerunLogger {
         )?;
         self.rec.log_static(
             format!("{base}/emitter_range"),
-            &rerun::Ellipses2D::from_centers_and_half_sizes([view(e.position_m[0], e.position_m[1])], [[e.range_m as f32, e.range_m as f32]])
-                .with_colors([Color::from_rgb(220, 40, 40)]),
+            &rerun::Ellipses2D::from_centers_and_half_sizes(
+                [view(e.position_m[0], e.position_m[1])],
+                [[e.range_m as f32, e.range_m as f32]],
+            )
+            .with_colors([Color::from_rgb(220, 40, 40)]),
         )?;
         let s = maze.robot_start;
         let heading = s.heading_deg.to_radians();
         let arrow_m = 0.08;
         self.rec.log_static(
             format!("{base}/start"),
-            &rerun::Arrows2D::from_vectors([[(arrow_m * heading.cos()) as f32, -(arrow_m * heading.sin()) as f32]])
-                .with_origins([view(s.position_m[0], s.position_m[1])])
-                .with_colors([Color::from_rgb(30, 30, 200)])
-                .with_labels(["start"]),
+            &rerun::Arrows2D::from_vectors([[
+                (arrow_m * heading.cos()) as f32,
+                -(arrow_m * heading.sin()) as f32,
+            ]])
+            .with_origins([view(s.position_m[0], s.position_m[1])])
+            .with_colors([Color::from_rgb(30, 30, 200)])
+            .with_labels(["start"]),
         )?;
         Ok(())
     }
@@ -154,25 +170,53 @@ impl RerunLogger {
         }
     }
 
-    fn log_generation(&self, run: usize, report: &HomingReport, evolution_maze: &str) -> anyhow::Result<()> {
+    fn log_generation(
+        &self,
+        run: usize,
+        report: &HomingReport,
+        evolution_maze: &str,
+    ) -> anyhow::Result<()> {
         let rec = &self.rec;
         rec.set_time_sequence(GENERATION_TIMELINE, report.generation as i64);
         let [r, g, b] = run_color(run);
-        let pop: Vec<[f32; 2]> = report.population.iter().map(|i| view(i.objectives[1], i.objectives[0])).collect();
-        let pop_labels: Vec<String> = report.population.iter().map(|i| format!("id {}", i.id)).collect();
+        let pop: Vec<[f32; 2]> = report
+            .population
+            .iter()
+            .map(|i| view(i.objectives[1], i.objectives[0]))
+            .collect();
+        let pop_labels: Vec<String> = report
+            .population
+            .iter()
+            .map(|i| format!("id {}", i.id))
+            .collect();
         rec.log(
             format!("pareto/run_{run}/population"),
-            &rerun::Points2D::new(pop).with_radii([0.08]).with_colors([Color::from_unmultiplied_rgba(r, g, b, 90)]).with_labels(pop_labels),
+            &rerun::Points2D::new(pop)
+                .with_radii([0.08])
+                .with_colors([Color::from_unmultiplied_rgba(r, g, b, 90)])
+                .with_labels(pop_labels),
         )?;
-        let front: Vec<[f32; 2]> = report.front.iter().map(|m| view(m.objectives[1], m.objectives[0])).collect();
+        let front: Vec<[f32; 2]> = report
+            .front
+            .iter()
+            .map(|m| view(m.objectives[1], m.objectives[0]))
+            .collect();
         let labels: Vec<String> = report
             .front
             .iter()
-            .map(|m| format!("run {run} id {}: F1 {:.1}, {} hidden", m.id, m.objectives[0], m.objectives[1]))
+            .map(|m| {
+                format!(
+                    "run {run} id {}: F1 {:.1}, {} hidden",
+                    m.id, m.objectives[0], m.objectives[1]
+                )
+            })
             .collect();
         rec.log(
             format!("pareto/run_{run}/front"),
-            &rerun::Points2D::new(front).with_radii([0.15]).with_colors([Color::from_rgb(r, g, b)]).with_labels(labels.clone()),
+            &rerun::Points2D::new(front)
+                .with_radii([0.15])
+                .with_colors([Color::from_rgb(r, g, b)])
+                .with_labels(labels.clone()),
         )?;
         let strips: Vec<Vec<[f32; 2]>> = report
             .front
@@ -181,16 +225,26 @@ impl RerunLogger {
             .collect();
         rec.log(
             format!("trajectories/{evolution_maze}/run_{run}"),
-            &rerun::LineStrips2D::new(strips).with_colors([Color::from_rgb(r, g, b)]).with_radii([0.002]).with_labels(labels),
+            &rerun::LineStrips2D::new(strips)
+                .with_colors([Color::from_rgb(r, g, b)])
+                .with_radii([0.002])
+                .with_labels(labels),
         )?;
-        let best = report.front.iter().map(|m| m.objectives[0]).fold(f64::NEG_INFINITY, f64::max);
+        let best = report
+            .front
+            .iter()
+            .map(|m| m.objectives[0])
+            .fold(f64::NEG_INFINITY, f64::max);
         for (name, v) in [
             ("best_f1", best),
             ("front_size", report.front.len() as f64),
             ("hypervolume", report.hypervolume),
             ("evaluations", report.evaluations as f64),
         ] {
-            rec.log(format!("metrics/{name}/run_{run}"), &rerun::Scalars::single(v))?;
+            rec.log(
+                format!("metrics/{name}/run_{run}"),
+                &rerun::Scalars::single(v),
+            )?;
         }
         Ok(())
     }
@@ -199,24 +253,48 @@ impl RerunLogger {
         let rec = &self.rec;
         rec.disable_timeline(GENERATION_TIMELINE);
         for summary in &results.per_maze {
-            let of: Vec<_> = results.trials.iter().filter(|t| t.maze == summary.maze).collect();
+            let of: Vec<_> = results
+                .trials
+                .iter()
+                .filter(|t| t.maze == summary.maze)
+                .collect();
             for (success, name) in [(true, "success"), (false, "failure")] {
                 let chosen: Vec<_> = of.iter().filter(|t| t.success == success).collect();
-                let strips: Vec<Vec<[f32; 2]>> = chosen.iter().map(|t| strip(&t.trajectory)).collect();
+                let strips: Vec<Vec<[f32; 2]>> =
+                    chosen.iter().map(|t| strip(&t.trajectory)).collect();
                 let labels: Vec<String> = chosen
                     .iter()
-                    .map(|t| format!("run {} id {} trial {}: {}", t.run, t.id, t.trial, t.time_secs.map_or("not reached".into(), |s| format!("{s:.1} s"))))
+                    .map(|t| {
+                        format!(
+                            "run {} id {} trial {}: {}",
+                            t.run,
+                            t.id,
+                            t.trial,
+                            t.time_secs
+                                .map_or("not reached".into(), |s| format!("{s:.1} s"))
+                        )
+                    })
                     .collect();
-                let color = if success { Color::from_rgb(40, 170, 60) } else { Color::from_unmultiplied_rgba(200, 60, 60, 140) };
+                let color = if success {
+                    Color::from_rgb(40, 170, 60)
+                } else {
+                    Color::from_unmultiplied_rgba(200, 60, 60, 140)
+                };
                 rec.log_static(
                     format!("robustness/{}/{name}", summary.maze),
-                    &rerun::LineStrips2D::new(strips).with_colors([color]).with_radii([0.002]).with_labels(labels),
+                    &rerun::LineStrips2D::new(strips)
+                        .with_colors([color])
+                        .with_radii([0.002])
+                        .with_labels(labels),
                 )?;
             }
         }
         let rates: Vec<f64> = results.per_maze.iter().map(|m| m.success_rate).collect();
         rec.log_static("robustness/success_rate", &rerun::BarChart::new(rates))?;
-        rec.log_static("robustness/table", &rerun::TextDocument::from_markdown(crate::report::robustness_markdown(results)))?;
+        rec.log_static(
+            "robustness/table",
+            &rerun::TextDocument::from_markdown(crate::report::robustness_markdown(results)),
+        )?;
         Ok(())
     }
 
@@ -238,12 +316,18 @@ impl RerunLogger {
             .iter()
             .map(|&(r, i)| {
                 let m = &outcome.runs[r].front[i];
-                format!("run {} id {}: F1 {:.1}, {} hidden", outcome.runs[r].run, m.id, m.objectives[0], m.objectives[1])
+                format!(
+                    "run {} id {}: F1 {:.1}, {} hidden",
+                    outcome.runs[r].run, m.id, m.objectives[0], m.objectives[1]
+                )
             })
             .collect();
         self.rec.log_static(
             "pareto/global",
-            &rerun::Points2D::new(pts).with_radii([0.22]).with_colors([Color::from_rgb(0, 0, 0)]).with_labels(labels),
+            &rerun::Points2D::new(pts)
+                .with_radii([0.22])
+                .with_colors([Color::from_rgb(0, 0, 0)])
+                .with_labels(labels),
         )?;
         Ok(())
     }
@@ -266,7 +350,11 @@ pub fn check_save_path(path: &Path) -> anyhow::Result<()> {
         && !parent.as_os_str().is_empty()
         && !parent.is_dir()
     {
-        anyhow::bail!("--rerun-save '{}': the folder '{}' does not exist", path.display(), parent.display());
+        anyhow::bail!(
+            "--rerun-save '{}': the folder '{}' does not exist",
+            path.display(),
+            parent.display()
+        );
     }
     Ok(())
 }

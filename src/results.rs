@@ -90,9 +90,12 @@ impl ResultsWriter {
     /// # Errors
     /// I/O errors, naming the path.
     pub fn create(dir: &Path) -> anyhow::Result<Self> {
-        std::fs::create_dir_all(dir.join("controllers")).map_err(|e| anyhow::anyhow!("cannot create the results folder '{}': {e}", dir.display()))?;
+        std::fs::create_dir_all(dir.join("controllers")).map_err(|e| {
+            anyhow::anyhow!("cannot create the results folder '{}': {e}", dir.display())
+        })?;
         let path = dir.join("history.csv");
-        let mut history = std::fs::File::create(&path).map_err(|e| anyhow::anyhow!("cannot create '{}': {e}", path.display()))?;
+        let mut history = std::fs::File::create(&path)
+            .map_err(|e| anyhow::anyhow!("cannot create '{}': {e}", path.display()))?;
         writeln!(history, "{HISTORY_HEADER}")?;
         Ok(Self {
             dir: dir.to_owned(),
@@ -118,7 +121,12 @@ impl ResultsWriter {
     /// I/O errors.
     pub fn finish(self, experiment: &Experiment, outcome: &Outcome) -> anyhow::Result<Summary> {
         let algorithm = experiment.config.algorithm_config().name().to_owned();
-        let maze = experiment.evolution_mazes.iter().map(|m| m.stem.as_str()).collect::<Vec<_>>().join("+");
+        let maze = experiment
+            .evolution_mazes
+            .iter()
+            .map(|m| m.stem.as_str())
+            .collect::<Vec<_>>()
+            .join("+");
         let mut runs = Vec::new();
         for r in &outcome.runs {
             let mut front = Vec::new();
@@ -140,7 +148,9 @@ impl ResultsWriter {
                     hidden_on: m.genome.bits.clone(),
                 };
                 let path = self.dir.join(&file);
-                saved.save(&path).map_err(|e| anyhow::anyhow!("cannot write '{}': {e}", path.display()))?;
+                saved
+                    .save(&path)
+                    .map_err(|e| anyhow::anyhow!("cannot write '{}': {e}", path.display()))?;
                 front.push(FrontEntry {
                     run: r.run,
                     id: m.id,
@@ -162,8 +172,13 @@ impl ResultsWriter {
             .iter()
             .map(|&(r, i)| runs[r].front[i].clone())
             .collect();
-        let (robustness, robustness_summary, robustness_per_controller) = match &outcome.robustness {
-            Some(res) => (res.trials.clone(), res.per_maze.clone(), res.per_controller.clone()),
+        let (robustness, robustness_summary, robustness_per_controller) = match &outcome.robustness
+        {
+            Some(res) => (
+                res.trials.clone(),
+                res.per_maze.clone(),
+                res.per_controller.clone(),
+            ),
             None => (Vec::new(), Vec::new(), Vec::new()),
         };
         let summary = Summary {
@@ -179,7 +194,10 @@ impl ResultsWriter {
             robustness_summary,
             robustness_per_controller,
         };
-        write_atomically(&self.dir.join("summary.json"), &(serde_json::to_string_pretty(&summary)? + "\n"))?;
+        write_atomically(
+            &self.dir.join("summary.json"),
+            &(serde_json::to_string_pretty(&summary)? + "\n"),
+        )?;
         Ok(summary)
     }
 }
@@ -190,17 +208,31 @@ impl ResultsWriter {
 /// I/O errors, naming the path.
 pub fn write_atomically(path: &Path, text: &str) -> anyhow::Result<()> {
     let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text).map_err(|e| anyhow::anyhow!("cannot write '{}': {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| anyhow::anyhow!("cannot write '{}': {e}", path.display()))?;
+    std::fs::write(&tmp, text)
+        .map_err(|e| anyhow::anyhow!("cannot write '{}': {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path)
+        .map_err(|e| anyhow::anyhow!("cannot write '{}': {e}", path.display()))?;
     Ok(())
 }
 
 /// One line of `history.csv`.
 pub fn history_line(run: usize, report: &HomingReport) -> String {
-    let best = report.front.iter().map(|m| m.objectives[0]).fold(f64::NEG_INFINITY, f64::max);
-    let mut front: Vec<(usize, f64)> = report.front.iter().map(|m| (m.objectives[1] as usize, m.objectives[0])).collect();
+    let best = report
+        .front
+        .iter()
+        .map(|m| m.objectives[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let mut front: Vec<(usize, f64)> = report
+        .front
+        .iter()
+        .map(|m| (m.objectives[1] as usize, m.objectives[0]))
+        .collect();
     front.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let front = front.iter().map(|(h, f)| format!("{h}:{f:.3}")).collect::<Vec<_>>().join(";");
+    let front = front
+        .iter()
+        .map(|(h, f)| format!("{h}:{f:.3}"))
+        .collect::<Vec<_>>()
+        .join(";");
     format!(
         "{run},{},{},{},{},{best:.4},{},{:.4},{front}",
         report.generation,
@@ -218,10 +250,16 @@ pub fn history_line(run: usize, report: &HomingReport) -> String {
 /// A message naming the file when it is missing or not a summary.
 pub fn load_summary(dir: &Path) -> anyhow::Result<Summary> {
     let path = dir.join("summary.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| anyhow::anyhow!("'{}': cannot read it: {e}", path.display()))?;
-    let summary: Summary = serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("'{}': {e}", path.display()))?;
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| anyhow::anyhow!("'{}': cannot read it: {e}", path.display()))?;
+    let summary: Summary =
+        serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("'{}': {e}", path.display()))?;
     if summary.format != SUMMARY_FORMAT {
-        anyhow::bail!("'{}': format is '{}', expected '{SUMMARY_FORMAT}'", path.display(), summary.format);
+        anyhow::bail!(
+            "'{}': format is '{}', expected '{SUMMARY_FORMAT}'",
+            path.display(),
+            summary.format
+        );
     }
     Ok(summary)
 }

@@ -1,11 +1,37 @@
 //! The GUI workbench (eframe on wgpu): live evolution, Pareto front, trajectories, replay, maze editor.
 
+pub mod app;
+pub mod canvas;
+pub mod editor;
+pub mod replay;
+pub mod view;
+pub mod worker;
+
 use std::process::ExitCode;
+
+pub use app::{Command, WorkbenchApp};
 
 use crate::cli::Cli;
 
-/// Opens the window.
-pub fn run_native(_cli: Cli) -> ExitCode {
-    eprintln!("the GUI is not built yet; use --headless");
-    ExitCode::from(2)
+/// Opens the window (wgpu renderer) and runs until it is closed.
+pub fn run_native(cli: Cli) -> ExitCode {
+    let options = eframe::NativeOptions {
+        renderer: eframe::Renderer::Wgpu,
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1280.0, 800.0])
+            .with_title("rf-homing workbench"),
+        ..Default::default()
+    };
+    let result = eframe::run_native(
+        "rf-homing",
+        options,
+        Box::new(move |cc| Ok(Box::new(WorkbenchApp::new(cli, cc.storage)))),
+    );
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: cannot open the window: {e}");
+            ExitCode::from(1)
+        }
+    }
 }

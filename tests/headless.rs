@@ -1,0 +1,279 @@
+//! The binary end to end: a tiny headless experiment writes a complete `.rrd` and `summary.json`, Ctrl-C leaves both complete, bad configs and mazes are refused.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rf-homing"))
+}
+
+fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rf-homing-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+/// Entity path → rows, read back with Rerun's own decoder.
+fn rrd_rows(path: &Path) -> BTreeMap<String, usize> {
+    let file = std::fs::File::open(path).expect("rrd exists");
+    let mut rows = BTreeMap::new();
+    for msg in re_log_encoding::DecoderApp::decode_eager(std::io::BufReader::new(file))
+        .expect("rrd header")
+    {
+        let msg = msg.expect("every message decodes: the file is complete");
+        if let re_log_types::LogMsg::ArrowMsg(_, arrow) = msg {
+            let chunk = re_chunk::Chunk::from_arrow_msg(&arrow).expect("chunk");
+            *rows.entry(chunk.entity_path().to_string()).or_insert(0) += chunk.num_rows();
+        }
+    }
+    rows
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    serde_json::from_str(&text).expect("summary.json is JSON")
+}
+
+#[test]
+fn tiny_headless_experiment_writes_a_complete_recording_and_summary() {
+    let dir = scratch("tiny");
+    let rrd = dir.join("run.rrd");
+    let out = bin()
+        .args(["--headless", "--quiet", "--config"])
+        .arg(repo("tests/data/tiny.toml"))
+        .arg("--out")
+        .arg(dir.join("results"))
+        .arg("--rerun-save")
+        .arg(&rrd)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("Maze O"),
+        "prints the robustness table: {stdout}"
+    );
+
+    let s = summary(&dir.join("results"));
+    assert_eq!(s["format"], "rf-homing-summary/1");
+    let runs = s["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), 2);
+    for r in runs {
+        assert!(
+            r["evaluations"].as_u64().expect("evaluations") >= 8 + 3 * 5,
+            "PDE evaluations are counted: {r}"
+        );
+        for e in r["front"].as_array().expect("front") {
+            assert!(e["fitness"].is_f64() && e["hidden"].is_u64() && e["id"].is_u64());
+            let file = dir
+                .join("results")
+                .join(e["controller"].as_str().expect("controller"));
+            let c = rf_homing::ann::SavedController::load(&file).expect("front controller reloads");
+            assert_eq!(
+                c.network().expect("decodes").active_hidden() as u64,
+                e["hidden"].as_u64().expect("hidden")
+            );
+        }
+    }
+    assert!(!s["global_front"].as_array().expect("global").is_empty());
+    let rs = s["robustness_summary"]
+        .as_array()
+        .expect("robustness_summary");
+    assert_eq!(
+        rs.iter()
+            .map(|m| m["maze"].as_str().unwrap_or(""))
+            .collect::<Vec<_>>(),
+        ["arena", "o-maze"]
+    );
+    for m in rs {
+        let rate = m["success_rate"].as_f64().expect("rate");
+        assert!((0.0..=100.0).contains(&rate));
+    }
+    let history = std::fs::read_to_string(dir.join("results/history.csv")).expect("history");
+    assert_eq!(
+        history.lines().count(),
+        1 + 2 * 4,
+        "a header and one line per run and generation"
+    );
+    assert!(dir.join("results/REPORT.md").exists());
+
+    let rows = rrd_rows(&rrd);
+    for run in 0..2 {
+        assert_eq!(
+            rows.get(&format!("/pareto/run_{run}/population")),
+            Some(&4),
+            "{rows:?}"
+        );
+        assert_eq!(rows.get(&format!("/pareto/run_{run}/front")), Some(&4));
+        assert_eq!(
+            rows.get(&format!("/trajectories/arena/run_{run}")),
+            Some(&4)
+        );
+        assert_eq!(rows.get(&format!("/metrics/best_f1/run_{run}")), Some(&4));
+        assert_eq!(
+            rows.get(&format!("/metrics/hypervolume/run_{run}")),
+            Some(&4)
+        );
+    }
+    for entity in [
+        "/maze/arena/walls",
+        "/maze/o-maze/obstacles",
+        "/maze/arena/emitter_range",
+        "/maze/o-maze/start",
+        "/pareto/global",
+        "/robustness/o-maze/success",
+        "/robustness/table",
+    ] {
+        assert!(rows.contains_key(entity), "{entity} missing from {rows:?}");
+    }
+}
+
+#[test]
+fn sigint_stops_after_a_generation_and_leaves_complete_files() {
+    let dir = scratch("sigint");
+    let rrd = dir.join("run.rrd");
+    let results = dir.join("results");
+    let mut child = bin()
+        .args([
+            "--headless",
+            "--quiet",
+            "--generations",
+            "100000",
+            "--runs",
+            "1",
+            "--config",
+        ])
+        .arg(repo("tests/data/tiny.toml"))
+        .arg("--out")
+        .arg(&results)
+        .arg("--rerun-save")
+        .arg(&rrd)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("starts");
+    let history = results.join("history.csv");
+    let started = Instant::now();
+    while std::fs::read_to_string(&history).map_or(0, |h| h.lines().count()) < 4 {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "no generations written"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let killed = Command::new("kill")
+        .arg("-INT")
+        .arg(child.id().to_string())
+        .status()
+        .expect("kill");
+    assert!(killed.success());
+    let status = child.wait().expect("exits");
+    assert_eq!(status.code(), Some(130), "interrupted runs exit 130");
+    let s = summary(&results);
+    assert_eq!(s["interrupted"], true);
+    let gens = s["runs"][0]["generations"].as_u64().expect("generations");
+    assert!(gens >= 2, "the generations done are kept");
+    assert!(!s["runs"][0]["front"].as_array().expect("front").is_empty());
+    let rows = rrd_rows(&rrd);
+    assert_eq!(
+        rows.get("/pareto/run_0/front").copied(),
+        Some(gens as usize + 1),
+        "every generation is in the recording"
+    );
+}
+
+fn refused_config(name: &str, text: &str) -> String {
+    let dir = scratch(name);
+    let cfg = dir.join("bad.toml");
+    std::fs::write(&cfg, text).expect("write");
+    let out = bin()
+        .args(["--headless", "--quiet", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2), "bad configs exit 2");
+    assert!(
+        !dir.join("out").exists(),
+        "nothing written for a bad config"
+    );
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(err.contains("bad.toml"), "names the file: {err}");
+    err
+}
+
+#[test]
+fn malformed_configs_are_refused_naming_the_file_and_the_key() {
+    let good = std::fs::read_to_string(repo("tests/data/tiny.toml")).expect("tiny");
+    assert!(refused_config("syntax", "name = [").contains("line 1"));
+    assert!(refused_config("unknown", &good.replace("runs = 2", "runz = 2")).contains("runz"));
+    assert!(refused_config("type", &good.replace("runs = 2", "runs = \"two\"")).contains("runs"));
+    assert!(
+        refused_config("range", &good.replace("population = 8", "population = 2"))
+            .contains("pde.population")
+    );
+    assert!(
+        refused_config(
+            "rate",
+            &good.replace("[pde]", "[pde]\ncrossover_rate = 1.5")
+        )
+        .contains("pde.crossover_rate")
+    );
+    assert!(
+        refused_config(
+            "maze",
+            &good.replace("mazes = [\"arena\"]", "mazes = [\"missing.json\"]")
+        )
+        .contains("missing.json")
+    );
+}
+
+#[test]
+fn check_maze_names_each_bad_file_and_exits_non_zero() {
+    let dir = scratch("check");
+    let bad = dir.join("broken.json");
+    std::fs::write(&bad, "{\"name\": 3}").expect("write");
+    let inside = dir.join("inside-wall.json");
+    let o = std::fs::read_to_string(repo("mazes/o-maze.json")).expect("o");
+    std::fs::write(
+        &inside,
+        o.replace("\"position_m\": [0.9, 0.1]", "\"position_m\": [0.5, 0.5]"),
+    )
+    .expect("write");
+    let out = bin()
+        .arg("check-maze")
+        .arg(repo("mazes/arena.json"))
+        .arg(&bad)
+        .arg(&inside)
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("broken.json")
+            && err.contains("inside-wall.json")
+            && err.contains("overlaps obstacles[0]"),
+        "{err}"
+    );
+    let ok = bin()
+        .arg("check-maze")
+        .args(
+            ["arena", "o-maze", "t-maze", "8-maze", "s-maze"]
+                .map(|m| repo(&format!("mazes/{m}.json"))),
+        )
+        .output()
+        .expect("runs");
+    assert!(ok.status.success());
+}

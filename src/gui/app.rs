@@ -132,6 +132,8 @@ pub struct WorkbenchApp {
     cli: Cli,
     commands: Vec<Command>,
     fps: f32,
+    /// Show the frame rate.
+    pub show_fps: bool,
     evolution_maze: Option<Arc<Maze>>,
 }
 
@@ -165,6 +167,7 @@ impl WorkbenchApp {
             frames: 0,
             commands: Vec::new(),
             fps: 0.0,
+            show_fps: std::env::var_os("RF_HOMING_SHOW_FPS").is_some(),
             evolution_maze: None,
             cli: cli.clone(),
         };
@@ -323,6 +326,15 @@ impl WorkbenchApp {
 
     /// The replay maze: a bundled name, a path, or the editor's maze.
     fn replay_maze(&self) -> Result<(String, Arc<Maze>), String> {
+        let (name, mut maze) = self.replay_maze_as_authored()?;
+        if let Some(t) = self.settings.config.episode.time_limit_secs {
+            Arc::make_mut(&mut maze).time_limit_secs = t;
+        }
+        Ok((name, maze))
+    }
+
+    /// The replay maze as its file has it (before the experiment's time-limit override).
+    fn replay_maze_as_authored(&self) -> Result<(String, Arc<Maze>), String> {
         let name = self.settings.replay_maze.clone();
         if name == super::editor::EDITOR_MAZE {
             return self.editor.valid_maze().map(|m| (name, Arc::new(m)));
@@ -397,11 +409,10 @@ impl WorkbenchApp {
                 WorkerMsg::Event(e) => self.view.apply(&e),
                 WorkerMsg::Finished(Ok(o)) => {
                     self.status = format!(
-                        "{} after {} runs, {} episodes in {:.1} s.",
+                        "{} after {} runs, {} episodes.",
                         if o.interrupted { "Stopped" } else { "Finished" },
                         o.runs.len(),
-                        o.episodes,
-                        o.wall_time_secs
+                        o.episodes
                     );
                 }
                 WorkerMsg::Finished(Err(e)) => self.error = Some(e),
@@ -449,16 +460,19 @@ impl WorkbenchApp {
         ui.separator();
         let cfg = &mut self.settings.config;
         egui::Grid::new("settings").num_columns(2).show(ui, |ui| {
-            ui.label("seed");
-            ui.add(egui::DragValue::new(&mut cfg.seed));
+            let row_label = ui.label("seed").id;
+            ui.add(egui::DragValue::new(&mut cfg.seed))
+                .labelled_by(row_label);
             ui.end_row();
-            ui.label("runs");
-            ui.add(egui::DragValue::new(&mut cfg.runs).range(1..=100));
+            let row_label = ui.label("runs").id;
+            ui.add(egui::DragValue::new(&mut cfg.runs).range(1..=100))
+                .labelled_by(row_label);
             ui.end_row();
-            ui.label("generations");
-            ui.add(egui::DragValue::new(&mut cfg.generations).range(1..=10_000));
+            let row_label = ui.label("generations").id;
+            ui.add(egui::DragValue::new(&mut cfg.generations).range(1..=1_000_000))
+                .labelled_by(row_label);
             ui.end_row();
-            ui.label("algorithm");
+            let row_label = ui.label("algorithm").id;
             egui::ComboBox::from_id_salt("algorithm")
                 .selected_text(match cfg.algorithm {
                     AlgorithmName::Pde => "PDE",
@@ -467,48 +481,56 @@ impl WorkbenchApp {
                 .show_ui(ui, |ui| {
                     ui.selectable_value(&mut cfg.algorithm, AlgorithmName::Pde, "PDE");
                     ui.selectable_value(&mut cfg.algorithm, AlgorithmName::Nsga2, "NSGA-II");
-                });
+                })
+                .response
+                .labelled_by(row_label);
             ui.end_row();
             match cfg.algorithm {
                 AlgorithmName::Pde => {
-                    ui.label("population");
-                    ui.add(egui::DragValue::new(&mut cfg.pde.population).range(4..=1000));
+                    let row_label = ui.label("population").id;
+                    ui.add(egui::DragValue::new(&mut cfg.pde.population).range(4..=1000))
+                        .labelled_by(row_label);
                     ui.end_row();
-                    ui.label("crossover");
+                    let row_label = ui.label("crossover").id;
                     ui.add(
                         egui::DragValue::new(&mut cfg.pde.crossover_rate)
                             .range(0.0..=1.0)
                             .speed(0.01),
-                    );
+                    )
+                    .labelled_by(row_label);
                     ui.end_row();
-                    ui.label("mutation");
+                    let row_label = ui.label("mutation").id;
                     ui.add(
                         egui::DragValue::new(&mut cfg.pde.mutation_rate)
                             .range(0.0..=1.0)
                             .speed(0.001),
-                    );
+                    )
+                    .labelled_by(row_label);
                     ui.end_row();
-                    ui.label("child attempts");
-                    ui.add(egui::DragValue::new(&mut cfg.pde.max_child_attempts).range(1..=20));
+                    let row_label = ui.label("child attempts").id;
+                    ui.add(egui::DragValue::new(&mut cfg.pde.max_child_attempts).range(1..=20))
+                        .labelled_by(row_label);
                     ui.end_row();
                 }
                 AlgorithmName::Nsga2 => {
-                    ui.label("population");
-                    ui.add(egui::DragValue::new(&mut cfg.nsga2.population).range(4..=1000));
+                    let row_label = ui.label("population").id;
+                    ui.add(egui::DragValue::new(&mut cfg.nsga2.population).range(4..=1000))
+                        .labelled_by(row_label);
                     ui.end_row();
                 }
             }
-            ui.label("evolution maze");
+            let row_label = ui.label("evolution maze").id;
             let mut m = cfg.evolution.mazes.first().cloned().unwrap_or_default();
-            maze_choice_ui(ui, "evo-maze", &mut m);
+            maze_choice_ui(ui, "evo-maze", &mut m, row_label);
             if cfg.evolution.mazes.first() != Some(&m) {
                 cfg.evolution.mazes = vec![m];
             }
             ui.end_row();
-            ui.label("time limit s");
+            let row_label = ui.label("time limit s").id;
             let mut t = cfg.episode.time_limit_secs.unwrap_or(60.0);
             if ui
                 .add(egui::DragValue::new(&mut t).range(1.0..=600.0))
+                .labelled_by(row_label)
                 .changed()
             {
                 cfg.episode.time_limit_secs = Some(t);
@@ -520,12 +542,15 @@ impl WorkbenchApp {
                 ui.checkbox(&mut cfg.noise.wheels, "wheels");
             });
             ui.end_row();
-            ui.label("robustness trials");
-            ui.add(egui::DragValue::new(&mut cfg.robustness.trials).range(0..=100));
+            let row_label = ui.label("robustness trials").id;
+            ui.add(egui::DragValue::new(&mut cfg.robustness.trials).range(0..=100))
+                .labelled_by(row_label);
             ui.end_row();
         });
         ui.horizontal(|ui| {
-            ui.add(egui::TextEdit::singleline(&mut self.settings.config_path).desired_width(150.0));
+            let l = ui.label("config").id;
+            ui.add(egui::TextEdit::singleline(&mut self.settings.config_path).desired_width(120.0))
+                .labelled_by(l);
             if ui.button("Load TOML").clicked() {
                 self.commands.push(Command::LoadConfig);
             }
@@ -534,7 +559,9 @@ impl WorkbenchApp {
             }
         });
         ui.horizontal(|ui| {
-            ui.add(egui::TextEdit::singleline(&mut self.settings.load_path).desired_width(150.0));
+            let l = ui.label("load").id;
+            ui.add(egui::TextEdit::singleline(&mut self.settings.load_path).desired_width(120.0))
+                .labelled_by(l);
             if ui.button("Load results / controller").clicked() {
                 self.commands.push(Command::Load);
             }
@@ -542,7 +569,7 @@ impl WorkbenchApp {
         ui.separator();
         ui.label(egui::RichText::new(&self.status).weak());
         if let Some(e) = self.error.clone() {
-            ui.colored_label(Color32::from_rgb(200, 40, 40), format!("⚠ {e}"));
+            ui.colored_label(Color32::from_rgb(200, 40, 40), format!("Error: {e}"));
             if ui.small_button("dismiss").clicked() {
                 self.error = None;
             }
@@ -700,7 +727,7 @@ impl WorkbenchApp {
         }
     }
 
-    fn metrics_ui(&self, ui: &mut egui::Ui) {
+    fn metrics_ui(&mut self, ui: &mut egui::Ui) {
         ui.columns(2, |cols| {
             for (k, (title, pick)) in [("best F1", 1usize), ("hypervolume", 2)]
                 .into_iter()
@@ -840,14 +867,14 @@ impl WorkbenchApp {
     fn replay_tab_ui(&mut self, ui: &mut egui::Ui) {
         egui::Panel::top("replay-controls").show(ui, |ui| {
             ui.horizontal(|ui| {
-                ui.label("maze");
+                let maze_label = ui.label("maze").id;
                 let before = self.settings.replay_maze.clone();
-                maze_choice_ui(ui, "replay-maze", &mut self.settings.replay_maze);
+                maze_choice_ui(ui, "replay-maze", &mut self.settings.replay_maze, maze_label);
                 if ui.selectable_label(self.settings.replay_maze == super::editor::EDITOR_MAZE, "editor's maze").clicked() {
                     self.settings.replay_maze = super::editor::EDITOR_MAZE.to_owned();
                 }
-                ui.label("noise seed");
-                ui.add(egui::DragValue::new(&mut self.settings.replay_seed));
+                let row_label = ui.label("noise seed").id;
+                ui.add(egui::DragValue::new(&mut self.settings.replay_seed)).labelled_by(row_label);
                 if ui.button("Replay selected").clicked()
                     && let Some(s) = &self.selected
                 {
@@ -910,14 +937,16 @@ impl WorkbenchApp {
 }
 
 /// A combo box of the bundled mazes, or a path typed in.
-pub fn maze_choice_ui(ui: &mut egui::Ui, id: &str, value: &mut String) {
+pub fn maze_choice_ui(ui: &mut egui::Ui, id: &str, value: &mut String, label: egui::Id) {
     egui::ComboBox::from_id_salt(id)
         .selected_text(value.as_str())
         .show_ui(ui, |ui| {
             for (stem, _) in bundled::MAZES {
                 ui.selectable_value(value, stem.to_owned(), stem);
             }
-        });
+        })
+        .response
+        .labelled_by(label);
 }
 
 impl eframe::App for WorkbenchApp {

@@ -511,7 +511,9 @@ impl MazeEditor {
             }
         }
         if response.drag_started_by(egui::PointerButton::Primary)
-            && let Some(pos) = response.interact_pointer_pos()
+            && let Some(pos) = ui
+                .input(|i| i.pointer.press_origin())
+                .or_else(|| response.interact_pointer_pos())
         {
             let p_m = t.invert(pos);
             if let Some((sel, drag)) = self.hit(&t, pos) {
@@ -558,75 +560,89 @@ impl MazeEditor {
         let before = self.maze.clone();
         let mut m = self.maze.clone();
         egui::Grid::new("maze-props").num_columns(2).show(ui, |ui| {
-            ui.label("name");
-            ui.text_edit_singleline(&mut m.name);
+            let name_label = ui.label("name").id;
+            ui.text_edit_singleline(&mut m.name).labelled_by(name_label);
             ui.end_row();
-            ui.label("arena m");
+            let row_label = ui.label("arena m").id;
             ui.horizontal(|ui| {
                 ui.add(
                     egui::DragValue::new(&mut m.arena.width_m)
                         .range(0.2..=10.0)
                         .speed(0.01),
-                );
+                )
+                .labelled_by(row_label);
                 ui.add(
                     egui::DragValue::new(&mut m.arena.height_m)
                         .range(0.2..=10.0)
                         .speed(0.01),
-                );
+                )
+                .labelled_by(row_label);
             });
             ui.end_row();
-            ui.label("time limit s");
-            ui.add(egui::DragValue::new(&mut m.time_limit_secs).range(1.0..=600.0));
+            let row_label = ui.label("time limit s").id;
+            ui.add(egui::DragValue::new(&mut m.time_limit_secs).range(1.0..=600.0))
+                .labelled_by(row_label);
             ui.end_row();
-            ui.label("emitter m");
+            let row_label = ui.label("emitter m").id;
             ui.horizontal(|ui| {
-                ui.add(egui::DragValue::new(&mut m.emitter.position_m[0]).speed(0.005));
-                ui.add(egui::DragValue::new(&mut m.emitter.position_m[1]).speed(0.005));
+                ui.add(egui::DragValue::new(&mut m.emitter.position_m[0]).speed(0.005))
+                    .labelled_by(row_label);
+                ui.add(egui::DragValue::new(&mut m.emitter.position_m[1]).speed(0.005))
+                    .labelled_by(row_label);
             });
             ui.end_row();
-            ui.label("emitter range m");
+            let row_label = ui.label("emitter range m").id;
             ui.add(
                 egui::DragValue::new(&mut m.emitter.range_m)
                     .range(0.01..=5.0)
                     .speed(0.005),
-            );
+            )
+            .labelled_by(row_label);
             ui.end_row();
-            ui.label("start m");
+            let row_label = ui.label("start m").id;
             ui.horizontal(|ui| {
-                ui.add(egui::DragValue::new(&mut m.robot_start.position_m[0]).speed(0.005));
-                ui.add(egui::DragValue::new(&mut m.robot_start.position_m[1]).speed(0.005));
+                ui.add(egui::DragValue::new(&mut m.robot_start.position_m[0]).speed(0.005))
+                    .labelled_by(row_label);
+                ui.add(egui::DragValue::new(&mut m.robot_start.position_m[1]).speed(0.005))
+                    .labelled_by(row_label);
             });
             ui.end_row();
-            ui.label("heading °");
-            ui.add(egui::DragValue::new(&mut m.robot_start.heading_deg).speed(1.0));
+            let row_label = ui.label("heading °").id;
+            ui.add(egui::DragValue::new(&mut m.robot_start.heading_deg).speed(1.0))
+                .labelled_by(row_label);
             ui.end_row();
             if let Some(Selection::Obstacle(i)) = self.selection
                 && let Some(o) = m.obstacles.get_mut(i)
             {
                 ui.strong(format!("obstacle {i}"));
                 ui.end_row();
-                ui.label("centre m");
+                let row_label = ui.label("centre m").id;
                 ui.horizontal(|ui| {
-                    ui.add(egui::DragValue::new(&mut o.center_m[0]).speed(0.005));
-                    ui.add(egui::DragValue::new(&mut o.center_m[1]).speed(0.005));
+                    ui.add(egui::DragValue::new(&mut o.center_m[0]).speed(0.005))
+                        .labelled_by(row_label);
+                    ui.add(egui::DragValue::new(&mut o.center_m[1]).speed(0.005))
+                        .labelled_by(row_label);
                 });
                 ui.end_row();
-                ui.label("size m");
+                let row_label = ui.label("size m").id;
                 ui.horizontal(|ui| {
                     ui.add(
                         egui::DragValue::new(&mut o.size_m[0])
                             .range(MIN_SIDE_M..=10.0)
                             .speed(0.005),
-                    );
+                    )
+                    .labelled_by(row_label);
                     ui.add(
                         egui::DragValue::new(&mut o.size_m[1])
                             .range(MIN_SIDE_M..=10.0)
                             .speed(0.005),
-                    );
+                    )
+                    .labelled_by(row_label);
                 });
                 ui.end_row();
-                ui.label("rotation °");
-                ui.add(egui::DragValue::new(&mut o.rotation_deg).speed(1.0));
+                let row_label = ui.label("rotation °").id;
+                ui.add(egui::DragValue::new(&mut o.rotation_deg).speed(1.0))
+                    .labelled_by(row_label);
                 ui.end_row();
             }
         });
@@ -639,10 +655,11 @@ impl MazeEditor {
     /// The whole editor; returns commands for the app.
     pub fn ui(&mut self, ui: &mut egui::Ui) -> Vec<Command> {
         let mut out = Vec::new();
-        let (undo, redo, delete) = ui.input_mut(|i| {
+        // Redo first: `consume_key` matches Ctrl+Z logically, so it would also eat Ctrl+Shift+Z.
+        let (redo, undo, delete) = ui.input_mut(|i| {
             (
-                i.consume_key(Modifiers::COMMAND, Key::Z),
                 i.consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z),
+                i.consume_key(Modifiers::COMMAND, Key::Z),
                 i.consume_key(Modifiers::NONE, Key::Delete),
             )
         });
@@ -657,16 +674,17 @@ impl MazeEditor {
         egui::Panel::right("editor-side").default_size(300.0).show(ui, |ui| {
             ui.heading("Maze");
             ui.horizontal(|ui| {
-                ui.label("file");
-                ui.add(egui::TextEdit::singleline(&mut self.path).desired_width(170.0));
+                let row_label = ui.label("file").id;
+                ui.add(egui::TextEdit::singleline(&mut self.path).desired_width(170.0)).labelled_by(row_label);
             });
             ui.horizontal_wrapped(|ui| {
                 if ui.button("New").clicked() {
                     if self.dirty { self.pending = Some(Pending::New) } else { self.new_maze() }
                 }
-                ui.add(egui::DragValue::new(&mut self.new_size_m[0]).range(0.2..=10.0).speed(0.05).suffix(" m"));
+                let size_label = ui.label("size").id;
+                ui.add(egui::DragValue::new(&mut self.new_size_m[0]).range(0.2..=10.0).speed(0.05).suffix(" m")).labelled_by(size_label);
                 ui.label("×");
-                ui.add(egui::DragValue::new(&mut self.new_size_m[1]).range(0.2..=10.0).speed(0.05).suffix(" m"));
+                ui.add(egui::DragValue::new(&mut self.new_size_m[1]).range(0.2..=10.0).speed(0.05).suffix(" m")).labelled_by(size_label);
             });
             ui.horizontal_wrapped(|ui| {
                 if ui.button("Open").clicked() {
@@ -695,7 +713,7 @@ impl MazeEditor {
             ui.separator();
             let problems = self.maze.problems();
             if problems.is_empty() {
-                ui.colored_label(Color32::from_rgb(30, 140, 60), "✔ valid maze");
+                ui.colored_label(Color32::from_rgb(30, 140, 60), "Valid maze");
             } else {
                 ui.colored_label(Color32::RED, format!("{} problem(s):", problems.len()));
                 for p in &problems {
@@ -722,7 +740,7 @@ impl MazeEditor {
                 }
             });
             if let Some(e) = self.error.clone() {
-                ui.colored_label(Color32::RED, format!("⚠ {e}"));
+                ui.colored_label(Color32::RED, format!("Error: {e}"));
             }
             ui.label(egui::RichText::new(format!("{}{}", self.status, if self.dirty { " (unsaved changes)" } else { "" })).weak());
             ui.label(egui::RichText::new("Drag to move; corner handles resize, the round handle rotates, the blue dot sets the heading. Right-drag pans, scroll zooms. Ctrl+Z / Ctrl+Shift+Z.").small().weak());

@@ -1,0 +1,283 @@
+//! The real app driven through egui_kittest: live evolution (start, plot points, pause, step, stop), selection and replay, the maze editor end to end, and wgpu image snapshots (lavapipe in CI).
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use egui::{Pos2, Vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use rf_homing::cli::Cli;
+use rf_homing::evo::RunState;
+use rf_homing::gui::WorkbenchApp;
+use rf_homing::gui::app::Tab;
+
+fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+fn tiny_cli(generations: usize) -> Cli {
+    Cli {
+        config: Some(repo("tests/data/tiny.toml")),
+        generations: Some(generations),
+        ..Cli::default()
+    }
+}
+
+fn harness(cli: Cli) -> Harness<'static, WorkbenchApp> {
+    Harness::builder()
+        .with_size(Vec2::new(1280.0, 800.0))
+        .wgpu()
+        .build_eframe(move |_cc| WorkbenchApp::new(cli, None))
+}
+
+/// Steps the UI until `done` holds (the worker runs on its own thread meanwhile).
+fn run_until(
+    h: &mut Harness<'static, WorkbenchApp>,
+    what: &str,
+    done: impl Fn(&WorkbenchApp) -> bool,
+) {
+    let start = Instant::now();
+    while !done(h.state()) {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "timed out waiting for {what}"
+        );
+        h.step();
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    h.step();
+}
+
+fn save_screenshot(h: &mut Harness<'static, WorkbenchApp>, name: &str) {
+    if std::env::var_os("RF_HOMING_SCREENSHOTS").is_some() {
+        let image = h.render().expect("render");
+        image
+            .save(repo(&format!("screenshots/{name}.png")))
+            .expect("save screenshot");
+    }
+}
+
+#[test]
+fn live_evolution_start_pause_step_stop() {
+    let mut h = harness(tiny_cli(100_000));
+    h.get_by_label("Start").click();
+    run_until(&mut h, "generations", |app| app.view.generations_seen >= 3);
+    assert!(
+        h.state().view.point_count() > 0,
+        "the Pareto plot has points"
+    );
+    assert!(h.state().is_running());
+
+    h.get_by_label("Pause").click();
+    h.step();
+    run_until(&mut h, "the pause", |app| {
+        app.worker
+            .as_ref()
+            .is_some_and(|w| w.control().state() == RunState::Paused { steps: 0 })
+    });
+    // Let the generation in flight land, then nothing more may come.
+    std::thread::sleep(Duration::from_millis(300));
+    h.step();
+    let paused_at = h.state().view.generations_seen;
+    std::thread::sleep(Duration::from_millis(300));
+    h.step();
+    assert_eq!(
+        h.state().view.generations_seen,
+        paused_at,
+        "no generation runs while paused"
+    );
+
+    h.get_by_label("Step").click();
+    run_until(&mut h, "one step", |app| {
+        app.view.generations_seen >= paused_at + 1
+    });
+    std::thread::sleep(Duration::from_millis(300));
+    h.step();
+    assert_eq!(
+        h.state().view.generations_seen,
+        paused_at + 1,
+        "Step runs exactly one generation"
+    );
+
+    h.get_by_label("Stop").click();
+    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+    assert!(
+        h.state().status.starts_with("Stopped"),
+        "{}",
+        h.state().status
+    );
+}
+
+#[test]
+fn finished_run_select_a_controller_and_replay_it() {
+    let mut h = harness(tiny_cli(3));
+    h.get_by_label("Start").click();
+    run_until(&mut h, "the end of the experiment", |app| {
+        app.status.starts_with("Finished")
+    });
+    assert!(
+        h.state().view.robustness.is_some(),
+        "the robustness table arrives"
+    );
+    h.snapshot("evolution_tab");
+    save_screenshot(&mut h, "evolution");
+
+    let first = h
+        .get_all_by_label_contains("run 0 · id")
+        .next()
+        .expect("a front controller in the list");
+    first.click();
+    h.step();
+    let selected = h.state().selected.clone().expect("selected");
+    assert_eq!(selected.run, 0);
+    let replay = h.state().replay.as_ref().expect("a replay started");
+    assert!(
+        replay.playing && replay.records.len() == 188,
+        "6 s at 32 ms: {} steps",
+        replay.records.len()
+    );
+
+    h.state_mut().settings.tab = Tab::Replay;
+    if let Some(r) = h.state_mut().replay.as_mut() {
+        r.speed = 0.25;
+    }
+    for _ in 0..20 {
+        h.step();
+    }
+    let cursor = h.state().replay.as_ref().map_or(0, |r| r.cursor);
+    assert!(cursor > 0, "the replay advances");
+    h.get_by_label("Pause replay").click();
+    h.step();
+    if let Some(r) = h.state_mut().replay.as_mut() {
+        r.cursor = 120;
+    }
+    h.step();
+    h.step();
+    assert!(!h.state().replay.as_ref().expect("replay").playing);
+    h.snapshot("replay_tab");
+    save_screenshot(&mut h, "replay");
+}
+
+fn canvas_pos(h: &Harness<'static, WorkbenchApp>, p_m: [f64; 2]) -> Pos2 {
+    h.state()
+        .editor
+        .last_transform
+        .expect("the editor canvas was drawn")
+        .apply(p_m)
+}
+
+fn drag(h: &mut Harness<'static, WorkbenchApp>, from: Pos2, to: Pos2) {
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=6 {
+        h.hover_at(from + (to - from) * (k as f32 / 6.0));
+        h.step();
+    }
+    h.drop_at(to);
+    h.step();
+    h.step();
+}
+
+#[test]
+fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
+    // A fixed folder: the path shows in the editor's snapshot.
+    let dir = std::env::temp_dir().join("rf-homing-editor-test");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    let file = dir.join("made.json");
+    let mut h = harness(Cli::default());
+    h.state_mut().settings.tab = Tab::Editor;
+    h.state_mut().editor.path = file.display().to_string();
+    h.step();
+    h.get_by_label("New").click();
+    h.step();
+    assert!(h.state().editor.maze.obstacles.is_empty());
+
+    // Add an obstacle by dragging out a rectangle.
+    h.get_by_label("Add obstacle").click();
+    h.step();
+    let (a, b) = (canvas_pos(&h, [0.3, 0.3]), canvas_pos(&h, [0.6, 0.5]));
+    drag(&mut h, a, b);
+    let o = h
+        .state()
+        .editor
+        .maze
+        .obstacles
+        .first()
+        .copied()
+        .expect("an obstacle was drawn");
+    assert!(
+        (o.center_m[0] - 0.45).abs() < 0.03 && (o.center_m[1] - 0.4).abs() < 0.03,
+        "{o:?}"
+    );
+    assert!(
+        (o.size_m[0] - 0.3).abs() < 0.03 && (o.size_m[1] - 0.2).abs() < 0.03,
+        "{o:?}"
+    );
+
+    // Move the emitter.
+    h.get_by_label("Select / move").click();
+    h.step();
+    let e0 = h.state().editor.maze.emitter.position_m;
+    let (from, to) = (canvas_pos(&h, e0), canvas_pos(&h, [0.2, 0.7]));
+    drag(&mut h, from, to);
+    let e1 = h.state().editor.maze.emitter.position_m;
+    assert!(
+        (e1[0] - 0.2).abs() < 0.03 && (e1[1] - 0.7).abs() < 0.03,
+        "emitter at {e1:?}"
+    );
+
+    // Undo and redo with the keyboard.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.step();
+    assert_eq!(
+        h.state().editor.maze.emitter.position_m,
+        e0,
+        "undo puts the emitter back"
+    );
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    h.step();
+    assert_eq!(
+        h.state().editor.maze.emitter.position_m,
+        e1,
+        "redo moves it again"
+    );
+    h.snapshot("editor_tab");
+    save_screenshot(&mut h, "editor");
+
+    // Save, load back, compare.
+    h.get_by_label("Save").click();
+    h.step();
+    assert!(
+        !h.state().editor.dirty,
+        "saved: {:?}",
+        h.state().editor.error
+    );
+    let saved = h.state().editor.maze.clone();
+    let reloaded = rf_homing::maze::Maze::load(&file).expect("the saved maze validates");
+    assert_eq!(reloaded, saved);
+    h.get_by_label("New").click();
+    h.step();
+    h.get_by_label("Open").click();
+    h.step();
+    assert_eq!(h.state().editor.maze, saved, "opened what was saved");
+
+    // A malformed file: an error naming it, and the open maze kept.
+    let bad = dir.join("broken.json");
+    std::fs::write(&bad, "{ \"name\": \"x\", \"arena\": 5 }").expect("write");
+    h.state_mut().editor.path = bad.display().to_string();
+    h.get_by_label("Open").click();
+    h.step();
+    let err = h.state().editor.error.clone().expect("an error is shown");
+    assert!(err.contains("broken.json"), "{err}");
+    assert_eq!(h.state().editor.maze, saved, "the open maze is kept");
+    assert!(
+        h.query_by_label_contains("broken.json").is_some(),
+        "the error is on screen"
+    );
+}

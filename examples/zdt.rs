@@ -2,6 +2,8 @@
 //!
 //! `cargo run --release --example zdt -- --problem zdt1 --evaluations 25000 --seed 1 --out front.json`
 
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
+
 use std::path::PathBuf;
 use std::sync::Arc;
 

@@ -1,5 +1,7 @@
 //! The controller and the optimisers on small cases and known fronts: the forward pass, PDE's steps, NSGA-II's operators, hypervolume, sorting, reproducibility.
 
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
+
 use std::sync::Arc;
 
 use rf_homing::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_REAL_GENES, Network, sigmoid};

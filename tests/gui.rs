@@ -1,5 +1,7 @@
 //! The real app driven through egui_kittest: live evolution (start, plot points, pause, step, stop), selection and replay, the maze editor end to end, and wgpu image snapshots (lavapipe in CI).
 
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
+
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -89,7 +91,7 @@ fn live_evolution_start_pause_step_stop() {
 
     h.get_by_label("Step").click();
     run_until(&mut h, "one step", |app| {
-        app.view.generations_seen >= paused_at + 1
+        app.view.generations_seen > paused_at
     });
     std::thread::sleep(Duration::from_millis(300));
     h.step();

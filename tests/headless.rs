@@ -1,5 +1,7 @@
 //! The binary end to end: a tiny headless experiment writes a complete `.rrd` and `summary.json`, Ctrl-C leaves both complete, bad configs and mazes are refused.
 
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

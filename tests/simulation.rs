@@ -1,5 +1,7 @@
 //! The simulation core against geometry: IR readings, the radio, walls that hold, determinism, and the maze files.
 
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
+
 use std::path::{Path, PathBuf};
 
 use rf_homing::maze::{Emitter, Maze, StartPose};

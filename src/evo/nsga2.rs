@@ -41,7 +41,7 @@ impl Nsga2Params {
     /// Problems with the parameters, in words.
     pub fn problems(&self) -> Vec<String> {
         let mut out = Vec::new();
-        if self.population < 4 || self.population % 2 != 0 {
+        if self.population < 4 || !self.population.is_multiple_of(2) {
             out.push(format!(
                 "nsga2.population must be even and at least 4, got {}",
                 self.population

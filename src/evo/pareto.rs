@@ -58,6 +58,7 @@ pub fn crowding_distance(front: &[Vec<f64>]) -> Vec<f64> {
         return distance;
     }
     let m = front[0].len();
+    #[allow(clippy::needless_range_loop)] // k indexes the objective inside every point
     for k in 0..m {
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&a, &b| front[a][k].total_cmp(&front[b][k]).then(a.cmp(&b)));
@@ -121,7 +122,7 @@ pub fn merge_fronts(fronts: &[Vec<Vec<f64>>], senses: &[Sense]) -> Vec<(usize, u
     let mut kept: Vec<&Vec<f64>> = Vec::new();
     for k in non_dominated(&objectives, senses) {
         let (f, i, o) = all[k];
-        if kept.iter().any(|q| *q == o) {
+        if kept.contains(&o) {
             continue;
         }
         kept.push(o);

@@ -21,6 +21,9 @@ use super::replay::{Driver, Replay};
 use super::view::{ControllerEntry, ExperimentView};
 use super::worker::{Worker, WorkerMsg};
 
+/// A front point for the hover label: (run, id, F1, hidden).
+type FrontPoint = (usize, u64, f64, usize);
+
 /// The workbench's tabs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Tab {
@@ -601,7 +604,7 @@ impl WorkbenchApp {
     }
 
     fn pareto_ui(&mut self, ui: &mut egui::Ui) {
-        let mut names: Vec<(String, Vec<(usize, u64, f64, usize)>)> = Vec::new();
+        let mut names: Vec<(String, Vec<FrontPoint>)> = Vec::new();
         let plot = Plot::new("pareto")
             .legend(Legend::default())
             .x_axis_label("hidden neurons (F2, minimised)")

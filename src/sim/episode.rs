@@ -220,7 +220,7 @@ pub fn run_episode(
     let mut trajectory = Vec::with_capacity(episode.total_steps() / stride + 2);
     while !episode.is_done() {
         let record = episode.step(controller);
-        if (episode.step_index - 1) % stride == 0 {
+        if (episode.step_index - 1).is_multiple_of(stride) {
             trajectory.push(record.pose);
         }
     }

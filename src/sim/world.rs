@@ -33,8 +33,10 @@ pub struct World {
 impl World {
     /// Builds the world for a maze with the robot at its start pose.
     pub fn new(maze: &Maze, geometry: &KheperaGeometry, step_secs: f64) -> Self {
-        let mut physics = PhysicsWorld::default();
-        physics.gravity = Vector::ZERO;
+        let mut physics = PhysicsWorld {
+            gravity: Vector::ZERO,
+            ..PhysicsWorld::default()
+        };
         physics.integration_parameters.dt = step_secs as Real;
         // One disc against fixed boxes needs no more: contacts resolve in one pass (the
         // no-escape test holds the result to 3 mm), and it saves a third of the step's cost.

@@ -33,7 +33,11 @@ fn time<F: FnMut()>(reps: usize, mut f: F) -> f64 {
 }
 
 fn maze(stem: &str) -> Maze {
-    Maze::load(Path::new(&format!("{}/mazes/{stem}.json", env!("CARGO_MANIFEST_DIR")))).expect("bundled maze")
+    Maze::load(Path::new(&format!(
+        "{}/mazes/{stem}.json",
+        env!("CARGO_MANIFEST_DIR")
+    )))
+    .expect("bundled maze")
 }
 
 fn main() {
@@ -50,15 +54,23 @@ fn main() {
                 e.step(&mut c);
             }
         });
-        println!("control step ({stem}, physics + 8 IR rays + receiver + noise + controller): {:.2} µs", secs / steps as f64 * 1e6);
+        println!(
+            "control step ({stem}, physics + 8 IR rays + receiver + noise + controller): {:.2} µs",
+            secs / steps as f64 * 1e6
+        );
     }
     let arena = maze("arena");
     let ep = time(15, || {
         let _ = run_episode(&arena, &model, &mut BraitenbergAvoider::new(limit), 5, 8);
     });
-    println!("whole 60-s episode (arena): {:.2} ms = {:.0}× faster than real time", ep * 1e3, 60.0 / ep);
+    println!(
+        "whole 60-s episode (arena): {:.2} ms = {:.0}× faster than real time",
+        ep * 1e3,
+        60.0 / ep
+    );
 
-    let experiment = Experiment::load(None, &rf_homing::config::Overrides::default()).expect("paper config");
+    let experiment =
+        Experiment::load(None, &rf_homing::config::Overrides::default()).expect("paper config");
     let task = Arc::new(rf_homing::experiment::homing_task(&experiment));
     let generation = |threads: usize| {
         time(5, || {
@@ -69,6 +81,15 @@ fn main() {
     };
     let one = generation(1);
     let two = generation(2);
-    println!("one generation of the robot task (30 evaluations of 60 s): {:.1} ms on 1 thread, {:.1} ms on 2 threads: speed-up {:.2}×", one * 1e3, two * 1e3, one / two);
-    println!("throughput: {:.0} episodes/s on 1 thread, {:.0} on 2", 30.0 / one, 30.0 / two);
+    println!(
+        "one generation of the robot task (30 evaluations of 60 s): {:.1} ms on 1 thread, {:.1} ms on 2 threads: speed-up {:.2}×",
+        one * 1e3,
+        two * 1e3,
+        one / two
+    );
+    println!(
+        "throughput: {:.0} episodes/s on 1 thread, {:.0} on 2",
+        30.0 / one,
+        30.0 / two
+    );
 }

@@ -123,7 +123,10 @@ fn finished_run_select_a_controller_and_replay_it() {
     );
     // The two runs evolve side by side and their events arrive in either order; the final
     // picture differs by a handful of anti-aliased pixels (28 seen) from that alone.
-    h.snapshot_options("evolution_tab", &egui_kittest::SnapshotOptions::new().max_failed_pixels(64));
+    h.snapshot_options(
+        "evolution_tab",
+        &egui_kittest::SnapshotOptions::new().max_failed_pixels(64),
+    );
     save_screenshot(&mut h, "evolution");
 
     let first = h

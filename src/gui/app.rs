@@ -411,6 +411,13 @@ impl WorkbenchApp {
             match msg {
                 WorkerMsg::Event(e) => self.view.apply(&e),
                 WorkerMsg::Finished(Ok(o)) => {
+                    eprintln!(
+                        "evolution {}: {} episodes in {:.1} s ({:.0} episodes/s)",
+                        if o.interrupted { "stopped" } else { "finished" },
+                        o.episodes,
+                        o.wall_time_secs,
+                        o.episodes as f64 / o.wall_time_secs.max(1e-9)
+                    );
                     self.status = format!(
                         "{} after {} runs, {} episodes.",
                         if o.interrupted { "Stopped" } else { "Finished" },

@@ -1,0 +1,135 @@
+//! The experiment runner on the robot task: bit-identical results for any number of threads and concurrent runs, evaluations counted, bundled configs valid.
+
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
+
+use std::path::{Path, PathBuf};
+
+use rf_homing::config::{Experiment, ExperimentConfig, Overrides};
+use rf_homing::evo::RunControl;
+use rf_homing::experiment;
+
+fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+type Fingerprint = Vec<(
+    usize,
+    u64,
+    Vec<(u64, Vec<f64>)>,
+    Vec<(String, bool, Option<f64>)>,
+)>;
+
+fn fingerprint(threads: usize, concurrent_runs: usize) -> Fingerprint {
+    let mut e = Experiment::load(
+        Some(&repo("tests/data/tiny.toml")),
+        &Overrides {
+            threads: Some(threads),
+            ..Overrides::default()
+        },
+    )
+    .expect("tiny");
+    e.config.concurrent_runs = concurrent_runs;
+    let out = experiment::run(&e, &RunControl::default(), |_| {}).expect("runs");
+    let trials: Vec<(String, bool, Option<f64>)> = out
+        .robustness
+        .as_ref()
+        .expect("robustness")
+        .trials
+        .iter()
+        .map(|t| (t.maze.clone(), t.success, t.time_secs))
+        .collect();
+    out.runs
+        .iter()
+        .map(|r| {
+            (
+                r.run,
+                r.evaluations,
+                r.front
+                    .iter()
+                    .map(|m| (m.id, m.objectives.clone()))
+                    .collect(),
+                trials.clone(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn robot_task_results_do_not_depend_on_threads_or_concurrent_runs() {
+    let reference = fingerprint(1, 1);
+    assert_eq!(reference, fingerprint(2, 1), "1 and 2 evaluation threads");
+    assert_eq!(
+        reference,
+        fingerprint(2, 2),
+        "runs one after the other or side by side"
+    );
+}
+
+#[test]
+fn pde_counts_every_evaluation_including_rejected_children() {
+    let e =
+        Experiment::load(Some(&repo("tests/data/tiny.toml")), &Overrides::default()).expect("tiny");
+    let mut per_generation = Vec::new();
+    let out = experiment::run(&e, &RunControl::default(), |ev| {
+        if let experiment::Event::Generation { run: 0, report } = ev {
+            per_generation.push((
+                report.evaluations_this_generation,
+                report.population.len(),
+                report.children_dominating_parent,
+            ));
+        }
+    })
+    .expect("runs");
+    let pop = e.config.pde.population as u64;
+    assert_eq!(
+        per_generation[0].0, pop,
+        "generation 0 evaluates the initial population"
+    );
+    let attempts = u64::from(e.config.pde.max_child_attempts);
+    for &(evals, size, dominating) in &per_generation[1..] {
+        assert_eq!(size as u64, pop, "the population is refilled");
+        assert!(
+            evals >= 1 && evals <= (pop - 3) * attempts,
+            "{evals} evaluations"
+        );
+        assert!(dominating <= evals);
+    }
+    let total: u64 = per_generation.iter().map(|g| g.0).sum();
+    assert_eq!(
+        out.runs[0].evaluations, total,
+        "reported evaluations add up"
+    );
+}
+
+#[test]
+fn bundled_experiments_are_valid() {
+    for name in ["paper", "robust"] {
+        let path = repo(&format!("assets/experiments/{name}.toml"));
+        let e = Experiment::load(Some(&path), &Overrides::default())
+            .unwrap_or_else(|err| panic!("{err}"));
+        assert!(!e.test_mazes.is_empty());
+    }
+    let paper = ExperimentConfig::paper();
+    assert_eq!(
+        (paper.runs, paper.generations, paper.pde.population),
+        (10, 100, 30),
+        "the paper's Table 1"
+    );
+    assert!(
+        (paper.pde.crossover_rate - 0.7).abs() < 1e-12
+            && (paper.pde.mutation_rate - 0.01).abs() < 1e-12
+    );
+    let robust = Experiment::load(
+        Some(Path::new(&repo("assets/experiments/robust.toml"))),
+        &Overrides::default(),
+    )
+    .expect("robust");
+    let tests: Vec<&str> = robust.test_mazes.iter().map(|m| m.stem.as_str()).collect();
+    for m in &robust.evolution_mazes {
+        assert!(
+            m.stem == "arena" || !tests.contains(&m.stem.as_str()),
+            "test maze {} is not trained on",
+            m.stem
+        );
+    }
+}

@@ -288,3 +288,28 @@ fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
         "the error is on screen"
     );
 }
+
+#[test]
+fn a_headless_results_folder_loads_as_a_reference_front_and_for_replay() {
+    let dir = std::env::temp_dir().join(format!("rf-homing-gui-reference-{}", std::process::id()));
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rf-homing"))
+        .args(["--headless", "--quiet", "--algorithm", "nsga2", "--config"])
+        .arg(repo("tests/data/tiny.toml"))
+        .arg("--out")
+        .arg(&dir)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .expect("headless run");
+    assert!(status.success());
+    let mut h = harness(Cli::default());
+    h.state_mut().settings.load_path = dir.display().to_string();
+    h.step();
+    h.get_by_label("Load as reference front").click();
+    h.step();
+    let (label, front) = h.state().reference.clone().expect("a reference front");
+    assert!(label.contains("nsga2") && !front.is_empty(), "{label}: {front:?}");
+    h.get_by_label("Load results / controller").click();
+    h.step();
+    assert!(!h.state().view.all_fronts().is_empty(), "the folder's fronts are explorable");
+    assert_eq!(h.state().settings.config.algorithm, rf_homing::config::AlgorithmName::Nsga2);
+}

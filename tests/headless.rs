@@ -109,11 +109,22 @@ fn tiny_headless_experiment_writes_a_complete_recording_and_summary() {
         "a header and one line per run and generation"
     );
     let report = std::fs::read_to_string(dir.join("results/REPORT.md")).expect("REPORT.md");
-    assert!(report.contains("Maze O") && report.contains("67.78"), "Table 3 beside the paper's");
-    for figure in ["fronts.png", "per-controller.png", "trajectories-arena.png", "trajectories-o-maze.png"] {
+    assert!(
+        report.contains("Maze O") && report.contains("67.78"),
+        "Table 3 beside the paper's"
+    );
+    for figure in [
+        "fronts.png",
+        "per-controller.png",
+        "trajectories-arena.png",
+        "trajectories-o-maze.png",
+    ] {
         assert!(report.contains(figure), "REPORT.md shows {figure}");
         let bytes = std::fs::read(dir.join("results").join(figure)).expect("figure written");
-        assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 5_000, "{figure} is a real PNG");
+        assert!(
+            bytes.starts_with(b"\x89PNG") && bytes.len() > 5_000,
+            "{figure} is a real PNG"
+        );
     }
 
     let rows = rrd_rows(&rrd);

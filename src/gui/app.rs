@@ -97,6 +97,8 @@ pub enum Command {
     SaveConfig,
     /// Load a results folder or a controller file.
     Load,
+    /// Load a results folder as a reference front, drawn beside the current one (PDE beside NSGA-II).
+    LoadReference,
     /// Select a controller (and replay it).
     Select(usize, u64),
     /// Replay the baseline.
@@ -120,6 +122,8 @@ pub struct WorkbenchApp {
     pub view: ExperimentView,
     /// The selected controller.
     pub selected: Option<ControllerEntry>,
+    /// A results folder's global front, drawn beside the live one: (label, front).
+    pub reference: Option<(String, Vec<ControllerEntry>)>,
     /// The replay, if any.
     pub replay: Option<Replay>,
     /// The maze editor.
@@ -163,6 +167,7 @@ impl WorkbenchApp {
             settings,
             view: ExperimentView::default(),
             selected: None,
+            reference: None,
             replay: None,
             worker: None,
             status: "Ready. Press Start to evolve.".to_owned(),
@@ -290,6 +295,16 @@ impl WorkbenchApp {
                 self.status = format!("Saved {}", p.display());
             }
             Command::Load => self.load(ctx)?,
+            Command::LoadReference => {
+                let p = PathBuf::from(&self.settings.load_path);
+                let summary = crate::results::load_summary(&p).map_err(|e| e.to_string())?;
+                let front = ExperimentView::from_summary(&summary, &p).global_front();
+                self.reference = Some((
+                    format!("{} ({})", summary.config.name, summary.algorithm),
+                    front,
+                ));
+                self.status = format!("Reference front from {}", p.display());
+            }
             Command::Select(run, id) => {
                 let entry = self
                     .view
@@ -576,6 +591,20 @@ impl WorkbenchApp {
                 self.commands.push(Command::Load);
             }
         });
+        ui.horizontal(|ui| {
+            if ui
+                .button("Load as reference front")
+                .on_hover_text(
+                    "draw that folder's global front beside this one, e.g. NSGA-II beside PDE",
+                )
+                .clicked()
+            {
+                self.commands.push(Command::LoadReference);
+            }
+            if self.reference.is_some() && ui.button("Clear reference").clicked() {
+                self.reference = None;
+            }
+        });
         ui.separator();
         ui.label(egui::RichText::new(&self.status).weak());
         if let Some(e) = self.error.clone() {
@@ -635,6 +664,7 @@ impl WorkbenchApp {
         let lookup = names.clone();
         let global = view.global_front();
         let selected = self.selected.clone();
+        let reference = self.reference.clone();
         let plot = plot.label_formatter(move |pos| match pos {
             egui_plot::HoverPosition::NearDataPoint {
                 plot_name,
@@ -697,6 +727,23 @@ impl WorkbenchApp {
                         .shape(MarkerShape::Diamond)
                         .filled(false)
                         .color(Color32::BLACK),
+                );
+            }
+            if let Some((label, front)) = &reference {
+                let mut g: Vec<[f64; 2]> =
+                    front.iter().map(|c| [c.hidden as f64, c.fitness]).collect();
+                g.sort_by(|a, b| a[0].total_cmp(&b[0]));
+                plot_ui.line(
+                    Line::new(format!("reference: {label}"), PlotPoints::from(g.clone()))
+                        .color(Color32::from_rgb(150, 150, 150))
+                        .style(egui_plot::LineStyle::dotted_dense()),
+                );
+                plot_ui.points(
+                    Points::new(format!("reference: {label} points"), PlotPoints::from(g))
+                        .radius(6.0)
+                        .shape(MarkerShape::Square)
+                        .filled(false)
+                        .color(Color32::from_rgb(150, 150, 150)),
                 );
             }
             if let Some(s) = &selected {

@@ -26,10 +26,13 @@ fn tiny_cli(generations: usize) -> Cli {
 }
 
 fn harness(cli: Cli) -> Harness<'static, WorkbenchApp> {
-    Harness::builder()
+    let mut h = Harness::builder()
         .with_size(Vec2::new(1280.0, 800.0))
         .wgpu()
-        .build_eframe(move |_cc| WorkbenchApp::new(cli, None))
+        .build_eframe(move |_cc| WorkbenchApp::new(cli, None));
+    // Snapshots must not depend on where the checkout lives.
+    h.state_mut().settings.config_path = "tests/data/tiny.toml".to_owned();
+    h
 }
 
 /// Steps the UI until `done` holds (the worker runs on its own thread meanwhile).
@@ -307,9 +310,18 @@ fn a_headless_results_folder_loads_as_a_reference_front_and_for_replay() {
     h.get_by_label("Load as reference front").click();
     h.step();
     let (label, front) = h.state().reference.clone().expect("a reference front");
-    assert!(label.contains("nsga2") && !front.is_empty(), "{label}: {front:?}");
+    assert!(
+        label.contains("nsga2") && !front.is_empty(),
+        "{label}: {front:?}"
+    );
     h.get_by_label("Load results / controller").click();
     h.step();
-    assert!(!h.state().view.all_fronts().is_empty(), "the folder's fronts are explorable");
-    assert_eq!(h.state().settings.config.algorithm, rf_homing::config::AlgorithmName::Nsga2);
+    assert!(
+        !h.state().view.all_fronts().is_empty(),
+        "the folder's fronts are explorable"
+    );
+    assert_eq!(
+        h.state().settings.config.algorithm,
+        rf_homing::config::AlgorithmName::Nsga2
+    );
 }

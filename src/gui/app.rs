@@ -817,10 +817,15 @@ impl WorkbenchApp {
             .values()
             .filter_map(|r| r.history.last().map(|h| h.3))
             .sum();
-        ui.label(format!(
-            "{evals} evaluations so far (PDE's rejected children included) · {:.0} fps",
-            self.fps
-        ));
+        ui.horizontal(|ui| {
+            ui.label(format!(
+                "{evals} evaluations so far (PDE's rejected children included)"
+            ));
+            ui.checkbox(&mut self.show_fps, "fps");
+            if self.show_fps {
+                ui.label(format!("{:.0} frames/s", self.fps));
+            }
+        });
     }
 
     fn robustness_ui(&self, ui: &mut egui::Ui) {

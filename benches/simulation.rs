@@ -73,19 +73,21 @@ fn main() {
         Experiment::load(None, &rf_homing::config::Overrides::default()).expect("paper config");
     let task = Arc::new(rf_homing::experiment::homing_task(&experiment));
     let generation = |threads: usize| {
-        time(5, || {
-            let algorithm = AlgorithmConfig::Pde(experiment.config.pde.clone());
-            let mut engine = Engine::new(task.clone(), algorithm, 11, threads).expect("engine");
-            let _ = engine.step(); // the initial population: 30 evaluations of 60 s
-        })
+        let t = Instant::now();
+        let algorithm = AlgorithmConfig::Pde(experiment.config.pde.clone());
+        let mut engine = Engine::new(task.clone(), algorithm, 11, threads).expect("engine");
+        let _ = engine.step(); // the initial population: 30 evaluations of 60 s
+        t.elapsed().as_secs_f64()
     };
-    let one = generation(1);
-    let two = generation(2);
+    // Alternate 1 and 2 threads so that the machine's drifting load hits both alike.
+    let pairs: Vec<(f64, f64)> = (0..9).map(|_| (generation(1), generation(2))).collect();
+    let one = median(pairs.iter().map(|p| p.0).collect());
+    let two = median(pairs.iter().map(|p| p.1).collect());
+    let ratio = median(pairs.iter().map(|p| p.0 / p.1).collect());
     println!(
-        "one generation of the robot task (30 evaluations of 60 s): {:.1} ms on 1 thread, {:.1} ms on 2 threads: speed-up {:.2}×",
+        "one generation of the robot task (30 evaluations of 60 s): {:.1} ms on 1 thread, {:.1} ms on 2 threads: speed-up {ratio:.2}x (median of 9 paired ratios)",
         one * 1e3,
-        two * 1e3,
-        one / two
+        two * 1e3
     );
     println!(
         "throughput: {:.0} episodes/s on 1 thread, {:.0} on 2",

@@ -335,6 +335,17 @@ fn load_maze(
 }
 
 impl Experiment {
+    /// Every maze it uses, evolution mazes first, each stem once.
+    pub fn all_mazes(&self) -> Vec<NamedMaze> {
+        let mut all = self.evolution_mazes.clone();
+        for m in &self.test_mazes {
+            if !all.iter().any(|e| e.stem == m.stem) {
+                all.push(m.clone());
+            }
+        }
+        all
+    }
+
     /// Loads a config file (or the bundled paper config when `None`), applies overrides and
     /// loads its mazes.
     ///

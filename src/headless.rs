@@ -106,18 +106,10 @@ pub fn run(cli: &Cli) -> Exit {
             eprintln!("warning: Ctrl-C will not stop cleanly: {e}");
         }
     }
-    if let Some(l) = &logger {
-        let mut all = experiment.evolution_mazes.clone();
-        all.extend(
-            experiment
-                .test_mazes
-                .iter()
-                .filter(|m| !experiment.evolution_mazes.iter().any(|e| e.stem == m.stem))
-                .cloned(),
-        );
-        if let Err(e) = l.log_mazes(&all) {
-            eprintln!("warning: Rerun: {e}");
-        }
+    if let Some(l) = &logger
+        && let Err(e) = l.log_mazes(&experiment.all_mazes())
+    {
+        eprintln!("warning: Rerun: {e}");
     }
     let cfg = &experiment.config;
     let total = (cfg.runs * (cfg.generations + 1)) as u64;

@@ -91,15 +91,7 @@ fn work(
     wake: &(impl Fn() + Send),
 ) {
     if let Some(l) = &logger {
-        let mut mazes = experiment.evolution_mazes.clone();
-        mazes.extend(
-            experiment
-                .test_mazes
-                .iter()
-                .filter(|m| !experiment.evolution_mazes.iter().any(|e| e.stem == m.stem))
-                .cloned(),
-        );
-        let _ = l.log_mazes(&mazes);
+        let _ = l.log_mazes(&experiment.all_mazes());
     }
     let stem = experiment
         .evolution_mazes

@@ -362,3 +362,58 @@ fn malformed_mazes_are_refused_with_messages_naming_file_and_problem() {
         "a non-finite number is refused"
     );
 }
+
+#[test]
+fn free_motion_follows_the_differential_drive_kinematics() {
+    struct Constant(WheelSpeeds);
+    impl Controller for Constant {
+        fn wheel_speeds(&mut self, _: &Observation) -> WheelSpeeds {
+            self.0
+        }
+    }
+    let model = quiet_model();
+    let g = model.geometry;
+    // Straight ahead at half speed for 1 s (31 steps of 32 ms ≈ 0.992 s) in the open.
+    let maze = empty_arena_with_robot(0.3, 0.5, 0.0);
+    let mut episode = Episode::new(&maze, &model, 0);
+    let mut ahead = Constant(WheelSpeeds {
+        left_rad_per_s: 5.0,
+        right_rad_per_s: 5.0,
+    });
+    for _ in 0..31 {
+        episode.step(&mut ahead);
+    }
+    let expected_x = 0.3 + 5.0 * g.wheel_radius_m * 31.0 * model.control_step_secs;
+    let p = episode.pose();
+    assert!(
+        (p.x_m - expected_x).abs() < 1e-5 && (p.y_m - 0.5).abs() < 1e-5,
+        "{p:?} vs x = {expected_x}"
+    );
+    // Spinning on the spot: the centre stays, the heading turns at r·(ωR − ωL)/axle.
+    let mut spin = Constant(WheelSpeeds {
+        left_rad_per_s: -4.0,
+        right_rad_per_s: 4.0,
+    });
+    let mut episode = Episode::new(&maze, &model, 0);
+    for _ in 0..10 {
+        episode.step(&mut spin);
+    }
+    let p = episode.pose();
+    let turn = g.wheel_radius_m * 8.0 / g.axle_length_m * 10.0 * model.control_step_secs;
+    assert!((p.x_m - 0.3).abs() < 1e-6 && (p.y_m - 0.5).abs() < 1e-6);
+    assert!(
+        (p.heading_rad - turn).abs() < 1e-4,
+        "heading {} vs {turn}",
+        p.heading_rad
+    );
+    // And the same drive ends at the wall, through the solver's contacts, not past it.
+    let mut episode = Episode::new(&maze, &model, 0);
+    let mut full = Constant(WheelSpeeds {
+        left_rad_per_s: 10.0,
+        right_rad_per_s: 10.0,
+    });
+    while !episode.is_done() {
+        episode.step(&mut full);
+    }
+    assert!((episode.pose().x_m - (1.0 - g.body_radius_m)).abs() < 0.003);
+}

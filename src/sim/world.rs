@@ -28,7 +28,16 @@ pub struct World {
     physics: PhysicsWorld,
     robot_body: RigidBodyHandle,
     robot_collider: ColliderHandle,
+    body_radius_m: f64,
+    /// The last step was integrated as free motion (no solver, so no contacts).
+    last_step_free: bool,
 }
+
+/// Clearance, beyond the body and one step's travel, within which rapier's solver runs the
+/// step. Farther from every wall and obstacle no contact can arise, so the disc's motion at the
+/// commanded velocities is integrated directly (what the solver would do for a free body) and
+/// the solver's cost is saved; `tests/simulation.rs` holds both paths to the same geometry.
+pub const FREE_MOTION_CLEARANCE_M: f64 = 0.01;
 
 impl World {
     /// Builds the world for a maze with the robot at its start pose.
@@ -86,6 +95,8 @@ impl World {
             physics,
             robot_body,
             robot_collider,
+            body_radius_m: geometry.body_radius_m,
+            last_step_free: false,
         }
     }
 
@@ -110,19 +121,37 @@ impl World {
     /// stop it or make it slide along walls.
     pub fn step(&mut self, forward_m_per_s: f64, turn_rad_per_s: f64) {
         let (c, s) = self.robot_heading_cos_sin();
-        let body = &mut self.physics.bodies[self.robot_body];
+        let dt = self.physics.integration_parameters.dt;
+        let position = self.physics.bodies[self.robot_body].translation();
+        let reach_m =
+            self.body_radius_m + forward_m_per_s.abs() * f64::from(dt) + FREE_MOTION_CLEARANCE_M;
+        let filter = QueryFilter::default().exclude_rigid_body(self.robot_body);
+        let near = self
+            .physics
+            .project_point(position, reach_m as Real, true, filter)
+            .is_some();
         let v = Vector::new((forward_m_per_s * c) as Real, (forward_m_per_s * s) as Real);
+        let body = &mut self.physics.bodies[self.robot_body];
         body.set_linvel(v, true);
         body.set_angvel(turn_rad_per_s as Real, true);
-        self.physics.step();
+        if near {
+            self.physics.step();
+            self.last_step_free = false;
+        } else {
+            let angle = body.rotation().angle() + turn_rad_per_s as Real * dt;
+            body.set_position(Pose::new(position + v * dt, angle), true);
+            self.last_step_free = true;
+        }
     }
 
     /// Whether the robot touches a wall or an obstacle after the last step.
     pub fn robot_in_contact(&self) -> bool {
-        self.physics
-            .narrow_phase
-            .contact_pairs_with(self.robot_collider)
-            .any(|pair| pair.has_any_active_contact())
+        !self.last_step_free
+            && self
+                .physics
+                .narrow_phase
+                .contact_pairs_with(self.robot_collider)
+                .any(|pair| pair.has_any_active_contact())
     }
 
     /// Distance along a ray from `origin_m` along the unit vector `direction` (maze frame) to

@@ -785,8 +785,8 @@ impl WorkbenchApp {
     }
 
     fn metrics_ui(&mut self, ui: &mut egui::Ui) {
-        ui.columns(2, |cols| {
-            for (k, (title, pick)) in [("best F1", 1usize), ("hypervolume", 2)]
+        ui.columns(3, |cols| {
+            for (k, (title, pick)) in [("best F1", 1usize), ("hypervolume", 2), ("evaluations", 3)]
                 .into_iter()
                 .enumerate()
             {
@@ -801,7 +801,14 @@ impl WorkbenchApp {
                             let pts: Vec<[f64; 2]> = r
                                 .history
                                 .iter()
-                                .map(|h| [h.0 as f64, if pick == 1 { h.1 } else { h.2 }])
+                                .map(|h| {
+                                    let y = match pick {
+                                        1 => h.1,
+                                        2 => h.2,
+                                        _ => h.3 as f64,
+                                    };
+                                    [h.0 as f64, y]
+                                })
                                 .collect();
                             plot_ui.line(
                                 Line::new(format!("run {run}"), PlotPoints::from(pts))

@@ -9,6 +9,9 @@ use crate::maze::Maze;
 use crate::rerun_log::run_color;
 use crate::robustness::PAPER_TABLE2;
 
+/// The F1 axis reaches at least this far, so that the paper's Table 2 (up to 388.95) fits.
+const PAPER_BEST_F1_AXIS: f64 = 400.0;
+
 /// A figure being drawn: an SVG document in pixels.
 struct Svg {
     body: String,
@@ -162,7 +165,7 @@ fn fronts_svg(outcome: &Outcome) -> String {
         .runs
         .iter()
         .flat_map(|r| r.front.iter().map(|m| m.objectives[0]))
-        .fold(400.0_f64, f64::max);
+        .fold(PAPER_BEST_F1_AXIS, f64::max);
     let (top, y_ticks) = nice_ticks(best * 1.05, 8);
     let axes = Axes {
         x0: 80.0,
@@ -250,11 +253,11 @@ fn fronts_svg(outcome: &Outcome) -> String {
     svg.finish()
 }
 
-fn per_controller_svg(outcome: &Outcome) -> Option<String> {
+fn per_controller_svg(outcome: &Outcome, time_limit_secs: f64) -> Option<String> {
     let r = outcome.robustness.as_ref()?;
     let n = r.per_controller.len().max(1);
     let bar = (640.0 / n as f64).min(30.0);
-    let mut svg = Svg::new(80.0 + bar * n as f64 + 60.0, 520.0);
+    let mut svg = Svg::new((80.0 + bar * n as f64 + 60.0).max(760.0), 520.0);
     let top = Axes {
         x0: 70.0,
         y0: 40.0,
@@ -264,7 +267,7 @@ fn per_controller_svg(outcome: &Outcome) -> Option<String> {
         y_range: (0.0, 100.0),
     };
     top.draw(&mut svg, "", "success %", &[], &[0.0, 50.0, 100.0]);
-    let limit = outcome.runs.first().map_or(60.0, |_| 60.0);
+    let (limit, time_ticks) = nice_ticks(time_limit_secs.max(1.0), 3);
     let bottom = Axes {
         x0: 70.0,
         y0: 290.0,
@@ -278,7 +281,7 @@ fn per_controller_svg(outcome: &Outcome) -> Option<String> {
         "controller (run:hidden neurons)",
         "mean time s",
         &[],
-        &[0.0, 20.0, 40.0, 60.0],
+        &time_ticks,
     );
     svg.text(70.0, 24.0, "Success rate and time to reach the emitter per controller, all environments (cf. the paper's Figure 6)", 13.0, "start");
     for (k, c) in r.per_controller.iter().enumerate() {
@@ -418,7 +421,12 @@ pub fn write_all(
         Ok(())
     };
     put("fronts.svg".into(), fronts_svg(outcome), "Local Pareto fronts of every run, the global front (dashed) and the paper's Table 2 (×) — the paper's Figure 5".into())?;
-    if let Some(svg) = per_controller_svg(outcome) {
+    let time_limit_secs = experiment
+        .test_mazes
+        .iter()
+        .map(|m| m.maze.time_limit_secs)
+        .fold(0.0, f64::max);
+    if let Some(svg) = per_controller_svg(outcome, time_limit_secs) {
         put(
             "per-controller.svg".into(),
             svg,

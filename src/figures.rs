@@ -9,6 +9,9 @@ use crate::maze::Maze;
 use crate::rerun_log::run_color;
 use crate::robustness::PAPER_TABLE2;
 
+/// PNG pixels per SVG unit: figures are rasterised at twice their drawn size.
+const PNG_SCALE: u32 = 2;
+
 /// The F1 axis reaches at least this far, so that the paper's Table 2 (up to 388.95) fits.
 const PAPER_BEST_F1_AXIS: f64 = 400.0;
 
@@ -385,10 +388,10 @@ pub fn svg_to_png(svg: &str, path: &Path) -> anyhow::Result<()> {
         ..usvg::Options::default()
     };
     let tree = usvg::Tree::from_str(svg, &options)?;
-    let scale = 2.0;
     let size = tree.size().to_int_size();
-    let mut pixmap = tiny_skia::Pixmap::new(size.width() * 2, size.height() * 2)
+    let mut pixmap = tiny_skia::Pixmap::new(size.width() * PNG_SCALE, size.height() * PNG_SCALE)
         .ok_or_else(|| anyhow::anyhow!("empty figure"))?;
+    let scale = PNG_SCALE as f32;
     resvg::render(
         &tree,
         tiny_skia::Transform::from_scale(scale, scale),

@@ -177,25 +177,21 @@ pub fn run(cli: &Cli) -> Exit {
         }
     });
     bar.finish_and_clear();
+    // A failure still closes the recording, so what was logged stays readable.
+    let fail = |e: &dyn std::fmt::Display, logger: Option<RerunLogger>| {
+        eprintln!("error: {e}");
+        if let Some(l) = logger {
+            l.finish();
+        }
+        Exit::Failed
+    };
     let outcome = match result {
         Ok(o) => o,
-        Err(e) => {
-            eprintln!("error: {e}");
-            if let Some(l) = logger {
-                l.finish();
-            }
-            return Exit::Failed;
-        }
+        Err(e) => return fail(&e, logger),
     };
     let summary = match writer.finish(&experiment, &outcome) {
         Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            if let Some(l) = logger {
-                l.finish();
-            }
-            return Exit::Failed;
-        }
+        Err(e) => return fail(&e, logger),
     };
     if let Some(l) = logger {
         if let Err(e) = l.log_outcome(&outcome) {

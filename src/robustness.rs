@@ -1,7 +1,5 @@
 //! The paper's robustness protocol (its section 6): every front controller, several fresh-noise trials in each test maze; success means reaching the emitter's range before the time limit.
 
-use std::sync::Arc;
-
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -224,6 +222,3 @@ pub const PAPER_TABLE3: [(&str, f64, f64); 5] = [
 
 /// The paper's Table 2, the global front: (F1, hidden neurons).
 pub const PAPER_TABLE2: [(f64, usize); 4] = [(109.9, 1), (195.15, 2), (304.16, 4), (388.95, 10)];
-
-/// Shared handle.
-pub type SharedResults = Arc<RobustnessResults>;

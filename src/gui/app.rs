@@ -640,7 +640,6 @@ impl WorkbenchApp {
     }
 
     fn pareto_ui(&mut self, ui: &mut egui::Ui) {
-        let mut names: Vec<(String, Vec<FrontPoint>)> = Vec::new();
         let plot = Plot::new("pareto")
             .legend(Legend::default())
             .x_axis_label("hidden neurons (F2, minimised)")
@@ -650,21 +649,23 @@ impl WorkbenchApp {
             .include_y(0.0)
             .height(ui.available_height() * 0.55);
         let view = &self.view;
-        for (&run, r) in &view.runs {
-            let front = view.front_of(run);
-            names.push((
-                format!("run {run} front"),
-                front
+        // Each run's front once per frame: plotted, and looked up by the hover label.
+        let fronts: Vec<(String, Vec<FrontPoint>)> = view
+            .runs
+            .keys()
+            .map(|&run| {
+                let points = view
+                    .front_of(run)
                     .iter()
                     .map(|c| (c.run, c.id, c.fitness, c.hidden))
-                    .collect(),
-            ));
-            let _ = r;
-        }
-        let lookup = names.clone();
+                    .collect();
+                (format!("run {run} front"), points)
+            })
+            .collect();
         let global = view.global_front();
         let selected = self.selected.clone();
         let reference = self.reference.clone();
+        let lookup = &fronts;
         let plot = plot.label_formatter(move |pos| match pos {
             egui_plot::HoverPosition::NearDataPoint {
                 plot_name,
@@ -684,7 +685,8 @@ impl WorkbenchApp {
             egui_plot::HoverPosition::Elsewhere { .. } => None,
         });
         let response = plot.show(ui, |plot_ui| {
-            for (&run, r) in &view.runs {
+            // `fronts` was built from `view.runs` in the same (sorted) order.
+            for ((&run, r), (name, points)) in view.runs.iter().zip(&fronts) {
                 let [cr, cg, cb] = run_color(run);
                 let pop: Vec<[f64; 2]> = r
                     .population
@@ -698,13 +700,10 @@ impl WorkbenchApp {
                             .color(Color32::from_rgba_unmultiplied(cr, cg, cb, 90)),
                     );
                 }
-                let front: Vec<[f64; 2]> = view
-                    .front_of(run)
-                    .iter()
-                    .map(|c| [c.hidden as f64, c.fitness])
-                    .collect();
+                let front: Vec<[f64; 2]> =
+                    points.iter().map(|&(_, _, f, h)| [h as f64, f]).collect();
                 plot_ui.points(
-                    Points::new(format!("run {run} front"), PlotPoints::from(front))
+                    Points::new(name.as_str(), PlotPoints::from(front))
                         .radius(4.5)
                         .color(Color32::from_rgb(cr, cg, cb))
                         .filled(true),

@@ -99,6 +99,14 @@ pub fn run_seed(experiment_seed: u64, run: usize) -> u64 {
     derive_seed(experiment_seed, &[run as u64])
 }
 
+/// How [`run_with`] treats the threads it starts; results never depend on it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RunOptions {
+    /// Nice value for the evaluation and run threads (`None`: inherit). The GUI sets
+    /// [`crate::priority::GUI_EVOLUTION_NICE`] so that drawing and input are served first.
+    pub thread_nice: Option<i32>,
+}
+
 /// Runs the whole experiment: `control` pauses, steps or stops it between generations;
 /// `on_event` sees every event as it happens.
 ///
@@ -107,16 +115,35 @@ pub fn run_seed(experiment_seed: u64, run: usize) -> u64 {
 pub fn run(
     experiment: &Experiment,
     control: &RunControl,
+    on_event: impl FnMut(&Event),
+) -> Result<Outcome, EngineError> {
+    run_with(experiment, control, RunOptions::default(), on_event)
+}
+
+/// [`run`] with [`RunOptions`] for its threads.
+///
+/// # Errors
+/// When the engine cannot start (bad parameters, no threads).
+pub fn run_with(
+    experiment: &Experiment,
+    control: &RunControl,
+    options: RunOptions,
     mut on_event: impl FnMut(&Event),
 ) -> Result<Outcome, EngineError> {
     let started = Instant::now();
     let cfg = &experiment.config;
     let task = Arc::new(homing_task(experiment));
     let episodes_per_evaluation = task.mazes.len() as u64;
+    let nice = options.thread_nice;
     let pool = Arc::new(
         rayon::ThreadPoolBuilder::new()
             .num_threads(cfg.threads)
             .thread_name(|i| format!("rf-homing-eval-{i}"))
+            .start_handler(move |_| {
+                if let Some(n) = nice {
+                    crate::priority::set_current_thread_nice(n);
+                }
+            })
             .build()?,
     );
     let mut outcome = Outcome::default();
@@ -135,6 +162,9 @@ pub fn run(
                     std::thread::Builder::new()
                         .name(format!("rf-homing-run-{run}"))
                         .spawn_scoped(scope, move || {
+                            if let Some(n) = nice {
+                                crate::priority::set_current_thread_nice(n);
+                            }
                             run_one(experiment, task, pool, run, control, &tx)
                         })
                 })

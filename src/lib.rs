@@ -14,6 +14,7 @@ pub mod figures;
 pub mod gui;
 pub mod headless;
 pub mod maze;
+pub mod priority;
 pub mod report;
 pub mod rerun_log;
 pub mod results;

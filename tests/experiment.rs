@@ -1,4 +1,4 @@
-//! The experiment runner on the robot task: bit-identical results for any number of threads and concurrent runs, evaluations counted, bundled configs valid.
+//! The experiment runner on the robot task: bit-identical results for any number of threads, concurrent runs or thread priority, evaluations counted, bundled configs valid.
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
@@ -20,6 +20,14 @@ type Fingerprint = Vec<(
 )>;
 
 fn fingerprint(threads: usize, concurrent_runs: usize) -> Fingerprint {
+    fingerprint_with(threads, concurrent_runs, experiment::RunOptions::default())
+}
+
+fn fingerprint_with(
+    threads: usize,
+    concurrent_runs: usize,
+    options: experiment::RunOptions,
+) -> Fingerprint {
     let mut e = Experiment::load(
         Some(&repo("tests/data/tiny.toml")),
         &Overrides {
@@ -29,7 +37,7 @@ fn fingerprint(threads: usize, concurrent_runs: usize) -> Fingerprint {
     )
     .expect("tiny");
     e.config.concurrent_runs = concurrent_runs;
-    let out = experiment::run(&e, &RunControl::default(), |_| {}).expect("runs");
+    let out = experiment::run_with(&e, &RunControl::default(), options, |_| {}).expect("runs");
     let trials: Vec<(String, bool, Option<f64>)> = out
         .robustness
         .as_ref()
@@ -63,6 +71,69 @@ fn robot_task_results_do_not_depend_on_threads_or_concurrent_runs() {
         fingerprint(2, 2),
         "runs one after the other or side by side"
     );
+}
+
+/// Nice values of this process's threads whose name starts with `prefix` (Linux' /proc).
+#[cfg(target_os = "linux")]
+fn nice_of_threads(prefix: &str) -> Vec<i64> {
+    let mut out = Vec::new();
+    for task in std::fs::read_dir("/proc/self/task").expect("/proc") {
+        let dir = task.expect("task").path();
+        let comm = std::fs::read_to_string(dir.join("comm")).unwrap_or_default();
+        if !comm.starts_with(prefix) {
+            continue;
+        }
+        let stat = std::fs::read_to_string(dir.join("stat")).expect("stat");
+        // Fields after the command's closing parenthesis; nice is field 19 of stat(5).
+        let rest = &stat[stat.rfind(')').expect("comm") + 2..];
+        out.push(
+            rest.split(' ')
+                .nth(16)
+                .expect("nice")
+                .parse()
+                .expect("number"),
+        );
+    }
+    out
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn niced_threads_change_nothing_but_their_priority() {
+    let options = experiment::RunOptions {
+        thread_nice: Some(7),
+    };
+    // The evaluation and run threads take the nice value; the caller's thread keeps its own.
+    let mut e = Experiment::load(
+        Some(&repo("tests/data/tiny.toml")),
+        &Overrides {
+            threads: Some(2),
+            ..Overrides::default()
+        },
+    )
+    .expect("tiny");
+    e.config.concurrent_runs = 2;
+    let caller = rf_homing::priority::current_thread_nice();
+    let mut seen: Option<(Vec<i64>, Vec<i64>)> = None;
+    experiment::run_with(&e, &RunControl::default(), options, |_| {
+        if seen.is_none() {
+            seen = Some((
+                nice_of_threads("rf-homing-eval"),
+                nice_of_threads("rf-homing-run"),
+            ));
+        }
+    })
+    .expect("runs");
+    // Other tests of this binary may run their own (normal) pools meanwhile: count ours.
+    let (eval, runs) = seen.expect("events");
+    assert!(
+        eval.iter().filter(|&&n| n == 7).count() >= 2,
+        "both evaluation threads niced: {eval:?}"
+    );
+    assert!(runs.contains(&7), "the run threads niced: {runs:?}");
+    assert_eq!(rf_homing::priority::current_thread_nice(), caller);
+    // And the results are those of a run at normal priority.
+    assert_eq!(fingerprint(2, 2), fingerprint_with(2, 2, options));
 }
 
 #[test]

@@ -55,11 +55,66 @@ fn run_until(
 
 fn save_screenshot(h: &mut Harness<'static, WorkbenchApp>, name: &str) {
     if std::env::var_os("RF_HOMING_SCREENSHOTS").is_some() {
-        let image = h.render().expect("render");
+        let mut image = h.render().expect("render");
+        // The panels are transparent and the window's clear colour fills in behind them
+        // (`WorkbenchApp::clear_color`); kittest clears to transparent, so lay the picture on
+        // that colour the way the window does. The frame holds premultiplied alpha.
+        let bg = rf_homing::gui::app::panel_fill(true);
+        for p in image.pixels_mut() {
+            let a = f32::from(p.0[3]) / 255.0;
+            for (c, b) in p.0.iter_mut().zip([bg.r(), bg.g(), bg.b()]) {
+                *c = (f32::from(*c) + f32::from(b) * (1.0 - a))
+                    .round()
+                    .min(255.0) as u8;
+            }
+            p.0[3] = 255;
+        }
         image
             .save(repo(&format!("screenshots/{name}.png")))
             .expect("save screenshot");
     }
+}
+
+#[test]
+fn trajectories_drop_only_invisible_segments() {
+    use rf_homing::gui::canvas::{MIN_SEGMENT_PX, decimate_px};
+    let step = MIN_SEGMENT_PX / 4.0;
+    let dense: Vec<Pos2> = (0..=40).map(|k| Pos2::new(k as f32 * step, 0.0)).collect();
+    let kept = decimate_px(dense.iter().copied());
+    assert_eq!(kept.first(), dense.first());
+    assert_eq!(kept.last(), dense.last(), "the end stays where it was");
+    assert!(
+        kept.len() <= dense.len() / 4 + 2,
+        "{} of {}",
+        kept.len(),
+        dense.len()
+    );
+    for w in kept.windows(2).take(kept.len().saturating_sub(2)) {
+        assert!(w[0].distance(w[1]) >= MIN_SEGMENT_PX);
+    }
+    // Points far apart are all kept.
+    let sparse: Vec<Pos2> = (0..10).map(|k| Pos2::new(0.0, k as f32 * 10.0)).collect();
+    assert_eq!(decimate_px(sparse.iter().copied()), sparse);
+    assert!(decimate_px(std::iter::empty()).is_empty());
+}
+
+#[test]
+fn live_refresh_rate_is_bounded() {
+    use rf_homing::gui::app::{DEFAULT_LIVE_REFRESH_HZ, LIVE_REFRESH_HZ_RANGE, Settings};
+    let mut s = Settings::default();
+    assert_eq!(s.live_refresh_hz, DEFAULT_LIVE_REFRESH_HZ);
+    s.live_refresh_hz = 1000.0;
+    let fastest = Duration::from_secs_f32(1.0 / LIVE_REFRESH_HZ_RANGE.end());
+    assert_eq!(s.live_refresh_interval(), fastest);
+    s.live_refresh_hz = 0.0;
+    let slowest = Duration::from_secs_f32(1.0 / LIVE_REFRESH_HZ_RANGE.start());
+    assert_eq!(s.live_refresh_interval(), slowest);
+    // A remembered setting that is not a number falls back to the default.
+    s.live_refresh_hz = f32::NAN;
+    assert_eq!(
+        s.live_refresh_interval(),
+        Duration::from_secs_f32(1.0 / DEFAULT_LIVE_REFRESH_HZ)
+    );
 }
 
 #[test]

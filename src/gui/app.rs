@@ -58,6 +58,57 @@ pub struct Settings {
     pub replay_canvas: CanvasView,
     /// The editor's file.
     pub editor_path: String,
+    /// How often the live views redraw for new generations while evolving, per second. Input
+    /// (hover, drag, clicks) always redraws at once; this only paces the data-driven frames,
+    /// each of which costs the evaluations CPU time on a software rasteriser.
+    pub live_refresh_hz: f32,
+    /// Anti-aliased (feathered) edges.
+    pub line_smoothing: LineSmoothing,
+}
+
+/// Whether shapes get egui's anti-aliasing feather: a one-pixel soft edge on every line and
+/// shape, which on a software rasteriser costs about a quarter of each frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LineSmoothing {
+    /// On with a GPU, off when wgpu runs on the CPU (lavapipe).
+    #[default]
+    Auto,
+    /// Always smooth.
+    On,
+    /// Never: hard edges, faster frames.
+    Off,
+}
+
+impl LineSmoothing {
+    /// Whether to feather, given whether the renderer is a software one.
+    pub fn enabled(self, software_renderer: bool) -> bool {
+        match self {
+            Self::Auto => !software_renderer,
+            Self::On => true,
+            Self::Off => false,
+        }
+    }
+}
+
+/// The default of [`Settings::live_refresh_hz`]. On lavapipe a frame of the evolution tab
+/// costs about 70 ms of CPU, and egui adds a settling frame after most updates (new widgets
+/// appear), so 2 updates a second (about 3 frames) leave about 90 % of two cores to evolution.
+pub const DEFAULT_LIVE_REFRESH_HZ: f32 = 2.0;
+
+/// The range offered for [`Settings::live_refresh_hz`].
+pub const LIVE_REFRESH_HZ_RANGE: std::ops::RangeInclusive<f32> = 0.5..=60.0;
+
+impl Settings {
+    /// The pause between data-driven frames while evolving.
+    pub fn live_refresh_interval(&self) -> std::time::Duration {
+        let hz = if self.live_refresh_hz.is_finite() {
+            self.live_refresh_hz
+                .clamp(*LIVE_REFRESH_HZ_RANGE.start(), *LIVE_REFRESH_HZ_RANGE.end())
+        } else {
+            DEFAULT_LIVE_REFRESH_HZ
+        };
+        std::time::Duration::from_secs_f32(1.0 / hz)
+    }
 }
 
 impl Default for Settings {
@@ -72,6 +123,8 @@ impl Default for Settings {
             evolution_canvas: CanvasView::default(),
             replay_canvas: CanvasView::default(),
             editor_path: "mazes/my-maze.json".to_owned(),
+            live_refresh_hz: DEFAULT_LIVE_REFRESH_HZ,
+            line_smoothing: LineSmoothing::Auto,
         }
     }
 }
@@ -138,7 +191,15 @@ pub struct WorkbenchApp {
     pub frames: u64,
     cli: Cli,
     commands: Vec<Command>,
+    /// Frames drawn per wall-clock second, over the last full second.
     fps: f32,
+    /// When the current one-second frame count began, and `frames` then.
+    fps_window: (std::time::Instant, u64),
+    /// Whether wgpu runs on a CPU (lavapipe, llvmpipe…); `None` until known or where there is
+    /// no wgpu (tests).
+    software_renderer: Option<bool>,
+    /// `frames` when the current experiment started (for the frame rate while evolving).
+    frames_at_start: u64,
     /// Show the frame rate.
     pub show_fps: bool,
     evolution_maze: Option<Arc<Maze>>,
@@ -175,6 +236,9 @@ impl WorkbenchApp {
             frames: 0,
             commands: Vec::new(),
             fps: 0.0,
+            fps_window: (std::time::Instant::now(), 0),
+            frames_at_start: 0,
+            software_renderer: None,
             show_fps: std::env::var_os("RF_HOMING_SHOW_FPS").is_some(),
             evolution_maze: None,
             cli: cli.clone(),
@@ -224,9 +288,13 @@ impl WorkbenchApp {
         };
         let logger = crate::headless::open_logger(&self.cli)?;
         let ctx = ctx.clone();
-        let worker = Worker::start(experiment, paused, logger, move || ctx.request_repaint())
-            .map_err(|e| format!("cannot start the evolution thread: {e}"))?;
+        let interval = self.settings.live_refresh_interval();
+        let worker = Worker::start(experiment, paused, logger, move || {
+            ctx.request_repaint_after(interval);
+        })
+        .map_err(|e| format!("cannot start the evolution thread: {e}"))?;
         self.worker = Some(worker);
+        self.frames_at_start = self.frames;
         self.status = "Evolving…".to_owned();
         Ok(())
     }
@@ -426,12 +494,15 @@ impl WorkbenchApp {
             match msg {
                 WorkerMsg::Event(e) => self.view.apply(&e),
                 WorkerMsg::Finished(Ok(o)) => {
+                    let frames = self.frames - self.frames_at_start;
+                    let secs = o.wall_time_secs.max(1e-9);
                     eprintln!(
-                        "evolution {}: {} episodes in {:.1} s ({:.0} episodes/s)",
+                        "evolution {}: {} episodes in {:.1} s ({:.0} episodes/s), {frames} frames drawn meanwhile ({:.1} frames/s)",
                         if o.interrupted { "stopped" } else { "finished" },
                         o.episodes,
                         o.wall_time_secs,
-                        o.episodes as f64 / o.wall_time_secs.max(1e-9)
+                        o.episodes as f64 / secs,
+                        frames as f64 / secs,
                     );
                     self.status = format!(
                         "{} after {} runs, {} episodes.",
@@ -571,6 +642,48 @@ impl WorkbenchApp {
             ui.add(egui::DragValue::new(&mut cfg.robustness.trials).range(0..=100))
                 .labelled_by(row_label);
             ui.end_row();
+            let row_label = ui.label("live refresh Hz").id;
+            ui.add(
+                egui::DragValue::new(&mut self.settings.live_refresh_hz)
+                    .range(LIVE_REFRESH_HZ_RANGE)
+                    .speed(0.1),
+            )
+            .labelled_by(row_label)
+            .on_hover_text(
+                "How often the views redraw for new generations while evolving (input always \
+                 redraws at once). On a software renderer every frame takes CPU from evolution; \
+                 on a GPU, raise it freely.",
+            );
+            ui.end_row();
+            let row_label = ui.label("smooth lines").id;
+            let software = self.software_renderer.unwrap_or(false);
+            let auto = format!(
+                "auto ({})",
+                if software {
+                    "off: software renderer"
+                } else {
+                    "on"
+                }
+            );
+            egui::ComboBox::from_id_salt("line-smoothing")
+                .selected_text(match self.settings.line_smoothing {
+                    LineSmoothing::Auto => auto.clone(),
+                    LineSmoothing::On => "on".to_owned(),
+                    LineSmoothing::Off => "off".to_owned(),
+                })
+                .show_ui(ui, |ui| {
+                    let s = &mut self.settings.line_smoothing;
+                    ui.selectable_value(s, LineSmoothing::Auto, auto);
+                    ui.selectable_value(s, LineSmoothing::On, "on");
+                    ui.selectable_value(s, LineSmoothing::Off, "off");
+                })
+                .response
+                .labelled_by(row_label)
+                .on_hover_text(
+                    "Anti-aliased edges. A software renderer (lavapipe) spends about a quarter \
+                     of each frame on them.",
+                );
+            ui.end_row();
         });
         ui.horizontal(|ui| {
             let l = ui.label("config").id;
@@ -641,6 +754,7 @@ impl WorkbenchApp {
 
     fn pareto_ui(&mut self, ui: &mut egui::Ui) {
         let plot = Plot::new("pareto")
+            .show_background(false)
             .legend(Legend::default())
             .x_axis_label("hidden neurons (F2, minimised)")
             .y_axis_label("F1 (homing fitness, maximised)")
@@ -790,6 +904,7 @@ impl WorkbenchApp {
                 .enumerate()
             {
                 Plot::new(format!("metric-{title}"))
+                    .show_background(false)
                     .legend(Legend::default())
                     .height(140.0)
                     .x_axis_label("generation")
@@ -1004,6 +1119,17 @@ impl WorkbenchApp {
     }
 }
 
+/// The panels' background colour of egui's dark or light theme. The panels themselves are
+/// painted transparent and this is the frame's clear colour instead: a software rasteriser
+/// such as lavapipe pays for every pixel a shape covers, and a clear is nearly free.
+pub fn panel_fill(dark_mode: bool) -> Color32 {
+    if dark_mode {
+        egui::Visuals::dark().panel_fill
+    } else {
+        egui::Visuals::light().panel_fill
+    }
+}
+
 /// A combo box of the bundled mazes, or a path typed in.
 pub fn maze_choice_ui(ui: &mut egui::Ui, id: &str, value: &mut String, label: egui::Id) {
     egui::ComboBox::from_id_salt(id)
@@ -1018,12 +1144,33 @@ pub fn maze_choice_ui(ui: &mut egui::Ui, id: &str, value: &mut String, label: eg
 }
 
 impl eframe::App for WorkbenchApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
-        self.frames += 1;
+        if self.software_renderer.is_none() {
+            self.software_renderer = frame
+                .wgpu_render_state()
+                .map(|r| r.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu);
+        }
+        let smooth = self
+            .settings
+            .line_smoothing
+            .enabled(self.software_renderer.unwrap_or(false));
+        if ctx.tessellation_options(|o| o.feathering) != smooth {
+            ctx.tessellation_options_mut(|o| o.feathering = smooth);
+        }
+        if self.frames == 0 {
+            // The panels paint nothing; `clear_color` gives their colour (see `panel_fill`).
+            ctx.all_styles_mut(|s| s.visuals.panel_fill = Color32::TRANSPARENT);
+        }
+        if ctx.current_pass_index() == 0 {
+            // A frame may take a second layout pass; count frames shown, not passes.
+            self.frames += 1;
+        }
         let dt = ctx.input(|i| i.stable_dt).clamp(0.0, 0.25);
-        if dt > 0.0 {
-            self.fps = 0.9 * self.fps + 0.1 / dt;
+        let window = self.fps_window.0.elapsed().as_secs_f32();
+        if window >= 1.0 {
+            self.fps = (self.frames - self.fps_window.1) as f32 / window;
+            self.fps_window = (std::time::Instant::now(), self.frames);
         }
         self.drain_worker();
         if let Some(r) = &mut self.replay {
@@ -1059,8 +1206,12 @@ impl eframe::App for WorkbenchApp {
         });
         self.run_commands(&ctx);
         if self.is_running() {
-            ctx.request_repaint_after(std::time::Duration::from_millis(30));
+            ctx.request_repaint_after(self.settings.live_refresh_interval());
         }
+    }
+
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        panel_fill(visuals.dark_mode).to_normalized_gamma_f32()
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

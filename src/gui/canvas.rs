@@ -132,7 +132,8 @@ pub fn maze_canvas_ui(
     let origin = pos2(centre.x - w * px_per_m / 2.0, centre.y + h * px_per_m / 2.0);
     let t = ScreenFromMaze { origin, px_per_m };
     let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, Color32::from_gray(225));
+    // No background of its own beyond the floor: every pixel filled costs time on a software
+    // rasteriser, and the panel's colour frames the arena well enough.
     let arena = Rect::from_two_pos(
         t.apply([0.0, 0.0]),
         t.apply([maze.arena.width_m, maze.arena.height_m]),
@@ -191,9 +192,31 @@ pub fn draw_trajectories(
         if l.poses.len() < 2 {
             continue;
         }
-        let pts: Vec<Pos2> = l.poses.iter().map(|p| t.apply([p.x_m, p.y_m])).collect();
+        let pts = decimate_px(l.poses.iter().map(|p| t.apply([p.x_m, p.y_m])));
         painter.add(Shape::line(pts, Stroke::new(l.width, l.color)));
     }
+}
+
+/// Screen points closer than this to the last one drawn are skipped: invisible at this size,
+/// and each segment costs triangles (software rasterisers pay per triangle as well as per pixel).
+pub const MIN_SEGMENT_PX: f32 = 2.0;
+
+/// A polyline with every point within [`MIN_SEGMENT_PX`] of the previous kept one dropped;
+/// the first and the last point are always kept.
+pub fn decimate_px(points: impl IntoIterator<Item = Pos2>) -> Vec<Pos2> {
+    let mut out: Vec<Pos2> = Vec::new();
+    let mut last_skipped = None;
+    for p in points {
+        match out.last() {
+            Some(q) if q.distance(p) < MIN_SEGMENT_PX => last_skipped = Some(p),
+            _ => {
+                out.push(p);
+                last_skipped = None;
+            }
+        }
+    }
+    out.extend(last_skipped);
+    out
 }
 
 /// Draws the robot: body, heading and its eight IR rays (each as long as what it sees).

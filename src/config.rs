@@ -32,6 +32,13 @@ pub struct EvolutionSettings {
     /// How several episodes' F1 combine.
     #[serde(default)]
     pub aggregate: Aggregate,
+    /// Weight of a progress bonus added to each episode's F1 (0, the default: the paper's F1).
+    /// The bonus is `progress_bonus × progress`, progress being the share of the shortest way
+    /// to the emitter (around walls and obstacles, [`crate::sim::geodesic`]) the robot covered,
+    /// in [0, 1]. Beyond the paper: it gives evolution a gradient in mazes where the emitter is
+    /// heard only at the end of a long way. The robustness tests never use it.
+    #[serde(default)]
+    pub progress_bonus: f64,
 }
 
 /// The robustness tests after evolution.
@@ -282,6 +289,12 @@ impl ExperimentConfig {
         }
         if self.robustness.enabled && self.robustness.trials == 0 {
             out.push("robustness.trials must be at least 1".to_owned());
+        }
+        let bonus = self.evolution.progress_bonus;
+        if !(bonus.is_finite() && bonus >= 0.0) {
+            out.push(format!(
+                "evolution.progress_bonus must be finite and ≥ 0, got {bonus}"
+            ));
         }
         if !(self.noise.wheel_slip_rel.is_finite() && self.noise.wheel_slip_rel >= 0.0) {
             out.push(format!(

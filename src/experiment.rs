@@ -9,6 +9,8 @@ use crate::evo::{Engine, EngineError, FrontMember, GenerationReport, Problem, Ru
 use crate::rng::derive_seed;
 use crate::robot::RobotModel;
 use crate::robustness::{Candidate, RobustnessResults, run_protocol};
+use crate::sim::geodesic::DistanceField;
+use crate::task::ProgressShaping;
 use crate::task::{HomingArtifact, HomingTask};
 
 /// A generation report of the homing task.
@@ -91,7 +93,24 @@ pub fn homing_task(experiment: &Experiment) -> HomingTask {
         model: robot_model(experiment),
         trajectory_stride_steps: experiment.config.episode.trajectory_stride_steps,
         aggregate: experiment.config.evolution.aggregate,
+        progress: progress_shaping(experiment),
     }
+}
+
+/// The progress bonus' weight and each evolution maze's distance field, when it is on.
+fn progress_shaping(experiment: &Experiment) -> Option<ProgressShaping> {
+    let weight = experiment.config.evolution.progress_bonus;
+    (weight > 0.0).then(|| {
+        let radius = robot_model(experiment).geometry.body_radius_m;
+        ProgressShaping {
+            weight,
+            fields: experiment
+                .evolution_mazes
+                .iter()
+                .map(|m| Arc::new(DistanceField::new(&m.maze, radius)))
+                .collect(),
+        }
+    })
 }
 
 /// The seed of run `run`.

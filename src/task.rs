@@ -8,6 +8,7 @@ use crate::ann::{AnnController, MAX_HIDDEN, NUM_REAL_GENES, Network};
 use crate::evo::{Evaluation, Genome, Problem, Sense};
 use crate::maze::Maze;
 use crate::robot::RobotModel;
+use crate::sim::geodesic::DistanceField;
 use crate::sim::{EpisodeOutcome, run_episode};
 
 /// Real genes are clamped to ±this (our choice: wide enough for the sigmoids to saturate,
@@ -36,6 +37,18 @@ pub struct HomingTask {
     pub trajectory_stride_steps: usize,
     /// How several episodes' F1 combine.
     pub aggregate: Aggregate,
+    /// The optional progress bonus (`None`: the paper's F1).
+    pub progress: Option<ProgressShaping>,
+}
+
+/// The progress bonus: each episode scores F1 + `weight` × the share of the shortest way to
+/// the emitter it covered (see `evolution.progress_bonus` in the config).
+#[derive(Clone, Debug)]
+pub struct ProgressShaping {
+    /// Points for covering the whole way.
+    pub weight: f64,
+    /// One distance field per maze, in the task's order.
+    pub fields: Vec<Arc<DistanceField>>,
 }
 
 /// What an evaluation keeps: each episode's outcome (trajectories for drawing).
@@ -100,7 +113,14 @@ impl Problem for HomingTask {
                 )
             })
             .collect();
-        let scores = episodes.iter().map(|e| e.fitness_f1);
+        let scores = episodes.iter().enumerate().map(|(k, e)| {
+            let bonus = self.progress.as_ref().map_or(0.0, |p| {
+                p.fields
+                    .get(k)
+                    .map_or(0.0, |f| p.weight * f.progress(&e.trajectory))
+            });
+            e.fitness_f1 + bonus
+        });
         let f1 = match self.aggregate {
             Aggregate::Mean => scores.sum::<f64>() / episodes.len().max(1) as f64,
             Aggregate::Min => scores.fold(f64::INFINITY, f64::min),

@@ -204,3 +204,37 @@ fn bundled_experiments_are_valid() {
         );
     }
 }
+
+#[test]
+fn the_progress_bonus_adds_the_share_of_the_way_covered_to_f1() {
+    use rf_homing::ann::{MAX_HIDDEN, NUM_REAL_GENES};
+    use rf_homing::evo::{Genome, Problem};
+    use rf_homing::sim::geodesic::DistanceField;
+    let load = |bonus: f64| {
+        let mut e = Experiment::load(Some(&repo("tests/data/tiny.toml")), &Overrides::default())
+            .expect("tiny");
+        e.config.evolution.progress_bonus = bonus;
+        experiment::homing_task(&e)
+    };
+    let (plain, shaped) = (load(0.0), load(250.0));
+    assert!(plain.progress.is_none(), "0 is the paper's F1");
+    // A controller that drives: every hidden neuron on, weights in a fixed pattern.
+    let genome = Genome {
+        reals: (0..NUM_REAL_GENES)
+            .map(|k| ((k * 7) % 11) as f64 / 5.0 - 1.0)
+            .collect(),
+        bits: vec![true; MAX_HIDDEN],
+    };
+    let a = plain.evaluate(&genome, 42);
+    let b = shaped.evaluate(&genome, 42);
+    let episode = &a.artifact.episodes[0];
+    let field = DistanceField::new(&plain.mazes[0], plain.model.geometry.body_radius_m);
+    let progress = field.progress(&episode.trajectory);
+    assert!(
+        progress > 0.0,
+        "the test controller gets somewhere: {progress}"
+    );
+    assert_eq!(a.objectives[0], episode.fitness_f1);
+    assert!((b.objectives[0] - (a.objectives[0] + 250.0 * progress)).abs() < 1e-9);
+    assert_eq!(a.objectives[1], b.objectives[1], "neurons are not touched");
+}

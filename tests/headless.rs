@@ -257,6 +257,16 @@ fn malformed_configs_are_refused_naming_the_file_and_the_key() {
         )
         .contains("missing.json")
     );
+    for bad in ["-1.0", "nan", "inf"] {
+        let text = good.replace(
+            "mazes = [\"arena\"]",
+            &format!("mazes = [\"arena\"]\nprogress_bonus = {bad}"),
+        );
+        assert!(
+            refused_config("bonus", &text).contains("evolution.progress_bonus"),
+            "progress_bonus = {bad}"
+        );
+    }
 }
 
 #[test]

@@ -417,3 +417,99 @@ fn free_motion_follows_the_differential_drive_kinematics() {
     }
     assert!((episode.pose().x_m - (1.0 - g.body_radius_m)).abs() < 0.003);
 }
+
+#[test]
+fn geodesic_distance_is_straight_in_the_open_and_winds_round_walls() {
+    use rf_homing::maze::Obstacle;
+    use rf_homing::sim::geodesic::{DistanceField, GEODESIC_CELL_M};
+    let radius = RobotModel::default().geometry.body_radius_m;
+    let open = empty_arena_with_robot(0.5, 0.5, 0.0);
+    let field = DistanceField::new(&open, radius);
+    for p in [[0.5, 0.5], [0.9, 0.1], [0.2, 0.8]] {
+        let straight = (p[0] - 0.05_f64).hypot(p[1] - 0.95);
+        let d = field.distance_m(p);
+        // 8-connected steps overestimate a straight line by at most about 8 %.
+        assert!(
+            d >= straight - 2.0 * GEODESIC_CELL_M && d <= straight * 1.09 + 2.0 * GEODESIC_CELL_M,
+            "{p:?}: {d} vs {straight}"
+        );
+    }
+    // A wall across the way: the distance goes round its end.
+    let mut walled = open.clone();
+    walled.obstacles.push(Obstacle {
+        center_m: [0.5, 0.4],
+        size_m: [0.06, 0.8],
+        rotation_deg: 0.0,
+    });
+    let d = DistanceField::new(&walled, radius).distance_m([0.9, 0.1]);
+    let round =
+        (0.9_f64 - 0.5).hypot(0.8 + radius - 0.1) + (0.5_f64 - 0.05).hypot(0.95 - 0.8 - radius);
+    assert!(d >= round - 0.05 && d <= round * 1.15, "{d} vs {round}");
+    // The S-maze's way is much longer than the straight line, and finite.
+    let s = bundled("s-maze");
+    let d = DistanceField::new(&s, radius).distance_m(s.robot_start.position_m);
+    assert!(d.is_finite() && d > 2.2, "{d}");
+    // A walled-in emitter cannot be reached.
+    let mut shut = open.clone();
+    shut.obstacles.push(Obstacle {
+        center_m: [0.5, 0.75],
+        size_m: [1.0, 0.06],
+        rotation_deg: 0.0,
+    });
+    let f = DistanceField::new(&shut, radius);
+    assert!(f.distance_m([0.5, 0.3]).is_infinite());
+}
+
+#[test]
+fn progress_measures_the_share_of_the_way_covered() {
+    use rf_homing::sim::Pose2;
+    use rf_homing::sim::geodesic::DistanceField;
+    let maze = empty_arena_with_robot(0.9, 0.1, 0.0);
+    let field = DistanceField::new(&maze, RobotModel::default().geometry.body_radius_m);
+    let pose = |x_m, y_m| Pose2 {
+        x_m,
+        y_m,
+        heading_rad: 0.0,
+    };
+    assert_eq!(field.progress(&[]), 0.0);
+    assert_eq!(field.progress(&[pose(0.9, 0.1), pose(0.9, 0.1)]), 0.0);
+    // Going away is no progress; halfway there (and back) is about a half.
+    assert_eq!(field.progress(&[pose(0.9, 0.1), pose(0.95, 0.05)]), 0.0);
+    let half = field.progress(&[pose(0.9, 0.1), pose(0.475, 0.525), pose(0.9, 0.1)]);
+    assert!((half - 0.5).abs() < 0.06, "{half}");
+    let all = field.progress(&[pose(0.9, 0.1), pose(0.06, 0.94)]);
+    assert!(all > 0.97, "{all}");
+}
+
+#[test]
+fn the_wall_followers_keep_to_their_wall_and_thread_winding_mazes() {
+    use rf_homing::sim::{WallFollower, WallSide};
+    let model = RobotModel::default();
+    let limit = model.geometry.wheel_speed_limit_rad_per_s;
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let serpentine = Maze::load(&root.join("mazes/training/serpentine.json")).expect("maze");
+    let partition = Maze::load(&root.join("mazes/training/partition.json")).expect("maze");
+    for seed in 0..3 {
+        for side in [WallSide::Right, WallSide::Left] {
+            let mut c = WallFollower::new(limit, side);
+            let out = run_episode(&serpentine, &model, &mut c, seed, 8);
+            assert!(
+                out.reached_at_secs.is_some(),
+                "{side:?} follower, seed {seed}: serpentine"
+            );
+        }
+        // Over the partition's top only with the partition on the left.
+        let mut left = WallFollower::new(limit, WallSide::Left);
+        assert!(
+            run_episode(&partition, &model, &mut left, seed, 8)
+                .reached_at_secs
+                .is_some()
+        );
+        let mut right = WallFollower::new(limit, WallSide::Right);
+        assert!(
+            run_episode(&partition, &model, &mut right, seed, 8)
+                .reached_at_secs
+                .is_none()
+        );
+    }
+}

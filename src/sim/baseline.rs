@@ -1,4 +1,4 @@
-//! A hand-written Braitenberg-style obstacle avoider: the built-in baseline controller.
+//! Hand-written baseline controllers: a Braitenberg-style obstacle avoider (the built-in baseline) and a wall follower, the classic maze strategy, as a yardstick for what a reactive robot can do in a maze.
 
 use super::{Controller, Observation, WheelSpeeds};
 
@@ -47,6 +47,89 @@ impl Controller for BraitenbergAvoider {
         WheelSpeeds {
             left_rad_per_s: (forward + turn).clamp(-1.0, 1.0) * self.limit_rad_per_s,
             right_rad_per_s: (forward - turn).clamp(-1.0, 1.0) * self.limit_rad_per_s,
+        }
+    }
+}
+
+/// Which hand the wall is kept on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WallSide {
+    /// The wall on the robot's right (ds4, ds5).
+    Right,
+    /// The wall on the robot's left (ds0, ds1).
+    Left,
+}
+
+/// Follows a wall at full speed with a proportional law on the side sensors: turns away when
+/// the wall is nearer than `target_reading`, towards it when farther, arcs towards it when it
+/// sees nothing, and turns away on the spot from a wall ahead. It uses only what the ANN sees
+/// (the IR sensors), so it shows what a purely reactive controller can reach in a maze within
+/// the time limit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallFollower {
+    /// The motor limit, rad/s.
+    pub limit_rad_per_s: f64,
+    /// The hand the wall is on.
+    pub side: WallSide,
+    /// The side reading held (normalised IR, 0–1; 0.4 ≈ 3 cm from the wall).
+    pub target_reading: f64,
+    /// Turn per unit of reading error, as a fraction of the limit.
+    pub gain: f64,
+    /// How much slower the inner wheel turns while looking for a wall, as a fraction of the limit.
+    pub search_turn: f64,
+    /// A front reading (ds2, ds3, or the forward-diagonal sensor on the wall's side, weighted
+    /// by `diagonal_weight`) above this turns the robot away on the spot.
+    pub front_threshold: f64,
+    /// Weight of the forward-diagonal sensor in the front reading.
+    pub diagonal_weight: f64,
+    /// Side readings below this count as no wall.
+    pub lost_threshold: f64,
+}
+
+impl WallFollower {
+    /// A follower with the gains that did best in our mazes, for a given motor limit.
+    pub fn new(limit_rad_per_s: f64, side: WallSide) -> Self {
+        Self {
+            limit_rad_per_s,
+            side,
+            target_reading: 0.4,
+            gain: 2.0,
+            search_turn: 0.4,
+            front_threshold: 0.05,
+            diagonal_weight: 0.8,
+            lost_threshold: 0.02,
+        }
+    }
+}
+
+impl Controller for WallFollower {
+    fn wheel_speeds(&mut self, observation: &Observation) -> WheelSpeeds {
+        let ir = &observation.ir_norm;
+        // (side sensor, diagonal sensor) on the wall's hand.
+        let (side, diagonal) = match self.side {
+            WallSide::Right => (ir[5], ir[4]),
+            WallSide::Left => (ir[0], ir[1]),
+        };
+        let front = ir[2].max(ir[3]).max(self.diagonal_weight * diagonal);
+        let wall = side.max(diagonal);
+        // (outer wheel, inner wheel) as fractions of the limit; the inner wheel is on the wall's side.
+        let (outer, inner) = if front > self.front_threshold {
+            (-0.3, 1.0) // spin away from the wall ahead: the outer wheel backs off
+        } else if wall < self.lost_threshold {
+            (1.0, 1.0 - self.search_turn) // arc towards where the wall was
+        } else {
+            let error = wall - self.target_reading; // > 0: too close
+            (1.0 - self.gain * error, 1.0 + self.gain * error)
+        };
+        let (outer, inner) = (outer.clamp(-1.0, 1.0), inner.clamp(-1.0, 1.0));
+        // The inner wheel (the wall's side) is the right one for a right-hand follower.
+        let (left, right) = match self.side {
+            WallSide::Right => (outer, inner),
+            WallSide::Left => (inner, outer),
+        };
+        WheelSpeeds {
+            left_rad_per_s: left * self.limit_rad_per_s,
+            right_rad_per_s: right * self.limit_rad_per_s,
         }
     }
 }

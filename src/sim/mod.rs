@@ -2,10 +2,11 @@
 
 pub mod baseline;
 pub mod episode;
+pub mod geodesic;
 pub mod sensors;
 pub mod world;
 
-pub use baseline::BraitenbergAvoider;
+pub use baseline::{BraitenbergAvoider, WallFollower, WallSide};
 pub use episode::{Episode, EpisodeOutcome, StepRecord, run_episode};
 pub use sensors::Observation;
 pub use world::{Pose2, World};

@@ -1,0 +1,104 @@
+//! What hand-written reactive controllers reach in each bundled maze: the Braitenberg baseline
+//! and right- and left-hand wall followers, 20 noise seeds each, within the maze's time limit
+//! and within three times it (how long the way really takes). A yardstick for the robustness
+//! table: `cargo run --release --example maze_yardstick [MAZE.json...]`.
+
+#![allow(clippy::expect_used, clippy::unwrap_used)] // an example reports failure by panicking
+
+use rf_homing::bundled;
+use rf_homing::maze::Maze;
+use rf_homing::robot::RobotModel;
+use rf_homing::sim::{BraitenbergAvoider, Controller, WallFollower, WallSide, run_episode};
+
+/// Builds a fresh controller for each episode.
+type MakeController = Box<dyn Fn() -> Box<dyn Controller>>;
+
+/// The wide-search follower's inner-wheel slow-down while it sees no wall (the default
+/// follower's is 0.4): circles of about a third of a metre, wide enough to find walls in the
+/// open arena.
+const WIDE_SEARCH_TURN: f64 = 0.15;
+
+/// Noise seeds per controller and maze.
+const SEEDS: u64 = 20;
+/// The longer limit, as a multiple of the maze's own.
+const LONG_LIMIT_FACTOR: f64 = 3.0;
+
+fn main() {
+    let model = RobotModel::default();
+    let limit = model.geometry.wheel_speed_limit_rad_per_s;
+    println!(
+        "| maze | controller | success within the limit | mean time s | success within {LONG_LIMIT_FACTOR}× | median time s |"
+    );
+    println!("|---|---|---|---|---|---|");
+    // The bundled mazes, then any maze files named on the command line.
+    let extra: Vec<(String, Maze)> = std::env::args()
+        .skip(1)
+        .map(|p| {
+            (
+                p.clone(),
+                Maze::load(std::path::Path::new(&p)).expect("maze file"),
+            )
+        })
+        .collect();
+    let bundled = bundled::MAZES.iter().map(|(stem, json)| {
+        let maze = Maze::from_json_str(json, std::path::Path::new(stem)).expect("bundled maze");
+        ((*stem).to_owned(), maze)
+    });
+    for (stem, maze) in bundled.chain(extra) {
+        let mut long = maze.clone();
+        long.time_limit_secs *= LONG_LIMIT_FACTOR;
+        let make: [(&str, MakeController); 4] = [
+            (
+                "Braitenberg baseline",
+                Box::new(move || Box::new(BraitenbergAvoider::new(limit))),
+            ),
+            (
+                "right-hand wall follower",
+                Box::new(move || Box::new(WallFollower::new(limit, WallSide::Right))),
+            ),
+            (
+                "left-hand wall follower",
+                Box::new(move || Box::new(WallFollower::new(limit, WallSide::Left))),
+            ),
+            (
+                "left-hand follower, wide search",
+                Box::new(move || {
+                    let turn = WIDE_SEARCH_TURN;
+                    Box::new(WallFollower {
+                        search_turn: turn,
+                        ..WallFollower::new(limit, WallSide::Left)
+                    })
+                }),
+            ),
+        ];
+        for (name, new) in &make {
+            let mut times: Vec<f64> = (0..SEEDS)
+                .filter_map(|seed| {
+                    run_episode(&long, &model, new().as_mut(), seed, 64).reached_at_secs
+                })
+                .collect();
+            times.sort_by(f64::total_cmp);
+            let within: Vec<f64> = times
+                .iter()
+                .copied()
+                .filter(|&t| t <= maze.time_limit_secs)
+                .collect();
+            let mean = |v: &[f64]| {
+                if v.is_empty() {
+                    "–".to_owned()
+                } else {
+                    format!("{:.1}", v.iter().sum::<f64>() / v.len() as f64)
+                }
+            };
+            let median = times
+                .get(times.len() / 2)
+                .map_or("–".to_owned(), |t| format!("{t:.1}"));
+            println!(
+                "| {stem} | {name} | {}/{SEEDS} | {} | {}/{SEEDS} | {median} |",
+                within.len(),
+                mean(&within),
+                times.len()
+            );
+        }
+    }
+}

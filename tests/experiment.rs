@@ -114,23 +114,23 @@ fn niced_threads_change_nothing_but_their_priority() {
     .expect("tiny");
     e.config.concurrent_runs = 2;
     let caller = rf_homing::priority::current_thread_nice();
-    let mut seen: Option<(Vec<i64>, Vec<i64>)> = None;
-    experiment::run_with(&e, &RunControl::default(), options, |_| {
-        if seen.is_none() {
-            seen = Some((
-                nice_of_threads("rf-homing-eval"),
-                nice_of_threads("rf-homing-run"),
-            ));
+    // Looked at after each generation, when the pool's threads have surely started (their
+    // start handler sets the value). Other tests of this binary may run their own pools at
+    // normal priority meanwhile: count ours.
+    let (mut eval_niced, mut runs_niced) = (0, 0);
+    experiment::run_with(&e, &RunControl::default(), options, |event| {
+        if matches!(event, experiment::Event::Generation { .. }) {
+            let count = |prefix| nice_of_threads(prefix).iter().filter(|&&n| n == 7).count();
+            eval_niced = eval_niced.max(count("rf-homing-eval"));
+            runs_niced = runs_niced.max(count("rf-homing-run"));
         }
     })
     .expect("runs");
-    // Other tests of this binary may run their own (normal) pools meanwhile: count ours.
-    let (eval, runs) = seen.expect("events");
     assert!(
-        eval.iter().filter(|&&n| n == 7).count() >= 2,
-        "both evaluation threads niced: {eval:?}"
+        eval_niced >= 2,
+        "both evaluation threads niced: {eval_niced}"
     );
-    assert!(runs.contains(&7), "the run threads niced: {runs:?}");
+    assert!(runs_niced >= 1, "the run threads niced: {runs_niced}");
     assert_eq!(rf_homing::priority::current_thread_nice(), caller);
     // And the results are those of a run at normal priority.
     assert_eq!(fingerprint(2, 2), fingerprint_with(2, 2, options));

@@ -221,6 +221,25 @@ fn finished_run_select_a_controller_and_replay_it() {
     assert!(!h.state().replay.as_ref().expect("replay").playing);
     h.snapshot("replay_tab");
     save_screenshot(&mut h, "replay");
+
+    // A hand-written driver chosen from the menu replays at once in the same maze.
+    h.get_by_label("hand-written").click();
+    h.step();
+    h.step();
+    h.get_by_label("left-hand wall follower").click();
+    h.step();
+    h.step();
+    let replay = h.state().replay.as_ref().expect("a baseline replay");
+    assert_eq!(replay.driver.label(), "left-hand wall follower");
+    assert!(
+        replay.network.is_none(),
+        "a hand-written driver has no network"
+    );
+    assert!(
+        replay.cursor < 120,
+        "a fresh replay, not the paused one: {}",
+        replay.cursor
+    );
 }
 
 fn canvas_pos(h: &Harness<'static, WorkbenchApp>, p_m: [f64; 2]) -> Pos2 {

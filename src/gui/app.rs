@@ -17,7 +17,7 @@ use super::canvas::{
     CanvasView, RobotLayer, TrajectoryLayer, draw_robot, draw_trajectories, maze_canvas_ui, palette,
 };
 use super::editor::MazeEditor;
-use super::replay::{Driver, Replay};
+use super::replay::{BaselineKind, Driver, Replay};
 use super::view::{ControllerEntry, ExperimentView};
 use super::worker::{Worker, WorkerMsg};
 
@@ -64,6 +64,8 @@ pub struct Settings {
     pub live_refresh_hz: f32,
     /// Anti-aliased (feathered) edges.
     pub line_smoothing: LineSmoothing,
+    /// The hand-written controller "Replay baseline" uses.
+    pub baseline: BaselineKind,
 }
 
 /// Whether shapes get egui's anti-aliasing feather: a one-pixel soft edge on every line and
@@ -125,6 +127,7 @@ impl Default for Settings {
             editor_path: "mazes/my-maze.json".to_owned(),
             live_refresh_hz: DEFAULT_LIVE_REFRESH_HZ,
             line_smoothing: LineSmoothing::Auto,
+            baseline: BaselineKind::Avoider,
         }
     }
 }
@@ -381,7 +384,9 @@ impl WorkbenchApp {
                 self.selected = Some(entry.clone());
                 self.replay_with(Driver::Ann(Box::new(entry)))?;
             }
-            Command::ReplayBaseline => self.replay_with(Driver::Baseline)?,
+            Command::ReplayBaseline => {
+                self.replay_with(Driver::Baseline(self.settings.baseline))?
+            }
             Command::UseForEvolution(path) => {
                 self.settings.config.evolution.mazes = vec![path.clone()];
                 self.status = format!("Evolution will use {path}");
@@ -397,7 +402,7 @@ impl WorkbenchApp {
                                 .to_owned(),
                         );
                     }
-                    (_, true) => self.replay_with(Driver::Baseline)?,
+                    (_, true) => self.replay_with(Driver::Baseline(self.settings.baseline))?,
                 }
             }
             Command::UseForTests(path) => {
@@ -1063,7 +1068,20 @@ impl WorkbenchApp {
                 {
                     self.commands.push(Command::Select(s.run, s.id));
                 }
-                if ui.button("Replay baseline").clicked() {
+                let before_baseline = self.settings.baseline;
+                let baseline_label = ui.label("hand-written").id;
+                egui::ComboBox::from_id_salt("baseline-kind")
+                    .selected_text(self.settings.baseline.label())
+                    .show_ui(ui, |ui| {
+                        for kind in BaselineKind::ALL {
+                            ui.selectable_value(&mut self.settings.baseline, kind, kind.label());
+                        }
+                    })
+                    .response
+                    .labelled_by(baseline_label);
+                if ui.button("Replay baseline").clicked()
+                    || before_baseline != self.settings.baseline
+                {
                     self.commands.push(Command::ReplayBaseline);
                 }
                 if before != self.settings.replay_maze {

@@ -8,7 +8,7 @@
 use rf_homing::bundled;
 use rf_homing::maze::Maze;
 use rf_homing::robot::RobotModel;
-use rf_homing::sim::{BraitenbergAvoider, Controller, WallFollower, WallSide, run_episode};
+use rf_homing::sim::{BaselineKind, Controller, WallFollower, WallSide, run_episode};
 
 /// Builds a fresh controller for each episode.
 type MakeController = Box<dyn Fn() -> Box<dyn Controller>>;
@@ -47,30 +47,23 @@ fn main() {
     for (stem, maze) in bundled.chain(extra) {
         let mut long = maze.clone();
         long.time_limit_secs *= LONG_LIMIT_FACTOR;
-        let make: [(&str, MakeController); 4] = [
-            (
-                "Braitenberg baseline",
-                Box::new(move || Box::new(BraitenbergAvoider::new(limit))),
-            ),
-            (
-                "right-hand wall follower",
-                Box::new(move || Box::new(WallFollower::new(limit, WallSide::Right))),
-            ),
-            (
-                "left-hand wall follower",
-                Box::new(move || Box::new(WallFollower::new(limit, WallSide::Left))),
-            ),
-            (
-                "left-hand follower, wide search",
-                Box::new(move || {
-                    let turn = WIDE_SEARCH_TURN;
-                    Box::new(WallFollower {
-                        search_turn: turn,
-                        ..WallFollower::new(limit, WallSide::Left)
-                    })
-                }),
-            ),
-        ];
+        // The hand-written controllers the GUI replays, then a wide-searching left follower.
+        let mut make: Vec<(&str, MakeController)> = BaselineKind::ALL
+            .into_iter()
+            .map(|kind| {
+                let new: MakeController = Box::new(move || kind.controller(limit));
+                (kind.label(), new)
+            })
+            .collect();
+        make.push((
+            "left-hand follower, wide search",
+            Box::new(move || {
+                Box::new(WallFollower {
+                    search_turn: WIDE_SEARCH_TURN,
+                    ..WallFollower::new(limit, WallSide::Left)
+                })
+            }),
+        ));
         for (name, new) in &make {
             let mut times: Vec<f64> = (0..SEEDS)
                 .filter_map(|seed| {

@@ -84,32 +84,32 @@ pub fn robot_model(experiment: &Experiment) -> RobotModel {
 
 /// The homing task an experiment evolves on.
 pub fn homing_task(experiment: &Experiment) -> HomingTask {
+    let model = robot_model(experiment);
+    let progress = progress_shaping(experiment, model.geometry.body_radius_m);
     HomingTask {
         mazes: experiment
             .evolution_mazes
             .iter()
             .map(|m| m.maze.clone())
             .collect(),
-        model: robot_model(experiment),
+        model,
         trajectory_stride_steps: experiment.config.episode.trajectory_stride_steps,
         aggregate: experiment.config.evolution.aggregate,
-        progress: progress_shaping(experiment),
+        progress,
     }
 }
 
-/// The progress bonus' weight and each evolution maze's distance field, when it is on.
-fn progress_shaping(experiment: &Experiment) -> Option<ProgressShaping> {
+/// The progress bonus' weight and each evolution maze's distance field (for a robot of
+/// `radius_m`), when it is on.
+fn progress_shaping(experiment: &Experiment, radius_m: f64) -> Option<ProgressShaping> {
     let weight = experiment.config.evolution.progress_bonus;
-    (weight > 0.0).then(|| {
-        let radius = robot_model(experiment).geometry.body_radius_m;
-        ProgressShaping {
-            weight,
-            fields: experiment
-                .evolution_mazes
-                .iter()
-                .map(|m| Arc::new(DistanceField::new(&m.maze, radius)))
-                .collect(),
-        }
+    (weight > 0.0).then(|| ProgressShaping {
+        weight,
+        fields: experiment
+            .evolution_mazes
+            .iter()
+            .map(|m| Arc::new(DistanceField::new(&m.maze, radius_m)))
+            .collect(),
     })
 }
 
@@ -124,6 +124,15 @@ pub struct RunOptions {
     /// Nice value for the evaluation and run threads (`None`: inherit). The GUI sets
     /// [`crate::priority::GUI_EVOLUTION_NICE`] so that drawing and input are served first.
     pub thread_nice: Option<i32>,
+}
+
+impl RunOptions {
+    /// Gives the calling thread these options' priority (nothing when `thread_nice` is unset).
+    pub fn apply_to_current_thread(self) {
+        if let Some(n) = self.thread_nice {
+            crate::priority::set_current_thread_nice(n);
+        }
+    }
 }
 
 /// Runs the whole experiment: `control` pauses, steps or stops it between generations;
@@ -153,16 +162,11 @@ pub fn run_with(
     let cfg = &experiment.config;
     let task = Arc::new(homing_task(experiment));
     let episodes_per_evaluation = task.mazes.len() as u64;
-    let nice = options.thread_nice;
     let pool = Arc::new(
         rayon::ThreadPoolBuilder::new()
             .num_threads(cfg.threads)
             .thread_name(|i| format!("rf-homing-eval-{i}"))
-            .start_handler(move |_| {
-                if let Some(n) = nice {
-                    crate::priority::set_current_thread_nice(n);
-                }
-            })
+            .start_handler(move |_| options.apply_to_current_thread())
             .build()?,
     );
     let mut outcome = Outcome::default();
@@ -181,9 +185,7 @@ pub fn run_with(
                     std::thread::Builder::new()
                         .name(format!("rf-homing-run-{run}"))
                         .spawn_scoped(scope, move || {
-                            if let Some(n) = nice {
-                                crate::priority::set_current_thread_nice(n);
-                            }
+                            options.apply_to_current_thread();
                             run_one(experiment, task, pool, run, control, &tx)
                         })
                 })

@@ -12,12 +12,13 @@ use crate::cli::Cli;
 use crate::config::{AlgorithmName, Experiment, ExperimentConfig};
 use crate::maze::Maze;
 use crate::rerun_log::run_color;
+use crate::sim::BaselineKind;
 
 use super::canvas::{
     CanvasView, RobotLayer, TrajectoryLayer, draw_robot, draw_trajectories, maze_canvas_ui, palette,
 };
 use super::editor::MazeEditor;
-use super::replay::{BaselineKind, Driver, Replay};
+use super::replay::{Driver, Replay};
 use super::view::{ControllerEntry, ExperimentView};
 use super::worker::{Worker, WorkerMsg};
 

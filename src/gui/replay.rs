@@ -7,9 +7,7 @@ use egui::{Color32, Pos2, Stroke, pos2, vec2};
 use crate::ann::{AnnController, MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, Network};
 use crate::maze::Maze;
 use crate::robot::RobotModel;
-use crate::sim::{
-    BraitenbergAvoider, Controller, Episode, Pose2, StepRecord, WallFollower, WallSide,
-};
+use crate::sim::{BaselineKind, Controller, Episode, Pose2, StepRecord};
 
 use super::view::ControllerEntry;
 
@@ -20,47 +18,6 @@ pub enum Driver {
     Ann(Box<ControllerEntry>),
     /// A hand-written controller.
     Baseline(BaselineKind),
-}
-
-/// The hand-written controllers a replay can use.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum BaselineKind {
-    /// The Braitenberg obstacle avoider.
-    #[default]
-    Avoider,
-    /// The wall follower keeping the wall on its left.
-    LeftWallFollower,
-    /// The wall follower keeping the wall on its right.
-    RightWallFollower,
-}
-
-impl BaselineKind {
-    /// Every kind, in menu order.
-    pub const ALL: [Self; 3] = [
-        Self::Avoider,
-        Self::LeftWallFollower,
-        Self::RightWallFollower,
-    ];
-
-    /// A short label.
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Avoider => "baseline avoider",
-            Self::LeftWallFollower => "left-hand wall follower",
-            Self::RightWallFollower => "right-hand wall follower",
-        }
-    }
-
-    /// The controller, for a motor limit.
-    pub fn controller(self, limit_rad_per_s: f64) -> Box<dyn Controller> {
-        match self {
-            Self::Avoider => Box::new(BraitenbergAvoider::new(limit_rad_per_s)),
-            Self::LeftWallFollower => Box::new(WallFollower::new(limit_rad_per_s, WallSide::Left)),
-            Self::RightWallFollower => {
-                Box::new(WallFollower::new(limit_rad_per_s, WallSide::Right))
-            }
-        }
-    }
 }
 
 impl Driver {
@@ -118,15 +75,14 @@ impl Replay {
             Driver::Ann(c) => Network::from_genome(&c.genome.reals, &c.genome.bits).ok(),
             Driver::Baseline(_) => None,
         };
-        let mut controller: Box<dyn Controller> = match &network {
-            Some(n) => Box::new(AnnController {
+        let mut controller: Box<dyn Controller> = match (&network, &driver) {
+            (Some(n), _) => Box::new(AnnController {
                 network: n.clone(),
                 limit_rad_per_s: limit,
             }),
-            None => match &driver {
-                Driver::Baseline(kind) => kind.controller(limit),
-                Driver::Ann(_) => Box::new(BraitenbergAvoider::new(limit)),
-            },
+            (None, Driver::Baseline(kind)) => kind.controller(limit),
+            // A genome of the wrong shape: the avoider drives instead, as before.
+            (None, Driver::Ann(_)) => BaselineKind::Avoider.controller(limit),
         };
         let mut episode = Episode::new(&maze, model, seed);
         let mut records = Vec::with_capacity(episode.total_steps());

@@ -97,10 +97,10 @@ fn work(
         .evolution_mazes
         .first()
         .map_or_else(String::new, |m| m.stem.clone());
-    crate::priority::set_current_thread_nice(crate::priority::GUI_EVOLUTION_NICE);
     let options = experiment::RunOptions {
         thread_nice: Some(crate::priority::GUI_EVOLUTION_NICE),
     };
+    options.apply_to_current_thread();
     let result = experiment::run_with(experiment, control, options, |event| {
         if let Some(l) = &logger {
             let _ = l.log_event(event, &stem);

@@ -133,3 +133,44 @@ impl Controller for WallFollower {
         }
     }
 }
+
+/// The hand-written controllers, by name: for replays and yardsticks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum BaselineKind {
+    /// The Braitenberg obstacle avoider.
+    #[default]
+    Avoider,
+    /// The wall follower keeping the wall on its left.
+    LeftWallFollower,
+    /// The wall follower keeping the wall on its right.
+    RightWallFollower,
+}
+
+impl BaselineKind {
+    /// Every kind, in menu order.
+    pub const ALL: [Self; 3] = [
+        Self::Avoider,
+        Self::LeftWallFollower,
+        Self::RightWallFollower,
+    ];
+
+    /// A short label (the GUI's menu and replay caption).
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Avoider => "baseline avoider",
+            Self::LeftWallFollower => "left-hand wall follower",
+            Self::RightWallFollower => "right-hand wall follower",
+        }
+    }
+
+    /// The controller, for a motor limit.
+    pub fn controller(self, limit_rad_per_s: f64) -> Box<dyn Controller> {
+        match self {
+            Self::Avoider => Box::new(BraitenbergAvoider::new(limit_rad_per_s)),
+            Self::LeftWallFollower => Box::new(WallFollower::new(limit_rad_per_s, WallSide::Left)),
+            Self::RightWallFollower => {
+                Box::new(WallFollower::new(limit_rad_per_s, WallSide::Right))
+            }
+        }
+    }
+}

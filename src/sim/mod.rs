@@ -6,7 +6,7 @@ pub mod geodesic;
 pub mod sensors;
 pub mod world;
 
-pub use baseline::{BraitenbergAvoider, WallFollower, WallSide};
+pub use baseline::{BaselineKind, BraitenbergAvoider, WallFollower, WallSide};
 pub use episode::{Episode, EpisodeOutcome, StepRecord, run_episode};
 pub use sensors::Observation;
 pub use world::{Pose2, World};

@@ -9,11 +9,11 @@ use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
-use rf_homing::config::Experiment;
-use rf_homing::evo::{AlgorithmConfig, Engine};
-use rf_homing::maze::Maze;
-use rf_homing::robot::RobotModel;
-use rf_homing::sim::{BraitenbergAvoider, Episode, run_episode};
+use rf_homing::experiment::config::Experiment;
+use rf_homing::model::evo::{AlgorithmConfig, Engine};
+use rf_homing::model::maze::Maze;
+use rf_homing::model::robot::RobotModel;
+use rf_homing::model::sim::{BraitenbergAvoider, Episode, run_episode};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -69,9 +69,9 @@ fn main() {
         60.0 / ep
     );
 
-    let experiment =
-        Experiment::load(None, &rf_homing::config::Overrides::default()).expect("paper config");
-    let task = Arc::new(rf_homing::experiment::homing_task(&experiment));
+    let experiment = Experiment::load(None, &rf_homing::experiment::config::Overrides::default())
+        .expect("paper config");
+    let task = Arc::new(rf_homing::experiment::task::homing_task(&experiment));
     let generation = |threads: usize| {
         let t = Instant::now();
         let algorithm = AlgorithmConfig::Pde(experiment.config.pde.clone());

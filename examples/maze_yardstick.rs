@@ -5,10 +5,10 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // an example reports failure by panicking
 
-use rf_homing::bundled;
-use rf_homing::maze::Maze;
-use rf_homing::robot::RobotModel;
-use rf_homing::sim::{BaselineKind, Controller, WallFollower, WallSide, run_episode};
+use rf_homing::experiment::bundled;
+use rf_homing::model::maze::Maze;
+use rf_homing::model::robot::RobotModel;
+use rf_homing::model::sim::{BaselineKind, Controller, WallFollower, WallSide, run_episode};
 
 /// Builds a fresh controller for each episode.
 type MakeController = Box<dyn Fn() -> Box<dyn Controller>>;

@@ -9,11 +9,11 @@ use std::sync::Arc;
 
 use anyhow::Context;
 use clap::Parser;
-use rf_homing::config::AlgorithmName;
-use rf_homing::evo::nsga2::Nsga2Params;
-use rf_homing::evo::pde::PdeParams;
-use rf_homing::evo::zdt::{Zdt, ZdtKind};
-use rf_homing::evo::{AlgorithmConfig, Engine};
+use rf_homing::experiment::config::AlgorithmName;
+use rf_homing::model::evo::nsga2::Nsga2Params;
+use rf_homing::model::evo::pde::PdeParams;
+use rf_homing::model::evo::zdt::{Zdt, ZdtKind};
+use rf_homing::model::evo::{AlgorithmConfig, Engine};
 
 /// PDE / NSGA-II on ZDT1, ZDT2 or ZDT3 (30 variables).
 #[derive(Parser, Debug)]
@@ -75,9 +75,9 @@ fn main() -> anyhow::Result<()> {
         }),
     };
     let mut engine = Engine::new(problem, algorithm, args.seed, 0)?;
-    let mut last = engine.step();
+    let mut last = engine.step()?;
     loop {
-        let next = engine.step();
+        let next = engine.step()?;
         if next.evaluations > args.evaluations {
             break;
         }

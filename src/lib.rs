@@ -1,25 +1,17 @@
 //! rf-homing: evolve neural controllers that home a Khepera-like robot in on an RF emitter, with Pareto multi-objective optimisation.
 //!
-//! The simulation ([`sim`]), the controller ([`ann`]) and the evolution ([`evo`]) are plain
-//! libraries with no UI; the experiment runner ([`experiment`]) turns them into one stream of
-//! events that the GUI, the Rerun logger and the results writer consume.
+//! The crate is layered; each folder imports only the ones above it in this list:
+//! - [`model`]: the model cores with no I/O and no UI — mazes, the robot, the simulation, the
+//!   controller network and the evolution;
+//! - [`experiment`]: the experiment layer — configuration, the homing task and its result
+//!   vocabulary, the robustness protocol, and the runner that turns runs into one stream of events;
+//! - [`output`]: what the stream becomes — results on disk, the report and its figures, the
+//!   Rerun recording;
+//! - [`session`]: one experiment with its sinks open, shared by both front-ends;
+//! - [`frontend`]: the command line and headless mode, and the GUI.
 
-pub mod ann;
-pub mod bundled;
-pub mod cli;
-pub mod config;
-pub mod evo;
 pub mod experiment;
-pub mod figures;
-pub mod gui;
-pub mod headless;
-pub mod maze;
-pub mod priority;
-pub mod report;
-pub mod rerun_log;
-pub mod results;
-pub mod rng;
-pub mod robot;
-pub mod robustness;
-pub mod sim;
-pub mod task;
+pub mod frontend;
+pub mod model;
+pub mod output;
+pub mod session;

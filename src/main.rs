@@ -3,20 +3,27 @@
 use std::process::ExitCode;
 
 use clap::Parser;
-use rf_homing::cli::{Cli, Command};
+use rf_homing::frontend::cli::{Cli, Command};
+use rf_homing::frontend::{gui, headless};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match &cli.command {
         Some(Command::CheckMaze { files }) => check_mazes(files),
-        None if cli.headless => ExitCode::from(rf_homing::headless::run(&cli) as u8),
-        None => rf_homing::gui::run_native(cli),
+        None if cli.headless => ExitCode::from(headless::run(&cli) as u8),
+        None => match cli.launch() {
+            Ok(launch) => gui::run_native(launch),
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(headless::Exit::BadInput as u8)
+            }
+        },
     }
 }
 
 fn check_mazes(files: &[std::path::PathBuf]) -> ExitCode {
     let mut bad = 0;
-    for (path, result) in files.iter().zip(rf_homing::maze::check_files(files)) {
+    for (path, result) in files.iter().zip(rf_homing::model::maze::check_files(files)) {
         match result {
             Ok(maze) => println!(
                 "ok: {} ({}: {} obstacles)",

@@ -4,15 +4,15 @@
 
 use std::sync::Arc;
 
-use rf_homing::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_REAL_GENES, Network, sigmoid};
-use rf_homing::evo::nsga2::{Nsga2Params, tournament};
-use rf_homing::evo::pareto::{
+use rf_homing::model::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_REAL_GENES, Network, sigmoid};
+use rf_homing::model::evo::nsga2::{Nsga2Params, tournament};
+use rf_homing::model::evo::pareto::{
     crowding_distance, hypervolume_2d, merge_fronts, non_dominated, non_dominated_sort,
 };
-use rf_homing::evo::pde::{PdeParams, make_child, select_survivors};
-use rf_homing::evo::zdt::{Zdt, ZdtKind};
-use rf_homing::evo::{AlgorithmConfig, Engine, Genome, Sense, dominates};
-use rf_homing::rng::rng_from_seed;
+use rf_homing::model::evo::pde::{PdeParams, make_child, select_survivors};
+use rf_homing::model::evo::zdt::{Zdt, ZdtKind};
+use rf_homing::model::evo::{AlgorithmConfig, Engine, Genome, Sense, dominates};
+use rf_homing::model::rng::rng_from_seed;
 
 const MIN2: [Sense; 2] = [Sense::Minimize, Sense::Minimize];
 
@@ -266,9 +266,9 @@ fn crowding_distance_and_tournament_on_hand_made_cases() {
 
 fn zdt_hypervolume(kind: ZdtKind, algorithm: AlgorithmConfig, seed: u64, budget: u64) -> f64 {
     let mut engine = Engine::new(Arc::new(Zdt::new(kind)), algorithm, seed, 0).expect("engine");
-    let mut last = engine.step();
+    let mut last = engine.step().expect("a generation");
     loop {
-        let next = engine.step();
+        let next = engine.step().expect("a generation");
         if next.evaluations > budget {
             return last.hypervolume;
         }
@@ -300,9 +300,9 @@ fn pde_converges_on_zdt1_and_zdt2() {
         0,
     )
     .expect("engine");
-    let mut report = engine.step();
+    let mut report = engine.step().expect("a generation");
     while report.evaluations < 20_000 {
-        report = engine.step();
+        report = engine.step().expect("a generation");
     }
     for m in &report.front {
         let gap = m.objectives[1] - (1.0 - m.objectives[0].sqrt());
@@ -339,7 +339,7 @@ fn seeded_runs_repeat_exactly_and_threads_do_not_matter() {
         )
         .expect("engine");
         (0..15)
-            .map(|_| engine.step())
+            .map(|_| engine.step().expect("a generation"))
             .map(|r| {
                 (
                     r.evaluations,

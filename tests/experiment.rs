@@ -4,9 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use rf_homing::config::{Experiment, ExperimentConfig, Overrides};
-use rf_homing::evo::RunControl;
-use rf_homing::experiment;
+use rf_homing::experiment::config::{Experiment, ExperimentConfig, Overrides};
+use rf_homing::experiment::runner;
+use rf_homing::model::evo::RunControl;
 
 fn repo(p: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
@@ -20,13 +20,13 @@ type Fingerprint = Vec<(
 )>;
 
 fn fingerprint(threads: usize, concurrent_runs: usize) -> Fingerprint {
-    fingerprint_with(threads, concurrent_runs, experiment::RunOptions::default())
+    fingerprint_with(threads, concurrent_runs, runner::RunOptions::default())
 }
 
 fn fingerprint_with(
     threads: usize,
     concurrent_runs: usize,
-    options: experiment::RunOptions,
+    options: runner::RunOptions,
 ) -> Fingerprint {
     let mut e = Experiment::load(
         Some(&repo("tests/data/tiny.toml")),
@@ -37,7 +37,7 @@ fn fingerprint_with(
     )
     .expect("tiny");
     e.config.concurrent_runs = concurrent_runs;
-    let out = experiment::run_with(&e, &RunControl::default(), options, |_| {}).expect("runs");
+    let out = runner::run_with(&e, &RunControl::default(), options, |_| {}).expect("runs");
     let trials: Vec<(String, bool, Option<f64>)> = out
         .robustness
         .as_ref()
@@ -54,7 +54,7 @@ fn fingerprint_with(
                 r.evaluations,
                 r.front
                     .iter()
-                    .map(|m| (m.id, m.objectives.clone()))
+                    .map(|c| (c.key.id, vec![c.score.f1, c.score.hidden_neurons as f64]))
                     .collect(),
                 trials.clone(),
             )
@@ -100,7 +100,7 @@ fn nice_of_threads(prefix: &str) -> Vec<i64> {
 #[cfg(target_os = "linux")]
 #[test]
 fn niced_threads_change_nothing_but_their_priority() {
-    let options = experiment::RunOptions {
+    let options = runner::RunOptions {
         thread_nice: Some(7),
     };
     // The evaluation and run threads take the nice value; the caller's thread keeps its own.
@@ -113,13 +113,13 @@ fn niced_threads_change_nothing_but_their_priority() {
     )
     .expect("tiny");
     e.config.concurrent_runs = 2;
-    let caller = rf_homing::priority::current_thread_nice();
+    let caller = rf_homing::experiment::priority::current_thread_nice();
     // Looked at after each generation, when the pool's threads have surely started (their
     // start handler sets the value). Other tests of this binary may run their own pools at
     // normal priority meanwhile: count ours.
     let (mut eval_niced, mut runs_niced) = (0, 0);
-    experiment::run_with(&e, &RunControl::default(), options, |event| {
-        if matches!(event, experiment::Event::Generation { .. }) {
+    runner::run_with(&e, &RunControl::default(), options, |event| {
+        if matches!(event, runner::Event::Generation(_)) {
             let count = |prefix| nice_of_threads(prefix).iter().filter(|&&n| n == 7).count();
             eval_niced = eval_niced.max(count("rf-homing-eval"));
             runs_niced = runs_niced.max(count("rf-homing-run"));
@@ -131,7 +131,10 @@ fn niced_threads_change_nothing_but_their_priority() {
         "both evaluation threads niced: {eval_niced}"
     );
     assert!(runs_niced >= 1, "the run threads niced: {runs_niced}");
-    assert_eq!(rf_homing::priority::current_thread_nice(), caller);
+    assert_eq!(
+        rf_homing::experiment::priority::current_thread_nice(),
+        caller
+    );
     // And the results are those of a run at normal priority.
     assert_eq!(fingerprint(2, 2), fingerprint_with(2, 2, options));
 }
@@ -141,12 +144,14 @@ fn pde_counts_every_evaluation_including_rejected_children() {
     let e =
         Experiment::load(Some(&repo("tests/data/tiny.toml")), &Overrides::default()).expect("tiny");
     let mut per_generation = Vec::new();
-    let out = experiment::run(&e, &RunControl::default(), |ev| {
-        if let experiment::Event::Generation { run: 0, report } = ev {
+    let out = runner::run(&e, &RunControl::default(), |ev| {
+        if let runner::Event::Generation(g) = ev
+            && g.run == 0
+        {
             per_generation.push((
-                report.evaluations_this_generation,
-                report.population.len(),
-                report.children_dominating_parent,
+                g.evaluations_this_generation,
+                g.population.len(),
+                g.children_dominating_parent,
             ));
         }
     })
@@ -207,14 +212,14 @@ fn bundled_experiments_are_valid() {
 
 #[test]
 fn the_progress_bonus_adds_the_share_of_the_way_covered_to_f1() {
-    use rf_homing::ann::{MAX_HIDDEN, NUM_REAL_GENES};
-    use rf_homing::evo::{Genome, Problem};
-    use rf_homing::sim::geodesic::DistanceField;
+    use rf_homing::model::ann::{MAX_HIDDEN, NUM_REAL_GENES};
+    use rf_homing::model::evo::{Genome, Problem};
+    use rf_homing::model::maze::geodesic::DistanceField;
     let load = |bonus: f64| {
         let mut e = Experiment::load(Some(&repo("tests/data/tiny.toml")), &Overrides::default())
             .expect("tiny");
         e.config.evolution.progress_bonus = bonus;
-        experiment::homing_task(&e)
+        rf_homing::experiment::task::homing_task(&e)
     };
     let (plain, shaped) = (load(0.0), load(250.0));
     assert!(plain.progress.is_none(), "0 is the paper's F1");
@@ -225,16 +230,23 @@ fn the_progress_bonus_adds_the_share_of_the_way_covered_to_f1() {
             .collect(),
         bits: vec![true; MAX_HIDDEN],
     };
-    let a = plain.evaluate(&genome, 42);
-    let b = shaped.evaluate(&genome, 42);
-    let episode = &a.artifact.episodes[0];
+    let a = plain.evaluate(&genome, 42).expect("the genome fits");
+    let b = shaped.evaluate(&genome, 42).expect("the genome fits");
+    let episode = a.artifact.episodes[0].clone();
     let field = DistanceField::new(&plain.mazes[0], plain.model.geometry.body_radius_m);
-    let progress = field.progress(&episode.trajectory);
+    let progress = field.progress(episode.trajectory.iter().map(|p| [p.x_m, p.y_m]));
     assert!(
         progress > 0.0,
         "the test controller gets somewhere: {progress}"
     );
-    assert_eq!(a.objectives[0], episode.fitness_f1);
-    assert!((b.objectives[0] - (a.objectives[0] + 250.0 * progress)).abs() < 1e-9);
-    assert_eq!(a.objectives[1], b.objectives[1], "neurons are not touched");
+    let (a, b) = (
+        plain.objectives.score(&a.objectives).expect("a score"),
+        shaped.objectives.score(&b.objectives).expect("a score"),
+    );
+    assert_eq!(a.f1, episode.fitness_f1);
+    assert!((b.f1 - (a.f1 + 250.0 * progress)).abs() < 1e-9);
+    assert_eq!(
+        a.hidden_neurons, b.hidden_neurons,
+        "neurons are not touched"
+    );
 }

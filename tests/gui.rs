@@ -8,28 +8,32 @@ use std::time::{Duration, Instant};
 use egui::{Pos2, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use rf_homing::cli::Cli;
-use rf_homing::evo::RunState;
-use rf_homing::gui::WorkbenchApp;
-use rf_homing::gui::app::Tab;
+use rf_homing::experiment::config::Overrides;
+use rf_homing::frontend::gui::WorkbenchApp;
+use rf_homing::frontend::gui::settings::Tab;
+use rf_homing::model::evo::RunState;
+use rf_homing::session::Launch;
 
 fn repo(p: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
 }
 
-fn tiny_cli(generations: usize) -> Cli {
-    Cli {
+fn tiny_launch(generations: usize) -> Launch {
+    Launch {
         config: Some(repo("tests/data/tiny.toml")),
-        generations: Some(generations),
-        ..Cli::default()
+        overrides: Overrides {
+            generations: Some(generations),
+            ..Overrides::default()
+        },
+        ..Launch::default()
     }
 }
 
-fn harness(cli: Cli) -> Harness<'static, WorkbenchApp> {
+fn harness(launch: Launch) -> Harness<'static, WorkbenchApp> {
     let mut h = Harness::builder()
         .with_size(Vec2::new(1280.0, 800.0))
         .wgpu()
-        .build_eframe(move |_cc| WorkbenchApp::new(cli, None));
+        .build_eframe(move |_cc| WorkbenchApp::new(launch, None));
     // Snapshots must not depend on where the checkout lives.
     h.state_mut().settings.config_path = "tests/data/tiny.toml".to_owned();
     h
@@ -59,7 +63,7 @@ fn save_screenshot(h: &mut Harness<'static, WorkbenchApp>, name: &str) {
         // The panels are transparent and the window's clear colour fills in behind them
         // (`WorkbenchApp::clear_color`); kittest clears to transparent, so lay the picture on
         // that colour the way the window does. The frame holds premultiplied alpha.
-        let bg = rf_homing::gui::app::panel_fill(true);
+        let bg = rf_homing::frontend::gui::app::panel_fill(true);
         for p in image.pixels_mut() {
             let a = f32::from(p.0[3]) / 255.0;
             for (c, b) in p.0.iter_mut().zip([bg.r(), bg.g(), bg.b()]) {
@@ -77,7 +81,7 @@ fn save_screenshot(h: &mut Harness<'static, WorkbenchApp>, name: &str) {
 
 #[test]
 fn trajectories_drop_only_invisible_segments() {
-    use rf_homing::gui::canvas::{MIN_SEGMENT_PX, decimate_px};
+    use rf_homing::frontend::gui::canvas::{MIN_SEGMENT_PX, decimate_px};
     let step = MIN_SEGMENT_PX / 4.0;
     let dense: Vec<Pos2> = (0..=40).map(|k| Pos2::new(k as f32 * step, 0.0)).collect();
     let kept = decimate_px(dense.iter().copied());
@@ -100,7 +104,9 @@ fn trajectories_drop_only_invisible_segments() {
 
 #[test]
 fn live_refresh_rate_is_bounded() {
-    use rf_homing::gui::app::{DEFAULT_LIVE_REFRESH_HZ, LIVE_REFRESH_HZ_RANGE, Settings};
+    use rf_homing::frontend::gui::settings::{
+        DEFAULT_LIVE_REFRESH_HZ, LIVE_REFRESH_HZ_RANGE, Settings,
+    };
     let mut s = Settings::default();
     assert_eq!(s.live_refresh_hz, DEFAULT_LIVE_REFRESH_HZ);
     s.live_refresh_hz = 1000.0;
@@ -119,7 +125,7 @@ fn live_refresh_rate_is_bounded() {
 
 #[test]
 fn live_evolution_start_pause_step_stop() {
-    let mut h = harness(tiny_cli(100_000));
+    let mut h = harness(tiny_launch(100_000));
     h.get_by_label("Start").click();
     run_until(&mut h, "generations", |app| app.view.generations_seen >= 3);
     assert!(
@@ -170,7 +176,7 @@ fn live_evolution_start_pause_step_stop() {
 
 #[test]
 fn finished_run_select_a_controller_and_replay_it() {
-    let mut h = harness(tiny_cli(3));
+    let mut h = harness(tiny_launch(3));
     h.get_by_label("Start").click();
     run_until(&mut h, "the end of the experiment", |app| {
         app.status.starts_with("Finished")
@@ -194,7 +200,7 @@ fn finished_run_select_a_controller_and_replay_it() {
     first.click();
     h.step();
     let selected = h.state().selected.clone().expect("selected");
-    assert_eq!(selected.run, 0);
+    assert_eq!(selected.key.run, 0);
     let replay = h.state().replay.as_ref().expect("a replay started");
     assert!(
         replay.playing && replay.records.len() == 188,
@@ -271,7 +277,7 @@ fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("dir");
     let file = dir.join("made.json");
-    let mut h = harness(Cli::default());
+    let mut h = harness(Launch::default());
     h.state_mut().settings.tab = Tab::Editor;
     h.state_mut().editor.path = file.display().to_string();
     h.step();
@@ -343,7 +349,7 @@ fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
         h.state().editor.error
     );
     let saved = h.state().editor.maze.clone();
-    let reloaded = rf_homing::maze::Maze::load(&file).expect("the saved maze validates");
+    let reloaded = rf_homing::model::maze::Maze::load(&file).expect("the saved maze validates");
     assert_eq!(reloaded, saved);
     h.get_by_label("New").click();
     h.step();
@@ -356,7 +362,8 @@ fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
     std::fs::write(&bad, "{ \"name\": \"x\", \"arena\": 5 }").expect("write");
     h.state_mut().editor.path = bad.display().to_string();
     h.get_by_label("Open").click();
-    h.step();
+    h.step(); // the click asks for the file; the app opens it after laying out the frame
+    h.step(); // and the next frame shows what came of it
     let err = h.state().editor.error.clone().expect("an error is shown");
     assert!(err.contains("broken.json"), "{err}");
     assert_eq!(h.state().editor.maze, saved, "the open maze is kept");
@@ -378,12 +385,13 @@ fn a_headless_results_folder_loads_as_a_reference_front_and_for_replay() {
         .status()
         .expect("headless run");
     assert!(status.success());
-    let mut h = harness(Cli::default());
+    let mut h = harness(Launch::default());
     h.state_mut().settings.load_path = dir.display().to_string();
     h.step();
     h.get_by_label("Load as reference front").click();
     h.step();
-    let (label, front) = h.state().reference.clone().expect("a reference front");
+    let reference = h.state().reference.clone().expect("a reference front");
+    let (label, front) = (reference.label, reference.front);
     assert!(
         label.contains("nsga2") && !front.is_empty(),
         "{label}: {front:?}"
@@ -396,6 +404,6 @@ fn a_headless_results_folder_loads_as_a_reference_front_and_for_replay() {
     );
     assert_eq!(
         h.state().settings.config.algorithm,
-        rf_homing::config::AlgorithmName::Nsga2
+        rf_homing::experiment::config::AlgorithmName::Nsga2
     );
 }

@@ -81,9 +81,10 @@ fn tiny_headless_experiment_writes_a_complete_recording_and_summary() {
             let file = dir
                 .join("results")
                 .join(e["controller"].as_str().expect("controller"));
-            let c = rf_homing::ann::SavedController::load(&file).expect("front controller reloads");
+            let c = rf_homing::output::controllers::load_controller(&file)
+                .expect("front controller reloads");
             assert_eq!(
-                c.network().expect("decodes").active_hidden() as u64,
+                c.network.active_hidden() as u64,
                 e["hidden"].as_u64().expect("hidden")
             );
         }
@@ -267,6 +268,59 @@ fn malformed_configs_are_refused_naming_the_file_and_the_key() {
             "progress_bonus = {bad}"
         );
     }
+    // Every size, count and time is bounded before anything starts.
+    for (edit, key) in [
+        (
+            good.replace("runs = 2", "runs = 1000000000000"),
+            "runs must be from 1 to 10000",
+        ),
+        (
+            good.replace(
+                "population = 8\n\n[nsga2]",
+                "population = 1000000000\n\n[nsga2]",
+            ),
+            "pde.population must be at most 10000",
+        ),
+        (
+            good.replace("threads = 2", "threads = 1000000000"),
+            "threads must be from 0 to 1024",
+        ),
+        (
+            good.replace("trials = 1", "trials = 1000000000"),
+            "robustness.trials must be from 1 to 1000",
+        ),
+        (
+            good.replace("time_limit_secs = 6.0", "time_limit_secs = 1e12"),
+            "episode.time_limit_secs must be from 1 to 3600",
+        ),
+        (
+            good.replace("time_limit_secs = 6.0", "time_limit_secs = 1e-300"),
+            "episode.time_limit_secs must be from 1 to 3600",
+        ),
+        (
+            good.replace(
+                "[episode]",
+                "[noise]\nsensors = true\nwheels = true\nwheel_slip_rel = 1e300\n\n[episode]",
+            ),
+            "noise.wheel_slip_rel must be from 0 to 1",
+        ),
+        (
+            good.replace(
+                "mazes = [\"arena\"]",
+                "mazes = [\"arena\"]\nprogress_bonus = 1.7e308",
+            ),
+            "evolution.progress_bonus must be from 0 to 10000",
+        ),
+    ] {
+        assert_ne!(edit, good, "the test edits the config for {key}");
+        let err = refused_config("bounds", &edit);
+        assert!(err.contains(key), "{key}: {err}");
+    }
+    let err = refused_config("cost", &good.replace("runs = 2", "runs = 1000000000000"));
+    assert!(
+        err.contains("would simulate about"),
+        "says what it would cost: {err}"
+    );
 }
 
 #[test]
@@ -305,4 +359,80 @@ fn check_maze_names_each_bad_file_and_exits_non_zero() {
         .output()
         .expect("runs");
     assert!(ok.status.success());
+}
+
+/// `summary.json` without the one field that differs between identical runs.
+fn without_wall_time(mut v: serde_json::Value) -> serde_json::Value {
+    if let Some(o) = v.as_object_mut() {
+        o.remove("wall_time_secs");
+    }
+    v
+}
+
+/// The tiny experiment's results are pinned: the same seed and configuration give exactly the
+/// stored `summary.json` (every front, score and trial, bit for bit, wall time aside). A change
+/// that is meant to alter results refreshes the file with `RF_HOMING_BLESS=1` and says why.
+#[test]
+fn the_tiny_experiment_reproduces_its_golden_summary_bit_for_bit() {
+    let dir = scratch("golden");
+    let out = bin()
+        .args(["--headless", "--quiet", "--threads", "1", "--config"])
+        .arg(repo("tests/data/tiny.toml"))
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let golden_path = repo("tests/data/golden/tiny-summary.json");
+    let mut fresh = summary(&dir);
+    // The run was asked for one thread; the golden file was made with the config's two.
+    fresh["config"]["threads"] = serde_json::json!(2);
+    if std::env::var_os("RF_HOMING_BLESS").is_some() {
+        std::fs::write(
+            &golden_path,
+            serde_json::to_string_pretty(&fresh).expect("json") + "\n",
+        )
+        .expect("bless");
+    }
+    let golden: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&golden_path).expect("golden file"))
+            .expect("golden JSON");
+    assert_eq!(
+        without_wall_time(fresh),
+        without_wall_time(golden),
+        "the tiny experiment's results changed"
+    );
+}
+
+#[test]
+fn out_of_bounds_flags_are_blamed_on_the_command_line() {
+    for (args, message) in [
+        (
+            ["--runs", "0"],
+            "the command line: --runs must be from 1 to 10000, got 0",
+        ),
+        (
+            ["--runs", "18446744073709551615"],
+            "--runs must be from 1 to 10000",
+        ),
+        (
+            ["--population", "2"],
+            "--population must be from 4 to 10000",
+        ),
+    ] {
+        let out = bin()
+            .args(["--headless", "--quiet", "--out"])
+            .arg(scratch("flags").join("out"))
+            .args(args)
+            .output()
+            .expect("runs");
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(message), "{args:?}: {err}");
+        assert!(!err.contains("paper.toml'"), "not blamed on a file: {err}");
+    }
 }

@@ -4,10 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use rf_homing::maze::{Emitter, Maze, StartPose};
-use rf_homing::rng::{derive_seed, rng_from_seed};
-use rf_homing::robot::{IrTable, NoiseConfig, RadioModel, RobotModel};
-use rf_homing::sim::{Controller, Episode, Observation, WheelSpeeds, World, run_episode};
+use rf_homing::model::maze::{Emitter, Maze, StartPose};
+use rf_homing::model::rng::{derive_seed, rng_from_seed};
+use rf_homing::model::robot::{IrTable, NoiseConfig, RadioModel, RobotModel};
+use rf_homing::model::sim::{Controller, Episode, Observation, WheelSpeeds, World, run_episode};
 
 fn bundled(stem: &str) -> Maze {
     Maze::load(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("mazes/{stem}.json")))
@@ -38,7 +38,7 @@ fn quiet_model() -> RobotModel {
 fn read_sensors(maze: &Maze, model: &RobotModel, seed: u64) -> Observation {
     let world = World::new(maze, &model.geometry, model.control_step_secs);
     let pose = world.robot_pose();
-    rf_homing::sim::sensors::sense(&world, maze, model, pose, &mut rng_from_seed(seed))
+    rf_homing::model::sim::sensors::sense(&world, maze, model, pose, &mut rng_from_seed(seed))
 }
 
 #[test]
@@ -120,7 +120,7 @@ fn radio_follows_inverse_square_inside_range_and_is_silent_outside() {
 
 /// Random wheel commands, changed every few steps.
 struct RandomDriver {
-    rng: rf_homing::rng::SimRng,
+    rng: rf_homing::model::rng::SimRng,
     current: WheelSpeeds,
     steps: u32,
 }
@@ -186,7 +186,7 @@ fn same_seed_same_trajectory_other_seed_differs_with_noise() {
         run_episode(
             &maze,
             &model,
-            &mut rf_homing::sim::BraitenbergAvoider::new(10.0),
+            &mut rf_homing::model::sim::BraitenbergAvoider::new(10.0),
             seed,
             4,
         )
@@ -205,7 +205,7 @@ fn same_seed_same_trajectory_other_seed_differs_with_noise() {
         run_episode(
             &maze,
             &quiet,
-            &mut rf_homing::sim::BraitenbergAvoider::new(10.0),
+            &mut rf_homing::model::sim::BraitenbergAvoider::new(10.0),
             seed,
             4,
         )
@@ -252,7 +252,7 @@ fn the_baseline_avoider_finds_the_emitter_in_the_arena() {
             run_episode(
                 &maze,
                 &model,
-                &mut rf_homing::sim::BraitenbergAvoider::new(10.0),
+                &mut rf_homing::model::sim::BraitenbergAvoider::new(10.0),
                 s,
                 8,
             )
@@ -318,7 +318,7 @@ fn malformed_mazes_are_refused_with_messages_naming_file_and_problem() {
     );
     assert!(
         refused(&good.replacen("\"width_m\": 1.0", "\"width_m\": -1.0", 1))
-            .contains("arena.width_m must be positive")
+            .contains("arena.width_m must be from 0.12 to 10 m, got -1")
     );
     assert!(
         refused(&good.replacen("\"size_m\": [0.3, 0.3]", "\"size_m\": [0.3, 0.0]", 1))
@@ -360,6 +360,47 @@ fn malformed_mazes_are_refused_with_messages_naming_file_and_problem() {
         refused(&good.replacen("\"heading_deg\": 315.0", "\"heading_deg\": 1e999", 1))
             .contains("out of range"),
         "a non-finite number is refused"
+    );
+    // Bounds on sizes and times, so that no accepted maze can exhaust time or memory.
+    assert!(
+        refused(&good.replacen("\"time_limit_secs\": 60.0", "\"time_limit_secs\": 1e300", 1))
+            .contains("time_limit_secs must be from 1 to 3600 s")
+    );
+    assert!(
+        refused(&good.replacen("\"width_m\": 1.0", "\"width_m\": 1e6", 1))
+            .contains("arena.width_m")
+    );
+    let many: Vec<String> = (0..201)
+        .map(|k| {
+            format!(
+                "{{ \"center_m\": [{:.3}, 0.5], \"size_m\": [0.001, 0.001] }}",
+                0.2 + k as f64 * 0.001
+            )
+        })
+        .collect();
+    let crowded = good.replacen(
+        "{ \"center_m\": [0.5, 0.5], \"size_m\": [0.3, 0.3], \"rotation_deg\": 0.0 }",
+        &many.join(", "),
+        1,
+    );
+    assert_ne!(crowded, good, "the test edits the obstacle list");
+    assert!(refused(&crowded).contains("201 obstacles: at most 200"));
+    // An obstacle is checked whole, not only its centre.
+    assert!(
+        refused(&good.replacen("\"size_m\": [0.3, 0.3]", "\"size_m\": [3.0, 0.3]", 1))
+            .contains("obstacles[0] reaches outside")
+    );
+    // An emitter walled in by obstacles is refused: no way leads into its range.
+    let walled = good.replacen(
+        "{ \"center_m\": [0.5, 0.5], \"size_m\": [0.3, 0.3], \"rotation_deg\": 0.0 }",
+        "{ \"center_m\": [0.5, 0.6], \"size_m\": [1.0, 0.04] }",
+        1,
+    );
+    assert_ne!(walled, good, "the test edits the obstacle list");
+    assert!(
+        refused(&walled).contains("cannot be reached"),
+        "{}",
+        refused(&walled)
     );
 }
 
@@ -420,8 +461,8 @@ fn free_motion_follows_the_differential_drive_kinematics() {
 
 #[test]
 fn geodesic_distance_is_straight_in_the_open_and_winds_round_walls() {
-    use rf_homing::maze::Obstacle;
-    use rf_homing::sim::geodesic::{DistanceField, GEODESIC_CELL_M};
+    use rf_homing::model::maze::Obstacle;
+    use rf_homing::model::maze::geodesic::{DistanceField, GEODESIC_CELL_M};
     let radius = RobotModel::default().geometry.body_radius_m;
     let open = empty_arena_with_robot(0.5, 0.5, 0.0);
     let field = DistanceField::new(&open, radius);
@@ -462,28 +503,22 @@ fn geodesic_distance_is_straight_in_the_open_and_winds_round_walls() {
 
 #[test]
 fn progress_measures_the_share_of_the_way_covered() {
-    use rf_homing::sim::Pose2;
-    use rf_homing::sim::geodesic::DistanceField;
+    use rf_homing::model::maze::geodesic::DistanceField;
     let maze = empty_arena_with_robot(0.9, 0.1, 0.0);
     let field = DistanceField::new(&maze, RobotModel::default().geometry.body_radius_m);
-    let pose = |x_m, y_m| Pose2 {
-        x_m,
-        y_m,
-        heading_rad: 0.0,
-    };
-    assert_eq!(field.progress(&[]), 0.0);
-    assert_eq!(field.progress(&[pose(0.9, 0.1), pose(0.9, 0.1)]), 0.0);
+    assert_eq!(field.progress(std::iter::empty()), 0.0);
+    assert_eq!(field.progress([[0.9, 0.1], [0.9, 0.1]]), 0.0);
     // Going away is no progress; halfway there (and back) is about a half.
-    assert_eq!(field.progress(&[pose(0.9, 0.1), pose(0.95, 0.05)]), 0.0);
-    let half = field.progress(&[pose(0.9, 0.1), pose(0.475, 0.525), pose(0.9, 0.1)]);
+    assert_eq!(field.progress([[0.9, 0.1], [0.95, 0.05]]), 0.0);
+    let half = field.progress([[0.9, 0.1], [0.475, 0.525], [0.9, 0.1]]);
     assert!((half - 0.5).abs() < 0.06, "{half}");
-    let all = field.progress(&[pose(0.9, 0.1), pose(0.06, 0.94)]);
+    let all = field.progress([[0.9, 0.1], [0.06, 0.94]]);
     assert!(all > 0.97, "{all}");
 }
 
 #[test]
 fn the_wall_followers_keep_to_their_wall_and_thread_winding_mazes() {
-    use rf_homing::sim::{WallFollower, WallSide};
+    use rf_homing::model::sim::{WallFollower, WallSide};
     let model = RobotModel::default();
     let limit = model.geometry.wheel_speed_limit_rad_per_s;
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));

@@ -1,0 +1,642 @@
+//! Experiment configuration: the TOML file of headless mode and the GUI (algorithm and parameters, mazes, trials, noise, time limit, runs, seed), validated with errors that name the file and the key.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use crate::experiment::task::Aggregate;
+use crate::model::evo::AlgorithmConfig;
+use crate::model::evo::nsga2::Nsga2Params;
+use crate::model::evo::pde::PdeParams;
+use crate::model::maze::{Maze, MazeError};
+use crate::model::robot::NoiseConfig;
+
+/// The bounds of every size, count and time an experiment accepts, checked before anything
+/// starts; the GUI's fields use the same ranges. With the maze bounds
+/// ([`crate::model::maze::bounds`]) they keep any accepted configuration within memory and
+/// within days, not centuries, of CPU (the message of a value beyond them says what it
+/// would cost).
+pub mod bounds {
+    use std::ops::RangeInclusive;
+
+    /// Independent runs.
+    pub const RUNS: RangeInclusive<usize> = 1..=10_000;
+    /// Generations per run after the initial population.
+    pub const GENERATIONS: RangeInclusive<usize> = 1..=100_000;
+    /// Population size (PDE needs at least 4; NSGA-II an even number of at least 4).
+    pub const POPULATION: RangeInclusive<usize> = 4..=10_000;
+    /// Robustness trials per controller and maze.
+    pub const TRIALS: RangeInclusive<usize> = 1..=1_000;
+    /// Evaluation threads (0: every core).
+    pub const THREADS: RangeInclusive<usize> = 0..=1_024;
+    /// Runs evolved side by side.
+    pub const CONCURRENT_RUNS: RangeInclusive<usize> = 1..=64;
+    /// Mazes per evaluation or in the robustness tests.
+    pub const MAZES: RangeInclusive<usize> = 1..=64;
+    /// PDE's children tried per slot.
+    pub const CHILD_ATTEMPTS: RangeInclusive<u32> = 1..=100;
+    /// Control steps per kept trajectory pose.
+    pub const TRAJECTORY_STRIDE_STEPS: RangeInclusive<usize> = 1..=100_000;
+    /// The time-limit override, simulated seconds (the mazes' own bound).
+    pub const TIME_LIMIT_SECS: RangeInclusive<f64> = crate::model::maze::bounds::TIME_LIMIT_SECS;
+    /// Relative wheel slip (Webots' default 0.1; 1 is a wheel that may stop or double).
+    pub const WHEEL_SLIP_REL: RangeInclusive<f64> = 0.0..=1.0;
+    /// The progress bonus' weight, in F1 points (F1 itself is at most about 1,560).
+    pub const PROGRESS_BONUS: RangeInclusive<f64> = 0.0..=10_000.0;
+}
+
+/// Which optimiser.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum AlgorithmName {
+    /// The paper's Pareto-frontier Differential Evolution.
+    #[default]
+    Pde,
+    /// NSGA-II.
+    Nsga2,
+}
+
+/// Where evolution happens.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvolutionSettings {
+    /// Mazes every individual is evaluated in (one episode each): bundled names or paths.
+    pub mazes: Vec<String>,
+    /// How several episodes' F1 combine.
+    #[serde(default)]
+    pub aggregate: Aggregate,
+    /// Weight of a progress bonus added to each episode's F1 (0, the default: the paper's F1).
+    /// The bonus is `progress_bonus × progress`, progress being the share of the shortest way
+    /// to the emitter (around walls and obstacles, [`crate::model::maze::geodesic`]) the robot covered,
+    /// in [0, 1]. Beyond the paper: it gives evolution a gradient in mazes where the emitter is
+    /// heard only at the end of a long way. The robustness tests never use it.
+    #[serde(default)]
+    pub progress_bonus: f64,
+}
+
+/// The robustness tests after evolution.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustnessSettings {
+    /// Mazes to test in: bundled names or paths.
+    pub mazes: Vec<String>,
+    /// Trials per controller and maze, each with fresh noise (the paper: 3).
+    pub trials: usize,
+    /// Run them at all.
+    #[serde(default = "yes")]
+    pub enabled: bool,
+}
+
+fn default_concurrent_runs() -> usize {
+    2
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// Episode settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EpisodeSettings {
+    /// Overrides every maze's time limit when set, seconds (the paper: 60).
+    #[serde(default)]
+    pub time_limit_secs: Option<f64>,
+    /// Control steps per kept trajectory pose.
+    #[serde(default = "default_stride")]
+    pub trajectory_stride_steps: usize,
+}
+
+fn default_stride() -> usize {
+    crate::model::sim::episode::DEFAULT_TRAJECTORY_STRIDE_STEPS
+}
+
+impl Default for EpisodeSettings {
+    fn default() -> Self {
+        Self {
+            time_limit_secs: None,
+            trajectory_stride_steps: default_stride(),
+        }
+    }
+}
+
+/// One experiment, as the TOML file holds it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentConfig {
+    /// Short name.
+    pub name: String,
+    /// What it is for.
+    #[serde(default)]
+    pub description: String,
+    /// The experiment's seed; each run's seed is derived from it.
+    pub seed: u64,
+    /// Independent runs (the paper: 10).
+    pub runs: usize,
+    /// Generations per run after the initial population (the paper: 100).
+    pub generations: usize,
+    /// The optimiser.
+    #[serde(default)]
+    pub algorithm: AlgorithmName,
+    /// Evaluation threads; 0 = every core. Results do not depend on it.
+    #[serde(default)]
+    pub threads: usize,
+    /// Runs evolved at the same time, sharing the threads (keeps every core busy while one
+    /// run waits at its generation's end). Results do not depend on it.
+    #[serde(default = "default_concurrent_runs")]
+    pub concurrent_runs: usize,
+    /// PDE's parameters.
+    #[serde(default)]
+    pub pde: PdeParams,
+    /// NSGA-II's parameters.
+    #[serde(default)]
+    pub nsga2: Nsga2Params,
+    /// Where evolution happens.
+    pub evolution: EvolutionSettings,
+    /// The robustness tests.
+    pub robustness: RobustnessSettings,
+    /// Noise.
+    #[serde(default)]
+    pub noise: NoiseConfig,
+    /// Episodes.
+    #[serde(default)]
+    pub episode: EpisodeSettings,
+}
+
+/// Where a configuration came from, as error messages name it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ConfigSource {
+    /// A TOML file.
+    File(PathBuf),
+    /// The bundled paper configuration (no file given).
+    Bundled,
+    /// The settings edited in the GUI.
+    Settings,
+    /// The command line's overrides.
+    CommandLine,
+}
+
+impl ConfigSource {
+    /// The folder relative paths in it are resolved against: the file's own folder.
+    pub fn base_dir(&self) -> Option<&Path> {
+        match self {
+            Self::File(p) => Some(p.parent().unwrap_or(Path::new(""))),
+            Self::Bundled | Self::Settings | Self::CommandLine => None,
+        }
+    }
+}
+
+impl std::fmt::Display for ConfigSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::File(p) => write!(f, "config file '{}'", p.display()),
+            Self::Bundled => write!(
+                f,
+                "the bundled paper configuration (assets/experiments/paper.toml)"
+            ),
+            Self::Settings => write!(f, "the experiment settings"),
+            Self::CommandLine => write!(f, "the command line"),
+        }
+    }
+}
+
+/// A configuration that could not be used; the message names the file and the key.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// Unreadable file.
+    #[error("{source_of}: cannot read it: {error}")]
+    Io {
+        /// The file.
+        source_of: ConfigSource,
+        /// Why.
+        error: std::io::Error,
+    },
+    /// Not valid TOML for an experiment (syntax, unknown keys, wrong types).
+    #[error("{source_of}: {message}")]
+    Parse {
+        /// The file.
+        source_of: ConfigSource,
+        /// What the parser said, with the key and position.
+        message: String,
+    },
+    /// A value out of range.
+    #[error("{source_of}: {}", problems.join("; "))]
+    Invalid {
+        /// The file.
+        source_of: ConfigSource,
+        /// Each problem, naming its key.
+        problems: Vec<String>,
+    },
+    /// A maze it names is bad.
+    #[error("{source_of}: {error}")]
+    Maze {
+        /// The config file.
+        source_of: ConfigSource,
+        /// The maze's own error (naming the maze file).
+        error: MazeError,
+    },
+}
+
+/// Command-line overrides of a configuration.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    /// `--runs`.
+    pub runs: Option<usize>,
+    /// `--generations`.
+    pub generations: Option<usize>,
+    /// `--population` (of the selected algorithm).
+    pub population: Option<usize>,
+    /// `--seed`.
+    pub seed: Option<u64>,
+    /// `--maze`: the evolution maze.
+    pub maze: Option<PathBuf>,
+    /// `--algorithm`.
+    pub algorithm: Option<AlgorithmName>,
+    /// `--threads`.
+    pub threads: Option<usize>,
+}
+
+impl Overrides {
+    /// Every out-of-range value given on the command line, naming its flag.
+    pub fn problems(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for (flag, v, range) in [
+            ("--runs", self.runs, bounds::RUNS),
+            ("--generations", self.generations, bounds::GENERATIONS),
+            ("--population", self.population, bounds::POPULATION),
+            ("--threads", self.threads, bounds::THREADS),
+        ] {
+            if let Some(v) = v {
+                check_count(&mut out, flag, v, range);
+            }
+        }
+        out
+    }
+}
+
+/// A maze in use, with where it came from.
+#[derive(Clone, Debug)]
+pub struct NamedMaze {
+    /// The file's stem (`arena`, `o-maze`, …) or the bundled name.
+    pub stem: String,
+    /// The maze (time limit already overridden if the config says so).
+    pub maze: Arc<Maze>,
+}
+
+/// A configuration with its mazes loaded and checked: ready to run.
+#[derive(Clone, Debug)]
+pub struct Experiment {
+    /// The configuration as used (overrides applied).
+    pub config: ExperimentConfig,
+    /// Where it came from.
+    pub source: ConfigSource,
+    /// Evolution mazes.
+    pub evolution_mazes: Vec<NamedMaze>,
+    /// Robustness mazes.
+    pub test_mazes: Vec<NamedMaze>,
+}
+
+impl ExperimentConfig {
+    /// Parses TOML; `source` names it in errors.
+    ///
+    /// # Errors
+    /// A [`ConfigError::Parse`] naming the file and the key.
+    pub fn from_toml_str(text: &str, source: &ConfigSource) -> Result<Self, ConfigError> {
+        toml::from_str(text).map_err(|e| ConfigError::Parse {
+            source_of: source.clone(),
+            message: e.to_string().trim_end().replace('\n', "\n  "),
+        })
+    }
+
+    /// Reads and parses a TOML file (its values are checked by [`Experiment::from_config`]).
+    ///
+    /// # Errors
+    /// A [`ConfigError`] naming the file.
+    pub fn load_file(path: &Path) -> Result<Self, ConfigError> {
+        let source = ConfigSource::File(path.to_owned());
+        let text = std::fs::read_to_string(path).map_err(|error| ConfigError::Io {
+            source_of: source.clone(),
+            error,
+        })?;
+        Self::from_toml_str(&text, &source)
+    }
+
+    /// The bundled paper configuration.
+    ///
+    /// # Panics
+    /// Never: the bundled file is checked by the tests.
+    pub fn paper() -> Self {
+        #[allow(clippy::expect_used)] // compiled-in asset, covered by tests
+        Self::from_toml_str(
+            crate::experiment::bundled::PAPER_TOML,
+            &ConfigSource::Bundled,
+        )
+        .expect("bundled paper.toml parses")
+    }
+
+    /// Applies command-line overrides.
+    pub fn apply(&mut self, o: &Overrides) {
+        if let Some(v) = o.runs {
+            self.runs = v;
+        }
+        if let Some(v) = o.generations {
+            self.generations = v;
+        }
+        if let Some(v) = o.seed {
+            self.seed = v;
+        }
+        if let Some(v) = o.algorithm {
+            self.algorithm = v;
+        }
+        if let Some(v) = o.threads {
+            self.threads = v;
+        }
+        if let Some(v) = o.population {
+            match self.algorithm {
+                AlgorithmName::Pde => self.pde.population = v,
+                AlgorithmName::Nsga2 => self.nsga2.population = v,
+            }
+        }
+        if let Some(m) = &o.maze {
+            // A path on the command line is relative to the working folder, not to the file.
+            let name = m.display().to_string();
+            let reference = match std::env::current_dir() {
+                Ok(cwd)
+                    if m.is_relative()
+                        && crate::experiment::bundled::maze_json(&name).is_none() =>
+                {
+                    cwd.join(m).display().to_string()
+                }
+                _ => name,
+            };
+            self.evolution.mazes = vec![reference];
+        }
+    }
+
+    /// The selected algorithm with its parameters.
+    pub fn algorithm_config(&self) -> AlgorithmConfig {
+        match self.algorithm {
+            AlgorithmName::Pde => AlgorithmConfig::Pde(self.pde.clone()),
+            AlgorithmName::Nsga2 => AlgorithmConfig::Nsga2(self.nsga2.clone()),
+        }
+    }
+
+    /// Every out-of-range value, naming its key.
+    pub fn problems(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for (key, v, range) in [
+            ("runs", self.runs, bounds::RUNS),
+            ("generations", self.generations, bounds::GENERATIONS),
+        ] {
+            if !range.contains(&v) {
+                let note = if v > *range.end() {
+                    self.cost_note()
+                } else {
+                    String::new()
+                };
+                out.push(format!(
+                    "{key} must be from {} to {}, got {v}{note}",
+                    range.start(),
+                    range.end()
+                ));
+            }
+        }
+        check_count(&mut out, "threads", self.threads, bounds::THREADS);
+        check_count(
+            &mut out,
+            "concurrent_runs",
+            self.concurrent_runs,
+            bounds::CONCURRENT_RUNS,
+        );
+        check_count(
+            &mut out,
+            "evolution.mazes (their number)",
+            self.evolution.mazes.len(),
+            bounds::MAZES,
+        );
+        if self.robustness.enabled {
+            check_count(
+                &mut out,
+                "robustness.mazes (their number)",
+                self.robustness.mazes.len(),
+                bounds::MAZES,
+            );
+            check_count(
+                &mut out,
+                "robustness.trials",
+                self.robustness.trials,
+                bounds::TRIALS,
+            );
+        }
+        check_real(
+            &mut out,
+            "evolution.progress_bonus",
+            self.evolution.progress_bonus,
+            bounds::PROGRESS_BONUS,
+        );
+        check_real(
+            &mut out,
+            "noise.wheel_slip_rel",
+            self.noise.wheel_slip_rel,
+            bounds::WHEEL_SLIP_REL,
+        );
+        if let Some(t) = self.episode.time_limit_secs {
+            check_real(
+                &mut out,
+                "episode.time_limit_secs",
+                t,
+                bounds::TIME_LIMIT_SECS,
+            );
+        }
+        check_count(
+            &mut out,
+            "episode.trajectory_stride_steps",
+            self.episode.trajectory_stride_steps,
+            bounds::TRAJECTORY_STRIDE_STEPS,
+        );
+        let (key, population) = match self.algorithm {
+            AlgorithmName::Pde => ("pde.population", self.pde.population),
+            AlgorithmName::Nsga2 => ("nsga2.population", self.nsga2.population),
+        };
+        if population > *bounds::POPULATION.end() {
+            out.push(format!(
+                "{key} must be at most {}, got {population}{}",
+                bounds::POPULATION.end(),
+                self.cost_note()
+            ));
+        } else {
+            out.extend(self.algorithm_config().problems());
+        }
+        if self.algorithm == AlgorithmName::Pde
+            && self.pde.max_child_attempts > *bounds::CHILD_ATTEMPTS.end()
+        {
+            out.push(format!(
+                "pde.max_child_attempts must be at most {}, got {}",
+                bounds::CHILD_ATTEMPTS.end(),
+                self.pde.max_child_attempts
+            ));
+        }
+        out
+    }
+
+    /// What the experiment would cost, as a note for messages about sizes beyond their bounds.
+    fn cost_note(&self) -> String {
+        let population = self.algorithm_config().population() as f64;
+        let attempts = match self.algorithm {
+            AlgorithmName::Pde => f64::from(self.pde.max_child_attempts.max(1)),
+            AlgorithmName::Nsga2 => 1.0,
+        };
+        let episodes = self.runs as f64
+            * population
+            * (1.0 + self.generations as f64 * attempts)
+            * self.evolution.mazes.len().max(1) as f64;
+        // 60 s episodes cost about 2 ms of one core on this project's machine (BENCHMARKS.md).
+        let core_years = episodes * 2e-3 / (365.25 * 24.0 * 3600.0);
+        format!(
+            " (it would simulate about {episodes:.1e} episodes, some {core_years:.1e} core-years)"
+        )
+    }
+}
+
+/// Checks a count against its bounds.
+fn check_count<T: PartialOrd + std::fmt::Display>(
+    out: &mut Vec<String>,
+    key: &str,
+    v: T,
+    range: std::ops::RangeInclusive<T>,
+) {
+    if !range.contains(&v) {
+        out.push(format!(
+            "{key} must be from {} to {}, got {v}",
+            range.start(),
+            range.end()
+        ));
+    }
+}
+
+/// Checks a real value against its bounds (NaN and infinities are out of every bound).
+fn check_real(out: &mut Vec<String>, key: &str, v: f64, range: std::ops::RangeInclusive<f64>) {
+    if !(v.is_finite() && range.contains(&v)) {
+        out.push(format!(
+            "{key} must be from {} to {}, got {v}",
+            range.start(),
+            range.end()
+        ));
+    }
+}
+
+/// Resolves a maze reference — a bundled name, or a path (relative ones against `base` when
+/// given, as the config files document) — and applies a time-limit override: the one maze
+/// lookup of the workbench.
+///
+/// # Errors
+/// The maze's own error, naming its file.
+pub fn resolve_maze(
+    reference: &str,
+    base: Option<&Path>,
+    time_limit: Option<f64>,
+) -> Result<NamedMaze, MazeError> {
+    let (stem, mut maze) = if let Some(json) = crate::experiment::bundled::maze_json(reference) {
+        (
+            reference.to_owned(),
+            Maze::from_json_str(json, Path::new(&format!("mazes/{reference}.json")))?,
+        )
+    } else {
+        let p = Path::new(reference);
+        let path = match base {
+            Some(b) if p.is_relative() => b.join(p),
+            _ => p.to_owned(),
+        };
+        let stem = path.file_stem().map_or_else(
+            || reference.to_owned(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        (stem, Maze::load(&path)?)
+    };
+    if let Some(t) = time_limit {
+        maze.time_limit_secs = t;
+    }
+    Ok(NamedMaze {
+        stem,
+        maze: Arc::new(maze),
+    })
+}
+
+impl Experiment {
+    /// Every maze it uses, evolution mazes first, each stem once.
+    pub fn all_mazes(&self) -> Vec<NamedMaze> {
+        let mut all = self.evolution_mazes.clone();
+        for m in &self.test_mazes {
+            if !all.iter().any(|e| e.stem == m.stem) {
+                all.push(m.clone());
+            }
+        }
+        all
+    }
+
+    /// Loads a config file (or the bundled paper config when `None`), applies overrides and
+    /// loads its mazes.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] naming the file and the problem.
+    pub fn load(path: Option<&Path>, overrides: &Overrides) -> Result<Self, ConfigError> {
+        let (mut config, source) = match path {
+            Some(p) => (
+                ExperimentConfig::load_file(p)?,
+                ConfigSource::File(p.to_owned()),
+            ),
+            None => (ExperimentConfig::paper(), ConfigSource::Bundled),
+        };
+        let problems = overrides.problems();
+        if !problems.is_empty() {
+            return Err(ConfigError::Invalid {
+                source_of: ConfigSource::CommandLine,
+                problems,
+            });
+        }
+        config.apply(overrides);
+        Self::from_config(config, source)
+    }
+
+    /// Checks a configuration and loads its mazes; `source` names it in errors and gives the
+    /// folder relative maze paths start from.
+    ///
+    /// # Errors
+    /// A [`ConfigError`].
+    pub fn from_config(
+        config: ExperimentConfig,
+        source: ConfigSource,
+    ) -> Result<Self, ConfigError> {
+        let problems = config.problems();
+        if !problems.is_empty() {
+            return Err(ConfigError::Invalid {
+                source_of: source,
+                problems,
+            });
+        }
+        let t = config.episode.time_limit_secs;
+        let load_all = |refs: &[String]| -> Result<Vec<NamedMaze>, ConfigError> {
+            refs.iter()
+                .map(|r| {
+                    resolve_maze(r, source.base_dir(), t).map_err(|error| ConfigError::Maze {
+                        source_of: source.clone(),
+                        error,
+                    })
+                })
+                .collect()
+        };
+        let evolution_mazes = load_all(&config.evolution.mazes)?;
+        let test_mazes = if config.robustness.enabled {
+            load_all(&config.robustness.mazes)?
+        } else {
+            Vec::new()
+        };
+        Ok(Self {
+            config,
+            source,
+            evolution_mazes,
+            test_mazes,
+        })
+    }
+}

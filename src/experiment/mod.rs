@@ -1,0 +1,9 @@
+//! The experiment layer: configuration, the homing task and the typed vocabulary of its results, the robustness protocol, and the runner that turns runs into one stream of events.
+
+pub mod bundled;
+pub mod config;
+pub mod priority;
+pub mod records;
+pub mod robustness;
+pub mod runner;
+pub mod task;

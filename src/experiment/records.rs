@@ -1,0 +1,499 @@
+//! The typed vocabulary of results that every consumer reads: objectives by name, a score, a front controller, a generation's record, a history row and a run's record.
+//!
+//! The evolution engine works on positional objective vectors; this module is the one place
+//! that converts them ([`Objectives::score`], [`Objectives::values`]). Everything above it
+//! (results, robustness, the Rerun logger, figures, the GUI) reads named fields.
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::ann::{GenomeShapeError, MAX_HIDDEN, Network};
+use crate::model::evo::{FrontMember, GenerationReport, Genome, IndividualSummary, Sense};
+use crate::model::sim::EpisodeOutcome;
+
+/// An objective of the homing task.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// F1, the homing fitness: maximised.
+    HomingFitness,
+    /// F2, the number of switched-on hidden neurons: minimised.
+    HiddenNeurons,
+}
+
+impl Objective {
+    /// Whether it is maximised or minimised.
+    pub fn sense(self) -> Sense {
+        match self {
+            Self::HomingFitness => Sense::Maximize,
+            Self::HiddenNeurons => Sense::Minimize,
+        }
+    }
+
+    /// Its name in reports.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::HomingFitness => "F1 (homing fitness)",
+            Self::HiddenNeurons => "F2 (hidden neurons)",
+        }
+    }
+
+    /// Its coordinate of the hypervolume's reference point: F1 = 0, and one neuron more than
+    /// the most a network can have.
+    pub fn reference(self) -> f64 {
+        match self {
+            Self::HomingFitness => 0.0,
+            Self::HiddenNeurons => (MAX_HIDDEN + 1) as f64,
+        }
+    }
+
+    /// Its value in a score.
+    pub fn value(self, score: &Score) -> f64 {
+        match self {
+            Self::HomingFitness => score.f1,
+            Self::HiddenNeurons => score.hidden_neurons as f64,
+        }
+    }
+}
+
+/// What one evaluation scored, by name.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Score {
+    /// F1, the homing fitness (maximised).
+    pub f1: f64,
+    /// F2, the switched-on hidden neurons (minimised).
+    pub hidden_neurons: usize,
+}
+
+/// An objective vector that is not a score of the homing task.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ScoreError {
+    /// Not one value per objective.
+    #[error("expected {expected} objective values, got {got}")]
+    Count {
+        /// Objectives switched on.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// F1 is not a finite number.
+    #[error("F1 is not a finite number: {0}")]
+    Fitness(f64),
+    /// F2 is not a whole number of neurons in range.
+    #[error("F2 must be a whole number of hidden neurons from 0 to {MAX_HIDDEN}, got {0}")]
+    Neurons(f64),
+}
+
+/// The objectives a run optimises, in the engine's order (the paper: F1, then F2).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Objectives(Vec<Objective>);
+
+impl Default for Objectives {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+impl Objectives {
+    /// The paper's two: F1 maximised, F2 minimised.
+    pub fn paper() -> Self {
+        Self(vec![Objective::HomingFitness, Objective::HiddenNeurons])
+    }
+
+    /// The objectives in order.
+    pub fn as_slice(&self) -> &[Objective] {
+        &self.0
+    }
+
+    /// Their senses, in order.
+    pub fn senses(&self) -> Vec<Sense> {
+        self.0.iter().map(|o| o.sense()).collect()
+    }
+
+    /// Their names, in order.
+    pub fn labels(&self) -> Vec<String> {
+        self.0.iter().map(|o| o.label().to_owned()).collect()
+    }
+
+    /// The hypervolume's reference point, in order.
+    pub fn reference_point(&self) -> Vec<f64> {
+        self.0.iter().map(|o| o.reference()).collect()
+    }
+
+    /// A score as the engine's objective vector.
+    pub fn values(&self, score: &Score) -> Vec<f64> {
+        self.0.iter().map(|o| o.value(score)).collect()
+    }
+
+    /// The engine's objective vector as a score.
+    ///
+    /// # Errors
+    /// A vector of the wrong length, a non-finite F1, or an F2 that is not a neuron count.
+    pub fn score(&self, values: &[f64]) -> Result<Score, ScoreError> {
+        if values.len() != self.0.len() {
+            return Err(ScoreError::Count {
+                expected: self.0.len(),
+                got: values.len(),
+            });
+        }
+        let mut f1 = None;
+        let mut hidden_neurons = None;
+        for (&o, &v) in self.0.iter().zip(values) {
+            match o {
+                Objective::HomingFitness => {
+                    if !v.is_finite() {
+                        return Err(ScoreError::Fitness(v));
+                    }
+                    f1 = Some(v);
+                }
+                Objective::HiddenNeurons => hidden_neurons = Some(neuron_count(v)?),
+            }
+        }
+        Ok(Score {
+            f1: f1.unwrap_or(0.0),
+            hidden_neurons: hidden_neurons.unwrap_or(0),
+        })
+    }
+}
+
+/// A hidden-neuron count from an objective value.
+fn neuron_count(v: f64) -> Result<usize, ScoreError> {
+    if v.is_finite() && v >= 0.0 && v <= MAX_HIDDEN as f64 && v.fract() == 0.0 {
+        Ok(v as usize)
+    } else {
+        Err(ScoreError::Neurons(v))
+    }
+}
+
+/// What the homing task keeps of an evaluation: each episode's outcome (trajectories for drawing).
+#[derive(Clone, Debug, Default)]
+pub struct HomingArtifact {
+    /// One per maze, in the task's order.
+    pub episodes: Vec<EpisodeOutcome>,
+}
+
+/// Which controller: its run and its id within the run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub struct ControllerKey {
+    /// The run, 0-based.
+    pub run: usize,
+    /// The individual's id within its run.
+    pub id: u64,
+}
+
+impl std::fmt::Display for ControllerKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "run {} id {}", self.run, self.id)
+    }
+}
+
+/// Where a controller was evolved: by which algorithm, in which mazes.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Origin {
+    /// The algorithm's short name (`pde`, `nsga2`).
+    pub algorithm: String,
+    /// The evolution mazes' stems, joined by `+`.
+    pub mazes: String,
+}
+
+/// A controller of a front: which it is, where it came from, its score and its network.
+/// Results, robustness, the Rerun logger, figures, the GUI and replay all use this record.
+#[derive(Clone, Debug)]
+pub struct FrontController {
+    /// Its run and id.
+    pub key: ControllerKey,
+    /// The generation whose front it was taken from.
+    pub generation: usize,
+    /// Its run's seed.
+    pub run_seed: u64,
+    /// Its objectives as evolved.
+    pub score: Score,
+    /// Its genes.
+    pub genome: Genome,
+    /// The network they decode to.
+    pub network: Network,
+    /// The algorithm and mazes it was evolved by and in.
+    pub origin: Origin,
+    /// The episodes of its evaluation, for drawing (empty when loaded from a file).
+    pub episodes: Arc<HomingArtifact>,
+}
+
+impl FrontController {
+    /// A record whose network is decoded from `genome`.
+    ///
+    /// # Errors
+    /// When the genome does not fit the network's layout.
+    pub fn new(
+        key: ControllerKey,
+        generation: usize,
+        run_seed: u64,
+        score: Score,
+        genome: Genome,
+        origin: Origin,
+    ) -> Result<Self, GenomeShapeError> {
+        let network = Network::from_genome(&genome.reals, &genome.bits)?;
+        Ok(Self {
+            key,
+            generation,
+            run_seed,
+            score,
+            genome,
+            network,
+            origin,
+            episodes: Arc::default(),
+        })
+    }
+
+    /// Its path in its first evolution maze, if known.
+    pub fn trajectory(&self) -> &[crate::model::sim::Pose2] {
+        self.episodes
+            .episodes
+            .first()
+            .map_or(&[], |e| e.trajectory.as_slice())
+    }
+}
+
+/// A generation report whose objectives could not be read as scores, or whose genomes do not
+/// decode.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    /// A bad objective vector.
+    #[error("individual {id}: {source}")]
+    Score {
+        /// The individual.
+        id: u64,
+        /// What is wrong.
+        source: ScoreError,
+    },
+    /// A genome that does not decode.
+    #[error("individual {id}: {source}")]
+    Genome {
+        /// The individual.
+        id: u64,
+        /// What is wrong.
+        source: GenomeShapeError,
+    },
+}
+
+/// A member of the population as a generation's record carries it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PopulationMember {
+    /// Its id within the run.
+    pub id: u64,
+    /// The generation it was born in.
+    pub born: usize,
+    /// Its score.
+    pub score: Score,
+}
+
+/// What one generation of one run produced, typed: the event the GUI, the Rerun logger and the
+/// results writer consume.
+#[derive(Clone, Debug)]
+pub struct GenerationRecord {
+    /// The run, 0-based.
+    pub run: usize,
+    /// 0 for the initial population, then 1, 2, …
+    pub generation: usize,
+    /// Evaluations so far in this run.
+    pub evaluations: u64,
+    /// Evaluations this generation cost.
+    pub evaluations_this_generation: u64,
+    /// PDE: children that dominated their main parent this generation (NSGA-II: 0).
+    pub children_dominating_parent: u64,
+    /// The whole population after this generation.
+    pub population: Vec<PopulationMember>,
+    /// Its non-dominated members, in increasing id order.
+    pub front: Vec<FrontController>,
+    /// The front's hypervolume on (F1, F2) against the reference point.
+    pub hypervolume: f64,
+}
+
+/// The run a generation belongs to, as [`GenerationRecord::from_report`] needs it.
+#[derive(Clone, Debug)]
+pub struct RunContext {
+    /// The run, 0-based.
+    pub run: usize,
+    /// Its seed.
+    pub seed: u64,
+    /// The algorithm and mazes.
+    pub origin: Origin,
+    /// The objectives, in the engine's order.
+    pub objectives: Objectives,
+}
+
+impl GenerationRecord {
+    /// Types an engine report.
+    ///
+    /// # Errors
+    /// A [`RecordError`] naming the individual.
+    pub fn from_report(
+        run: &RunContext,
+        report: &GenerationReport<HomingArtifact>,
+    ) -> Result<Self, RecordError> {
+        let score = |id: u64, values: &[f64]| {
+            run.objectives
+                .score(values)
+                .map_err(|source| RecordError::Score { id, source })
+        };
+        let population = report
+            .population
+            .iter()
+            .map(|i: &IndividualSummary| {
+                Ok(PopulationMember {
+                    id: i.id,
+                    born: i.born,
+                    score: score(i.id, &i.objectives)?,
+                })
+            })
+            .collect::<Result<_, RecordError>>()?;
+        let front = report
+            .front
+            .iter()
+            .map(|m: &FrontMember<HomingArtifact>| {
+                let mut c = FrontController::new(
+                    ControllerKey {
+                        run: run.run,
+                        id: m.id,
+                    },
+                    report.generation,
+                    run.seed,
+                    score(m.id, &m.objectives)?,
+                    m.genome.clone(),
+                    run.origin.clone(),
+                )
+                .map_err(|source| RecordError::Genome { id: m.id, source })?;
+                c.episodes = m.artifact.clone();
+                Ok(c)
+            })
+            .collect::<Result<_, RecordError>>()?;
+        Ok(Self {
+            run: run.run,
+            generation: report.generation,
+            evaluations: report.evaluations,
+            evaluations_this_generation: report.evaluations_this_generation,
+            children_dominating_parent: report.children_dominating_parent,
+            population,
+            front,
+            hypervolume: report.hypervolume,
+        })
+    }
+
+    /// The best F1 on the front (−∞ for an empty front).
+    pub fn best_f1(&self) -> f64 {
+        best_f1(&self.front)
+    }
+
+    /// This generation as a row of the history.
+    pub fn history_row(&self) -> HistoryRow {
+        let mut front: Vec<FrontPoint> = self
+            .front
+            .iter()
+            .map(|c| FrontPoint {
+                hidden_neurons: c.score.hidden_neurons,
+                f1: c.score.f1,
+            })
+            .collect();
+        front.sort_by(|a, b| {
+            a.hidden_neurons
+                .cmp(&b.hidden_neurons)
+                .then(a.f1.total_cmp(&b.f1))
+        });
+        HistoryRow {
+            run: self.run,
+            generation: self.generation,
+            evaluations: self.evaluations,
+            evaluations_this_generation: self.evaluations_this_generation,
+            children_dominating_parent: self.children_dominating_parent,
+            best_f1: self.best_f1(),
+            front_size: self.front.len(),
+            hypervolume: self.hypervolume,
+            front,
+        }
+    }
+}
+
+/// The best F1 of some controllers (−∞ for none).
+pub fn best_f1(front: &[FrontController]) -> f64 {
+    front
+        .iter()
+        .map(|c| c.score.f1)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// A point of a front in a history row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrontPoint {
+    /// F2.
+    pub hidden_neurons: usize,
+    /// F1.
+    pub f1: f64,
+}
+
+/// One run's generation as `history.csv` and the GUI's history plots have it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HistoryRow {
+    /// The run, 0-based.
+    pub run: usize,
+    /// The generation.
+    pub generation: usize,
+    /// Evaluations so far in the run.
+    pub evaluations: u64,
+    /// Evaluations this generation.
+    pub evaluations_this_generation: u64,
+    /// PDE children that dominated their main parent.
+    pub children_dominating_parent: u64,
+    /// The front's best F1.
+    pub best_f1: f64,
+    /// The front's size.
+    pub front_size: usize,
+    /// The front's hypervolume.
+    pub hypervolume: f64,
+    /// The front, by hidden neurons then F1.
+    pub front: Vec<FrontPoint>,
+}
+
+/// One run's end state.
+#[derive(Clone, Debug)]
+pub struct RunRecord {
+    /// The run, 0-based.
+    pub run: usize,
+    /// Its seed.
+    pub seed: u64,
+    /// Evaluations it cost (PDE's rejected children included).
+    pub evaluations: u64,
+    /// Generations completed after the initial population.
+    pub generations: usize,
+    /// Its final front.
+    pub front: Vec<FrontController>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scores_round_trip_and_bad_vectors_are_refused() {
+        let o = Objectives::paper();
+        let s = Score {
+            f1: 12.5,
+            hidden_neurons: 3,
+        };
+        assert_eq!(o.values(&s), vec![12.5, 3.0]);
+        assert_eq!(o.score(&o.values(&s)), Ok(s));
+        assert!(matches!(o.score(&[1.0]), Err(ScoreError::Count { .. })));
+        assert!(matches!(
+            o.score(&[f64::NAN, 1.0]),
+            Err(ScoreError::Fitness(_))
+        ));
+        for bad in [1.5, -1.0, 16.0, f64::INFINITY] {
+            assert!(
+                matches!(o.score(&[1.0, bad]), Err(ScoreError::Neurons(_))),
+                "{bad}"
+            );
+        }
+        assert_eq!(o.senses(), vec![Sense::Maximize, Sense::Minimize]);
+        assert_eq!(o.reference_point(), vec![0.0, 16.0]);
+    }
+}

@@ -1,0 +1,176 @@
+//! The homing task as an optimisation problem: a genome becomes an ANN controller, an episode in the maze scores it (F1, maximised) and its switched-on hidden neurons count (F2, minimised).
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::config::Experiment;
+use super::records::{HomingArtifact, Objectives, Score};
+use crate::model::ann::{AnnController, GenomeShapeError, MAX_HIDDEN, NUM_REAL_GENES, Network};
+use crate::model::evo::{Evaluation, EvaluationError, Genome, Problem, Sense};
+use crate::model::maze::Maze;
+use crate::model::maze::geodesic::DistanceField;
+use crate::model::robot::{NoiseConfig, RobotModel};
+use crate::model::sim::{EpisodeOutcome, run_episode};
+
+/// Real genes are clamped to ±this (our choice: wide enough for the sigmoids to saturate,
+/// and the range NSGA-II draws its initial weights from).
+pub const WEIGHT_LIMIT: f64 = 5.0;
+
+/// How an individual is scored when evaluated in several environments.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Aggregate {
+    /// The mean F1 over the episodes (the paper has one episode: the same thing).
+    #[default]
+    Mean,
+    /// The worst F1 over the episodes: rewards controllers that never fail.
+    Min,
+}
+
+/// The homing problem: one or more mazes (the paper: one, the arena), one episode in each.
+#[derive(Clone, Debug)]
+pub struct HomingTask {
+    /// Where the robot is evaluated.
+    pub mazes: Vec<Arc<Maze>>,
+    /// The robot.
+    pub model: RobotModel,
+    /// Trajectory down-sampling, control steps per kept pose.
+    pub trajectory_stride_steps: usize,
+    /// How several episodes' F1 combine.
+    pub aggregate: Aggregate,
+    /// The optional progress bonus (`None`: the paper's F1).
+    pub progress: Option<ProgressShaping>,
+    /// The objectives, in the engine's order.
+    pub objectives: Objectives,
+}
+
+/// The progress bonus: each episode scores F1 + `weight` × the share of the shortest way to
+/// the emitter it covered (see `evolution.progress_bonus` in the config).
+#[derive(Clone, Debug)]
+pub struct ProgressShaping {
+    /// Points for covering the whole way.
+    pub weight: f64,
+    /// One distance field per maze, in the task's order.
+    pub fields: Vec<Arc<DistanceField>>,
+}
+
+/// The robot model of an experiment's noise settings: the one place it is built.
+pub fn robot_model(noise: NoiseConfig) -> RobotModel {
+    RobotModel {
+        noise,
+        ..RobotModel::default()
+    }
+}
+
+/// The homing task an experiment evolves on.
+pub fn homing_task(experiment: &Experiment) -> HomingTask {
+    let model = robot_model(experiment.config.noise);
+    let weight = experiment.config.evolution.progress_bonus;
+    let progress = (weight > 0.0).then(|| ProgressShaping {
+        weight,
+        fields: experiment
+            .evolution_mazes
+            .iter()
+            .map(|m| Arc::new(DistanceField::new(&m.maze, model.geometry.body_radius_m)))
+            .collect(),
+    });
+    HomingTask {
+        mazes: experiment
+            .evolution_mazes
+            .iter()
+            .map(|m| m.maze.clone())
+            .collect(),
+        model,
+        trajectory_stride_steps: experiment.config.episode.trajectory_stride_steps,
+        aggregate: experiment.config.evolution.aggregate,
+        progress,
+        objectives: Objectives::paper(),
+    }
+}
+
+/// The controller a network drives with on a robot of this model.
+pub fn ann_controller(network: Network, model: &RobotModel) -> AnnController {
+    AnnController {
+        network,
+        limit_rad_per_s: model.geometry.wheel_speed_limit_rad_per_s,
+    }
+}
+
+impl HomingTask {
+    /// The controller a genome encodes.
+    ///
+    /// # Errors
+    /// When the genome does not fit the network's layout.
+    pub fn controller(&self, genome: &Genome) -> Result<AnnController, GenomeShapeError> {
+        let network = Network::from_genome(&genome.reals, &genome.bits)?;
+        Ok(ann_controller(network, &self.model))
+    }
+}
+
+impl Problem for HomingTask {
+    type Artifact = HomingArtifact;
+    fn num_reals(&self) -> usize {
+        NUM_REAL_GENES
+    }
+    fn num_bits(&self) -> usize {
+        MAX_HIDDEN
+    }
+    fn real_bounds(&self) -> (f64, f64) {
+        (-WEIGHT_LIMIT, WEIGHT_LIMIT)
+    }
+    fn senses(&self) -> Vec<Sense> {
+        self.objectives.senses()
+    }
+    fn objective_names(&self) -> Vec<String> {
+        self.objectives.labels()
+    }
+    fn reference_point(&self) -> Vec<f64> {
+        self.objectives.reference_point()
+    }
+    fn evaluate(
+        &self,
+        genome: &Genome,
+        seed: u64,
+    ) -> Result<Evaluation<HomingArtifact>, EvaluationError> {
+        let mut controller = self
+            .controller(genome)
+            .map_err(|e| EvaluationError(e.to_string()))?;
+        let hidden = controller.network.active_hidden();
+        let episodes: Vec<EpisodeOutcome> = self
+            .mazes
+            .iter()
+            .enumerate()
+            .map(|(k, maze)| {
+                let s = crate::model::rng::derive_seed(seed, &[k as u64]);
+                run_episode(
+                    maze,
+                    &self.model,
+                    &mut controller,
+                    s,
+                    self.trajectory_stride_steps,
+                )
+            })
+            .collect();
+        let scores = episodes.iter().enumerate().map(|(k, e)| {
+            let bonus = self.progress.as_ref().map_or(0.0, |p| {
+                p.fields.get(k).map_or(0.0, |f| {
+                    p.weight * f.progress(e.trajectory.iter().map(|q| [q.x_m, q.y_m]))
+                })
+            });
+            e.fitness_f1 + bonus
+        });
+        let f1 = match self.aggregate {
+            Aggregate::Mean => scores.sum::<f64>() / episodes.len().max(1) as f64,
+            Aggregate::Min => scores.fold(f64::INFINITY, f64::min),
+        };
+        let score = Score {
+            f1,
+            hidden_neurons: hidden,
+        };
+        Ok(Evaluation {
+            objectives: self.objectives.values(&score),
+            artifact: HomingArtifact { episodes },
+        })
+    }
+}

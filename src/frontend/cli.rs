@@ -1,0 +1,123 @@
+//! The command line (clap): GUI by default, `--headless` for CI and servers, `check-maze` for maze files.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+use crate::experiment::config::{AlgorithmName, Overrides};
+use crate::output::rerun_log::Destination;
+use crate::session::Launch;
+
+/// Evolve neural RF-homing controllers for a Khepera-like robot with Pareto optimisation.
+#[derive(Parser, Debug, Clone, Default)]
+#[command(name = "rf-homing", version, about)]
+pub struct Cli {
+    /// What to do besides running an experiment.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// Run the experiment with no window and no GPU.
+    #[arg(long)]
+    pub headless: bool,
+    /// Open the window and start evolving at once.
+    #[arg(long, conflicts_with = "headless")]
+    pub run: bool,
+    /// Experiment file (TOML); default: the bundled paper protocol (assets/experiments/paper.toml).
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
+    /// Override the number of runs.
+    #[arg(long)]
+    pub runs: Option<usize>,
+    /// Override the number of generations.
+    #[arg(long)]
+    pub generations: Option<usize>,
+    /// Override the population size.
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// Override the seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Override the evolution maze (a maze JSON file or a bundled name).
+    #[arg(long, value_name = "FILE")]
+    pub maze: Option<PathBuf>,
+    /// Override the algorithm.
+    #[arg(long, value_enum)]
+    pub algorithm: Option<AlgorithmName>,
+    /// Evaluation threads (0: every core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Results folder (default: results/<experiment name>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Save the Rerun recording to this file.
+    #[arg(long, value_name = "FILE.rrd")]
+    pub rerun_save: Option<PathBuf>,
+    /// Stream to a local Rerun viewer, starting one if none runs.
+    #[arg(long)]
+    pub rerun_spawn: bool,
+    /// Stream to a Rerun viewer at URL (default: the local one).
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "")]
+    pub rerun_connect: Option<String>,
+    /// No progress bar (for logs).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Subcommands.
+#[derive(Subcommand, Debug, Clone)]
+pub enum Command {
+    /// Validate maze files; exits non-zero naming each bad one.
+    CheckMaze {
+        /// Maze JSON files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+}
+
+impl Cli {
+    /// The overrides it carries.
+    pub fn overrides(&self) -> Overrides {
+        Overrides {
+            runs: self.runs,
+            generations: self.generations,
+            population: self.population,
+            seed: self.seed,
+            maze: self.maze.clone(),
+            algorithm: self.algorithm,
+            threads: self.threads,
+        }
+    }
+
+    /// Where Rerun data should go, if anywhere.
+    ///
+    /// # Errors
+    /// When more than one destination is given.
+    pub fn rerun_destination(&self) -> Result<Option<Destination>, String> {
+        let mut d = Vec::new();
+        if let Some(p) = &self.rerun_save {
+            d.push(Destination::Save(p.clone()));
+        }
+        if self.rerun_spawn {
+            d.push(Destination::Spawn);
+        }
+        if let Some(url) = &self.rerun_connect {
+            d.push(Destination::Connect((!url.is_empty()).then(|| url.clone())));
+        }
+        if d.len() > 1 {
+            return Err("choose one of --rerun-save, --rerun-spawn and --rerun-connect".to_owned());
+        }
+        Ok(d.pop())
+    }
+
+    /// What the front-ends are asked to do.
+    ///
+    /// # Errors
+    /// Conflicting arguments.
+    pub fn launch(&self) -> Result<Launch, String> {
+        Ok(Launch {
+            config: self.config.clone(),
+            overrides: self.overrides(),
+            rerun: self.rerun_destination()?,
+            start: self.run,
+        })
+    }
+}

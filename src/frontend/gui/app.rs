@@ -1,0 +1,568 @@
+//! The workbench app: persisted settings beside the runtime state (the worker, the experiment's view, the selection, the replay, the editor); each frame lays out the panels, which collect commands, and then runs them.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use egui::Color32;
+
+use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig, resolve_maze};
+use crate::experiment::records::FrontController;
+use crate::experiment::task::robot_model;
+use crate::model::evo::RunState;
+use crate::model::maze::Maze;
+use crate::output::controllers::load_controller;
+use crate::output::results::load_results;
+use crate::session::{Launch, Notice, Session, Sinks};
+
+use super::command::{Command, EditorCommand};
+use super::panels::editor::{EDITOR_MAZE, MazeEditor};
+use super::panels::evolution::{EvolutionPanel, ReferenceFront, evolution_ui};
+use super::panels::replay::replay_ui;
+use super::panels::settings::{RunStatus, settings_ui};
+use super::replay::{Driver, Replay};
+use super::settings::{Settings, Tab};
+use super::view::ExperimentView;
+use super::worker::{Worker, WorkerMsg};
+
+/// The settings' first evolution maze, resolved again only when its reference changes (never
+/// once per frame).
+#[derive(Default)]
+struct MazePreview {
+    key: Option<(String, Option<f64>)>,
+    maze: Option<Arc<Maze>>,
+}
+
+impl MazePreview {
+    /// Resolves the maze again if the settings now name another one (file work: called after
+    /// the frame's layout, never during it); returns whether it changed.
+    fn refresh(&mut self, config: &ExperimentConfig) -> bool {
+        let key = config
+            .evolution
+            .mazes
+            .first()
+            .map(|r| (r.clone(), config.episode.time_limit_secs));
+        if self.key == key {
+            return false;
+        }
+        self.maze = key
+            .as_ref()
+            .and_then(|(r, t)| resolve_maze(r, None, *t).ok())
+            .map(|m| m.maze);
+        self.key = key;
+        true
+    }
+
+    /// The maze as last resolved.
+    fn get(&self) -> Option<Arc<Maze>> {
+        self.maze.clone()
+    }
+}
+
+/// The app.
+pub struct WorkbenchApp {
+    /// Persisted settings.
+    pub settings: Settings,
+    /// The experiment's state as drawn.
+    pub view: ExperimentView,
+    /// The selected controller.
+    pub selected: Option<FrontController>,
+    /// A results folder's global front, drawn beside the live one.
+    pub reference: Option<ReferenceFront>,
+    /// The replay, if any.
+    pub replay: Option<Replay>,
+    /// The maze editor.
+    pub editor: MazeEditor,
+    /// The worker, while one exists.
+    pub worker: Option<Worker>,
+    /// The last message for the status bar.
+    pub status: String,
+    /// Errors to show.
+    pub error: Option<String>,
+    /// Frames drawn (for the FPS readout).
+    pub frames: u64,
+    /// Show the frame rate.
+    pub show_fps: bool,
+    launch: Launch,
+    commands: Vec<Command>,
+    /// Frames drawn per wall-clock second, over the last full second.
+    fps: f32,
+    /// When the current one-second frame count began, and `frames` then.
+    fps_window: (std::time::Instant, u64),
+    /// Whether wgpu runs on a CPU (lavapipe, llvmpipe…); `None` until known or where there is
+    /// no wgpu (tests).
+    software_renderer: Option<bool>,
+    /// `frames` when the current experiment started (for the frame rate while evolving).
+    frames_at_start: u64,
+    /// The running or loaded experiment's evolution maze.
+    evolution_maze: Option<Arc<Maze>>,
+    preview: MazePreview,
+}
+
+impl WorkbenchApp {
+    /// A new app for what the command line asked; `storage` brings back the last settings.
+    pub fn new(launch: Launch, storage: Option<&dyn eframe::Storage>) -> Self {
+        let mut settings: Settings = storage
+            .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
+            .unwrap_or_default();
+        let mut error = None;
+        // A config named on the command line wins over the remembered one.
+        if launch.config.is_some() || launch.overrides != Default::default() {
+            match launch.experiment() {
+                Ok(e) => {
+                    settings.config = e.config;
+                    if let Some(p) = &launch.config {
+                        settings.config_path = p.display().to_string();
+                    }
+                }
+                Err(e) => error = Some(e.to_string()),
+            }
+        }
+        let mut app = Self {
+            editor: MazeEditor::new(settings.editor_path.clone()),
+            settings,
+            view: ExperimentView::default(),
+            selected: None,
+            reference: None,
+            replay: None,
+            worker: None,
+            status: "Ready. Press Start to evolve.".to_owned(),
+            error,
+            frames: 0,
+            commands: Vec::new(),
+            fps: 0.0,
+            fps_window: (std::time::Instant::now(), 0),
+            frames_at_start: 0,
+            software_renderer: None,
+            show_fps: std::env::var_os("RF_HOMING_SHOW_FPS").is_some(),
+            evolution_maze: None,
+            preview: MazePreview::default(),
+            launch,
+        };
+        app.preview.refresh(&app.settings.config);
+        if app.launch.start {
+            app.commands.push(Command::Start);
+        }
+        app
+    }
+
+    /// Queues a command as if a panel had asked for it (tests drive the app this way too).
+    pub fn push(&mut self, c: Command) {
+        self.commands.push(c);
+    }
+
+    /// Whether evolution is running in the background.
+    pub fn is_running(&self) -> bool {
+        self.worker.as_ref().is_some_and(|w| !w.is_finished())
+    }
+
+    /// Runs what the panels asked for, after the frame was laid out; the next frame (asked
+    /// for at once) shows the outcome.
+    fn run_commands(&mut self, ctx: &egui::Context) {
+        let commands = std::mem::take(&mut self.commands);
+        if commands.is_empty() {
+            return;
+        }
+        for c in commands {
+            if let Err(e) = self.run_command(c, ctx) {
+                self.error = Some(e);
+            }
+        }
+        ctx.request_repaint();
+    }
+
+    fn start(&mut self, ctx: &egui::Context, paused: bool) -> Result<(), String> {
+        let experiment =
+            Experiment::from_config(self.settings.config.clone(), ConfigSource::Settings)
+                .map_err(|e| e.to_string())?;
+        if let Some(mut w) = self.worker.take() {
+            w.stop_and_join();
+        }
+        self.evolution_maze = experiment.evolution_mazes.first().map(|m| m.maze.clone());
+        self.view = ExperimentView {
+            source: format!("live: {}", experiment.config.name),
+            ..ExperimentView::default()
+        };
+        let sinks = Sinks {
+            out_dir: None,
+            rerun: self.launch.rerun.clone(),
+        };
+        let mut warnings = Vec::new();
+        let session = Session::open(experiment, &sinks, |n| {
+            if let Notice::Warning(w) = n {
+                warnings.push(w);
+            }
+        })
+        .map_err(|e| e.to_string())?;
+        let ctx = ctx.clone();
+        let interval = self.settings.live_refresh_interval();
+        let worker = Worker::start(session, paused, move || {
+            ctx.request_repaint_after(interval);
+        })
+        .map_err(|e| format!("cannot start the evolution thread: {e}"))?;
+        self.worker = Some(worker);
+        self.frames_at_start = self.frames;
+        self.status = "Evolving…".to_owned();
+        if !warnings.is_empty() {
+            self.error = Some(warnings.join("; "));
+        }
+        Ok(())
+    }
+
+    fn run_command(&mut self, c: Command, ctx: &egui::Context) -> Result<(), String> {
+        match c {
+            Command::Start => self.start(ctx, false)?,
+            Command::Pause => {
+                if let Some(w) = &self.worker {
+                    w.control().pause();
+                    self.status = "Paused between generations.".to_owned();
+                }
+            }
+            Command::Resume => {
+                if let Some(w) = &self.worker {
+                    w.control().run();
+                    self.status = "Evolving…".to_owned();
+                }
+            }
+            Command::Step => match &self.worker {
+                Some(w) if !w.is_finished() => w.control().step(),
+                _ => {
+                    self.start(ctx, true)?;
+                    if let Some(w) = &self.worker {
+                        w.control().step();
+                    }
+                }
+            },
+            Command::Stop => {
+                if let Some(w) = &self.worker {
+                    w.control().stop();
+                    self.status = "Stopping after the current generation…".to_owned();
+                }
+            }
+            Command::Reset => {
+                if let Some(mut w) = self.worker.take() {
+                    w.stop_and_join();
+                }
+                self.view = ExperimentView::default();
+                self.selected = None;
+                self.replay = None;
+                self.status = "Reset.".to_owned();
+            }
+            Command::LoadConfig => {
+                let p = PathBuf::from(&self.settings.config_path);
+                let cfg = ExperimentConfig::load_file(&p).map_err(|e| e.to_string())?;
+                // The same checks as headless mode: values, then the mazes it names.
+                Experiment::from_config(cfg.clone(), ConfigSource::File(p.clone()))
+                    .map_err(|e| e.to_string())?;
+                self.settings.config = cfg;
+                self.status = format!("Loaded {}", p.display());
+            }
+            Command::SaveConfig => {
+                let p = PathBuf::from(&self.settings.config_path);
+                let text =
+                    toml::to_string_pretty(&self.settings.config).map_err(|e| e.to_string())?;
+                crate::output::files::write_atomically(&p, text.as_bytes())
+                    .map_err(|e| e.to_string())?;
+                self.status = format!("Saved {}", p.display());
+            }
+            Command::Load => self.load()?,
+            Command::LoadReference => {
+                let p = PathBuf::from(&self.settings.load_path);
+                let loaded = load_results(&p).map_err(|e| e.to_string())?;
+                let front = ExperimentView::from_loaded(&loaded, &p).global_front();
+                self.reference = Some(ReferenceFront {
+                    label: format!(
+                        "{} ({})",
+                        loaded.summary.config.name, loaded.summary.algorithm
+                    ),
+                    front,
+                });
+                self.status = format!("Reference front from {}", p.display());
+                report_problems(&mut self.error, &loaded.problems);
+            }
+            Command::ClearReference => self.reference = None,
+            Command::DismissError => self.error = None,
+            Command::Select(key) => {
+                let entry = self
+                    .view
+                    .find(key)
+                    .cloned()
+                    .ok_or_else(|| format!("no controller {key}"))?;
+                self.selected = Some(entry.clone());
+                self.replay_with(Driver::Ann(Box::new(entry)))?;
+            }
+            Command::ReplayBaseline => {
+                self.replay_with(Driver::Baseline(self.settings.baseline))?;
+            }
+            Command::UseForEvolution(path) => {
+                self.settings.config.evolution.mazes = vec![path.clone()];
+                self.status = format!("Evolution will use {path}");
+            }
+            Command::UseForTests(path) => {
+                if !self.settings.config.robustness.mazes.contains(&path) {
+                    self.settings.config.robustness.mazes.push(path.clone());
+                }
+                self.status = format!("Robustness tests will include {path}");
+            }
+            Command::Editor(EditorCommand::Open) => self.editor.open(),
+            Command::Editor(EditorCommand::Save { force }) => {
+                self.editor.save(force);
+            }
+            Command::TryEditorMaze { baseline } => {
+                self.settings.replay_maze = EDITOR_MAZE.to_owned();
+                self.settings.tab = Tab::Replay;
+                match (&self.selected, baseline) {
+                    (Some(s), false) => self.replay_with(Driver::Ann(Box::new(s.clone())))?,
+                    (None, false) => {
+                        return Err(
+                            "no controller selected: pick one in the Evolution tab first"
+                                .to_owned(),
+                        );
+                    }
+                    (_, true) => self.replay_with(Driver::Baseline(self.settings.baseline))?,
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The replay maze: a bundled name, a path, or the editor's maze, with the experiment's
+    /// time-limit override.
+    fn replay_maze(&self) -> Result<(String, Arc<Maze>), String> {
+        let name = self.settings.replay_maze.clone();
+        let time_limit = self.settings.config.episode.time_limit_secs;
+        if name == EDITOR_MAZE {
+            let mut maze = self.editor.valid_maze()?;
+            if let Some(t) = time_limit {
+                maze.time_limit_secs = t;
+            }
+            return Ok((name, Arc::new(maze)));
+        }
+        resolve_maze(&name, None, time_limit)
+            .map(|m| (name, m.maze))
+            .map_err(|e| e.to_string())
+    }
+
+    fn replay_with(&mut self, driver: Driver) -> Result<(), String> {
+        let (name, maze) = self.replay_maze()?;
+        let model = robot_model(self.settings.config.noise);
+        self.replay = Some(Replay::new(
+            driver,
+            name,
+            maze,
+            &model,
+            self.settings.replay_seed,
+        ));
+        Ok(())
+    }
+
+    fn load(&mut self) -> Result<(), String> {
+        let p = PathBuf::from(&self.settings.load_path);
+        if p.is_dir() {
+            let loaded = load_results(&p).map_err(|e| e.to_string())?;
+            self.settings.config = loaded.summary.config.clone();
+            self.view = ExperimentView::from_loaded(&loaded, &p);
+            self.preview.refresh(&self.settings.config);
+            self.evolution_maze = self.preview.get();
+            let controllers: usize = loaded.fronts.iter().map(|(_, f)| f.len()).sum();
+            self.status = format!(
+                "Loaded {} runs ({controllers} controllers) from {}",
+                loaded.summary.runs.len(),
+                p.display()
+            );
+            report_problems(&mut self.error, &loaded.problems);
+        } else {
+            let c = load_controller(&p).map_err(|e| e.to_string())?;
+            self.view
+                .runs
+                .entry(c.key.run)
+                .or_default()
+                .loaded_front
+                .push(c.clone());
+            self.selected = Some(c.clone());
+            self.replay_with(Driver::Ann(Box::new(c)))?;
+            self.status = format!("Loaded controller {}", p.display());
+        }
+        Ok(())
+    }
+
+    fn drain_worker(&mut self) {
+        let Some(w) = &self.worker else { return };
+        for msg in w.drain() {
+            match msg {
+                WorkerMsg::Event(e) => self.view.apply(&e),
+                WorkerMsg::Warning(w) => self.error = Some(w),
+                WorkerMsg::Finished(Ok(o)) => {
+                    let frames = self.frames - self.frames_at_start;
+                    let secs = o.wall_time_secs.max(1e-9);
+                    eprintln!(
+                        "evolution {}: {} episodes in {:.1} s ({:.0} episodes/s), {frames} frames drawn meanwhile ({:.1} frames/s)",
+                        if o.interrupted { "stopped" } else { "finished" },
+                        o.episodes,
+                        o.wall_time_secs,
+                        o.episodes as f64 / secs,
+                        frames as f64 / secs,
+                    );
+                    self.status = format!(
+                        "{} after {} runs, {} episodes.",
+                        if o.interrupted { "Stopped" } else { "Finished" },
+                        o.runs.len(),
+                        o.episodes
+                    );
+                }
+                WorkerMsg::Finished(Err(e)) => self.error = Some(e),
+            }
+        }
+    }
+}
+
+/// Shows what could not be loaded from a results folder (every file named).
+fn report_problems(error: &mut Option<String>, problems: &[String]) {
+    if !problems.is_empty() {
+        *error = Some(format!(
+            "{} could not be loaded: {}",
+            if problems.len() == 1 {
+                "1 file".to_owned()
+            } else {
+                format!("{} files", problems.len())
+            },
+            problems.join("; ")
+        ));
+    }
+}
+
+/// The panels' background colour of egui's dark or light theme. The panels themselves are
+/// painted transparent and this is the frame's clear colour instead: a software rasteriser
+/// such as lavapipe pays for every pixel a shape covers, and a clear is nearly free.
+pub fn panel_fill(dark_mode: bool) -> Color32 {
+    if dark_mode {
+        egui::Visuals::dark().panel_fill
+    } else {
+        egui::Visuals::light().panel_fill
+    }
+}
+
+impl eframe::App for WorkbenchApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        if self.software_renderer.is_none() {
+            self.software_renderer = frame
+                .wgpu_render_state()
+                .map(|r| r.adapter.get_info().device_type == eframe::wgpu::DeviceType::Cpu);
+        }
+        let smooth = self
+            .settings
+            .line_smoothing
+            .enabled(self.software_renderer.unwrap_or(false));
+        if ctx.tessellation_options(|o| o.feathering) != smooth {
+            ctx.tessellation_options_mut(|o| o.feathering = smooth);
+        }
+        if self.frames == 0 {
+            // The panels paint nothing; `clear_color` gives their colour (see `panel_fill`).
+            ctx.all_styles_mut(|s| s.visuals.panel_fill = Color32::TRANSPARENT);
+        }
+        if ctx.current_pass_index() == 0 {
+            // A frame may take a second layout pass; count frames shown, not passes.
+            self.frames += 1;
+        }
+        let dt = ctx.input(|i| i.stable_dt).clamp(0.0, 0.25);
+        let window = self.fps_window.0.elapsed().as_secs_f32();
+        if window >= 1.0 {
+            self.fps = (self.frames - self.fps_window.1) as f32 / window;
+            self.fps_window = (std::time::Instant::now(), self.frames);
+        }
+        self.drain_worker();
+        if let Some(r) = &mut self.replay {
+            r.advance(f64::from(dt));
+            if r.playing {
+                ctx.request_repaint();
+            }
+        }
+        egui::Panel::top("tabs").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.strong("rf-homing");
+                ui.separator();
+                ui.selectable_value(&mut self.settings.tab, Tab::Evolution, "Evolution");
+                ui.selectable_value(&mut self.settings.tab, Tab::Replay, "Replay");
+                ui.selectable_value(&mut self.settings.tab, Tab::Editor, "Maze editor");
+                ui.separator();
+                ui.label(egui::RichText::new(&self.view.source).weak());
+            });
+        });
+        let running = self.is_running();
+        let run = RunStatus {
+            running,
+            paused: self
+                .worker
+                .as_ref()
+                .is_some_and(|w| matches!(w.control().state(), RunState::Paused { .. })),
+            reports_seen: self.view.generations_seen,
+            status: &self.status,
+            error: self.error.as_deref(),
+            has_reference: self.reference.is_some(),
+            software_renderer: self.software_renderer.unwrap_or(false),
+        };
+        let commands = &mut self.commands;
+        let settings = &mut self.settings;
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(300.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .show(ui, |ui| settings_ui(ui, settings, &run, commands));
+            });
+        let selected = self.selected.as_ref().map(|c| (c.key, c.score));
+        egui::CentralPanel::default().show(ui, |ui| match self.settings.tab {
+            Tab::Evolution => {
+                let maze = self.evolution_maze.clone().or_else(|| self.preview.get());
+                evolution_ui(
+                    ui,
+                    EvolutionPanel {
+                        view: &self.view,
+                        selected,
+                        reference: self.reference.as_ref(),
+                        maze: maze.as_deref(),
+                        canvas: &mut self.settings.evolution_canvas,
+                        show_fps: &mut self.show_fps,
+                        fps: self.fps,
+                    },
+                    &mut self.commands,
+                );
+            }
+            Tab::Replay => replay_ui(
+                ui,
+                &mut self.settings,
+                self.replay.as_mut(),
+                selected.map(|s| s.0),
+                &mut self.commands,
+            ),
+            Tab::Editor => {
+                let out = self.editor.ui(ui);
+                self.commands.extend(out);
+            }
+        });
+        self.run_commands(&ctx);
+        if self.preview.refresh(&self.settings.config) {
+            ctx.request_repaint();
+        }
+        if self.is_running() {
+            ctx.request_repaint_after(self.settings.live_refresh_interval());
+        }
+    }
+
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        panel_fill(visuals.dark_mode).to_normalized_gamma_f32()
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        self.settings.editor_path = self.editor.path.clone();
+        eframe::set_value(storage, eframe::APP_KEY, &self.settings);
+    }
+}
+
+impl Drop for WorkbenchApp {
+    fn drop(&mut self) {
+        if let Some(mut w) = self.worker.take() {
+            w.stop_and_join();
+        }
+    }
+}

@@ -1,0 +1,255 @@
+//! The maze canvas: walls, obstacles, the emitter and its range, the start pose, trajectories and the robot with its IR rays, with pan (drag) and zoom (scroll), shared by the viewer and the editor.
+
+use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2, pos2, vec2};
+
+use crate::model::maze::Maze;
+use crate::model::robot::{IrTable, KheperaGeometry, NUM_IR_SENSORS, khepera_ir_mounts};
+use crate::model::sim::{Observation, Pose2};
+
+/// Pan and zoom of one canvas, kept between frames.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CanvasView {
+    /// Zoom factor over "fit the arena".
+    pub zoom: f32,
+    /// Pan in screen pixels.
+    pub pan_px: [f32; 2],
+}
+
+impl Default for CanvasView {
+    fn default() -> Self {
+        Self {
+            zoom: 1.0,
+            pan_px: [0.0, 0.0],
+        }
+    }
+}
+
+/// The transform between the maze frame (metres, y up) and the screen (pixels, y down).
+#[derive(Clone, Copy, Debug)]
+pub struct ScreenFromMaze {
+    origin: Pos2,
+    px_per_m: f32,
+}
+
+impl ScreenFromMaze {
+    /// A maze point on screen.
+    pub fn apply(&self, p_m: [f64; 2]) -> Pos2 {
+        pos2(
+            self.origin.x + p_m[0] as f32 * self.px_per_m,
+            self.origin.y - p_m[1] as f32 * self.px_per_m,
+        )
+    }
+
+    /// A screen point in the maze frame.
+    pub fn invert(&self, p: Pos2) -> [f64; 2] {
+        [
+            f64::from((p.x - self.origin.x) / self.px_per_m),
+            f64::from((self.origin.y - p.y) / self.px_per_m),
+        ]
+    }
+
+    /// Metres to pixels.
+    pub fn scale(&self, m: f64) -> f32 {
+        m as f32 * self.px_per_m
+    }
+}
+
+/// A trajectory to draw.
+pub struct TrajectoryLayer<'a> {
+    /// The poses.
+    pub poses: &'a [Pose2],
+    /// Its colour.
+    pub color: Color32,
+    /// Line width, pixels.
+    pub width: f32,
+}
+
+/// The robot to draw.
+pub struct RobotLayer {
+    /// Its pose.
+    pub pose: Pose2,
+    /// Its sensors' readings, for the rays.
+    pub observation: Option<Observation>,
+}
+
+/// Colours.
+pub mod palette {
+    use egui::Color32;
+    /// Walls.
+    pub const WALL: Color32 = Color32::from_rgb(70, 70, 70);
+    /// Obstacles.
+    pub const OBSTACLE: Color32 = Color32::from_rgb(150, 105, 70);
+    /// The emitter.
+    pub const EMITTER: Color32 = Color32::from_rgb(215, 45, 45);
+    /// The robot.
+    pub const ROBOT: Color32 = Color32::from_rgb(40, 90, 200);
+    /// The floor.
+    pub const FLOOR: Color32 = Color32::from_rgb(246, 244, 238);
+    /// Selection.
+    pub const SELECTED: Color32 = Color32::from_rgb(255, 170, 0);
+}
+
+/// Allocates the canvas, handles pan and zoom, draws the maze; returns the response and the
+/// transform, for layers and editing on top.
+pub fn maze_canvas_ui(
+    ui: &mut egui::Ui,
+    maze: &Maze,
+    view: &mut CanvasView,
+    pan_with_primary: bool,
+) -> (egui::Response, ScreenFromMaze) {
+    let size = ui.available_size().max(vec2(200.0, 200.0));
+    let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
+    let pan_button = if pan_with_primary {
+        response.dragged_by(egui::PointerButton::Primary)
+    } else {
+        false
+    } || response.dragged_by(egui::PointerButton::Secondary)
+        || response.dragged_by(egui::PointerButton::Middle);
+    if pan_button {
+        view.pan_px[0] += response.drag_delta().x;
+        view.pan_px[1] += response.drag_delta().y;
+    }
+    let margin = 0.06;
+    let w = maze.arena.width_m.max(0.01) as f32;
+    let h = maze.arena.height_m.max(0.01) as f32;
+    let fit = ((rect.width() * (1.0 - margin)) / w).min((rect.height() * (1.0 - margin)) / h);
+    if let Some(hover) = response.hover_pos() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            let old = view.zoom;
+            view.zoom = (view.zoom * (1.0 + scroll * 0.002)).clamp(0.2, 20.0);
+            // Keep the point under the cursor fixed.
+            let centre = rect.center() + Vec2::from(view.pan_px);
+            let k = view.zoom / old;
+            let new_centre = hover + (centre - hover) * k;
+            let d = new_centre - centre;
+            view.pan_px[0] += d.x;
+            view.pan_px[1] += d.y;
+        }
+    }
+    let px_per_m = fit * view.zoom;
+    let centre = rect.center() + Vec2::from(view.pan_px);
+    let origin = pos2(centre.x - w * px_per_m / 2.0, centre.y + h * px_per_m / 2.0);
+    let t = ScreenFromMaze { origin, px_per_m };
+    let painter = ui.painter_at(rect);
+    // No background of its own beyond the floor: every pixel filled costs time on a software
+    // rasteriser, and the panel's colour frames the arena well enough.
+    let arena = Rect::from_two_pos(
+        t.apply([0.0, 0.0]),
+        t.apply([maze.arena.width_m, maze.arena.height_m]),
+    );
+    painter.rect_filled(arena, 0.0, palette::FLOOR);
+    painter.rect_stroke(
+        arena,
+        0.0,
+        Stroke::new(3.0, palette::WALL),
+        egui::StrokeKind::Outside,
+    );
+    for o in &maze.obstacles {
+        let pts: Vec<Pos2> = o.corners_m().iter().map(|c| t.apply(*c)).collect();
+        painter.add(Shape::convex_polygon(
+            pts,
+            palette::OBSTACLE,
+            Stroke::new(1.0, Color32::from_rgb(90, 60, 40)),
+        ));
+    }
+    let e = maze.emitter;
+    let ec = t.apply(e.position_m);
+    painter.circle(
+        ec,
+        t.scale(e.range_m),
+        Color32::from_rgba_unmultiplied(215, 45, 45, 28),
+        Stroke::new(1.5, palette::EMITTER),
+    );
+    painter.circle_filled(ec, 5.0, palette::EMITTER);
+    let s = maze.robot_start;
+    let sp = t.apply(s.position_m);
+    let hd = s.heading_deg.to_radians();
+    let tip = t.apply([
+        s.position_m[0] + 0.07 * hd.cos(),
+        s.position_m[1] + 0.07 * hd.sin(),
+    ]);
+    painter.circle_stroke(
+        sp,
+        t.scale(KheperaGeometry::default().body_radius_m),
+        Stroke::new(1.5, Color32::from_rgb(40, 40, 160)),
+    );
+    painter.arrow(
+        sp,
+        tip - sp,
+        Stroke::new(2.0, Color32::from_rgb(40, 40, 160)),
+    );
+    (response, t)
+}
+
+/// Draws trajectories.
+pub fn draw_trajectories(
+    painter: &egui::Painter,
+    t: &ScreenFromMaze,
+    layers: &[TrajectoryLayer<'_>],
+) {
+    for l in layers {
+        if l.poses.len() < 2 {
+            continue;
+        }
+        let pts = decimate_px(l.poses.iter().map(|p| t.apply([p.x_m, p.y_m])));
+        painter.add(Shape::line(pts, Stroke::new(l.width, l.color)));
+    }
+}
+
+/// Screen points closer than this to the last one drawn are skipped: invisible at this size,
+/// and each segment costs triangles (software rasterisers pay per triangle as well as per pixel).
+pub const MIN_SEGMENT_PX: f32 = 2.0;
+
+/// A polyline with every point within [`MIN_SEGMENT_PX`] of the previous kept one dropped;
+/// the first and the last point are always kept.
+pub fn decimate_px(points: impl IntoIterator<Item = Pos2>) -> Vec<Pos2> {
+    let mut out: Vec<Pos2> = Vec::new();
+    let mut last_skipped = None;
+    for p in points {
+        match out.last() {
+            Some(q) if q.distance(p) < MIN_SEGMENT_PX => last_skipped = Some(p),
+            _ => {
+                out.push(p);
+                last_skipped = None;
+            }
+        }
+    }
+    out.extend(last_skipped);
+    out
+}
+
+/// Draws the robot: body, heading and its eight IR rays (each as long as what it sees).
+pub fn draw_robot(painter: &egui::Painter, t: &ScreenFromMaze, robot: &RobotLayer) {
+    let g = KheperaGeometry::default();
+    let table = IrTable::default();
+    let p = robot.pose;
+    let (s, c) = p.heading_rad.sin_cos();
+    let centre = t.apply([p.x_m, p.y_m]);
+    for (i, m) in khepera_ir_mounts().iter().enumerate().take(NUM_IR_SENSORS) {
+        let [fx, ly] = m.position_in_robot_m;
+        let origin = [p.x_m + c * fx - s * ly, p.y_m + s * fx + c * ly];
+        let a = p.heading_rad + m.angle_rad;
+        let reading = robot.observation.map_or(0.0, |o| o.ir_norm[i]);
+        let length = if reading > 0.0 {
+            table.range_m * (1.0 - reading)
+        } else {
+            table.range_m
+        };
+        let end = [origin[0] + length * a.cos(), origin[1] + length * a.sin()];
+        let color = if reading > 0.0 {
+            Color32::from_rgb(230, 60, 30)
+        } else {
+            Color32::from_rgba_unmultiplied(230, 150, 30, 110)
+        };
+        painter.line_segment([t.apply(origin), t.apply(end)], Stroke::new(1.5, color));
+    }
+    painter.circle(
+        centre,
+        t.scale(g.body_radius_m),
+        palette::ROBOT,
+        Stroke::new(1.0, Color32::BLACK),
+    );
+    let nose = t.apply([p.x_m + g.body_radius_m * c, p.y_m + g.body_radius_m * s]);
+    painter.line_segment([centre, nose], Stroke::new(2.5, Color32::WHITE));
+}

@@ -1,0 +1,40 @@
+//! The GUI workbench (eframe on wgpu): live evolution, Pareto front, trajectories, replay, maze editor — panels that collect commands, an app that runs them, a worker thread on the shared session.
+
+pub mod app;
+pub mod canvas;
+pub mod command;
+pub mod panels;
+pub mod replay;
+pub mod settings;
+pub mod view;
+pub mod worker;
+
+use std::process::ExitCode;
+
+pub use app::WorkbenchApp;
+pub use command::Command;
+
+use crate::session::Launch;
+
+/// Opens the window (wgpu renderer) and runs until it is closed.
+pub fn run_native(launch: Launch) -> ExitCode {
+    let options = eframe::NativeOptions {
+        renderer: eframe::Renderer::Wgpu,
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1280.0, 800.0])
+            .with_title("rf-homing workbench"),
+        ..Default::default()
+    };
+    let result = eframe::run_native(
+        "rf-homing",
+        options,
+        Box::new(move |cc| Ok(Box::new(WorkbenchApp::new(launch, cc.storage)))),
+    );
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: cannot open the window: {e}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,110 @@
+//! The replay tab: choose the maze, the noise seed and the driver (the selected controller or a hand-written one), then watch the episode with its sensors and network.
+
+use egui::Color32;
+
+use crate::experiment::records::ControllerKey;
+use crate::frontend::gui::canvas::{
+    RobotLayer, TrajectoryLayer, draw_robot, draw_trajectories, maze_canvas_ui,
+};
+use crate::frontend::gui::command::Command;
+use crate::frontend::gui::replay::Replay;
+use crate::frontend::gui::settings::Settings;
+use crate::model::sim::BaselineKind;
+
+use super::editor::EDITOR_MAZE;
+use super::settings::maze_choice_ui;
+
+/// The tab.
+pub fn replay_ui(
+    ui: &mut egui::Ui,
+    settings: &mut Settings,
+    replay: Option<&mut Replay>,
+    selected: Option<ControllerKey>,
+    out: &mut Vec<Command>,
+) {
+    let mut replay = replay;
+    egui::Panel::top("replay-controls").show(ui, |ui| {
+        ui.horizontal(|ui| {
+            let maze_label = ui.label("maze").id;
+            let before = settings.replay_maze.clone();
+            maze_choice_ui(ui, "replay-maze", &mut settings.replay_maze, maze_label);
+            if ui
+                .selectable_label(settings.replay_maze == EDITOR_MAZE, "editor's maze")
+                .clicked()
+            {
+                settings.replay_maze = EDITOR_MAZE.to_owned();
+            }
+            let row_label = ui.label("noise seed").id;
+            ui.add(egui::DragValue::new(&mut settings.replay_seed))
+                .labelled_by(row_label);
+            if ui.button("Replay selected").clicked()
+                && let Some(key) = selected
+            {
+                out.push(Command::Select(key));
+            }
+            let before_baseline = settings.baseline;
+            let baseline_label = ui.label("hand-written").id;
+            egui::ComboBox::from_id_salt("baseline-kind")
+                .selected_text(settings.baseline.label())
+                .show_ui(ui, |ui| {
+                    for kind in BaselineKind::ALL {
+                        ui.selectable_value(&mut settings.baseline, kind, kind.label());
+                    }
+                })
+                .response
+                .labelled_by(baseline_label);
+            if ui.button("Replay baseline").clicked() || before_baseline != settings.baseline {
+                out.push(Command::ReplayBaseline);
+            }
+            if before != settings.replay_maze {
+                match selected {
+                    Some(key) => out.push(Command::Select(key)),
+                    None => out.push(Command::ReplayBaseline),
+                }
+            }
+        });
+        match replay.as_deref_mut() {
+            Some(r) => r.controls_ui(ui),
+            None => {
+                ui.label("Select a front controller (click it in the Pareto plot or the list), load one, or replay the baseline.");
+            }
+        }
+    });
+    let Some(replay) = replay else {
+        return;
+    };
+    egui::Panel::right("replay-side")
+        .default_size(340.0)
+        .show(ui, |ui| {
+            ui.heading("Sensors");
+            replay.sensors_ui(ui);
+            ui.separator();
+            ui.heading("Network");
+            replay.network_ui(ui);
+        });
+    egui::CentralPanel::default().show(ui, |ui| {
+        let maze = replay.maze.clone();
+        let (response, t) = maze_canvas_ui(ui, &maze, &mut settings.replay_canvas, true);
+        let painter = ui.painter_at(response.rect);
+        let path = replay.path_so_far();
+        draw_trajectories(
+            &painter,
+            &t,
+            &[TrajectoryLayer {
+                poses: &path,
+                color: Color32::from_rgb(40, 90, 200),
+                width: 2.0,
+            }],
+        );
+        if let Some(rec) = replay.current() {
+            draw_robot(
+                &painter,
+                &t,
+                &RobotLayer {
+                    pose: rec.pose,
+                    observation: Some(rec.observation),
+                },
+            );
+        }
+    });
+}

@@ -1,0 +1,294 @@
+//! Replay: a selected controller (or the built-in baseline) drives the robot in any maze, animated with play, pause, scrub and speed, with its sensor values and its network.
+
+use std::sync::Arc;
+
+use egui::{Color32, Pos2, Stroke, pos2, vec2};
+
+use crate::experiment::records::FrontController;
+use crate::experiment::task::ann_controller;
+use crate::model::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, Network};
+use crate::model::maze::Maze;
+use crate::model::robot::RobotModel;
+use crate::model::sim::{BaselineKind, Controller, Episode, Pose2, StepRecord};
+
+/// Who drives.
+#[derive(Clone, Debug)]
+pub enum Driver {
+    /// An evolved network.
+    Ann(Box<FrontController>),
+    /// A hand-written controller.
+    Baseline(BaselineKind),
+}
+
+impl Driver {
+    /// A short label.
+    pub fn label(&self) -> String {
+        match self {
+            Self::Ann(c) => format!(
+                "{} ({} hidden, F1 {:.1})",
+                c.key, c.score.hidden_neurons, c.score.f1
+            ),
+            Self::Baseline(kind) => kind.label().to_owned(),
+        }
+    }
+}
+
+/// One precomputed episode, animated.
+pub struct Replay {
+    /// Who drives.
+    pub driver: Driver,
+    /// The maze's name.
+    pub maze_name: String,
+    /// The maze.
+    pub maze: Arc<Maze>,
+    /// Every control step.
+    pub records: Vec<StepRecord>,
+    /// The pose after the last step.
+    pub final_pose: Pose2,
+    /// When the emitter's range was reached.
+    pub reached_at_secs: Option<f64>,
+    /// F1 of this episode.
+    pub fitness_f1: f64,
+    /// The network, for drawing.
+    pub network: Option<Network>,
+    /// The step shown.
+    pub cursor: usize,
+    /// Animating.
+    pub playing: bool,
+    /// Simulated seconds per wall second.
+    pub speed: f32,
+    carry_secs: f64,
+    step_secs: f64,
+}
+
+impl Replay {
+    /// Runs the whole episode up front (a few milliseconds) so scrubbing is free.
+    pub fn new(
+        driver: Driver,
+        maze_name: String,
+        maze: Arc<Maze>,
+        model: &RobotModel,
+        seed: u64,
+    ) -> Self {
+        let limit = model.geometry.wheel_speed_limit_rad_per_s;
+        let (network, mut controller): (Option<Network>, Box<dyn Controller>) = match &driver {
+            Driver::Ann(c) => (
+                Some(c.network.clone()),
+                Box::new(ann_controller(c.network.clone(), model)),
+            ),
+            Driver::Baseline(kind) => (None, kind.controller(limit)),
+        };
+        let mut episode = Episode::new(&maze, model, seed);
+        let mut records = Vec::with_capacity(episode.total_steps());
+        while !episode.is_done() {
+            records.push(episode.step(controller.as_mut()));
+        }
+        let final_pose = episode.pose();
+        let reached_at_secs = episode.reached_at_secs();
+        let fitness_f1 = episode.fitness_f1();
+        Self {
+            driver,
+            maze_name,
+            records,
+            final_pose,
+            reached_at_secs,
+            fitness_f1,
+            network,
+            cursor: 0,
+            playing: true,
+            speed: 4.0,
+            carry_secs: 0.0,
+            step_secs: model.control_step_secs,
+            maze,
+        }
+    }
+
+    /// Advances the animation by a frame's wall time.
+    pub fn advance(&mut self, dt_secs: f64) {
+        if !self.playing || self.records.is_empty() {
+            return;
+        }
+        self.carry_secs += dt_secs * f64::from(self.speed);
+        let steps = (self.carry_secs / self.step_secs).floor();
+        self.carry_secs -= steps * self.step_secs;
+        self.cursor = (self.cursor + steps as usize).min(self.records.len() - 1);
+        if self.cursor + 1 >= self.records.len() {
+            self.playing = false;
+        }
+    }
+
+    /// The path up to the cursor.
+    pub fn path_so_far(&self) -> Vec<Pose2> {
+        self.records
+            .iter()
+            .take(self.cursor + 1)
+            .map(|r| r.pose)
+            .collect()
+    }
+
+    /// The step under the cursor.
+    pub fn current(&self) -> Option<&StepRecord> {
+        self.records.get(self.cursor)
+    }
+
+    /// Play, pause, scrub and speed.
+    pub fn controls_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            if ui
+                .button(if self.playing {
+                    "Pause replay"
+                } else {
+                    "Play replay"
+                })
+                .clicked()
+            {
+                if !self.playing && self.cursor + 1 >= self.records.len() {
+                    self.cursor = 0;
+                }
+                self.playing = !self.playing;
+            }
+            let last = self.records.len().saturating_sub(1);
+            let mut c = self.cursor;
+            let t = self.step_secs;
+            ui.add(
+                egui::Slider::new(&mut c, 0..=last)
+                    .text("step")
+                    .custom_formatter(move |v, _| format!("{:.1} s", v * t)),
+            );
+            if c != self.cursor {
+                self.cursor = c;
+                self.playing = false;
+            }
+            ui.add(
+                egui::Slider::new(&mut self.speed, 0.25..=32.0)
+                    .logarithmic(true)
+                    .text("× speed"),
+            );
+        });
+        ui.label(format!(
+            "{} in {}: F1 {:.1}, {}",
+            self.driver.label(),
+            self.maze_name,
+            self.fitness_f1,
+            self.reached_at_secs
+                .map_or("emitter not reached".to_owned(), |s| format!(
+                    "reached the emitter at {s:.1} s"
+                ))
+        ));
+    }
+
+    /// Sensor values as bars.
+    pub fn sensors_ui(&self, ui: &mut egui::Ui) {
+        let Some(r) = self.current() else { return };
+        ui.label(format!("t = {:.2} s", r.time_secs));
+        egui::Grid::new("sensors").num_columns(2).show(ui, |ui| {
+            for (k, v) in r.observation.ir_norm.iter().enumerate() {
+                ui.label(format!("ds{k}"));
+                ui.add(
+                    egui::ProgressBar::new(*v as f32)
+                        .desired_width(120.0)
+                        .text(format!("{:.0}", r.observation.ir_raw[k])),
+                );
+                ui.end_row();
+            }
+            ui.label("RF S");
+            ui.add(
+                egui::ProgressBar::new(r.observation.rf_norm as f32)
+                    .desired_width(120.0)
+                    .text(format!("{:.1}", r.observation.rf_signal)),
+            );
+            ui.end_row();
+            ui.label("wheels");
+            ui.label(format!(
+                "L {:+.1}  R {:+.1} rad/s",
+                r.command.left_rad_per_s, r.command.right_rad_per_s
+            ));
+            ui.end_row();
+        });
+    }
+
+    /// The network with its active hidden neurons and this step's activations.
+    pub fn network_ui(&self, ui: &mut egui::Ui) {
+        let Some(net) = &self.network else {
+            ui.label("The baseline has no network.");
+            return;
+        };
+        let (rect, _) = ui.allocate_exact_size(
+            vec2(ui.available_width().min(320.0), 230.0),
+            egui::Sense::hover(),
+        );
+        let painter = ui.painter_at(rect);
+        let inputs = self
+            .current()
+            .map(|r| r.observation.network_inputs())
+            .unwrap_or([0.0; NUM_INPUTS]);
+        let (hidden, outputs) = net.forward_full(&inputs);
+        let col = |k: f32| rect.left() + rect.width() * k;
+        let node = |x: f32, i: usize, n: usize| -> Pos2 {
+            pos2(
+                x,
+                rect.top() + 12.0 + (rect.height() - 24.0) * (i as f32 + 0.5) / n as f32,
+            )
+        };
+        let (xi, xh, xo) = (col(0.1), col(0.5), col(0.9));
+        let weight_stroke = |w: f64| {
+            let a = (w.abs() / 3.0).min(1.0) as f32;
+            let c = if w >= 0.0 {
+                Color32::from_rgba_unmultiplied(30, 120, 220, (a * 200.0) as u8)
+            } else {
+                Color32::from_rgba_unmultiplied(220, 60, 40, (a * 200.0) as u8)
+            };
+            Stroke::new(0.5 + a * 1.5, c)
+        };
+        for h in (0..MAX_HIDDEN).filter(|&h| net.is_active(h)) {
+            for i in 0..NUM_INPUTS {
+                painter.line_segment(
+                    [node(xi, i, NUM_INPUTS), node(xh, h, MAX_HIDDEN)],
+                    weight_stroke(net.weight_in(h, i)),
+                );
+            }
+            for o in 0..NUM_OUTPUTS {
+                painter.line_segment(
+                    [node(xh, h, MAX_HIDDEN), node(xo, o, NUM_OUTPUTS)],
+                    weight_stroke(net.weight_out(o, h)),
+                );
+            }
+        }
+        let shade = |v: f64| Color32::from_gray((40.0 + 200.0 * v.clamp(0.0, 1.0)) as u8);
+        let names = ["ds0", "ds1", "ds2", "ds3", "ds4", "ds5", "ds6", "ds7", "RF"];
+        for (i, name) in names.iter().enumerate() {
+            let p = node(xi, i, NUM_INPUTS);
+            painter.circle(p, 6.0, shade(inputs[i]), Stroke::new(1.0, Color32::BLACK));
+            painter.text(
+                p - vec2(10.0, 0.0),
+                egui::Align2::RIGHT_CENTER,
+                *name,
+                egui::FontId::proportional(10.0),
+                ui.visuals().text_color(),
+            );
+        }
+        for h in 0..MAX_HIDDEN {
+            let p = node(xh, h, MAX_HIDDEN);
+            if net.is_active(h) {
+                painter.circle(p, 5.0, shade(hidden[h]), Stroke::new(1.0, Color32::BLACK));
+            } else {
+                painter.circle_stroke(p, 4.0, Stroke::new(1.0, Color32::from_gray(170)));
+            }
+        }
+        for (o, name) in ["left", "right"].iter().enumerate() {
+            let p = node(xo, o, NUM_OUTPUTS);
+            painter.circle(p, 7.0, shade(outputs[o]), Stroke::new(1.0, Color32::BLACK));
+            painter.text(
+                p + vec2(10.0, 0.0),
+                egui::Align2::LEFT_CENTER,
+                *name,
+                egui::FontId::proportional(10.0),
+                ui.visuals().text_color(),
+            );
+        }
+        ui.label(format!(
+            "{} of {MAX_HIDDEN} hidden neurons switched on (hollow: off); blue +, red − weights",
+            net.active_hidden()
+        ));
+    }
+}

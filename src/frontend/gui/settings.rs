@@ -1,0 +1,115 @@
+//! What the GUI remembers between launches: a plain serde struct (runtime handles sit beside it, in the app), with the live-refresh and line-smoothing settings.
+
+use serde::{Deserialize, Serialize};
+
+use super::canvas::CanvasView;
+use crate::experiment::config::ExperimentConfig;
+use crate::model::sim::BaselineKind;
+
+/// The workbench's tabs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Tab {
+    /// Live evolution.
+    #[default]
+    Evolution,
+    /// Replay a controller.
+    Replay,
+    /// Author mazes.
+    Editor,
+}
+
+/// What the UI remembers between launches (a plain serde struct; runtime handles sit beside it).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// The experiment being edited.
+    pub config: ExperimentConfig,
+    /// The TOML file for Load/Save.
+    pub config_path: String,
+    /// A results folder or controller file to load.
+    pub load_path: String,
+    /// The replay maze (bundled name or path).
+    pub replay_maze: String,
+    /// The replay's noise seed.
+    pub replay_seed: u64,
+    /// The tab shown.
+    pub tab: Tab,
+    /// The evolution view's pan and zoom.
+    pub evolution_canvas: CanvasView,
+    /// The replay view's pan and zoom.
+    pub replay_canvas: CanvasView,
+    /// The editor's file.
+    pub editor_path: String,
+    /// How often the live views redraw for new generations while evolving, per second. Input
+    /// (hover, drag, clicks) always redraws at once; this only paces the data-driven frames,
+    /// each of which costs the evaluations CPU time on a software rasteriser.
+    pub live_refresh_hz: f32,
+    /// Anti-aliased (feathered) edges.
+    pub line_smoothing: LineSmoothing,
+    /// The hand-written controller "Replay baseline" uses.
+    pub baseline: BaselineKind,
+}
+
+/// Whether shapes get egui's anti-aliasing feather: a one-pixel soft edge on every line and
+/// shape, which on a software rasteriser costs about a quarter of each frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LineSmoothing {
+    /// On with a GPU, off when wgpu runs on the CPU (lavapipe).
+    #[default]
+    Auto,
+    /// Always smooth.
+    On,
+    /// Never: hard edges, faster frames.
+    Off,
+}
+
+impl LineSmoothing {
+    /// Whether to feather, given whether the renderer is a software one.
+    pub fn enabled(self, software_renderer: bool) -> bool {
+        match self {
+            Self::Auto => !software_renderer,
+            Self::On => true,
+            Self::Off => false,
+        }
+    }
+}
+
+/// The default of [`Settings::live_refresh_hz`]. On lavapipe a frame of the evolution tab
+/// costs about 70 ms of CPU, and egui adds a settling frame after most updates (new widgets
+/// appear), so 2 updates a second (about 3 frames) leave about 90 % of two cores to evolution.
+pub const DEFAULT_LIVE_REFRESH_HZ: f32 = 2.0;
+
+/// The range offered for [`Settings::live_refresh_hz`].
+pub const LIVE_REFRESH_HZ_RANGE: std::ops::RangeInclusive<f32> = 0.5..=60.0;
+
+impl Settings {
+    /// The pause between data-driven frames while evolving.
+    pub fn live_refresh_interval(&self) -> std::time::Duration {
+        let hz = if self.live_refresh_hz.is_finite() {
+            self.live_refresh_hz
+                .clamp(*LIVE_REFRESH_HZ_RANGE.start(), *LIVE_REFRESH_HZ_RANGE.end())
+        } else {
+            DEFAULT_LIVE_REFRESH_HZ
+        };
+        std::time::Duration::from_secs_f32(1.0 / hz)
+    }
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            config: ExperimentConfig::paper(),
+            config_path: "assets/experiments/paper.toml".to_owned(),
+            load_path: "results/paper".to_owned(),
+            replay_maze: "arena".to_owned(),
+            replay_seed: 1,
+            tab: Tab::Evolution,
+            evolution_canvas: CanvasView::default(),
+            replay_canvas: CanvasView::default(),
+            editor_path: "mazes/my-maze.json".to_owned(),
+            live_refresh_hz: DEFAULT_LIVE_REFRESH_HZ,
+            line_smoothing: LineSmoothing::Auto,
+            baseline: BaselineKind::Avoider,
+        }
+    }
+}

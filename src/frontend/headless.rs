@@ -1,0 +1,153 @@
+//! Headless mode: runs an experiment session with no window and no GPU — progress on stderr, the Rerun recording, results on disk, Ctrl-C handled between generations — and prints the paper's tables.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::cli::Cli;
+use crate::experiment::config::Experiment;
+use crate::experiment::runner::{Event, RunOptions};
+use crate::model::evo::RunControl;
+use crate::output::report;
+use crate::session::{Notice, Progress, Session, SessionError, Sinks};
+
+/// How a headless run ended, as an exit code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Exit {
+    /// Finished.
+    Done = 0,
+    /// Something failed while running.
+    Failed = 1,
+    /// Bad input: config, maze, arguments.
+    BadInput = 2,
+    /// Stopped by Ctrl-C, results written.
+    Interrupted = 130,
+}
+
+/// The results folder for an experiment.
+pub fn out_dir(cli: &Cli, experiment: &Experiment) -> PathBuf {
+    cli.out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(&experiment.config.name))
+}
+
+fn warn(notice: Notice<'_>) {
+    if let Notice::Warning(w) = notice {
+        eprintln!("warning: {w}");
+    }
+}
+
+/// Runs headless mode end to end.
+pub fn run(cli: &Cli) -> Exit {
+    let bad_input = |msg: &dyn std::fmt::Display| {
+        eprintln!("error: {msg}");
+        Exit::BadInput
+    };
+    let launch = match cli.launch() {
+        Ok(l) => l,
+        Err(msg) => return bad_input(&msg),
+    };
+    let experiment = match launch.experiment() {
+        Ok(e) => e,
+        Err(e) => return bad_input(&e),
+    };
+    let dir = out_dir(cli, &experiment);
+    let sinks = Sinks {
+        out_dir: Some(dir.clone()),
+        rerun: launch.rerun,
+    };
+    let session = match Session::open(experiment, &sinks, warn) {
+        Ok(s) => s,
+        Err(e) => return bad_input(&e),
+    };
+    let control = Arc::new(RunControl::default());
+    {
+        let control = control.clone();
+        if let Err(e) = ctrlc::set_handler(move || {
+            eprintln!("\nCtrl-C: stopping after the current generation…");
+            control.stop();
+        }) {
+            eprintln!("warning: Ctrl-C will not stop cleanly: {e}");
+        }
+    }
+    let experiment = session.experiment();
+    let testing = experiment.config.robustness.enabled;
+    let mut progress = Progress::new(experiment);
+    let bar = if cli.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(progress.total_reports as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:30}] {pos}/{len} generations, ETA {eta} {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    let started = Instant::now();
+    let result = session.run(&control, RunOptions::default(), |notice| {
+        let Notice::Event(event) = notice else {
+            bar.suspend(|| warn(notice));
+            return;
+        };
+        progress.apply(event, testing);
+        match event {
+            Event::Generation(g) => {
+                bar.inc(1);
+                bar.set_message(format!(
+                    "run {} gen {} · {} evaluations · best F1 {:.1}",
+                    g.run,
+                    g.generation,
+                    progress.total_evaluations(),
+                    progress.best_f1
+                ));
+                if cli.quiet && g.generation % 10 == 0 {
+                    eprintln!(
+                        "run {} generation {} evaluations {} best F1 {:.2}",
+                        g.run, g.generation, g.evaluations, progress.best_f1
+                    );
+                }
+            }
+            Event::Robustness(_) => bar.set_message("robustness tests done"),
+            Event::RunFinished { .. } | Event::RunStarted { .. } => {
+                if progress.testing && !cli.quiet {
+                    bar.set_message("robustness tests…");
+                }
+            }
+        }
+    });
+    bar.finish_and_clear();
+    let finished = match result {
+        Ok(f) => f,
+        Err(e @ SessionError::BadInput(_)) => return bad_input(&e),
+        Err(SessionError::Failed(e)) => {
+            eprintln!("error: {e}");
+            return Exit::Failed;
+        }
+    };
+    let outcome = &finished.outcome;
+    if let Some(summary) = &finished.summary {
+        println!("\n{}", report::global_front_markdown(summary));
+    }
+    if let Some(r) = &outcome.robustness {
+        println!(
+            "Robustness (the paper's Table 3):\n\n{}",
+            report::robustness_markdown(r)
+        );
+    }
+    println!(
+        "{} episodes in {:.1} s ({:.0} episodes/s); results in {}",
+        outcome.episodes,
+        started.elapsed().as_secs_f64(),
+        outcome.episodes as f64 / started.elapsed().as_secs_f64().max(1e-9),
+        dir.display()
+    );
+    if outcome.interrupted {
+        Exit::Interrupted
+    } else {
+        Exit::Done
+    }
+}

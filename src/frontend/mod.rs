@@ -1,0 +1,5 @@
+//! The two front-ends over one session: the command line with headless mode, and the GUI workbench.
+
+pub mod cli;
+pub mod gui;
+pub mod headless;

@@ -1,0 +1,178 @@
+//! The algorithm trait: an optimiser makes the initial population and each next generation from the current one, using the engine's evaluator; the engine keeps ids, counts and reports.
+//!
+//! A new algorithm is one file beside `pde.rs` and `nsga2.rs` (its parameters and its
+//! [`Algorithm`] impl) plus a variant of [`AlgorithmConfig`].
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::{Evaluation, EvaluationError, Genome, Individual, Problem, Sense, nsga2, pde};
+
+/// Which algorithm, with its parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "algorithm", rename_all = "lowercase")]
+pub enum AlgorithmConfig {
+    /// Pareto-frontier Differential Evolution (the paper's).
+    Pde(pde::PdeParams),
+    /// NSGA-II.
+    Nsga2(nsga2::Nsga2Params),
+}
+
+impl AlgorithmConfig {
+    /// Short name: `pde` or `nsga2`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Pde(_) => "pde",
+            Self::Nsga2(_) => "nsga2",
+        }
+    }
+
+    /// The population size.
+    pub fn population(&self) -> usize {
+        match self {
+            Self::Pde(p) => p.population,
+            Self::Nsga2(p) => p.population,
+        }
+    }
+
+    /// Problems with the parameters, in words.
+    pub fn problems(&self) -> Vec<String> {
+        match self {
+            Self::Pde(p) => p.problems(),
+            Self::Nsga2(p) => p.problems(),
+        }
+    }
+
+    /// The algorithm these parameters describe.
+    pub fn build<P: Problem>(&self) -> Box<dyn Algorithm<P>> {
+        match self {
+            Self::Pde(p) => Box::new(pde::Pde::new(p.clone())),
+            Self::Nsga2(p) => Box::new(nsga2::Nsga2::new(p.clone())),
+        }
+    }
+}
+
+/// A genome with its evaluation.
+pub type Evaluated<A> = (Genome, Evaluation<A>);
+
+/// Evaluations on the engine's thread pool, counted. Results come back in the order asked
+/// for, so they never depend on the number of threads.
+pub struct Evaluator<'a, P: Problem> {
+    problem: &'a P,
+    pool: &'a rayon::ThreadPool,
+    count: AtomicU64,
+}
+
+impl<'a, P: Problem> Evaluator<'a, P> {
+    /// An evaluator of `problem` on `pool`, its count at zero.
+    pub fn new(problem: &'a P, pool: &'a rayon::ThreadPool) -> Self {
+        Self {
+            problem,
+            pool,
+            count: AtomicU64::new(0),
+        }
+    }
+
+    /// The problem.
+    pub fn problem(&self) -> &P {
+        self.problem
+    }
+
+    /// Evaluations made so far.
+    pub fn count(&self) -> u64 {
+        self.count.load(Ordering::Relaxed)
+    }
+
+    /// One evaluation, counted.
+    ///
+    /// # Errors
+    /// The problem's.
+    pub fn evaluate(
+        &self,
+        genome: &Genome,
+        seed: u64,
+    ) -> Result<Evaluation<P::Artifact>, EvaluationError> {
+        self.count.fetch_add(1, Ordering::Relaxed);
+        self.problem.evaluate(genome, seed)
+    }
+
+    /// Evaluates `(genome, seed)` pairs in parallel; the results in the same order.
+    ///
+    /// # Errors
+    /// The first failed evaluation's.
+    pub fn evaluate_all(
+        &self,
+        genomes: Vec<(Genome, u64)>,
+    ) -> Result<Vec<Evaluated<P::Artifact>>, EvaluationError> {
+        self.pool.install(|| {
+            genomes
+                .into_par_iter()
+                .map(|(g, seed)| self.evaluate(&g, seed).map(|e| (g, e)))
+                .collect()
+        })
+    }
+
+    /// Runs `f` for every slot `0..n` in parallel (a slot may evaluate several times, as PDE's
+    /// domination rule does); the results in slot order.
+    ///
+    /// # Errors
+    /// The first failed slot's.
+    pub fn map_slots<T: Send>(
+        &self,
+        n: usize,
+        f: impl Fn(usize) -> Result<T, EvaluationError> + Sync + Send,
+    ) -> Result<Vec<T>, EvaluationError> {
+        self.pool
+            .install(|| (0..n).into_par_iter().map(f).collect())
+    }
+}
+
+/// What the engine lends an algorithm to make one generation.
+pub struct Generation<'a, P: Problem> {
+    /// The run's seed: every random draw derives from it and a path.
+    pub run_seed: u64,
+    /// The number of the generation being made (1, 2, …; 0 is the initial population).
+    pub generation: usize,
+    /// The objectives' senses.
+    pub senses: &'a [Sense],
+    /// The current population, in its order.
+    pub population: &'a [Individual<P::Artifact>],
+    /// Counted evaluations.
+    pub evaluator: &'a Evaluator<'a, P>,
+}
+
+/// A member of the next population: kept from the current one, or one of the new offspring.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Slot {
+    /// The current population's member at this index.
+    Kept(usize),
+    /// The offspring at this index.
+    Offspring(usize),
+}
+
+/// One generation's work: the offspring made (each gets an id, in this order) and the next
+/// population as a list of slots.
+pub struct Breeding<A> {
+    /// Every evaluated offspring that becomes an individual, in id order.
+    pub offspring: Vec<Evaluated<A>>,
+    /// The next population, in order.
+    pub next: Vec<Slot>,
+    /// PDE: children that dominated their main parent (others: 0).
+    pub children_dominating_parent: u64,
+}
+
+/// An optimiser: its initial population and its rule for the next generation. Every random
+/// draw comes from streams seeded by the run's seed and a path, so that results are the same
+/// for any number of threads.
+pub trait Algorithm<P: Problem>: Send + Sync {
+    /// The initial population's `(genome, evaluation seed)` pairs.
+    fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)>;
+
+    /// The next generation from `cx.population`.
+    ///
+    /// # Errors
+    /// A failed evaluation.
+    fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError>;
+}

@@ -1,0 +1,227 @@
+//! Shortest-path distance through a maze (around its walls and obstacles, for a robot of a given radius) from any point to the emitter or to its range, on a grid: the yardstick of the progress bonus, and the reachability check of maze validation.
+
+use super::Maze;
+
+/// Grid cell size, metres (2 cm: finer than the robot's 5.7 cm body, coarse enough that a
+/// 2 m × 1 m maze has 5,000 cells).
+pub const GEODESIC_CELL_M: f64 = 0.02;
+
+/// The most cells along one side of the grid.
+const MAX_CELLS_PER_SIDE: usize = 4_096;
+
+/// Distances, metres, from each grid cell's centre to the emitter along free cells (8-connected,
+/// diagonal steps √2 cells); a cell is free when its centre is at least the robot's radius from
+/// every wall and obstacle. `f64::INFINITY` where the emitter cannot be reached.
+#[derive(Clone, Debug)]
+pub struct DistanceField {
+    cols: usize,
+    rows: usize,
+    cell_m: f64,
+    distance_m: Vec<f64>,
+}
+
+impl DistanceField {
+    /// The field of a maze for a robot of `radius_m`: distances to the emitter itself (from
+    /// the free cell nearest to it), as the progress bonus measures the way.
+    pub fn new(maze: &Maze, radius_m: f64) -> Self {
+        let grid = Grid::new(maze, radius_m);
+        let e = maze.emitter.position_m;
+        let start = (0..grid.len()).filter(|&k| grid.free[k]).min_by(|&a, &b| {
+            let d = |k: usize| {
+                let p = grid.centre(k);
+                (p[0] - e[0]).hypot(p[1] - e[1])
+            };
+            d(a).total_cmp(&d(b))
+        });
+        let sources: Vec<(usize, f64)> = start
+            .map(|s| {
+                let p = grid.centre(s);
+                (s, (p[0] - e[0]).hypot(p[1] - e[1]))
+            })
+            .into_iter()
+            .collect();
+        grid.dijkstra(&sources)
+    }
+
+    /// The field of distances to the emitter's *range*: 0 in every free cell within it, and
+    /// the shortest way there (for a robot of `radius_m`) elsewhere. Finite at the start if and
+    /// only if a robot can reach the range at all.
+    pub fn to_range(maze: &Maze, radius_m: f64) -> Self {
+        let grid = Grid::new(maze, radius_m);
+        let e = maze.emitter.position_m;
+        let sources: Vec<(usize, f64)> = (0..grid.len())
+            .filter(|&k| {
+                let p = grid.centre(k);
+                grid.free[k] && (p[0] - e[0]).hypot(p[1] - e[1]) <= maze.emitter.range_m
+            })
+            .map(|k| (k, 0.0))
+            .collect();
+        grid.dijkstra(&sources)
+    }
+
+    /// The distance from a point to the emitter, metres: that of the nearest reachable cell
+    /// within one cell of it (a robot touching a wall sits in a cell that is not free), plus
+    /// the way to that cell's centre.
+    pub fn distance_m(&self, point_m: [f64; 2]) -> f64 {
+        let c = ((point_m[0] / self.cell_m).floor() as i64).clamp(0, self.cols as i64 - 1);
+        let r = ((point_m[1] / self.cell_m).floor() as i64).clamp(0, self.rows as i64 - 1);
+        let mut best = f64::INFINITY;
+        for dr in -1..=1 {
+            for dc in -1..=1 {
+                let (nc, nr) = (c + dc, r + dr);
+                if nc < 0 || nr < 0 || nc >= self.cols as i64 || nr >= self.rows as i64 {
+                    continue;
+                }
+                let k = nr as usize * self.cols + nc as usize;
+                let centre = [
+                    (nc as f64 + 0.5) * self.cell_m,
+                    (nr as f64 + 0.5) * self.cell_m,
+                ];
+                let to_centre = (centre[0] - point_m[0]).hypot(centre[1] - point_m[1]);
+                best = best.min(self.distance_m[k] + to_centre);
+            }
+        }
+        best
+    }
+
+    /// How far along the way to the emitter a trajectory got: 1 − (nearest geodesic distance
+    /// reached) / (distance at its start), in [0, 1]; 0 for an empty trajectory or an
+    /// unreachable emitter.
+    pub fn progress(&self, path_m: impl IntoIterator<Item = [f64; 2]>) -> f64 {
+        let mut path = path_m.into_iter();
+        let Some(first) = path.next() else {
+            return 0.0;
+        };
+        let d0 = self.distance_m(first);
+        if !d0.is_finite() || d0 <= 0.0 {
+            return 0.0;
+        }
+        let nearest = path.map(|p| self.distance_m(p)).fold(d0, f64::min);
+        (1.0 - nearest / d0).clamp(0.0, 1.0)
+    }
+}
+
+/// The maze on a grid of [`GEODESIC_CELL_M`] cells, each free or not for a robot of a radius.
+struct Grid {
+    cols: usize,
+    rows: usize,
+    cell_m: f64,
+    free: Vec<bool>,
+}
+
+impl Grid {
+    fn new(maze: &Maze, radius_m: f64) -> Self {
+        let cell_m = GEODESIC_CELL_M;
+        // Validated arenas (at most 10 m a side) need 500 cells; the cap keeps an unvalidated
+        // one from asking for an impossible grid.
+        let cells = |side_m: f64| ((side_m / cell_m).ceil() as usize).clamp(1, MAX_CELLS_PER_SIDE);
+        let (cols, rows) = (cells(maze.arena.width_m), cells(maze.arena.height_m));
+        let mut grid = Self {
+            cols,
+            rows,
+            cell_m,
+            free: Vec::new(),
+        };
+        grid.free = (0..rows * cols)
+            .map(|k| {
+                let p = grid.centre(k);
+                let to_wall = p[0]
+                    .min(p[1])
+                    .min(maze.arena.width_m - p[0])
+                    .min(maze.arena.height_m - p[1]);
+                to_wall >= radius_m
+                    && maze
+                        .obstacles
+                        .iter()
+                        .all(|o| o.distance_to_m(p) >= radius_m)
+            })
+            .collect();
+        grid
+    }
+
+    fn len(&self) -> usize {
+        self.rows * self.cols
+    }
+
+    fn centre(&self, k: usize) -> [f64; 2] {
+        let (c, r) = (k % self.cols, k / self.cols);
+        [
+            (c as f64 + 0.5) * self.cell_m,
+            (r as f64 + 0.5) * self.cell_m,
+        ]
+    }
+
+    /// Dijkstra over the free cells (8-connected, no corner cutting) from `(cell, distance)`
+    /// sources.
+    fn dijkstra(self, sources: &[(usize, f64)]) -> DistanceField {
+        let (cols, rows, cell_m) = (self.cols, self.rows, self.cell_m);
+        let free = &self.free;
+        let mut distance_m = vec![f64::INFINITY; rows * cols];
+        let mut heap = std::collections::BinaryHeap::new();
+        for &(s, d) in sources {
+            distance_m[s] = d;
+            heap.push(Visit(d, s));
+        }
+        while let Some(Visit(d, k)) = heap.pop() {
+            if d > distance_m[k] {
+                continue;
+            }
+            let (c, r) = ((k % cols) as i64, (k / cols) as i64);
+            for (dc, dr) in [
+                (-1, 0),
+                (1, 0),
+                (0, -1),
+                (0, 1),
+                (-1, -1),
+                (-1, 1),
+                (1, -1),
+                (1, 1),
+            ] {
+                let (nc, nr) = (c + dc, r + dr);
+                if nc < 0 || nr < 0 || nc >= cols as i64 || nr >= rows as i64 {
+                    continue;
+                }
+                let n = nr as usize * cols + nc as usize;
+                // No corner cutting: a diagonal step needs both side cells free.
+                let side_free =
+                    free[r as usize * cols + nc as usize] && free[nr as usize * cols + c as usize];
+                if !free[n] || (dc != 0 && dr != 0 && !side_free) {
+                    continue;
+                }
+                let step = if dc != 0 && dr != 0 {
+                    std::f64::consts::SQRT_2
+                } else {
+                    1.0
+                } * cell_m;
+                if d + step < distance_m[n] {
+                    distance_m[n] = d + step;
+                    heap.push(Visit(d + step, n));
+                }
+            }
+        }
+        DistanceField {
+            cols,
+            rows,
+            cell_m,
+            distance_m,
+        }
+    }
+}
+
+/// A cell waiting in Dijkstra's queue, nearest first.
+#[derive(PartialEq)]
+struct Visit(f64, usize);
+
+impl Eq for Visit {}
+
+impl PartialOrd for Visit {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Visit {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}

@@ -1,0 +1,8 @@
+//! The model cores, plain libraries with no I/O beyond parsing and no UI: mazes, the robot, random streams, the simulation, the controller network and the evolution.
+
+pub mod ann;
+pub mod evo;
+pub mod maze;
+pub mod rng;
+pub mod robot;
+pub mod sim;

@@ -1,0 +1,235 @@
+//! The episode runner: a controller drives the robot through a maze for the time limit; out come the trajectory, F1, the homing time and the collisions.
+
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+use crate::model::maze::Maze;
+use crate::model::rng::{SimRng, rng_from_seed};
+use crate::model::robot::RobotModel;
+
+use super::sensors::{Observation, sense_with_heading};
+use super::world::{Pose2, World};
+use super::{Controller, WheelSpeeds};
+
+/// How often a trajectory keeps a pose: every this many control steps (8 × 32 ms ≈ 0.26 s).
+pub const DEFAULT_TRAJECTORY_STRIDE_STEPS: usize = 8;
+
+/// The most poses a trajectory reserves room for up front (the validated bounds need at most
+/// 112,502 at stride 1; more simply grow the vector).
+const MAX_TRAJECTORY_PREALLOC: usize = 1 << 17;
+
+/// What one episode produced.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeOutcome {
+    /// Poses, down-sampled every `trajectory_stride_steps` (first and last pose always kept).
+    pub trajectory: Vec<Pose2>,
+    /// F1 = (1/T) Σ (1 − i)·S·V·W_L·W_R over the control steps, T in seconds.
+    pub fitness_f1: f64,
+    /// When the robot first came within the emitter's range, seconds (`None`: never).
+    pub reached_at_secs: Option<f64>,
+    /// How many times the robot started touching a wall or an obstacle.
+    pub collisions: u32,
+    /// Control steps spent touching a wall or an obstacle.
+    pub steps_in_contact: u32,
+    /// Simulated time, seconds.
+    pub duration_secs: f64,
+}
+
+/// One control step, as the GUI's replay draws it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepRecord {
+    /// Simulated time at the end of the step, seconds.
+    pub time_secs: f64,
+    /// Pose before the step (where the sensors read).
+    pub pose: Pose2,
+    /// What the sensors read.
+    pub observation: Observation,
+    /// What the controller asked for (clamped to the motor limit).
+    pub command: WheelSpeeds,
+    /// This step's term of F1's sum.
+    pub fitness_term: f64,
+}
+
+/// One episode, steppable: the runner for evolution and the GUI's replay share it.
+pub struct Episode<'a> {
+    maze: &'a Maze,
+    model: &'a RobotModel,
+    world: World,
+    rng: SimRng,
+    step_index: usize,
+    total_steps: usize,
+    fitness_sum: f64,
+    reached_at_secs: Option<f64>,
+    collisions: u32,
+    steps_in_contact: u32,
+    was_in_contact: bool,
+}
+
+impl<'a> Episode<'a> {
+    /// A fresh episode at the maze's start pose, its noise drawn from `seed`.
+    pub fn new(maze: &'a Maze, model: &'a RobotModel, seed: u64) -> Self {
+        let world = World::new(maze, &model.geometry, model.control_step_secs);
+        let total_steps = (maze.time_limit_secs / model.control_step_secs).round() as usize;
+        let start = maze.robot_start.position_m;
+        let reached_at_secs =
+            (maze.distance_to_emitter_m(start) <= maze.emitter.range_m).then_some(0.0);
+        Self {
+            maze,
+            model,
+            world,
+            rng: rng_from_seed(seed),
+            step_index: 0,
+            total_steps,
+            fitness_sum: 0.0,
+            reached_at_secs,
+            collisions: 0,
+            steps_in_contact: 0,
+            was_in_contact: false,
+        }
+    }
+
+    /// Whether the time limit is reached.
+    pub fn is_done(&self) -> bool {
+        self.step_index >= self.total_steps
+    }
+
+    /// The number of control steps in the whole episode.
+    pub fn total_steps(&self) -> usize {
+        self.total_steps
+    }
+
+    /// The robot's pose now.
+    pub fn pose(&self) -> Pose2 {
+        self.world.robot_pose()
+    }
+
+    /// The physics world (for drawing rays).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// One control step: sense, ask the controller, score, move.
+    pub fn step(&mut self, controller: &mut dyn Controller) -> StepRecord {
+        let model = self.model;
+        let pose = self.world.robot_pose();
+        let heading = self.world.robot_heading_cos_sin();
+        let observation = sense_with_heading(
+            &self.world,
+            self.maze,
+            model,
+            [pose.x_m, pose.y_m],
+            heading,
+            &mut self.rng,
+        );
+        let limit = model.geometry.wheel_speed_limit_rad_per_s;
+        let asked = controller.wheel_speeds(&observation);
+        let command = WheelSpeeds {
+            left_rad_per_s: finite_or_zero(asked.left_rad_per_s).clamp(-limit, limit),
+            right_rad_per_s: finite_or_zero(asked.right_rad_per_s).clamp(-limit, limit),
+        };
+        let fitness_term = fitness_term(&observation, command, limit);
+        self.fitness_sum += fitness_term;
+
+        let (mut left, mut right) = (command.left_rad_per_s, command.right_rad_per_s);
+        if model.noise.wheels && model.noise.wheel_slip_rel > 0.0 {
+            let zl: f64 = StandardNormal.sample(&mut self.rng);
+            let zr: f64 = StandardNormal.sample(&mut self.rng);
+            left *= 1.0 + model.noise.wheel_slip_rel * zl;
+            right *= 1.0 + model.noise.wheel_slip_rel * zr;
+        }
+        let g = &model.geometry;
+        let forward_m_per_s = g.wheel_radius_m * (left + right) / 2.0;
+        let turn_rad_per_s = g.wheel_radius_m * (right - left) / g.axle_length_m;
+        self.world.step(forward_m_per_s, turn_rad_per_s);
+        self.step_index += 1;
+        let time_secs = self.step_index as f64 * model.control_step_secs;
+
+        let in_contact = self.world.robot_in_contact();
+        if in_contact {
+            self.steps_in_contact += 1;
+            if !self.was_in_contact {
+                self.collisions += 1;
+            }
+        }
+        self.was_in_contact = in_contact;
+        if self.reached_at_secs.is_none() {
+            let p = self.world.robot_pose();
+            if self.maze.distance_to_emitter_m([p.x_m, p.y_m]) <= self.maze.emitter.range_m {
+                self.reached_at_secs = Some(time_secs);
+            }
+        }
+        StepRecord {
+            time_secs,
+            pose,
+            observation,
+            command,
+            fitness_term,
+        }
+    }
+
+    /// F1 so far: the sum of the terms divided by the episode's full duration.
+    pub fn fitness_f1(&self) -> f64 {
+        self.fitness_sum / self.maze.time_limit_secs
+    }
+
+    /// When the robot first came within range, if it did.
+    pub fn reached_at_secs(&self) -> Option<f64> {
+        self.reached_at_secs
+    }
+
+    /// Collisions so far.
+    pub fn collisions(&self) -> u32 {
+        self.collisions
+    }
+
+    fn outcome(&self, trajectory: Vec<Pose2>) -> EpisodeOutcome {
+        EpisodeOutcome {
+            trajectory,
+            fitness_f1: self.fitness_f1(),
+            reached_at_secs: self.reached_at_secs,
+            collisions: self.collisions,
+            steps_in_contact: self.steps_in_contact,
+            duration_secs: self.step_index as f64 * self.model.control_step_secs,
+        }
+    }
+}
+
+fn finite_or_zero(v: f64) -> f64 {
+    if v.is_finite() { v } else { 0.0 }
+}
+
+/// One step's term of F1: (1 − i)·S·V·W_L·W_R (REFERENCE.md's reading of the paper's eq. 1).
+pub fn fitness_term(observation: &Observation, command: WheelSpeeds, limit_rad_per_s: f64) -> f64 {
+    let i = observation.max_ir_norm();
+    let (l, r) = (
+        command.left_rad_per_s / limit_rad_per_s,
+        command.right_rad_per_s / limit_rad_per_s,
+    );
+    let v = (l.abs() + r.abs()) / 2.0;
+    let w_l = (l + 1.0) / 2.0;
+    let w_r = (r + 1.0) / 2.0;
+    (1.0 - i) * observation.rf_signal * v * w_l * w_r
+}
+
+/// Runs a whole episode and keeps every `stride_steps`-th pose of the trajectory.
+pub fn run_episode(
+    maze: &Maze,
+    model: &RobotModel,
+    controller: &mut dyn Controller,
+    seed: u64,
+    stride_steps: usize,
+) -> EpisodeOutcome {
+    let mut episode = Episode::new(maze, model, seed);
+    let stride = stride_steps.max(1);
+    // A hint only, capped: an unvalidated maze may ask for any number of steps.
+    let mut trajectory =
+        Vec::with_capacity((episode.total_steps() / stride + 2).min(MAX_TRAJECTORY_PREALLOC));
+    while !episode.is_done() {
+        let record = episode.step(controller);
+        if (episode.step_index - 1).is_multiple_of(stride) {
+            trajectory.push(record.pose);
+        }
+    }
+    trajectory.push(episode.pose());
+    episode.outcome(trajectory)
+}

@@ -1,0 +1,8 @@
+//! What an experiment's event stream becomes: results on disk (`summary.json`, controllers, `history.csv`), the Markdown report and its figures, and the Rerun recording.
+
+pub mod controllers;
+pub mod figures;
+pub mod files;
+pub mod report;
+pub mod rerun_log;
+pub mod results;

@@ -1,0 +1,158 @@
+//! The reproduction report: the paper's tables beside ours as Markdown, and `REPORT.md` with its figures in the results folder.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::experiment::robustness::{PAPER_TABLE2, PAPER_TABLE3, RobustnessResults};
+use crate::output::results::Summary;
+
+/// The paper's name for a maze stem.
+pub fn paper_name(stem: &str) -> &str {
+    match stem {
+        "arena" => "Original",
+        "o-maze" => "Maze O",
+        "t-maze" => "Maze T",
+        "8-maze" => "Maze 8",
+        "s-maze" => "Maze -S-",
+        other => other,
+    }
+}
+
+fn fmt_opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "–".to_owned(), |x| format!("{x:.digits$}"))
+}
+
+/// Table 3 beside the paper's: success rate and mean time per environment.
+pub fn robustness_markdown(results: &RobustnessResults) -> String {
+    let mut s = String::from(
+        "| environment | success % | time s (successes) | time s (failures = limit) | trials | paper success % | paper time s |\n|---|---|---|---|---|---|---|\n",
+    );
+    for m in &results.per_maze {
+        let paper = PAPER_TABLE3.iter().find(|(stem, _, _)| *stem == m.maze);
+        let _ = writeln!(
+            s,
+            "| {} | {:.2} | {} | {:.2} | {} | {} | {} |",
+            paper_name(&m.maze),
+            m.success_rate,
+            fmt_opt(m.mean_time_secs, 2),
+            m.mean_time_failures_as_limit_secs,
+            m.trials,
+            fmt_opt(paper.map(|p| p.1), 2),
+            fmt_opt(paper.map(|p| p.2), 3),
+        );
+    }
+    s
+}
+
+/// Table 2 beside the paper's: the global front.
+pub fn global_front_markdown(summary: &Summary) -> String {
+    let mut s = String::from(
+        "| no | hidden neurons | F1 (ours) | run | id | paper F1 at that size |\n|---|---|---|---|---|---|\n",
+    );
+    let mut front = summary.global_front.clone();
+    front.sort_by(|a, b| {
+        a.hidden
+            .cmp(&b.hidden)
+            .then(a.fitness.total_cmp(&b.fitness))
+    });
+    for (k, e) in front.iter().enumerate() {
+        let paper = PAPER_TABLE2.iter().find(|p| p.1 == e.hidden).map(|p| p.0);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.2} | {} | {} | {} |",
+            k + 1,
+            e.hidden,
+            e.fitness,
+            e.run,
+            e.id,
+            fmt_opt(paper, 2)
+        );
+    }
+    s.push_str("\nThe paper's global front (its Table 2): ");
+    s.push_str(
+        &PAPER_TABLE2
+            .iter()
+            .map(|(f, h)| format!("{h} hidden → F1 {f}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
+    s.push('\n');
+    s
+}
+
+/// Per-run summary: evaluations and final fronts.
+pub fn runs_markdown(summary: &Summary) -> String {
+    let mut s = String::from(
+        "| run | seed | generations | evaluations | final front (hidden: F1) |\n|---|---|---|---|---|\n",
+    );
+    for r in &summary.runs {
+        let mut f = r.front.clone();
+        f.sort_by_key(|e| e.hidden);
+        let front = f
+            .iter()
+            .map(|e| format!("{}: {:.1}", e.hidden, e.fitness))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {front} |",
+            r.run, r.seed, r.generations, r.evaluations
+        );
+    }
+    s
+}
+
+/// Writes `REPORT.md` into the results folder, linking the figures that exist there.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> anyhow::Result<()> {
+    let mut s = String::new();
+    let c = &summary.config;
+    let _ = writeln!(s, "# rf-homing report: {}\n", c.name);
+    let _ = writeln!(s, "{}\n", c.description);
+    let _ = writeln!(
+        s,
+        "Algorithm **{}**, {} runs × {} generations, seed {}, evolution in {:?}; {} episodes in {:.1} s wall time{}.\n",
+        summary.algorithm,
+        c.runs,
+        c.generations,
+        c.seed,
+        c.evolution.mazes,
+        summary.episodes,
+        summary.wall_time_secs,
+        if summary.interrupted {
+            " (interrupted: partial results)"
+        } else {
+            ""
+        }
+    );
+    let _ = writeln!(
+        s,
+        "## Global Pareto front (the paper's Table 2)\n\n{}",
+        global_front_markdown(summary)
+    );
+    let _ = writeln!(s, "## Runs\n\n{}", runs_markdown(summary));
+    if !summary.robustness_summary.is_empty() {
+        let r = RobustnessResults {
+            trials: Vec::new(),
+            per_maze: summary.robustness_summary.clone(),
+            per_controller: Vec::new(),
+        };
+        let _ = writeln!(
+            s,
+            "## Robustness (the paper's Table 3)\n\n{} controllers × {} trials per environment.\n\n{}",
+            summary.robustness_per_controller.len(),
+            c.robustness.trials,
+            robustness_markdown(&r)
+        );
+    }
+    if !figures.is_empty() {
+        let _ = writeln!(s, "## Figures\n");
+        for (file, caption) in figures {
+            let _ = writeln!(s, "![{caption}]({file})\n\n*{caption}*\n");
+        }
+    }
+    crate::output::files::write_atomically(&dir.join("REPORT.md"), s.as_bytes())?;
+    Ok(())
+}

@@ -1,0 +1,339 @@
+//! The Rerun logger: turns the experiment's events into one recording (maze geometry, Pareto fronts, trajectories, metrics, robustness), saved to `.rrd` or streamed to a viewer.
+//!
+//! Frames: Rerun's 2-D views draw y downwards, so every 2-D position is logged in the *view
+//! frame* `(x_view, y_view) = (x, −y)` of the maze frame (metres) or of the Pareto plane
+//! `(hidden neurons, F1)`; labels carry the true values. The entity layout is in ARCHITECTURE.md.
+
+use std::path::Path;
+
+use rerun::{Color, RecordingStream};
+
+use crate::experiment::config::NamedMaze;
+use crate::experiment::records::{FrontController, GenerationRecord, Score};
+use crate::experiment::robustness::RobustnessResults;
+use crate::experiment::runner::{Event, Outcome};
+use crate::model::maze::Maze;
+use crate::model::sim::Pose2;
+
+/// The recording's application id.
+pub const APPLICATION_ID: &str = "rf-homing";
+/// The timeline of generations.
+pub const GENERATION_TIMELINE: &str = "generation";
+
+/// Where the recording goes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Destination {
+    /// An `.rrd` file.
+    Save(std::path::PathBuf),
+    /// Spawn (or reuse) a local viewer.
+    Spawn,
+    /// Connect to a viewer's gRPC proxy (`None`: the default local one).
+    Connect(Option<String>),
+}
+
+/// The logger: one recording fed by the experiment's events.
+pub struct RerunLogger {
+    rec: RecordingStream,
+}
+
+fn view(x: f64, y: f64) -> [f32; 2] {
+    [x as f32, -y as f32]
+}
+
+/// A score in the Pareto plane's view frame: (hidden neurons, −F1).
+fn pareto_view(score: &Score) -> [f32; 2] {
+    view(score.hidden_neurons as f64, score.f1)
+}
+
+/// A front controller's label: which it is and its score.
+fn controller_label(c: &FrontController) -> String {
+    format!(
+        "{}: F1 {:.1}, {} hidden",
+        c.key, c.score.f1, c.score.hidden_neurons
+    )
+}
+
+fn strip(path: &[Pose2]) -> Vec<[f32; 2]> {
+    path.iter().map(|p| view(p.x_m, p.y_m)).collect()
+}
+
+/// One colour per run, easy to tell apart.
+pub fn run_color(run: usize) -> [u8; 3] {
+    const PALETTE: [[u8; 3]; 10] = [
+        [31, 119, 180],
+        [255, 127, 14],
+        [44, 160, 44],
+        [214, 39, 40],
+        [148, 103, 189],
+        [140, 86, 75],
+        [227, 119, 194],
+        [127, 127, 127],
+        [188, 189, 34],
+        [23, 190, 207],
+    ];
+    PALETTE[run % PALETTE.len()]
+}
+
+impl RerunLogger {
+    /// Opens the recording. For `Spawn` and `Connect` a missing viewer is the caller's warning.
+    ///
+    /// # Errors
+    /// When the file cannot be created or the viewer not reached.
+    pub fn new(destination: &Destination) -> anyhow::Result<Self> {
+        let builder = rerun::RecordingStreamBuilder::new(APPLICATION_ID);
+        let rec = match destination {
+            Destination::Save(path) => builder.save(path)?,
+            Destination::Spawn => builder.spawn()?,
+            Destination::Connect(None) => builder.connect_grpc()?,
+            Destination::Connect(Some(url)) => builder.connect_grpc_opts(url.clone())?,
+        };
+        Ok(Self { rec })
+    }
+
+    /// A logger over an existing stream (tests, the GUI).
+    pub fn from_stream(rec: RecordingStream) -> Self {
+        Self { rec }
+    }
+
+    /// Logs the static geometry of every maze under `maze/<stem>/`.
+    ///
+    /// # Errors
+    /// Rerun's logging errors.
+    pub fn log_mazes(&self, mazes: &[NamedMaze]) -> anyhow::Result<()> {
+        for m in mazes {
+            self.log_maze(&m.stem, &m.maze)?;
+        }
+        Ok(())
+    }
+
+    fn log_maze(&self, stem: &str, maze: &Maze) -> anyhow::Result<()> {
+        let base = format!("maze/{stem}");
+        let (w, h) = (maze.arena.width_m, maze.arena.height_m);
+        let walls = vec![
+            view(0.0, 0.0),
+            view(w, 0.0),
+            view(w, h),
+            view(0.0, h),
+            view(0.0, 0.0),
+        ];
+        self.rec.log_static(
+            format!("{base}/walls"),
+            &rerun::LineStrips2D::new([walls])
+                .with_colors([Color::from_rgb(90, 90, 90)])
+                .with_radii([0.005]),
+        )?;
+        if !maze.obstacles.is_empty() {
+            let polys: Vec<Vec<[f32; 2]>> = maze
+                .obstacles
+                .iter()
+                .map(|o| {
+                    let c = o.corners_m();
+                    let mut p: Vec<[f32; 2]> = c.iter().map(|q| view(q[0], q[1])).collect();
+                    p.push(view(c[0][0], c[0][1]));
+                    p
+                })
+                .collect();
+            self.rec.log_static(
+                format!("{base}/obstacles"),
+                &rerun::LineStrips2D::new(polys)
+                    .with_colors([Color::from_rgb(120, 72, 40)])
+                    .with_radii([0.004]),
+            )?;
+        }
+        let e = maze.emitter;
+        self.rec.log_static(
+            format!("{base}/emitter"),
+            &rerun::Points2D::new([view(e.position_m[0], e.position_m[1])])
+                .with_radii([0.015])
+                .with_colors([Color::from_rgb(220, 40, 40)])
+                .with_labels(["emitter"]),
+        )?;
+        self.rec.log_static(
+            format!("{base}/emitter_range"),
+            &rerun::Ellipses2D::from_centers_and_half_sizes(
+                [view(e.position_m[0], e.position_m[1])],
+                [[e.range_m as f32, e.range_m as f32]],
+            )
+            .with_colors([Color::from_rgb(220, 40, 40)]),
+        )?;
+        let s = maze.robot_start;
+        let heading = s.heading_deg.to_radians();
+        let arrow_m = 0.08;
+        self.rec.log_static(
+            format!("{base}/start"),
+            &rerun::Arrows2D::from_vectors([[
+                (arrow_m * heading.cos()) as f32,
+                -(arrow_m * heading.sin()) as f32,
+            ]])
+            .with_origins([view(s.position_m[0], s.position_m[1])])
+            .with_colors([Color::from_rgb(30, 30, 200)])
+            .with_labels(["start"]),
+        )?;
+        Ok(())
+    }
+
+    /// Logs one event.
+    ///
+    /// # Errors
+    /// Rerun's logging errors.
+    pub fn log_event(&self, event: &Event, evolution_maze: &str) -> anyhow::Result<()> {
+        match event {
+            Event::Generation(record) => self.log_generation(record, evolution_maze),
+            Event::Robustness(results) => self.log_robustness(results),
+            Event::RunStarted { .. } | Event::RunFinished { .. } => Ok(()),
+        }
+    }
+
+    fn log_generation(
+        &self,
+        record: &GenerationRecord,
+        evolution_maze: &str,
+    ) -> anyhow::Result<()> {
+        let rec = &self.rec;
+        let run = record.run;
+        rec.set_time_sequence(GENERATION_TIMELINE, record.generation as i64);
+        let [r, g, b] = run_color(run);
+        let pop: Vec<[f32; 2]> = record
+            .population
+            .iter()
+            .map(|i| pareto_view(&i.score))
+            .collect();
+        let pop_labels: Vec<String> = record
+            .population
+            .iter()
+            .map(|i| format!("id {}", i.id))
+            .collect();
+        rec.log(
+            format!("pareto/run_{run}/population"),
+            &rerun::Points2D::new(pop)
+                .with_radii([0.08])
+                .with_colors([Color::from_unmultiplied_rgba(r, g, b, 90)])
+                .with_labels(pop_labels),
+        )?;
+        let front: Vec<[f32; 2]> = record.front.iter().map(|c| pareto_view(&c.score)).collect();
+        let labels: Vec<String> = record.front.iter().map(controller_label).collect();
+        rec.log(
+            format!("pareto/run_{run}/front"),
+            &rerun::Points2D::new(front)
+                .with_radii([0.15])
+                .with_colors([Color::from_rgb(r, g, b)])
+                .with_labels(labels.clone()),
+        )?;
+        let strips: Vec<Vec<[f32; 2]>> = record
+            .front
+            .iter()
+            .filter_map(|c| c.episodes.episodes.first().map(|e| strip(&e.trajectory)))
+            .collect();
+        rec.log(
+            format!("trajectories/{evolution_maze}/run_{run}"),
+            &rerun::LineStrips2D::new(strips)
+                .with_colors([Color::from_rgb(r, g, b)])
+                .with_radii([0.002])
+                .with_labels(labels),
+        )?;
+        for (name, v) in [
+            ("best_f1", record.best_f1()),
+            ("front_size", record.front.len() as f64),
+            ("hypervolume", record.hypervolume),
+            ("evaluations", record.evaluations as f64),
+        ] {
+            rec.log(
+                format!("metrics/{name}/run_{run}"),
+                &rerun::Scalars::single(v),
+            )?;
+        }
+        Ok(())
+    }
+
+    fn log_robustness(&self, results: &RobustnessResults) -> anyhow::Result<()> {
+        let rec = &self.rec;
+        rec.disable_timeline(GENERATION_TIMELINE);
+        for summary in &results.per_maze {
+            let of: Vec<_> = results
+                .trials
+                .iter()
+                .filter(|t| t.maze == summary.maze)
+                .collect();
+            for (success, name) in [(true, "success"), (false, "failure")] {
+                let chosen: Vec<_> = of.iter().filter(|t| t.success == success).collect();
+                let strips: Vec<Vec<[f32; 2]>> =
+                    chosen.iter().map(|t| strip(&t.trajectory)).collect();
+                let labels: Vec<String> = chosen
+                    .iter()
+                    .map(|t| {
+                        format!(
+                            "{} trial {}: {}",
+                            t.controller,
+                            t.trial,
+                            t.time_secs
+                                .map_or("not reached".into(), |s| format!("{s:.1} s"))
+                        )
+                    })
+                    .collect();
+                let color = if success {
+                    Color::from_rgb(40, 170, 60)
+                } else {
+                    Color::from_unmultiplied_rgba(200, 60, 60, 140)
+                };
+                rec.log_static(
+                    format!("robustness/{}/{name}", summary.maze),
+                    &rerun::LineStrips2D::new(strips)
+                        .with_colors([color])
+                        .with_radii([0.002])
+                        .with_labels(labels),
+                )?;
+            }
+        }
+        let rates: Vec<f64> = results.per_maze.iter().map(|m| m.success_rate).collect();
+        rec.log_static("robustness/success_rate", &rerun::BarChart::new(rates))?;
+        rec.log_static(
+            "robustness/table",
+            &rerun::TextDocument::from_markdown(crate::output::report::robustness_markdown(
+                results,
+            )),
+        )?;
+        Ok(())
+    }
+
+    /// Logs the global front at the end of the experiment.
+    ///
+    /// # Errors
+    /// Rerun's logging errors.
+    pub fn log_outcome(&self, outcome: &Outcome) -> anyhow::Result<()> {
+        let front = &outcome.global_front;
+        self.rec.log_static(
+            "pareto/global",
+            &rerun::Points2D::new(front.iter().map(|c| pareto_view(&c.score)))
+                .with_radii([0.22])
+                .with_colors([Color::from_rgb(0, 0, 0)])
+                .with_labels(front.iter().map(controller_label)),
+        )?;
+        Ok(())
+    }
+
+    /// Flushes everything and closes the recording (an `.rrd` gets its footer).
+    pub fn finish(self) {
+        if let Err(e) = self.rec.flush_blocking() {
+            eprintln!("warning: flushing the Rerun recording failed: {e}");
+        }
+        self.rec.disconnect();
+    }
+}
+
+/// Checks that a path is writable for an `.rrd` before a long run starts.
+///
+/// # Errors
+/// When the parent folder does not exist.
+pub fn check_save_path(path: &Path) -> anyhow::Result<()> {
+    if let Some(parent) = path.parent()
+        && !parent.as_os_str().is_empty()
+        && !parent.is_dir()
+    {
+        anyhow::bail!(
+            "--rerun-save '{}': the folder '{}' does not exist",
+            path.display(),
+            parent.display()
+        );
+    }
+    Ok(())
+}

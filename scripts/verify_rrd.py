@@ -14,7 +14,7 @@ from rerun.experimental import RrdReader
 REQUIRED = [r"^/maze/[^/]+/walls$", r"^/maze/[^/]+/emitter_range$", r"^/pareto/run_\d+/front$",
             r"^/pareto/run_\d+/population$", r"^/trajectories/[^/]+/run_\d+$", r"^/metrics/best_f1/run_\d+$",
             r"^/metrics/hypervolume/run_\d+$", r"^/pareto/global$"]
-ROBUSTNESS = [r"^/robustness/table$", r"^/robustness/[^/]+/(success|failure)$"]
+ROBUSTNESS = [r"^/robustness/table$", r"^/robustness/[^/]+/(success|late_success|failure)$"]
 
 
 def main() -> int:

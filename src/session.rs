@@ -5,15 +5,17 @@
 //! reached, or a recording that fails later, is a warning (the experiment goes on, the first
 //! failure is reported, once); results that cannot be written fail the experiment.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::experiment::config::{ConfigError, Experiment, Overrides};
 use crate::experiment::records::GenerationRecord;
-use crate::experiment::runner::{self, Event, Outcome, RunOptions};
+use crate::experiment::runner::{self, Checkpoints, Event, Outcome, Resume, RunOptions, Setup};
 use crate::model::evo::RunControl;
+use crate::output::checkpoint::{self, CheckpointWriter, ShardSpec};
+use crate::output::files::{FolderLock, clear_folder, holds_files};
 use crate::output::report;
 use crate::output::rerun_log::{Destination, RerunLogger, check_save_path};
-use crate::output::results::{ResultsWriter, Summary};
+use crate::output::results::{ResultsWriter, Summary, write_summary};
 
 /// What a front-end asks for: which experiment, with which overrides, and where its data goes.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -38,13 +40,27 @@ impl Launch {
     }
 }
 
+/// What to do with a results folder that already holds files.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum OutMode {
+    /// Refuse it (the default: nothing is ever mixed into an earlier experiment's results).
+    #[default]
+    Fresh,
+    /// Clear it first (`--force`).
+    Force,
+}
+
 /// Where a session's data goes.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Sinks {
-    /// The results folder (`None`: no results on disk).
+    /// The results folder (`None`: no results on disk, no checkpoints).
     pub out_dir: Option<PathBuf>,
     /// The Rerun recording (`None`: none).
     pub rerun: Option<Destination>,
+    /// What to do if the results folder is in use.
+    pub mode: OutMode,
+    /// Run only this shard's runs.
+    pub shard: Option<ShardSpec>,
 }
 
 /// Why a session did not run or did not finish.
@@ -142,6 +158,51 @@ pub struct Session {
     experiment: Experiment,
     writer: Option<ResultsWriter>,
     logger: Option<RerunLogger>,
+    checkpoints: Option<CheckpointWriter>,
+    resume: Resume,
+    runs: Option<Vec<usize>>,
+    /// Held while the session lives: no other experiment writes into its folder.
+    _lock: Option<FolderLock>,
+}
+
+/// Opens the Rerun recording a session asks for: an uncreatable `.rrd` is bad input, an
+/// unreachable viewer a warning.
+fn open_logger(
+    destination: Option<&Destination>,
+    notice: &mut impl FnMut(Notice<'_>),
+) -> Result<Option<RerunLogger>, SessionError> {
+    let Some(d) = destination else {
+        return Ok(None);
+    };
+    if let Destination::Save(p) = d {
+        check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
+    }
+    match RerunLogger::new(d) {
+        Ok(l) => Ok(Some(l)),
+        Err(e) => match d {
+            Destination::Save(p) => Err(SessionError::BadInput(format!(
+                "--rerun-save '{}': {e}",
+                p.display()
+            ))),
+            _ => {
+                notice(Notice::Warning(format!(
+                    "no Rerun viewer reached ({e}); going on without live streaming"
+                )));
+                Ok(None)
+            }
+        },
+    }
+}
+
+/// Creates and locks a results folder.
+fn lock_folder(dir: &Path) -> Result<FolderLock, SessionError> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        SessionError::BadInput(format!(
+            "cannot create the results folder '{}': {e}",
+            dir.display()
+        ))
+    })?;
+    FolderLock::acquire(dir).map_err(|e| SessionError::BadInput(e.to_string()))
 }
 
 /// A sink that reports only its first failure.
@@ -169,8 +230,8 @@ impl Once {
 }
 
 impl Session {
-    /// Opens the sinks: creates the results folder and the recording. A viewer that cannot be
-    /// reached is a warning; an `.rrd` or a results folder that cannot be created is bad input.
+    /// Opens the sinks: locks and prepares the results folder (refusing one in use unless
+    /// `--force`), starts the checkpoints, creates the recording.
     ///
     /// # Errors
     /// [`SessionError::BadInput`] naming the path.
@@ -179,41 +240,107 @@ impl Session {
         sinks: &Sinks,
         mut notice: impl FnMut(Notice<'_>),
     ) -> Result<Self, SessionError> {
-        let logger = match &sinks.rerun {
-            None => None,
-            Some(d) => {
-                if let Destination::Save(p) = d {
-                    check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
-                }
-                match RerunLogger::new(d) {
-                    Ok(l) => Some(l),
-                    Err(e) => match d {
-                        Destination::Save(p) => {
+        let runs = sinks.shard.map(|s| s.runs(experiment.config.runs));
+        let (lock, writer, checkpoints) = match &sinks.out_dir {
+            None => (None, None, None),
+            Some(dir) => {
+                let lock = lock_folder(dir)?;
+                if holds_files(dir) {
+                    match sinks.mode {
+                        OutMode::Fresh => {
                             return Err(SessionError::BadInput(format!(
-                                "--rerun-save '{}': {e}",
-                                p.display()
+                                "results folder '{}' is not empty (it holds an earlier experiment's results): add --resume '{0}' to continue that experiment, --force to clear the folder first, or choose another --out",
+                                dir.display()
                             )));
                         }
-                        _ => {
-                            notice(Notice::Warning(format!(
-                                "no Rerun viewer reached ({e}); going on without live streaming"
-                            )));
-                            None
+                        OutMode::Force => {
+                            clear_folder(dir).map_err(|e| SessionError::BadInput(e.to_string()))?
                         }
-                    },
+                    }
                 }
+                let all: Vec<usize> = (0..experiment.config.runs).collect();
+                let checkpoints = CheckpointWriter::start(
+                    dir,
+                    &experiment,
+                    runs.as_deref().unwrap_or(&all),
+                    sinks.shard,
+                )
+                .map_err(|e| SessionError::BadInput(e.to_string()))?;
+                let writer = ResultsWriter::create(dir)
+                    .map_err(|e| SessionError::BadInput(e.to_string()))?;
+                (Some(lock), Some(writer), Some(checkpoints))
             }
         };
-        let writer = match &sinks.out_dir {
-            None => None,
-            Some(dir) => Some(
-                ResultsWriter::create(dir).map_err(|e| SessionError::BadInput(e.to_string()))?,
-            ),
-        };
+        let logger = open_logger(sinks.rerun.as_ref(), &mut notice)?;
         Ok(Self {
             experiment,
             writer,
             logger,
+            checkpoints,
+            resume: Resume::default(),
+            runs,
+            _lock: lock,
+        })
+    }
+
+    /// Reopens an interrupted experiment's results folder to go on from its checkpoints. The
+    /// experiment comes from the checkpoint; `expected`, when given (a `--config` on the
+    /// command line), must be the same experiment. `threads`, if given, replaces the thread
+    /// count (it does not change results).
+    ///
+    /// # Errors
+    /// [`SessionError::BadInput`]: no checkpoint, a bad one, another experiment, a folder in
+    /// use.
+    pub fn resume(
+        dir: &Path,
+        expected: Option<&Experiment>,
+        threads: Option<usize>,
+        rerun: Option<&Destination>,
+        mut notice: impl FnMut(Notice<'_>),
+    ) -> Result<Self, SessionError> {
+        let lock = lock_folder(dir)?;
+        if !checkpoint::exists(dir) {
+            return Err(SessionError::BadInput(format!(
+                "--resume '{}': no checkpoint to resume there ({}/experiment.json is missing)",
+                dir.display(),
+                checkpoint::CHECKPOINT_DIR
+            )));
+        }
+        let loaded = checkpoint::load(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        let mut experiment = loaded.experiment;
+        if let Some(e) = expected
+            && e.identity() != experiment.identity()
+        {
+            return Err(SessionError::BadInput(format!(
+                "--resume '{}': the configuration given is not the one this folder's experiment was started with (identity {} here, {} in the folder); resume without --config, or start anew with --force",
+                dir.display(),
+                e.identity(),
+                experiment.identity()
+            )));
+        }
+        if let Some(t) = threads {
+            experiment.config.threads = t;
+        }
+        let rows = loaded
+            .resume
+            .runs
+            .values()
+            .flat_map(|c| c.history.iter().cloned())
+            .collect();
+        let writer =
+            ResultsWriter::resume(dir, rows).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        let checkpoints =
+            CheckpointWriter::reopen(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        let logger = open_logger(rerun, &mut notice)?;
+        let all: Vec<usize> = (0..experiment.config.runs).collect();
+        Ok(Self {
+            experiment,
+            writer: Some(writer),
+            logger,
+            checkpoints: Some(checkpoints),
+            resume: loaded.resume,
+            runs: (loaded.runs != all).then_some(loaded.runs),
+            _lock: Some(lock),
         })
     }
 
@@ -238,6 +365,10 @@ impl Session {
             experiment,
             mut writer,
             logger,
+            checkpoints,
+            resume,
+            runs,
+            _lock,
         } = self;
         let mut rerun = Once::new("Rerun");
         if let Some(l) = &logger {
@@ -248,7 +379,14 @@ impl Session {
             .first()
             .map_or_else(String::new, |m| m.stem.clone());
         let mut history_error: Option<String> = None;
-        let result = runner::run_with(&experiment, control, options, |event| {
+        let setup = Setup {
+            control,
+            options,
+            checkpoints: checkpoints.as_ref().map(|c| c as &dyn Checkpoints),
+            resume,
+            runs,
+        };
+        let result = runner::run_experiment(&experiment, setup, |event| {
             if let Some(l) = &logger {
                 rerun.check(l.log_event(event, &evolution_stem), &mut notice);
             }
@@ -267,30 +405,41 @@ impl Session {
                 l.finish();
             }
         };
-        let outcome = match (result, history_error) {
-            (Ok(o), None) => o,
-            (_, Some(e)) => {
-                close(logger);
-                return Err(SessionError::Failed(e));
-            }
-            (Err(e), None) => {
+        let mut outcome = match result {
+            Ok(o) => o,
+            Err(e) => {
                 close(logger);
                 return Err(SessionError::Failed(e.to_string()));
             }
         };
+        if let Some(e) = history_error {
+            outcome.failures.push(e);
+            outcome.interrupted = true;
+        }
+        // What was done is written even when something failed (the summary says what), and
+        // the summary last: a folder with a summary is complete.
         let summary = match writer {
             Some(w) => {
                 let dir = w.dir().to_owned();
-                match w.finish(&experiment, &outcome) {
-                    Ok(s) => {
-                        write_figures_and_report(&dir, &experiment, &outcome, &s, &mut notice);
-                        Some(s)
-                    }
-                    Err(e) => {
-                        close(logger);
-                        return Err(SessionError::Failed(e.to_string()));
-                    }
+                if let Err(e) = w.finish(&outcome) {
+                    outcome.failures.push(e.to_string());
                 }
+                if let Err(e) = crate::output::figures::write_all(&dir, &experiment, &outcome)
+                    .and_then(|figures| {
+                        let refs: Vec<(&str, &str)> = figures
+                            .iter()
+                            .map(|(a, b)| (a.as_str(), b.as_str()))
+                            .collect();
+                        report::write_report(&dir, &Summary::of(&experiment, &outcome), &refs)
+                    })
+                {
+                    outcome.failures.push(e.to_string());
+                }
+                let summary = Summary::of(&experiment, &outcome);
+                if let Err(e) = write_summary(&dir, &summary) {
+                    outcome.failures.push(e.to_string());
+                }
+                Some(summary)
             }
             None => None,
         };
@@ -298,28 +447,9 @@ impl Session {
             rerun.check(l.log_outcome(&outcome), &mut notice);
         }
         close(logger);
+        if !outcome.failures.is_empty() {
+            return Err(SessionError::Failed(outcome.failures.join("; ")));
+        }
         Ok(Finished { outcome, summary })
-    }
-}
-
-/// The figures and `REPORT.md` beside the summary; failures are warnings (the results are
-/// already on disk).
-fn write_figures_and_report(
-    dir: &std::path::Path,
-    experiment: &Experiment,
-    outcome: &Outcome,
-    summary: &Summary,
-    notice: &mut impl FnMut(Notice<'_>),
-) {
-    let figures = crate::output::figures::write_all(dir, experiment, outcome).unwrap_or_else(|e| {
-        notice(Notice::Warning(format!("figures: {e}")));
-        Vec::new()
-    });
-    let figure_refs: Vec<(&str, &str)> = figures
-        .iter()
-        .map(|(a, b)| (a.as_str(), b.as_str()))
-        .collect();
-    if let Err(e) = report::write_report(dir, summary, &figure_refs) {
-        notice(Notice::Warning(format!("REPORT.md: {e}")));
     }
 }

@@ -376,7 +376,7 @@ fn without_wall_time(mut v: serde_json::Value) -> serde_json::Value {
 fn the_tiny_experiment_reproduces_its_golden_summary_bit_for_bit() {
     let dir = scratch("golden");
     let out = bin()
-        .args(["--headless", "--quiet", "--threads", "1", "--config"])
+        .args(["--headless", "--quiet", "--config"])
         .arg(repo("tests/data/tiny.toml"))
         .arg("--out")
         .arg(&dir)
@@ -388,21 +388,14 @@ fn the_tiny_experiment_reproduces_its_golden_summary_bit_for_bit() {
         String::from_utf8_lossy(&out.stderr)
     );
     let golden_path = repo("tests/data/golden/tiny-summary.json");
-    let mut fresh = summary(&dir);
-    // The run was asked for one thread; the golden file was made with the config's two.
-    fresh["config"]["threads"] = serde_json::json!(2);
     if std::env::var_os("RF_HOMING_BLESS").is_some() {
-        std::fs::write(
-            &golden_path,
-            serde_json::to_string_pretty(&fresh).expect("json") + "\n",
-        )
-        .expect("bless");
+        std::fs::copy(dir.join("summary.json"), &golden_path).expect("bless");
     }
     let golden: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&golden_path).expect("golden file"))
             .expect("golden JSON");
     assert_eq!(
-        without_wall_time(fresh),
+        without_wall_time(summary(&dir)),
         without_wall_time(golden),
         "the tiny experiment's results changed"
     );

@@ -499,6 +499,15 @@ impl ExperimentConfig {
     }
 }
 
+/// The 64-bit FNV-1a hash: simple, stable across platforms and versions.
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+    const PRIME: u64 = 0x0000_0100_0000_01b3;
+    bytes
+        .iter()
+        .fold(OFFSET, |h, &b| (h ^ u64::from(b)).wrapping_mul(PRIME))
+}
+
 /// Checks a count against its bounds.
 fn check_count<T: PartialOrd + std::fmt::Display>(
     out: &mut Vec<String>,
@@ -564,6 +573,69 @@ pub fn resolve_maze(
 }
 
 impl Experiment {
+    /// A fingerprint of the experiment as run: its configuration (all but `threads` and
+    /// `concurrent_runs`, which do not change results) and the contents of its mazes, as a
+    /// 16-digit hex FNV-1a hash of their JSON. Folders with the same identity hold parts of
+    /// the same experiment (a checkpoint to resume, the shards to merge).
+    pub fn identity(&self) -> String {
+        #[derive(Serialize)]
+        struct Identity<'a> {
+            config: &'a ExperimentConfig,
+            evolution_mazes: Vec<(&'a str, &'a Maze)>,
+            test_mazes: Vec<(&'a str, &'a Maze)>,
+        }
+        let mut config = self.config.clone();
+        config.threads = 0;
+        config.concurrent_runs = 0;
+        let mazes = |list: &[NamedMaze]| -> Vec<(String, Maze)> {
+            list.iter()
+                .map(|m| (m.stem.clone(), (*m.maze).clone()))
+                .collect()
+        };
+        let (evolution, test) = (mazes(&self.evolution_mazes), mazes(&self.test_mazes));
+        let identity = Identity {
+            config: &config,
+            evolution_mazes: evolution.iter().map(|(s, m)| (s.as_str(), m)).collect(),
+            test_mazes: test.iter().map(|(s, m)| (s.as_str(), m)).collect(),
+        };
+        let json = serde_json::to_string(&identity).unwrap_or_default();
+        format!("{:016x}", fnv1a64(json.as_bytes()))
+    }
+
+    /// An experiment from a configuration and mazes already in hand (a checkpoint's): both
+    /// are checked as if loaded from files.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] naming `source`.
+    pub fn from_parts(
+        config: ExperimentConfig,
+        source: ConfigSource,
+        evolution_mazes: Vec<NamedMaze>,
+        test_mazes: Vec<NamedMaze>,
+    ) -> Result<Self, ConfigError> {
+        let mut problems = config.problems();
+        for m in evolution_mazes.iter().chain(&test_mazes) {
+            problems.extend(
+                m.maze
+                    .problems()
+                    .into_iter()
+                    .map(|p| format!("maze {}: {p}", m.stem)),
+            );
+        }
+        if !problems.is_empty() {
+            return Err(ConfigError::Invalid {
+                source_of: source,
+                problems,
+            });
+        }
+        Ok(Self {
+            config,
+            source,
+            evolution_mazes,
+            test_mazes,
+        })
+    }
+
     /// Every maze it uses, evolution mazes first, each stem once.
     pub fn all_mazes(&self) -> Vec<NamedMaze> {
         let mut all = self.evolution_mazes.clone();

@@ -2,6 +2,7 @@
 
 pub mod bundled;
 pub mod config;
+pub mod faults;
 pub mod priority;
 pub mod records;
 pub mod robustness;

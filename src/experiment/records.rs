@@ -423,7 +423,7 @@ pub fn best_f1(front: &[FrontController]) -> f64 {
 }
 
 /// A point of a front in a history row.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FrontPoint {
     /// F2.
     pub hidden_neurons: usize,
@@ -432,7 +432,7 @@ pub struct FrontPoint {
 }
 
 /// One run's generation as `history.csv` and the GUI's history plots have it.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HistoryRow {
     /// The run, 0-based.
     pub run: usize,

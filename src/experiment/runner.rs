@@ -1,16 +1,21 @@
 //! The experiment runner: several independent runs of the engine on the homing task, then the robustness protocol, as one stream of typed events for the GUI, the Rerun logger and the results writer.
 
+use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Instant;
 
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
 use super::config::Experiment;
 use super::records::{
-    FrontController, GenerationRecord, Origin, RecordError, RunContext, RunRecord,
+    ControllerKey, FrontController, GenerationRecord, HistoryRow, Origin, RecordError, RunContext,
+    RunRecord,
 };
-use super::robustness::{RobustnessResults, run_protocol};
+use super::robustness::{Protocol, RobustnessResults, Trial, TrialJob, summarise};
 use super::task::{HomingTask, homing_task};
 use crate::model::evo::pareto::merge_fronts;
-use crate::model::evo::{Engine, EngineError, Problem, RunControl};
+use crate::model::evo::{Engine, EngineError, EngineState, Problem, RunControl};
 use crate::model::rng::derive_seed;
 
 /// Something that happened in an experiment.
@@ -69,19 +74,93 @@ pub enum RunError {
 /// What an experiment produced.
 #[derive(Clone, Debug, Default)]
 pub struct Outcome {
-    /// Every run started, in order.
+    /// Every run that ran (or was restored), in order.
     pub runs: Vec<RunRecord>,
     /// The global front: the non-dominated union of the runs' fronts.
     pub global_front: Vec<FrontController>,
-    /// The robustness tests, if they ran.
+    /// The robustness tests, if they ran (in part, when interrupted).
     pub robustness: Option<Arc<RobustnessResults>>,
-    /// Stopped before the end.
+    /// Stopped before the end (Ctrl-C, or a failure).
     pub interrupted: bool,
+    /// What failed, one line each: a run that could not go on, a checkpoint not written.
+    pub failures: Vec<String>,
     /// Wall time, seconds.
     pub wall_time_secs: f64,
     /// Episodes simulated in all.
     pub episodes: u64,
 }
+
+/// A run's checkpoint, written after each of its generations: its engine's state and its
+/// history so far.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunCheckpoint {
+    /// The run, 0-based.
+    pub run: usize,
+    /// Its seed.
+    pub seed: u64,
+    /// The engine's state after its last generation.
+    pub engine: EngineState,
+    /// One row per generation so far.
+    pub history: Vec<HistoryRow>,
+}
+
+/// Where checkpoints go (the output layer writes them; the runner says when).
+pub trait Checkpoints: Sync {
+    /// After each generation of a run, from the run's own thread, before its event is sent.
+    ///
+    /// # Errors
+    /// What could not be written, in words.
+    fn save_run(&self, checkpoint: &RunCheckpoint) -> Result<(), String>;
+
+    /// After each batch of robustness trials, with that batch.
+    ///
+    /// # Errors
+    /// What could not be written, in words.
+    fn save_trials(&self, trials: &[Trial]) -> Result<(), String>;
+}
+
+/// What an interrupted experiment had done: its runs' last checkpoints and its finished
+/// robustness trials.
+#[derive(Clone, Debug, Default)]
+pub struct Resume {
+    /// By run.
+    pub runs: BTreeMap<usize, RunCheckpoint>,
+    /// Trials already run, in any order.
+    pub trials: Vec<Trial>,
+}
+
+/// How [`run_experiment`] runs: control, thread options, checkpoints, what to resume from,
+/// and which runs.
+pub struct Setup<'a> {
+    /// Pause, step, stop between generations (and between robustness batches).
+    pub control: &'a RunControl,
+    /// Thread priority.
+    pub options: RunOptions,
+    /// Where checkpoints go (`None`: nowhere).
+    pub checkpoints: Option<&'a dyn Checkpoints>,
+    /// What to start from.
+    pub resume: Resume,
+    /// The runs to run (`None`: every run of the experiment): a shard's share.
+    pub runs: Option<Vec<usize>>,
+}
+
+impl<'a> Setup<'a> {
+    /// Every run, from scratch, no checkpoints.
+    pub fn new(control: &'a RunControl) -> Self {
+        Self {
+            control,
+            options: RunOptions::default(),
+            checkpoints: None,
+            resume: Resume::default(),
+            runs: None,
+        }
+    }
+}
+
+/// Robustness trials run between two checks of the stop switch and two checkpoints (a
+/// second or so of work on two cores).
+pub const ROBUSTNESS_BATCH_TRIALS: usize = 64;
 
 /// The seed of run `run`.
 pub fn run_seed(experiment_seed: u64, run: usize) -> u64 {
@@ -127,7 +206,7 @@ impl RunOptions {
 /// `on_event` sees every event as it happens.
 ///
 /// # Errors
-/// When a run cannot start or go on.
+/// When the evaluation threads cannot start.
 pub fn run(
     experiment: &Experiment,
     control: &RunControl,
@@ -139,15 +218,36 @@ pub fn run(
 /// [`run`] with [`RunOptions`] for its threads.
 ///
 /// # Errors
-/// When a run cannot start or go on.
+/// When the evaluation threads cannot start.
 pub fn run_with(
     experiment: &Experiment,
     control: &RunControl,
     options: RunOptions,
+    on_event: impl FnMut(&Event),
+) -> Result<Outcome, RunError> {
+    let setup = Setup {
+        options,
+        ..Setup::new(control)
+    };
+    run_experiment(experiment, setup, on_event)
+}
+
+/// Runs an experiment as `setup` says: its runs (all, or a shard's), each from its checkpoint
+/// when there is one, then the robustness protocol on their fronts (skipping trials already
+/// run). A run that fails stops the experiment and is reported in [`Outcome::failures`], with
+/// everything done so far kept.
+///
+/// # Errors
+/// When the evaluation threads cannot start.
+pub fn run_experiment(
+    experiment: &Experiment,
+    setup: Setup<'_>,
     mut on_event: impl FnMut(&Event),
 ) -> Result<Outcome, RunError> {
     let started = Instant::now();
     let cfg = &experiment.config;
+    let control = setup.control;
+    let options = setup.options;
     let task = Arc::new(homing_task(experiment));
     let episodes_per_evaluation = task.mazes.len() as u64;
     let pool = Arc::new(
@@ -160,10 +260,16 @@ pub fn run_with(
     let origin = origin(experiment);
     let mut outcome = Outcome::default();
     let concurrent = cfg.concurrent_runs.max(1);
-    let mut next_run = 0;
-    while next_run < cfg.runs && !outcome.interrupted {
-        let wave: Vec<usize> = (next_run..cfg.runs.min(next_run + concurrent)).collect();
-        next_run += wave.len();
+    let all_runs: Vec<usize> = setup
+        .runs
+        .clone()
+        .unwrap_or_else(|| (0..cfg.runs).collect());
+    let resume = &setup.resume;
+    let checkpoints = setup.checkpoints;
+    for wave in all_runs.chunks(concurrent) {
+        if outcome.interrupted {
+            break;
+        }
         let results: Vec<Result<(RunRecord, bool), RunError>> = std::thread::scope(|scope| {
             // Each run thread holds a sender; when every one of them has ended (normally or
             // in a panic) the channel closes and the loop below ends: no wait can hang.
@@ -179,11 +285,29 @@ pub fn run_with(
                         origin: origin.clone(),
                         objectives: task.objectives.clone(),
                     };
+                    let from = resume.runs.get(&run);
                     let handle = std::thread::Builder::new()
                         .name(format!("rf-homing-run-{run}"))
                         .spawn_scoped(scope, move || {
                             options.apply_to_current_thread();
-                            run_one(experiment, task, pool, &context, control, &tx)
+                            let r = run_one(
+                                experiment,
+                                RunParts {
+                                    task,
+                                    pool,
+                                    context: &context,
+                                    from,
+                                    checkpoints,
+                                },
+                                control,
+                                &tx,
+                            );
+                            if r.is_err() {
+                                // One run failing ends the experiment: the others stop at
+                                // their next generation, checkpointed.
+                                control.stop();
+                            }
+                            r
                         });
                     (run, handle)
                 })
@@ -196,44 +320,122 @@ pub fn run_with(
                 .into_iter()
                 .map(|(run, h)| match h {
                     Ok(h) => h.join().unwrap_or_else(|panic| {
+                        control.stop();
                         Err(RunError::Thread {
                             run,
                             message: format!("its thread panicked: {}", panic_message(&panic)),
                         })
                     }),
-                    Err(e) => Err(RunError::Thread {
-                        run,
-                        message: format!("cannot start its thread: {e}"),
-                    }),
+                    Err(e) => {
+                        control.stop();
+                        Err(RunError::Thread {
+                            run,
+                            message: format!("cannot start its thread: {e}"),
+                        })
+                    }
                 })
                 .collect()
         });
         for r in results {
-            let (record, interrupted) = r?;
-            outcome.episodes += record.evaluations * episodes_per_evaluation;
-            outcome.interrupted |= interrupted;
-            outcome.runs.push(record);
+            match r {
+                Ok((record, interrupted)) => {
+                    outcome.episodes += record.evaluations * episodes_per_evaluation;
+                    outcome.interrupted |= interrupted;
+                    outcome.runs.push(record);
+                }
+                Err(e) => {
+                    outcome.failures.push(e.to_string());
+                    outcome.interrupted = true;
+                }
+            }
         }
     }
     outcome.runs.sort_by_key(|r| r.run);
     outcome.global_front = global_front(&outcome.runs, &task);
     if cfg.robustness.enabled && !outcome.interrupted && !control.is_stopped() {
-        let results = run_protocol(
-            &front_controllers(&outcome.runs),
-            &experiment.test_mazes,
-            &task.model,
-            cfg.robustness.trials,
-            robustness_seed(cfg.seed),
-            cfg.episode.trajectory_stride_steps,
+        let controllers = front_controllers(&outcome.runs);
+        let protocol = Protocol {
+            controllers: &controllers,
+            mazes: &experiment.test_mazes,
+            model: &task.model,
+            trials: cfg.robustness.trials,
+            seed: robustness_seed(cfg.seed),
+            stride_steps: cfg.episode.trajectory_stride_steps,
+        };
+        let (results, complete) = run_robustness(
+            &protocol,
             &pool,
+            &resume.trials,
+            control,
+            checkpoints,
+            &mut outcome.failures,
         );
+        // Every trial is an episode of this experiment, whether run now or before a resume.
         outcome.episodes += results.trials.len() as u64;
+        outcome.interrupted |= !complete;
         let results = Arc::new(results);
         on_event(&Event::Robustness(results.clone()));
         outcome.robustness = Some(results);
     }
     outcome.wall_time_secs = started.elapsed().as_secs_f64();
     Ok(outcome)
+}
+
+/// The protocol in batches, skipping the trials already done: returns the results (over the
+/// trials done, when stopped early) and whether every trial is done.
+fn run_robustness(
+    protocol: &Protocol<'_>,
+    pool: &rayon::ThreadPool,
+    done: &[Trial],
+    control: &RunControl,
+    checkpoints: Option<&dyn Checkpoints>,
+    failures: &mut Vec<String>,
+) -> (RobustnessResults, bool) {
+    let jobs = protocol.jobs();
+    let key = |t: &Trial| (t.controller, t.maze.clone(), t.trial);
+    let mut by_job: BTreeMap<(ControllerKey, String, usize), Trial> =
+        done.iter().map(|t| (key(t), t.clone())).collect();
+    let job_key = |j: &TrialJob| {
+        (
+            protocol.controllers[j.controller].key,
+            protocol.mazes[j.maze].stem.clone(),
+            j.trial,
+        )
+    };
+    let todo: Vec<TrialJob> = jobs
+        .iter()
+        .copied()
+        .filter(|j| !by_job.contains_key(&job_key(j)))
+        .collect();
+    let mut complete = true;
+    for batch in todo.chunks(ROBUSTNESS_BATCH_TRIALS) {
+        if control.is_stopped() {
+            complete = false;
+            break;
+        }
+        let trials: Vec<Trial> =
+            pool.install(|| batch.par_iter().map(|&j| protocol.run(j)).collect());
+        if let Some(c) = checkpoints
+            && let Err(e) = c.save_trials(&trials)
+        {
+            failures.push(format!("robustness checkpoint: {e}"));
+            complete = false;
+        }
+        for t in trials {
+            by_job.insert(key(&t), t);
+        }
+        if !complete {
+            break;
+        }
+    }
+    let trials: Vec<Trial> = jobs
+        .iter()
+        .filter_map(|j| by_job.remove(&job_key(j)))
+        .collect();
+    (
+        summarise(trials, protocol.mazes, protocol.controllers),
+        complete,
+    )
 }
 
 /// What a panic carried, in words.
@@ -262,67 +464,101 @@ pub fn global_front(runs: &[RunRecord], task: &HomingTask) -> Vec<FrontControlle
         .collect()
 }
 
-/// One run, on its own thread: sends its events, then `RunFinished`; returns its record and
+/// What a run thread needs besides the experiment.
+struct RunParts<'a> {
+    task: Arc<HomingTask>,
+    pool: Arc<rayon::ThreadPool>,
+    context: &'a RunContext,
+    from: Option<&'a RunCheckpoint>,
+    checkpoints: Option<&'a dyn Checkpoints>,
+}
+
+/// One run, on its own thread: restores its checkpoint if it has one, then sends its events
+/// (a checkpoint written before each generation's), then `RunFinished`; returns its record and
 /// whether it was stopped early.
 fn run_one(
     experiment: &Experiment,
-    task: Arc<HomingTask>,
-    pool: Arc<rayon::ThreadPool>,
-    context: &RunContext,
+    parts: RunParts<'_>,
     control: &RunControl,
     tx: &std::sync::mpsc::Sender<Event>,
 ) -> Result<(RunRecord, bool), RunError> {
     let cfg = &experiment.config;
+    let RunParts {
+        task,
+        pool,
+        context,
+        from,
+        checkpoints,
+    } = parts;
     let run = context.run;
     // A send fails only when the receiver is gone; the run then simply ends.
     let finished = || {
         let _ = tx.send(Event::RunFinished { run });
     };
-    let mut record = RunRecord {
-        run,
-        seed: context.seed,
-        evaluations: 0,
-        generations: 0,
-        front: Vec::new(),
-    };
-    let mut engine = match Engine::with_pool(task, cfg.algorithm_config(), context.seed, pool) {
-        Ok(e) => e,
-        Err(source) => {
-            finished();
-            return Err(RunError::Engine { run, source });
+    let result = (|| {
+        let engine_error = |source| RunError::Engine { run, source };
+        let mut history = from.map(|c| c.history.clone()).unwrap_or_default();
+        let mut engine = match from {
+            Some(c) => Engine::restore(
+                task,
+                cfg.algorithm_config(),
+                context.seed,
+                pool,
+                c.engine.clone(),
+            ),
+            None => Engine::with_pool(task, cfg.algorithm_config(), context.seed, pool),
         }
-    };
-    let _ = tx.send(Event::RunStarted {
-        run,
-        seed: context.seed,
-    });
-    let mut interrupted = false;
-    for _ in 0..=cfg.generations {
-        if !control.wait_turn() {
-            interrupted = true;
-            break;
-        }
-        let generation = engine
-            .step()
-            .map_err(|source| RunError::Engine { run, source })
-            .and_then(|report| {
-                GenerationRecord::from_report(context, &report)
-                    .map_err(|source| RunError::Record { run, source })
-            });
-        let generation = match generation {
-            Ok(g) => Arc::new(g),
-            Err(e) => {
-                finished();
-                return Err(e);
-            }
+        .map_err(engine_error)?;
+        let _ = tx.send(Event::RunStarted {
+            run,
+            seed: context.seed,
+        });
+        let mut record = RunRecord {
+            run,
+            seed: context.seed,
+            evaluations: engine.evaluations(),
+            generations: engine.generation().unwrap_or(0),
+            front: Vec::new(),
         };
-        record.evaluations = generation.evaluations;
-        record.generations = generation.generation;
-        record.front.clone_from(&generation.front);
-        let _ = tx.send(Event::Generation(generation));
-    }
+        if let Some(report) = engine.last_report() {
+            let g = GenerationRecord::from_report(context, &report)
+                .map_err(|source| RunError::Record { run, source })?;
+            record.front = g.front;
+        }
+        let first = engine.generation().map_or(0, |g| g + 1);
+        let mut interrupted = false;
+        for _ in first..=cfg.generations {
+            if !control.wait_turn() {
+                interrupted = true;
+                break;
+            }
+            let report = engine.step().map_err(engine_error)?;
+            let generation = GenerationRecord::from_report(context, &report)
+                .map_err(|source| RunError::Record { run, source })?;
+            history.push(generation.history_row());
+            if let Some(c) = checkpoints {
+                c.save_run(&RunCheckpoint {
+                    run,
+                    seed: context.seed,
+                    engine: engine.snapshot(),
+                    history: history.clone(),
+                })
+                .map_err(|message| RunError::Thread {
+                    run,
+                    message: format!("cannot write its checkpoint: {message}"),
+                })?;
+            }
+            record.evaluations = generation.evaluations;
+            record.generations = generation.generation;
+            record.front.clone_from(&generation.front);
+            let g = generation.generation;
+            let _ = tx.send(Event::Generation(Arc::new(generation)));
+            super::faults::after_generation(run, g);
+        }
+        Ok((record, interrupted))
+    })();
     finished();
-    Ok((record, interrupted))
+    result
 }
 
 /// Every final-front controller of every run, in run order: the robustness candidates.

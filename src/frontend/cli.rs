@@ -45,9 +45,16 @@ pub struct Cli {
     /// Evaluation threads (0: every core).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Results folder (default: results/<experiment name>).
+    /// Results folder (default: results/<experiment name>); it must be empty or new.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Continue the interrupted experiment in DIR from its checkpoints (the results end
+    /// bit-identical to an uninterrupted run). A --config given must be the same experiment.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "force"])]
+    pub resume: Option<PathBuf>,
+    /// Clear the results folder first if it holds an earlier experiment.
+    #[arg(long)]
+    pub force: bool,
     /// Save the Rerun recording to this file.
     #[arg(long, value_name = "FILE.rrd")]
     pub rerun_save: Option<PathBuf>,

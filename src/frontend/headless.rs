@@ -11,7 +11,7 @@ use crate::experiment::config::Experiment;
 use crate::experiment::runner::{Event, RunOptions};
 use crate::model::evo::RunControl;
 use crate::output::report;
-use crate::session::{Notice, Progress, Session, SessionError, Sinks};
+use crate::session::{Notice, OutMode, Progress, Session, SessionError, Sinks};
 
 /// How a headless run ended, as an exit code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,6 +39,28 @@ fn warn(notice: Notice<'_>) {
     }
 }
 
+/// Ctrl-C (or SIGTERM, SIGHUP: a Slurm preemption) stops after the current generation or
+/// robustness batch, with everything written; a second one stops at once (the checkpoints
+/// let `--resume` continue either way).
+fn install_signal_handler(control: &Arc<RunControl>, dir: &std::path::Path) {
+    let control = control.clone();
+    let dir = dir.display().to_string();
+    let signals = std::sync::atomic::AtomicU32::new(0);
+    if let Err(e) = ctrlc::set_handler(move || {
+        if signals.fetch_add(1, std::sync::atomic::Ordering::SeqCst) == 0 {
+            eprintln!(
+                "\nstopping after the current generation or robustness batch… (again to stop at once; --resume '{dir}' continues)"
+            );
+            control.stop();
+        } else {
+            eprintln!("\nstopped at once; --resume '{dir}' continues from the last checkpoint");
+            std::process::exit(Exit::Interrupted as i32);
+        }
+    }) {
+        eprintln!("warning: Ctrl-C will not stop cleanly: {e}");
+    }
+}
+
 /// Runs headless mode end to end.
 pub fn run(cli: &Cli) -> Exit {
     let bad_input = |msg: &dyn std::fmt::Display| {
@@ -49,29 +71,46 @@ pub fn run(cli: &Cli) -> Exit {
         Ok(l) => l,
         Err(msg) => return bad_input(&msg),
     };
-    let experiment = match launch.experiment() {
-        Ok(e) => e,
-        Err(e) => return bad_input(&e),
-    };
-    let dir = out_dir(cli, &experiment);
-    let sinks = Sinks {
-        out_dir: Some(dir.clone()),
-        rerun: launch.rerun,
-    };
-    let session = match Session::open(experiment, &sinks, warn) {
-        Ok(s) => s,
-        Err(e) => return bad_input(&e),
+    let (session, dir) = if let Some(dir) = &cli.resume {
+        // The folder's own experiment; a config named as well must be the same one.
+        let mut others = launch.overrides.clone();
+        others.threads = None;
+        let expected = if launch.config.is_some() || others != Default::default() {
+            match launch.experiment() {
+                Ok(e) => Some(e),
+                Err(e) => return bad_input(&e),
+            }
+        } else {
+            None
+        };
+        let threads = launch.overrides.threads;
+        match Session::resume(dir, expected.as_ref(), threads, launch.rerun.as_ref(), warn) {
+            Ok(s) => (s, dir.clone()),
+            Err(e) => return bad_input(&e),
+        }
+    } else {
+        let experiment = match launch.experiment() {
+            Ok(e) => e,
+            Err(e) => return bad_input(&e),
+        };
+        let dir = out_dir(cli, &experiment);
+        let sinks = Sinks {
+            out_dir: Some(dir.clone()),
+            rerun: launch.rerun,
+            mode: if cli.force {
+                OutMode::Force
+            } else {
+                OutMode::Fresh
+            },
+            shard: None,
+        };
+        match Session::open(experiment, &sinks, warn) {
+            Ok(s) => (s, dir),
+            Err(e) => return bad_input(&e),
+        }
     };
     let control = Arc::new(RunControl::default());
-    {
-        let control = control.clone();
-        if let Err(e) = ctrlc::set_handler(move || {
-            eprintln!("\nCtrl-C: stopping after the current generation…");
-            control.stop();
-        }) {
-            eprintln!("warning: Ctrl-C will not stop cleanly: {e}");
-        }
-    }
+    install_signal_handler(&control, &dir);
     let experiment = session.experiment();
     let testing = experiment.config.robustness.enabled;
     let mut progress = Progress::new(experiment);

@@ -6,6 +6,7 @@ use std::path::Path;
 use crate::experiment::config::Experiment;
 use crate::experiment::records::Score;
 use crate::experiment::robustness::PAPER_TABLE2;
+use crate::experiment::robustness::TrialOutcome;
 use crate::experiment::runner::Outcome;
 use crate::model::maze::Maze;
 use crate::model::robot::KheperaGeometry;
@@ -286,9 +287,12 @@ fn per_controller_svg(outcome: &Outcome, time_limit_secs: f64) -> Option<String>
         &[],
         &time_ticks,
     );
-    svg.text(70.0, 24.0, "Success rate and time to reach the emitter per controller, all environments (cf. the paper's Figure 6)", 13.0, "start");
+    svg.text(70.0, 24.0, "Success rate (grey: within 3× the limit) and time to reach the emitter per controller, all environments (cf. the paper's Figure 6)", 13.0, "start");
     for (k, c) in r.per_controller.iter().enumerate() {
         let color = hex(run_color(c.controller.run));
+        // Within 3× the limit as a pale bar behind, within the limit in the run's colour.
+        let (x, y) = top.map(k as f64 + 0.1, c.extended_success_rate);
+        svg.rect(x, y, bar * 0.8, top.y0 + top.h - y, "#d8d8d8");
         let (x, y) = top.map(k as f64 + 0.1, c.success_rate);
         svg.rect(x, y, bar * 0.8, top.y0 + top.h - y, &color);
         if let Some(t) = c.mean_time_secs {
@@ -337,18 +341,17 @@ fn trajectories_svg(maze: &Maze, stem: &str, outcome: &Outcome) -> Option<String
         maze.emitter.range_m * scale
     );
     let of: Vec<_> = r.trials.iter().filter(|t| t.maze == stem).collect();
-    for t in of
-        .iter()
-        .filter(|t| !t.success)
-        .chain(of.iter().filter(|t| t.success))
-    {
+    // Failures first, late successes (within 3× the limit) next, successes on top.
+    let mut ordered = of.clone();
+    ordered.sort_by_key(|t| t.outcome());
+    for t in ordered {
+        let colour = match t.outcome() {
+            TrialOutcome::Success => "#2ca02c",
+            TrialOutcome::LateSuccess => "#ff9f1c",
+            TrialOutcome::Failure => "#d62728",
+        };
         let pts: Vec<(f64, f64)> = t.trajectory.iter().map(|p| map([p.x_m, p.y_m])).collect();
-        svg.line(
-            &pts,
-            if t.success { "#2ca02c" } else { "#d62728" },
-            1.0,
-            false,
-        );
+        svg.line(&pts, colour, 1.0, false);
     }
     let (sx, sy) = map(maze.robot_start.position_m);
     svg.circle(
@@ -358,14 +361,18 @@ fn trajectories_svg(maze: &Maze, stem: &str, outcome: &Outcome) -> Option<String
         "#2850c8",
         "black",
     );
-    let ok = of.iter().filter(|t| t.success).count();
+    let count = |o| of.iter().filter(|t| t.outcome() == o).count();
+    let (ok, late) = (
+        count(TrialOutcome::Success),
+        count(TrialOutcome::LateSuccess),
+    );
     svg.text(
         20.0,
         24.0,
         &format!(
-            "{stem}: {ok}/{} trials reach the emitter (green), {} fail (red)",
+            "{stem}: {ok}/{} trials reach the emitter (green), {late} only within 3× the limit (orange), {} fail (red)",
             of.len(),
-            of.len() - ok
+            of.len() - ok - late
         ),
         13.0,
         "start",
@@ -373,12 +380,12 @@ fn trajectories_svg(maze: &Maze, stem: &str, outcome: &Outcome) -> Option<String
     Some(svg.finish())
 }
 
-/// Rasterises an SVG to a PNG at twice its size, with egui's bundled sans-serif font, so
+/// Rasterises an SVG to PNG bytes at twice its size, with egui's bundled sans-serif font, so
 /// figures look the same on every machine (no system fonts needed).
 ///
 /// # Errors
-/// A malformed SVG or an unwritable file.
-pub fn svg_to_png(svg: &str, path: &Path) -> anyhow::Result<()> {
+/// A malformed SVG.
+pub fn svg_to_png_bytes(svg: &str) -> anyhow::Result<Vec<u8>> {
     use resvg::{tiny_skia, usvg};
     let mut db = usvg::fontdb::Database::new();
     db.load_font_data(epaint_default_fonts::UBUNTU_LIGHT.to_vec());
@@ -404,8 +411,16 @@ pub fn svg_to_png(svg: &str, path: &Path) -> anyhow::Result<()> {
         &mut pixmap.as_mut(),
     );
     pixmap
-        .save_png(path)
-        .map_err(|e| anyhow::anyhow!("cannot write '{}': {e}", path.display()))?;
+        .encode_png()
+        .map_err(|e| anyhow::anyhow!("cannot encode the PNG: {e}"))
+}
+
+/// [`svg_to_png_bytes`] written to `path` (atomically).
+///
+/// # Errors
+/// A malformed SVG or an unwritable file.
+pub fn svg_to_png(svg: &str, path: &Path) -> anyhow::Result<()> {
+    crate::output::files::write_atomically(path, &svg_to_png_bytes(svg)?)?;
     Ok(())
 }
 
@@ -421,9 +436,7 @@ pub fn write_all(
 ) -> anyhow::Result<Vec<(String, String)>> {
     let mut out = Vec::new();
     let mut put = |name: String, svg: String, caption: String| -> anyhow::Result<()> {
-        let svg_path = dir.join(&name);
-        std::fs::write(&svg_path, &svg)
-            .map_err(|e| anyhow::anyhow!("cannot write '{}': {e}", svg_path.display()))?;
+        crate::output::files::write_atomically(&dir.join(&name), svg.as_bytes())?;
         let png = name.replace(".svg", ".png");
         svg_to_png(&svg, &dir.join(&png))?;
         out.push((png, caption));
@@ -448,7 +461,7 @@ pub fn write_all(
                 format!("trajectories-{}.svg", m.stem),
                 svg,
                 format!(
-                    "Robustness trials in {}: successes green, failures red — the paper's Figures 7–9",
+                    "Robustness trials in {}: successes green, successes within 3× the limit orange, failures red — the paper's Figures 7–9",
                     crate::output::report::paper_name(&m.stem)
                 ),
             )?;

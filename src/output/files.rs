@@ -1,27 +1,230 @@
-//! Writing files so that a reader never sees half of one: through a temporary sibling and a rename.
+//! Writing files so that a reader never sees half of one and a crash leaves nothing half-written under a final name: unique temporary siblings, fsync, rename; append-only logs that roll back a failed write; and the lock that keeps two experiments out of one folder.
 
-use std::path::Path;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// A file that could not be written, naming it.
 #[derive(Debug, thiserror::Error)]
 #[error("cannot write '{path}': {source}")]
 pub struct WriteError {
     /// The file.
-    pub path: std::path::PathBuf,
+    pub path: PathBuf,
     /// Why.
     pub source: std::io::Error,
 }
 
-/// Writes `bytes` to `path` through a temporary sibling renamed over it.
+/// Temporary files made by this process, numbered so that no two writers share one.
+static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// Writes `bytes` to `path` through a unique temporary sibling (`.<name>.<pid>-<n>.tmp`), synced
+/// to disk and renamed over `path`, the folder synced after; on any failure the temporary file
+/// is removed and `path` is left as it was.
 ///
 /// # Errors
 /// A [`WriteError`] naming the file.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
-    let tmp = path.with_extension("tmp");
     let fail = |source| WriteError {
         path: path.to_owned(),
         source,
     };
-    std::fs::write(&tmp, bytes).map_err(fail)?;
-    std::fs::rename(&tmp, path).map_err(fail)
+    let name = path
+        .file_name()
+        .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = path.with_file_name(format!(
+        ".{name}.{}-{}.tmp",
+        std::process::id(),
+        TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let written = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(fail(e));
+    }
+    sync_folder(path.parent()).map_err(fail)
+}
+
+/// Syncs a folder's entries (a rename is durable once its folder is).
+fn sync_folder(folder: Option<&Path>) -> std::io::Result<()> {
+    let folder = match folder {
+        Some(f) if !f.as_os_str().is_empty() => f,
+        _ => Path::new("."),
+    };
+    match std::fs::File::open(folder) {
+        Ok(f) => f.sync_all().or_else(|e| {
+            // Some file systems cannot sync a folder; the data itself is synced.
+            if e.kind() == std::io::ErrorKind::InvalidInput {
+                Ok(())
+            } else {
+                Err(e)
+            }
+        }),
+        Err(e) => Err(e),
+    }
+}
+
+/// An append-only file (a log, `history.csv` while it grows): each append is whole or not at
+/// all — a failed write is cut back to the last complete append.
+pub struct AppendFile {
+    path: PathBuf,
+    file: std::fs::File,
+    len: u64,
+}
+
+impl AppendFile {
+    /// Opens `path` for appending, creating it if needed.
+    ///
+    /// # Errors
+    /// A [`WriteError`] naming the file.
+    pub fn open(path: &Path) -> Result<Self, WriteError> {
+        let fail = |source| WriteError {
+            path: path.to_owned(),
+            source,
+        };
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .map_err(fail)?;
+        let len = file.metadata().map_err(fail)?.len();
+        Ok(Self {
+            path: path.to_owned(),
+            file,
+            len,
+        })
+    }
+
+    /// Appends `bytes` (synced to disk when `durable`); on failure the file is cut back to
+    /// what it was.
+    ///
+    /// # Errors
+    /// A [`WriteError`] naming the file.
+    pub fn append(&mut self, bytes: &[u8], durable: bool) -> Result<(), WriteError> {
+        let result = (|| {
+            self.file.write_all(bytes)?;
+            self.file.flush()?;
+            if durable {
+                self.file.sync_data()?;
+            }
+            Ok(())
+        })();
+        match result {
+            Ok(()) => {
+                self.len += bytes.len() as u64;
+                Ok(())
+            }
+            Err(source) => {
+                let _ = self.file.set_len(self.len);
+                Err(WriteError {
+                    path: self.path.clone(),
+                    source,
+                })
+            }
+        }
+    }
+}
+
+/// The name of the lock file in a results folder.
+pub const LOCK_FILE: &str = ".rf-homing.lock";
+
+/// An exclusive lock on a results folder, held while it lives (the operating system releases
+/// it when the process ends, however it ends).
+#[derive(Debug)]
+pub struct FolderLock {
+    _file: std::fs::File,
+}
+
+/// A folder that could not be locked.
+#[derive(Debug, thiserror::Error)]
+pub enum LockError {
+    /// Another process holds it.
+    #[error(
+        "results folder '{folder}' is in use by another rf-homing process{}: wait for it, or choose another --out",
+        .holder.as_ref().map_or_else(String::new, |p| format!(" (pid {p})"))
+    )]
+    Busy {
+        /// The folder.
+        folder: PathBuf,
+        /// The pid written by the holder, if readable.
+        holder: Option<String>,
+    },
+    /// The lock file could not be made.
+    #[error("cannot lock results folder '{folder}': {source}")]
+    Io {
+        /// The folder.
+        folder: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
+impl FolderLock {
+    /// Locks `folder` (which must exist) or says who holds it.
+    ///
+    /// # Errors
+    /// A [`LockError`].
+    pub fn acquire(folder: &Path) -> Result<Self, LockError> {
+        let path = folder.join(LOCK_FILE);
+        let io = |source| LockError::Io {
+            folder: folder.to_owned(),
+            source,
+        };
+        let mut file = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .read(true)
+            .write(true)
+            .open(&path)
+            .map_err(io)?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let holder = std::fs::read_to_string(&path)
+                    .ok()
+                    .map(|s| s.trim().to_owned())
+                    .filter(|s| !s.is_empty());
+                return Err(LockError::Busy {
+                    folder: folder.to_owned(),
+                    holder,
+                });
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(io(e)),
+        }
+        file.set_len(0).map_err(io)?;
+        write!(file, "{}", std::process::id()).map_err(io)?;
+        Ok(Self { _file: file })
+    }
+}
+
+/// Whether a folder holds anything besides its lock file.
+pub fn holds_files(folder: &Path) -> bool {
+    std::fs::read_dir(folder)
+        .is_ok_and(|mut entries| entries.any(|e| e.is_ok_and(|e| e.file_name() != LOCK_FILE)))
+}
+
+/// Empties a folder, keeping its lock file.
+///
+/// # Errors
+/// The first entry that could not be removed, named.
+pub fn clear_folder(folder: &Path) -> Result<(), WriteError> {
+    let fail = |path: PathBuf| move |source| WriteError { path, source };
+    for entry in std::fs::read_dir(folder).map_err(fail(folder.to_owned()))? {
+        let entry = entry.map_err(fail(folder.to_owned()))?;
+        if entry.file_name() == LOCK_FILE {
+            continue;
+        }
+        let path = entry.path();
+        let removed = if entry.file_type().is_ok_and(|t| t.is_dir()) {
+            std::fs::remove_dir_all(&path)
+        } else {
+            std::fs::remove_file(&path)
+        };
+        removed.map_err(fail(path))?;
+    }
+    Ok(())
 }

@@ -1,5 +1,6 @@
 //! What an experiment's event stream becomes: results on disk (`summary.json`, controllers, `history.csv`), the Markdown report and its figures, and the Rerun recording.
 
+pub mod checkpoint;
 pub mod controllers;
 pub mod figures;
 pub mod files;

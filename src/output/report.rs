@@ -22,20 +22,23 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "–".to_owned(), |x| format!("{x:.digits$}"))
 }
 
-/// Table 3 beside the paper's: success rate and mean time per environment.
+/// Table 3 beside the paper's: success rate and mean time per environment, within the maze's
+/// time limit (the paper's budget) and within 3× it.
 pub fn robustness_markdown(results: &RobustnessResults) -> String {
     let mut s = String::from(
-        "| environment | success % | time s (successes) | time s (failures = limit) | trials | paper success % | paper time s |\n|---|---|---|---|---|---|---|\n",
+        "| environment | success % | time s (successes) | time s (failures = limit) | success % within 3× limit | time s within 3× | trials | paper success % | paper time s |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     for m in &results.per_maze {
         let paper = PAPER_TABLE3.iter().find(|(stem, _, _)| *stem == m.maze);
         let _ = writeln!(
             s,
-            "| {} | {:.2} | {} | {:.2} | {} | {} | {} |",
+            "| {} | {:.2} | {} | {:.2} | {:.2} | {} | {} | {} | {} |",
             paper_name(&m.maze),
             m.success_rate,
             fmt_opt(m.mean_time_secs, 2),
             m.mean_time_failures_as_limit_secs,
+            m.extended_success_rate,
+            fmt_opt(m.extended_mean_time_secs, 2),
             m.trials,
             fmt_opt(paper.map(|p| p.1), 2),
             fmt_opt(paper.map(|p| p.2), 3),

@@ -10,7 +10,7 @@ use rerun::{Color, RecordingStream};
 
 use crate::experiment::config::NamedMaze;
 use crate::experiment::records::{FrontController, GenerationRecord, Score};
-use crate::experiment::robustness::RobustnessResults;
+use crate::experiment::robustness::{RobustnessResults, TrialOutcome};
 use crate::experiment::runner::{Event, Outcome};
 use crate::model::maze::Maze;
 use crate::model::sim::Pose2;
@@ -254,8 +254,26 @@ impl RerunLogger {
                 .iter()
                 .filter(|t| t.maze == summary.maze)
                 .collect();
-            for (success, name) in [(true, "success"), (false, "failure")] {
-                let chosen: Vec<_> = of.iter().filter(|t| t.success == success).collect();
+            // Within the limit; only within 3× the limit; not at all.
+            let kinds = [
+                (
+                    TrialOutcome::Success,
+                    "success",
+                    Color::from_rgb(40, 170, 60),
+                ),
+                (
+                    TrialOutcome::LateSuccess,
+                    "late_success",
+                    Color::from_rgb(255, 159, 28),
+                ),
+                (
+                    TrialOutcome::Failure,
+                    "failure",
+                    Color::from_unmultiplied_rgba(200, 60, 60, 140),
+                ),
+            ];
+            for (kind, name, color) in kinds {
+                let chosen: Vec<_> = of.iter().filter(|t| t.outcome() == kind).collect();
                 let strips: Vec<Vec<[f32; 2]>> =
                     chosen.iter().map(|t| strip(&t.trajectory)).collect();
                 let labels: Vec<String> = chosen
@@ -265,16 +283,11 @@ impl RerunLogger {
                             "{} trial {}: {}",
                             t.controller,
                             t.trial,
-                            t.time_secs
+                            t.extended_time_secs
                                 .map_or("not reached".into(), |s| format!("{s:.1} s"))
                         )
                     })
                     .collect();
-                let color = if success {
-                    Color::from_rgb(40, 170, 60)
-                } else {
-                    Color::from_unmultiplied_rgba(200, 60, 60, 140)
-                };
                 rec.log_static(
                     format!("robustness/{}/{name}", summary.maze),
                     &rerun::LineStrips2D::new(strips)

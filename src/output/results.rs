@@ -1,12 +1,11 @@
 //! Results on disk: `summary.json` (its schema is in the README), every front controller as a replayable JSON file, and the per-generation history as CSV; and reading them back.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::controllers::{ControllerFileError, load_controller, save_controller};
-use super::files::write_atomically;
+use super::files::{AppendFile, write_atomically};
 use crate::experiment::config::Experiment;
 use crate::experiment::records::{ControllerKey, FrontController, FrontPoint, HistoryRow, Score};
 use crate::experiment::robustness::{ControllerSummary, MazeSummary, RobustnessResults, Trial};
@@ -92,10 +91,13 @@ pub struct TrialEntry {
     pub success: bool,
     /// When it first did, seconds.
     pub time_secs: Option<f64>,
-    /// F1 of this episode.
+    /// F1 of this episode, over the maze's time limit.
     pub episode_fitness: f64,
-    /// Collisions.
+    /// Collisions within the maze's time limit.
     pub collisions: u32,
+    /// When it first reached the range within 3× the limit, seconds.
+    #[serde(default)]
+    pub extended_time_secs: Option<f64>,
 }
 
 impl TrialEntry {
@@ -111,6 +113,7 @@ impl TrialEntry {
             time_secs: t.time_secs,
             episode_fitness: t.episode_fitness,
             collisions: t.collisions,
+            extended_time_secs: t.extended_time_secs,
         }
     }
 
@@ -128,6 +131,7 @@ impl TrialEntry {
             trial: self.trial,
             success: self.success,
             time_secs: self.time_secs,
+            extended_time_secs: self.extended_time_secs,
             episode_fitness: self.episode_fitness,
             collisions: self.collisions,
             trajectory: Vec::new(),
@@ -150,6 +154,9 @@ pub struct ControllerEntry {
     pub success_rate: f64,
     /// Mean time over its successful trials, seconds.
     pub mean_time_secs: Option<f64>,
+    /// Trials that reached the range within 3× the limit, percent.
+    #[serde(default)]
+    pub extended_success_rate: f64,
 }
 
 impl ControllerEntry {
@@ -161,6 +168,7 @@ impl ControllerEntry {
             fitness: c.evolved.f1,
             success_rate: c.success_rate,
             mean_time_secs: c.mean_time_secs,
+            extended_success_rate: c.extended_success_rate,
         }
     }
 
@@ -176,6 +184,7 @@ impl ControllerEntry {
             },
             success_rate: self.success_rate,
             mean_time_secs: self.mean_time_secs,
+            extended_success_rate: self.extended_success_rate,
         }
     }
 }
@@ -205,6 +214,9 @@ pub struct Summary {
     pub robustness_summary: Vec<MazeSummary>,
     /// Per controller (the paper's Figure 6).
     pub robustness_per_controller: Vec<ControllerEntry>,
+    /// What failed, if the experiment did not finish (absent when nothing did).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub failures: Vec<String>,
 }
 
 impl Summary {
@@ -238,6 +250,7 @@ impl Summary {
             robustness_per_controller: robustness
                 .map(|r| r.per_controller.iter().map(ControllerEntry::of).collect())
                 .unwrap_or_default(),
+            failures: outcome.failures.clone(),
         }
     }
 
@@ -264,11 +277,24 @@ pub fn controller_file(key: ControllerKey) -> String {
 /// Writes the history as generations come, and everything else at the end.
 pub struct ResultsWriter {
     dir: PathBuf,
-    history: std::fs::File,
+    history: AppendFile,
+    rows: Vec<HistoryRow>,
 }
 
 /// The header of `history.csv`.
 pub const HISTORY_HEADER: &str = "run,generation,evaluations,evaluations_this_generation,children_dominating_parent,best_f1,front_size,hypervolume,front";
+
+/// `history.csv`'s whole text: the header and the rows by run, then generation.
+fn history_text(rows: &[HistoryRow]) -> String {
+    let mut rows: Vec<&HistoryRow> = rows.iter().collect();
+    rows.sort_by_key(|r| (r.run, r.generation));
+    let mut text = format!("{HISTORY_HEADER}\n");
+    for r in rows {
+        text.push_str(&history_line(r));
+        text.push('\n');
+    }
+    text
+}
 
 impl ResultsWriter {
     /// Creates the folder and starts `history.csv`.
@@ -276,16 +302,28 @@ impl ResultsWriter {
     /// # Errors
     /// I/O errors, naming the path.
     pub fn create(dir: &Path) -> anyhow::Result<Self> {
+        Self::with_history(dir, Vec::new())
+    }
+
+    /// Goes on writing a folder being resumed: `history.csv` is written again from `rows`
+    /// (the checkpoints' history), and new rows are appended.
+    ///
+    /// # Errors
+    /// I/O errors, naming the path.
+    pub fn resume(dir: &Path, rows: Vec<HistoryRow>) -> anyhow::Result<Self> {
+        Self::with_history(dir, rows)
+    }
+
+    fn with_history(dir: &Path, rows: Vec<HistoryRow>) -> anyhow::Result<Self> {
         std::fs::create_dir_all(dir.join("controllers")).map_err(|e| {
             anyhow::anyhow!("cannot create the results folder '{}': {e}", dir.display())
         })?;
         let path = dir.join("history.csv");
-        let mut history = std::fs::File::create(&path)
-            .map_err(|e| anyhow::anyhow!("cannot create '{}': {e}", path.display()))?;
-        writeln!(history, "{HISTORY_HEADER}")?;
+        write_atomically(&path, history_text(&rows).as_bytes())?;
         Ok(Self {
             dir: dir.to_owned(),
-            history,
+            history: AppendFile::open(&path)?,
+            rows,
         })
     }
 
@@ -300,33 +338,43 @@ impl ResultsWriter {
     /// I/O errors, naming the file.
     pub fn on_event(&mut self, event: &Event) -> anyhow::Result<()> {
         if let Event::Generation(g) = event {
-            writeln!(self.history, "{}", history_line(&g.history_row()))
-                .and_then(|()| self.history.flush())
-                .map_err(|e| {
-                    anyhow::anyhow!(
-                        "cannot write '{}': {e}",
-                        self.dir.join("history.csv").display()
-                    )
-                })?;
+            let row = g.history_row();
+            self.history
+                .append(format!("{}\n", history_line(&row)).as_bytes(), false)?;
+            self.rows.push(row);
         }
         Ok(())
     }
 
-    /// Writes the controllers and `summary.json` (each through a temporary file renamed).
+    /// Writes the controllers and `history.csv` again in order (by run, then generation,
+    /// whatever the order the runs' generations came in), each through a temporary file
+    /// renamed. `summary.json` comes last, with [`write_summary`], once everything else is
+    /// on disk: a folder with a summary is complete.
     ///
     /// # Errors
     /// I/O errors, naming the file.
-    pub fn finish(self, experiment: &Experiment, outcome: &Outcome) -> anyhow::Result<Summary> {
+    pub fn finish(self, outcome: &Outcome) -> anyhow::Result<()> {
         for c in outcome.runs.iter().flat_map(|r| &r.front) {
             save_controller(&self.dir.join(controller_file(c.key)), c)?;
         }
-        let summary = Summary::of(experiment, outcome);
         write_atomically(
-            &self.dir.join("summary.json"),
-            (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+            &self.dir.join("history.csv"),
+            history_text(&self.rows).as_bytes(),
         )?;
-        Ok(summary)
+        Ok(())
     }
+}
+
+/// Writes `summary.json` (through a temporary file renamed).
+///
+/// # Errors
+/// I/O errors, naming the file.
+pub fn write_summary(dir: &Path, summary: &Summary) -> anyhow::Result<()> {
+    write_atomically(
+        &dir.join("summary.json"),
+        (serde_json::to_string_pretty(summary)? + "\n").as_bytes(),
+    )?;
+    Ok(())
 }
 
 /// One line of `history.csv`.

@@ -183,8 +183,8 @@ impl WorkbenchApp {
             ..ExperimentView::default()
         };
         let sinks = Sinks {
-            out_dir: None,
             rerun: self.launch.rerun.clone(),
+            ..Sinks::default()
         };
         let mut warnings = Vec::new();
         let session = Session::open(experiment, &sinks, |n| {

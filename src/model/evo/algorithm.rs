@@ -54,8 +54,16 @@ impl AlgorithmConfig {
     }
 }
 
-/// A genome with its evaluation.
-pub type Evaluated<A> = (Genome, Evaluation<A>);
+/// A genome evaluated with a seed.
+#[derive(Clone, Debug)]
+pub struct Evaluated<A> {
+    /// The genes.
+    pub genome: Genome,
+    /// The seed of the evaluation.
+    pub seed: u64,
+    /// What it gave.
+    pub evaluation: Evaluation<A>,
+}
 
 /// Evaluations on the engine's thread pool, counted. Results come back in the order asked
 /// for, so they never depend on the number of threads.
@@ -109,7 +117,13 @@ impl<'a, P: Problem> Evaluator<'a, P> {
         self.pool.install(|| {
             genomes
                 .into_par_iter()
-                .map(|(g, seed)| self.evaluate(&g, seed).map(|e| (g, e)))
+                .map(|(genome, seed)| {
+                    self.evaluate(&genome, seed).map(|evaluation| Evaluated {
+                        genome,
+                        seed,
+                        evaluation,
+                    })
+                })
                 .collect()
         })
     }

@@ -4,9 +4,11 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::algorithm::{Algorithm, AlgorithmConfig, Breeding, Evaluator, Generation, Slot};
+use super::algorithm::{
+    Algorithm, AlgorithmConfig, Breeding, Evaluated, Evaluator, Generation, Slot,
+};
 use super::pareto::{hypervolume_2d, non_dominated};
-use super::{Evaluation, EvaluationError, Genome, Individual, Problem, Sense};
+use super::{EvaluationError, Genome, Individual, Problem, Sense};
 
 /// The engine could not be built, or a run could not go on.
 #[derive(Debug, thiserror::Error)]
@@ -23,6 +25,46 @@ pub enum EngineError {
     /// The algorithm named a member that does not exist (a bug in the algorithm).
     #[error("the algorithm chose {0:?}, which does not exist")]
     NoSuchMember(Slot),
+    /// A saved state that cannot be restored: inconsistent, or its individuals no longer
+    /// evaluate to what it says (another build or another problem).
+    #[error("cannot restore the run: {0}")]
+    Restore(String),
+}
+
+/// An individual as a checkpoint keeps it: enough to evaluate it again, and what it scored.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IndividualState {
+    /// Id within the run.
+    pub id: u64,
+    /// Its genes.
+    pub genome: Genome,
+    /// Its objectives, in the problem's senses.
+    pub objectives: Vec<f64>,
+    /// Generation of birth.
+    pub born: usize,
+    /// The seed of its evaluation.
+    pub eval_seed: u64,
+}
+
+/// A run's whole state between generations: with the run's seed, the algorithm and the
+/// problem it determines every later generation (all randomness derives from seeds and
+/// paths), so a run restored from it goes on exactly as if it had never stopped.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineState {
+    /// Generations completed (`None`: not started).
+    pub generation: Option<usize>,
+    /// Evaluations so far.
+    pub evaluations: u64,
+    /// The next id to give.
+    pub next_id: u64,
+    /// Evaluations the last generation cost.
+    pub evaluations_this_generation: u64,
+    /// PDE children that dominated their parent in the last generation.
+    pub children_dominating_parent: u64,
+    /// The population, in order.
+    pub population: Vec<IndividualState>,
 }
 
 /// One individual as reports carry it.
@@ -79,6 +121,8 @@ pub struct Engine<P: Problem> {
     generation: Option<usize>,
     evaluations: u64,
     next_id: u64,
+    /// (evaluations, dominating children) of the last generation, for its report.
+    last_generation: (u64, u64),
 }
 
 impl<P: Problem> Engine<P> {
@@ -124,7 +168,119 @@ impl<P: Problem> Engine<P> {
             generation: None,
             evaluations: 0,
             next_id: 0,
+            last_generation: (0, 0),
         })
+    }
+
+    /// The run's state now, for a checkpoint.
+    pub fn snapshot(&self) -> EngineState {
+        EngineState {
+            generation: self.generation,
+            evaluations: self.evaluations,
+            next_id: self.next_id,
+            evaluations_this_generation: self.last_generation.0,
+            children_dominating_parent: self.last_generation.1,
+            population: self
+                .population
+                .iter()
+                .map(|i| IndividualState {
+                    id: i.id,
+                    genome: i.genome.clone(),
+                    objectives: i.objectives.clone(),
+                    born: i.born,
+                    eval_seed: i.eval_seed,
+                })
+                .collect(),
+        }
+    }
+
+    /// A run restored from a checkpoint: the state is checked for consistency and every
+    /// individual is evaluated again with its own seed (rebuilding what evaluations keep);
+    /// each must score exactly what the state says.
+    ///
+    /// # Errors
+    /// Bad parameters, an inconsistent state, or one that does not evaluate to itself.
+    pub fn restore(
+        problem: Arc<P>,
+        algorithm: AlgorithmConfig,
+        seed: u64,
+        pool: Arc<rayon::ThreadPool>,
+        state: EngineState,
+    ) -> Result<Self, EngineError> {
+        let expected = algorithm.population();
+        let mut engine = Self::with_pool(problem, algorithm, seed, pool)?;
+        let bad = |m: String| Err(EngineError::Restore(m));
+        match state.generation {
+            None if !state.population.is_empty() => {
+                return bad("a run that has not started has no population".into());
+            }
+            Some(_) if state.population.len() != expected => {
+                return bad(format!(
+                    "the population has {} members, the algorithm keeps {expected}",
+                    state.population.len()
+                ));
+            }
+            _ => {}
+        }
+        let mut ids: Vec<u64> = state.population.iter().map(|i| i.id).collect();
+        ids.sort_unstable();
+        if ids.windows(2).any(|w| w[0] == w[1]) {
+            return bad("two individuals share an id".into());
+        }
+        if ids.last().is_some_and(|&last| last >= state.next_id) {
+            return bad(format!("an id is not below next_id {}", state.next_id));
+        }
+        let generation = state.generation.unwrap_or(0);
+        if state.population.iter().any(|i| i.born > generation) {
+            return bad("an individual is born after the state's generation".into());
+        }
+        let evaluator = Evaluator::new(&*engine.problem, &engine.pool);
+        let again = evaluator.evaluate_all(
+            state
+                .population
+                .iter()
+                .map(|i| (i.genome.clone(), i.eval_seed))
+                .collect(),
+        )?;
+        let mut population = Vec::with_capacity(again.len());
+        for (saved, fresh) in state.population.into_iter().zip(again) {
+            let same = saved.objectives.len() == fresh.evaluation.objectives.len()
+                && saved
+                    .objectives
+                    .iter()
+                    .zip(&fresh.evaluation.objectives)
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
+            if !same {
+                return bad(format!(
+                    "individual {} evaluates to {:?}, but the checkpoint says {:?} (another build or configuration?)",
+                    saved.id, fresh.evaluation.objectives, saved.objectives
+                ));
+            }
+            population.push(Individual {
+                id: saved.id,
+                genome: saved.genome,
+                objectives: saved.objectives,
+                born: saved.born,
+                eval_seed: saved.eval_seed,
+                artifact: Arc::new(fresh.evaluation.artifact),
+            });
+        }
+        engine.population = population;
+        engine.generation = state.generation;
+        engine.evaluations = state.evaluations;
+        engine.next_id = state.next_id;
+        engine.last_generation = (
+            state.evaluations_this_generation,
+            state.children_dominating_parent,
+        );
+        Ok(engine)
+    }
+
+    /// The report of the last generation completed (`None` before the first), as
+    /// [`Engine::step`] returned it.
+    pub fn last_report(&self) -> Option<GenerationReport<P::Artifact>> {
+        let g = self.generation?;
+        Some(self.report(g, self.last_generation.0, self.last_generation.1))
     }
 
     /// Generations completed (the initial population counts as generation 0).
@@ -178,6 +334,7 @@ impl<P: Problem> Engine<P> {
         self.evaluations += evaluations_this_generation;
         self.adopt(breeding, generation)?;
         self.generation = Some(generation);
+        self.last_generation = (evaluations_this_generation, dominating);
         Ok(self.report(generation, evaluations_this_generation, dominating))
     }
 
@@ -186,15 +343,16 @@ impl<P: Problem> Engine<P> {
         let offspring: Vec<Individual<P::Artifact>> = breeding
             .offspring
             .into_iter()
-            .map(|(genome, evaluation): (Genome, Evaluation<P::Artifact>)| {
+            .map(|o: Evaluated<P::Artifact>| {
                 let id = self.next_id;
                 self.next_id += 1;
                 Individual {
                     id,
-                    genome,
-                    objectives: evaluation.objectives,
+                    genome: o.genome,
+                    objectives: o.evaluation.objectives,
                     born,
-                    artifact: Arc::new(evaluation.artifact),
+                    eval_seed: o.seed,
+                    artifact: Arc::new(o.evaluation.artifact),
                 }
             })
             .collect();

@@ -12,9 +12,12 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-pub use algorithm::{Algorithm, AlgorithmConfig, Breeding, Evaluator, Generation, Slot};
+pub use algorithm::{Algorithm, AlgorithmConfig, Breeding, Evaluated, Evaluator, Generation, Slot};
 pub use control::{RunControl, RunState};
-pub use engine::{Engine, EngineError, FrontMember, GenerationReport, IndividualSummary};
+pub use engine::{
+    Engine, EngineError, EngineState, FrontMember, GenerationReport, IndividualState,
+    IndividualSummary,
+};
 
 /// Whether an objective is minimised or maximised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -99,6 +102,9 @@ pub struct Individual<A> {
     pub objectives: Vec<f64>,
     /// The generation it was created in.
     pub born: usize,
+    /// The seed its evaluation was made with (evaluating the genome again with it gives the
+    /// same objectives and artifact: how a checkpoint is restored).
+    pub eval_seed: u64,
     /// What its evaluation kept.
     pub artifact: Arc<A>,
 }

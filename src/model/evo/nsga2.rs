@@ -292,7 +292,7 @@ impl<P: Problem> Algorithm<P> for Nsga2 {
         // Environmental selection over parents then offspring, kept in that order.
         let merged: Vec<Vec<f64>> = objectives
             .into_iter()
-            .chain(offspring.iter().map(|(_, e)| e.objectives.clone()))
+            .chain(offspring.iter().map(|o| o.evaluation.objectives.clone()))
             .collect();
         let mut chosen = select(&merged, cx.senses, params.population);
         chosen.sort_unstable();

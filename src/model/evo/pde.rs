@@ -27,7 +27,7 @@ use rand::{Rng, RngExt};
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use super::algorithm::{Algorithm, Breeding, Generation, Slot};
+use super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot};
 use super::pareto::non_dominated_sort;
 use super::{EvaluationError, Genome, Problem, Sense, dominates};
 use crate::model::rng::{derive_seed, rng_from_seed};
@@ -357,24 +357,28 @@ impl<P: Problem> Algorithm<P> for Pde {
                     bounds,
                     &mut rng,
                 );
-                let eval = cx
-                    .evaluator
-                    .evaluate(&child, derive_seed(seed, &[g, slot as u64, attempt]))?;
+                let eval_seed = derive_seed(seed, &[g, slot as u64, attempt]);
+                let evaluation = cx.evaluator.evaluate(&child, eval_seed)?;
                 attempt += 1;
-                let wins = dominates(&eval.objectives, &survivors[a].objectives, cx.senses);
+                let wins = dominates(&evaluation.objectives, &survivors[a].objectives, cx.senses);
                 if wins || attempt >= u64::from(params.max_child_attempts) {
-                    return Ok((child, eval, wins));
+                    let child = Evaluated {
+                        genome: child,
+                        seed: eval_seed,
+                        evaluation,
+                    };
+                    return Ok((child, wins));
                 }
             }
         })?;
-        let children_dominating_parent = children.iter().map(|c| u64::from(c.2)).sum();
+        let children_dominating_parent = children.iter().map(|c| u64::from(c.1)).sum();
         let next = keep
             .iter()
             .map(|&i| Slot::Kept(i))
             .chain((0..children.len()).map(Slot::Offspring))
             .collect();
         Ok(Breeding {
-            offspring: children.into_iter().map(|(g, e, _)| (g, e)).collect(),
+            offspring: children.into_iter().map(|(c, _)| c).collect(),
             next,
             children_dominating_parent,
         })

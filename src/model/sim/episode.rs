@@ -98,6 +98,17 @@ impl<'a> Episode<'a> {
         self.total_steps
     }
 
+    /// Lets the episode run on to `total_steps` control steps in all (the robustness tests'
+    /// second time budget); F1 still divides by the maze's own time limit.
+    pub fn run_on_to(&mut self, total_steps: usize) {
+        self.total_steps = self.total_steps.max(total_steps);
+    }
+
+    /// Control steps taken so far.
+    pub fn steps_taken(&self) -> usize {
+        self.step_index
+    }
+
     /// The robot's pose now.
     pub fn pose(&self) -> Pose2 {
         self.world.robot_pose()

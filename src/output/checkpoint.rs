@@ -1,0 +1,351 @@
+//! Checkpoints in a results folder — the experiment as started (its configuration, its mazes' contents, its identity, the runs it holds), each run's engine state after every generation, the robustness trials as they finish — and reading them back for `--resume`.
+//!
+//! Layout: `checkpoint/experiment.json`, `checkpoint/run<R>.json` (rewritten atomically each
+//! generation), `checkpoint/trials.jsonl` (one finished trial per line, appended and synced a
+//! batch at a time; a line torn by a crash is ignored).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use serde::{Deserialize, Serialize};
+
+use super::files::{AppendFile, write_atomically};
+use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig, NamedMaze};
+use crate::experiment::robustness::Trial;
+use crate::experiment::runner::{Checkpoints, Resume, RunCheckpoint, run_seed};
+use crate::model::maze::Maze;
+
+/// The checkpoint folder inside a results folder.
+pub const CHECKPOINT_DIR: &str = "checkpoint";
+/// The `format` tag of `checkpoint/experiment.json`.
+pub const CHECKPOINT_FORMAT: &str = "rf-homing-checkpoint/1";
+/// The most bytes a checkpoint file may have (a run of the largest population allowed is
+/// about 60 MB); larger files are refused before they are read.
+pub const MAX_CHECKPOINT_FILE_BYTES: u64 = 512 * 1024 * 1024;
+
+/// A maze as the checkpoint keeps it: its stem and its whole contents.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MazeEntry {
+    stem: String,
+    maze: Maze,
+}
+
+/// A shard's place in its experiment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShardSpec {
+    /// This shard, 0-based.
+    pub index: usize,
+    /// Shards in all.
+    pub count: usize,
+}
+
+impl ShardSpec {
+    /// The runs of an experiment of `runs` runs that this shard holds: every `count`-th, from
+    /// `index` (with the seeds they have in the whole experiment).
+    pub fn runs(self, runs: usize) -> Vec<usize> {
+        (self.index..runs).step_by(self.count.max(1)).collect()
+    }
+}
+
+/// `checkpoint/experiment.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExperimentFile {
+    format: String,
+    identity: String,
+    config: ExperimentConfig,
+    evolution_mazes: Vec<MazeEntry>,
+    test_mazes: Vec<MazeEntry>,
+    runs: Vec<usize>,
+    #[serde(default)]
+    shard: Option<ShardSpec>,
+}
+
+/// A checkpoint that cannot be used, naming the file and the problem.
+#[derive(Debug, thiserror::Error)]
+#[error("checkpoint '{path}': {problem}")]
+pub struct CheckpointError {
+    /// The file.
+    pub path: PathBuf,
+    /// What is wrong.
+    pub problem: String,
+}
+
+fn error(path: &Path, problem: impl Into<String>) -> CheckpointError {
+    CheckpointError {
+        path: path.to_owned(),
+        problem: problem.into(),
+    }
+}
+
+/// Reads a checkpoint file, refusing one larger than [`MAX_CHECKPOINT_FILE_BYTES`].
+fn read_bounded(path: &Path) -> Result<String, CheckpointError> {
+    let len = std::fs::metadata(path)
+        .map_err(|e| error(path, format!("cannot read it: {e}")))?
+        .len();
+    if len > MAX_CHECKPOINT_FILE_BYTES {
+        return Err(error(
+            path,
+            format!("{len} bytes, more than a checkpoint can hold ({MAX_CHECKPOINT_FILE_BYTES})"),
+        ));
+    }
+    std::fs::read_to_string(path).map_err(|e| error(path, format!("cannot read it: {e}")))
+}
+
+/// Writes an experiment's checkpoints into a results folder.
+pub struct CheckpointWriter {
+    dir: PathBuf,
+    trials: Mutex<AppendFile>,
+}
+
+impl CheckpointWriter {
+    /// Starts the checkpoints of an experiment (the runs it will hold; its shard, if any).
+    ///
+    /// # Errors
+    /// What could not be written, naming the file.
+    pub fn start(
+        results_dir: &Path,
+        experiment: &Experiment,
+        runs: &[usize],
+        shard: Option<ShardSpec>,
+    ) -> anyhow::Result<Self> {
+        let dir = results_dir.join(CHECKPOINT_DIR);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| anyhow::anyhow!("cannot create '{}': {e}", dir.display()))?;
+        let entries = |list: &[NamedMaze]| {
+            list.iter()
+                .map(|m| MazeEntry {
+                    stem: m.stem.clone(),
+                    maze: (*m.maze).clone(),
+                })
+                .collect()
+        };
+        let file = ExperimentFile {
+            format: CHECKPOINT_FORMAT.to_owned(),
+            identity: experiment.identity(),
+            config: experiment.config.clone(),
+            evolution_mazes: entries(&experiment.evolution_mazes),
+            test_mazes: entries(&experiment.test_mazes),
+            runs: runs.to_vec(),
+            shard,
+        };
+        write_atomically(
+            &dir.join("experiment.json"),
+            (serde_json::to_string_pretty(&file)? + "\n").as_bytes(),
+        )?;
+        Self::reopen(results_dir)
+    }
+
+    /// Goes on writing the checkpoints of a folder being resumed.
+    ///
+    /// # Errors
+    /// What could not be opened, naming the file.
+    pub fn reopen(results_dir: &Path) -> anyhow::Result<Self> {
+        let dir = results_dir.join(CHECKPOINT_DIR);
+        let path = dir.join("trials.jsonl");
+        // A line torn by a crash is cut off before anything is appended after it.
+        if let Ok(text) = std::fs::read(&path)
+            && !text.is_empty()
+            && !text.ends_with(b"\n")
+        {
+            let keep = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            std::fs::OpenOptions::new()
+                .write(true)
+                .open(&path)
+                .and_then(|f| f.set_len(keep as u64))
+                .map_err(|e| anyhow::anyhow!("cannot repair '{}': {e}", path.display()))?;
+        }
+        let trials = AppendFile::open(&path)?;
+        Ok(Self {
+            dir,
+            trials: Mutex::new(trials),
+        })
+    }
+}
+
+impl Checkpoints for CheckpointWriter {
+    fn save_run(&self, checkpoint: &RunCheckpoint) -> Result<(), String> {
+        let json = serde_json::to_string(checkpoint).map_err(|e| e.to_string())? + "\n";
+        write_atomically(
+            &self.dir.join(format!("run{}.json", checkpoint.run)),
+            json.as_bytes(),
+        )
+        .map_err(|e| e.to_string())
+    }
+
+    fn save_trials(&self, trials: &[Trial]) -> Result<(), String> {
+        let mut text = String::new();
+        for t in trials {
+            text.push_str(&serde_json::to_string(t).map_err(|e| e.to_string())?);
+            text.push('\n');
+        }
+        let mut file = self
+            .trials
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        file.append(text.as_bytes(), true)
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// A results folder's checkpoints, read back.
+#[derive(Debug)]
+pub struct Loaded {
+    /// The experiment as started, rebuilt from the checkpoint alone (no file it named is read
+    /// again).
+    pub experiment: Experiment,
+    /// The runs the folder holds.
+    pub runs: Vec<usize>,
+    /// Its shard, if it is one.
+    pub shard: Option<ShardSpec>,
+    /// What was done.
+    pub resume: Resume,
+}
+
+/// Whether a results folder has checkpoints.
+pub fn exists(results_dir: &Path) -> bool {
+    results_dir
+        .join(CHECKPOINT_DIR)
+        .join("experiment.json")
+        .is_file()
+}
+
+/// Reads a results folder's checkpoints, checking each against the experiment.
+///
+/// # Errors
+/// A [`CheckpointError`] naming the file and the problem.
+pub fn load(results_dir: &Path) -> Result<Loaded, CheckpointError> {
+    let dir = results_dir.join(CHECKPOINT_DIR);
+    let path = dir.join("experiment.json");
+    let file: ExperimentFile =
+        serde_json::from_str(&read_bounded(&path)?).map_err(|e| error(&path, e.to_string()))?;
+    if file.format != CHECKPOINT_FORMAT {
+        return Err(error(
+            &path,
+            format!(
+                "format is '{}', expected '{CHECKPOINT_FORMAT}'",
+                file.format
+            ),
+        ));
+    }
+    let named = |list: Vec<MazeEntry>| {
+        list.into_iter()
+            .map(|e| NamedMaze {
+                stem: e.stem,
+                maze: std::sync::Arc::new(e.maze),
+            })
+            .collect()
+    };
+    let experiment = Experiment::from_parts(
+        file.config,
+        ConfigSource::File(path.clone()),
+        named(file.evolution_mazes),
+        named(file.test_mazes),
+    )
+    .map_err(|e| error(&path, e.to_string()))?;
+    if experiment.identity() != file.identity {
+        return Err(error(
+            &path,
+            format!(
+                "its identity {} does not match its contents ({}): the file was changed",
+                file.identity,
+                experiment.identity()
+            ),
+        ));
+    }
+    let total = experiment.config.runs;
+    let mut runs = file.runs;
+    runs.sort_unstable();
+    runs.dedup();
+    if let Some(&bad) = runs.iter().find(|&&r| r >= total) {
+        return Err(error(
+            &path,
+            format!("it lists run {bad}, but the experiment has {total} runs"),
+        ));
+    }
+    let mut resume = Resume::default();
+    for &run in &runs {
+        let run_path = dir.join(format!("run{run}.json"));
+        if !run_path.exists() {
+            continue; // not started when the experiment stopped
+        }
+        let c: RunCheckpoint = serde_json::from_str(&read_bounded(&run_path)?)
+            .map_err(|e| error(&run_path, e.to_string()))?;
+        if c.run != run || c.seed != run_seed(experiment.config.seed, run) {
+            return Err(error(
+                &run_path,
+                format!(
+                    "it holds run {} with seed {}, expected run {run} with seed {}",
+                    c.run,
+                    c.seed,
+                    run_seed(experiment.config.seed, run)
+                ),
+            ));
+        }
+        if c.engine
+            .generation
+            .is_some_and(|g| g > experiment.config.generations)
+            || c.history.len() != c.engine.generation.map_or(0, |g| g + 1)
+        {
+            return Err(error(
+                &run_path,
+                "its generation and its history do not fit the experiment".to_owned(),
+            ));
+        }
+        resume.runs.insert(run, c);
+    }
+    resume.trials = load_trials(&dir.join("trials.jsonl"), &experiment)?;
+    Ok(Loaded {
+        experiment,
+        runs,
+        shard: file.shard,
+        resume,
+    })
+}
+
+/// The finished trials of `trials.jsonl`; the last line may be torn by a crash and is then
+/// ignored, any other bad line is an error.
+fn load_trials(path: &Path, experiment: &Experiment) -> Result<Vec<Trial>, CheckpointError> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let text = read_bounded(path)?;
+    let lines: Vec<&str> = text.split('\n').collect();
+    let mut trials = Vec::new();
+    let stems: Vec<&str> = experiment
+        .test_mazes
+        .iter()
+        .map(|m| m.stem.as_str())
+        .collect();
+    let mut seen = BTreeMap::new();
+    for (k, line) in lines.iter().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let last = k + 1 >= lines.len() || lines[k + 1..].iter().all(|l| l.trim().is_empty());
+        match serde_json::from_str::<Trial>(line) {
+            Ok(t) => {
+                if !stems.contains(&t.maze.as_str())
+                    || t.trial >= experiment.config.robustness.trials
+                {
+                    return Err(error(
+                        path,
+                        format!("line {}: a trial the experiment does not have", k + 1),
+                    ));
+                }
+                if seen
+                    .insert((t.controller, t.maze.clone(), t.trial), ())
+                    .is_none()
+                {
+                    trials.push(t);
+                }
+            }
+            Err(_) if last && !text.ends_with('\n') => {} // torn by a crash mid-write
+            Err(e) => return Err(error(path, format!("line {}: {e}", k + 1))),
+        }
+    }
+    Ok(trials)
+}

@@ -12,6 +12,7 @@
 
 pub mod experiment;
 pub mod frontend;
+pub mod fuzzing;
 pub mod model;
 pub mod output;
 pub mod session;

@@ -315,10 +315,11 @@ impl ExperimentConfig {
     /// A [`ConfigError`] naming the file.
     pub fn load_file(path: &Path) -> Result<Self, ConfigError> {
         let source = ConfigSource::File(path.to_owned());
-        let text = std::fs::read_to_string(path).map_err(|error| ConfigError::Io {
-            source_of: source.clone(),
-            error,
-        })?;
+        let text = crate::model::input::read_text(path, crate::model::input::MAX_INPUT_FILE_BYTES)
+            .map_err(|error| ConfigError::Io {
+                source_of: source.clone(),
+                error,
+            })?;
         Self::from_toml_str(&text, &source)
     }
 

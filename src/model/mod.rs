@@ -2,6 +2,7 @@
 
 pub mod ann;
 pub mod evo;
+pub mod input;
 pub mod maze;
 pub mod rng;
 pub mod robot;

@@ -83,16 +83,8 @@ fn error(path: &Path, problem: impl Into<String>) -> CheckpointError {
 
 /// Reads a checkpoint file, refusing one larger than [`MAX_CHECKPOINT_FILE_BYTES`].
 fn read_bounded(path: &Path) -> Result<String, CheckpointError> {
-    let len = std::fs::metadata(path)
-        .map_err(|e| error(path, format!("cannot read it: {e}")))?
-        .len();
-    if len > MAX_CHECKPOINT_FILE_BYTES {
-        return Err(error(
-            path,
-            format!("{len} bytes, more than a checkpoint can hold ({MAX_CHECKPOINT_FILE_BYTES})"),
-        ));
-    }
-    std::fs::read_to_string(path).map_err(|e| error(path, format!("cannot read it: {e}")))
+    crate::model::input::read_text(path, MAX_CHECKPOINT_FILE_BYTES)
+        .map_err(|e| error(path, format!("cannot read it: {e}")))
 }
 
 /// Writes an experiment's checkpoints into a results folder.

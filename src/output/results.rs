@@ -455,7 +455,7 @@ pub fn parse_history_line(line: &str) -> Result<HistoryRow, String> {
 /// A message naming the file when it is missing or not a summary.
 pub fn load_summary(dir: &Path) -> anyhow::Result<Summary> {
     let path = dir.join("summary.json");
-    let text = std::fs::read_to_string(&path)
+    let text = crate::model::input::read_text(&path, crate::model::input::MAX_INPUT_FILE_BYTES * 8)
         .map_err(|e| anyhow::anyhow!("'{}': cannot read it: {e}", path.display()))?;
     let summary: Summary =
         serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("'{}': {e}", path.display()))?;
@@ -504,7 +504,10 @@ pub fn load_results(dir: &Path) -> anyhow::Result<LoadedResults> {
     }
     let history_path = dir.join("history.csv");
     let mut history = Vec::new();
-    match std::fs::read_to_string(&history_path) {
+    match crate::model::input::read_text(
+        &history_path,
+        crate::model::input::MAX_INPUT_FILE_BYTES * 8,
+    ) {
         Ok(text) => {
             for (k, line) in text.lines().enumerate().skip(1) {
                 match parse_history_line(line) {

@@ -184,10 +184,11 @@ impl Maze {
     /// # Errors
     /// A [`MazeError`] naming the file when it cannot be read, parsed or validated.
     pub fn load(path: &Path) -> Result<Self, MazeError> {
-        let text = std::fs::read_to_string(path).map_err(|source| MazeError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text = crate::model::input::read_text(path, crate::model::input::MAX_INPUT_FILE_BYTES)
+            .map_err(|source| MazeError::Io {
+                path: path.to_owned(),
+                source,
+            })?;
         Self::from_json_str(&text, path)
     }
 

@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+pub mod generate;
 pub mod geodesic;
 
 use serde::{Deserialize, Serialize};

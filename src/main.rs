@@ -4,12 +4,13 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use rf_homing::frontend::cli::{Cli, Command};
-use rf_homing::frontend::{gui, headless};
+use rf_homing::frontend::{generate, gui, headless};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match &cli.command {
         Some(Command::CheckMaze { files }) => check_mazes(files),
+        Some(Command::GenerateMazes(args)) => ExitCode::from(generate::run(args) as u8),
         None if cli.headless => ExitCode::from(headless::run(&cli) as u8),
         None => match cli.launch() {
             Ok(launch) => gui::run_native(launch),

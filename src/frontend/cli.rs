@@ -71,6 +71,8 @@ pub enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Generate valid, solvable random mazes (JSON files and a PNG contact sheet).
+    GenerateMazes(crate::frontend::generate::GenerateArgs),
 }
 
 impl Cli {

@@ -1,5 +1,6 @@
 //! The two front-ends over one session: the command line with headless mode, and the GUI workbench.
 
 pub mod cli;
+pub mod generate;
 pub mod gui;
 pub mod headless;

@@ -1,0 +1,425 @@
+//! The `generate-mazes` subcommand: random valid, solvable mazes written as JSON files, with a PNG contact sheet of the first dozen.
+
+use std::fmt::Write as _;
+use std::io;
+use std::path::PathBuf;
+
+use crate::frontend::headless::Exit;
+use crate::model::maze::generate::{
+    GenerateError, GeneratedMaze, GeneratorSpec, MazeKind, generate_set,
+};
+use crate::model::maze::geodesic::{DistanceField, GEODESIC_CELL_M};
+use crate::model::maze::{Maze, PAPER_TIME_LIMIT_SECS};
+use crate::model::robot::KheperaGeometry;
+use crate::output::figures::svg_to_png;
+use crate::output::files::write_atomically;
+
+/// The most mazes one call generates (about two minutes' work on one core).
+pub const MAX_COUNT: usize = 100_000;
+
+/// The contact sheet's file name in the output folder.
+pub const SHEET_FILE: &str = "contact-sheet.png";
+
+/// Mazes on the contact sheet (the first ones of the set).
+pub const SHEET_MAZES: usize = 12;
+
+/// Thumbnails per row of the contact sheet.
+const SHEET_COLUMNS: usize = 4;
+
+/// A thumbnail's longer side, SVG pixels.
+const THUMB_PX: f64 = 220.0;
+
+/// Space round a thumbnail, SVG pixels.
+const THUMB_MARGIN_PX: f64 = 14.0;
+/// Height of a thumbnail's two caption lines, SVG pixels.
+const CAPTION_PX: f64 = 34.0;
+/// Height of the sheet's two title lines, SVG pixels.
+const TITLE_PX: f64 = 52.0;
+/// Length of the start's heading line, in body radii from the robot's centre.
+const HEADING_LINE_BODY_RADII: f64 = 2.2;
+
+/// What `generate-mazes` was asked.
+#[derive(clap::Args, Debug, Clone)]
+pub struct GenerateArgs {
+    /// How many mazes (1–100,000); maze k of seed S is the same whatever the count.
+    #[arg(long, default_value_t = 12)]
+    pub count: usize,
+    /// The set's seed (maze k is drawn from the seed derived from S and k).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Folder for the mazes and the contact sheet (made if missing; files of the same names
+    /// are replaced).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Layout: partitions, pillars, rooms (with doors), or mixed (one of them per maze).
+    #[arg(long, value_enum, default_value_t = MazeKind::Mixed)]
+    pub kind: MazeKind,
+    /// Arena width and height, metres (0.8–10).
+    #[arg(long, num_args = 2, value_names = ["W", "H"], default_values_t = [1.0, 1.0])]
+    pub size: Vec<f64>,
+    /// The mazes' episode length, seconds: each way is at most half what the robot covers in
+    /// it at full speed.
+    #[arg(long, value_name = "SECS", default_value_t = PAPER_TIME_LIMIT_SECS)]
+    pub time_limit: f64,
+    /// The least way into the emitter's range, metres (lower it for arenas under 1 m).
+    #[arg(long, value_name = "M", default_value_t = GeneratorSpec::default().min_way_m)]
+    pub min_way: f64,
+}
+
+impl GenerateArgs {
+    /// The generator spec these arguments ask for.
+    pub fn spec(&self) -> GeneratorSpec {
+        let side = |k: usize| self.size.get(k).copied().unwrap_or(f64::NAN);
+        GeneratorSpec {
+            kind: self.kind,
+            width_m: side(0),
+            height_m: side(1),
+            time_limit_secs: self.time_limit,
+            min_way_m: self.min_way,
+            ..GeneratorSpec::default()
+        }
+    }
+}
+
+/// The file stem of maze `index` of a set: `<kind>-<seed>-<index>`.
+pub fn file_stem(kind: MazeKind, set_seed: u64, index: usize) -> String {
+    format!("{kind}-{set_seed}-{index}")
+}
+
+/// Runs the subcommand: generates the mazes, then writes them and the contact sheet.
+pub fn run(args: &GenerateArgs) -> Exit {
+    let spec = args.spec();
+    let mut problems = spec.problems();
+    if !(1..=MAX_COUNT).contains(&args.count) {
+        problems.insert(
+            0,
+            format!("--count must be from 1 to {MAX_COUNT}, got {}", args.count),
+        );
+    }
+    if !problems.is_empty() {
+        eprintln!(
+            "error: generate-mazes (--count, --size, --time-limit, --min-way): {}",
+            problems.join("; ")
+        );
+        return Exit::BadInput;
+    }
+    if let Err(e) = std::fs::create_dir_all(&args.out) {
+        eprintln!("error: cannot create '{}': {e}", args.out.display());
+        return Exit::BadInput;
+    }
+    let clock = std::time::Instant::now();
+    let mazes = match generate_set(&spec, args.seed, args.count) {
+        Ok(mazes) => mazes,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return match e {
+                GenerateError::InvalidSpec { .. } => Exit::BadInput,
+                GenerateError::Unsolvable { .. } => Exit::Failed,
+            };
+        }
+    };
+    let secs = clock.elapsed().as_secs_f64();
+    let named: Vec<(String, GeneratedMaze)> = mazes
+        .into_iter()
+        .enumerate()
+        .map(|(k, mut g)| {
+            let stem = file_stem(args.kind, args.seed, k);
+            g.maze.name.clone_from(&stem);
+            (stem, g)
+        })
+        .collect();
+    for (stem, g) in &named {
+        let path = args.out.join(format!("{stem}.json"));
+        if let Err(e) = write_atomically(&path, maze_json(&g.maze).as_bytes()) {
+            eprintln!("error: {e}");
+            return Exit::Failed;
+        }
+        println!(
+            "wrote {} ({}, way {:.3} m)",
+            path.display(),
+            g.layout,
+            g.way_m
+        );
+    }
+    let sheet = args.out.join(SHEET_FILE);
+    let shown = &named[..named.len().min(SHEET_MAZES)];
+    if let Err(e) = svg_to_png(&contact_sheet_svg(args, shown), &sheet) {
+        eprintln!("error: contact sheet: {e}");
+        return Exit::Failed;
+    }
+    let draws: u32 = named.iter().map(|(_, g)| g.attempts).sum();
+    println!(
+        "wrote {}; {} mazes generated in {secs:.3} s ({:.0} mazes/s, solvability checks included; {draws} draws, {} rejected)",
+        sheet.display(),
+        named.len(),
+        named.len() as f64 / secs.max(1e-9),
+        draws as usize - named.len(),
+    );
+    Exit::Done
+}
+
+/// A maze as pretty JSON in the bundled mazes' layout: each of its keys on a line, each
+/// obstacle on a line, everything deeper inline with spaces.
+pub fn maze_json(maze: &Maze) -> String {
+    let mut out = Vec::new();
+    let mut ser = serde_json::Serializer::with_formatter(&mut out, MazeFormatter::default());
+    // A maze is plain data: serialising it into memory cannot fail.
+    if serde::Serialize::serialize(maze, &mut ser).is_err() {
+        return String::new();
+    }
+    String::from_utf8(out).unwrap_or_default() + "\n"
+}
+
+/// A container being written, for [`MazeFormatter`].
+struct Level {
+    multiline: bool,
+    has_value: bool,
+}
+
+/// serde_json's formatter for [`maze_json`]: the top object and the arrays directly in it are
+/// written one item per line, deeper containers inline as `{ "a": 1, "b": [1, 2] }`.
+#[derive(Default)]
+struct MazeFormatter {
+    levels: Vec<Level>,
+}
+
+impl MazeFormatter {
+    fn open<W: ?Sized + io::Write>(&mut self, w: &mut W, array: bool) -> io::Result<()> {
+        let depth = self.levels.len();
+        self.levels.push(Level {
+            multiline: depth == 0 || (array && depth == 1),
+            has_value: false,
+        });
+        w.write_all(if array { b"[" } else { b"{" })
+    }
+
+    fn item<W: ?Sized + io::Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
+        let depth = self.levels.len();
+        let Some(level) = self.levels.last_mut() else {
+            return Ok(());
+        };
+        level.has_value = true;
+        if level.multiline {
+            w.write_all(if first { b"\n" } else { b",\n" })?;
+            w.write_all("  ".repeat(depth).as_bytes())
+        } else {
+            w.write_all(if first { b"" } else { b", " })
+        }
+    }
+
+    fn close<W: ?Sized + io::Write>(&mut self, w: &mut W, array: bool) -> io::Result<()> {
+        let level = self.levels.pop();
+        if let Some(Level {
+            multiline,
+            has_value: true,
+        }) = level
+        {
+            if multiline {
+                w.write_all(b"\n")?;
+                w.write_all("  ".repeat(self.levels.len()).as_bytes())?;
+            } else if !array {
+                w.write_all(b" ")?;
+            }
+        }
+        w.write_all(if array { b"]" } else { b"}" })
+    }
+}
+
+impl serde_json::ser::Formatter for MazeFormatter {
+    fn begin_array<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.open(w, true)
+    }
+    fn end_array<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.close(w, true)
+    }
+    fn begin_array_value<W: ?Sized + io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> io::Result<()> {
+        self.item(w, first)
+    }
+    fn begin_object<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.open(w, false)
+    }
+    fn end_object<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.close(w, false)
+    }
+    fn begin_object_key<W: ?Sized + io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> io::Result<()> {
+        let inline_first = first && !self.levels.last().is_some_and(|l| l.multiline);
+        self.item(w, first)?;
+        if inline_first {
+            w.write_all(b" ")?;
+        }
+        Ok(())
+    }
+    fn begin_object_value<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        w.write_all(b": ")
+    }
+}
+
+/// The way drawn on the contact sheet: steepest descent on the grid's distance field from
+/// the start until the emitter's range (a picture of the recorded way, not its measure).
+fn way_polyline_m(maze: &Maze) -> Vec<[f64; 2]> {
+    /// Directions tried at each step.
+    const DIRECTIONS: usize = 16;
+    let radius_m = KheperaGeometry::default().body_radius_m;
+    let field = DistanceField::to_range(maze, radius_m);
+    let mut at = maze.robot_start.position_m;
+    let mut left_m = field.distance_m(at);
+    let mut way = vec![at];
+    let most_steps = 10.0 * (maze.arena.width_m + maze.arena.height_m) / GEODESIC_CELL_M;
+    while maze.distance_to_emitter_m(at) > maze.emitter.range_m && (way.len() as f64) < most_steps {
+        let next = (0..DIRECTIONS)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / DIRECTIONS as f64;
+                let p = [
+                    at[0] + GEODESIC_CELL_M * a.cos(),
+                    at[1] + GEODESIC_CELL_M * a.sin(),
+                ];
+                (field.distance_m(p), p)
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        match next {
+            Some((d, p)) if d < left_m => {
+                left_m = d;
+                at = p;
+                way.push(p);
+            }
+            _ => break,
+        }
+    }
+    way
+}
+
+/// The contact sheet: a grid of thumbnails, each with the walls and obstacles, the emitter and
+/// its range, the robot at its start with its heading, the way, and the way's length.
+pub fn contact_sheet_svg(args: &GenerateArgs, mazes: &[(String, GeneratedMaze)]) -> String {
+    let cols = SHEET_COLUMNS.min(mazes.len().max(1));
+    let rows = mazes.len().div_ceil(SHEET_COLUMNS).max(1);
+    let cell_w = THUMB_PX + 2.0 * THUMB_MARGIN_PX;
+    let cell_h = THUMB_PX + 2.0 * THUMB_MARGIN_PX + CAPTION_PX;
+    let width = (cols as f64 * cell_w).max(4.0 * cell_w);
+    let height = TITLE_PX + rows as f64 * cell_h;
+    let mut svg = String::new();
+    let _ = write!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif"><rect width="{width}" height="{height}" fill="white"/>"#
+    );
+    let spec = args.spec();
+    let _ = write!(
+        svg,
+        r##"<text x="{x}" y="22" font-size="15" fill="#222">rf-homing generate-mazes --kind {} --seed {} --size {} {}: the first {} of {} mazes</text><text x="{x}" y="41" font-size="11.5" fill="#555">start (orange disc, heading), emitter (blue dot) and its {} m range, the way round the walls (dashed) and its length; every way ≤ {:.2} m</text>"##,
+        args.kind,
+        args.seed,
+        spec.width_m,
+        spec.height_m,
+        mazes.len(),
+        args.count,
+        spec.emitter_range_m,
+        spec.max_way_m(),
+        x = THUMB_MARGIN_PX,
+    );
+    for (i, (stem, g)) in mazes.iter().enumerate() {
+        let ox = (i % SHEET_COLUMNS) as f64 * cell_w + THUMB_MARGIN_PX;
+        let oy = TITLE_PX + (i / SHEET_COLUMNS) as f64 * cell_h + THUMB_MARGIN_PX;
+        thumbnail(&mut svg, [ox, oy], stem, g);
+    }
+    svg.push_str("</svg>");
+    svg
+}
+
+/// One maze drawn in the square `THUMB_PX` box at `origin_px`, with its caption below.
+fn thumbnail(svg: &mut String, origin_px: [f64; 2], stem: &str, g: &GeneratedMaze) {
+    let maze = &g.maze;
+    let (w_m, h_m) = (maze.arena.width_m, maze.arena.height_m);
+    let px_per_m = THUMB_PX / w_m.max(h_m);
+    // Centred in the box; y up in the maze, down on the screen.
+    let ox = origin_px[0] + (THUMB_PX - w_m * px_per_m) / 2.0;
+    let oy = origin_px[1] + (THUMB_PX - h_m * px_per_m) / 2.0;
+    let screen_from_maze = |p: [f64; 2]| [ox + p[0] * px_per_m, oy + (h_m - p[1]) * px_per_m];
+    let _ = write!(
+        svg,
+        r##"<defs><clipPath id="clip-{stem}"><rect x="{ox:.2}" y="{oy:.2}" width="{:.2}" height="{:.2}"/></clipPath></defs>"##,
+        w_m * px_per_m,
+        h_m * px_per_m
+    );
+    let _ = write!(
+        svg,
+        r##"<rect x="{ox:.2}" y="{oy:.2}" width="{:.2}" height="{:.2}" fill="#f7f5f0"/>"##,
+        w_m * px_per_m,
+        h_m * px_per_m
+    );
+    let e = screen_from_maze(maze.emitter.position_m);
+    let _ = write!(
+        svg,
+        r##"<circle cx="{:.2}" cy="{:.2}" r="{:.2}" fill="#3b82f6" fill-opacity="0.13" stroke="#3b82f6" stroke-width="1" stroke-dasharray="3,2" clip-path="url(#clip-{stem})"/>"##,
+        e[0],
+        e[1],
+        maze.emitter.range_m * px_per_m
+    );
+    for o in &maze.obstacles {
+        let pts: Vec<String> = o
+            .corners_m()
+            .iter()
+            .map(|&c| {
+                let p = screen_from_maze(c);
+                format!("{:.2},{:.2}", p[0], p[1])
+            })
+            .collect();
+        let _ = write!(
+            svg,
+            r##"<polygon points="{}" fill="#4b4f58"/>"##,
+            pts.join(" ")
+        );
+    }
+    let way: Vec<String> = way_polyline_m(maze)
+        .into_iter()
+        .map(|p| {
+            let p = screen_from_maze(p);
+            format!("{:.2},{:.2}", p[0], p[1])
+        })
+        .collect();
+    let _ = write!(
+        svg,
+        r##"<polyline points="{}" fill="none" stroke="#e8590c" stroke-width="1.6" stroke-dasharray="4,2.5" stroke-linejoin="round"/>"##,
+        way.join(" ")
+    );
+    let _ = write!(
+        svg,
+        r##"<rect x="{ox:.2}" y="{oy:.2}" width="{:.2}" height="{:.2}" fill="none" stroke="#222" stroke-width="2"/>"##,
+        w_m * px_per_m,
+        h_m * px_per_m
+    );
+    let _ = write!(
+        svg,
+        r##"<circle cx="{:.2}" cy="{:.2}" r="3" fill="#1d4ed8"/>"##,
+        e[0], e[1]
+    );
+    let s = maze.robot_start;
+    let body_px = KheperaGeometry::default().body_radius_m * px_per_m;
+    let c = screen_from_maze(s.position_m);
+    let (sin, cos) = s.heading_deg.to_radians().sin_cos();
+    let heading_px = HEADING_LINE_BODY_RADII * body_px;
+    let tip = [c[0] + heading_px * cos, c[1] - heading_px * sin];
+    let _ = write!(
+        svg,
+        r##"<circle cx="{:.2}" cy="{:.2}" r="{body_px:.2}" fill="#f08c00" stroke="#7a4500" stroke-width="1"/><line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#7a4500" stroke-width="1.8" stroke-linecap="round"/>"##,
+        c[0], c[1], c[0], c[1], tip[0], tip[1]
+    );
+    let caption_y = origin_px[1] + THUMB_PX + 16.0;
+    let _ = write!(
+        svg,
+        r##"<text x="{x:.2}" y="{caption_y:.2}" font-size="12" fill="#222">{stem}</text><text x="{x:.2}" y="{:.2}" font-size="11.5" fill="#555">{}, {} obstacle{}, way {:.2} m</text>"##,
+        caption_y + 15.0,
+        g.layout,
+        maze.obstacles.len(),
+        if maze.obstacles.len() == 1 { "" } else { "s" },
+        g.way_m,
+        x = origin_px[0],
+    );
+}

@@ -130,7 +130,10 @@ pub fn run(args: &GenerateArgs) -> Exit {
         .collect();
     for (stem, g) in &named {
         let path = args.out.join(format!("{stem}.json"));
-        if let Err(e) = write_atomically(&path, maze_json(&g.maze).as_bytes()) {
+        let written = maze_json(&g.maze)
+            .map_err(|e| format!("cannot write '{}': {e}", path.display()))
+            .and_then(|bytes| write_atomically(&path, &bytes).map_err(|e| e.to_string()));
+        if let Err(e) = written {
             eprintln!("error: {e}");
             return Exit::Failed;
         }
@@ -153,21 +156,22 @@ pub fn run(args: &GenerateArgs) -> Exit {
         sheet.display(),
         named.len(),
         named.len() as f64 / secs.max(1e-9),
-        draws as usize - named.len(),
+        (draws as usize).saturating_sub(named.len()),
     );
     Exit::Done
 }
 
 /// A maze as pretty JSON in the bundled mazes' layout: each of its keys on a line, each
-/// obstacle on a line, everything deeper inline with spaces.
-pub fn maze_json(maze: &Maze) -> String {
+/// obstacle on a line, everything deeper inline with spaces; ends with a newline.
+///
+/// # Errors
+/// What serde_json says (nothing a maze's plain data can cause).
+pub fn maze_json(maze: &Maze) -> Result<Vec<u8>, serde_json::Error> {
     let mut out = Vec::new();
     let mut ser = serde_json::Serializer::with_formatter(&mut out, MazeFormatter::default());
-    // A maze is plain data: serialising it into memory cannot fail.
-    if serde::Serialize::serialize(maze, &mut ser).is_err() {
-        return String::new();
-    }
-    String::from_utf8(out).unwrap_or_default() + "\n"
+    serde::Serialize::serialize(maze, &mut ser)?;
+    out.push(b'\n');
+    Ok(out)
 }
 
 /// A container being written, for [`MazeFormatter`].

@@ -3,8 +3,8 @@
 //! A maze depends only on its [`GeneratorSpec`] and its seed ([`generate`]); a set of mazes
 //! takes one seed per maze from a set seed ([`maze_seed`]). Layouts are built on a grid of
 //! whole ticks of 0.1 mm from integer draws of ChaCha8 streams (no floating-point layout, no
-//! trigonometry), so the same seed gives the same maze bit for bit on every machine, and every
-//! number written is exact to 0.1 mm. A draw is accepted when it passes [`Maze::problems`] and
+//! trigonometry), so the same seed gives the same maze bit for bit on every machine (with the
+//! one caveat below), and every number written is exact to 0.1 mm. A draw is accepted when it passes [`Maze::problems`] and
 //! its shortest way into the emitter's range — on the 2 cm grid of [`super::geodesic`], for a
 //! robot of the Khepera's radius — is at least the spec's `min_way_m`, at most
 //! [`MAX_WAY_FRACTION_OF_REACH`] of what the robot covers in the time limit at full wheel

@@ -1,16 +1,17 @@
-//! The `rf-homing` binary: a thin shell over the library (GUI, headless mode, maze checks).
+//! The `rf-homing` binary: a thin shell over the library (GUI, headless mode, evaluation, maze generation and checks).
 
 use std::process::ExitCode;
 
 use clap::Parser;
 use rf_homing::frontend::cli::{Cli, Command};
-use rf_homing::frontend::{generate, gui, headless};
+use rf_homing::frontend::{evaluate, generate, gui, headless};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match &cli.command {
         Some(Command::CheckMaze { files }) => check_mazes(files),
         Some(Command::GenerateMazes(args)) => ExitCode::from(generate::run(args) as u8),
+        Some(Command::Evaluate(args)) => ExitCode::from(evaluate::run(args) as u8),
         None if cli.headless => ExitCode::from(headless::run(&cli) as u8),
         None => match cli.launch() {
             Ok(launch) => gui::run_native(launch),

@@ -135,11 +135,132 @@ fn apply(seed: &[u8], mutations: &[Mutation]) -> Vec<u8> {
     v
 }
 
+/// One edit of a parsed JSON document: how a structure-aware fuzzer gets past the parser to
+/// the validation and the simulation behind it.
+#[derive(Clone, Debug)]
+enum Edit {
+    /// Set the k-th number to an interesting value.
+    Number(usize, usize),
+    /// Remove the k-th object key.
+    DropKey(usize),
+    /// Repeat the k-th array's elements `n` times.
+    Grow(usize, usize),
+    /// Empty the k-th array.
+    Empty(usize),
+    /// Add an unknown key to the k-th object.
+    Unknown(usize),
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        4 => (any::<usize>(), 0..INTERESTING.len()).prop_map(|(k, v)| Edit::Number(k, v)),
+        1 => any::<usize>().prop_map(Edit::DropKey),
+        1 => (any::<usize>(), 1usize..40).prop_map(|(k, n)| Edit::Grow(k, n)),
+        1 => any::<usize>().prop_map(Edit::Empty),
+        1 => any::<usize>().prop_map(Edit::Unknown),
+    ]
+}
+
+/// Every node of a JSON value, depth first, as mutable references (collected by path).
+fn paths(v: &serde_json::Value, here: &mut Vec<String>, out: &mut Vec<Vec<String>>) {
+    out.push(here.clone());
+    match v {
+        serde_json::Value::Object(m) => {
+            for (k, c) in m {
+                here.push(k.clone());
+                paths(c, here, out);
+                here.pop();
+            }
+        }
+        serde_json::Value::Array(a) => {
+            for (i, c) in a.iter().enumerate() {
+                here.push(i.to_string());
+                paths(c, here, out);
+                here.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+fn at<'a>(v: &'a mut serde_json::Value, path: &[String]) -> Option<&'a mut serde_json::Value> {
+    path.iter().try_fold(v, |node, key| match node {
+        serde_json::Value::Object(m) => m.get_mut(key),
+        serde_json::Value::Array(a) => key.parse::<usize>().ok().and_then(|i| a.get_mut(i)),
+        _ => None,
+    })
+}
+
+fn edit_json(seed: &[u8], edits: &[Edit]) -> Option<Vec<u8>> {
+    let mut v: serde_json::Value = serde_json::from_slice(seed).ok()?;
+    for e in edits {
+        let mut all = Vec::new();
+        paths(&v, &mut Vec::new(), &mut all);
+        let pick = |kind: fn(&serde_json::Value) -> bool, k: usize, v: &serde_json::Value| {
+            let mut c = v.clone();
+            let matching: Vec<&Vec<String>> = all
+                .iter()
+                .filter(|p| at(&mut c, p).is_some_and(|n| kind(n)))
+                .collect();
+            (!matching.is_empty()).then(|| matching[k % matching.len()].clone())
+        };
+        match e {
+            Edit::Number(k, value) => {
+                if let Some(p) = pick(serde_json::Value::is_number, *k, &v)
+                    && let Some(n) = at(&mut v, &p)
+                {
+                    // Values JSON cannot hold stay text: the parser must refuse them.
+                    *n = serde_json::from_str(INTERESTING[*value])
+                        .unwrap_or(serde_json::Value::String(INTERESTING[*value].into()));
+                }
+            }
+            Edit::DropKey(k) => {
+                if let Some(p) = pick(serde_json::Value::is_object, *k, &v)
+                    && let Some(serde_json::Value::Object(m)) = at(&mut v, &p)
+                    && let Some(key) = m.keys().nth(k % m.len().max(1)).cloned()
+                {
+                    m.remove(&key);
+                }
+            }
+            Edit::Grow(k, n) => {
+                if let Some(p) = pick(serde_json::Value::is_array, *k, &v)
+                    && let Some(serde_json::Value::Array(a)) = at(&mut v, &p)
+                {
+                    let items = a.clone();
+                    for _ in 0..*n {
+                        a.extend(items.iter().cloned());
+                        if a.len() > 5_000 {
+                            break;
+                        }
+                    }
+                }
+            }
+            Edit::Empty(k) => {
+                if let Some(p) = pick(serde_json::Value::is_array, *k, &v)
+                    && let Some(serde_json::Value::Array(a)) = at(&mut v, &p)
+                {
+                    a.clear();
+                }
+            }
+            Edit::Unknown(k) => {
+                if let Some(p) = pick(serde_json::Value::is_object, *k, &v)
+                    && let Some(serde_json::Value::Object(m)) = at(&mut v, &p)
+                {
+                    m.insert("unknown_field".into(), serde_json::Value::from(1));
+                }
+            }
+        }
+    }
+    serde_json::to_vec_pretty(&v).ok()
+}
+
 /// A fuzz target: its name, its seeds, its entry point.
 struct Target {
     name: &'static str,
     seeds: Vec<Vec<u8>>,
     run: fn(&[u8]),
+    /// Its seeds are single JSON documents (structure-aware edits apply).
+    json: bool,
 }
 
 fn read(p: &str) -> Vec<u8> {
@@ -171,6 +292,7 @@ fn targets() -> Vec<Target> {
                 .chain(std::iter::once(read("mazes/training/pillars.json")))
                 .collect(),
             run: rf_homing::fuzzing::maze_json,
+            json: true,
         },
         Target {
             name: "experiment_toml",
@@ -180,21 +302,25 @@ fn targets() -> Vec<Target> {
                 read("assets/experiments/robust.toml"),
             ],
             run: rf_homing::fuzzing::experiment_toml,
+            json: false,
         },
         Target {
             name: "controller_json",
             seeds: vec![read(&format!("{seeds}/controller.json"))],
             run: rf_homing::fuzzing::controller_json,
+            json: true,
         },
         Target {
             name: "summary_json",
             seeds: vec![summary],
             run: rf_homing::fuzzing::summary_and_history,
+            json: false,
         },
         Target {
             name: "checkpoint",
             seeds: vec![checkpoint],
             run: rf_homing::fuzzing::checkpoint,
+            json: false,
         },
     ]
 }
@@ -241,7 +367,14 @@ fn fuzz(name: &str) {
     let cases = env_number("RF_HOMING_FUZZ_CASES").unwrap_or(300) as u32;
     let budget = env_number("RF_HOMING_FUZZ_SECS").map(Duration::from_secs);
     let seed_count = target.seeds.len();
-    let strategy = (0..seed_count, prop::collection::vec(mutation(), 0..8));
+    // Half the inputs are byte-level mutations, half structure-aware edits of the parsed
+    // JSON (for the JSON targets) followed by a few byte mutations.
+    let strategy = (
+        0..seed_count,
+        prop::collection::vec(mutation(), 0..8),
+        prop::collection::vec(edit(), 0..6),
+        any::<bool>(),
+    );
     let started = Instant::now();
     let mut total = 0u64;
     let mut round = 0u64;
@@ -258,8 +391,17 @@ fn fuzz(name: &str) {
             },
             TestRng::from_seed(RngAlgorithm::ChaCha, &seed),
         );
-        let result = runner.run(&strategy, |(k, mutations)| {
-            let input = apply(&target.seeds[k], &mutations);
+        let result = runner.run(&strategy, |(k, mutations, edits, structured)| {
+            let seed = &target.seeds[k];
+            let edited = if structured && target.json {
+                edit_json(seed, &edits)
+            } else {
+                None
+            };
+            let input = match edited {
+                Some(e) => apply(&e, &mutations[..mutations.len().min(2)]),
+                None => apply(seed, &mutations),
+            };
             check(target, &input)
         });
         if let Err(e) = result {
@@ -322,6 +464,17 @@ fn every_input_that_broke_a_target_is_handled_now() {
         }
     }
     eprintln!("replayed {replayed} regression inputs");
+}
+
+#[test]
+fn structured_edits_keep_json_parseable_and_change_it() {
+    let seed = br#"{"a": [1, 2], "b": {"c": 3.5}}"#;
+    let edited = edit_json(seed, &[Edit::Number(0, 5), Edit::Grow(0, 2)]).expect("JSON");
+    let v: serde_json::Value = serde_json::from_slice(&edited).expect("still JSON");
+    assert_eq!(v["a"].as_array().map(Vec::len), Some(6));
+    assert_eq!(v["a"][0], serde_json::json!(1e308));
+    let dropped = edit_json(seed, &[Edit::DropKey(0)]).expect("JSON");
+    assert_ne!(dropped, edit_json(seed, &[]).expect("JSON"));
 }
 
 #[test]

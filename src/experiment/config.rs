@@ -44,6 +44,8 @@ pub mod bounds {
     pub const WHEEL_SLIP_REL: RangeInclusive<f64> = 0.0..=1.0;
     /// The progress bonus' weight, in F1 points (F1 itself is at most about 1,560).
     pub const PROGRESS_BONUS: RangeInclusive<f64> = 0.0..=10_000.0;
+    /// Generated training mazes per evaluation.
+    pub const GENERATED_MAZES: RangeInclusive<usize> = 1..=16;
 }
 
 /// Which optimiser.
@@ -73,6 +75,31 @@ pub struct EvolutionSettings {
     /// heard only at the end of a long way. The robustness tests never use it.
     #[serde(default)]
     pub progress_bonus: f64,
+    /// Generated training mazes (domain randomisation), beside or instead of `mazes`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generated: Option<GeneratedTraining>,
+    /// An earlier results folder whose global front seeds every run's initial population (the
+    /// rest random): incremental evolution, curricula (relative to the config file).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub init_from: Option<String>,
+}
+
+/// Generated training mazes: every evaluation runs in `count` mazes drawn from the run's own
+/// seeded stream, drawn afresh every `resample_every` generations (the population is then
+/// evaluated again in the new sample, so that survivors and children compare on the same
+/// mazes; those evaluations are counted). The same seed gives the same mazes for any thread
+/// count.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeneratedTraining {
+    /// Mazes per evaluation (K).
+    pub count: usize,
+    /// Generations between two samples (k).
+    pub resample_every: usize,
+    /// What to generate (kind, size, time limit…); the experiment's `episode.time_limit_secs`
+    /// overrides its time limit when set.
+    #[serde(default)]
+    pub spec: crate::model::maze::generate::GeneratorSpec,
 }
 
 /// The robustness tests after evolution.
@@ -255,6 +282,8 @@ pub struct Overrides {
     pub algorithm: Option<AlgorithmName>,
     /// `--threads`.
     pub threads: Option<usize>,
+    /// `--init-from`: a results folder whose front seeds the initial populations.
+    pub init_from: Option<PathBuf>,
 }
 
 impl Overrides {
@@ -295,6 +324,9 @@ pub struct Experiment {
     pub evolution_mazes: Vec<NamedMaze>,
     /// Robustness mazes.
     pub test_mazes: Vec<NamedMaze>,
+    /// The genomes every run's initial population starts with (`evolution.init_from`'s front,
+    /// loaded by the session layer; the rest of the population is random).
+    pub initial_genomes: Vec<crate::model::evo::Genome>,
 }
 
 impl ExperimentConfig {
@@ -359,6 +391,11 @@ impl ExperimentConfig {
                 AlgorithmName::Nsga2 => self.nsga2.population = v,
             }
         }
+        if let Some(dir) = &o.init_from {
+            let absolute =
+                std::env::current_dir().map_or_else(|_| dir.clone(), |cwd| cwd.join(dir));
+            self.evolution.init_from = Some(absolute.display().to_string());
+        }
         if let Some(m) = &o.maze {
             // A path on the command line is relative to the working folder, not to the file.
             let name = m.display().to_string();
@@ -410,12 +447,44 @@ impl ExperimentConfig {
             self.concurrent_runs,
             bounds::CONCURRENT_RUNS,
         );
-        check_count(
-            &mut out,
-            "evolution.mazes (their number)",
-            self.evolution.mazes.len(),
-            bounds::MAZES,
-        );
+        let generated = self.evolution.generated.as_ref().map_or(0, |g| g.count);
+        if self.evolution.mazes.is_empty() && generated == 0 {
+            out.push(
+                "evolution.mazes must name at least one maze (or ask for evolution.generated ones)"
+                    .to_owned(),
+            );
+        } else {
+            check_count(
+                &mut out,
+                "evolution.mazes (their number, generated ones included)",
+                self.evolution.mazes.len() + generated,
+                bounds::MAZES,
+            );
+        }
+        if let Some(g) = &self.evolution.generated {
+            check_count(
+                &mut out,
+                "evolution.generated.count",
+                g.count,
+                bounds::GENERATED_MAZES,
+            );
+            check_count(
+                &mut out,
+                "evolution.generated.resample_every",
+                g.resample_every,
+                1..=self.generations.max(1),
+            );
+            // Checked as it will be used: with the episode's time limit, when set.
+            let mut spec = g.spec;
+            if let Some(t) = self.episode.time_limit_secs {
+                spec.time_limit_secs = t;
+            }
+            out.extend(
+                spec.problems()
+                    .into_iter()
+                    .map(|p| format!("evolution.generated.spec: {p}")),
+            );
+        }
         if self.robustness.enabled {
             check_count(
                 &mut out,
@@ -584,6 +653,8 @@ impl Experiment {
             config: &'a ExperimentConfig,
             evolution_mazes: Vec<(&'a str, &'a Maze)>,
             test_mazes: Vec<(&'a str, &'a Maze)>,
+            #[serde(skip_serializing_if = "<[_]>::is_empty")]
+            initial_genomes: &'a [crate::model::evo::Genome],
         }
         let mut config = self.config.clone();
         config.threads = 0;
@@ -598,6 +669,7 @@ impl Experiment {
             config: &config,
             evolution_mazes: evolution.iter().map(|(s, m)| (s.as_str(), m)).collect(),
             test_mazes: test.iter().map(|(s, m)| (s.as_str(), m)).collect(),
+            initial_genomes: &self.initial_genomes,
         };
         let json = serde_json::to_string(&identity).unwrap_or_default();
         format!("{:016x}", fnv1a64(json.as_bytes()))
@@ -634,6 +706,7 @@ impl Experiment {
             source,
             evolution_mazes,
             test_mazes,
+            initial_genomes: Vec::new(),
         })
     }
 
@@ -710,6 +783,7 @@ impl Experiment {
             source,
             evolution_mazes,
             test_mazes,
+            initial_genomes: Vec::new(),
         })
     }
 }

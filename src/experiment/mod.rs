@@ -8,3 +8,4 @@ pub mod records;
 pub mod robustness;
 pub mod runner;
 pub mod task;
+pub mod training;

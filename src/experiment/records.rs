@@ -189,13 +189,16 @@ impl std::fmt::Display for ControllerKey {
     }
 }
 
-/// Where a controller was evolved: by which algorithm, in which mazes.
+/// Where a controller was evolved: by which algorithm, in which mazes, from which start.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Origin {
     /// The algorithm's short name (`pde`, `nsga2`).
     pub algorithm: String,
-    /// The evolution mazes' stems, joined by `+`.
+    /// The evolution mazes' stems (and the generated ones'), joined by `+`.
     pub mazes: String,
+    /// The results folder whose front started the initial populations, if one did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub init_from: Option<String>,
 }
 
 /// A controller of a front: which it is, where it came from, its score and its network.
@@ -308,6 +311,9 @@ pub struct GenerationRecord {
     pub front: Vec<FrontController>,
     /// The front's hypervolume on (F1, F2) against the reference point.
     pub hypervolume: f64,
+    /// The generated training mazes this generation was evaluated in (beside the named
+    /// ones), when the experiment generates some.
+    pub sample: Option<Arc<Vec<crate::experiment::config::NamedMaze>>>,
 }
 
 /// The run a generation belongs to, as [`GenerationRecord::from_report`] needs it.
@@ -377,6 +383,7 @@ impl GenerationRecord {
             population,
             front,
             hypervolume: report.hypervolume,
+            sample: None,
         })
     }
 

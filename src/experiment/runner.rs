@@ -13,7 +13,8 @@ use super::records::{
     RunRecord,
 };
 use super::robustness::{Protocol, RobustnessResults, Trial, TrialJob, summarise};
-use super::task::{HomingTask, homing_task};
+use super::task::HomingTask;
+use super::training::TrainingMazes;
 use crate::model::evo::pareto::merge_fronts;
 use crate::model::evo::{Engine, EngineError, EngineState, Problem, RunControl};
 use crate::model::rng::derive_seed;
@@ -174,14 +175,23 @@ pub fn robustness_seed(experiment_seed: u64) -> u64 {
 
 /// The algorithm and mazes an experiment's controllers come from.
 pub fn origin(experiment: &Experiment) -> Origin {
+    let mut mazes: Vec<String> = experiment
+        .evolution_mazes
+        .iter()
+        .map(|m| m.stem.clone())
+        .collect();
+    if let Some(g) = &experiment.config.evolution.generated {
+        mazes.push(format!(
+            "{} generated ({}, every {} generations)",
+            g.count,
+            g.spec.kind.name(),
+            g.resample_every
+        ));
+    }
     Origin {
         algorithm: experiment.config.algorithm_config().name().to_owned(),
-        mazes: experiment
-            .evolution_mazes
-            .iter()
-            .map(|m| m.stem.as_str())
-            .collect::<Vec<_>>()
-            .join("+"),
+        mazes: mazes.join("+"),
+        init_from: experiment.config.evolution.init_from.clone(),
     }
 }
 
@@ -248,8 +258,9 @@ pub fn run_experiment(
     let cfg = &experiment.config;
     let control = setup.control;
     let options = setup.options;
-    let task = Arc::new(homing_task(experiment));
-    let episodes_per_evaluation = task.mazes.len() as u64;
+    let training = TrainingMazes::new(experiment);
+    let task = training.named_task().clone();
+    let episodes_per_evaluation = training.episodes_per_evaluation();
     let pool = Arc::new(
         rayon::ThreadPoolBuilder::new()
             .num_threads(cfg.threads)
@@ -278,7 +289,8 @@ pub fn run_experiment(
                 .iter()
                 .map(|&run| {
                     let tx = tx.clone();
-                    let (task, pool) = (task.clone(), pool.clone());
+                    let pool = pool.clone();
+                    let training = &training;
                     let context = RunContext {
                         run,
                         seed: run_seed(cfg.seed, run),
@@ -293,7 +305,7 @@ pub fn run_experiment(
                             let r = run_one(
                                 experiment,
                                 RunParts {
-                                    task,
+                                    training,
                                     pool,
                                     context: &context,
                                     from,
@@ -383,7 +395,7 @@ pub fn run_experiment(
 
 /// The protocol in batches, skipping the trials already done: returns the results (over the
 /// trials done, when stopped early) and whether every trial is done.
-fn run_robustness(
+pub fn run_robustness(
     protocol: &Protocol<'_>,
     pool: &rayon::ThreadPool,
     done: &[Trial],
@@ -466,7 +478,7 @@ pub fn global_front(runs: &[RunRecord], task: &HomingTask) -> Vec<FrontControlle
 
 /// What a run thread needs besides the experiment.
 struct RunParts<'a> {
-    task: Arc<HomingTask>,
+    training: &'a TrainingMazes<'a>,
     pool: Arc<rayon::ThreadPool>,
     context: &'a RunContext,
     from: Option<&'a RunCheckpoint>,
@@ -484,7 +496,7 @@ fn run_one(
 ) -> Result<(RunRecord, bool), RunError> {
     let cfg = &experiment.config;
     let RunParts {
-        task,
+        training,
         pool,
         context,
         from,
@@ -497,7 +509,13 @@ fn run_one(
     };
     let result = (|| {
         let engine_error = |source| RunError::Engine { run, source };
+        let sample_error = |e: crate::model::maze::generate::GenerateError| RunError::Thread {
+            run,
+            message: format!("cannot generate its training mazes: {e}"),
+        };
         let mut history = from.map(|c| c.history.clone()).unwrap_or_default();
+        let mut epoch = training.epoch(from.and_then(|c| c.engine.generation).unwrap_or(0));
+        let (task, mut sample) = training.task(context.seed, epoch).map_err(sample_error)?;
         let mut engine = match from {
             Some(c) => Engine::restore(
                 task,
@@ -506,7 +524,12 @@ fn run_one(
                 pool,
                 c.engine.clone(),
             ),
-            None => Engine::with_pool(task, cfg.algorithm_config(), context.seed, pool),
+            None => {
+                Engine::with_pool(task, cfg.algorithm_config(), context.seed, pool).map(|mut e| {
+                    e.seed_initial(experiment.initial_genomes.clone());
+                    e
+                })
+            }
         }
         .map_err(engine_error)?;
         let _ = tx.send(Event::RunStarted {
@@ -527,14 +550,21 @@ fn run_one(
         }
         let first = engine.generation().map_or(0, |g| g + 1);
         let mut interrupted = false;
-        for _ in first..=cfg.generations {
+        for g in first..=cfg.generations {
             if !control.wait_turn() {
                 interrupted = true;
                 break;
             }
+            if training.epoch(g) != epoch {
+                epoch = training.epoch(g);
+                let (task, next) = training.task(context.seed, epoch).map_err(sample_error)?;
+                engine.change_problem(task).map_err(engine_error)?;
+                sample = next;
+            }
             let report = engine.step().map_err(engine_error)?;
-            let generation = GenerationRecord::from_report(context, &report)
+            let mut generation = GenerationRecord::from_report(context, &report)
                 .map_err(|source| RunError::Record { run, source })?;
+            generation.sample.clone_from(&sample);
             history.push(generation.history_row());
             if let Some(c) = checkpoints {
                 c.save_run(&RunCheckpoint {

@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::config::Experiment;
+use super::config::{Experiment, NamedMaze};
 use super::records::{HomingArtifact, Objectives, Score};
 use crate::model::ann::{AnnController, GenomeShapeError, MAX_HIDDEN, NUM_REAL_GENES, Network};
 use crate::model::evo::{Evaluation, EvaluationError, Genome, Problem, Sense};
@@ -63,24 +63,24 @@ pub fn robot_model(noise: NoiseConfig) -> RobotModel {
     }
 }
 
-/// The homing task an experiment evolves on.
+/// The homing task an experiment evolves on (its named evolution mazes).
 pub fn homing_task(experiment: &Experiment) -> HomingTask {
+    homing_task_in(experiment, experiment.evolution_mazes.clone())
+}
+
+/// The homing task of an experiment's settings, evaluated in `mazes`.
+pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingTask {
     let model = robot_model(experiment.config.noise);
     let weight = experiment.config.evolution.progress_bonus;
     let progress = (weight > 0.0).then(|| ProgressShaping {
         weight,
-        fields: experiment
-            .evolution_mazes
+        fields: mazes
             .iter()
             .map(|m| Arc::new(DistanceField::new(&m.maze, model.geometry.body_radius_m)))
             .collect(),
     });
     HomingTask {
-        mazes: experiment
-            .evolution_mazes
-            .iter()
-            .map(|m| m.maze.clone())
-            .collect(),
+        mazes: mazes.into_iter().map(|m| m.maze).collect(),
         model,
         trajectory_stride_steps: experiment.config.episode.trajectory_stride_steps,
         aggregate: experiment.config.evolution.aggregate,

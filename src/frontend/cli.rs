@@ -45,6 +45,10 @@ pub struct Cli {
     /// Evaluation threads (0: every core).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Seed every run's initial population with an earlier results folder's global front (the
+    /// rest random): incremental evolution and curricula.
+    #[arg(long, value_name = "RESULTS_DIR")]
+    pub init_from: Option<PathBuf>,
     /// Results folder (default: results/<experiment name>); it must be empty or new.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -80,6 +84,9 @@ pub enum Command {
     },
     /// Generate valid, solvable random mazes (JSON files and a PNG contact sheet).
     GenerateMazes(crate::frontend::generate::GenerateArgs),
+    /// The robustness protocol on a results folder's fronts or on controller files, in any
+    /// mazes, without evolving again.
+    Evaluate(crate::frontend::evaluate::EvaluateArgs),
 }
 
 impl Cli {
@@ -93,6 +100,7 @@ impl Cli {
             maze: self.maze.clone(),
             algorithm: self.algorithm,
             threads: self.threads,
+            init_from: self.init_from.clone(),
         }
     }
 

@@ -62,6 +62,8 @@ struct ExperimentFile {
     runs: Vec<usize>,
     #[serde(default)]
     shard: Option<ShardSpec>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    initial_genomes: Vec<crate::model::evo::Genome>,
 }
 
 /// A checkpoint that cannot be used, naming the file and the problem.
@@ -123,6 +125,7 @@ impl CheckpointWriter {
             test_mazes: entries(&experiment.test_mazes),
             runs: runs.to_vec(),
             shard,
+            initial_genomes: experiment.initial_genomes.clone(),
         };
         write_atomically(
             &dir.join("experiment.json"),
@@ -231,13 +234,14 @@ pub fn load(results_dir: &Path) -> Result<Loaded, CheckpointError> {
             })
             .collect()
     };
-    let experiment = Experiment::from_parts(
+    let mut experiment = Experiment::from_parts(
         file.config,
         ConfigSource::File(path.clone()),
         named(file.evolution_mazes),
         named(file.test_mazes),
     )
     .map_err(|e| error(&path, e.to_string()))?;
+    experiment.initial_genomes = file.initial_genomes;
     if experiment.identity() != file.identity {
         return Err(error(
             &path,

@@ -24,6 +24,8 @@ struct ProvenanceFile {
     algorithm: String,
     #[serde(default)]
     maze: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    init_from: Option<String>,
 }
 
 /// A controller file's schema.
@@ -75,6 +77,7 @@ pub fn controller_json(c: &FrontController) -> serde_json::Result<String> {
             hidden: c.score.hidden_neurons,
             algorithm: c.origin.algorithm.clone(),
             maze: c.origin.mazes.clone(),
+            init_from: c.origin.init_from.clone(),
         },
         weights: c.genome.reals.clone(),
         hidden_on: c.genome.bits.clone(),
@@ -149,6 +152,7 @@ pub fn parse_controller(text: &str, path: &Path) -> Result<FrontController, Cont
         Origin {
             algorithm: p.algorithm,
             mazes: p.maze,
+            init_from: p.init_from,
         },
     )
     .map_err(|e| invalid(e.to_string()))?;

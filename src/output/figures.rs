@@ -4,9 +4,10 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::experiment::config::Experiment;
+use crate::experiment::config::NamedMaze;
 use crate::experiment::records::Score;
 use crate::experiment::robustness::PAPER_TABLE2;
-use crate::experiment::robustness::TrialOutcome;
+use crate::experiment::robustness::{RobustnessResults, TrialOutcome};
 use crate::experiment::runner::Outcome;
 use crate::model::maze::Maze;
 use crate::model::robot::KheperaGeometry;
@@ -257,8 +258,7 @@ fn fronts_svg(outcome: &Outcome) -> String {
     svg.finish()
 }
 
-fn per_controller_svg(outcome: &Outcome, time_limit_secs: f64) -> Option<String> {
-    let r = outcome.robustness.as_ref()?;
+fn per_controller_svg(r: &RobustnessResults, time_limit_secs: f64) -> String {
     let n = r.per_controller.len().max(1);
     let bar = (640.0 / n as f64).min(30.0);
     let mut svg = Svg::new((80.0 + bar * n as f64 + 60.0).max(760.0), 520.0);
@@ -308,11 +308,10 @@ fn per_controller_svg(outcome: &Outcome, time_limit_secs: f64) -> Option<String>
             y = bottom.y0 + bottom.h + 12.0
         );
     }
-    Some(svg.finish())
+    svg.finish()
 }
 
-fn trajectories_svg(maze: &Maze, stem: &str, outcome: &Outcome) -> Option<String> {
-    let r = outcome.robustness.as_ref()?;
+fn trajectories_svg(maze: &Maze, stem: &str, r: &RobustnessResults) -> String {
     let scale = 420.0 / maze.arena.width_m.max(maze.arena.height_m);
     let (w, h) = (maze.arena.width_m * scale, maze.arena.height_m * scale);
     let mut svg = Svg::new(w + 40.0, h + 70.0);
@@ -377,7 +376,7 @@ fn trajectories_svg(maze: &Maze, stem: &str, outcome: &Outcome) -> Option<String
         13.0,
         "start",
     );
-    Some(svg.finish())
+    svg.finish()
 }
 
 /// Rasterises an SVG to PNG bytes at twice its size, with egui's bundled sans-serif font, so
@@ -424,8 +423,24 @@ pub fn svg_to_png(svg: &str, path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Writes every figure into `dir` as PNG (and its SVG source); returns `(file, caption)` pairs
-/// for the report.
+/// Writes an SVG figure and its PNG into `dir`, adding `(png file, caption)` to `out`.
+fn put(
+    dir: &Path,
+    out: &mut Vec<(String, String)>,
+    name: &str,
+    svg: &str,
+    caption: String,
+) -> anyhow::Result<()> {
+    crate::output::files::write_atomically(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
+    let png = format!("{name}.png");
+    svg_to_png(svg, &dir.join(&png))?;
+    out.push((png, caption));
+    Ok(())
+}
+
+/// Writes every figure of an experiment into `dir` as PNG (and its SVG source): the fronts,
+/// then the robustness figures if the tests ran; returns `(file, caption)` pairs for the
+/// report.
 ///
 /// # Errors
 /// I/O errors.
@@ -435,37 +450,46 @@ pub fn write_all(
     outcome: &Outcome,
 ) -> anyhow::Result<Vec<(String, String)>> {
     let mut out = Vec::new();
-    let mut put = |name: String, svg: String, caption: String| -> anyhow::Result<()> {
-        crate::output::files::write_atomically(&dir.join(&name), svg.as_bytes())?;
-        let png = name.replace(".svg", ".png");
-        svg_to_png(&svg, &dir.join(&png))?;
-        out.push((png, caption));
-        Ok(())
-    };
-    put("fronts.svg".into(), fronts_svg(outcome), "Local Pareto fronts of every run, the global front (dashed) and the paper's Table 2 (×) — the paper's Figure 5".into())?;
-    let time_limit_secs = experiment
-        .test_mazes
+    put(dir, &mut out, "fronts", &fronts_svg(outcome), "Local Pareto fronts of every run, the global front (dashed) and the paper's Table 2 (×) — the paper's Figure 5".into())?;
+    if let Some(r) = &outcome.robustness {
+        out.extend(write_robustness(dir, r, &experiment.test_mazes)?);
+    }
+    Ok(out)
+}
+
+/// Writes the robustness figures into `dir`: success and time per controller, and each test
+/// maze's trials; returns `(file, caption)` pairs for the report.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_robustness(
+    dir: &Path,
+    results: &RobustnessResults,
+    mazes: &[NamedMaze],
+) -> anyhow::Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    let time_limit_secs = mazes
         .iter()
         .map(|m| m.maze.time_limit_secs)
         .fold(0.0, f64::max);
-    if let Some(svg) = per_controller_svg(outcome, time_limit_secs) {
+    put(
+        dir,
+        &mut out,
+        "per-controller",
+        &per_controller_svg(results, time_limit_secs),
+        "Success rate and mean time per front controller — the paper's Figure 6".into(),
+    )?;
+    for m in mazes {
         put(
-            "per-controller.svg".into(),
-            svg,
-            "Success rate and mean time per front controller — the paper's Figure 6".into(),
+            dir,
+            &mut out,
+            &format!("trajectories-{}", m.stem),
+            &trajectories_svg(&m.maze, &m.stem, results),
+            format!(
+                "Robustness trials in {}: successes green, successes within 3× the limit orange, failures red — the paper's Figures 7–9",
+                crate::output::report::paper_name(&m.stem)
+            ),
         )?;
-    }
-    for m in &experiment.test_mazes {
-        if let Some(svg) = trajectories_svg(&m.maze, &m.stem, outcome) {
-            put(
-                format!("trajectories-{}.svg", m.stem),
-                svg,
-                format!(
-                    "Robustness trials in {}: successes green, successes within 3× the limit orange, failures red — the paper's Figures 7–9",
-                    crate::output::report::paper_name(&m.stem)
-                ),
-            )?;
-        }
     }
     Ok(out)
 }

@@ -101,7 +101,8 @@ pub struct TrialEntry {
 }
 
 impl TrialEntry {
-    fn of(t: &Trial) -> Self {
+    /// The entry of a trial.
+    pub fn of(t: &Trial) -> Self {
         Self {
             run: t.controller.run,
             id: t.controller.id,
@@ -160,7 +161,8 @@ pub struct ControllerEntry {
 }
 
 impl ControllerEntry {
-    fn of(c: &ControllerSummary) -> Self {
+    /// The entry of a controller's summary.
+    pub fn of(c: &ControllerSummary) -> Self {
         Self {
             run: c.controller.run,
             id: c.controller.id,

@@ -171,9 +171,10 @@ impl WorkbenchApp {
     }
 
     fn start(&mut self, ctx: &egui::Context, paused: bool) -> Result<(), String> {
-        let experiment =
+        let mut experiment =
             Experiment::from_config(self.settings.config.clone(), ConfigSource::Settings)
                 .map_err(|e| e.to_string())?;
+        crate::session::load_initial_population(&mut experiment).map_err(|e| e.to_string())?;
         if let Some(mut w) = self.worker.take() {
             w.stop_and_join();
         }

@@ -9,6 +9,11 @@ use super::algorithm::{
 };
 use super::pareto::{hypervolume_2d, non_dominated};
 use super::{EvaluationError, Genome, Individual, Problem, Sense};
+use crate::model::rng::derive_seed;
+
+/// The seed path's last element for re-evaluations after a change of problem (distinct from
+/// every path the algorithms use: attempts are small, their streams use `u64::MAX`).
+const REEVALUATION_PATH: u64 = u64::MAX - 1;
 
 /// The engine could not be built, or a run could not go on.
 #[derive(Debug, thiserror::Error)]
@@ -123,6 +128,11 @@ pub struct Engine<P: Problem> {
     next_id: u64,
     /// (evaluations, dominating children) of the last generation, for its report.
     last_generation: (u64, u64),
+    /// Genomes that take the first places of the initial population.
+    initial: Vec<Genome>,
+    /// Evaluations made since the last generation (re-evaluations after a change of
+    /// problem), counted in the next one.
+    pending_evaluations: u64,
 }
 
 impl<P: Problem> Engine<P> {
@@ -169,7 +179,48 @@ impl<P: Problem> Engine<P> {
             evaluations: 0,
             next_id: 0,
             last_generation: (0, 0),
+            initial: Vec::new(),
+            pending_evaluations: 0,
         })
+    }
+
+    /// Starts the initial population with these genomes (an earlier result's front), the
+    /// rest drawn as the algorithm draws them; each is evaluated with the seed of its slot.
+    /// Genomes of another shape fail their evaluation.
+    pub fn seed_initial(&mut self, genomes: Vec<Genome>) {
+        self.initial = genomes;
+    }
+
+    /// Swaps the problem for another with the same genes and objectives (a new sample of
+    /// training mazes) and evaluates the whole population again in it, with seeds derived
+    /// from the run's seed, the coming generation and each slot, so that survivors and
+    /// children compare on the same problem. The evaluations count in the next generation.
+    ///
+    /// # Errors
+    /// A failed evaluation; the engine then keeps its old problem and population.
+    pub fn change_problem(&mut self, problem: Arc<P>) -> Result<(), EngineError> {
+        let coming = self.generation.map_or(0, |g| g + 1) as u64;
+        let evaluator = Evaluator::new(&*problem, &self.pool);
+        let again = evaluator.evaluate_all(
+            self.population
+                .iter()
+                .enumerate()
+                .map(|(slot, i)| {
+                    (
+                        i.genome.clone(),
+                        derive_seed(self.seed, &[coming, slot as u64, REEVALUATION_PATH]),
+                    )
+                })
+                .collect(),
+        )?;
+        for (i, e) in self.population.iter_mut().zip(again) {
+            i.objectives = e.evaluation.objectives;
+            i.eval_seed = e.seed;
+            i.artifact = Arc::new(e.evaluation.artifact);
+        }
+        self.pending_evaluations += evaluator.count();
+        self.problem = problem;
+        Ok(())
     }
 
     /// The run's state now, for a checkpoint.
@@ -312,7 +363,10 @@ impl<P: Problem> Engine<P> {
         let evaluator = Evaluator::new(&*self.problem, &self.pool);
         let breeding = match self.generation {
             None => {
-                let genomes = self.algorithm.initial_genomes(&self.problem, self.seed);
+                let mut genomes = self.algorithm.initial_genomes(&self.problem, self.seed);
+                for (slot, g) in genomes.iter_mut().zip(&self.initial) {
+                    slot.0.clone_from(g);
+                }
                 let offspring = evaluator.evaluate_all(genomes)?;
                 let next = (0..offspring.len()).map(Slot::Offspring).collect();
                 Breeding {
@@ -329,7 +383,8 @@ impl<P: Problem> Engine<P> {
                 evaluator: &evaluator,
             })?,
         };
-        let evaluations_this_generation = evaluator.count();
+        let evaluations_this_generation = evaluator.count() + self.pending_evaluations;
+        self.pending_evaluations = 0;
         let dominating = breeding.children_dominating_parent;
         self.evaluations += evaluations_this_generation;
         self.adopt(breeding, generation)?;

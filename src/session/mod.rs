@@ -1,13 +1,15 @@
-//! One experiment with its sinks open — the results folder, the Rerun recording, progress — and the fan-out of its events with one error policy; headless mode and the GUI are two front-ends on it.
+//! The session layer: one experiment with its sinks open — the results folder, the Rerun recording, progress — and the fan-out of its events with one error policy; headless mode and the GUI are two front-ends on it.
 //!
 //! The policy, the same for both: input that cannot be used (a bad config, an uncreatable
 //! results folder or `.rrd`) is refused before anything runs; a Rerun viewer that cannot be
 //! reached, or a recording that fails later, is a warning (the experiment goes on, the first
 //! failure is reported, once); results that cannot be written fail the experiment.
 
+pub mod evaluate;
+
 use std::path::{Path, PathBuf};
 
-use crate::experiment::config::{ConfigError, Experiment, Overrides};
+use crate::experiment::config::{Experiment, Overrides};
 use crate::experiment::records::GenerationRecord;
 use crate::experiment::runner::{self, Checkpoints, Event, Outcome, Resume, RunOptions, Setup};
 use crate::model::evo::RunControl;
@@ -35,8 +37,11 @@ impl Launch {
     ///
     /// # Errors
     /// The config's error, naming the file and the key.
-    pub fn experiment(&self) -> Result<Experiment, ConfigError> {
-        Experiment::load(self.config.as_deref(), &self.overrides)
+    pub fn experiment(&self) -> Result<Experiment, SessionError> {
+        let mut e = Experiment::load(self.config.as_deref(), &self.overrides)
+            .map_err(|e| SessionError::BadInput(e.to_string()))?;
+        load_initial_population(&mut e)?;
+        Ok(e)
     }
 }
 
@@ -48,6 +53,60 @@ pub enum OutMode {
     Fresh,
     /// Clear it first (`--force`).
     Force,
+}
+
+/// Loads the genomes an experiment's `evolution.init_from` names — the global front of an
+/// earlier results folder (relative to the config file) — into its initial populations.
+///
+/// # Errors
+/// [`SessionError::BadInput`] naming the folder and what is wrong with it.
+pub fn load_initial_population(experiment: &mut Experiment) -> Result<(), SessionError> {
+    let Some(reference) = experiment.config.evolution.init_from.clone() else {
+        experiment.initial_genomes.clear();
+        return Ok(());
+    };
+    let path = Path::new(&reference);
+    let dir = match experiment.source.base_dir() {
+        Some(base) if path.is_relative() => base.join(path),
+        _ => path.to_owned(),
+    };
+    let bad = |problem: String| {
+        SessionError::BadInput(format!(
+            "evolution.init_from '{}': {problem}",
+            dir.display()
+        ))
+    };
+    let loaded = crate::output::results::load_results(&dir).map_err(|e| bad(e.to_string()))?;
+    if let Some(p) = loaded
+        .problems
+        .iter()
+        .find(|p| p.contains("controller file"))
+    {
+        return Err(bad(p.clone()));
+    }
+    let all: Vec<&crate::experiment::records::FrontController> =
+        loaded.fronts.iter().flat_map(|(_, f)| f).collect();
+    let genomes: Vec<crate::model::evo::Genome> = loaded
+        .summary
+        .global_front
+        .iter()
+        .filter_map(|e| all.iter().find(|c| c.key == e.key()))
+        .map(|c| c.genome.clone())
+        .collect();
+    if genomes.is_empty() {
+        return Err(bad(
+            "its summary.json has no global front to start from".to_owned()
+        ));
+    }
+    let population = experiment.config.algorithm_config().population();
+    if genomes.len() > population {
+        return Err(bad(format!(
+            "its global front has {} controllers, more than the population of {population}",
+            genomes.len()
+        )));
+    }
+    experiment.initial_genomes = genomes;
+    Ok(())
 }
 
 /// Where a session's data goes.
@@ -194,6 +253,26 @@ fn open_logger(
     }
 }
 
+/// Creates and locks a results folder for a new experiment or evaluation: one that holds
+/// files is refused, or cleared with [`OutMode::Force`].
+fn prepare_folder(dir: &Path, mode: OutMode) -> Result<FolderLock, SessionError> {
+    let lock = lock_folder(dir)?;
+    if holds_files(dir) {
+        match mode {
+            OutMode::Fresh => {
+                return Err(SessionError::BadInput(format!(
+                    "results folder '{}' is not empty (it holds earlier results): add --resume '{0}' to continue an interrupted experiment there, --force to clear the folder first, or choose another --out",
+                    dir.display()
+                )));
+            }
+            OutMode::Force => {
+                clear_folder(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
+            }
+        }
+    }
+    Ok(lock)
+}
+
 /// Creates and locks a results folder.
 fn lock_folder(dir: &Path) -> Result<FolderLock, SessionError> {
     std::fs::create_dir_all(dir).map_err(|e| {
@@ -244,20 +323,7 @@ impl Session {
         let (lock, writer, checkpoints) = match &sinks.out_dir {
             None => (None, None, None),
             Some(dir) => {
-                let lock = lock_folder(dir)?;
-                if holds_files(dir) {
-                    match sinks.mode {
-                        OutMode::Fresh => {
-                            return Err(SessionError::BadInput(format!(
-                                "results folder '{}' is not empty (it holds an earlier experiment's results): add --resume '{0}' to continue that experiment, --force to clear the folder first, or choose another --out",
-                                dir.display()
-                            )));
-                        }
-                        OutMode::Force => {
-                            clear_folder(dir).map_err(|e| SessionError::BadInput(e.to_string()))?
-                        }
-                    }
-                }
+                let lock = prepare_folder(dir, sinks.mode)?;
                 let all: Vec<usize> = (0..experiment.config.runs).collect();
                 let checkpoints = CheckpointWriter::start(
                     dir,

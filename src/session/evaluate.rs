@@ -1,0 +1,379 @@
+//! Evaluate anywhere: the paper's robustness protocol on any controllers (a results folder's fronts, controller files, the GUI's selection) in any mazes, without evolving again — with the same tables, figures and Rerun entities as after an experiment.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use super::{Notice, OutMode, SessionError, open_logger, prepare_folder};
+use crate::experiment::config::{NamedMaze, bounds, resolve_maze};
+use crate::experiment::records::FrontController;
+use crate::experiment::robustness::{MazeSummary, Protocol, RobustnessResults};
+use crate::experiment::runner::{Event, robustness_seed, run_robustness};
+use crate::experiment::task::robot_model;
+use crate::model::evo::RunControl;
+use crate::model::robot::NoiseConfig;
+use crate::model::sim::episode::DEFAULT_TRAJECTORY_STRIDE_STEPS;
+use crate::output::checkpoint;
+use crate::output::controllers::load_controller;
+use crate::output::files::FolderLock;
+use crate::output::report;
+use crate::output::rerun_log::Destination;
+use crate::output::results::{ControllerEntry, TrialEntry, load_results};
+
+/// The `format` tag of an evaluation's `summary.json`.
+pub const EVALUATION_FORMAT: &str = "rf-homing-evaluation/1";
+
+/// Trials per controller and maze when neither the command nor a results folder says (the
+/// paper's 3).
+pub const DEFAULT_TRIALS: usize = 3;
+
+/// What to evaluate, as the command line or the GUI says it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct EvaluateRequest {
+    /// Results folders (every run's final front) and controller files, in order.
+    pub sources: Vec<PathBuf>,
+    /// Mazes: bundled names or paths (empty: the first results folder's test mazes).
+    pub mazes: Vec<String>,
+    /// Trials per controller and maze (default: the first results folder's, else 3).
+    pub trials: Option<usize>,
+    /// The seed the trials' noise derives from, as an experiment's robustness tests derive
+    /// theirs from its seed (default: the first results folder's, else 1).
+    pub seed: Option<u64>,
+    /// Overrides every maze's time limit, seconds.
+    pub time_limit_secs: Option<f64>,
+    /// Evaluation threads (0: every core).
+    pub threads: usize,
+}
+
+/// The controllers, mazes and settings of an evaluation, all loaded and checked.
+#[derive(Clone, Debug)]
+pub struct Evaluation {
+    /// The controllers, each with the source it came from.
+    pub controllers: Vec<(FrontController, String)>,
+    /// The mazes.
+    pub mazes: Vec<NamedMaze>,
+    /// Trials per controller and maze.
+    pub trials: usize,
+    /// The seed (an experiment's seed: the trials derive theirs from it).
+    pub seed: u64,
+    /// Sensor and wheel noise.
+    pub noise: NoiseConfig,
+    /// Control steps per kept trajectory pose.
+    pub stride_steps: usize,
+    /// Evaluation threads.
+    pub threads: usize,
+}
+
+/// A controller in an evaluation's `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvaluatedController {
+    /// Its run.
+    pub run: usize,
+    /// Its id.
+    pub id: u64,
+    /// F1 from evolution.
+    pub fitness: f64,
+    /// Hidden neurons.
+    pub hidden: usize,
+    /// Where it was loaded from.
+    pub source: String,
+}
+
+/// An evaluation's `summary.json`: the robustness fields of an experiment's, and what was
+/// evaluated.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationSummary {
+    /// [`EVALUATION_FORMAT`].
+    pub format: String,
+    /// The controllers.
+    pub controllers: Vec<EvaluatedController>,
+    /// The mazes' stems.
+    pub mazes: Vec<String>,
+    /// Trials per controller and maze.
+    pub trials: usize,
+    /// The seed.
+    pub seed: u64,
+    /// The noise.
+    pub noise: NoiseConfig,
+    /// Stopped before the end.
+    pub interrupted: bool,
+    /// Wall time, seconds.
+    pub wall_time_secs: f64,
+    /// Every trial.
+    pub robustness: Vec<TrialEntry>,
+    /// Per maze.
+    pub robustness_summary: Vec<MazeSummary>,
+    /// Per controller.
+    pub robustness_per_controller: Vec<ControllerEntry>,
+}
+
+fn bad(message: impl Into<String>) -> SessionError {
+    SessionError::BadInput(message.into())
+}
+
+impl EvaluateRequest {
+    /// Loads the controllers and mazes and settles the settings.
+    ///
+    /// # Errors
+    /// [`SessionError::BadInput`] naming the file or the problem.
+    pub fn load(&self) -> Result<Evaluation, SessionError> {
+        if self.sources.is_empty() {
+            return Err(bad(
+                "evaluate: name a results folder or controller files to evaluate",
+            ));
+        }
+        let mut controllers: Vec<(FrontController, String)> = Vec::new();
+        let mut defaults: Option<(Vec<NamedMaze>, usize, u64, NoiseConfig, usize)> = None;
+        for source in &self.sources {
+            let name = source.display().to_string();
+            if source.is_dir() {
+                let loaded = load_results(source).map_err(|e| bad(e.to_string()))?;
+                if let Some(p) = loaded.problems.first() {
+                    return Err(bad(format!("evaluate: {p}")));
+                }
+                if defaults.is_none() {
+                    let c = &loaded.summary.config;
+                    let mazes = if checkpoint::exists(source) {
+                        checkpoint::load(source)
+                            .map_err(|e| bad(e.to_string()))?
+                            .experiment
+                            .test_mazes
+                    } else {
+                        Vec::new()
+                    };
+                    defaults = Some((
+                        mazes,
+                        c.robustness.trials,
+                        c.seed,
+                        c.noise,
+                        c.episode.trajectory_stride_steps,
+                    ));
+                }
+                for (_, front) in loaded.fronts {
+                    controllers.extend(front.into_iter().map(|c| (c, name.clone())));
+                }
+            } else {
+                let c = load_controller(source).map_err(|e| bad(e.to_string()))?;
+                controllers.push((c, name));
+            }
+        }
+        for (k, (c, source)) in controllers.iter().enumerate() {
+            if let Some((_, other)) = controllers[..k].iter().find(|(o, _)| o.key == c.key) {
+                return Err(bad(format!(
+                    "evaluate: {} comes from both '{other}' and '{source}'; their trials would share seeds and table rows — evaluate them separately",
+                    c.key
+                )));
+            }
+        }
+        let (default_mazes, default_trials, default_seed, noise, stride) =
+            defaults.unwrap_or_else(|| {
+                (
+                    Vec::new(),
+                    DEFAULT_TRIALS,
+                    1,
+                    NoiseConfig::default(),
+                    DEFAULT_TRAJECTORY_STRIDE_STEPS,
+                )
+            });
+        let mut mazes = if self.mazes.is_empty() {
+            default_mazes
+        } else {
+            self.mazes
+                .iter()
+                .map(|m| resolve_maze(m, None, None).map_err(|e| bad(e.to_string())))
+                .collect::<Result<_, _>>()?
+        };
+        if mazes.is_empty() {
+            return Err(bad(
+                "evaluate: name the mazes to evaluate in with --mazes (bundled names or maze files)",
+            ));
+        }
+        if !bounds::MAZES.contains(&mazes.len()) {
+            return Err(bad(format!(
+                "evaluate: {} mazes, at most {} are allowed",
+                mazes.len(),
+                bounds::MAZES.end()
+            )));
+        }
+        if let Some(t) = self.time_limit_secs {
+            if !(t.is_finite() && bounds::TIME_LIMIT_SECS.contains(&t)) {
+                return Err(bad(format!(
+                    "evaluate: --time-limit must be from {} to {} s, got {t}",
+                    bounds::TIME_LIMIT_SECS.start(),
+                    bounds::TIME_LIMIT_SECS.end()
+                )));
+            }
+            for m in &mut mazes {
+                Arc::make_mut(&mut m.maze).time_limit_secs = t;
+            }
+        }
+        let trials = self.trials.unwrap_or(default_trials);
+        if !bounds::TRIALS.contains(&trials) {
+            return Err(bad(format!(
+                "evaluate: --trials must be from {} to {}, got {trials}",
+                bounds::TRIALS.start(),
+                bounds::TRIALS.end()
+            )));
+        }
+        if !bounds::THREADS.contains(&self.threads) {
+            return Err(bad(format!(
+                "evaluate: --threads must be at most {}, got {}",
+                bounds::THREADS.end(),
+                self.threads
+            )));
+        }
+        Ok(Evaluation {
+            controllers,
+            mazes,
+            trials,
+            seed: self.seed.unwrap_or(default_seed),
+            noise,
+            stride_steps: stride,
+            threads: self.threads,
+        })
+    }
+}
+
+/// How an evaluation ended.
+#[derive(Debug)]
+pub struct Evaluated {
+    /// What the protocol measured.
+    pub results: Arc<RobustnessResults>,
+    /// The summary written, when results went to disk.
+    pub summary: EvaluationSummary,
+}
+
+impl Evaluation {
+    /// Runs the protocol (in batches: `control` stops it between two) and, with `out`, writes
+    /// `summary.json`, `REPORT.md` and the figures there; with `rerun`, records the mazes and
+    /// the trials.
+    ///
+    /// # Errors
+    /// Bad input (an unusable folder or recording) or a failure while writing.
+    pub fn run(
+        &self,
+        out: Option<(&Path, OutMode)>,
+        rerun: Option<&Destination>,
+        control: &RunControl,
+        mut notice: impl FnMut(Notice<'_>),
+    ) -> Result<Evaluated, SessionError> {
+        let started = Instant::now();
+        let _lock: Option<FolderLock> = match out {
+            Some((dir, mode)) => Some(prepare_folder(dir, mode)?),
+            None => None,
+        };
+        let logger = open_logger(rerun, &mut notice)?;
+        if let Some(l) = &logger
+            && let Err(e) = l.log_mazes(&self.mazes)
+        {
+            notice(Notice::Warning(format!("Rerun: {e}")));
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(self.threads)
+            .thread_name(|i| format!("rf-homing-eval-{i}"))
+            .build()
+            .map_err(|e| {
+                SessionError::Failed(format!("cannot start the evaluation threads: {e}"))
+            })?;
+        let controllers: Vec<FrontController> =
+            self.controllers.iter().map(|(c, _)| c.clone()).collect();
+        let model = robot_model(self.noise);
+        let protocol = Protocol {
+            controllers: &controllers,
+            mazes: &self.mazes,
+            model: &model,
+            trials: self.trials,
+            seed: robustness_seed(self.seed),
+            stride_steps: self.stride_steps,
+        };
+        let mut failures = Vec::new();
+        let (results, complete) =
+            run_robustness(&protocol, &pool, &[], control, None, &mut failures);
+        let results = Arc::new(results);
+        let summary = EvaluationSummary {
+            format: EVALUATION_FORMAT.to_owned(),
+            controllers: self
+                .controllers
+                .iter()
+                .map(|(c, source)| EvaluatedController {
+                    run: c.key.run,
+                    id: c.key.id,
+                    fitness: c.score.f1,
+                    hidden: c.score.hidden_neurons,
+                    source: source.clone(),
+                })
+                .collect(),
+            mazes: self.mazes.iter().map(|m| m.stem.clone()).collect(),
+            trials: self.trials,
+            seed: self.seed,
+            noise: self.noise,
+            interrupted: !complete,
+            wall_time_secs: started.elapsed().as_secs_f64(),
+            robustness: results.trials.iter().map(TrialEntry::of).collect(),
+            robustness_summary: results.per_maze.clone(),
+            robustness_per_controller: results
+                .per_controller
+                .iter()
+                .map(ControllerEntry::of)
+                .collect(),
+        };
+        if let Some(l) = logger {
+            if let Err(e) = l.log_event(&Event::Robustness(results.clone()), "") {
+                notice(Notice::Warning(format!("Rerun: {e}")));
+            }
+            l.finish();
+        }
+        if let Some((dir, _)) = out {
+            self.write(dir, &results, &summary)
+                .map_err(|e| SessionError::Failed(e.to_string()))?;
+        }
+        Ok(Evaluated { results, summary })
+    }
+
+    /// The figures, `REPORT.md`, then `summary.json`.
+    fn write(
+        &self,
+        dir: &Path,
+        results: &RobustnessResults,
+        summary: &EvaluationSummary,
+    ) -> anyhow::Result<()> {
+        let figures = crate::output::figures::write_robustness(dir, results, &self.mazes)?;
+        let mut md = String::from("# rf-homing evaluation\n\n");
+        md.push_str(&format!(
+            "{} controllers × {} mazes × {} trials, seed {}{}.\n\nControllers from: {}.\n\n## Robustness (the paper's Table 3)\n\n{}\n",
+            summary.controllers.len(),
+            summary.mazes.len(),
+            summary.trials,
+            summary.seed,
+            if summary.interrupted {
+                " (interrupted: partial results)"
+            } else {
+                ""
+            },
+            unique(summary.controllers.iter().map(|c| c.source.as_str())).join(", "),
+            report::robustness_markdown(results)
+        ));
+        for (file, caption) in &figures {
+            md.push_str(&format!("![{caption}]({file})\n\n*{caption}*\n\n"));
+        }
+        crate::output::files::write_atomically(&dir.join("REPORT.md"), md.as_bytes())?;
+        crate::output::files::write_atomically(
+            &dir.join("summary.json"),
+            (serde_json::to_string_pretty(summary)? + "\n").as_bytes(),
+        )?;
+        Ok(())
+    }
+}
+
+/// The distinct items, in first-seen order.
+fn unique<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    let mut out: Vec<&str> = Vec::new();
+    for i in items {
+        if !out.contains(&i) {
+            out.push(i);
+        }
+    }
+    out
+}

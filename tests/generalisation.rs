@@ -1,0 +1,312 @@
+//! The tools for generalisation research: `evaluate` reproduces an experiment's own robustness numbers bit for bit and tests any controller in any maze; generated training mazes are drawn afresh every k generations, the same for any thread count; `--init-from` starts the populations from an earlier front.
+
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use rf_homing::experiment::config::{Experiment, Overrides};
+use rf_homing::experiment::robustness::Trial;
+use rf_homing::experiment::runner::{self, Checkpoints, Event, RunCheckpoint, Setup};
+use rf_homing::model::evo::RunControl;
+
+fn bin() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_rf-homing"))
+}
+
+fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rf-homing-gen-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("file")).expect("JSON")
+}
+
+/// The tiny experiment with 30-s episodes (long enough for some trials to reach the emitter).
+fn config(dir: &Path, extra: &str) -> PathBuf {
+    let text = std::fs::read_to_string(repo("tests/data/tiny.toml"))
+        .expect("tiny")
+        .replace("time_limit_secs = 6.0", "time_limit_secs = 30.0")
+        .replace("trials = 1", "trials = 2")
+        + extra;
+    let path = dir.join("experiment.toml");
+    std::fs::write(&path, text).expect("config");
+    path
+}
+
+#[test]
+fn evaluate_reproduces_an_experiments_robustness_numbers_bit_for_bit() {
+    let dir = scratch("evaluate");
+    let cfg = config(&dir, "");
+    let results = dir.join("results");
+    let out = bin()
+        .args(["--headless", "--quiet", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&results)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let evaluation = dir.join("evaluation");
+    let out = bin()
+        .args(["evaluate", "--quiet"])
+        .arg(&results)
+        .arg("--out")
+        .arg(&evaluation)
+        .output()
+        .expect("evaluates");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("Maze O") && stdout.contains("within 3×"),
+        "{stdout}"
+    );
+    let (experiment, evaluated) = (
+        json(&results.join("summary.json")),
+        json(&evaluation.join("summary.json")),
+    );
+    assert_eq!(evaluated["format"], "rf-homing-evaluation/1");
+    for key in [
+        "robustness",
+        "robustness_summary",
+        "robustness_per_controller",
+    ] {
+        assert!(!experiment[key].as_array().expect(key).is_empty());
+        assert_eq!(experiment[key], evaluated[key], "{key}");
+    }
+    for file in ["REPORT.md", "per-controller.png", "trajectories-o-maze.png"] {
+        assert!(evaluation.join(file).is_file(), "{file}");
+    }
+}
+
+#[test]
+fn evaluate_tests_controller_files_in_any_maze_and_refuses_ambiguous_sources() {
+    let dir = scratch("files");
+    let results = dir.join("results");
+    assert!(
+        bin()
+            .args(["--headless", "--quiet", "--config"])
+            .arg(repo("tests/data/tiny.toml"))
+            .arg("--out")
+            .arg(&results)
+            .status()
+            .expect("runs")
+            .success()
+    );
+    let mazes = dir.join("mazes");
+    assert!(
+        bin()
+            .args(["generate-mazes", "--count", "2", "--seed", "3", "--out"])
+            .arg(&mazes)
+            .status()
+            .expect("generates")
+            .success()
+    );
+    let generated: Vec<PathBuf> = std::fs::read_dir(&mazes)
+        .expect("mazes")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    let controllers: Vec<PathBuf> = std::fs::read_dir(results.join("controllers"))
+        .expect("controllers")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    let out_dir = dir.join("eval");
+    let out = bin()
+        .args(["evaluate", "--quiet", "--trials", "2", "--seed", "9"])
+        .args(&controllers[..2])
+        .arg("--mazes")
+        .arg("s-maze")
+        .args(&generated)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .expect("evaluates");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = json(&out_dir.join("summary.json"));
+    assert_eq!(
+        s["robustness"].as_array().expect("trials").len(),
+        2 * (1 + generated.len()) * 2,
+        "controllers × mazes × trials"
+    );
+    assert_eq!(s["mazes"][0], "s-maze");
+    // The same controller from two sources would share seeds and rows: refused.
+    let out = bin()
+        .args(["evaluate", "--quiet"])
+        .arg(&controllers[0])
+        .arg(&results)
+        .args(["--mazes", "arena"])
+        .arg("--out")
+        .arg(dir.join("dup"))
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("comes from both"));
+}
+
+/// Checkpoints held in memory: the first state of each run.
+#[derive(Default)]
+struct FirstStates(Mutex<Vec<RunCheckpoint>>);
+
+impl Checkpoints for FirstStates {
+    fn save_run(&self, c: &RunCheckpoint) -> Result<(), String> {
+        let mut v = self.0.lock().unwrap();
+        if !v.iter().any(|k| k.run == c.run) {
+            v.push(c.clone());
+        }
+        Ok(())
+    }
+    fn save_trials(&self, _: &[Trial]) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+#[test]
+fn init_from_starts_every_run_with_the_earlier_global_front() {
+    let dir = scratch("init");
+    let earlier = dir.join("earlier");
+    assert!(
+        bin()
+            .args(["--headless", "--quiet", "--config"])
+            .arg(repo("tests/data/tiny.toml"))
+            .arg("--out")
+            .arg(&earlier)
+            .status()
+            .expect("runs")
+            .success()
+    );
+    let launch = rf_homing::session::Launch {
+        config: Some(repo("tests/data/tiny.toml")),
+        overrides: Overrides {
+            init_from: Some(earlier.clone()),
+            generations: Some(1),
+            ..Overrides::default()
+        },
+        ..Default::default()
+    };
+    let experiment: Experiment = launch.experiment().expect("experiment");
+    let summary = json(&earlier.join("summary.json"));
+    let front: Vec<Vec<f64>> = summary["global_front"]
+        .as_array()
+        .expect("front")
+        .iter()
+        .map(|e| {
+            let c = json(&earlier.join(e["controller"].as_str().expect("file")));
+            serde_json::from_value(c["weights"].clone()).expect("weights")
+        })
+        .collect();
+    assert!(!front.is_empty());
+    let seeds: Vec<Vec<f64>> = experiment
+        .initial_genomes
+        .iter()
+        .map(|g| g.reals.clone())
+        .collect();
+    assert_eq!(seeds, front, "the earlier global front, in order");
+    let states = FirstStates::default();
+    let control = RunControl::default();
+    let setup = Setup {
+        checkpoints: Some(&states),
+        ..Setup::new(&control)
+    };
+    let outcome = runner::run_experiment(&experiment, setup, |_| {}).expect("runs");
+    let states = states.0.into_inner().unwrap();
+    assert_eq!(states.len(), experiment.config.runs);
+    for s in &states {
+        assert_eq!(s.engine.generation, Some(0));
+        let initial: Vec<Vec<f64>> = s.engine.population[..front.len()]
+            .iter()
+            .map(|i| i.genome.reals.clone())
+            .collect();
+        assert_eq!(initial, front, "run {}: the first slots", s.run);
+    }
+    for c in outcome.runs.iter().flat_map(|r| &r.front) {
+        assert_eq!(
+            c.origin.init_from.as_deref(),
+            experiment.config.evolution.init_from.as_deref(),
+            "the provenance names the earlier folder"
+        );
+    }
+}
+
+#[test]
+fn generated_training_mazes_are_redrawn_every_k_generations_the_same_for_any_threads() {
+    let dir = scratch("domain");
+    let cfg = config(
+        &dir,
+        "\n[evolution.generated]\ncount = 2\nresample_every = 2\n\n[evolution.generated.spec]\nkind = \"mixed\"\n",
+    );
+    let sample_run = |threads: usize| {
+        let mut e = Experiment::load(
+            Some(&cfg),
+            &Overrides {
+                threads: Some(threads),
+                generations: Some(5),
+                ..Overrides::default()
+            },
+        )
+        .expect("experiment");
+        e.config.robustness.enabled = false;
+        let mut samples = Vec::new();
+        let control = RunControl::default();
+        let outcome = runner::run_experiment(&e, Setup::new(&control), |ev| {
+            if let Event::Generation(g) = ev
+                && g.run == 0
+            {
+                let sample = g.sample.as_ref().expect("a generated sample");
+                samples.push((
+                    g.generation,
+                    sample.iter().map(|m| (*m.maze).clone()).collect::<Vec<_>>(),
+                ));
+            }
+        })
+        .expect("runs");
+        let fronts: Vec<Vec<(u64, f64, usize)>> = outcome
+            .runs
+            .iter()
+            .map(|r| {
+                r.front
+                    .iter()
+                    .map(|c| (c.key.id, c.score.f1, c.score.hidden_neurons))
+                    .collect()
+            })
+            .collect();
+        (samples, fronts)
+    };
+    let (samples, fronts) = sample_run(1);
+    assert_eq!(samples.len(), 6);
+    for (g, mazes) in &samples {
+        assert_eq!(mazes.len(), 2, "K = 2 mazes");
+        for m in mazes {
+            assert!(m.problems().is_empty(), "generation {g}: a valid maze");
+        }
+    }
+    assert_eq!(
+        samples[0].1, samples[1].1,
+        "one sample for generations 0 and 1"
+    );
+    assert_ne!(samples[1].1, samples[2].1, "a fresh one at generation 2");
+    assert_eq!(samples[2].1, samples[3].1);
+    assert_ne!(samples[3].1, samples[4].1);
+    let (samples2, fronts2) = sample_run(2);
+    assert_eq!(samples, samples2, "the same mazes for any thread count");
+    assert_eq!(fronts, fronts2, "and the same results");
+}

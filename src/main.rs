@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use rf_homing::frontend::cli::{Cli, Command};
-use rf_homing::frontend::{evaluate, generate, gui, headless};
+use rf_homing::frontend::{cluster, evaluate, generate, gui, headless};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -12,6 +12,8 @@ fn main() -> ExitCode {
         Some(Command::CheckMaze { files }) => check_mazes(files),
         Some(Command::GenerateMazes(args)) => ExitCode::from(generate::run(args) as u8),
         Some(Command::Evaluate(args)) => ExitCode::from(evaluate::run(args) as u8),
+        Some(Command::Merge(args)) => ExitCode::from(cluster::merge_command(args) as u8),
+        Some(Command::Sweep(command)) => ExitCode::from(cluster::sweep(command) as u8),
         None if cli.headless => ExitCode::from(headless::run(&cli) as u8),
         None => match cli.launch() {
             Ok(launch) => gui::run_native(launch),

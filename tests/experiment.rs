@@ -102,6 +102,7 @@ fn nice_of_threads(prefix: &str) -> Vec<i64> {
 fn niced_threads_change_nothing_but_their_priority() {
     let options = runner::RunOptions {
         thread_nice: Some(7),
+        threads: None,
     };
     // The evaluation and run threads take the nice value; the caller's thread keeps its own.
     let mut e = Experiment::load(

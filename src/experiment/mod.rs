@@ -7,5 +7,6 @@ pub mod priority;
 pub mod records;
 pub mod robustness;
 pub mod runner;
+pub mod sweep;
 pub mod task;
 pub mod training;

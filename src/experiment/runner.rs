@@ -9,14 +9,13 @@ use serde::{Deserialize, Serialize};
 
 use super::config::Experiment;
 use super::records::{
-    ControllerKey, FrontController, GenerationRecord, HistoryRow, Origin, RecordError, RunContext,
-    RunRecord,
+    ControllerKey, FrontController, GenerationRecord, HistoryRow, Objectives, Origin, RecordError,
+    RunContext, RunRecord,
 };
 use super::robustness::{Protocol, RobustnessResults, Trial, TrialJob, summarise};
-use super::task::HomingTask;
 use super::training::TrainingMazes;
 use crate::model::evo::pareto::merge_fronts;
-use crate::model::evo::{Engine, EngineError, EngineState, Problem, RunControl};
+use crate::model::evo::{Engine, EngineError, EngineState, RunControl};
 use crate::model::rng::derive_seed;
 
 /// Something that happened in an experiment.
@@ -72,6 +71,46 @@ pub enum RunError {
     },
 }
 
+/// A shard's place in its experiment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShardSpec {
+    /// This shard, 0-based.
+    pub index: usize,
+    /// Shards in all.
+    pub count: usize,
+}
+
+impl ShardSpec {
+    /// Parses `I/N` (0-based I, as a Slurm array's task id).
+    ///
+    /// # Errors
+    /// Not of that form, or I not below N.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (i, n) = text
+            .split_once('/')
+            .ok_or_else(|| format!("--shard '{text}': expected I/N, e.g. 0/4"))?;
+        let parse = |v: &str| {
+            v.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("--shard '{text}': '{v}' is not a whole number"))
+        };
+        let (index, count) = (parse(i)?, parse(n)?);
+        if count == 0 || index >= count {
+            return Err(format!(
+                "--shard '{text}': the shard (0-based) must be below the count, and the count at least 1"
+            ));
+        }
+        Ok(Self { index, count })
+    }
+
+    /// The runs of an experiment of `runs` runs that this shard holds: every `count`-th, from
+    /// `index` (with the seeds they have in the whole experiment).
+    pub fn runs(self, runs: usize) -> Vec<usize> {
+        (self.index..runs).step_by(self.count.max(1)).collect()
+    }
+}
+
 /// What an experiment produced.
 #[derive(Clone, Debug, Default)]
 pub struct Outcome {
@@ -89,6 +128,8 @@ pub struct Outcome {
     pub wall_time_secs: f64,
     /// Episodes simulated in all.
     pub episodes: u64,
+    /// The shard it ran, if it ran one.
+    pub shard: Option<ShardSpec>,
 }
 
 /// A run's checkpoint, written after each of its generations: its engine's state and its
@@ -142,8 +183,8 @@ pub struct Setup<'a> {
     pub checkpoints: Option<&'a dyn Checkpoints>,
     /// What to start from.
     pub resume: Resume,
-    /// The runs to run (`None`: every run of the experiment): a shard's share.
-    pub runs: Option<Vec<usize>>,
+    /// The shard to run (`None`: every run of the experiment).
+    pub shard: Option<ShardSpec>,
 }
 
 impl<'a> Setup<'a> {
@@ -154,7 +195,7 @@ impl<'a> Setup<'a> {
             options: RunOptions::default(),
             checkpoints: None,
             resume: Resume::default(),
-            runs: None,
+            shard: None,
         }
     }
 }
@@ -201,6 +242,9 @@ pub struct RunOptions {
     /// Nice value for the evaluation and run threads (`None`: inherit). The GUI sets
     /// [`crate::experiment::priority::GUI_EVOLUTION_NICE`] so that drawing and input are served first.
     pub thread_nice: Option<i32>,
+    /// Evaluation threads instead of the configuration's (a resumed run or a cluster job on
+    /// another machine); the configuration, and so the results, stay as they are.
+    pub threads: Option<usize>,
 }
 
 impl RunOptions {
@@ -263,7 +307,7 @@ pub fn run_experiment(
     let episodes_per_evaluation = training.episodes_per_evaluation();
     let pool = Arc::new(
         rayon::ThreadPoolBuilder::new()
-            .num_threads(cfg.threads)
+            .num_threads(options.threads.unwrap_or(cfg.threads))
             .thread_name(|i| format!("rf-homing-eval-{i}"))
             .start_handler(move |_| options.apply_to_current_thread())
             .build()?,
@@ -272,9 +316,9 @@ pub fn run_experiment(
     let mut outcome = Outcome::default();
     let concurrent = cfg.concurrent_runs.max(1);
     let all_runs: Vec<usize> = setup
-        .runs
-        .clone()
-        .unwrap_or_else(|| (0..cfg.runs).collect());
+        .shard
+        .map_or_else(|| (0..cfg.runs).collect(), |s| s.runs(cfg.runs));
+    outcome.shard = setup.shard;
     let resume = &setup.resume;
     let checkpoints = setup.checkpoints;
     for wave in all_runs.chunks(concurrent) {
@@ -363,7 +407,7 @@ pub fn run_experiment(
         }
     }
     outcome.runs.sort_by_key(|r| r.run);
-    outcome.global_front = global_front(&outcome.runs, &task);
+    outcome.global_front = global_front(&outcome.runs, &task.objectives);
     if cfg.robustness.enabled && !outcome.interrupted && !control.is_stopped() {
         let controllers = front_controllers(&outcome.runs);
         let protocol = Protocol {
@@ -460,17 +504,17 @@ fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
 }
 
 /// The non-dominated union of the runs' fronts, each objective vector once (the first met).
-pub fn global_front(runs: &[RunRecord], task: &HomingTask) -> Vec<FrontController> {
+pub fn global_front(runs: &[RunRecord], objectives: &Objectives) -> Vec<FrontController> {
     let fronts: Vec<Vec<Vec<f64>>> = runs
         .iter()
         .map(|r| {
             r.front
                 .iter()
-                .map(|c| task.objectives.values(&c.score))
+                .map(|c| objectives.values(&c.score))
                 .collect()
         })
         .collect();
-    merge_fronts(&fronts, &task.senses())
+    merge_fronts(&fronts, &objectives.senses())
         .into_iter()
         .filter_map(|(r, i)| runs.get(r).and_then(|run| run.front.get(i)).cloned())
         .collect()

@@ -59,6 +59,10 @@ pub struct Cli {
     /// Clear the results folder first if it holds an earlier experiment.
     #[arg(long)]
     pub force: bool,
+    /// Run only shard I of N (0-based): runs I, I+N, I+2N… with the seeds they have in the
+    /// whole experiment, and their controllers' robustness tests; `merge` joins the shards.
+    #[arg(long, value_name = "I/N", value_parser = crate::experiment::runner::ShardSpec::parse, conflicts_with = "resume")]
+    pub shard: Option<crate::experiment::runner::ShardSpec>,
     /// Save the Rerun recording to this file.
     #[arg(long, value_name = "FILE.rrd")]
     pub rerun_save: Option<PathBuf>,
@@ -87,6 +91,12 @@ pub enum Command {
     /// The robustness protocol on a results folder's fronts or on controller files, in any
     /// mazes, without evolving again.
     Evaluate(crate::frontend::evaluate::EvaluateArgs),
+    /// Merge shard folders into one experiment's results (bit-identical to one machine), or a
+    /// sweep's job folders into one folder per setting and a sweep report.
+    Merge(crate::frontend::cluster::MergeArgs),
+    /// Plan or run the jobs of a parameter sweep ([sweep] table × shards).
+    #[command(subcommand)]
+    Sweep(crate::frontend::cluster::SweepCommand),
 }
 
 impl Cli {

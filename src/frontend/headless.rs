@@ -102,19 +102,30 @@ pub fn run(cli: &Cli) -> Exit {
             } else {
                 OutMode::Fresh
             },
-            shard: None,
+            shard: cli.shard,
+            sweep: None,
         };
         match Session::open(experiment, &sinks, warn) {
             Ok(s) => (s, dir),
             Err(e) => return bad_input(&e),
         }
     };
+    run_session(session, &dir, cli.quiet)
+}
+
+/// Runs an open session to its end with a progress bar (lines with `quiet`), signals handled,
+/// and prints the tables; the exit code says how it ended.
+pub fn run_session(session: Session, dir: &std::path::Path, quiet: bool) -> Exit {
+    let bad_input = |msg: &dyn std::fmt::Display| {
+        eprintln!("error: {msg}");
+        Exit::BadInput
+    };
     let control = Arc::new(RunControl::default());
-    install_signal_handler(&control, &dir);
+    install_signal_handler(&control, dir);
     let experiment = session.experiment();
     let testing = experiment.config.robustness.enabled;
     let mut progress = Progress::new(experiment);
-    let bar = if cli.quiet {
+    let bar = if quiet {
         ProgressBar::hidden()
     } else {
         ProgressBar::new(progress.total_reports as u64)
@@ -143,7 +154,7 @@ pub fn run(cli: &Cli) -> Exit {
                     progress.total_evaluations(),
                     progress.best_f1
                 ));
-                if cli.quiet && g.generation % 10 == 0 {
+                if quiet && g.generation % 10 == 0 {
                     eprintln!(
                         "run {} generation {} evaluations {} best F1 {:.2}",
                         g.run, g.generation, g.evaluations, progress.best_f1
@@ -152,7 +163,7 @@ pub fn run(cli: &Cli) -> Exit {
             }
             Event::Robustness(_) => bar.set_message("robustness tests done"),
             Event::RunFinished { .. } | Event::RunStarted { .. } => {
-                if progress.testing && !cli.quiet {
+                if progress.testing && !quiet {
                     bar.set_message("robustness tests…");
                 }
             }

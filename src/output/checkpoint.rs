@@ -13,7 +13,8 @@ use serde::{Deserialize, Serialize};
 use super::files::{AppendFile, write_atomically};
 use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig, NamedMaze};
 use crate::experiment::robustness::Trial;
-use crate::experiment::runner::{Checkpoints, Resume, RunCheckpoint, run_seed};
+use crate::experiment::runner::{Checkpoints, Resume, RunCheckpoint, ShardSpec, run_seed};
+use crate::experiment::sweep::SweepJob;
 use crate::model::maze::Maze;
 
 /// The checkpoint folder inside a results folder.
@@ -32,24 +33,6 @@ struct MazeEntry {
     maze: Maze,
 }
 
-/// A shard's place in its experiment.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ShardSpec {
-    /// This shard, 0-based.
-    pub index: usize,
-    /// Shards in all.
-    pub count: usize,
-}
-
-impl ShardSpec {
-    /// The runs of an experiment of `runs` runs that this shard holds: every `count`-th, from
-    /// `index` (with the seeds they have in the whole experiment).
-    pub fn runs(self, runs: usize) -> Vec<usize> {
-        (self.index..runs).step_by(self.count.max(1)).collect()
-    }
-}
-
 /// `checkpoint/experiment.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -64,6 +47,8 @@ struct ExperimentFile {
     shard: Option<ShardSpec>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     initial_genomes: Vec<crate::model::evo::Genome>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sweep: Option<SweepJob>,
 }
 
 /// A checkpoint that cannot be used, naming the file and the problem.
@@ -105,6 +90,7 @@ impl CheckpointWriter {
         experiment: &Experiment,
         runs: &[usize],
         shard: Option<ShardSpec>,
+        sweep: Option<SweepJob>,
     ) -> anyhow::Result<Self> {
         let dir = results_dir.join(CHECKPOINT_DIR);
         std::fs::create_dir_all(&dir)
@@ -126,6 +112,7 @@ impl CheckpointWriter {
             runs: runs.to_vec(),
             shard,
             initial_genomes: experiment.initial_genomes.clone(),
+            sweep,
         };
         write_atomically(
             &dir.join("experiment.json"),
@@ -196,6 +183,8 @@ pub struct Loaded {
     pub runs: Vec<usize>,
     /// Its shard, if it is one.
     pub shard: Option<ShardSpec>,
+    /// Its sweep setting, if it is one.
+    pub sweep: Option<SweepJob>,
     /// What was done.
     pub resume: Resume,
 }
@@ -298,6 +287,7 @@ pub fn load(results_dir: &Path) -> Result<Loaded, CheckpointError> {
         experiment,
         runs,
         shard: file.shard,
+        sweep: file.sweep,
         resume,
     })
 }

@@ -493,3 +493,112 @@ pub fn write_robustness(
     }
     Ok(out)
 }
+
+/// Writes a sweep's figures into `dir`, one per swept key: the hypervolume of the global front
+/// (top) and the success rate per test maze (bottom) against the key's values, each point the
+/// mean over the settings that share that value. Returns `(file, caption)` pairs.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_sweep(
+    dir: &Path,
+    rows: &[crate::output::report::SweepRow],
+) -> anyhow::Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    let Some(first) = rows.first() else {
+        return Ok(out);
+    };
+    let mazes: Vec<&str> = first.success.iter().map(|(m, _, _)| m.as_str()).collect();
+    for (k, (key, _)) in first.values.iter().enumerate() {
+        // The key's values in their first-seen order (the sweep's own order).
+        let mut values: Vec<&str> = Vec::new();
+        for r in rows {
+            let v = r.values[k].1.as_str();
+            if !values.contains(&v) {
+                values.push(v);
+            }
+        }
+        let mean_over = |v: &str, f: &dyn Fn(&crate::output::report::SweepRow) -> f64| {
+            let of: Vec<f64> = rows.iter().filter(|r| r.values[k].1 == v).map(f).collect();
+            of.iter().sum::<f64>() / of.len().max(1) as f64
+        };
+        let hv: Vec<f64> = values
+            .iter()
+            .map(|v| mean_over(v, &|r| r.hypervolume))
+            .collect();
+        let n = values.len().max(2) as f64 - 1.0;
+        let mut svg = Svg::new(760.0, 560.0);
+        let (hv_top, hv_ticks) = nice_ticks(hv.iter().copied().fold(1.0, f64::max) * 1.1, 5);
+        let top = Axes {
+            x0: 90.0,
+            y0: 50.0,
+            w: 520.0,
+            h: 180.0,
+            x_range: (0.0, n),
+            y_range: (0.0, hv_top),
+        };
+        top.draw(&mut svg, "", "hypervolume", &[], &hv_ticks);
+        let bottom = Axes {
+            x0: 90.0,
+            y0: 300.0,
+            w: 520.0,
+            h: 180.0,
+            x_range: (0.0, n),
+            y_range: (0.0, 100.0),
+        };
+        bottom.draw(&mut svg, key, "success %", &[], &[0.0, 50.0, 100.0]);
+        svg.text(
+            380.0,
+            24.0,
+            &format!("The sweep along {key} (each point: the mean over the other keys' values)"),
+            14.0,
+            "middle",
+        );
+        for (i, v) in values.iter().enumerate() {
+            let (x, y) = bottom.map(i as f64, 0.0);
+            svg.text(x, y + 18.0, v, 12.0, "middle");
+        }
+        let pts: Vec<(f64, f64)> = hv
+            .iter()
+            .enumerate()
+            .map(|(i, &h)| top.map(i as f64, h))
+            .collect();
+        svg.line(&pts, "black", 2.0, false);
+        for &(x, y) in &pts {
+            svg.circle(x, y, 4.0, "black", "none");
+        }
+        for (m, maze) in mazes.iter().enumerate() {
+            let colour = hex(run_color(m));
+            let pts: Vec<(f64, f64)> = values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| {
+                    let rate = mean_over(v, &|r| r.success.get(m).map_or(0.0, |s| s.1));
+                    bottom.map(i as f64, rate)
+                })
+                .collect();
+            svg.line(&pts, &colour, 1.5, false);
+            for &(x, y) in &pts {
+                svg.circle(x, y, 3.5, &colour, "none");
+            }
+            let y = 310.0 + 16.0 * m as f64;
+            svg.circle(630.0, y - 4.0, 4.0, &colour, "none");
+            svg.text(
+                640.0,
+                y,
+                crate::output::report::paper_name(maze),
+                12.0,
+                "start",
+            );
+        }
+        let name = format!("sweep-{}", key.replace(['.', '/', ' '], "_"));
+        put(
+            dir,
+            &mut out,
+            &name,
+            &svg.finish(),
+            format!("Hypervolume and success per test maze against {key}"),
+        )?;
+    }
+    Ok(out)
+}

@@ -159,3 +159,85 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
     crate::output::files::write_atomically(&dir.join("REPORT.md"), s.as_bytes())?;
     Ok(())
 }
+
+/// One sweep setting's line of the sweep report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepRow {
+    /// The setting, 0-based.
+    pub setting: usize,
+    /// Its values of the swept keys.
+    pub values: Vec<(String, String)>,
+    /// The hypervolume of its global front on (F1, F2).
+    pub hypervolume: f64,
+    /// Success per test maze, percent, in the config's order (stem, success, within 3×).
+    pub success: Vec<(String, f64, f64)>,
+}
+
+/// Writes a sweep's report into `dir`: `SWEEP.md` (one row per setting: its values, the
+/// hypervolume of its global front, success per test maze within the limit and within 3×
+/// it), `sweep.json` with the same numbers, and a figure per swept key. Returns the report's
+/// path.
+///
+/// # Errors
+/// I/O errors, naming the file.
+pub fn write_sweep_report(dir: &Path, rows: &[SweepRow]) -> anyhow::Result<std::path::PathBuf> {
+    let keys: Vec<String> = rows
+        .first()
+        .map(|r| r.values.iter().map(|(k, _)| k.clone()).collect())
+        .unwrap_or_default();
+    let mazes: Vec<String> = rows
+        .first()
+        .map(|r| r.success.iter().map(|(m, _, _)| m.clone()).collect())
+        .unwrap_or_default();
+    let mut s = format!(
+        "# rf-homing sweep report\n\n{} settings of {}; each merged into `setting-<k>/`.\n\n",
+        rows.len(),
+        keys.join(", ")
+    );
+    s.push_str("| setting |");
+    for k in &keys {
+        let _ = write!(s, " {k} |");
+    }
+    s.push_str(" hypervolume |");
+    for m in &mazes {
+        let _ = write!(s, " {} success % (3×) |", paper_name(m));
+    }
+    s.push('\n');
+    s.push_str(&"|---".repeat(2 + keys.len() + mazes.len()));
+    s.push_str("|\n");
+    for r in rows {
+        let _ = write!(s, "| {} |", r.setting);
+        for (_, v) in &r.values {
+            let _ = write!(s, " {v} |");
+        }
+        let _ = write!(s, " {:.1} |", r.hypervolume);
+        for (_, ok, late) in &r.success {
+            let _ = write!(s, " {ok:.1} ({late:.1}) |");
+        }
+        s.push('\n');
+    }
+    let figures = crate::output::figures::write_sweep(dir, rows)?;
+    s.push('\n');
+    for (file, caption) in &figures {
+        let _ = writeln!(s, "![{caption}]({file})\n\n*{caption}*\n");
+    }
+    let json: Vec<serde_json::Value> = rows
+        .iter()
+        .map(|r| {
+            serde_json::json!({
+                "setting": r.setting,
+                "values": r.values.iter().map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone()))).collect::<serde_json::Map<_, _>>(),
+                "hypervolume": r.hypervolume,
+                "success_rate": r.success.iter().map(|(m, ok, _)| (m.clone(), serde_json::json!(ok))).collect::<serde_json::Map<_, _>>(),
+                "extended_success_rate": r.success.iter().map(|(m, _, late)| (m.clone(), serde_json::json!(late))).collect::<serde_json::Map<_, _>>(),
+            })
+        })
+        .collect();
+    crate::output::files::write_atomically(
+        &dir.join("sweep.json"),
+        (serde_json::to_string_pretty(&json)? + "\n").as_bytes(),
+    )?;
+    let path = dir.join("SWEEP.md");
+    crate::output::files::write_atomically(&path, s.as_bytes())?;
+    Ok(path)
+}

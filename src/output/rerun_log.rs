@@ -75,12 +75,17 @@ pub fn run_color(run: usize) -> [u8; 3] {
 }
 
 impl RerunLogger {
-    /// Opens the recording. For `Spawn` and `Connect` a missing viewer is the caller's warning.
+    /// Opens the recording, with a recording id when given (an experiment's identity: the
+    /// recordings of its shards, or of a run and its resumption, then open as one). For
+    /// `Spawn` and `Connect` a missing viewer is the caller's warning.
     ///
     /// # Errors
     /// When the file cannot be created or the viewer not reached.
-    pub fn new(destination: &Destination) -> anyhow::Result<Self> {
-        let builder = rerun::RecordingStreamBuilder::new(APPLICATION_ID);
+    pub fn new(destination: &Destination, recording_id: Option<&str>) -> anyhow::Result<Self> {
+        let mut builder = rerun::RecordingStreamBuilder::new(APPLICATION_ID);
+        if let Some(id) = recording_id {
+            builder = builder.recording_id(id.to_owned());
+        }
         let rec = match destination {
             Destination::Save(path) => builder.save(path)?,
             Destination::Spawn => builder.spawn()?,

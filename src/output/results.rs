@@ -9,7 +9,7 @@ use super::files::{AppendFile, write_atomically};
 use crate::experiment::config::Experiment;
 use crate::experiment::records::{ControllerKey, FrontController, FrontPoint, HistoryRow, Score};
 use crate::experiment::robustness::{ControllerSummary, MazeSummary, RobustnessResults, Trial};
-use crate::experiment::runner::{Event, Outcome};
+use crate::experiment::runner::{Event, Outcome, ShardSpec};
 
 /// The `format` tag of `summary.json`.
 pub const SUMMARY_FORMAT: &str = "rf-homing-summary/1";
@@ -219,6 +219,9 @@ pub struct Summary {
     /// What failed, if the experiment did not finish (absent when nothing did).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub failures: Vec<String>,
+    /// The shard these results are (absent for a whole experiment).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<ShardSpec>,
 }
 
 impl Summary {
@@ -253,6 +256,7 @@ impl Summary {
                 .map(|r| r.per_controller.iter().map(ControllerEntry::of).collect())
                 .unwrap_or_default(),
             failures: outcome.failures.clone(),
+            shard: outcome.shard,
         }
     }
 

@@ -264,7 +264,7 @@ impl Evaluation {
             Some((dir, mode)) => Some(prepare_folder(dir, mode)?),
             None => None,
         };
-        let logger = open_logger(rerun, &mut notice)?;
+        let logger = open_logger(rerun, None, &mut notice)?;
         if let Some(l) = &logger
             && let Err(e) = l.log_mazes(&self.mazes)
         {

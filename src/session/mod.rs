@@ -6,14 +6,18 @@
 //! failure is reported, once); results that cannot be written fail the experiment.
 
 pub mod evaluate;
+pub mod merge;
 
 use std::path::{Path, PathBuf};
 
 use crate::experiment::config::{Experiment, Overrides};
 use crate::experiment::records::GenerationRecord;
-use crate::experiment::runner::{self, Checkpoints, Event, Outcome, Resume, RunOptions, Setup};
+use crate::experiment::runner::{
+    self, Checkpoints, Event, Outcome, Resume, RunOptions, Setup, ShardSpec,
+};
+use crate::experiment::sweep::SweepJob;
 use crate::model::evo::RunControl;
-use crate::output::checkpoint::{self, CheckpointWriter, ShardSpec};
+use crate::output::checkpoint::{self, CheckpointWriter};
 use crate::output::files::{FolderLock, clear_folder, holds_files};
 use crate::output::report;
 use crate::output::rerun_log::{Destination, RerunLogger, check_save_path};
@@ -53,6 +57,32 @@ pub enum OutMode {
     Fresh,
     /// Clear it first (`--force`).
     Force,
+}
+
+/// Writes an experiment's results with `writer`: the controllers and the history, the figures
+/// and `REPORT.md`, then `summary.json` last (a folder with a summary is complete); what could
+/// not be written goes into the outcome's failures (and so into the summary).
+fn write_results(writer: ResultsWriter, experiment: &Experiment, outcome: &mut Outcome) -> Summary {
+    let dir = writer.dir().to_owned();
+    if let Err(e) = writer.finish(outcome) {
+        outcome.failures.push(e.to_string());
+    }
+    if let Err(e) =
+        crate::output::figures::write_all(&dir, experiment, outcome).and_then(|figures| {
+            let refs: Vec<(&str, &str)> = figures
+                .iter()
+                .map(|(a, b)| (a.as_str(), b.as_str()))
+                .collect();
+            report::write_report(&dir, &Summary::of(experiment, outcome), &refs)
+        })
+    {
+        outcome.failures.push(e.to_string());
+    }
+    let summary = Summary::of(experiment, outcome);
+    if let Err(e) = write_summary(&dir, &summary) {
+        outcome.failures.push(e.to_string());
+    }
+    summary
 }
 
 /// Loads the genomes an experiment's `evolution.init_from` names — the global front of an
@@ -120,6 +150,8 @@ pub struct Sinks {
     pub mode: OutMode,
     /// Run only this shard's runs.
     pub shard: Option<ShardSpec>,
+    /// The sweep setting it is, if any (recorded for merge).
+    pub sweep: Option<SweepJob>,
 }
 
 /// Why a session did not run or did not finish.
@@ -219,7 +251,9 @@ pub struct Session {
     logger: Option<RerunLogger>,
     checkpoints: Option<CheckpointWriter>,
     resume: Resume,
-    runs: Option<Vec<usize>>,
+    shard: Option<ShardSpec>,
+    /// Evaluation threads instead of the configuration's (results do not change).
+    threads: Option<usize>,
     /// Held while the session lives: no other experiment writes into its folder.
     _lock: Option<FolderLock>,
 }
@@ -228,6 +262,7 @@ pub struct Session {
 /// unreachable viewer a warning.
 fn open_logger(
     destination: Option<&Destination>,
+    recording_id: Option<&str>,
     notice: &mut impl FnMut(Notice<'_>),
 ) -> Result<Option<RerunLogger>, SessionError> {
     let Some(d) = destination else {
@@ -236,7 +271,7 @@ fn open_logger(
     if let Destination::Save(p) = d {
         check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
     }
-    match RerunLogger::new(d) {
+    match RerunLogger::new(d, recording_id) {
         Ok(l) => Ok(Some(l)),
         Err(e) => match d {
             Destination::Save(p) => Err(SessionError::BadInput(format!(
@@ -330,6 +365,7 @@ impl Session {
                     &experiment,
                     runs.as_deref().unwrap_or(&all),
                     sinks.shard,
+                    sinks.sweep.clone(),
                 )
                 .map_err(|e| SessionError::BadInput(e.to_string()))?;
                 let writer = ResultsWriter::create(dir)
@@ -337,22 +373,24 @@ impl Session {
                 (Some(lock), Some(writer), Some(checkpoints))
             }
         };
-        let logger = open_logger(sinks.rerun.as_ref(), &mut notice)?;
+        let identity = experiment.identity();
+        let logger = open_logger(sinks.rerun.as_ref(), Some(&identity), &mut notice)?;
         Ok(Self {
             experiment,
             writer,
             logger,
             checkpoints,
             resume: Resume::default(),
-            runs,
+            shard: sinks.shard,
+            threads: None,
             _lock: lock,
         })
     }
 
     /// Reopens an interrupted experiment's results folder to go on from its checkpoints. The
     /// experiment comes from the checkpoint; `expected`, when given (a `--config` on the
-    /// command line), must be the same experiment. `threads`, if given, replaces the thread
-    /// count (it does not change results).
+    /// command line), must be the same experiment. `threads`, if given, is the number of
+    /// evaluation threads to use (the configuration, and the results, stay as they are).
     ///
     /// # Errors
     /// [`SessionError::BadInput`]: no checkpoint, a bad one, another experiment, a folder in
@@ -373,7 +411,7 @@ impl Session {
             )));
         }
         let loaded = checkpoint::load(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
-        let mut experiment = loaded.experiment;
+        let experiment = loaded.experiment;
         if let Some(e) = expected
             && e.identity() != experiment.identity()
         {
@@ -383,9 +421,6 @@ impl Session {
                 e.identity(),
                 experiment.identity()
             )));
-        }
-        if let Some(t) = threads {
-            experiment.config.threads = t;
         }
         let rows = loaded
             .resume
@@ -397,15 +432,15 @@ impl Session {
             ResultsWriter::resume(dir, rows).map_err(|e| SessionError::BadInput(e.to_string()))?;
         let checkpoints =
             CheckpointWriter::reopen(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
-        let logger = open_logger(rerun, &mut notice)?;
-        let all: Vec<usize> = (0..experiment.config.runs).collect();
+        let logger = open_logger(rerun, Some(&experiment.identity()), &mut notice)?;
         Ok(Self {
             experiment,
             writer: Some(writer),
             logger,
             checkpoints: Some(checkpoints),
             resume: loaded.resume,
-            runs: (loaded.runs != all).then_some(loaded.runs),
+            shard: loaded.shard,
+            threads,
             _lock: Some(lock),
         })
     }
@@ -413,6 +448,12 @@ impl Session {
     /// The experiment.
     pub fn experiment(&self) -> &Experiment {
         &self.experiment
+    }
+
+    /// Uses `threads` evaluation threads instead of the configuration's (results do not
+    /// change; the configuration written stays the one given).
+    pub fn set_threads(&mut self, threads: Option<usize>) {
+        self.threads = threads;
     }
 
     /// Runs the experiment, feeding every event to the sinks and then to `notice`; at the end
@@ -433,7 +474,8 @@ impl Session {
             logger,
             checkpoints,
             resume,
-            runs,
+            shard,
+            threads,
             _lock,
         } = self;
         let mut rerun = Once::new("Rerun");
@@ -447,10 +489,13 @@ impl Session {
         let mut history_error: Option<String> = None;
         let setup = Setup {
             control,
-            options,
+            options: RunOptions {
+                threads: threads.or(options.threads),
+                ..options
+            },
             checkpoints: checkpoints.as_ref().map(|c| c as &dyn Checkpoints),
             resume,
-            runs,
+            shard,
         };
         let result = runner::run_experiment(&experiment, setup, |event| {
             if let Some(l) = &logger {
@@ -484,31 +529,7 @@ impl Session {
         }
         // What was done is written even when something failed (the summary says what), and
         // the summary last: a folder with a summary is complete.
-        let summary = match writer {
-            Some(w) => {
-                let dir = w.dir().to_owned();
-                if let Err(e) = w.finish(&outcome) {
-                    outcome.failures.push(e.to_string());
-                }
-                if let Err(e) = crate::output::figures::write_all(&dir, &experiment, &outcome)
-                    .and_then(|figures| {
-                        let refs: Vec<(&str, &str)> = figures
-                            .iter()
-                            .map(|(a, b)| (a.as_str(), b.as_str()))
-                            .collect();
-                        report::write_report(&dir, &Summary::of(&experiment, &outcome), &refs)
-                    })
-                {
-                    outcome.failures.push(e.to_string());
-                }
-                let summary = Summary::of(&experiment, &outcome);
-                if let Err(e) = write_summary(&dir, &summary) {
-                    outcome.failures.push(e.to_string());
-                }
-                Some(summary)
-            }
-            None => None,
-        };
+        let summary = writer.map(|w| write_results(w, &experiment, &mut outcome));
         if let Some(l) = &logger {
             rerun.check(l.log_outcome(&outcome), &mut notice);
         }

@@ -87,6 +87,7 @@ impl Drop for Worker {
 fn work(session: Session, control: &RunControl, tx: &Sender<WorkerMsg>, wake: &(impl Fn() + Send)) {
     let options = RunOptions {
         thread_nice: Some(GUI_EVOLUTION_NICE),
+        threads: None,
     };
     options.apply_to_current_thread();
     // A send fails only when the UI is gone; the session then simply runs out.

@@ -1,0 +1,235 @@
+//! The subcommands for running beyond one machine: `merge` (shards into one experiment, a sweep's jobs into one folder per setting and a report) and `sweep plan|run` (the jobs of a `[sweep]` × shards; one job by its number, as a Slurm array task runs it).
+
+use std::path::PathBuf;
+
+use crate::experiment::config::{ConfigSource, Experiment};
+use crate::experiment::runner::ShardSpec;
+use crate::experiment::sweep::Sweep;
+use crate::frontend::headless::{Exit, run_session};
+use crate::output::checkpoint;
+use crate::session::merge::merge;
+use crate::session::{OutMode, Session, SessionError, Sinks, load_initial_population};
+
+/// `rf-homing merge`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct MergeArgs {
+    /// The merged results folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Clear it first if it holds earlier results.
+    #[arg(long)]
+    pub force: bool,
+    /// The shard folders (of one experiment, or of one sweep's jobs).
+    #[arg(required = true, value_name = "SHARD_DIR")]
+    pub shards: Vec<PathBuf>,
+}
+
+/// `rf-homing sweep`.
+#[derive(clap::Subcommand, Debug, Clone)]
+pub enum SweepCommand {
+    /// Prints the jobs (settings × shards), their folders and their count.
+    Plan(SweepArgs),
+    /// Runs one job (resuming it if its folder holds its checkpoint).
+    Run {
+        /// The job, 0-based (a Slurm array's task id).
+        #[arg(long)]
+        job: usize,
+        /// The sweep.
+        #[command(flatten)]
+        sweep: SweepArgs,
+        /// Evaluation threads (0: every core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Progress as lines, for logs.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+}
+
+/// What names a sweep's jobs.
+#[derive(clap::Args, Debug, Clone)]
+pub struct SweepArgs {
+    /// The experiment TOML, with or without a `[sweep]` table.
+    pub config: PathBuf,
+    /// Shards per setting.
+    #[arg(long, default_value_t = 1)]
+    pub shards: usize,
+    /// Where the jobs' folders go: <ROOT>/setting-<k>/shard-<i>.
+    #[arg(long, value_name = "ROOT", default_value = "results/sweep")]
+    pub out_root: PathBuf,
+}
+
+/// One job of a sweep.
+struct Job {
+    setting: usize,
+    shard: ShardSpec,
+    dir: PathBuf,
+}
+
+fn jobs(sweep: &Sweep, args: &SweepArgs) -> Vec<Job> {
+    let shards = args.shards.max(1);
+    (0..sweep.settings() * shards)
+        .map(|j| {
+            let (setting, index) = (j / shards, j % shards);
+            let mut dir = args.out_root.clone();
+            if sweep.is_sweep() {
+                dir.push(format!("setting-{setting}"));
+            }
+            if shards > 1 {
+                dir.push(format!("shard-{index}"));
+            }
+            Job {
+                setting,
+                shard: ShardSpec {
+                    index,
+                    count: shards,
+                },
+                dir,
+            }
+        })
+        .collect()
+}
+
+fn load(args: &SweepArgs) -> Result<Sweep, Exit> {
+    if args.shards == 0 {
+        eprintln!("error: --shards must be at least 1");
+        return Err(Exit::BadInput);
+    }
+    Sweep::load(&args.config).map_err(|e| {
+        eprintln!("error: {e}");
+        Exit::BadInput
+    })
+}
+
+/// Runs `rf-homing sweep …`.
+pub fn sweep(command: &SweepCommand) -> Exit {
+    match command {
+        SweepCommand::Plan(args) => {
+            let sweep = match load(args) {
+                Ok(s) => s,
+                Err(e) => return e,
+            };
+            let jobs = jobs(&sweep, args);
+            println!("| job | setting | shard | values | folder |\n|---|---|---|---|---|");
+            for (j, job) in jobs.iter().enumerate() {
+                let values = sweep
+                    .job(job.setting)
+                    .values
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {v}"))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                println!(
+                    "| {j} | {} | {}/{} | {} | {} |",
+                    job.setting,
+                    job.shard.index,
+                    job.shard.count,
+                    if values.is_empty() { "–" } else { &values },
+                    job.dir.display()
+                );
+            }
+            println!(
+                "\n{} jobs ({} settings × {} shards)",
+                jobs.len(),
+                sweep.settings(),
+                args.shards
+            );
+            Exit::Done
+        }
+        SweepCommand::Run {
+            job,
+            sweep: args,
+            threads,
+            quiet,
+        } => {
+            let sweep = match load(args) {
+                Ok(s) => s,
+                Err(e) => return e,
+            };
+            let jobs = jobs(&sweep, args);
+            let Some(this) = jobs.get(*job) else {
+                eprintln!(
+                    "error: --job {job}: the sweep has {} jobs (0 to {})",
+                    jobs.len(),
+                    jobs.len().saturating_sub(1)
+                );
+                return Exit::BadInput;
+            };
+            match open_job(&sweep, this, *threads) {
+                Ok(session) => run_session(session, &this.dir, *quiet),
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    Exit::BadInput
+                }
+            }
+        }
+    }
+}
+
+/// Opens a job's session: its folder's checkpoint resumed if it holds this job's experiment
+/// (a Slurm requeue after a preemption), otherwise a fresh start there.
+fn open_job(sweep: &Sweep, job: &Job, threads: Option<usize>) -> Result<Session, SessionError> {
+    let config = sweep
+        .config(job.setting)
+        .map_err(|e| SessionError::BadInput(e.to_string()))?;
+    let mut experiment =
+        Experiment::from_config(config, ConfigSource::File(sweep.path().to_owned()))
+            .map_err(|e| SessionError::BadInput(e.to_string()))?;
+    load_initial_population(&mut experiment)?;
+    let warn = |n: crate::session::Notice<'_>| {
+        if let crate::session::Notice::Warning(w) = n {
+            eprintln!("warning: {w}");
+        }
+    };
+    if checkpoint::exists(&job.dir) {
+        return Session::resume(&job.dir, Some(&experiment), threads, None, warn);
+    }
+    let sinks = Sinks {
+        out_dir: Some(job.dir.clone()),
+        shard: (job.shard.count > 1).then_some(job.shard),
+        sweep: sweep.is_sweep().then(|| sweep.job(job.setting)),
+        ..Sinks::default()
+    };
+    let mut session = Session::open(experiment, &sinks, warn)?;
+    session.set_threads(threads);
+    Ok(session)
+}
+
+/// Runs `rf-homing merge`.
+pub fn merge_command(args: &MergeArgs) -> Exit {
+    let mode = if args.force {
+        OutMode::Force
+    } else {
+        OutMode::Fresh
+    };
+    let started = std::time::Instant::now();
+    match merge(&args.out, mode, &args.shards) {
+        Ok(merged) => {
+            for (dir, summary) in &merged.experiments {
+                println!(
+                    "merged {} runs into {} ({} global front controllers)",
+                    summary.runs.len(),
+                    dir.display(),
+                    summary.global_front.len()
+                );
+            }
+            if let Some(r) = &merged.sweep_report {
+                println!("sweep report: {}", r.display());
+            }
+            println!(
+                "{} folders merged in {:.2} s",
+                args.shards.len(),
+                started.elapsed().as_secs_f64()
+            );
+            Exit::Done
+        }
+        Err(e @ SessionError::BadInput(_)) => {
+            eprintln!("error: {e}");
+            Exit::BadInput
+        }
+        Err(SessionError::Failed(e)) => {
+            eprintln!("error: {e}");
+            Exit::Failed
+        }
+    }
+}

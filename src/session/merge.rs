@@ -1,0 +1,346 @@
+//! Merging shards: the folders of one experiment's shards become one results folder bit-identical to running the whole experiment on one machine (wall times aside); the folders of a sweep's jobs become one merged folder per setting and a sweep report.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use super::{OutMode, SessionError, prepare_folder, write_results};
+use crate::experiment::config::Experiment;
+use crate::experiment::records::{FrontController, HistoryRow, Objectives, RunRecord};
+use crate::experiment::robustness::{Protocol, Trial, summarise};
+use crate::experiment::runner::{
+    Checkpoints, Outcome, RunCheckpoint, front_controllers, global_front, robustness_seed,
+};
+use crate::experiment::sweep::SweepJob;
+use crate::experiment::task::robot_model;
+use crate::model::evo::pareto::hypervolume_2d;
+use crate::output::checkpoint::{self, CheckpointWriter, Loaded};
+use crate::output::report::SweepRow;
+use crate::output::results::{LoadedResults, ResultsWriter, Summary, load_results};
+
+/// One shard's folder, read back.
+struct ShardFolder {
+    dir: PathBuf,
+    checkpoint: Loaded,
+    results: LoadedResults,
+}
+
+fn bad(message: String) -> SessionError {
+    SessionError::BadInput(format!("merge: {message}"))
+}
+
+/// Reads a shard folder: its checkpoint and its results, which must be complete.
+fn read_shard(dir: &Path) -> Result<ShardFolder, SessionError> {
+    let name = dir.display();
+    if !checkpoint::exists(dir) {
+        return Err(bad(format!(
+            "'{name}' is not an rf-homing results folder (it has no checkpoint/experiment.json)"
+        )));
+    }
+    let checkpoint = checkpoint::load(dir).map_err(|e| bad(e.to_string()))?;
+    if !dir.join("summary.json").exists() {
+        return Err(bad(format!(
+            "'{name}' is incomplete: it has no summary.json (the shard did not finish: --resume '{name}')"
+        )));
+    }
+    let results = load_results(dir).map_err(|e| bad(e.to_string()))?;
+    if let Some(p) = results.problems.first() {
+        return Err(bad(format!("'{name}': {p}")));
+    }
+    let s = &results.summary;
+    if s.interrupted || !s.failures.is_empty() {
+        return Err(bad(format!(
+            "'{name}' is incomplete: the shard was interrupted{} (--resume '{name}' finishes it)",
+            s.failures
+                .first()
+                .map_or_else(String::new, |f| format!(" ({f})"))
+        )));
+    }
+    let total = checkpoint.experiment.config.generations;
+    for &run in &checkpoint.runs {
+        let generation = checkpoint
+            .resume
+            .runs
+            .get(&run)
+            .and_then(|c| c.engine.generation);
+        if generation != Some(total) {
+            return Err(bad(format!(
+                "'{name}' is incomplete: run {run} stopped at generation {} of {total}",
+                generation.map_or_else(|| "none".to_owned(), |g| g.to_string())
+            )));
+        }
+    }
+    Ok(ShardFolder {
+        dir: dir.to_owned(),
+        checkpoint,
+        results,
+    })
+}
+
+/// What a merge wrote.
+#[derive(Debug)]
+pub struct Merged {
+    /// One summary per merged experiment (one, or one per sweep setting), with its folder.
+    pub experiments: Vec<(PathBuf, Summary)>,
+    /// The sweep report, when the folders were a sweep's.
+    pub sweep_report: Option<PathBuf>,
+}
+
+/// Merges shard folders into `out`: one experiment's shards into one results folder, or a
+/// sweep's jobs into `out/setting-<k>/` each and `out/SWEEP.md`.
+///
+/// # Errors
+/// Folders of different experiments (not one sweep's), a run missing or in two shards, an
+/// incomplete shard, each named; or a failure while writing.
+pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, SessionError> {
+    if dirs.is_empty() {
+        return Err(bad("name the shard folders to merge".to_owned()));
+    }
+    let shards = dirs
+        .iter()
+        .map(|d| read_shard(d))
+        .collect::<Result<Vec<_>, _>>()?;
+    // Folders of another experiment than the first are refused, unless all are sweep jobs.
+    let first_identity = shards[0].checkpoint.experiment.identity();
+    if let Some(other) = shards.iter().find(|s| {
+        s.checkpoint.experiment.identity() != first_identity
+            && (s.checkpoint.sweep.is_none() || shards[0].checkpoint.sweep.is_none())
+    }) {
+        return Err(bad(format!(
+            "'{}' holds another experiment than '{}' (identity {} against {first_identity}): merge each experiment's shards separately",
+            other.dir.display(),
+            shards[0].dir.display(),
+            other.checkpoint.experiment.identity()
+        )));
+    }
+    let mut groups: BTreeMap<String, Vec<ShardFolder>> = BTreeMap::new();
+    for s in shards {
+        groups
+            .entry(s.checkpoint.experiment.identity())
+            .or_default()
+            .push(s);
+    }
+    let _lock = prepare_folder(out, mode)?;
+    if groups.len() == 1 {
+        let group = groups.into_values().next().unwrap_or_default();
+        let summary = merge_one(out, group)?;
+        return Ok(Merged {
+            experiments: vec![(out.to_owned(), summary)],
+            sweep_report: None,
+        });
+    }
+    // Several experiments: they must be settings of one sweep.
+    let mut settings: BTreeMap<usize, (SweepJob, Vec<ShardFolder>)> = BTreeMap::new();
+    let mut sweep_id: Option<(String, PathBuf)> = None;
+    for (_, group) in groups {
+        let first = &group[0];
+        let Some(job) = first.checkpoint.sweep.clone() else {
+            return Err(bad(format!(
+                "'{}' holds another experiment than the other folders (and is no sweep job): merge each experiment's shards separately",
+                first.dir.display()
+            )));
+        };
+        match &sweep_id {
+            Some((id, other)) if *id != job.sweep_id => {
+                return Err(bad(format!(
+                    "'{}' belongs to another sweep than '{}'",
+                    first.dir.display(),
+                    other.display()
+                )));
+            }
+            Some(_) => {}
+            None => sweep_id = Some((job.sweep_id.clone(), first.dir.clone())),
+        }
+        settings.insert(job.setting, (job, group));
+    }
+    let expected = settings.values().next().map_or(0, |(j, _)| j.settings);
+    if let Some(missing) = (0..expected).find(|k| !settings.contains_key(k)) {
+        return Err(bad(format!(
+            "sweep setting {missing} of {expected} is in none of the folders"
+        )));
+    }
+    let mut experiments = Vec::new();
+    let mut rows = Vec::new();
+    for (k, (job, group)) in settings {
+        let dir = out.join(format!("setting-{k}"));
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| SessionError::Failed(format!("cannot create '{}': {e}", dir.display())))?;
+        let test_mazes: Vec<String> = group[0]
+            .checkpoint
+            .experiment
+            .test_mazes
+            .iter()
+            .map(|m| m.stem.clone())
+            .collect();
+        let summary = merge_one(&dir, group)?;
+        rows.push(sweep_row(&job, &summary, &test_mazes));
+        experiments.push((dir, summary));
+    }
+    let report = crate::output::report::write_sweep_report(out, &rows)
+        .map_err(|e| SessionError::Failed(e.to_string()))?;
+    Ok(Merged {
+        experiments,
+        sweep_report: Some(report),
+    })
+}
+
+/// A setting's row of the sweep report.
+fn sweep_row(job: &SweepJob, summary: &Summary, mazes: &[String]) -> SweepRow {
+    {
+        let objectives = Objectives::paper();
+        let points: Vec<Vec<f64>> = summary
+            .global_front
+            .iter()
+            .map(|e| objectives.values(&e.score()))
+            .collect();
+        SweepRow {
+            setting: job.setting,
+            values: job.values.clone(),
+            hypervolume: hypervolume_2d(
+                &points,
+                &objectives.reference_point(),
+                &objectives.senses(),
+            ),
+            success: mazes
+                .iter()
+                .filter_map(|m| {
+                    summary
+                        .robustness_summary
+                        .iter()
+                        .find(|s| s.maze == *m)
+                        .map(|s| (m.clone(), s.success_rate, s.extended_success_rate))
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Merges one experiment's shards into `out`.
+fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionError> {
+    let experiment: Experiment = shards[0].checkpoint.experiment.clone();
+    let total = experiment.config.runs;
+    // Every run in exactly one shard.
+    let mut owner: BTreeMap<usize, &Path> = BTreeMap::new();
+    for s in &shards {
+        for &run in &s.checkpoint.runs {
+            if let Some(other) = owner.insert(run, &s.dir) {
+                return Err(bad(format!(
+                    "run {run} is in both '{}' and '{}'",
+                    other.display(),
+                    s.dir.display()
+                )));
+            }
+        }
+    }
+    if let Some(missing) = (0..total).find(|r| !owner.contains_key(r)) {
+        let count = shards[0].checkpoint.shard.map_or(1, |s| s.count);
+        return Err(bad(format!(
+            "run {missing} of {total} is in none of the folders (its shard of {count} is missing)"
+        )));
+    }
+    // The runs, their histories and checkpoints, and every trial, from the shards.
+    let mut runs: Vec<RunRecord> = Vec::new();
+    let mut history: Vec<HistoryRow> = Vec::new();
+    let mut checkpoints: Vec<RunCheckpoint> = Vec::new();
+    let mut trials: BTreeMap<(crate::experiment::records::ControllerKey, String, usize), Trial> =
+        BTreeMap::new();
+    let mut episodes = 0;
+    let mut wall_time_secs: f64 = 0.0;
+    for s in shards {
+        let summary = &s.results.summary;
+        episodes += summary.episodes;
+        wall_time_secs = wall_time_secs.max(summary.wall_time_secs);
+        for entry in &summary.runs {
+            let front: Vec<FrontController> = s
+                .results
+                .fronts
+                .iter()
+                .find(|(run, _)| *run == entry.run)
+                .map(|(_, f)| f.clone())
+                .unwrap_or_default();
+            runs.push(RunRecord {
+                run: entry.run,
+                seed: entry.seed,
+                evaluations: entry.evaluations,
+                generations: entry.generations,
+                front,
+            });
+        }
+        history.extend(s.results.history.iter().cloned());
+        checkpoints.extend(s.checkpoint.resume.runs.into_values());
+        for t in s.checkpoint.resume.trials {
+            trials.insert((t.controller, t.maze.clone(), t.trial), t);
+        }
+    }
+    runs.sort_by_key(|r| r.run);
+    // The robustness tables as the whole experiment makes them: its controllers in run
+    // order, each trial in its place.
+    let controllers = front_controllers(&runs);
+    let robustness = experiment.config.robustness.enabled.then(|| {
+        let model = robot_model(experiment.config.noise);
+        let protocol = Protocol {
+            controllers: &controllers,
+            mazes: &experiment.test_mazes,
+            model: &model,
+            trials: experiment.config.robustness.trials,
+            seed: robustness_seed(experiment.config.seed),
+            stride_steps: experiment.config.episode.trajectory_stride_steps,
+        };
+        let ordered: Vec<Trial> = protocol
+            .jobs()
+            .iter()
+            .filter_map(|j| {
+                trials.remove(&(
+                    controllers[j.controller].key,
+                    experiment.test_mazes[j.maze].stem.clone(),
+                    j.trial,
+                ))
+            })
+            .collect();
+        (ordered, protocol.jobs().len())
+    });
+    let robustness = match robustness {
+        Some((ordered, expected)) if ordered.len() != expected => {
+            return Err(bad(format!(
+                "the shards hold {} of the {expected} robustness trials (a shard's tests did not finish)",
+                ordered.len()
+            )));
+        }
+        Some((ordered, _)) => Some(std::sync::Arc::new(summarise(
+            ordered,
+            &experiment.test_mazes,
+            &controllers,
+        ))),
+        None => None,
+    };
+    let mut outcome = Outcome {
+        global_front: global_front(&runs, &Objectives::paper()),
+        runs,
+        robustness,
+        interrupted: false,
+        failures: Vec::new(),
+        wall_time_secs,
+        episodes,
+        shard: None,
+    };
+    // The merged folder is a whole experiment's: its checkpoints too (for evaluate, resume).
+    let all: Vec<usize> = (0..total).collect();
+    let fail = |e: anyhow::Error| SessionError::Failed(e.to_string());
+    let writer_checkpoints =
+        CheckpointWriter::start(out, &experiment, &all, None, None).map_err(fail)?;
+    for c in &checkpoints {
+        writer_checkpoints
+            .save_run(c)
+            .map_err(SessionError::Failed)?;
+    }
+    if let Some(r) = &outcome.robustness {
+        writer_checkpoints
+            .save_trials(&r.trials)
+            .map_err(SessionError::Failed)?;
+    }
+    let writer = ResultsWriter::resume(out, history).map_err(fail)?;
+    let summary = write_results(writer, &experiment, &mut outcome);
+    if !outcome.failures.is_empty() {
+        return Err(SessionError::Failed(outcome.failures.join("; ")));
+    }
+    Ok(summary)
+}

@@ -1,0 +1,301 @@
+//! Beyond one machine: an experiment run as shards and merged is bit-identical to the same experiment on one machine; merge refuses mixed, incomplete, missing or duplicated shards, naming the folder; a sweep's jobs run one by one and merge into one folder per setting with a report; the shards' recordings share one recording id.
+
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
+
+use std::path::{Path, PathBuf};
+
+fn bin() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_rf-homing"))
+}
+
+fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rf-homing-shards-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+fn run_ok(args: &[&std::ffi::OsStr]) -> String {
+    let out = bin().args(args).output().expect("runs");
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn refused(args: &[&std::ffi::OsStr]) -> String {
+    let out = bin().args(args).output().expect("runs");
+    assert_eq!(out.status.code(), Some(2), "{args:?} is refused");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary"))
+            .expect("JSON");
+    v.as_object_mut().expect("object").remove("wall_time_secs");
+    v
+}
+
+fn assert_same(reference: &Path, other: &Path) {
+    assert_eq!(summary(reference), summary(other), "summary.json");
+    assert_eq!(
+        std::fs::read(reference.join("history.csv")).expect("history"),
+        std::fs::read(other.join("history.csv")).expect("history"),
+        "history.csv"
+    );
+    for e in std::fs::read_dir(reference.join("controllers")).expect("controllers") {
+        let name = e.expect("entry").file_name();
+        assert_eq!(
+            std::fs::read(reference.join("controllers").join(&name)).expect("reference"),
+            std::fs::read(other.join("controllers").join(&name)).expect("merged"),
+            "{}",
+            name.to_string_lossy()
+        );
+    }
+}
+
+/// The recording id of an `.rrd`, read back with Rerun's own decoder.
+fn recording_id(path: &Path) -> String {
+    let file = std::fs::File::open(path).expect("rrd");
+    for msg in re_log_encoding::DecoderApp::decode_eager(std::io::BufReader::new(file))
+        .expect("rrd header")
+    {
+        if let Ok(re_log_types::LogMsg::SetStoreInfo(info)) = msg {
+            return info.info.store_id.recording_id().to_string();
+        }
+    }
+    panic!("no store info in {}", path.display());
+}
+
+/// The tiny experiment with three runs, so that three shards each hold one.
+fn three_runs(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(repo("tests/data/tiny.toml"))
+        .expect("tiny")
+        .replace("runs = 2", "runs = 3");
+    let path = dir.join("three.toml");
+    std::fs::write(&path, text).expect("config");
+    path
+}
+
+#[test]
+fn shards_merged_are_bit_identical_to_one_machine() {
+    let dir = scratch("merge");
+    let cfg = three_runs(&dir);
+    let whole = dir.join("whole");
+    run_ok(&[
+        "--headless".as_ref(),
+        "--quiet".as_ref(),
+        "--config".as_ref(),
+        cfg.as_os_str(),
+        "--out".as_ref(),
+        whole.as_os_str(),
+    ]);
+    let mut shards = Vec::new();
+    for i in 0..3 {
+        let out = dir.join(format!("shard-{i}"));
+        let rrd = dir.join(format!("shard-{i}.rrd"));
+        run_ok(&[
+            "--headless".as_ref(),
+            "--quiet".as_ref(),
+            "--config".as_ref(),
+            cfg.as_os_str(),
+            "--shard".as_ref(),
+            format!("{i}/3").as_ref(),
+            "--out".as_ref(),
+            out.as_os_str(),
+            "--rerun-save".as_ref(),
+            rrd.as_os_str(),
+        ]);
+        let s = summary(&out);
+        assert_eq!(s["shard"]["index"], i, "the shard says which it is");
+        assert_eq!(s["runs"].as_array().expect("runs").len(), 1, "one run each");
+        shards.push(out);
+    }
+    // The shards' recordings open as one: the same recording id, the experiment's identity.
+    let ids: Vec<String> = (0..3)
+        .map(|i| recording_id(&dir.join(format!("shard-{i}.rrd"))))
+        .collect();
+    assert!(ids.windows(2).all(|w| w[0] == w[1]), "{ids:?}");
+    // In any order.
+    let merged = dir.join("merged");
+    let mut args: Vec<&std::ffi::OsStr> =
+        vec!["merge".as_ref(), "--out".as_ref(), merged.as_os_str()];
+    args.extend([
+        shards[2].as_os_str(),
+        shards[0].as_os_str(),
+        shards[1].as_os_str(),
+    ]);
+    run_ok(&args);
+    assert_same(&whole, &merged);
+    // The merged folder is a whole experiment's: evaluate reads its test mazes from it.
+    let evaluation = dir.join("evaluation");
+    run_ok(&[
+        "evaluate".as_ref(),
+        "--quiet".as_ref(),
+        merged.as_os_str(),
+        "--out".as_ref(),
+        evaluation.as_os_str(),
+    ]);
+    assert_eq!(
+        summary(&evaluation)["robustness"],
+        summary(&whole)["robustness"]
+    );
+}
+
+#[test]
+fn merge_refuses_mixed_missing_duplicated_and_incomplete_shards_naming_the_folder() {
+    let dir = scratch("refuse");
+    let cfg = three_runs(&dir);
+    let shard = |name: &str, i: usize, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args: Vec<&std::ffi::OsStr> = vec![
+            "--headless".as_ref(),
+            "--quiet".as_ref(),
+            "--config".as_ref(),
+            cfg.as_os_str(),
+            "--out".as_ref(),
+            out.as_os_str(),
+        ];
+        let spec = format!("{i}/3");
+        args.extend(["--shard".as_ref(), spec.as_ref() as &std::ffi::OsStr]);
+        args.extend(extra.iter().map(|e| e.as_ref() as &std::ffi::OsStr));
+        run_ok(&args);
+        out
+    };
+    let (a, b, c) = (shard("a", 0, &[]), shard("b", 1, &[]), shard("c", 2, &[]));
+    let other = shard("other", 2, &["--seed", "99"]);
+    let out = dir.join("out");
+    let merge = |parts: &[&Path]| {
+        let mut args: Vec<&std::ffi::OsStr> = vec![
+            "merge".as_ref(),
+            "--out".as_ref(),
+            out.as_os_str(),
+            "--force".as_ref(),
+        ];
+        args.extend(parts.iter().map(|p| p.as_os_str()));
+        refused(&args)
+    };
+    let err = merge(&[&a, &b, &other]);
+    assert!(
+        err.contains("holds another experiment") && err.contains("/other"),
+        "{err}"
+    );
+    let err = merge(&[&a, &b]);
+    assert!(
+        err.contains("run 2 of 3 is in none of the folders"),
+        "{err}"
+    );
+    let err = merge(&[&a, &b, &c, &a]);
+    assert!(err.contains("run 0 is in both"), "{err}");
+    std::fs::remove_file(c.join("summary.json")).expect("remove");
+    let err = merge(&[&a, &b, &c]);
+    assert!(
+        err.contains("is incomplete") && err.contains("/c'"),
+        "{err}"
+    );
+    let err = merge(&[&dir]);
+    assert!(err.contains("is not an rf-homing results folder"), "{err}");
+}
+
+#[test]
+fn a_sweep_runs_job_by_job_and_merges_into_settings_and_a_report() {
+    let dir = scratch("sweep");
+    let text = std::fs::read_to_string(repo("tests/data/tiny.toml")).expect("tiny")
+        + "\n[sweep]\n\"pde.crossover_rate\" = [0.5, 0.9]\nseed = [1, 2]\n";
+    let cfg = dir.join("sweep.toml");
+    std::fs::write(&cfg, text).expect("config");
+    let root = dir.join("jobs");
+    let plan = run_ok(&[
+        "sweep".as_ref(),
+        "plan".as_ref(),
+        cfg.as_os_str(),
+        "--shards".as_ref(),
+        "2".as_ref(),
+        "--out-root".as_ref(),
+        root.as_os_str(),
+    ]);
+    assert!(plan.contains("8 jobs (4 settings × 2 shards)"), "{plan}");
+    assert!(
+        plan.contains("pde.crossover_rate = 0.9, seed = 2"),
+        "{plan}"
+    );
+    for job in 0..8 {
+        run_ok(&[
+            "sweep".as_ref(),
+            "run".as_ref(),
+            cfg.as_os_str(),
+            "--shards".as_ref(),
+            "2".as_ref(),
+            "--out-root".as_ref(),
+            root.as_os_str(),
+            "--job".as_ref(),
+            job.to_string().as_ref(),
+            "--quiet".as_ref(),
+        ]);
+    }
+    let err = refused(&[
+        "sweep".as_ref(),
+        "run".as_ref(),
+        cfg.as_os_str(),
+        "--shards".as_ref(),
+        "2".as_ref(),
+        "--out-root".as_ref(),
+        root.as_os_str(),
+        "--job".as_ref(),
+        "8".as_ref(),
+    ]);
+    assert!(err.contains("the sweep has 8 jobs"), "{err}");
+    let merged = dir.join("merged");
+    let mut args: Vec<std::ffi::OsString> =
+        vec!["merge".into(), "--out".into(), merged.clone().into()];
+    for s in 0..4 {
+        for i in 0..2 {
+            args.push(root.join(format!("setting-{s}/shard-{i}")).into());
+        }
+    }
+    let out = bin().args(&args).output().expect("merges");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report = std::fs::read_to_string(merged.join("SWEEP.md")).expect("report");
+    assert_eq!(
+        report.matches("\n| ").count(),
+        1 + 4,
+        "a header and four settings: {report}"
+    );
+    for file in [
+        "sweep.json",
+        "sweep-pde_crossover_rate.png",
+        "sweep-seed.png",
+    ] {
+        assert!(merged.join(file).is_file(), "{file}");
+    }
+    // Setting 3 (crossover 0.9, seed 2) merged is that experiment run on one machine.
+    let single = dir.join("single");
+    let one = std::fs::read_to_string(repo("tests/data/tiny.toml"))
+        .expect("tiny")
+        .replace("seed = 7", "seed = 2")
+        .replace("[pde]\n", "[pde]\ncrossover_rate = 0.9\n");
+    let one_cfg = dir.join("one.toml");
+    std::fs::write(&one_cfg, one).expect("config");
+    run_ok(&[
+        "--headless".as_ref(),
+        "--quiet".as_ref(),
+        "--config".as_ref(),
+        one_cfg.as_os_str(),
+        "--out".as_ref(),
+        single.as_os_str(),
+    ]);
+    let (a, b) = (summary(&single), summary(&merged.join("setting-3")));
+    assert_eq!(a["runs"], b["runs"], "the same runs");
+    assert_eq!(a["robustness"], b["robustness"], "the same trials");
+}

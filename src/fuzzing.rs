@@ -6,7 +6,6 @@
 use std::path::Path;
 
 use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig};
-use crate::experiment::records::Objectives;
 use crate::experiment::task::{ann_controller, homing_task, robot_model};
 use crate::model::evo::{AlgorithmConfig, Engine};
 use crate::model::maze::Maze;
@@ -74,7 +73,7 @@ pub fn controller_json(bytes: &[u8]) {
     else {
         return;
     };
-    short_episode(&arena, &mut ann_controller(c.network, &model));
+    short_episode(&arena, &mut ann_controller(&c.network, &model));
 }
 
 /// A `summary.json` followed by `history.csv` lines (split at the first line that starts
@@ -150,7 +149,8 @@ fn restore_if_cheap(loaded: &crate::output::checkpoint::Loaded) {
             run: 0,
             seed: c.seed,
             origin: crate::experiment::runner::origin(e),
-            objectives: Objectives::paper(),
+            objectives: homing_task(e).objectives,
+            kind: e.config.controller.kind,
         };
         let _ = crate::experiment::records::GenerationRecord::from_report(&context, &report);
     }

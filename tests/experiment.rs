@@ -78,12 +78,16 @@ fn robot_task_results_do_not_depend_on_threads_or_concurrent_runs() {
 fn nice_of_threads(prefix: &str) -> Vec<i64> {
     let mut out = Vec::new();
     for task in std::fs::read_dir("/proc/self/task").expect("/proc") {
-        let dir = task.expect("task").path();
+        // A thread may end between the listing and the reading (other tests' pools): skip it.
+        let Ok(task) = task else { continue };
+        let dir = task.path();
         let comm = std::fs::read_to_string(dir.join("comm")).unwrap_or_default();
         if !comm.starts_with(prefix) {
             continue;
         }
-        let stat = std::fs::read_to_string(dir.join("stat")).expect("stat");
+        let Ok(stat) = std::fs::read_to_string(dir.join("stat")) else {
+            continue;
+        };
         // Fields after the command's closing parenthesis; nice is field 19 of stat(5).
         let rest = &stat[stat.rfind(')').expect("comm") + 2..];
         out.push(

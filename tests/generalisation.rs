@@ -310,3 +310,134 @@ fn generated_training_mazes_are_redrawn_every_k_generations_the_same_for_any_thr
     assert_eq!(samples, samples2, "the same mazes for any thread count");
     assert_eq!(fronts, fronts2, "and the same results");
 }
+
+/// A small experiment with memory and novelty switched on.
+fn memory_and_novelty(dir: &Path) -> PathBuf {
+    config(
+        dir,
+        "\n[controller]\nkind = \"recurrent\"\n\n[novelty]\nk_nearest = 5\narchive_per_generation = 3\n",
+    )
+}
+
+#[test]
+fn recurrent_controllers_are_saved_as_such_and_replay_as_evolved() {
+    let dir = scratch("memory");
+    let cfg = memory_and_novelty(&dir);
+    let results = dir.join("results");
+    let out = bin()
+        .args(["--headless", "--quiet", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&results)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = json(&results.join("summary.json"));
+    for e in summary["global_front"].as_array().expect("front") {
+        let path = results.join(e["controller"].as_str().expect("file"));
+        let file = json(&path);
+        assert_eq!(
+            file["network"], "recurrent",
+            "the file says which kind it is"
+        );
+        let c = rf_homing::output::controllers::load_controller(&path).expect("loads");
+        assert_eq!(
+            c.network.kind(),
+            rf_homing::model::brain::NetworkKind::Recurrent
+        );
+        assert_eq!(
+            c.genome.reals.len(),
+            rf_homing::model::recurrent::NUM_RECURRENT_REAL_GENES
+        );
+        assert_eq!(
+            c.network.active_hidden() as u64,
+            e["hidden"].as_u64().expect("hidden"),
+            "F2 is still the switched-on neurons"
+        );
+    }
+    // The trials evaluate the controllers as loaded: evaluate reproduces them from the files.
+    let evaluation = dir.join("evaluation");
+    let out = bin()
+        .args(["evaluate", "--quiet"])
+        .arg(&results)
+        .arg("--out")
+        .arg(&evaluation)
+        .output()
+        .expect("evaluates");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        summary["robustness"],
+        json(&evaluation.join("summary.json"))["robustness"]
+    );
+}
+
+#[test]
+fn novelty_is_a_third_objective_the_same_for_any_threads_and_the_front_stays_on_f1_f2() {
+    let dir = scratch("novelty");
+    let cfg = memory_and_novelty(&dir);
+    let run = |threads: usize| {
+        let e = Experiment::load(
+            Some(&cfg),
+            &Overrides {
+                threads: Some(threads),
+                generations: Some(4),
+                ..Overrides::default()
+            },
+        )
+        .expect("experiment");
+        let mut last = Vec::new();
+        let control = RunControl::default();
+        let outcome = runner::run_experiment(&e, Setup::new(&control), |ev| {
+            if let Event::Generation(g) = ev
+                && g.run == 0
+            {
+                last = g.population.iter().map(|m| m.score).collect();
+            }
+        })
+        .expect("runs");
+        (last, outcome)
+    };
+    let (scores, outcome) = run(1);
+    assert!(
+        scores
+            .iter()
+            .all(|s| s.novelty.is_some_and(|n| n.is_finite() && n >= 0.0)),
+        "every individual has a novelty"
+    );
+    assert!(
+        scores.iter().any(|s| s.novelty.is_some_and(|n| n > 0.0)),
+        "behaviours differ"
+    );
+    // The reported fronts are non-dominated on (F1, F2) alone.
+    for r in &outcome.runs {
+        for a in &r.front {
+            for b in &r.front {
+                let dominates = b.score.f1 >= a.score.f1
+                    && b.score.hidden_neurons <= a.score.hidden_neurons
+                    && (b.score.f1 > a.score.f1 || b.score.hidden_neurons < a.score.hidden_neurons);
+                assert!(
+                    !dominates,
+                    "{} is dominated on (F1, F2) by {}",
+                    a.key, b.key
+                );
+            }
+        }
+    }
+    let (scores2, outcome2) = run(2);
+    assert_eq!(scores, scores2, "the same novelties for any thread count");
+    let keys = |o: &rf_homing::experiment::runner::Outcome| {
+        o.global_front
+            .iter()
+            .map(|c| (c.key, c.score))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(keys(&outcome), keys(&outcome2));
+}

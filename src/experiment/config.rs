@@ -123,6 +123,24 @@ fn yes() -> bool {
     true
 }
 
+/// The controller evolved.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSettings {
+    /// `feedforward` (the paper's, the default) or `recurrent` (Elman-style memory: each
+    /// hidden neuron also sees every hidden neuron's last output).
+    #[serde(default)]
+    pub kind: crate::model::brain::NetworkKind,
+}
+
+impl ControllerSettings {
+    /// Whether it is the paper's (then it is left out of the files it would otherwise
+    /// change).
+    pub fn is_paper(&self) -> bool {
+        self.kind.is_feed_forward()
+    }
+}
+
 /// Episode settings.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -189,6 +207,13 @@ pub struct ExperimentConfig {
     /// Episodes.
     #[serde(default)]
     pub episode: EpisodeSettings,
+    /// The controller (default: the paper's feed-forward network).
+    #[serde(default, skip_serializing_if = "ControllerSettings::is_paper")]
+    pub controller: ControllerSettings,
+    /// Behavioural diversity as a third objective (novelty against the population and an
+    /// archive); absent: the paper's two objectives.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub novelty: Option<crate::model::evo::novelty::NoveltySettings>,
 }
 
 /// Where a configuration came from, as error messages name it.
@@ -525,6 +550,9 @@ impl ExperimentConfig {
             self.episode.trajectory_stride_steps,
             bounds::TRAJECTORY_STRIDE_STEPS,
         );
+        if let Some(n) = &self.novelty {
+            out.extend(n.problems());
+        }
         let (key, population) = match self.algorithm {
             AlgorithmName::Pde => ("pde.population", self.pde.population),
             AlgorithmName::Nsga2 => ("nsga2.population", self.nsga2.population),

@@ -8,7 +8,8 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::ann::{GenomeShapeError, MAX_HIDDEN, Network};
+use crate::model::ann::MAX_HIDDEN;
+use crate::model::brain::{Brain, BrainShapeError, NetworkKind};
 use crate::model::evo::{FrontMember, GenerationReport, Genome, IndividualSummary, Sense};
 use crate::model::sim::EpisodeOutcome;
 
@@ -20,13 +21,16 @@ pub enum Objective {
     HomingFitness,
     /// F2, the number of switched-on hidden neurons: minimised.
     HiddenNeurons,
+    /// Novelty of the behaviour against the population and an archive: maximised (a third
+    /// objective for behavioural diversity; not part of the reported front).
+    Novelty,
 }
 
 impl Objective {
     /// Whether it is maximised or minimised.
     pub fn sense(self) -> Sense {
         match self {
-            Self::HomingFitness => Sense::Maximize,
+            Self::HomingFitness | Self::Novelty => Sense::Maximize,
             Self::HiddenNeurons => Sense::Minimize,
         }
     }
@@ -36,6 +40,7 @@ impl Objective {
         match self {
             Self::HomingFitness => "F1 (homing fitness)",
             Self::HiddenNeurons => "F2 (hidden neurons)",
+            Self::Novelty => "novelty",
         }
     }
 
@@ -43,7 +48,7 @@ impl Objective {
     /// the most a network can have.
     pub fn reference(self) -> f64 {
         match self {
-            Self::HomingFitness => 0.0,
+            Self::HomingFitness | Self::Novelty => 0.0,
             Self::HiddenNeurons => (MAX_HIDDEN + 1) as f64,
         }
     }
@@ -53,6 +58,7 @@ impl Objective {
         match self {
             Self::HomingFitness => score.f1,
             Self::HiddenNeurons => score.hidden_neurons as f64,
+            Self::Novelty => score.novelty.unwrap_or(0.0),
         }
     }
 }
@@ -65,6 +71,9 @@ pub struct Score {
     pub f1: f64,
     /// F2, the switched-on hidden neurons (minimised).
     pub hidden_neurons: usize,
+    /// Novelty, when the run measures it (maximised).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub novelty: Option<f64>,
 }
 
 /// An objective vector that is not a score of the homing task.
@@ -84,6 +93,9 @@ pub enum ScoreError {
     /// F2 is not a whole number of neurons in range.
     #[error("F2 must be a whole number of hidden neurons from 0 to {MAX_HIDDEN}, got {0}")]
     Neurons(f64),
+    /// A novelty that is not a finite, non-negative number.
+    #[error("novelty must be a finite number ≥ 0, got {0}")]
+    Novelty(f64),
 }
 
 /// The objectives a run optimises, in the engine's order (the paper: F1, then F2).
@@ -100,6 +112,20 @@ impl Objectives {
     /// The paper's two: F1 maximised, F2 minimised.
     pub fn paper() -> Self {
         Self(vec![Objective::HomingFitness, Objective::HiddenNeurons])
+    }
+
+    /// The paper's two and novelty third.
+    pub fn with_novelty() -> Self {
+        Self(vec![
+            Objective::HomingFitness,
+            Objective::HiddenNeurons,
+            Objective::Novelty,
+        ])
+    }
+
+    /// The position of an objective, if it is one of these.
+    pub fn index_of(&self, objective: Objective) -> Option<usize> {
+        self.0.iter().position(|&o| o == objective)
     }
 
     /// The objectives in order.
@@ -140,6 +166,7 @@ impl Objectives {
         }
         let mut f1 = None;
         let mut hidden_neurons = None;
+        let mut novelty = None;
         for (&o, &v) in self.0.iter().zip(values) {
             match o {
                 Objective::HomingFitness => {
@@ -149,11 +176,18 @@ impl Objectives {
                     f1 = Some(v);
                 }
                 Objective::HiddenNeurons => hidden_neurons = Some(neuron_count(v)?),
+                Objective::Novelty => {
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(ScoreError::Novelty(v));
+                    }
+                    novelty = Some(v);
+                }
             }
         }
         Ok(Score {
             f1: f1.unwrap_or(0.0),
             hidden_neurons: hidden_neurons.unwrap_or(0),
+            novelty,
         })
     }
 }
@@ -215,8 +249,8 @@ pub struct FrontController {
     pub score: Score,
     /// Its genes.
     pub genome: Genome,
-    /// The network they decode to.
-    pub network: Network,
+    /// The network they decode to (its kind is the experiment's).
+    pub network: Brain,
     /// The algorithm and mazes it was evolved by and in.
     pub origin: Origin,
     /// The episodes of its evaluation, for drawing (empty when loaded from a file).
@@ -224,19 +258,20 @@ pub struct FrontController {
 }
 
 impl FrontController {
-    /// A record whose network is decoded from `genome`.
+    /// A record whose network, of `kind`, is decoded from `genome`.
     ///
     /// # Errors
-    /// When the genome does not fit the network's layout.
+    /// When the genome does not fit the kind's layout.
     pub fn new(
         key: ControllerKey,
         generation: usize,
         run_seed: u64,
         score: Score,
         genome: Genome,
+        kind: NetworkKind,
         origin: Origin,
-    ) -> Result<Self, GenomeShapeError> {
-        let network = Network::from_genome(&genome.reals, &genome.bits)?;
+    ) -> Result<Self, BrainShapeError> {
+        let network = Brain::from_genome(kind, &genome.reals, &genome.bits)?;
         Ok(Self {
             key,
             generation,
@@ -276,7 +311,7 @@ pub enum RecordError {
         /// The individual.
         id: u64,
         /// What is wrong.
-        source: GenomeShapeError,
+        source: BrainShapeError,
     },
 }
 
@@ -327,6 +362,8 @@ pub struct RunContext {
     pub origin: Origin,
     /// The objectives, in the engine's order.
     pub objectives: Objectives,
+    /// The kind of network the genomes encode.
+    pub kind: NetworkKind,
 }
 
 impl GenerationRecord {
@@ -367,6 +404,7 @@ impl GenerationRecord {
                     run.seed,
                     score(m.id, &m.objectives)?,
                     m.genome.clone(),
+                    run.kind,
                     run.origin.clone(),
                 )
                 .map_err(|source| RecordError::Genome { id: m.id, source })?;
@@ -486,6 +524,7 @@ mod tests {
         let s = Score {
             f1: 12.5,
             hidden_neurons: 3,
+            novelty: None,
         };
         assert_eq!(o.values(&s), vec![12.5, 3.0]);
         assert_eq!(o.score(&o.values(&s)), Ok(s));

@@ -174,7 +174,7 @@ impl Protocol<'_> {
             self.seed,
             &[key.run as u64, key.id, job.maze as u64, job.trial as u64],
         );
-        let mut controller = ann_controller(candidate.network.clone(), self.model);
+        let mut controller = ann_controller(&candidate.network, self.model);
         let mut episode = Episode::new(&named.maze, self.model, seed);
         let stride = self.stride_steps.max(1);
         let mut trajectory = Vec::new();

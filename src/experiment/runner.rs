@@ -340,6 +340,7 @@ pub fn run_experiment(
                         seed: run_seed(cfg.seed, run),
                         origin: origin.clone(),
                         objectives: task.objectives.clone(),
+                        kind: task.kind,
                     };
                     let from = resume.runs.get(&run);
                     let handle = std::thread::Builder::new()
@@ -407,7 +408,8 @@ pub fn run_experiment(
         }
     }
     outcome.runs.sort_by_key(|r| r.run);
-    outcome.global_front = global_front(&outcome.runs, &task.objectives);
+    // On (F1, F2) whatever else a run optimised: novelties of different runs do not compare.
+    outcome.global_front = global_front(&outcome.runs, &Objectives::paper());
     if cfg.robustness.enabled && !outcome.interrupted && !control.is_stopped() {
         let controllers = front_controllers(&outcome.runs);
         let protocol = Protocol {

@@ -5,8 +5,10 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use super::config::{Experiment, NamedMaze};
-use super::records::{HomingArtifact, Objectives, Score};
-use crate::model::ann::{AnnController, GenomeShapeError, MAX_HIDDEN, NUM_REAL_GENES, Network};
+use super::records::{HomingArtifact, Objective, Objectives, Score};
+use crate::model::ann::MAX_HIDDEN;
+use crate::model::brain::{Brain, BrainController, BrainShapeError, NetworkKind};
+use crate::model::evo::novelty::NoveltySettings;
 use crate::model::evo::{Evaluation, EvaluationError, Genome, Problem, Sense};
 use crate::model::maze::Maze;
 use crate::model::maze::geodesic::DistanceField;
@@ -43,6 +45,12 @@ pub struct HomingTask {
     pub progress: Option<ProgressShaping>,
     /// The objectives, in the engine's order.
     pub objectives: Objectives,
+    /// The kind of network a genome encodes.
+    pub kind: NetworkKind,
+    /// Novelty search's settings, when novelty is a third objective.
+    pub novelty: Option<NoveltySettings>,
+    /// Each maze's size, to put behaviours of every maze on one scale.
+    pub arena_m: Vec<[f64; 2]>,
 }
 
 /// The progress bonus: each episode scores F1 + `weight` × the share of the shortest way to
@@ -71,6 +79,11 @@ pub fn homing_task(experiment: &Experiment) -> HomingTask {
 /// The homing task of an experiment's settings, evaluated in `mazes`.
 pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingTask {
     let model = robot_model(experiment.config.noise);
+    let novelty = experiment.config.novelty;
+    let arena_m = mazes
+        .iter()
+        .map(|m| [m.maze.arena.width_m, m.maze.arena.height_m])
+        .collect();
     let weight = experiment.config.evolution.progress_bonus;
     let progress = (weight > 0.0).then(|| ProgressShaping {
         weight,
@@ -85,33 +98,36 @@ pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingT
         trajectory_stride_steps: experiment.config.episode.trajectory_stride_steps,
         aggregate: experiment.config.evolution.aggregate,
         progress,
-        objectives: Objectives::paper(),
+        objectives: if novelty.is_some() {
+            Objectives::with_novelty()
+        } else {
+            Objectives::paper()
+        },
+        kind: experiment.config.controller.kind,
+        novelty,
+        arena_m,
     }
 }
 
-/// The controller a network drives with on a robot of this model.
-pub fn ann_controller(network: Network, model: &RobotModel) -> AnnController {
-    AnnController {
-        network,
-        limit_rad_per_s: model.geometry.wheel_speed_limit_rad_per_s,
-    }
+/// The controller a network drives with on a robot of this model, its state fresh.
+pub fn ann_controller(network: &Brain, model: &RobotModel) -> BrainController {
+    network.controller(model.geometry.wheel_speed_limit_rad_per_s)
 }
 
 impl HomingTask {
-    /// The controller a genome encodes.
+    /// The network a genome encodes.
     ///
     /// # Errors
     /// When the genome does not fit the network's layout.
-    pub fn controller(&self, genome: &Genome) -> Result<AnnController, GenomeShapeError> {
-        let network = Network::from_genome(&genome.reals, &genome.bits)?;
-        Ok(ann_controller(network, &self.model))
+    pub fn network(&self, genome: &Genome) -> Result<Brain, BrainShapeError> {
+        Brain::from_genome(self.kind, &genome.reals, &genome.bits)
     }
 }
 
 impl Problem for HomingTask {
     type Artifact = HomingArtifact;
     fn num_reals(&self) -> usize {
-        NUM_REAL_GENES
+        self.kind.num_reals()
     }
     fn num_bits(&self) -> usize {
         MAX_HIDDEN
@@ -128,21 +144,54 @@ impl Problem for HomingTask {
     fn reference_point(&self) -> Vec<f64> {
         self.objectives.reference_point()
     }
+    fn novelty(&self) -> Option<(usize, NoveltySettings)> {
+        let index = self.objectives.index_of(Objective::Novelty)?;
+        self.novelty.map(|n| (index, n))
+    }
+
+    /// Where the robot was at evenly spaced times of each episode, as fractions of its maze's
+    /// size (Lehman & Stanley's maze behaviour, sampled through the run instead of only at
+    /// its end).
+    fn behaviour(&self, artifact: &HomingArtifact) -> Vec<f64> {
+        let samples = self.novelty.map_or(0, |n| n.samples_per_episode);
+        let mut out = Vec::with_capacity(2 * samples * artifact.episodes.len());
+        for (e, size) in artifact.episodes.iter().zip(&self.arena_m) {
+            let path = &e.trajectory;
+            if path.is_empty() {
+                out.extend(std::iter::repeat_n(0.0, 2 * samples));
+                continue;
+            }
+            for j in 1..=samples {
+                let p = path[(j * (path.len() - 1)) / samples];
+                out.push(p.x_m / size[0].max(f64::MIN_POSITIVE));
+                out.push(p.y_m / size[1].max(f64::MIN_POSITIVE));
+            }
+        }
+        out
+    }
+
+    fn reported_objectives(&self) -> usize {
+        // The front and hypervolume stay on (F1, F2), so runs with novelty compare with others.
+        2
+    }
+
     fn evaluate(
         &self,
         genome: &Genome,
         seed: u64,
     ) -> Result<Evaluation<HomingArtifact>, EvaluationError> {
-        let mut controller = self
-            .controller(genome)
+        let network = self
+            .network(genome)
             .map_err(|e| EvaluationError(e.to_string()))?;
-        let hidden = controller.network.active_hidden();
+        let hidden = network.active_hidden();
         let episodes: Vec<EpisodeOutcome> = self
             .mazes
             .iter()
             .enumerate()
             .map(|(k, maze)| {
                 let s = crate::model::rng::derive_seed(seed, &[k as u64]);
+                // A fresh controller per episode: a recurrent one starts from rest each time.
+                let mut controller = ann_controller(&network, &self.model);
                 run_episode(
                     maze,
                     &self.model,
@@ -167,6 +216,8 @@ impl Problem for HomingTask {
         let score = Score {
             f1,
             hidden_neurons: hidden,
+            // The engine measures novelty against the generation's reference set.
+            novelty: self.novelty.map(|_| 0.0),
         };
         Ok(Evaluation {
             objectives: self.objectives.values(&score),

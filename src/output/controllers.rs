@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::experiment::records::{ControllerKey, FrontController, Origin, Score};
+use crate::model::brain::NetworkKind;
 use crate::model::evo::Genome;
 
 /// The `format` tag of controller files.
@@ -33,6 +34,9 @@ struct ProvenanceFile {
 #[serde(deny_unknown_fields)]
 struct ControllerFile {
     format: String,
+    /// The kind of network (absent: the paper's feed-forward one).
+    #[serde(default, skip_serializing_if = "NetworkKind::is_feed_forward")]
+    network: NetworkKind,
     provenance: ProvenanceFile,
     /// Real genes, in `model::ann`'s layout.
     weights: Vec<f64>,
@@ -68,6 +72,7 @@ pub enum ControllerFileError {
 pub fn controller_json(c: &FrontController) -> serde_json::Result<String> {
     let file = ControllerFile {
         format: CONTROLLER_FORMAT.to_owned(),
+        network: c.network.kind(),
         provenance: ProvenanceFile {
             run: c.key.run,
             generation: c.generation,
@@ -144,11 +149,13 @@ pub fn parse_controller(text: &str, path: &Path) -> Result<FrontController, Cont
         Score {
             f1: p.fitness_f1,
             hidden_neurons: p.hidden,
+            novelty: None,
         },
         Genome {
             reals: file.weights,
             bits: file.hidden_on,
         },
+        file.network,
         Origin {
             algorithm: p.algorithm,
             mazes: p.maze,

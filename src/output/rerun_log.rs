@@ -47,9 +47,17 @@ fn pareto_view(score: &Score) -> [f32; 2] {
 
 /// A front controller's label: which it is and its score.
 fn controller_label(c: &FrontController) -> String {
+    let kind = c.network.kind();
     format!(
-        "{}: F1 {:.1}, {} hidden",
-        c.key, c.score.f1, c.score.hidden_neurons
+        "{}: F1 {:.1}, {} hidden{}",
+        c.key,
+        c.score.f1,
+        c.score.hidden_neurons,
+        if kind.is_feed_forward() {
+            String::new()
+        } else {
+            format!(" ({})", kind.name())
+        }
     )
 }
 

@@ -53,6 +53,7 @@ impl FrontEntry {
         Score {
             f1: self.fitness,
             hidden_neurons: self.hidden,
+            novelty: None,
         }
     }
 }
@@ -127,6 +128,7 @@ impl TrialEntry {
             evolved: Score {
                 f1: self.fitness,
                 hidden_neurons: self.hidden,
+                novelty: None,
             },
             maze: self.maze.clone(),
             trial: self.trial,
@@ -183,6 +185,7 @@ impl ControllerEntry {
             evolved: Score {
                 f1: self.fitness,
                 hidden_neurons: self.hidden,
+                novelty: None,
             },
             success_rate: self.success_rate,
             mean_time_secs: self.mean_time_secs,

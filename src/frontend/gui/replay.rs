@@ -6,10 +6,12 @@ use egui::{Color32, Pos2, Stroke, pos2, vec2};
 
 use crate::experiment::records::FrontController;
 use crate::experiment::task::ann_controller;
-use crate::model::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, Network};
+use crate::model::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS};
+use crate::model::brain::{Brain, BrainController};
 use crate::model::maze::Maze;
+use crate::model::recurrent::HiddenState;
 use crate::model::robot::RobotModel;
-use crate::model::sim::{BaselineKind, Controller, Episode, Pose2, StepRecord};
+use crate::model::sim::{BaselineKind, Controller, Episode, Pose2, StepRecord, WheelSpeeds};
 
 /// Who drives.
 #[derive(Clone, Debug)]
@@ -33,6 +35,24 @@ impl Driver {
     }
 }
 
+/// A network controller that keeps each step's activations for the network view.
+struct Thinking {
+    inner: BrainController,
+    limit_rad_per_s: f64,
+    log: Vec<(HiddenState, [f64; NUM_OUTPUTS])>,
+}
+
+impl Controller for Thinking {
+    fn wheel_speeds(&mut self, observation: &crate::model::sim::Observation) -> WheelSpeeds {
+        let (hidden, [l, r]) = self.inner.think(&observation.network_inputs());
+        self.log.push((hidden, [l, r]));
+        WheelSpeeds {
+            left_rad_per_s: (2.0 * l - 1.0) * self.limit_rad_per_s,
+            right_rad_per_s: (2.0 * r - 1.0) * self.limit_rad_per_s,
+        }
+    }
+}
+
 /// One precomputed episode, animated.
 pub struct Replay {
     /// Who drives.
@@ -50,7 +70,10 @@ pub struct Replay {
     /// F1 of this episode.
     pub fitness_f1: f64,
     /// The network, for drawing.
-    pub network: Option<Network>,
+    pub network: Option<Brain>,
+    /// Its hidden and output activations at every step (a recurrent network's depend on the
+    /// steps before, so they are kept as the episode ran).
+    pub activations: Vec<(HiddenState, [f64; NUM_OUTPUTS])>,
     /// The step shown.
     pub cursor: usize,
     /// Animating.
@@ -71,18 +94,32 @@ impl Replay {
         seed: u64,
     ) -> Self {
         let limit = model.geometry.wheel_speed_limit_rad_per_s;
-        let (network, mut controller): (Option<Network>, Box<dyn Controller>) = match &driver {
-            Driver::Ann(c) => (
-                Some(c.network.clone()),
-                Box::new(ann_controller(c.network.clone(), model)),
-            ),
-            Driver::Baseline(kind) => (None, kind.controller(limit)),
+        let network = match &driver {
+            Driver::Ann(c) => Some(c.network.clone()),
+            Driver::Baseline(_) => None,
         };
         let mut episode = Episode::new(&maze, model, seed);
         let mut records = Vec::with_capacity(episode.total_steps());
-        while !episode.is_done() {
-            records.push(episode.step(controller.as_mut()));
-        }
+        let activations = match &driver {
+            Driver::Ann(c) => {
+                let mut thinking = Thinking {
+                    inner: ann_controller(&c.network, model),
+                    limit_rad_per_s: limit,
+                    log: Vec::with_capacity(episode.total_steps()),
+                };
+                while !episode.is_done() {
+                    records.push(episode.step(&mut thinking));
+                }
+                thinking.log
+            }
+            Driver::Baseline(kind) => {
+                let mut controller = kind.controller(limit);
+                while !episode.is_done() {
+                    records.push(episode.step(controller.as_mut()));
+                }
+                Vec::new()
+            }
+        };
         let final_pose = episode.pose();
         let reached_at_secs = episode.reached_at_secs();
         let fitness_f1 = episode.fitness_f1();
@@ -94,6 +131,7 @@ impl Replay {
             reached_at_secs,
             fitness_f1,
             network,
+            activations,
             cursor: 0,
             playing: true,
             speed: 4.0,
@@ -222,7 +260,11 @@ impl Replay {
             .current()
             .map(|r| r.observation.network_inputs())
             .unwrap_or([0.0; NUM_INPUTS]);
-        let (hidden, outputs) = net.forward_full(&inputs);
+        let (hidden, outputs) = self
+            .activations
+            .get(self.cursor)
+            .copied()
+            .unwrap_or((HiddenState::zeros(), [0.5; NUM_OUTPUTS]));
         let col = |k: f32| rect.left() + rect.width() * k;
         let node = |x: f32, i: usize, n: usize| -> Pos2 {
             pos2(

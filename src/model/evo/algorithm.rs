@@ -8,6 +8,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::novelty::{NoveltySettings, novelty};
 use super::{Evaluation, EvaluationError, Genome, Individual, Problem, Sense, nsga2, pde};
 
 /// Which algorithm, with its parameters.
@@ -71,6 +72,8 @@ pub struct Evaluator<'a, P: Problem> {
     problem: &'a P,
     pool: &'a rayon::ThreadPool,
     count: AtomicU64,
+    /// With novelty: its objective, its settings, and the behaviours it is measured against.
+    novelty: Option<(usize, NoveltySettings, &'a [Vec<f64>])>,
 }
 
 impl<'a, P: Problem> Evaluator<'a, P> {
@@ -80,7 +83,14 @@ impl<'a, P: Problem> Evaluator<'a, P> {
             problem,
             pool,
             count: AtomicU64::new(0),
+            novelty: None,
         }
+    }
+
+    /// An evaluator that scores novelty against `reference` (when the problem has novelty).
+    pub fn with_novelty_reference(mut self, reference: &'a [Vec<f64>]) -> Self {
+        self.novelty = self.problem.novelty().map(|(i, s)| (i, s, reference));
+        self
     }
 
     /// The problem.
@@ -103,7 +113,14 @@ impl<'a, P: Problem> Evaluator<'a, P> {
         seed: u64,
     ) -> Result<Evaluation<P::Artifact>, EvaluationError> {
         self.count.fetch_add(1, Ordering::Relaxed);
-        self.problem.evaluate(genome, seed)
+        let mut evaluation = self.problem.evaluate(genome, seed)?;
+        if let Some((index, settings, reference)) = self.novelty
+            && let Some(v) = evaluation.objectives.get_mut(index)
+        {
+            let behaviour = self.problem.behaviour(&evaluation.artifact);
+            *v = novelty(&behaviour, reference, settings.k_nearest, None);
+        }
+        Ok(evaluation)
     }
 
     /// Evaluates `(genome, seed)` pairs in parallel; the results in the same order.

@@ -70,6 +70,9 @@ pub struct EngineState {
     pub children_dominating_parent: u64,
     /// The population, in order.
     pub population: Vec<IndividualState>,
+    /// Novelty search's archive of past behaviours.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub archive: Vec<Vec<f64>>,
 }
 
 /// One individual as reports carry it.
@@ -133,6 +136,8 @@ pub struct Engine<P: Problem> {
     /// Evaluations made since the last generation (re-evaluations after a change of
     /// problem), counted in the next one.
     pending_evaluations: u64,
+    /// Novelty search's archive of past behaviours.
+    archive: Vec<Vec<f64>>,
 }
 
 impl<P: Problem> Engine<P> {
@@ -181,6 +186,7 @@ impl<P: Problem> Engine<P> {
             last_generation: (0, 0),
             initial: Vec::new(),
             pending_evaluations: 0,
+            archive: Vec::new(),
         })
     }
 
@@ -220,6 +226,8 @@ impl<P: Problem> Engine<P> {
         }
         self.pending_evaluations += evaluator.count();
         self.problem = problem;
+        // Behaviours in other mazes are not comparable with the new ones.
+        self.archive.clear();
         Ok(())
     }
 
@@ -242,6 +250,7 @@ impl<P: Problem> Engine<P> {
                     eval_seed: i.eval_seed,
                 })
                 .collect(),
+            archive: self.archive.clone(),
         }
     }
 
@@ -294,13 +303,17 @@ impl<P: Problem> Engine<P> {
                 .collect(),
         )?;
         let mut population = Vec::with_capacity(again.len());
+        // A novelty depends on the generation's reference set, not on the genome alone: it is
+        // kept as saved and not compared.
+        let novelty_index = engine.problem.novelty().map(|(i, _)| i);
         for (saved, fresh) in state.population.into_iter().zip(again) {
             let same = saved.objectives.len() == fresh.evaluation.objectives.len()
                 && saved
                     .objectives
                     .iter()
                     .zip(&fresh.evaluation.objectives)
-                    .all(|(a, b)| a.to_bits() == b.to_bits());
+                    .enumerate()
+                    .all(|(k, (a, b))| Some(k) == novelty_index || a.to_bits() == b.to_bits());
             if !same {
                 return bad(format!(
                     "individual {} evaluates to {:?}, but the checkpoint says {:?} (another build or configuration?)",
@@ -317,6 +330,7 @@ impl<P: Problem> Engine<P> {
             });
         }
         engine.population = population;
+        engine.archive = state.archive;
         engine.generation = state.generation;
         engine.evaluations = state.evaluations;
         engine.next_id = state.next_id;
@@ -360,14 +374,28 @@ impl<P: Problem> Engine<P> {
     /// A failed evaluation; the engine is then left as it was before the step.
     pub fn step(&mut self) -> Result<GenerationReport<P::Artifact>, EngineError> {
         let generation = self.generation.map_or(0, |g| g + 1);
+        // Novelty: this generation's reference set (the population's behaviours and the
+        // archive), fixed before it starts; the population is scored against it anew, so that
+        // children and parents compare on the same reference.
+        let reference = self.novelty_reference();
+        if let Some(r) = &reference
+            && self.generation.is_some()
+        {
+            self.rescore_novelty(r);
+        }
         let evaluator = Evaluator::new(&*self.problem, &self.pool);
+        let evaluator = match &reference {
+            Some(r) if self.generation.is_some() => evaluator.with_novelty_reference(r),
+            _ => evaluator,
+        };
         let breeding = match self.generation {
             None => {
                 let mut genomes = self.algorithm.initial_genomes(&self.problem, self.seed);
                 for (slot, g) in genomes.iter_mut().zip(&self.initial) {
                     slot.0.clone_from(g);
                 }
-                let offspring = evaluator.evaluate_all(genomes)?;
+                let mut offspring = evaluator.evaluate_all(genomes)?;
+                self.score_initial_novelty(&mut offspring);
                 let next = (0..offspring.len()).map(Slot::Offspring).collect();
                 Breeding {
                     offspring,
@@ -387,10 +415,79 @@ impl<P: Problem> Engine<P> {
         self.pending_evaluations = 0;
         let dominating = breeding.children_dominating_parent;
         self.evaluations += evaluations_this_generation;
+        let first_new = self.next_id;
         self.adopt(breeding, generation)?;
+        self.grow_archive(first_new);
         self.generation = Some(generation);
         self.last_generation = (evaluations_this_generation, dominating);
         Ok(self.report(generation, evaluations_this_generation, dominating))
+    }
+
+    /// The behaviours novelty is measured against this generation (`None` without novelty).
+    fn novelty_reference(&self) -> Option<Vec<Vec<f64>>> {
+        self.problem.novelty()?;
+        Some(
+            self.population
+                .iter()
+                .map(|i| self.problem.behaviour(&i.artifact))
+                .chain(self.archive.iter().cloned())
+                .collect(),
+        )
+    }
+
+    /// Scores the population's novelty against the reference (each one leaving itself out).
+    fn rescore_novelty(&mut self, reference: &[Vec<f64>]) {
+        let Some((index, settings)) = self.problem.novelty() else {
+            return;
+        };
+        for (k, i) in self.population.iter_mut().enumerate() {
+            let behaviour = self.problem.behaviour(&i.artifact);
+            if let Some(v) = i.objectives.get_mut(index) {
+                *v = super::novelty::novelty(&behaviour, reference, settings.k_nearest, Some(k));
+            }
+        }
+    }
+
+    /// The initial population's novelty: against itself (and the archive, empty at first).
+    fn score_initial_novelty(&self, offspring: &mut [Evaluated<P::Artifact>]) {
+        let Some((index, settings)) = self.problem.novelty() else {
+            return;
+        };
+        let reference: Vec<Vec<f64>> = offspring
+            .iter()
+            .map(|o| self.problem.behaviour(&o.evaluation.artifact))
+            .chain(self.archive.iter().cloned())
+            .collect();
+        for (k, o) in offspring.iter_mut().enumerate() {
+            if let Some(v) = o.evaluation.objectives.get_mut(index) {
+                *v =
+                    super::novelty::novelty(&reference[k], &reference, settings.k_nearest, Some(k));
+            }
+        }
+    }
+
+    /// Adds the most novel of the individuals born this generation (ids from `first_new`) to
+    /// the archive, ties to the lower id; the oldest leave beyond its size.
+    fn grow_archive(&mut self, first_new: u64) {
+        let Some((index, settings)) = self.problem.novelty() else {
+            return;
+        };
+        let mut born: Vec<&Individual<P::Artifact>> = self
+            .population
+            .iter()
+            .filter(|i| i.id >= first_new)
+            .collect();
+        born.sort_by(|a, b| {
+            let (x, y) = (a.objectives.get(index), b.objectives.get(index));
+            y.partial_cmp(&x)
+                .unwrap_or(std::cmp::Ordering::Equal)
+                .then(a.id.cmp(&b.id))
+        });
+        for i in born.into_iter().take(settings.archive_per_generation) {
+            self.archive.push(self.problem.behaviour(&i.artifact));
+        }
+        let excess = self.archive.len().saturating_sub(settings.archive_max);
+        self.archive.drain(..excess);
     }
 
     /// Numbers the offspring in order and makes the next population from the slots.
@@ -432,30 +529,35 @@ impl<P: Problem> Engine<P> {
         evaluations_this_generation: u64,
         dominating: u64,
     ) -> GenerationReport<P::Artifact> {
+        // The front and its hypervolume on the reported objectives (all but a novelty).
+        let k = self.problem.reported_objectives().min(self.senses.len());
+        let reported = |o: &[f64]| o[..k.min(o.len())].to_vec();
         let objectives: Vec<Vec<f64>> = self
             .population
             .iter()
-            .map(|i| i.objectives.clone())
+            .map(|i| reported(&i.objectives))
             .collect();
-        let mut front: Vec<FrontMember<P::Artifact>> = non_dominated(&objectives, &self.senses)
-            .into_iter()
-            .map(|i| {
-                let ind = &self.population[i];
-                FrontMember {
-                    id: ind.id,
-                    objectives: ind.objectives.clone(),
-                    genome: ind.genome.clone(),
-                    artifact: ind.artifact.clone(),
-                }
-            })
-            .collect();
+        let mut front: Vec<FrontMember<P::Artifact>> =
+            non_dominated(&objectives, &self.senses[..k])
+                .into_iter()
+                .map(|i| {
+                    let ind = &self.population[i];
+                    FrontMember {
+                        id: ind.id,
+                        objectives: ind.objectives.clone(),
+                        genome: ind.genome.clone(),
+                        artifact: ind.artifact.clone(),
+                    }
+                })
+                .collect();
         front.sort_by_key(|m| m.id);
-        let front_objectives: Vec<Vec<f64>> = front.iter().map(|m| m.objectives.clone()).collect();
-        let hypervolume = if self.senses.len() == 2 {
+        let front_objectives: Vec<Vec<f64>> =
+            front.iter().map(|m| reported(&m.objectives)).collect();
+        let hypervolume = if k == 2 {
             hypervolume_2d(
                 &front_objectives,
-                &self.problem.reference_point(),
-                &self.senses,
+                &self.problem.reference_point()[..2],
+                &self.senses[..2],
             )
         } else {
             f64::NAN

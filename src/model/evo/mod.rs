@@ -3,6 +3,7 @@
 pub mod algorithm;
 pub mod control;
 pub mod engine;
+pub mod novelty;
 pub mod nsga2;
 pub mod pareto;
 pub mod pde;
@@ -89,6 +90,24 @@ pub trait Problem: Send + Sync {
         genome: &Genome,
         seed: u64,
     ) -> Result<Evaluation<Self::Artifact>, EvaluationError>;
+
+    /// Novelty search: the index of the objective that is an individual's novelty (the engine
+    /// computes it from [`Problem::behaviour`]; the evaluation's own value there is ignored),
+    /// and how it is measured. `None` (the default): no novelty.
+    fn novelty(&self) -> Option<(usize, novelty::NoveltySettings)> {
+        None
+    }
+
+    /// The behaviour an evaluation showed, as a point of a descriptor space (for novelty).
+    fn behaviour(&self, _artifact: &Self::Artifact) -> Vec<f64> {
+        Vec::new()
+    }
+
+    /// How many leading objectives define the reported front and its hypervolume (default:
+    /// all; a problem with novelty reports the front of the others).
+    fn reported_objectives(&self) -> usize {
+        self.senses().len()
+    }
 }
 
 /// An evaluated member of a population.

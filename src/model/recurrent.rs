@@ -1,0 +1,102 @@
+//! The recurrent controller: Elman-style hidden neurons with self and lateral connections (each hidden neuron also sees every hidden neuron's output of the last control step), with the feed-forward network's 15 switch bits and its layout extended.
+//!
+//! # Genome layout
+//! The feed-forward network's real genes in its order (`model::ann`'s module doc), then the
+//! `H × H` recurrent weights row-major (row h holds the weights into hidden neuron h from each
+//! hidden neuron's previous output; the diagonal is the self-connections). So a feed-forward
+//! genome with zero recurrent weights is the same controller. Then the `H` switch bits: a
+//! switched-off neuron takes no part, neither forward nor through the recurrent links, and F2
+//! is still the number switched on.
+
+use nalgebra::{SMatrix, SVector};
+
+use super::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, NUM_REAL_GENES, sigmoid};
+
+/// Real genes of a recurrent genome: the feed-forward ones and the recurrent weights.
+pub const NUM_RECURRENT_REAL_GENES: usize = NUM_REAL_GENES + MAX_HIDDEN * MAX_HIDDEN;
+
+/// The state a recurrent network carries from one control step to the next: each hidden
+/// neuron's last output (0 for switched-off neurons, and at the start of an episode).
+pub type HiddenState = SVector<f64, MAX_HIDDEN>;
+
+/// A decoded recurrent network.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecurrentNetwork {
+    w_hidden: SMatrix<f64, MAX_HIDDEN, NUM_INPUTS>,
+    w_recurrent: SMatrix<f64, MAX_HIDDEN, MAX_HIDDEN>,
+    b_hidden: SVector<f64, MAX_HIDDEN>,
+    w_out: SMatrix<f64, NUM_OUTPUTS, MAX_HIDDEN>,
+    b_out: SVector<f64, NUM_OUTPUTS>,
+    mask: SVector<f64, MAX_HIDDEN>,
+}
+
+impl RecurrentNetwork {
+    /// Decodes a genome laid out as the module doc says; `None` for another shape.
+    pub fn from_genome(reals: &[f64], bits: &[bool]) -> Option<Self> {
+        if reals.len() != NUM_RECURRENT_REAL_GENES || bits.len() != MAX_HIDDEN {
+            return None;
+        }
+        let mut k = 0;
+        let mut take = |n: usize| {
+            let s = &reals[k..k + n];
+            k += n;
+            s
+        };
+        let w_hidden =
+            SMatrix::<f64, MAX_HIDDEN, NUM_INPUTS>::from_row_slice(take(MAX_HIDDEN * NUM_INPUTS));
+        let b_hidden = SVector::<f64, MAX_HIDDEN>::from_column_slice(take(MAX_HIDDEN));
+        let w_out =
+            SMatrix::<f64, NUM_OUTPUTS, MAX_HIDDEN>::from_row_slice(take(NUM_OUTPUTS * MAX_HIDDEN));
+        let b_out = SVector::<f64, NUM_OUTPUTS>::from_column_slice(take(NUM_OUTPUTS));
+        let w_recurrent =
+            SMatrix::<f64, MAX_HIDDEN, MAX_HIDDEN>::from_row_slice(take(MAX_HIDDEN * MAX_HIDDEN));
+        let mask = SVector::<f64, MAX_HIDDEN>::from_iterator(
+            bits.iter().map(|&b| if b { 1.0 } else { 0.0 }),
+        );
+        Some(Self {
+            w_hidden,
+            w_recurrent,
+            b_hidden,
+            w_out,
+            b_out,
+            mask,
+        })
+    }
+
+    /// The number of switched-on hidden neurons (F2).
+    pub fn active_hidden(&self) -> usize {
+        self.mask.iter().filter(|&&m| m > 0.0).count()
+    }
+
+    /// Whether hidden neuron `h` is switched on.
+    pub fn is_active(&self, h: usize) -> bool {
+        self.mask.get(h).is_some_and(|&m| m > 0.0)
+    }
+
+    /// One control step: the hidden outputs from the inputs and the last step's hidden outputs
+    /// (`state`, which becomes this step's), and the two outputs in [0, 1].
+    pub fn step(&self, inputs: &[f64; NUM_INPUTS], state: &mut HiddenState) -> [f64; NUM_OUTPUTS] {
+        let x = SVector::<f64, NUM_INPUTS>::from_column_slice(inputs);
+        let hidden = (self.w_hidden * x + self.w_recurrent * *state + self.b_hidden)
+            .map(sigmoid)
+            .component_mul(&self.mask);
+        *state = hidden;
+        let out = (self.w_out * hidden + self.b_out).map(sigmoid);
+        [out[0], out[1]]
+    }
+
+    /// Input → hidden weight.
+    pub fn weight_in(&self, hidden: usize, input: usize) -> f64 {
+        self.w_hidden[(hidden, input)]
+    }
+
+    /// Hidden → output weight.
+    pub fn weight_out(&self, output: usize, hidden: usize) -> f64 {
+        self.w_out[(output, hidden)]
+    }
+
+    /// The recurrent weight into hidden neuron `to` from `from`'s last output.
+    pub fn weight_recurrent(&self, to: usize, from: usize) -> f64 {
+        self.w_recurrent[(to, from)]
+    }
+}

@@ -7,7 +7,7 @@ use crate::model::maze::Maze;
 use crate::model::rng::{SimRng, rng_from_seed};
 use crate::model::robot::RobotModel;
 
-use super::sensors::{Observation, sense_with_heading};
+use super::sensors::{Observation, sense_at};
 use super::world::{Pose2, World};
 use super::{Controller, WheelSpeeds};
 
@@ -63,6 +63,9 @@ pub struct Episode<'a> {
     collisions: u32,
     steps_in_contact: u32,
     was_in_contact: bool,
+    /// From the robot's centre now to the emitter, metres (computed once per step: the
+    /// receiver reads it and the arrival test uses it).
+    distance_to_emitter_m: f64,
 }
 
 impl<'a> Episode<'a> {
@@ -70,6 +73,7 @@ impl<'a> Episode<'a> {
     pub fn new(maze: &'a Maze, model: &'a RobotModel, seed: u64) -> Self {
         let world = World::new(maze, &model.geometry, model.control_step_secs);
         let total_steps = (maze.time_limit_secs / model.control_step_secs).round() as usize;
+        let distance_to_emitter_m = maze.distance_to_emitter_m(world.robot_position_m());
         let start = maze.robot_start.position_m;
         let reached_at_secs =
             (maze.distance_to_emitter_m(start) <= maze.emitter.range_m).then_some(0.0);
@@ -85,6 +89,7 @@ impl<'a> Episode<'a> {
             collisions: 0,
             steps_in_contact: 0,
             was_in_contact: false,
+            distance_to_emitter_m,
         }
     }
 
@@ -110,15 +115,27 @@ impl<'a> Episode<'a> {
 
     /// One control step: sense, ask the controller, score, move.
     pub fn step(&mut self, controller: &mut dyn Controller) -> StepRecord {
-        let model = self.model;
         let pose = self.world.robot_pose();
-        let heading = self.world.robot_heading_cos_sin();
-        let observation = sense_with_heading(
+        let (observation, command, fitness_term) = self.advance(controller);
+        StepRecord {
+            time_secs: self.step_index as f64 * self.model.control_step_secs,
+            pose,
+            observation,
+            command,
+            fitness_term,
+        }
+    }
+
+    /// [`Self::step`] without the record's pose (whose heading costs an `atan2`).
+    fn advance(&mut self, controller: &mut dyn Controller) -> (Observation, WheelSpeeds, f64) {
+        let model = self.model;
+        let observation = sense_at(
             &self.world,
             self.maze,
             model,
-            [pose.x_m, pose.y_m],
-            heading,
+            self.world.robot_position_m(),
+            self.world.robot_heading_cos_sin(),
+            self.distance_to_emitter_m,
             &mut self.rng,
         );
         let limit = model.geometry.wheel_speed_limit_rad_per_s;
@@ -152,19 +169,14 @@ impl<'a> Episode<'a> {
             }
         }
         self.was_in_contact = in_contact;
-        if self.reached_at_secs.is_none() {
-            let p = self.world.robot_pose();
-            if self.maze.distance_to_emitter_m([p.x_m, p.y_m]) <= self.maze.emitter.range_m {
-                self.reached_at_secs = Some(time_secs);
-            }
+        self.distance_to_emitter_m = self
+            .maze
+            .distance_to_emitter_m(self.world.robot_position_m());
+        if self.reached_at_secs.is_none() && self.distance_to_emitter_m <= self.maze.emitter.range_m
+        {
+            self.reached_at_secs = Some(time_secs);
         }
-        StepRecord {
-            time_secs,
-            pose,
-            observation,
-            command,
-            fitness_term,
-        }
+        (observation, command, fitness_term)
     }
 
     /// F1 so far: the sum of the terms divided by the episode's full duration.
@@ -225,10 +237,10 @@ pub fn run_episode(
     let mut trajectory =
         Vec::with_capacity((episode.total_steps() / stride + 2).min(MAX_TRAJECTORY_PREALLOC));
     while !episode.is_done() {
-        let record = episode.step(controller);
-        if (episode.step_index - 1).is_multiple_of(stride) {
-            trajectory.push(record.pose);
+        if episode.step_index.is_multiple_of(stride) {
+            trajectory.push(episode.pose());
         }
+        episode.advance(controller);
     }
     trajectory.push(episode.pose());
     episode.outcome(trajectory)

@@ -72,7 +72,22 @@ pub fn sense_with_heading(
     maze: &Maze,
     model: &RobotModel,
     position_m: [f64; 2],
+    heading: (f64, f64),
+    rng: &mut SimRng,
+) -> Observation {
+    let distance_m = maze.distance_to_emitter_m(position_m);
+    sense_at(world, maze, model, position_m, heading, distance_m, rng)
+}
+
+/// [`sense_with_heading`] with the distance to the emitter already known (the episode loop
+/// computes it once per step).
+pub(crate) fn sense_at(
+    world: &World,
+    maze: &Maze,
+    model: &RobotModel,
+    position_m: [f64; 2],
     (c, s): (f64, f64),
+    distance_m: f64,
     rng: &mut SimRng,
 ) -> Observation {
     let mut obs = Observation::default();
@@ -98,7 +113,6 @@ pub fn sense_with_heading(
         obs.ir_raw[i] = noisy.clamp(0.0, max_value);
         obs.ir_norm[i] = obs.ir_raw[i] / max_value;
     }
-    let distance_m = maze.distance_to_emitter_m(position_m);
     let radio = &model.radio;
     let mut signal = radio.signal(distance_m, maze.emitter.range_m);
     if model.noise.sensors && radio.noise_rel > 0.0 && distance_m <= maze.emitter.range_m {

@@ -1,5 +1,7 @@
-//! The rapier2d world of one episode: the maze's walls and obstacles as fixed cuboids, the robot as a driven disc.
+//! The rapier2d world of one episode: the maze's walls and obstacles as fixed cuboids, the robot as a driven disc, and the walls near it kept at hand for its sensors' queries.
 
+use rapier2d::parry::query::{PointQuery, RayCast};
+use rapier2d::parry::shape::Cuboid;
 use rapier2d::prelude::*;
 
 use crate::model::maze::Maze;
@@ -11,6 +13,64 @@ pub const WALL_THICKNESS_M: f64 = 0.05;
 
 /// Rapier's solver iterations per step (its default is 4).
 pub const SOLVER_ITERATIONS: usize = 1;
+
+/// Radius around the robot's centre, metres, within which the sensors' queries are answered
+/// from a short list of the walls and obstacles there instead of rapier's whole query pipeline.
+/// It must cover the IR rays (mount ≤ 27.3 mm from the centre + 50 mm range) and the
+/// free-motion test (body radius + one step's travel + [`FREE_MOTION_CLEARANCE_M`] ≈ 41 mm) for
+/// the list to be used; a query reaching farther goes to rapier as before, so the value changes
+/// speed only, never a result.
+pub const LOCAL_QUERY_REACH_M: f64 = 0.08;
+
+/// How far, metres, the robot may move before the wider list that the per-step list is
+/// filtered from (every wall and obstacle within [`LOCAL_QUERY_REACH_M`] + this of where it was
+/// built) is rebuilt from the whole maze: about every 20 steps at full speed.
+pub const NEAR_LIST_SLACK_M: f64 = 0.05;
+
+/// Added to every reach when a shape is listed or a query is checked against a list's cover,
+/// metres: far more than the f32 rounding of positions within a 10-m arena (≈ 1 µm), so that
+/// no shape a query could touch is ever left out.
+const LIST_MARGIN_M: f64 = 1e-3;
+
+/// A wall or an obstacle as parry sees it (rapier's own pose and cuboid of its collider), with
+/// its bounding box in f64 for listing it.
+#[derive(Clone, Copy, Debug)]
+struct StaticBox {
+    pose: Pose,
+    cuboid: Cuboid,
+    min_m: [f64; 2],
+    max_m: [f64; 2],
+}
+
+impl StaticBox {
+    /// Squared distance from a point to the bounding box, m² (0 inside).
+    fn box_distance_sq_m2(&self, p: [f64; 2]) -> f64 {
+        let dx = (self.min_m[0] - p[0]).max(p[0] - self.max_m[0]).max(0.0);
+        let dy = (self.min_m[1] - p[1]).max(p[1] - self.max_m[1]).max(0.0);
+        dx * dx + dy * dy
+    }
+}
+
+/// The walls and obstacles near the robot, rebuilt as it moves.
+///
+/// Rapier's `cast_ray` and `project_point` walk the BVH of every collider and call parry's
+/// `RayCast::cast_ray` / `PointQuery::project_point` on each one whose box the query reaches,
+/// keeping the nearest strictly within the limit. [`World`] calls the same parry functions, with
+/// the same poses and shapes, on the listed boxes only, and keeps the nearest the same way; a
+/// box left out of the list lies beyond the query's reach, so the answer is the same number.
+#[derive(Clone, Debug, Default)]
+struct NearList {
+    /// Indices into `World::statics` within `LOCAL_QUERY_REACH_M + NEAR_LIST_SLACK_M` of `anchor_m`.
+    wide: Vec<u32>,
+    /// Where `wide` was built.
+    anchor_m: [f64; 2],
+    /// Indices within `LOCAL_QUERY_REACH_M` of `centre_m`, the robot's centre now.
+    local: Vec<u32>,
+    /// The robot's centre when `local` was built.
+    centre_m: [f64; 2],
+    /// `wide` has been built at least once.
+    built: bool,
+}
 
 /// A robot pose in the maze frame.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -31,6 +91,10 @@ pub struct World {
     body_radius_m: f64,
     /// The last step was integrated as free motion (no solver, so no contacts).
     last_step_free: bool,
+    /// Every wall and obstacle, in the order they were inserted.
+    statics: Vec<StaticBox>,
+    /// Those near the robot.
+    near: NearList,
 }
 
 /// Clearance, beyond the body and one step's travel, within which rapier's solver runs the
@@ -59,23 +123,45 @@ impl World {
             (-t / 2.0, h / 2.0, t / 2.0, h / 2.0 + t),
             (w + t / 2.0, h / 2.0, t / 2.0, h / 2.0 + t),
         ];
+        let mut handles = Vec::with_capacity(walls.len() + maze.obstacles.len());
         for (cx, cy, hx, hy) in walls {
-            physics.insert_collider(
-                ColliderBuilder::cuboid(hx as Real, hy as Real)
-                    .translation(Vector::new(cx as Real, cy as Real))
-                    .friction(0.0),
-                None,
+            handles.push(
+                physics.insert_collider(
+                    ColliderBuilder::cuboid(hx as Real, hy as Real)
+                        .translation(Vector::new(cx as Real, cy as Real))
+                        .friction(0.0),
+                    None,
+                ),
             );
         }
         for o in &maze.obstacles {
-            physics.insert_collider(
-                ColliderBuilder::cuboid((o.size_m[0] / 2.0) as Real, (o.size_m[1] / 2.0) as Real)
+            handles.push(
+                physics.insert_collider(
+                    ColliderBuilder::cuboid(
+                        (o.size_m[0] / 2.0) as Real,
+                        (o.size_m[1] / 2.0) as Real,
+                    )
                     .translation(Vector::new(o.center_m[0] as Real, o.center_m[1] as Real))
                     .rotation(o.rotation_deg.to_radians() as Real)
                     .friction(0.0),
-                None,
+                    None,
+                ),
             );
         }
+        let statics = handles
+            .iter()
+            .filter_map(|&h| {
+                let co = physics.colliders.get(h)?;
+                let cuboid = *co.shape().as_cuboid()?;
+                let aabb = co.compute_aabb();
+                Some(StaticBox {
+                    pose: *co.position(),
+                    cuboid,
+                    min_m: [f64::from(aabb.mins.x), f64::from(aabb.mins.y)],
+                    max_m: [f64::from(aabb.maxs.x), f64::from(aabb.maxs.y)],
+                })
+            })
+            .collect();
         let start = maze.robot_start;
         let (robot_body, robot_collider) = physics.insert(
             RigidBodyBuilder::dynamic()
@@ -91,13 +177,94 @@ impl World {
         );
         // Build the broad phase now, so that the very first sensor reading sees the walls.
         physics.detect_collisions(&(), &());
-        Self {
+        let mut world = Self {
             physics,
             robot_body,
             robot_collider,
             body_radius_m: geometry.body_radius_m,
             last_step_free: false,
+            statics,
+            near: NearList::default(),
+        };
+        world.refresh_near_list();
+        world
+    }
+
+    /// The robot's centre, metres, without computing its heading.
+    pub fn robot_position_m(&self) -> [f64; 2] {
+        let p = self.physics.bodies[self.robot_body].translation();
+        [f64::from(p.x), f64::from(p.y)]
+    }
+
+    /// Whether the last step was integrated as free motion (no solver).
+    pub fn last_step_was_free(&self) -> bool {
+        self.last_step_free
+    }
+
+    /// Rebuilds the per-step list for the robot's centre now (and the wide list when the robot
+    /// has moved more than [`NEAR_LIST_SLACK_M`] from where it was built).
+    fn refresh_near_list(&mut self) {
+        let p = self.robot_position_m();
+        let near = &mut self.near;
+        let (ax, ay) = (p[0] - near.anchor_m[0], p[1] - near.anchor_m[1]);
+        if !near.built || ax * ax + ay * ay > NEAR_LIST_SLACK_M * NEAR_LIST_SLACK_M {
+            let reach = LOCAL_QUERY_REACH_M + NEAR_LIST_SLACK_M + LIST_MARGIN_M;
+            near.wide.clear();
+            near.wide.extend(
+                (0u32..)
+                    .zip(&self.statics)
+                    .filter(|(_, b)| b.box_distance_sq_m2(p) <= reach * reach)
+                    .map(|(i, _)| i),
+            );
+            near.anchor_m = p;
+            near.built = true;
         }
+        let reach = LOCAL_QUERY_REACH_M + LIST_MARGIN_M;
+        let statics = &self.statics;
+        near.local.clear();
+        near.local.extend(
+            near.wide
+                .iter()
+                .copied()
+                .filter(|&i| statics[i as usize].box_distance_sq_m2(p) <= reach * reach),
+        );
+        near.centre_m = p;
+    }
+
+    /// The per-step list, if it covers every point within `reach_m` of `point_m`.
+    fn local_list_covering(&self, point_m: [f64; 2], reach_m: f64) -> Option<&[u32]> {
+        let c = self.near.centre_m;
+        let d = (point_m[0] - c[0]).hypot(point_m[1] - c[1]);
+        (d + reach_m + LIST_MARGIN_M <= LOCAL_QUERY_REACH_M).then_some(self.near.local.as_slice())
+    }
+
+    /// Whether any wall or obstacle lies strictly within `max_m` of the point: rapier's
+    /// `project_point(point, max, solid, filter).is_some()`, answered from the list.
+    fn anything_within(&self, point: Vector, max_m: Real) -> bool {
+        let point_m = [f64::from(point.x), f64::from(point.y)];
+        match self.local_list_covering(point_m, f64::from(max_m)) {
+            Some(list) => list.iter().any(|&i| {
+                let b = &self.statics[i as usize];
+                (b.cuboid.project_point(&b.pose, point, true).point - point).length() < max_m
+            }),
+            None => self.anything_within_by_pipeline(point, max_m),
+        }
+    }
+
+    /// [`Self::anything_within`] through rapier's query pipeline.
+    fn anything_within_by_pipeline(&self, point: Vector, max_m: Real) -> bool {
+        let filter = QueryFilter::default().exclude_rigid_body(self.robot_body);
+        self.physics
+            .project_point(point, max_m, true, filter)
+            .is_some()
+    }
+
+    /// [`Self::cast_ray_m`]'s ray through rapier's query pipeline.
+    fn cast_ray_by_pipeline(&self, ray: &Ray, max: Real) -> Option<Real> {
+        let filter = QueryFilter::default().exclude_rigid_body(self.robot_body);
+        self.physics
+            .cast_ray(ray, max, true, filter)
+            .map(|(_, toi)| toi)
     }
 
     /// The robot's pose now.
@@ -125,11 +292,7 @@ impl World {
         let position = self.physics.bodies[self.robot_body].translation();
         let reach_m =
             self.body_radius_m + forward_m_per_s.abs() * f64::from(dt) + FREE_MOTION_CLEARANCE_M;
-        let filter = QueryFilter::default().exclude_rigid_body(self.robot_body);
-        let near = self
-            .physics
-            .project_point(position, reach_m as Real, true, filter)
-            .is_some();
+        let near = self.anything_within(position, reach_m as Real);
         let v = Vector::new((forward_m_per_s * c) as Real, (forward_m_per_s * s) as Real);
         let body = &mut self.physics.bodies[self.robot_body];
         body.set_linvel(v, true);
@@ -142,6 +305,7 @@ impl World {
             body.set_position(Pose::new(position + v * dt, angle), true);
             self.last_step_free = true;
         }
+        self.refresh_near_list();
     }
 
     /// Whether the robot touches a wall or an obstacle after the last step.
@@ -156,14 +320,145 @@ impl World {
 
     /// Distance along a ray from `origin_m` along the unit vector `direction` (maze frame) to
     /// the first wall or obstacle, if within `max_m`.
+    ///
+    /// The same number as rapier's `cast_ray` (solid, the robot excluded); answered from the
+    /// walls near the robot when the ray lies within [`LOCAL_QUERY_REACH_M`] of its centre.
     pub fn cast_ray_m(&self, origin_m: [f64; 2], direction: [f64; 2], max_m: f64) -> Option<f64> {
         let ray = Ray::new(
             Vector::new(origin_m[0] as Real, origin_m[1] as Real),
             Vector::new(direction[0] as Real, direction[1] as Real),
         );
-        let filter = QueryFilter::default().exclude_rigid_body(self.robot_body);
-        self.physics
-            .cast_ray(&ray, max_m as Real, true, filter)
-            .map(|(_, toi)| f64::from(toi))
+        let max = max_m as Real;
+        let toi = match self.local_list_covering(origin_m, max_m) {
+            Some(list) => {
+                // The segment's box, widened by the margin: a box it misses cannot be hit.
+                let end_m = [
+                    origin_m[0] + direction[0] * max_m,
+                    origin_m[1] + direction[1] * max_m,
+                ];
+                let lo = [
+                    origin_m[0].min(end_m[0]) - LIST_MARGIN_M,
+                    origin_m[1].min(end_m[1]) - LIST_MARGIN_M,
+                ];
+                let hi = [
+                    origin_m[0].max(end_m[0]) + LIST_MARGIN_M,
+                    origin_m[1].max(end_m[1]) + LIST_MARGIN_M,
+                ];
+                let mut best: Option<Real> = None;
+                for &i in list {
+                    let b = &self.statics[i as usize];
+                    if b.min_m[0] > hi[0]
+                        || b.max_m[0] < lo[0]
+                        || b.min_m[1] > hi[1]
+                        || b.max_m[1] < lo[1]
+                    {
+                        continue;
+                    }
+                    if let Some(t) = b.cuboid.cast_ray(&b.pose, &ray, max, true)
+                        && t < max
+                        && best.is_none_or(|b| t < b)
+                    {
+                        best = Some(t);
+                    }
+                }
+                best
+            }
+            None => self.cast_ray_by_pipeline(&ray, max),
+        };
+        toi.map(f64::from)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The listed-walls queries against rapier's pipeline, bit for bit.
+
+    #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
+
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::model::maze::Obstacle;
+
+    fn bundled(stem: &str) -> Maze {
+        let path =
+            std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("mazes/{stem}.json"));
+        Maze::load(&path).expect("bundled maze")
+    }
+
+    /// The O-maze with 60 more small boxes at random places and angles.
+    fn crowded(rng: &mut ChaCha8Rng) -> Maze {
+        let mut maze = bundled("o-maze");
+        for _ in 0..60 {
+            maze.obstacles.push(Obstacle {
+                center_m: [rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)],
+                size_m: [rng.random_range(0.005..0.1), rng.random_range(0.005..0.1)],
+                rotation_deg: rng.random_range(0.0..360.0),
+            });
+        }
+        maze
+    }
+
+    /// Compares both answers for rays and point tests around the robot's centre now.
+    fn assert_same_answers(world: &World, rng: &mut ChaCha8Rng, what: &str) {
+        let [x, y] = world.robot_position_m();
+        for _ in 0..40 {
+            let (r, a) = (rng.random_range(0.0..0.03), rng.random_range(0.0..6.3_f64));
+            let origin_m = [x + r * a.cos(), y + r * a.sin()];
+            let b: f64 = rng.random_range(0.0..6.3);
+            let direction = [b.cos(), b.sin()];
+            let max_m = rng.random_range(0.0..0.06);
+            let ray = Ray::new(
+                Vector::new(origin_m[0] as Real, origin_m[1] as Real),
+                Vector::new(direction[0] as Real, direction[1] as Real),
+            );
+            let reference = world
+                .cast_ray_by_pipeline(&ray, max_m as Real)
+                .map(f64::from);
+            assert_eq!(
+                world
+                    .cast_ray_m(origin_m, direction, max_m)
+                    .map(f64::to_bits),
+                reference.map(f64::to_bits),
+                "{what}: ray from {origin_m:?} along {direction:?}, {max_m} m"
+            );
+            let point = Vector::new(origin_m[0] as Real, origin_m[1] as Real);
+            let within = rng.random_range(0.0..0.05) as Real;
+            assert_eq!(
+                world.anything_within(point, within),
+                world.anything_within_by_pipeline(point, within),
+                "{what}: anything within {within} m of {origin_m:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn listed_walls_answer_every_query_as_rapiers_pipeline_does() {
+        let geometry = KheperaGeometry::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut mazes: Vec<Maze> = ["arena", "o-maze", "t-maze", "8-maze", "s-maze"]
+            .into_iter()
+            .map(bundled)
+            .collect();
+        mazes.push(crowded(&mut rng));
+        for (k, maze) in mazes.iter_mut().enumerate() {
+            for start in 0..20 {
+                maze.robot_start.position_m =
+                    [rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)];
+                let mut world = World::new(maze, &geometry, 0.032);
+                assert_same_answers(&world, &mut rng, &format!("maze {k}, start {start}"));
+                // Drive on, so that the lists are rebuilt as the robot moves (and through walls'
+                // contacts); every answer stays the pipeline's.
+                for step in 0..60 {
+                    world.step(rng.random_range(-0.1..0.1), rng.random_range(-3.0..3.0));
+                    assert_same_answers(
+                        &world,
+                        &mut rng,
+                        &format!("maze {k}, start {start}, step {step}"),
+                    );
+                }
+            }
+        }
     }
 }

@@ -1,0 +1,220 @@
+//! The paper protocol's mix of episodes (`cargo bench --bench protocol`): a random initial population, an evolved front and robustness trials, each timed per control step with the share of steps rapier's solver takes, and a short protocol run end to end.
+//!
+//! The evolved front is the paper protocol's (seed 2008, `benches/data/paper-front/`, every
+//! run's front as the robustness tests take them). `-- --quick` runs each mix once with few
+//! episodes and skips the end-to-end run: a fixed workload for `valgrind --tool=callgrind`.
+
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use rf_homing::experiment::config::{Experiment, NamedMaze, Overrides};
+use rf_homing::experiment::records::FrontController;
+use rf_homing::experiment::task::{HomingTask, ann_controller, homing_task};
+use rf_homing::model::ann::Network;
+use rf_homing::model::evo::{AlgorithmConfig, Genome, RunControl};
+use rf_homing::model::rng::derive_seed;
+use rf_homing::model::robot::RobotModel;
+use rf_homing::model::sim::{Episode, run_episode};
+use rf_homing::output::controllers::load_controller;
+
+/// The paper's episode length in control steps (60 s of 32 ms).
+const STEPS_PER_EPISODE: usize = 1875;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The paper protocol's fronts, sorted by file name.
+fn paper_front() -> Vec<FrontController> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/data/paper-front");
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("benches/data/paper-front")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    paths.sort();
+    paths
+        .iter()
+        .map(|p| load_controller(p).expect("controller"))
+        .collect()
+}
+
+/// The genomes of one random initial population of the paper's PDE.
+fn random_population(experiment: &Experiment, task: &HomingTask, seed: u64) -> Vec<Genome> {
+    let algorithm = AlgorithmConfig::Pde(experiment.config.pde.clone()).build::<HomingTask>();
+    algorithm
+        .initial_genomes(task, seed)
+        .into_iter()
+        .map(|(g, _)| g)
+        .collect()
+}
+
+/// One group of episodes: a network, a maze and a seed each.
+struct Mix<'a> {
+    name: &'static str,
+    model: &'a RobotModel,
+    episodes: Vec<(Network, &'a NamedMaze, u64)>,
+}
+
+impl Mix<'_> {
+    fn steps(&self) -> usize {
+        self.episodes
+            .iter()
+            .map(|(_, m, _)| Episode::new(&m.maze, &RobotModel::default(), 0).total_steps())
+            .sum()
+    }
+
+    /// Seconds to run every episode once, one thread.
+    fn run_once(&self, model: &RobotModel, stride: usize) -> f64 {
+        let t = Instant::now();
+        for (network, maze, seed) in &self.episodes {
+            let mut c = ann_controller(network.clone(), self.model);
+            std::hint::black_box(run_episode(&maze.maze, model, &mut c, *seed, stride));
+        }
+        t.elapsed().as_secs_f64()
+    }
+
+    /// Share of control steps that went through rapier's solver, and collisions per episode.
+    fn solver_share(&self, model: &RobotModel) -> (f64, f64) {
+        let (mut solver, mut all, mut collisions) = (0usize, 0usize, 0u32);
+        for (network, maze, seed) in &self.episodes {
+            let mut c = ann_controller(network.clone(), self.model);
+            let mut e = Episode::new(&maze.maze, model, *seed);
+            while !e.is_done() {
+                e.step(&mut c);
+                all += 1;
+                solver += usize::from(!e.world().last_step_was_free());
+            }
+            collisions += e.collisions();
+        }
+        (
+            solver as f64 / all.max(1) as f64,
+            f64::from(collisions) / self.episodes.len().max(1) as f64,
+        )
+    }
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let experiment = Experiment::load(None, &Overrides::default()).expect("paper config");
+    let task = &homing_task(&experiment);
+    let model = &task.model;
+    let stride = experiment.config.episode.trajectory_stride_steps;
+    let arena = experiment.evolution_mazes[0].clone();
+    let front = paper_front();
+    let per_group = if quick { 4 } else { usize::MAX };
+
+    let population: Vec<Genome> = (0..if quick { 1 } else { 2 })
+        .flat_map(|k| random_population(&experiment, task, derive_seed(2008, &[k])))
+        .take(per_group.saturating_mul(2))
+        .collect();
+    let random = Mix {
+        name: "random initial population (arena)",
+        model,
+        episodes: population
+            .iter()
+            .enumerate()
+            .map(|(k, g)| {
+                let network = task.controller(g).expect("genome").network;
+                (network, &arena, derive_seed(11, &[k as u64]))
+            })
+            .collect(),
+    };
+    let evolved = Mix {
+        name: "evolved front (arena)",
+        model,
+        episodes: front
+            .iter()
+            .take(per_group)
+            .enumerate()
+            .map(|(k, c)| (c.network.clone(), &arena, derive_seed(12, &[k as u64])))
+            .collect(),
+    };
+    let robustness = Mix {
+        name: "robustness trials (5 test mazes)",
+        model,
+        episodes: front
+            .iter()
+            .take(per_group)
+            .enumerate()
+            .flat_map(|(k, c)| {
+                experiment
+                    .test_mazes
+                    .iter()
+                    .enumerate()
+                    .map(move |(m, maze)| {
+                        (
+                            c.network.clone(),
+                            maze,
+                            derive_seed(13, &[k as u64, m as u64]),
+                        )
+                    })
+            })
+            .collect(),
+    };
+
+    println!("rf-homing protocol mix (one thread; median of repetitions)");
+    let reps = if quick { 1 } else { 5 };
+    let mut per_step_us = Vec::new();
+    for mix in [&random, &evolved, &robustness] {
+        let steps = mix.steps();
+        let secs = median((0..reps).map(|_| mix.run_once(model, stride)).collect());
+        let us = secs / steps as f64 * 1e6;
+        per_step_us.push(us);
+        let (share, collisions) = if quick {
+            (f64::NAN, f64::NAN)
+        } else {
+            mix.solver_share(model)
+        };
+        println!(
+            "{}: {} episodes, {:.3} µs per control step, {:.2} ms per 60-s episode; solver steps {:.1} %, {:.1} collisions per episode",
+            mix.name,
+            mix.episodes.len(),
+            us,
+            us * STEPS_PER_EPISODE as f64 / 1e3,
+            share * 100.0,
+            collisions
+        );
+    }
+    if quick {
+        return;
+    }
+    // The paper protocol: 10 initial populations of 30, 52,265 evaluations in all, 435 trials.
+    let (initial, evaluations, trials) = (300.0, 52_265.0, 435.0);
+    let core_secs = STEPS_PER_EPISODE as f64
+        * 1e-6
+        * (initial * per_step_us[0]
+            + (evaluations - initial) * per_step_us[1]
+            + trials * per_step_us[2]);
+    println!(
+        "the paper protocol's mix ({initial} random + {} evolved-like evaluations + {trials} trials): {core_secs:.1} core-seconds of episodes, {:.1} s on 2 ideal cores",
+        evaluations - initial,
+        core_secs / 2.0
+    );
+
+    // A short protocol end to end: the runner, PDE's rejected children, robustness, on 2 threads.
+    let overrides = Overrides {
+        runs: Some(2),
+        generations: Some(10),
+        threads: Some(2),
+        ..Overrides::default()
+    };
+    let short = Experiment::load(None, &overrides).expect("config");
+    let times: Vec<(f64, u64)> = (0..3)
+        .map(|_| {
+            let out = rf_homing::experiment::runner::run(&short, &RunControl::default(), |_| {})
+                .expect("run");
+            (out.wall_time_secs, out.episodes)
+        })
+        .collect();
+    let episodes = times[0].1;
+    let secs = median(times.iter().map(|t| t.0).collect());
+    println!(
+        "short protocol (2 runs × 10 generations + robustness, 2 threads): {episodes} episodes in {secs:.2} s = {:.0} episodes/s, {:.3} µs per control step per core",
+        episodes as f64 / secs,
+        secs * 2.0 / (episodes as f64 * STEPS_PER_EPISODE as f64) * 1e6
+    );
+}

@@ -30,6 +30,11 @@ pub fn sigmoid(x: f64) -> f64 {
 }
 
 /// A decoded network.
+///
+/// Kept as nalgebra's fixed-size matrices (row-major copies of the weights sit beside them for
+/// the forward pass) plus the list of switched-on neurons, so that a forward pass computes
+/// only those: a switched-off neuron's output is exactly 0, and leaving its zero product out of
+/// a sum does not change the sum's bits (see [`Network::forward_full`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Network {
     w_hidden: SMatrix<f64, MAX_HIDDEN, NUM_INPUTS>,
@@ -38,6 +43,9 @@ pub struct Network {
     b_out: SVector<f64, NUM_OUTPUTS>,
     /// 1.0 for a switched-on neuron, 0.0 for a switched-off one.
     mask: SVector<f64, MAX_HIDDEN>,
+    /// The switched-on neurons, increasing; the first `active_count` entries count.
+    active: [u8; MAX_HIDDEN],
+    active_count: usize,
 }
 
 /// A genome that does not fit the layout.
@@ -79,18 +87,26 @@ impl Network {
         let mask = SVector::<f64, MAX_HIDDEN>::from_iterator(
             bits.iter().map(|&b| if b { 1.0 } else { 0.0 }),
         );
+        let mut active = [0u8; MAX_HIDDEN];
+        let mut active_count = 0;
+        for (h, _) in bits.iter().enumerate().filter(|(_, b)| **b) {
+            active[active_count] = h as u8;
+            active_count += 1;
+        }
         Ok(Self {
             w_hidden,
             b_hidden,
             w_out,
             b_out,
             mask,
+            active,
+            active_count,
         })
     }
 
     /// The number of switched-on hidden neurons (the objective F2).
     pub fn active_hidden(&self) -> usize {
-        self.mask.iter().filter(|&&m| m > 0.0).count()
+        self.active_count
     }
 
     /// Whether hidden neuron `h` is switched on.
@@ -99,16 +115,38 @@ impl Network {
     }
 
     /// The hidden activations (0 for switched-off neurons) and the two outputs in [0, 1].
+    ///
+    /// The same arithmetic, bit for bit, as nalgebra's `(W·x + b).map(σ) ∘ mask` then
+    /// `σ(W_out·h + b_out)`: nalgebra sums each row's products from the first column on
+    /// (`W[i,0]·x[0]`, then `+ W[i,j]·x[j]`), and so do these loops. A switched-off neuron's
+    /// output is exactly +0 (σ is finite and positive, times 0), so its products in the output
+    /// sums are ±0 and adding them changes no bit of a sum that has any other term (and a sum
+    /// of zeros only in its sign, which σ(0 + b) does not see); they are left out, and so are
+    /// its σ and its row of input weights.
     pub fn forward_full(
         &self,
         inputs: &[f64; NUM_INPUTS],
     ) -> (SVector<f64, MAX_HIDDEN>, [f64; NUM_OUTPUTS]) {
-        let x = SVector::<f64, NUM_INPUTS>::from_column_slice(inputs);
-        let hidden = (self.w_hidden * x + self.b_hidden)
-            .map(sigmoid)
-            .component_mul(&self.mask);
-        let out = (self.w_out * hidden + self.b_out).map(sigmoid);
-        (hidden, [out[0], out[1]])
+        let mut hidden = SVector::<f64, MAX_HIDDEN>::zeros();
+        for &h in &self.active[..self.active_count] {
+            let h = usize::from(h);
+            let mut sum = self.w_hidden[(h, 0)] * inputs[0];
+            for (j, x) in inputs.iter().enumerate().skip(1) {
+                sum += self.w_hidden[(h, j)] * x;
+            }
+            hidden[h] = sigmoid(sum + self.b_hidden[h]);
+        }
+        let mut out = [0.0; NUM_OUTPUTS];
+        for (k, o) in out.iter_mut().enumerate() {
+            let mut sum = None;
+            for &h in &self.active[..self.active_count] {
+                let h = usize::from(h);
+                let term = self.w_out[(k, h)] * hidden[h];
+                sum = Some(sum.map_or(term, |s| term + s));
+            }
+            *o = sigmoid(sum.unwrap_or(0.0) + self.b_out[k]);
+        }
+        (hidden, out)
     }
 
     /// The two outputs in [0, 1].

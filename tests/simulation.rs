@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 use rf_homing::model::maze::{Emitter, Maze, StartPose};
 use rf_homing::model::rng::{derive_seed, rng_from_seed};
 use rf_homing::model::robot::{IrTable, NoiseConfig, RadioModel, RobotModel};
-use rf_homing::model::sim::{Controller, Episode, Observation, WheelSpeeds, World, run_episode};
+use rf_homing::model::sim::{
+    ContactModel, Controller, Episode, Observation, WheelSpeeds, World, run_episode,
+};
 
 fn bundled(stem: &str) -> Maze {
     Maze::load(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("mazes/{stem}.json")))
@@ -144,7 +146,15 @@ fn random_driving_never_leaves_the_arena_nor_sinks_into_obstacles() {
     let model = RobotModel::default();
     let r = model.geometry.body_radius_m;
     let tolerance_m = 0.003;
-    for stem in ["arena", "o-maze", "t-maze", "8-maze", "s-maze"] {
+    for (stem, contact) in ["arena", "o-maze", "t-maze", "8-maze", "s-maze"]
+        .into_iter()
+        .flat_map(|m| {
+            [
+                (m, ContactModel::ParryProjection),
+                (m, ContactModel::RapierSolver),
+            ]
+        })
+    {
         let maze = bundled(stem);
         for seed in 0..12 {
             let mut driver = RandomDriver {
@@ -152,7 +162,7 @@ fn random_driving_never_leaves_the_arena_nor_sinks_into_obstacles() {
                 current: WheelSpeeds::default(),
                 steps: 0,
             };
-            let mut episode = Episode::new(&maze, &model, seed);
+            let mut episode = Episode::with_contact_model(&maze, &model, seed, contact);
             while !episode.is_done() {
                 episode.step(&mut driver);
                 let p = episode.pose();
@@ -161,7 +171,7 @@ fn random_driving_never_leaves_the_arena_nor_sinks_into_obstacles() {
                         && p.x_m <= maze.arena.width_m - r + tolerance_m
                         && p.y_m >= r - tolerance_m
                         && p.y_m <= maze.arena.height_m - r + tolerance_m,
-                    "{stem} seed {seed}: robot at ({}, {}) left the arena",
+                    "{stem} {contact:?} seed {seed}: robot at ({}, {}) left the arena",
                     p.x_m,
                     p.y_m
                 );
@@ -169,7 +179,7 @@ fn random_driving_never_leaves_the_arena_nor_sinks_into_obstacles() {
                     let d = o.distance_to_m([p.x_m, p.y_m]);
                     assert!(
                         d >= r - tolerance_m,
-                        "{stem} seed {seed}: robot sank {} m into obstacle {i}",
+                        "{stem} {contact:?} seed {seed}: robot sank {} m into obstacle {i}",
                         r - d
                     );
                 }
@@ -547,4 +557,140 @@ fn the_wall_followers_keep_to_their_wall_and_thread_winding_mazes() {
                 .is_none()
         );
     }
+}
+
+/// A controller that always asks for the same wheel speeds.
+struct Constant(WheelSpeeds);
+
+impl Controller for Constant {
+    fn wheel_speeds(&mut self, _: &Observation) -> WheelSpeeds {
+        self.0
+    }
+}
+
+#[test]
+fn the_projection_contacts_end_each_step_where_rapiers_solver_does() {
+    use rand::{RngExt, SeedableRng};
+    let g = RobotModel::default().geometry;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let mut worst_m: f64 = 0.0;
+    for stem in ["arena", "o-maze", "t-maze", "8-maze", "s-maze"] {
+        let mut maze = bundled(stem);
+        let mut poses = 0;
+        while poses < 300 {
+            // A pose between 0.2 and 4 mm from the nearest wall or obstacle, any heading, and a
+            // random command: one step from a fresh world under each model.
+            let p: [f64; 2] = [rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)];
+            let walls = p[0].min(p[1]).min(1.0 - p[0]).min(1.0 - p[1]);
+            let gap = maze
+                .obstacles
+                .iter()
+                .map(|o| o.distance_to_m(p))
+                .fold(walls, f64::min)
+                - g.body_radius_m;
+            if !(0.0002..0.004).contains(&gap) {
+                continue;
+            }
+            poses += 1;
+            maze.robot_start.position_m = p;
+            maze.robot_start.heading_deg = rng.random_range(0.0..360.0);
+            let (v, w) = (rng.random_range(-0.09..0.09), rng.random_range(-3.0..3.0));
+            let mut a = World::with_contact_model(&maze, &g, 0.032, ContactModel::RapierSolver);
+            let mut b = World::with_contact_model(&maze, &g, 0.032, ContactModel::ParryProjection);
+            a.step(v, w);
+            b.step(v, w);
+            let (pa, pb) = (a.robot_pose(), b.robot_pose());
+            worst_m = worst_m.max((pa.x_m - pb.x_m).hypot(pa.y_m - pb.y_m));
+            // Rapier integrates the turn linearised (cos − ω·dt·sin, renormalised), which falls
+            // short of ω·dt by ≈ (ω·dt)³/3; the projection turns by ω·dt exactly.
+            let dh = (pa.heading_rad - pb.heading_rad).rem_euclid(std::f64::consts::TAU);
+            assert!(
+                dh.min(std::f64::consts::TAU - dh) < 1e-3,
+                "{stem}: heading {} vs {}",
+                pa.heading_rad,
+                pb.heading_rad
+            );
+        }
+    }
+    // Measured: 0.13 mm at most, and under 0.1 µm for 99 % of the poses.
+    assert!(worst_m < 2e-4, "the models part by {worst_m} m in one step");
+}
+
+#[test]
+fn the_projection_slides_along_walls_as_rapiers_solver_does() {
+    let model = quiet_model();
+    for heading_deg in [0.0, -10.0, -30.0, -45.0, -60.0, -80.0, -90.0] {
+        let maze = empty_arena_with_robot(0.5, 0.5, heading_deg);
+        for (left, right) in [(10.0, 10.0), (10.0, 9.0)] {
+            let run = |contact| {
+                let mut e = Episode::with_contact_model(&maze, &model, 0, contact);
+                let mut c = Constant(WheelSpeeds {
+                    left_rad_per_s: left,
+                    right_rad_per_s: right,
+                });
+                let mut poses = Vec::new();
+                while !e.is_done() {
+                    e.step(&mut c);
+                    poses.push(e.pose());
+                }
+                (poses, e.collisions())
+            };
+            let (a, collisions_a) = run(ContactModel::RapierSolver);
+            let (b, collisions_b) = run(ContactModel::ParryProjection);
+            let worst = a
+                .iter()
+                .zip(&b)
+                .map(|(p, q)| (p.x_m - q.x_m).hypot(p.y_m - q.y_m))
+                .fold(0.0, f64::max);
+            // A minute of pressing into walls and sliding along them (measured: 0.11 mm).
+            assert!(
+                worst < 3e-4,
+                "heading {heading_deg}°, wheels ({left}, {right}): {worst} m apart"
+            );
+            assert!(
+                collisions_a.abs_diff(collisions_b) <= 1,
+                "collisions {collisions_a} vs {collisions_b}"
+            );
+        }
+    }
+}
+
+#[test]
+fn contact_means_touching_under_the_projection_and_within_rapiers_prediction_under_the_solver() {
+    let g = RobotModel::default().geometry;
+    let along_the_bottom_wall = |gap_m: f64, contact| {
+        let maze = empty_arena_with_robot(0.5, g.body_radius_m + gap_m, 0.0);
+        let mut world = World::with_contact_model(&maze, &g, 0.032, contact);
+        (0..50)
+            .filter(|_| {
+                world.step(g.max_speed_m_per_s(), 0.0);
+                world.robot_in_contact()
+            })
+            .count()
+    };
+    assert_eq!(
+        along_the_bottom_wall(0.0, ContactModel::ParryProjection),
+        50
+    );
+    assert_eq!(
+        along_the_bottom_wall(0.002, ContactModel::ParryProjection),
+        0
+    );
+    // The solver's steps report rapier's active contacts, up to its 2-cm prediction distance,
+    // wherever the free-motion test hands the step to the solver (within about 12 mm).
+    assert_eq!(along_the_bottom_wall(0.002, ContactModel::RapierSolver), 50);
+    assert_eq!(along_the_bottom_wall(0.010, ContactModel::RapierSolver), 50);
+    assert_eq!(along_the_bottom_wall(0.015, ContactModel::RapierSolver), 0);
+    // Pressing into a wall at an angle slides along it, touching all the way (the wall is
+    // reached after about 143 of the 200 steps).
+    let maze = empty_arena_with_robot(0.5, 0.2, -30.0);
+    let mut world = World::new(&maze, &g, 0.032);
+    let mut touching = 0;
+    for _ in 0..200 {
+        world.step(g.max_speed_m_per_s(), 0.0);
+        touching += usize::from(world.robot_in_contact());
+    }
+    let p = world.robot_pose();
+    assert!((p.y_m - g.body_radius_m).abs() < 1e-6, "{p:?}");
+    assert!(touching >= 55, "{touching}");
 }

@@ -8,7 +8,7 @@ use crate::model::rng::{SimRng, rng_from_seed};
 use crate::model::robot::RobotModel;
 
 use super::sensors::{Observation, sense_at};
-use super::world::{Pose2, World};
+use super::world::{ContactModel, Pose2, World};
 use super::{Controller, WheelSpeeds};
 
 /// How often a trajectory keeps a pose: every this many control steps (8 × 32 ms ≈ 0.26 s).
@@ -71,7 +71,22 @@ pub struct Episode<'a> {
 impl<'a> Episode<'a> {
     /// A fresh episode at the maze's start pose, its noise drawn from `seed`.
     pub fn new(maze: &'a Maze, model: &'a RobotModel, seed: u64) -> Self {
-        let world = World::new(maze, &model.geometry, model.control_step_secs);
+        Self::with_contact_model(maze, model, seed, ContactModel::default())
+    }
+
+    /// [`Episode::new`] with a chosen contact model.
+    pub fn with_contact_model(
+        maze: &'a Maze,
+        model: &'a RobotModel,
+        seed: u64,
+        contact_model: ContactModel,
+    ) -> Self {
+        let world = World::with_contact_model(
+            maze,
+            &model.geometry,
+            model.control_step_secs,
+            contact_model,
+        );
         let total_steps = (maze.time_limit_secs / model.control_step_secs).round() as usize;
         let distance_to_emitter_m = maze.distance_to_emitter_m(world.robot_position_m());
         let start = maze.robot_start.position_m;

@@ -8,7 +8,7 @@ pub mod world;
 pub use baseline::{BaselineKind, BraitenbergAvoider, WallFollower, WallSide};
 pub use episode::{Episode, EpisodeOutcome, StepRecord, run_episode};
 pub use sensors::Observation;
-pub use world::{Pose2, World};
+pub use world::{ContactModel, Pose2, World};
 
 /// Wheel speed commands, rad/s (positive drives forward).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]

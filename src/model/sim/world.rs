@@ -1,4 +1,4 @@
-//! The rapier2d world of one episode: the maze's walls and obstacles as fixed cuboids, the robot as a driven disc, and the walls near it kept at hand for its sensors' queries.
+//! The rapier2d world of one episode: the maze's walls and obstacles as fixed cuboids, the robot as a driven disc whose contacts parry's point projections resolve (or rapier's solver, the reference model), and the walls near it kept at hand for its queries.
 
 use rapier2d::parry::query::{PointQuery, RayCast};
 use rapier2d::parry::shape::Cuboid;
@@ -11,7 +11,7 @@ use crate::model::robot::KheperaGeometry;
 /// their thickness only has to stop the robot (any value ≫ one step's travel of 2.4 mm).
 pub const WALL_THICKNESS_M: f64 = 0.05;
 
-/// Rapier's solver iterations per step (its default is 4).
+/// Rapier's solver iterations per step under [`ContactModel::RapierSolver`] (its default is 4).
 pub const SOLVER_ITERATIONS: usize = 1;
 
 /// Radius around the robot's centre, metres, within which the sensors' queries are answered
@@ -32,6 +32,41 @@ pub const NEAR_LIST_SLACK_M: f64 = 0.05;
 /// no shape a query could touch is ever left out.
 const LIST_MARGIN_M: f64 = 1e-3;
 
+/// How the disc meets the walls and obstacles.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactModel {
+    /// The disc moves at the commanded velocities, then parry's point projection pushes it out
+    /// of every box it overlaps, straight back along the box's normal (a frictionless, fully
+    /// inelastic contact: the velocity into the wall is lost, the part along it kept, the turn
+    /// untouched — what rapier's solver computes for this disc with friction and restitution
+    /// 0). Far from every box this is exactly the free motion of [`ContactModel::RapierSolver`].
+    #[default]
+    ParryProjection,
+    /// Near a wall or an obstacle (within [`FREE_MOTION_CLEARANCE_M`] beyond the body and one
+    /// step's travel) rapier's whole pipeline steps the world with [`SOLVER_ITERATIONS`];
+    /// elsewhere the free motion is integrated directly. The model of the results before
+    /// issue 18, kept as the reference the projection is compared with.
+    RapierSolver,
+}
+
+/// The most passes of pushes out of boxes in one step of [`ContactModel::ParryProjection`]: a
+/// disc in a corner of two boxes needs two; more only where boxes meet at acute angles.
+pub const MAX_CONTACT_PASSES: usize = 4;
+
+/// A box pushes the disc out only when it overlaps it by more than this, metres: a disc left
+/// exactly touching by the last push is not pushed again for its rounding (f32 positions are
+/// good to ≈ 0.1 µm in a 1-m arena).
+pub const CONTACT_SLOP_M: f64 = 1e-6;
+
+/// Under [`ContactModel::ParryProjection`] the robot touches a box when a push moved it out
+/// of one in the step or it ends within this gap of one, metres (a disc resting against a
+/// wall without pressing into it sits at the radius, give or take rounding). Under
+/// [`ContactModel::RapierSolver`] "in contact" is rapier's active contact on a solver step,
+/// which its 2-cm prediction distance turns into "within about 12 mm of a wall" (the
+/// free-motion reach): there, collisions count approaches, not touches.
+pub const CONTACT_GAP_M: f64 = 1e-4;
+
 /// A wall or an obstacle as parry sees it (rapier's own pose and cuboid of its collider), with
 /// its bounding box in f64 for listing it.
 #[derive(Clone, Copy, Debug)]
@@ -43,6 +78,18 @@ struct StaticBox {
 }
 
 impl StaticBox {
+    /// The outward normal of the face nearest to a point inside the box (or on its boundary).
+    fn nearest_face_normal(&self, p: Vector) -> Vector {
+        let local = self.pose.inverse_transform_point(p);
+        let he = self.cuboid.half_extents;
+        let n_local = if he.x - local.x.abs() <= he.y - local.y.abs() {
+            Vector::new(local.x.signum(), 0.0)
+        } else {
+            Vector::new(0.0, local.y.signum())
+        };
+        self.pose.rotation * n_local
+    }
+
     /// Squared distance from a point to the bounding box, m² (0 inside).
     fn box_distance_sq_m2(&self, p: [f64; 2]) -> f64 {
         let dx = (self.min_m[0] - p[0]).max(p[0] - self.max_m[0]).max(0.0);
@@ -91,21 +138,38 @@ pub struct World {
     body_radius_m: f64,
     /// The last step was integrated as free motion (no solver, so no contacts).
     last_step_free: bool,
+    /// How contacts are resolved.
+    contact_model: ContactModel,
+    /// Under [`ContactModel::ParryProjection`]: the robot touched a box in the last step.
+    last_step_touched: bool,
     /// Every wall and obstacle, in the order they were inserted.
     statics: Vec<StaticBox>,
+    /// `0..statics.len()`: the list when the per-step one does not cover a query.
+    all_statics: Vec<u32>,
     /// Those near the robot.
     near: NearList,
 }
 
-/// Clearance, beyond the body and one step's travel, within which rapier's solver runs the
-/// step. Farther from every wall and obstacle no contact can arise, so the disc's motion at the
+/// Under [`ContactModel::RapierSolver`]: clearance, beyond the body and one step's travel,
+/// within which rapier's solver runs the step. Farther from every wall and obstacle no contact can arise, so the disc's motion at the
 /// commanded velocities is integrated directly (what the solver would do for a free body) and
 /// the solver's cost is saved; `tests/simulation.rs` holds both paths to the same geometry.
 pub const FREE_MOTION_CLEARANCE_M: f64 = 0.01;
 
 impl World {
-    /// Builds the world for a maze with the robot at its start pose.
+    /// Builds the world for a maze with the robot at its start pose, contacts by the default
+    /// [`ContactModel`].
     pub fn new(maze: &Maze, geometry: &KheperaGeometry, step_secs: f64) -> Self {
+        Self::with_contact_model(maze, geometry, step_secs, ContactModel::default())
+    }
+
+    /// [`World::new`] with a chosen contact model.
+    pub fn with_contact_model(
+        maze: &Maze,
+        geometry: &KheperaGeometry,
+        step_secs: f64,
+        contact_model: ContactModel,
+    ) -> Self {
         let mut physics = PhysicsWorld {
             gravity: Vector::ZERO,
             ..PhysicsWorld::default()
@@ -148,7 +212,7 @@ impl World {
                 ),
             );
         }
-        let statics = handles
+        let statics: Vec<StaticBox> = handles
             .iter()
             .filter_map(|&h| {
                 let co = physics.colliders.get(h)?;
@@ -183,6 +247,9 @@ impl World {
             robot_collider,
             body_radius_m: geometry.body_radius_m,
             last_step_free: false,
+            contact_model,
+            last_step_touched: false,
+            all_statics: (0..statics.len() as u32).collect(),
             statics,
             near: NearList::default(),
         };
@@ -196,9 +263,16 @@ impl World {
         [f64::from(p.x), f64::from(p.y)]
     }
 
-    /// Whether the last step was integrated as free motion (no solver).
+    /// Whether the last step was integrated as free motion: no box within reach, so neither
+    /// rapier's solver ([`ContactModel::RapierSolver`]) nor a push
+    /// ([`ContactModel::ParryProjection`]) took part.
     pub fn last_step_was_free(&self) -> bool {
         self.last_step_free
+    }
+
+    /// The contact model this world steps with.
+    pub fn contact_model(&self) -> ContactModel {
+        self.contact_model
     }
 
     /// Rebuilds the per-step list for the robot's centre now (and the wide list when the robot
@@ -234,8 +308,10 @@ impl World {
     /// The per-step list, if it covers every point within `reach_m` of `point_m`.
     fn local_list_covering(&self, point_m: [f64; 2], reach_m: f64) -> Option<&[u32]> {
         let c = self.near.centre_m;
-        let d = (point_m[0] - c[0]).hypot(point_m[1] - c[1]);
-        (d + reach_m + LIST_MARGIN_M <= LOCAL_QUERY_REACH_M).then_some(self.near.local.as_slice())
+        let (dx, dy) = (point_m[0] - c[0], point_m[1] - c[1]);
+        let room_m = LOCAL_QUERY_REACH_M - reach_m - LIST_MARGIN_M;
+        (room_m >= 0.0 && dx * dx + dy * dy <= room_m * room_m)
+            .then_some(self.near.local.as_slice())
     }
 
     /// Whether any wall or obstacle lies strictly within `max_m` of the point: rapier's
@@ -287,6 +363,15 @@ impl World {
     /// Drives the robot with a forward speed and a turn rate for one step, letting contacts
     /// stop it or make it slide along walls.
     pub fn step(&mut self, forward_m_per_s: f64, turn_rad_per_s: f64) {
+        match self.contact_model {
+            ContactModel::ParryProjection => self.step_projected(forward_m_per_s, turn_rad_per_s),
+            ContactModel::RapierSolver => self.step_rapier(forward_m_per_s, turn_rad_per_s),
+        }
+        self.refresh_near_list();
+    }
+
+    /// [`ContactModel::RapierSolver`]'s step.
+    fn step_rapier(&mut self, forward_m_per_s: f64, turn_rad_per_s: f64) {
         let (c, s) = self.robot_heading_cos_sin();
         let dt = self.physics.integration_parameters.dt;
         let position = self.physics.bodies[self.robot_body].translation();
@@ -305,11 +390,72 @@ impl World {
             body.set_position(Pose::new(position + v * dt, angle), true);
             self.last_step_free = true;
         }
-        self.refresh_near_list();
+    }
+
+    /// [`ContactModel::ParryProjection`]'s step: the free motion's pose (the same f32
+    /// arithmetic as [`ContactModel::RapierSolver`]'s free steps), then up to
+    /// [`MAX_CONTACT_PASSES`] passes over the boxes near it, each pushing the centre out of
+    /// every box closer than the body radius to the radius' distance from the box's nearest
+    /// point (parry's `PointQuery::project_point`).
+    fn step_projected(&mut self, forward_m_per_s: f64, turn_rad_per_s: f64) {
+        let (c, s) = self.robot_heading_cos_sin();
+        let dt = self.physics.integration_parameters.dt;
+        let body = &self.physics.bodies[self.robot_body];
+        let position = body.translation();
+        let v = Vector::new((forward_m_per_s * c) as Real, (forward_m_per_s * s) as Real);
+        let angle = body.rotation().angle() + turn_rad_per_s as Real * dt;
+        let mut p = position + v * dt;
+        let radius = self.body_radius_m as Real;
+        let slop = CONTACT_SLOP_M as Real;
+        // Every box within the radius and the contact gap of where the centre can end: the
+        // per-step list when it covers that disc, else every box.
+        let travel_m = f64::from((v * dt).length());
+        let reach_m = self.body_radius_m + CONTACT_GAP_M + 2.0 * travel_m;
+        let list: &[u32] = match self.local_list_covering(self.robot_position_m(), reach_m) {
+            Some(list) => list,
+            None => &self.all_statics,
+        };
+        let mut pushed_any = false;
+        let mut nearest = Real::MAX;
+        for _ in 0..MAX_CONTACT_PASSES {
+            let mut pushed = false;
+            nearest = Real::MAX;
+            for &i in list {
+                let b = &self.statics[i as usize];
+                let proj = b.cuboid.project_point(&b.pose, p, false);
+                let out = p - proj.point;
+                let d = out.length();
+                if proj.is_inside || d < radius - slop {
+                    // Out along the normal: away from the nearest point, or through it when
+                    // the centre is inside the box (or exactly on its boundary).
+                    let n = if proj.is_inside || d == 0.0 {
+                        b.nearest_face_normal(p)
+                    } else {
+                        out / d
+                    };
+                    p = proj.point + n * radius;
+                    pushed = true;
+                    nearest = nearest.min(radius);
+                } else {
+                    nearest = nearest.min(d);
+                }
+            }
+            pushed_any |= pushed;
+            if !pushed {
+                break;
+            }
+        }
+        let body = &mut self.physics.bodies[self.robot_body];
+        body.set_position(Pose::new(p, angle), true);
+        self.last_step_touched = pushed_any || nearest < radius + CONTACT_GAP_M as Real;
+        self.last_step_free = !self.last_step_touched;
     }
 
     /// Whether the robot touches a wall or an obstacle after the last step.
     pub fn robot_in_contact(&self) -> bool {
+        if self.contact_model == ContactModel::ParryProjection {
+            return self.last_step_touched;
+        }
         !self.last_step_free
             && self
                 .physics

@@ -94,15 +94,19 @@ pub(crate) fn sense_at(
     let table = &model.ir_table;
     let max_value = table.max_value();
     let rays = ir_rays();
-    for i in 0..NUM_IR_SENSORS {
+    let origins_m: [[f64; 2]; NUM_IR_SENSORS] = std::array::from_fn(|i| {
         let [fx, ly] = rays.position_in_robot_m[i];
-        let [dx, dy] = rays.direction_in_robot[i];
-        let origin_m = [
+        [
             position_m[0] + c * fx - s * ly,
             position_m[1] + s * fx + c * ly,
-        ];
-        let direction = [c * dx - s * dy, s * dx + c * dy];
-        let hit = world.cast_ray_m(origin_m, direction, table.range_m);
+        ]
+    });
+    let directions: [[f64; 2]; NUM_IR_SENSORS] = std::array::from_fn(|i| {
+        let [dx, dy] = rays.direction_in_robot[i];
+        [c * dx - s * dy, s * dx + c * dy]
+    });
+    let hits = world.cast_rays_m(&origins_m, &directions, table.range_m);
+    for (i, hit) in hits.into_iter().enumerate() {
         let (value, noise_rel) = table.lookup(hit);
         let noisy = if model.noise.sensors && noise_rel > 0.0 {
             let z: f64 = StandardNormal.sample(rng);

@@ -98,6 +98,39 @@ impl StaticBox {
     }
 }
 
+/// A ray segment's bounding box, widened by [`LIST_MARGIN_M`]: a box it misses cannot be hit.
+#[derive(Clone, Copy, Debug)]
+struct SegmentBox {
+    lo_m: [f64; 2],
+    hi_m: [f64; 2],
+}
+
+impl SegmentBox {
+    fn new(origin_m: [f64; 2], direction: [f64; 2], length_m: f64) -> Self {
+        let end_m = [
+            origin_m[0] + direction[0] * length_m,
+            origin_m[1] + direction[1] * length_m,
+        ];
+        Self {
+            lo_m: [
+                origin_m[0].min(end_m[0]) - LIST_MARGIN_M,
+                origin_m[1].min(end_m[1]) - LIST_MARGIN_M,
+            ],
+            hi_m: [
+                origin_m[0].max(end_m[0]) + LIST_MARGIN_M,
+                origin_m[1].max(end_m[1]) + LIST_MARGIN_M,
+            ],
+        }
+    }
+
+    fn misses(&self, b: &StaticBox) -> bool {
+        b.min_m[0] > self.hi_m[0]
+            || b.max_m[0] < self.lo_m[0]
+            || b.min_m[1] > self.hi_m[1]
+            || b.max_m[1] < self.lo_m[1]
+    }
+}
+
 /// The walls and obstacles near the robot, rebuilt as it moves.
 ///
 /// Rapier's `cast_ray` and `project_point` walk the BVH of every collider and call parry's
@@ -140,6 +173,10 @@ pub struct World {
     last_step_free: bool,
     /// How contacts are resolved.
     contact_model: ContactModel,
+    /// The robot's pose. Under [`ContactModel::RapierSolver`] a copy of its rapier body's,
+    /// taken after every step; under [`ContactModel::ParryProjection`] the pose itself (the
+    /// body, which nothing then reads, keeps the start pose).
+    pose: Pose,
     /// Under [`ContactModel::ParryProjection`]: the robot touched a box in the last step.
     last_step_touched: bool,
     /// Every wall and obstacle, in the order they were inserted.
@@ -241,7 +278,9 @@ impl World {
         );
         // Build the broad phase now, so that the very first sensor reading sees the walls.
         physics.detect_collisions(&(), &());
+        let pose = *physics.bodies[robot_body].position();
         let mut world = Self {
+            pose,
             physics,
             robot_body,
             robot_collider,
@@ -259,7 +298,7 @@ impl World {
 
     /// The robot's centre, metres, without computing its heading.
     pub fn robot_position_m(&self) -> [f64; 2] {
-        let p = self.physics.bodies[self.robot_body].translation();
+        let p = self.pose.translation;
         [f64::from(p.x), f64::from(p.y)]
     }
 
@@ -345,18 +384,17 @@ impl World {
 
     /// The robot's pose now.
     pub fn robot_pose(&self) -> Pose2 {
-        let body = &self.physics.bodies[self.robot_body];
-        let p = body.translation();
+        let p = self.pose.translation;
         Pose2 {
             x_m: f64::from(p.x),
             y_m: f64::from(p.y),
-            heading_rad: f64::from(body.rotation().angle()),
+            heading_rad: f64::from(self.pose.rotation.angle()),
         }
     }
 
     /// The robot's heading as (cos, sin), without an `atan2`.
     pub fn robot_heading_cos_sin(&self) -> (f64, f64) {
-        let rot = self.physics.bodies[self.robot_body].rotation();
+        let rot = self.pose.rotation;
         (f64::from(rot.cos()), f64::from(rot.sin()))
     }
 
@@ -390,6 +428,7 @@ impl World {
             body.set_position(Pose::new(position + v * dt, angle), true);
             self.last_step_free = true;
         }
+        self.pose = *self.physics.bodies[self.robot_body].position();
     }
 
     /// [`ContactModel::ParryProjection`]'s step: the free motion's pose (the same f32
@@ -400,10 +439,9 @@ impl World {
     fn step_projected(&mut self, forward_m_per_s: f64, turn_rad_per_s: f64) {
         let (c, s) = self.robot_heading_cos_sin();
         let dt = self.physics.integration_parameters.dt;
-        let body = &self.physics.bodies[self.robot_body];
-        let position = body.translation();
+        let position = self.pose.translation;
         let v = Vector::new((forward_m_per_s * c) as Real, (forward_m_per_s * s) as Real);
-        let angle = body.rotation().angle() + turn_rad_per_s as Real * dt;
+        let angle = self.pose.rotation.angle() + turn_rad_per_s as Real * dt;
         let mut p = position + v * dt;
         let radius = self.body_radius_m as Real;
         let slop = CONTACT_SLOP_M as Real;
@@ -445,8 +483,7 @@ impl World {
                 break;
             }
         }
-        let body = &mut self.physics.bodies[self.robot_body];
-        body.set_position(Pose::new(p, angle), true);
+        self.pose = Pose::new(p, angle);
         self.last_step_touched = pushed_any || nearest < radius + CONTACT_GAP_M as Real;
         self.last_step_free = !self.last_step_touched;
     }
@@ -464,6 +501,47 @@ impl World {
                 .any(|pair| pair.has_any_active_contact())
     }
 
+    /// [`Self::cast_ray_m`] for several rays at once (the IR sensors' eight): the same
+    /// numbers, with the per-step list walked once for all of them.
+    pub fn cast_rays_m<const N: usize>(
+        &self,
+        origins_m: &[[f64; 2]; N],
+        directions: &[[f64; 2]; N],
+        max_m: f64,
+    ) -> [Option<f64>; N] {
+        if origins_m
+            .iter()
+            .any(|&o| self.local_list_covering(o, max_m).is_none())
+        {
+            return std::array::from_fn(|k| self.cast_ray_m(origins_m[k], directions[k], max_m));
+        }
+        let max = max_m as Real;
+        let rays: [Ray; N] = std::array::from_fn(|k| {
+            Ray::new(
+                Vector::new(origins_m[k][0] as Real, origins_m[k][1] as Real),
+                Vector::new(directions[k][0] as Real, directions[k][1] as Real),
+            )
+        });
+        let boxes: [SegmentBox; N] =
+            std::array::from_fn(|k| SegmentBox::new(origins_m[k], directions[k], max_m));
+        let mut best: [Option<Real>; N] = [None; N];
+        for &i in &self.near.local {
+            let b = &self.statics[i as usize];
+            for k in 0..N {
+                if boxes[k].misses(b) {
+                    continue;
+                }
+                if let Some(t) = b.cuboid.cast_ray(&b.pose, &rays[k], max, true)
+                    && t < max
+                    && best[k].is_none_or(|b| t < b)
+                {
+                    best[k] = Some(t);
+                }
+            }
+        }
+        best.map(|t| t.map(f64::from))
+    }
+
     /// Distance along a ray from `origin_m` along the unit vector `direction` (maze frame) to
     /// the first wall or obstacle, if within `max_m`.
     ///
@@ -477,27 +555,11 @@ impl World {
         let max = max_m as Real;
         let toi = match self.local_list_covering(origin_m, max_m) {
             Some(list) => {
-                // The segment's box, widened by the margin: a box it misses cannot be hit.
-                let end_m = [
-                    origin_m[0] + direction[0] * max_m,
-                    origin_m[1] + direction[1] * max_m,
-                ];
-                let lo = [
-                    origin_m[0].min(end_m[0]) - LIST_MARGIN_M,
-                    origin_m[1].min(end_m[1]) - LIST_MARGIN_M,
-                ];
-                let hi = [
-                    origin_m[0].max(end_m[0]) + LIST_MARGIN_M,
-                    origin_m[1].max(end_m[1]) + LIST_MARGIN_M,
-                ];
+                let segment = SegmentBox::new(origin_m, direction, max_m);
                 let mut best: Option<Real> = None;
                 for &i in list {
                     let b = &self.statics[i as usize];
-                    if b.min_m[0] > hi[0]
-                        || b.max_m[0] < lo[0]
-                        || b.min_m[1] > hi[1]
-                        || b.max_m[1] < lo[1]
-                    {
+                    if segment.misses(b) {
                         continue;
                     }
                     if let Some(t) = b.cuboid.cast_ray(&b.pose, &ray, max, true)
@@ -568,6 +630,12 @@ mod tests {
                     .map(f64::to_bits),
                 reference.map(f64::to_bits),
                 "{what}: ray from {origin_m:?} along {direction:?}, {max_m} m"
+            );
+            let [many] = world.cast_rays_m(&[origin_m], &[direction], max_m);
+            assert_eq!(
+                many.map(f64::to_bits),
+                reference.map(f64::to_bits),
+                "{what}: the batch's ray from {origin_m:?} along {direction:?}, {max_m} m"
             );
             let point = Vector::new(origin_m[0] as Real, origin_m[1] as Real);
             let within = rng.random_range(0.0..0.05) as Real;

@@ -3,20 +3,29 @@
 //! The evolved front is the paper protocol's (seed 2008, `benches/data/paper-front/`, every
 //! run's front as the robustness tests take them). `-- --quick` runs each mix once with few
 //! episodes and skips the end-to-end run: a fixed workload for `valgrind --tool=callgrind`.
+//! `-- --census rapier|parry` runs the whole paper protocol (10 runs × 100 generations and the
+//! robustness trials, seed 2008, 2 threads) under one contact model and counts its control
+//! steps by kind and phase; under `rapier` it is main's protocol step for step.
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
 
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use rf_homing::experiment::config::{Experiment, NamedMaze, Overrides};
-use rf_homing::experiment::records::FrontController;
+use rf_homing::experiment::records::{FrontController, Score};
+use rf_homing::experiment::runner;
 use rf_homing::experiment::task::{HomingTask, ann_controller, homing_task};
 use rf_homing::model::ann::Network;
-use rf_homing::model::evo::{AlgorithmConfig, Genome, RunControl};
+use rf_homing::model::evo::{
+    AlgorithmConfig, Engine, Evaluation, EvaluationError, Genome, Problem, RunControl, Sense,
+};
+use rf_homing::model::maze::Maze;
 use rf_homing::model::rng::derive_seed;
 use rf_homing::model::robot::RobotModel;
-use rf_homing::model::sim::{Episode, run_episode};
+use rf_homing::model::sim::{ContactModel, Episode, run_episode};
 use rf_homing::output::controllers::load_controller;
 
 /// The paper's episode length in control steps (60 s of 32 ms).
@@ -97,7 +106,176 @@ impl Mix<'_> {
     }
 }
 
+/// The homing task evaluated under a chosen contact model, counting control steps: every
+/// evaluation is [`HomingTask::evaluate`]'s (the same seeds, the same mean F1), stepped by hand.
+struct Census {
+    task: HomingTask,
+    contact: ContactModel,
+    steps: AtomicU64,
+    /// Steps that were not free motion (rapier's solver ran, or a push took place).
+    contact_steps: AtomicU64,
+}
+
+impl Census {
+    fn count(&self, network: Network, maze: &Maze, seed: u64) -> f64 {
+        let mut controller = ann_controller(network, &self.task.model);
+        let mut e = Episode::with_contact_model(maze, &self.task.model, seed, self.contact);
+        let (mut steps, mut contact) = (0, 0);
+        while !e.is_done() {
+            e.step(&mut controller);
+            steps += 1;
+            contact += u64::from(!e.world().last_step_was_free());
+        }
+        self.steps.fetch_add(steps, Ordering::Relaxed);
+        self.contact_steps.fetch_add(contact, Ordering::Relaxed);
+        e.fitness_f1()
+    }
+
+    fn take(&self) -> (u64, u64) {
+        (
+            self.steps.swap(0, Ordering::Relaxed),
+            self.contact_steps.swap(0, Ordering::Relaxed),
+        )
+    }
+}
+
+impl Problem for Census {
+    type Artifact = ();
+    fn num_reals(&self) -> usize {
+        self.task.num_reals()
+    }
+    fn num_bits(&self) -> usize {
+        self.task.num_bits()
+    }
+    fn real_bounds(&self) -> (f64, f64) {
+        self.task.real_bounds()
+    }
+    fn senses(&self) -> Vec<Sense> {
+        self.task.senses()
+    }
+    fn objective_names(&self) -> Vec<String> {
+        self.task.objective_names()
+    }
+    fn reference_point(&self) -> Vec<f64> {
+        self.task.reference_point()
+    }
+    fn evaluate(&self, genome: &Genome, seed: u64) -> Result<Evaluation<()>, EvaluationError> {
+        let controller = self
+            .task
+            .controller(genome)
+            .map_err(|e| EvaluationError(e.to_string()))?;
+        let hidden = controller.network.active_hidden();
+        let f1s: Vec<f64> = self
+            .task
+            .mazes
+            .iter()
+            .enumerate()
+            .map(|(k, maze)| {
+                self.count(
+                    controller.network.clone(),
+                    maze,
+                    derive_seed(seed, &[k as u64]),
+                )
+            })
+            .collect();
+        let score = Score {
+            f1: f1s.iter().sum::<f64>() / f1s.len().max(1) as f64,
+            hidden_neurons: hidden,
+        };
+        Ok(Evaluation {
+            objectives: self.task.objectives.values(&score),
+            artifact: (),
+        })
+    }
+}
+
+/// The whole paper protocol under one contact model, its control steps counted by phase.
+fn census(contact: ContactModel) {
+    let experiment = Experiment::load(None, &Overrides::default()).expect("paper config");
+    let cfg = &experiment.config;
+    let census = Arc::new(Census {
+        task: homing_task(&experiment),
+        contact,
+        steps: AtomicU64::new(0),
+        contact_steps: AtomicU64::new(0),
+    });
+    let pool = Arc::new(
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .expect("pool"),
+    );
+    let started = Instant::now();
+    let mut phases = [(0u64, 0u64, 0.0f64); 3]; // (steps, contact steps, seconds)
+    let mut fronts = Vec::new();
+    let mut best_f1 = f64::NEG_INFINITY;
+    for run in 0..cfg.runs {
+        let seed = runner::run_seed(cfg.seed, run);
+        let mut engine =
+            Engine::with_pool(census.clone(), cfg.algorithm_config(), seed, pool.clone())
+                .expect("engine");
+        let mut last = None;
+        for g in 0..=cfg.generations {
+            let t = Instant::now();
+            let report = engine.step().expect("generation");
+            let (steps, contact) = census.take();
+            let phase = &mut phases[usize::from(g > 0)];
+            phase.0 += steps;
+            phase.1 += contact;
+            phase.2 += t.elapsed().as_secs_f64();
+            last = Some(report);
+        }
+        let report = last.expect("a generation");
+        for m in &report.front {
+            best_f1 = best_f1.max(m.objectives[0]);
+            fronts.push((run, m.id, m.genome.clone()));
+        }
+    }
+    let t = Instant::now();
+    let rseed = runner::robustness_seed(cfg.seed);
+    let jobs: Vec<(usize, usize, usize)> = (0..fronts.len())
+        .flat_map(|c| {
+            (0..experiment.test_mazes.len())
+                .flat_map(move |m| (0..cfg.robustness.trials).map(move |t| (c, m, t)))
+        })
+        .collect();
+    pool.install(|| {
+        use rayon::prelude::*;
+        jobs.par_iter().for_each(|&(c, m, t)| {
+            let (run, id, genome) = &fronts[c];
+            let network = census.task.controller(genome).expect("genome").network;
+            let s = derive_seed(rseed, &[*run as u64, *id, m as u64, t as u64]);
+            census.count(network, &experiment.test_mazes[m].maze, s);
+        });
+    });
+    let (steps, contact_steps) = census.take();
+    phases[2] = (steps, contact_steps, t.elapsed().as_secs_f64());
+    let total = started.elapsed().as_secs_f64();
+    println!(
+        "census of the paper protocol under {contact:?}: {total:.1} s; best F1 of the runs' fronts {best_f1:.6}, {} front controllers",
+        fronts.len()
+    );
+    for ((steps, contact_steps, secs), name) in phases.iter().zip([
+        "initial populations",
+        "generations 1-100",
+        "robustness trials",
+    ]) {
+        println!(
+            "  {name}: {steps} control steps, {:.1} % not free motion, {secs:.1} s ({:.1} % of the time)",
+            100.0 * *contact_steps as f64 / (*steps).max(1) as f64,
+            100.0 * secs / total
+        );
+    }
+}
+
 fn main() {
+    if let Some(model) = std::env::args().skip_while(|a| a != "--census").nth(1) {
+        census(match model.as_str() {
+            "rapier" => ContactModel::RapierSolver,
+            _ => ContactModel::ParryProjection,
+        });
+        return;
+    }
     let quick = std::env::args().any(|a| a == "--quick");
     let experiment = Experiment::load(None, &Overrides::default()).expect("paper config");
     let task = &homing_task(&experiment);
@@ -170,7 +348,7 @@ fn main() {
             mix.solver_share(model)
         };
         println!(
-            "{}: {} episodes, {:.3} µs per control step, {:.2} ms per 60-s episode; solver steps {:.1} %, {:.1} collisions per episode",
+            "{}: {} episodes, {:.3} µs per control step, {:.2} ms per 60-s episode; steps not in free motion (solver or contact) {:.1} %, {:.1} collisions per episode",
             mix.name,
             mix.episodes.len(),
             us,
@@ -205,8 +383,7 @@ fn main() {
     let short = Experiment::load(None, &overrides).expect("config");
     let times: Vec<(f64, u64)> = (0..3)
         .map(|_| {
-            let out = rf_homing::experiment::runner::run(&short, &RunControl::default(), |_| {})
-                .expect("run");
+            let out = runner::run(&short, &RunControl::default(), |_| {}).expect("run");
             (out.wall_time_secs, out.episodes)
         })
         .collect();

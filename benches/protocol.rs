@@ -6,6 +6,8 @@
 //! `-- --census rapier|parry` runs the whole paper protocol (10 runs × 100 generations and the
 //! robustness trials, seed 2008, 2 threads) under one contact model and counts its control
 //! steps by kind and phase; under `rapier` it is main's protocol step for step.
+//! `-- --compare-models` scores that front under both contact models, the same seeds: F1 in
+//! the arena and success in the test mazes.
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
 
@@ -268,7 +270,80 @@ fn census(contact: ContactModel) {
     }
 }
 
+/// The paper front under both contact models: mean F1 over 10 arena episodes per controller,
+/// and success over 3 trials per controller and test maze, the same seeds for both.
+fn compare_models() {
+    let experiment = Experiment::load(None, &Overrides::default()).expect("paper config");
+    let model = homing_task(&experiment).model;
+    let front = paper_front();
+    let arena = &experiment.evolution_mazes[0].maze;
+    println!(
+        "the paper front (seed 2008, made under the rapier solver model) under both contact models:"
+    );
+    let mut f1_pairs = Vec::new();
+    for contact in [ContactModel::RapierSolver, ContactModel::ParryProjection] {
+        let run = |maze: &Maze, c: &FrontController, seed: u64| {
+            let mut controller = ann_controller(c.network.clone(), &model);
+            let mut e = Episode::with_contact_model(maze, &model, seed, contact);
+            while !e.is_done() {
+                e.step(&mut controller);
+            }
+            (
+                e.fitness_f1(),
+                e.reached_at_secs().is_some(),
+                e.collisions(),
+            )
+        };
+        let f1: Vec<f64> = front
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                (0..10)
+                    .map(|t| run(arena, c, derive_seed(21, &[k as u64, t])).0)
+                    .sum::<f64>()
+                    / 10.0
+            })
+            .collect();
+        let mean_f1 = f1.iter().sum::<f64>() / f1.len() as f64;
+        let mut line = format!("  {contact:?}: mean F1 in the arena {mean_f1:.1}; success");
+        for (m, maze) in experiment.test_mazes.iter().enumerate() {
+            let (mut ok, mut all, mut collisions) = (0, 0, 0);
+            for (k, c) in front.iter().enumerate() {
+                for t in 0..3 {
+                    let (_, reached, hits) =
+                        run(&maze.maze, c, derive_seed(22, &[k as u64, m as u64, t]));
+                    ok += usize::from(reached);
+                    all += 1;
+                    collisions += hits;
+                }
+            }
+            line += &format!(
+                " {} {:.1} % ({:.1} collisions),",
+                maze.stem,
+                100.0 * ok as f64 / all as f64,
+                f64::from(collisions) / all as f64
+            );
+        }
+        println!("{}", line.trim_end_matches(','));
+        f1_pairs.push(f1);
+    }
+    let diffs: Vec<f64> = f1_pairs[0]
+        .iter()
+        .zip(&f1_pairs[1])
+        .map(|(a, b)| b - a)
+        .collect();
+    let mean = diffs.iter().sum::<f64>() / diffs.len() as f64;
+    let worst = diffs.iter().fold(0.0_f64, |w, d| w.max(d.abs()));
+    println!(
+        "  per controller, F1 (projection − solver): mean {mean:+.1}, largest {worst:.1} (of F1 ≈ 100–370)"
+    );
+}
+
 fn main() {
+    if std::env::args().any(|a| a == "--compare-models") {
+        compare_models();
+        return;
+    }
     if let Some(model) = std::env::args().skip_while(|a| a != "--census").nth(1) {
         census(match model.as_str() {
             "rapier" => ContactModel::RapierSolver,

@@ -5,7 +5,8 @@
 //! median of 3 runs. The obstacle curve's mazes are a 2 m × 2 m arena with 0–200 small boxes
 //! scattered at least a robot's width apart; it times the evolved front of the paper protocol
 //! (`benches/data/paper-front`) in each under both contact models, per control step, so that
-//! the cost of the geometry shows apart from how evolution fares there.
+//! the cost of the geometry shows apart from how evolution fares there. `-- --clearing ours|bare
+//! N` runs only one loop among N boxes (for counting its instructions).
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
 
@@ -206,6 +207,23 @@ fn linear_fit_text(points: &[(f64, f64)], unit: &str) -> String {
 }
 
 fn main() {
+    // `--clearing ours|bare N`: only that loop among N boxes, for counting its instructions.
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(k) = args.iter().position(|a| a == "--clearing") {
+        let n: usize = args.get(k + 2).and_then(|v| v.parse().ok()).unwrap_or(0);
+        let clearing = Scenario {
+            name: "circling in a clearing",
+            maze: boxes_around_a_clearing(n),
+            command: common::circling,
+        };
+        let ns = if args.get(k + 1).is_some_and(|w| w == "bare") {
+            common::bare_rapier(&clearing)
+        } else {
+            common::ours(&clearing, ContactModel::ParryProjection)
+        };
+        println!("{n} boxes: {ns:.0} ns per step");
+        return;
+    }
     let write_dir = std::env::args()
         .skip_while(|a| a != "--write")
         .nth(1)

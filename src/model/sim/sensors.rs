@@ -72,22 +72,41 @@ pub fn sense_with_heading(
     maze: &Maze,
     model: &RobotModel,
     position_m: [f64; 2],
+    heading: (f64, f64),
+    rng: &mut SimRng,
+) -> Observation {
+    let distance_m = maze.distance_to_emitter_m(position_m);
+    sense_at(world, maze, model, position_m, heading, distance_m, rng)
+}
+
+/// [`sense_with_heading`] with the distance to the emitter already known (the episode loop
+/// computes it once per step).
+pub(crate) fn sense_at(
+    world: &World,
+    maze: &Maze,
+    model: &RobotModel,
+    position_m: [f64; 2],
     (c, s): (f64, f64),
+    distance_m: f64,
     rng: &mut SimRng,
 ) -> Observation {
     let mut obs = Observation::default();
     let table = &model.ir_table;
     let max_value = table.max_value();
     let rays = ir_rays();
-    for i in 0..NUM_IR_SENSORS {
+    let origins_m: [[f64; 2]; NUM_IR_SENSORS] = std::array::from_fn(|i| {
         let [fx, ly] = rays.position_in_robot_m[i];
-        let [dx, dy] = rays.direction_in_robot[i];
-        let origin_m = [
+        [
             position_m[0] + c * fx - s * ly,
             position_m[1] + s * fx + c * ly,
-        ];
-        let direction = [c * dx - s * dy, s * dx + c * dy];
-        let hit = world.cast_ray_m(origin_m, direction, table.range_m);
+        ]
+    });
+    let directions: [[f64; 2]; NUM_IR_SENSORS] = std::array::from_fn(|i| {
+        let [dx, dy] = rays.direction_in_robot[i];
+        [c * dx - s * dy, s * dx + c * dy]
+    });
+    let hits = world.cast_rays_m(&origins_m, &directions, table.range_m);
+    for (i, hit) in hits.into_iter().enumerate() {
         let (value, noise_rel) = table.lookup(hit);
         let noisy = if model.noise.sensors && noise_rel > 0.0 {
             let z: f64 = StandardNormal.sample(rng);
@@ -98,7 +117,6 @@ pub fn sense_with_heading(
         obs.ir_raw[i] = noisy.clamp(0.0, max_value);
         obs.ir_norm[i] = obs.ir_raw[i] / max_value;
     }
-    let distance_m = maze.distance_to_emitter_m(position_m);
     let radio = &model.radio;
     let mut signal = radio.signal(distance_m, maze.emitter.range_m);
     if model.noise.sensors && radio.noise_rel > 0.0 && distance_m <= maze.emitter.range_m {

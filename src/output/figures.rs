@@ -365,12 +365,19 @@ fn trajectories_svg(maze: &Maze, stem: &str, r: &RobustnessResults) -> String {
         count(TrialOutcome::Success),
         count(TrialOutcome::LateSuccess),
     );
+    // Two short lines: the figure is as narrow as the maze.
     svg.text(
         20.0,
-        24.0,
+        16.0,
+        &format!("{stem}: {ok}/{} trials reach the emitter (green),", of.len()),
+        13.0,
+        "start",
+    );
+    svg.text(
+        20.0,
+        32.0,
         &format!(
-            "{stem}: {ok}/{} trials reach the emitter (green), {late} only within 3× the limit (orange), {} fail (red)",
-            of.len(),
+            "{late} only within 3× the limit (orange), {} fail (red)",
             of.len() - ok - late
         ),
         13.0,

@@ -3,7 +3,10 @@
 pub mod app;
 pub mod canvas;
 pub mod command;
+pub mod fields;
+pub mod layout;
 pub mod panels;
+pub mod raster;
 pub mod replay;
 pub mod settings;
 pub mod view;

@@ -1,16 +1,16 @@
-//! The real app driven through egui_kittest: live evolution (start, plot points, pause, step, stop), selection and replay, the maze editor end to end, and wgpu image snapshots (lavapipe in CI).
+//! The real app driven through egui_kittest: live evolution (start, plot points, pause, step, stop), selection and replay, loading results, the maze editor end to end, every field's bounds, the layout at 800 × 600, 1280 × 800 and 2560 × 1440, and wgpu image snapshots (lavapipe in CI).
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use egui::{Pos2, Vec2};
+use egui::{Pos2, Rect, Vec2};
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
-use rf_homing::experiment::config::Overrides;
-use rf_homing::frontend::gui::WorkbenchApp;
+use egui_kittest::kittest::{By, NodeT, Queryable};
+use rf_homing::experiment::config::{Overrides, bounds};
 use rf_homing::frontend::gui::settings::Tab;
+use rf_homing::frontend::gui::{Command, WorkbenchApp};
 use rf_homing::model::evo::RunState;
 use rf_homing::session::Launch;
 
@@ -29,14 +29,58 @@ fn tiny_launch(generations: usize) -> Launch {
     }
 }
 
-fn harness(launch: Launch) -> Harness<'static, WorkbenchApp> {
+fn harness_sized(launch: Launch, size: Vec2) -> Harness<'static, WorkbenchApp> {
     let mut h = Harness::builder()
-        .with_size(Vec2::new(1280.0, 800.0))
+        .with_size(size)
         .wgpu()
         .build_eframe(move |_cc| WorkbenchApp::new(launch, None));
     // Snapshots must not depend on where the checkout lives.
     h.state_mut().settings.config_path = "tests/data/tiny.toml".to_owned();
     h
+}
+
+fn harness(launch: Launch) -> Harness<'static, WorkbenchApp> {
+    harness_sized(launch, Vec2::new(1280.0, 800.0))
+}
+
+/// A results folder from headless mode (the tiny experiment and `args`), in a fixed folder
+/// named after `name` (paths show in snapshots).
+fn results_folder(name: &str, args: &[&str]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rf-homing-gui-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rf-homing"))
+        .args(["--headless", "--quiet", "--config"])
+        .arg(repo("tests/data/tiny.toml"))
+        .args(args)
+        .arg("--out")
+        .arg(&dir)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .expect("headless run");
+    assert!(status.success());
+    dir
+}
+
+/// Loads a results folder as a user would, and lets its trajectories be replayed.
+fn load_folder(h: &mut Harness<'static, WorkbenchApp>, dir: &std::path::Path) {
+    h.state_mut().settings.load_path = dir.display().to_string();
+    h.step();
+    h.get_by_label("Load results / controller").click();
+    h.step(); // the click asks for the folder; the app loads it after the frame
+    h.step(); // and replays the trajectories after the next one
+    h.step();
+}
+
+/// Types `text` into the numeric field labelled `label` and ends the edit with Enter.
+fn type_into(h: &mut Harness<'static, WorkbenchApp>, label: &str, text: &str) {
+    h.get_by_label(label).click();
+    h.step();
+    h.step();
+    h.event(egui::Event::Text(text.to_owned()));
+    h.step();
+    h.key_press(egui::Key::Enter);
+    h.step();
+    h.step();
 }
 
 /// Steps the UI until `done` holds (the worker runs on its own thread meanwhile).
@@ -344,7 +388,7 @@ fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
     h.get_by_label("Save").click();
     h.step();
     assert!(
-        !h.state().editor.dirty,
+        !h.state().editor.is_dirty(),
         "saved: {:?}",
         h.state().editor.error
     );
@@ -400,10 +444,685 @@ fn a_headless_results_folder_loads_as_a_reference_front_and_for_replay() {
     h.step();
     assert!(
         !h.state().view.all_fronts().is_empty(),
-        "the folder's fronts are explorable"
+        "the folder's fronts are explorable: {:?} {}",
+        h.state().error,
+        h.state().status
     );
     assert_eq!(
         h.state().settings.config.algorithm,
         rf_homing::experiment::config::AlgorithmName::Nsga2
     );
+}
+
+/// The rectangles of the run controls, in order.
+fn run_control_rects(h: &Harness<'static, WorkbenchApp>, pause_label: &str) -> Vec<Rect> {
+    ["Start", pause_label, "Step", "Stop", "Reset"]
+        .iter()
+        .map(|l| h.get_by_label(l).rect())
+        .collect()
+}
+
+#[test]
+fn step_on_a_finished_experiment_asks_before_discarding_it_and_the_buttons_stay_put() {
+    let mut h = harness(tiny_launch(3));
+    h.get_by_label("Start").click();
+    run_until(&mut h, "a generation", |app| app.view.generations_seen >= 1);
+    let while_running = run_control_rects(&h, "Pause");
+    run_until(&mut h, "the end of the experiment", |app| {
+        app.status.starts_with("Finished")
+    });
+    assert_eq!(
+        run_control_rects(&h, "Pause"),
+        while_running,
+        "a click aimed at one button lands on it whatever the state"
+    );
+    let seen = h.state().view.generations_seen;
+    assert!(h.state().view.robustness.is_some());
+
+    // Step on the finished experiment asks first, and Cancel keeps everything.
+    h.get_by_label("Step").click();
+    h.run_steps(3); // the dialog is measured in its first frame, shown in the next
+    assert!(
+        h.state().confirmation.is_some(),
+        "Step asks before discarding"
+    );
+    assert!(!h.state().is_running(), "nothing started");
+    assert_eq!(h.state().view.generations_seen, seen);
+    h.get_by_label("Cancel").click();
+    h.step();
+    h.step();
+    assert!(h.state().confirmation.is_none());
+    assert_eq!(h.state().view.generations_seen, seen, "the result is kept");
+    assert!(h.state().view.robustness.is_some(), "the table is kept");
+
+    // Reset asks too; going ahead with Step starts a new experiment, paused.
+    h.get_by_label("Reset").click();
+    h.step();
+    h.step();
+    assert!(
+        h.state().confirmation.is_some(),
+        "Reset asks before discarding"
+    );
+    h.get_by_label("Cancel").click();
+    h.step();
+    h.get_by_label("Step").click();
+    h.step();
+    h.step();
+    h.get_by_label("Discard it and start").click();
+    h.step();
+    run_until(&mut h, "the new experiment's first report", |app| {
+        app.is_running() && app.view.generations_seen >= 1
+    });
+    assert!(h.state().view.robustness.is_none(), "a new experiment");
+    h.get_by_label("Stop").click();
+    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+}
+
+#[test]
+fn a_new_experiment_forgets_the_selection_of_the_folder_loaded_before() {
+    let dir = results_folder("stale-selection", &[]);
+    let mut h = harness(Launch::default());
+    load_folder(&mut h, &dir);
+    let key = h.state().view.all_fronts()[0].key;
+    h.state_mut().push(Command::Select(key));
+    h.step();
+    assert!(h.state().selected.is_some());
+
+    h.get_by_label("Start").click();
+    run_until(&mut h, "a generation of the new experiment", |app| {
+        app.view.generations_seen >= 1
+    });
+    assert!(
+        h.state().selected.is_none(),
+        "the selection belonged to the loaded front"
+    );
+    h.state_mut().settings.tab = Tab::Replay;
+    h.step();
+    h.get_by_label("Replay selected").click();
+    h.step();
+    h.step();
+    assert_eq!(h.state().error, None, "no stale controller to look for");
+    h.get_by_label("Stop").click();
+    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+}
+
+#[test]
+fn a_loaded_results_folder_shows_replayed_trajectories_and_its_history() {
+    use rf_homing::frontend::gui::panels::evolution::{HistoryMetric, history_series};
+    let dir = results_folder("replayed", &[]);
+    let mut h = harness(Launch::default());
+    load_folder(&mut h, &dir);
+    let view = &h.state().view;
+    assert!(!view.all_fronts().is_empty());
+    for c in view.all_fronts() {
+        assert!(
+            c.trajectory().len() > 2,
+            "{} has a path in the evolution maze",
+            c.key
+        );
+    }
+    assert!(view.trajectories_replayed);
+    for metric in [
+        HistoryMetric::BestF1,
+        HistoryMetric::Hypervolume,
+        HistoryMetric::Evaluations,
+    ] {
+        let series = history_series(view, metric);
+        assert_eq!(series.len(), 2, "both runs are plotted");
+        for (run, points) in series {
+            assert_eq!(
+                points.len(),
+                4,
+                "{metric:?} of run {run}: the initial population and 3 generations"
+            );
+        }
+    }
+    assert!(
+        h.query_by_label("Front trajectories (replayed)").is_some(),
+        "the view says its paths are replays"
+    );
+    // The same folder always draws the same paths.
+    let first: Vec<_> = view
+        .all_fronts()
+        .iter()
+        .map(|c| c.trajectory().to_vec())
+        .collect();
+    load_folder(&mut h, &dir);
+    let again: Vec<_> = h
+        .state()
+        .view
+        .all_fronts()
+        .iter()
+        .map(|c| c.trajectory().to_vec())
+        .collect();
+    assert_eq!(first, again);
+}
+
+#[test]
+fn fields_have_the_validation_bounds_and_say_when_they_change_what_was_typed() {
+    use rf_homing::frontend::gui::panels::settings::RATE;
+    let mut h = harness(tiny_launch(3));
+    let counts = [
+        ("runs", &bounds::RUNS),
+        ("generations", &bounds::GENERATIONS),
+        ("population", &bounds::POPULATION),
+        ("threads", &bounds::THREADS),
+        ("robustness trials", &bounds::TRIALS),
+    ];
+    let mut expected: Vec<(&str, f64, f64)> = counts
+        .iter()
+        .map(|(l, r)| (*l, *r.start() as f64, *r.end() as f64))
+        .collect();
+    expected.extend([
+        (
+            "child attempts",
+            f64::from(*bounds::CHILD_ATTEMPTS.start()),
+            f64::from(*bounds::CHILD_ATTEMPTS.end()),
+        ),
+        (
+            "time limit s",
+            *bounds::TIME_LIMIT_SECS.start(),
+            *bounds::TIME_LIMIT_SECS.end(),
+        ),
+        ("crossover", *RATE.start(), *RATE.end()),
+        ("mutation", *RATE.start(), *RATE.end()),
+    ]);
+    for (label, lo, hi) in expected {
+        let node = h.get_by_label(label);
+        let n = node.accesskit_node();
+        assert_eq!(
+            (n.min_numeric_value(), n.max_numeric_value()),
+            (Some(lo), Some(hi)),
+            "{label}"
+        );
+    }
+    // Out of range: set to the bound, and said so.
+    type_into(&mut h, "robustness trials", "-2");
+    assert_eq!(h.state().settings.config.robustness.trials, 1);
+    let note = h.state().field_note.clone().expect("a note");
+    assert_eq!(
+        note,
+        "robustness trials: -2 is below the least allowed, 1; set to 1"
+    );
+    assert!(h.query_by_label_contains(&note).is_some(), "on screen");
+    type_into(&mut h, "crossover", "5");
+    assert_eq!(h.state().settings.config.pde.crossover_rate, 1.0);
+    assert!(
+        h.state()
+            .field_note
+            .as_deref()
+            .is_some_and(|n| n.starts_with("crossover: 5 is above the most allowed, 1")),
+        "{:?}",
+        h.state().field_note
+    );
+    // Not a number: kept, and said so.
+    type_into(&mut h, "runs", "abc");
+    assert_eq!(h.state().settings.config.runs, 2);
+    assert_eq!(
+        h.state().field_note.as_deref(),
+        Some("runs: 'abc' is not a number; it stays 2")
+    );
+    // What the fields hold, Start accepts.
+    h.get_by_label("Start").click();
+    h.step();
+    assert_eq!(h.state().error, None);
+    assert!(h.state().is_running());
+    h.get_by_label("Stop").click();
+    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+    // A rule no field can hold (NSGA-II's even population) is refused at Start, naming the
+    // settings, not a file.
+    h.state_mut().settings.config.algorithm = rf_homing::experiment::config::AlgorithmName::Nsga2;
+    h.state_mut().settings.config.nsga2.population = 5;
+    h.state_mut().view = Default::default();
+    h.step();
+    h.get_by_label("Start").click();
+    h.step();
+    let err = h.state().error.clone().expect("refused");
+    assert!(
+        err.starts_with("the experiment settings: nsga2.population must be even"),
+        "{err}"
+    );
+}
+
+#[test]
+fn while_paused_the_status_says_so_and_progress_counts_generations() {
+    let mut h = harness(tiny_launch(20));
+    h.state_mut().settings.config.runs = 1;
+    h.step();
+    assert!(h.query_by_label("0/20 generations").is_some());
+    h.state_mut().settings.config.runs = 10;
+    h.state_mut().settings.config.generations = 100;
+    h.step();
+    assert!(h.query_by_label("0/1000 generations").is_some());
+    h.state_mut().settings.config.runs = 1;
+    h.state_mut().settings.config.generations = 20;
+    h.step();
+    h.get_by_label("Step").click();
+    run_until(&mut h, "the first report", |app| {
+        app.view.generations_seen >= 1
+    });
+    std::thread::sleep(Duration::from_millis(300));
+    h.step();
+    assert!(
+        h.state().status_line().starts_with("Paused"),
+        "{}",
+        h.state().status_line()
+    );
+    assert!(
+        h.query_by_label_contains("Paused between generations")
+            .is_some()
+    );
+    assert!(h.query_by_label_contains("/20 generations").is_some());
+    h.get_by_label("Stop").click();
+    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+}
+
+#[test]
+fn a_successful_load_clears_the_error_of_a_failed_one() {
+    let dir = results_folder("load-error", &[]);
+    let mut h = harness(Launch::default());
+    load_folder(
+        &mut h,
+        std::path::Path::new("/nonexistent/rf-homing-results"),
+    );
+    assert!(h.state().error.is_some(), "a missing folder is an error");
+    load_folder(&mut h, &dir);
+    assert_eq!(h.state().error, None);
+    assert!(h.query_by_label_contains("Error:").is_none());
+}
+
+#[test]
+fn hovering_a_point_of_the_global_front_names_its_controller() {
+    let dir = results_folder("hover", &[]);
+    let mut h = harness(Launch::default());
+    load_folder(&mut h, &dir);
+    let c = h.state().view.global_front()[0].clone();
+    let t = h
+        .state()
+        .evolution_drawn
+        .and_then(|d| d.pareto)
+        .expect("the Pareto plot was drawn");
+    let p = t.position_from_point(&egui_plot::PlotPoint::new(
+        c.score.hidden_neurons as f64,
+        c.score.f1,
+    ));
+    h.hover_at(p);
+    h.step();
+    h.step();
+    assert!(
+        h.query_by_label_contains(&format!("{} (front)", c.key))
+            .is_some(),
+        "the tooltip names {}",
+        c.key
+    );
+}
+
+#[test]
+fn the_plots_draw_no_legend_over_their_data() {
+    let dir = results_folder("legends", &["--runs", "10"]);
+    let mut h = harness(Launch::default());
+    load_folder(&mut h, &dir);
+    let frame = *h
+        .state()
+        .evolution_drawn
+        .and_then(|d| d.pareto)
+        .expect("the Pareto plot was drawn")
+        .frame();
+    // egui_plot's legend entries are check boxes inside the plot; the keys are labels outside.
+    let in_plot_legends: Vec<String> = h
+        .query_all(By::new().role(egui::accesskit::Role::CheckBox))
+        .filter_map(|n| n.accesskit_node().label())
+        .filter(|l| l.starts_with("run ") || l.contains("front") || l == "population")
+        .collect();
+    assert!(in_plot_legends.is_empty(), "{in_plot_legends:?}");
+    let key = h.get_by_label("global front").rect();
+    assert!(
+        key.intersect(frame).area() <= 0.0,
+        "the Pareto key {key:?} is outside the plot {frame:?}"
+    );
+    assert!(h.query_by_label("run 9").is_some(), "the runs' key");
+}
+
+#[test]
+fn the_replay_keeps_its_speed_and_driver_when_the_maze_changes() {
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Replay;
+    h.step();
+    h.get_by_label("hand-written").click();
+    h.step();
+    h.step();
+    h.get_by_label("left-hand wall follower").click();
+    h.step();
+    h.step();
+    assert!(
+        h.query_by_label("Replay left-hand wall follower").is_some(),
+        "the button names the driver"
+    );
+    h.state_mut().replay.as_mut().expect("a replay").speed = 32.0;
+    h.step();
+    h.get_by_label("maze").click();
+    h.step();
+    h.step();
+    h.get_by_label("o-maze").click();
+    h.step();
+    h.step();
+    let r = h.state().replay.as_ref().expect("a replay");
+    assert_eq!(r.maze_name, "o-maze");
+    assert_eq!(r.speed, 32.0, "the speed is kept");
+    assert_eq!(r.driver.label(), "left-hand wall follower");
+    assert!(h.query_all_by_label("speed").next().is_some());
+    assert!(h.query_all_by_label("time").next().is_some());
+    assert!(
+        h.query_by_label("step").is_none(),
+        "no slider is called step"
+    );
+}
+
+#[test]
+fn driving_in_an_invalid_editor_maze_stays_in_the_editor_and_says_why() {
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Editor;
+    h.step();
+    h.state_mut().push(Command::ReplayBaseline);
+    h.step();
+    let before = h.state().replay.as_ref().map(|r| r.maze_name.clone());
+    h.state_mut().editor.maze.robot_start.position_m = [5.0, 5.0];
+    h.step();
+    h.get_by_label("Drive baseline avoider here").click();
+    h.step();
+    h.step();
+    assert_eq!(h.state().settings.tab, Tab::Editor, "stays in the editor");
+    let err = h.state().editor.error.clone().expect("the editor says why");
+    assert!(err.contains("not valid"), "{err}");
+    assert_eq!(
+        h.state().replay.as_ref().map(|r| r.maze_name.clone()),
+        before,
+        "the replay shown is untouched"
+    );
+}
+
+/// The longest run of decimals of any number in a JSON text.
+fn most_decimals(json: &str) -> usize {
+    let mut most = 0;
+    let mut run: Option<usize> = None;
+    for ch in json.chars() {
+        match (ch, run) {
+            ('.', _) => run = Some(0),
+            (d, Some(n)) if d.is_ascii_digit() => run = Some(n + 1),
+            _ => {
+                most = most.max(run.unwrap_or(0));
+                run = None;
+            }
+        }
+    }
+    most.max(run.unwrap_or(0))
+}
+
+#[test]
+fn a_saved_maze_has_no_float_noise_and_undo_back_to_it_leaves_nothing_unsaved() {
+    let dir = std::env::temp_dir().join(format!("rf-homing-editor-tidy-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let file = dir.join("tidy.json");
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Editor;
+    h.state_mut().editor.path = file.display().to_string();
+    h.step();
+    h.get_by_label("Add obstacle").click();
+    h.step();
+    let (a, b) = (canvas_pos(&h, [0.3, 0.3]), canvas_pos(&h, [0.6, 0.5]));
+    drag(&mut h, a, b);
+    h.get_by_label("Save").click();
+    h.step();
+    h.step();
+    let text = std::fs::read_to_string(&file).expect("saved");
+    assert!(most_decimals(&text) <= 6, "{text}");
+    assert!(!h.state().editor.is_dirty());
+
+    // An edit, then undo back to the saved maze: nothing unsaved.
+    h.get_by_label("Select / move").click();
+    h.step();
+    let e0 = h.state().editor.maze.emitter.position_m;
+    let (from, to) = (canvas_pos(&h, e0), canvas_pos(&h, [0.2, 0.7]));
+    drag(&mut h, from, to);
+    assert!(h.state().editor.is_dirty());
+    assert!(h.query_by_label_contains("(unsaved changes)").is_some());
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.step();
+    h.step();
+    assert!(!h.state().editor.is_dirty(), "back to what was saved");
+    assert!(h.query_by_label_contains("(unsaved changes)").is_none());
+}
+
+#[test]
+fn a_maze_saved_under_another_file_takes_its_name_unless_renamed() {
+    let dir = std::env::temp_dir().join(format!("rf-homing-editor-rename-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Editor;
+    h.state_mut().editor.path = repo("mazes/s-maze.json").display().to_string();
+    h.step();
+    h.get_by_label("Open").click();
+    h.step();
+    h.step();
+    assert_eq!(h.state().editor.maze.name, "s-maze");
+    let wide = dir.join("s-maze-wide.json");
+    h.state_mut().editor.path = wide.display().to_string();
+    h.state_mut().editor.maze.arena.width_m = 2.5;
+    h.step();
+    h.get_by_label("Save").click();
+    h.step();
+    h.step();
+    let saved = rf_homing::model::maze::Maze::load(&wide).expect("saved");
+    assert_eq!(saved.name, "s-maze-wide");
+    assert!(
+        saved.description.contains("from 's-maze'"),
+        "{}",
+        saved.description
+    );
+    // A name the user gave is kept; the fields are there to give one.
+    let name = h.get_by_label("name");
+    assert_eq!(name.value().as_deref(), Some("s-maze-wide"));
+    assert!(h.query_by_label("description").is_some());
+    let named = dir.join("other-file.json");
+    h.state_mut().editor.maze.name = "my own name".to_owned();
+    h.state_mut().editor.path = named.display().to_string();
+    h.step();
+    h.get_by_label("Save").click();
+    h.step();
+    h.step();
+    let saved = rf_homing::model::maze::Maze::load(&named).expect("saved");
+    assert_eq!(saved.name, "my own name");
+}
+
+#[test]
+fn double_click_fits_the_maze_view_again() {
+    // Frames 50 ms apart: a click takes two, and a double-click must fit in 0.3 s.
+    let mut h = Harness::builder()
+        .with_size(Vec2::new(1280.0, 800.0))
+        .with_step_dt(0.05)
+        .wgpu()
+        .build_eframe(move |_cc| WorkbenchApp::new(Launch::default(), None));
+    h.step();
+    h.state_mut().settings.evolution_canvas.zoom = 3.0;
+    h.state_mut().settings.evolution_canvas.pan_px = [40.0, -25.0];
+    h.step();
+    let centre = h
+        .state()
+        .evolution_drawn
+        .expect("drawn")
+        .layout
+        .maze
+        .center();
+    h.hover_at(centre);
+    h.step();
+    for _ in 0..2 {
+        for pressed in [true, false] {
+            h.event(egui::Event::PointerButton {
+                pos: centre,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: egui::Modifiers::NONE,
+            });
+        }
+        h.step();
+    }
+    h.step();
+    assert_eq!(
+        h.state().settings.evolution_canvas,
+        rf_homing::frontend::gui::canvas::CanvasView::default()
+    );
+}
+
+#[test]
+fn the_views_keep_their_places_while_generations_arrive() {
+    let mut h = harness(tiny_launch(3));
+    let places = |h: &Harness<'static, WorkbenchApp>| -> Vec<Rect> {
+        let mut r: Vec<Rect> = [
+            "Front trajectories",
+            "Pareto front",
+            "Front controllers",
+            "Robustness (the paper's Table 3)",
+        ]
+        .iter()
+        .map(|l| h.get_by_label(l).rect())
+        .collect();
+        r.extend(
+            h.state()
+                .evolution_drawn
+                .and_then(|d| d.pareto)
+                .map(|t| *t.frame()),
+        );
+        r
+    };
+    h.step();
+    let idle = places(&h);
+    h.get_by_label("Start").click();
+    run_until(&mut h, "a generation", |app| app.view.generations_seen >= 2);
+    assert_eq!(places(&h), idle);
+    run_until(&mut h, "the end of the experiment", |app| {
+        app.status.starts_with("Finished")
+    });
+    h.step();
+    assert_eq!(places(&h), idle, "the robustness table took no one's place");
+}
+
+#[test]
+fn the_settings_panel_resizes_narrower_and_collapses() {
+    let mut h = harness(Launch::default());
+    h.step();
+    let edge_x = h.get_by_label("Start").rect().left() - 8.0
+        + rf_homing::frontend::gui::app::SIDE_PANEL_DEFAULT_W;
+    let target_w = rf_homing::frontend::gui::app::SIDE_PANEL_MIN_W + 5.0;
+    drag(&mut h, Pos2::new(edge_x, 500.0), Pos2::new(target_w, 500.0));
+    for _ in 0..4 {
+        h.step();
+    }
+    // The central views start a margin to the right of the panel's edge.
+    let wide_maze = h.state().evolution_drawn.expect("drawn").layout.maze;
+    let panel_right = wide_maze.left() - 8.0;
+    assert!(
+        panel_right < 240.0,
+        "the panel narrows to about {target_w}: its edge is at {panel_right}"
+    );
+    for l in [
+        "Start",
+        "Stop",
+        "Reset",
+        "Load TOML",
+        "seed",
+        "smooth lines",
+    ] {
+        let r = h.get_by_label(l).rect();
+        assert!(
+            r.right() <= panel_right + 1.0,
+            "{l} at {r:?} fits the panel, whose edge is at {panel_right}"
+        );
+    }
+    h.get_by_label("Settings").click();
+    for _ in 0..12 {
+        h.step();
+    }
+    assert!(!h.state().settings.side_panel_open);
+    assert!(h.query_by_label("Start").is_none(), "the panel is closed");
+    let maze = h.state().evolution_drawn.expect("drawn").layout.maze;
+    assert!(
+        maze.left() < wide_maze.left() - 100.0,
+        "the views take the width: {maze:?} was {wide_maze:?}"
+    );
+}
+
+/// Every tab at the sizes the workbench must hold: snapshots, and the widgets a user needs
+/// inside the window.
+#[test]
+fn every_tab_holds_from_800x600_to_2560x1440() {
+    let dir = results_folder("layout", &[]);
+    let mut snapshots = egui_kittest::SnapshotResults::new();
+    for size in [
+        Vec2::new(800.0, 600.0),
+        Vec2::new(1280.0, 800.0),
+        Vec2::new(2560.0, 1440.0),
+    ] {
+        let name = format!("{}x{}", size.x, size.y);
+        let screen = Rect::from_min_size(Pos2::ZERO, size);
+        let mut h = harness_sized(Launch::default(), size);
+        load_folder(&mut h, &dir);
+        let visible = |h: &Harness<'static, WorkbenchApp>, labels: &[&str]| {
+            for l in labels {
+                let r = h.get_by_label(l).rect();
+                assert!(
+                    screen.contains_rect(r) && r.width() > 4.0,
+                    "{name}: '{l}' at {r:?} is not wholly on screen"
+                );
+            }
+        };
+        visible(
+            &h,
+            &[
+                "Start",
+                "Reset",
+                "Front trajectories (replayed)",
+                "Pareto front",
+            ],
+        );
+        h.snapshot(format!("layout_{name}_evolution"));
+        save_screenshot(&mut h, &format!("evolution-{name}"));
+
+        let key = h.state().view.global_front()[0].key;
+        h.state_mut().push(Command::Select(key));
+        h.state_mut().settings.tab = Tab::Replay;
+        h.step();
+        if let Some(r) = h.state_mut().replay.as_mut() {
+            r.playing = false;
+            r.cursor = 100;
+        }
+        h.step();
+        h.step();
+        visible(
+            &h,
+            &[
+                "hand-written",
+                "Replay baseline avoider",
+                "Replay selected",
+                "Play replay",
+                "Sensors",
+            ],
+        );
+        h.snapshot(format!("layout_{name}_replay"));
+        save_screenshot(&mut h, &format!("replay-{name}"));
+
+        h.state_mut().settings.tab = Tab::Editor;
+        h.state_mut().editor.path = repo("mazes/s-maze.json").display().to_string();
+        h.step();
+        h.get_by_label("Open").click();
+        h.step();
+        h.step();
+        h.state_mut().editor.path = "mazes/s-maze.json".to_owned();
+        h.step();
+        h.step();
+        visible(&h, &["New", "Open", "Save", "Undo", "name"]);
+        h.snapshot(format!("layout_{name}_editor"));
+        save_screenshot(&mut h, &format!("editor-{name}"));
+        snapshots.extend_harness(&mut h);
+    }
+    snapshots.unwrap();
 }

@@ -7,21 +7,22 @@ use egui::Color32;
 
 use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig, resolve_maze};
 use crate::experiment::records::FrontController;
-use crate::experiment::task::robot_model;
+use crate::experiment::task::{homing_task, robot_model};
 use crate::model::evo::RunState;
 use crate::model::maze::Maze;
 use crate::output::controllers::load_controller;
 use crate::output::results::load_results;
-use crate::session::{Launch, Notice, Session, Sinks};
+use crate::session::{Launch, Notice, Progress, Session, Sinks};
 
 use super::command::{Command, EditorCommand};
 use super::panels::editor::{EDITOR_MAZE, MazeEditor};
-use super::panels::evolution::{EvolutionPanel, ReferenceFront, evolution_ui};
+use super::panels::evolution::{EvolutionDrawn, EvolutionPanel, ReferenceFront, evolution_ui};
 use super::panels::replay::replay_ui;
 use super::panels::settings::{RunStatus, settings_ui};
+use super::raster::RasterLayer;
 use super::replay::{Driver, Replay};
 use super::settings::{Settings, Tab};
-use super::view::ExperimentView;
+use super::view::{ExperimentView, Plan, ViewOrigin};
 use super::worker::{Worker, WorkerMsg};
 
 /// The settings' first evolution maze, resolved again only when its reference changes (never
@@ -58,13 +59,24 @@ impl MazePreview {
     }
 }
 
+/// A command that would discard the experiment evolved here, waiting for the user's answer.
+#[derive(Clone, Debug)]
+pub struct Confirmation {
+    /// What the dialog asks.
+    pub question: String,
+    /// The label of the button that goes ahead.
+    pub verb: &'static str,
+    /// What runs when the user goes ahead.
+    pub command: Command,
+}
+
 /// The app.
 pub struct WorkbenchApp {
     /// Persisted settings.
     pub settings: Settings,
     /// The experiment's state as drawn.
     pub view: ExperimentView,
-    /// The selected controller.
+    /// The selected controller (always one of `view`'s: cleared when the view is replaced).
     pub selected: Option<FrontController>,
     /// A results folder's global front, drawn beside the live one.
     pub reference: Option<ReferenceFront>,
@@ -74,10 +86,19 @@ pub struct WorkbenchApp {
     pub editor: MazeEditor,
     /// The worker, while one exists.
     pub worker: Option<Worker>,
-    /// The last message for the status bar.
+    /// The outcome of the last thing done, shown while nothing runs (while something runs the
+    /// status line says what it does: [`WorkbenchApp::status_line`]).
     pub status: String,
     /// Errors to show.
     pub error: Option<String>,
+    /// A field changed what was typed into it (out of its bounds, not a number).
+    pub field_note: Option<String>,
+    /// A command waiting for the user to confirm that it may discard the experiment shown.
+    pub confirmation: Option<Confirmation>,
+    /// Where the evolution tab drew its views last (tests aim the pointer with it).
+    pub evolution_drawn: Option<EvolutionDrawn>,
+    /// The evolution tab's maze and trajectories as last drawn.
+    pub evolution_raster: RasterLayer,
     /// Frames drawn (for the FPS readout).
     pub frames: u64,
     /// Show the frame rate.
@@ -93,6 +114,9 @@ pub struct WorkbenchApp {
     software_renderer: Option<bool>,
     /// `frames` when the current experiment started (for the frame rate while evolving).
     frames_at_start: u64,
+    /// The running experiment's progress, as headless mode counts it (runs, robustness tests),
+    /// and whether robustness tests follow the runs.
+    progress: Option<(Progress, bool)>,
     /// The running or loaded experiment's evolution maze.
     evolution_maze: Option<Arc<Maze>>,
     preview: MazePreview,
@@ -127,6 +151,10 @@ impl WorkbenchApp {
             worker: None,
             status: "Ready. Press Start to evolve.".to_owned(),
             error,
+            field_note: None,
+            confirmation: None,
+            evolution_drawn: None,
+            evolution_raster: RasterLayer::default(),
             frames: 0,
             commands: Vec::new(),
             fps: 0.0,
@@ -134,6 +162,7 @@ impl WorkbenchApp {
             frames_at_start: 0,
             software_renderer: None,
             show_fps: std::env::var_os("RF_HOMING_SHOW_FPS").is_some(),
+            progress: None,
             evolution_maze: None,
             preview: MazePreview::default(),
             launch,
@@ -150,9 +179,94 @@ impl WorkbenchApp {
         self.commands.push(c);
     }
 
-    /// Whether evolution is running in the background.
+    /// Whether evolution is running in the background (paused or not).
     pub fn is_running(&self) -> bool {
         self.worker.as_ref().is_some_and(|w| !w.is_finished())
+    }
+
+    /// The running worker's state, if one runs.
+    fn run_state(&self) -> Option<RunState> {
+        self.worker
+            .as_ref()
+            .filter(|w| !w.is_finished())
+            .map(|w| w.control().state())
+    }
+
+    /// What the status line says: what the running experiment does now, else the outcome of
+    /// the last thing done.
+    pub fn status_line(&self) -> String {
+        let testing = self.progress.as_ref().is_some_and(|(p, _)| p.testing);
+        match self.run_state() {
+            Some(RunState::Running) if testing => {
+                "Testing robustness: every front controller in each test maze…".to_owned()
+            }
+            Some(RunState::Running) => "Evolving…".to_owned(),
+            Some(RunState::Paused { .. }) => {
+                "Paused between generations: Step runs one, Resume goes on.".to_owned()
+            }
+            Some(RunState::Stopped) => "Stopping after the current generation…".to_owned(),
+            None => self.status.clone(),
+        }
+    }
+
+    /// The progress bar: its fraction, its text and its hover text, counted in generations
+    /// after the initial populations (a run of 20 generations goes from 0/20 to 20/20; 10
+    /// runs of 100, from 0/1000 to 1000/1000).
+    pub fn progress(&self) -> (f32, String, String) {
+        let plan = self.view.plan.unwrap_or(Plan {
+            runs: self.settings.config.runs,
+            generations: self.settings.config.generations,
+        });
+        let total = plan.runs * plan.generations;
+        let done = self.view.generations_done().min(total);
+        let testing = self.progress.as_ref().is_some_and(|(p, _)| p.testing) && self.is_running();
+        let text = if testing {
+            format!("{done}/{total} generations, testing")
+        } else {
+            format!("{done}/{total} generations")
+        };
+        let hover = format!(
+            "{} run{} × {} generations after each run's initial population",
+            plan.runs,
+            if plan.runs == 1 { "" } else { "s" },
+            plan.generations
+        );
+        (done as f32 / total.max(1) as f32, text, hover)
+    }
+
+    /// The question to ask before `c` runs, when it would discard the experiment evolved here
+    /// (kept nowhere else).
+    fn confirmation_for(&self, c: &Command) -> Option<Confirmation> {
+        let verb = c.discarding_verb()?;
+        let discards = match c {
+            Command::Step => !self.is_running(),
+            // A controller file joins the view; only a folder replaces it.
+            Command::Load => PathBuf::from(&self.settings.load_path).is_dir(),
+            _ => true,
+        };
+        if !discards || !self.view.holds_unsaved_result() {
+            return None;
+        }
+        let controllers = self.view.all_fronts().len();
+        let state = if self.is_running() {
+            "is still running"
+        } else {
+            "has ended"
+        };
+        let tested = if self.view.robustness.is_some() {
+            ", robustness tested"
+        } else {
+            ""
+        };
+        Some(Confirmation {
+            question: format!(
+                "The experiment evolved here {state} ({} generations, {controllers} front \
+                 controllers{tested}) and is kept only in this window. Discard it?",
+                self.view.generations_done()
+            ),
+            verb,
+            command: c.clone(),
+        })
     }
 
     /// Runs what the panels asked for, after the frame was laid out; the next frame (asked
@@ -163,11 +277,30 @@ impl WorkbenchApp {
             return;
         }
         for c in commands {
+            let c = match c {
+                Command::Confirmed(c) => {
+                    self.confirmation = None;
+                    *c
+                }
+                c => match self.confirmation_for(&c) {
+                    Some(q) => {
+                        self.confirmation = Some(q);
+                        continue;
+                    }
+                    None => c,
+                },
+            };
             if let Err(e) = self.run_command(c, ctx) {
                 self.error = Some(e);
             }
         }
         ctx.request_repaint();
+    }
+
+    /// Shows a new view in place of the old one: the selection belonged to the old one.
+    fn replace_view(&mut self, view: ExperimentView) {
+        self.view = view;
+        self.selected = None;
     }
 
     fn start(&mut self, ctx: &egui::Context, paused: bool) -> Result<(), String> {
@@ -178,10 +311,21 @@ impl WorkbenchApp {
             w.stop_and_join();
         }
         self.evolution_maze = experiment.evolution_mazes.first().map(|m| m.maze.clone());
-        self.view = ExperimentView {
+        self.replace_view(ExperimentView {
             source: format!("live: {}", experiment.config.name),
+            origin: ViewOrigin::Live,
+            plan: Some(Plan {
+                runs: experiment.config.runs,
+                generations: experiment.config.generations,
+            }),
             ..ExperimentView::default()
-        };
+        });
+        self.progress = Some((
+            Progress::new(&experiment),
+            experiment.config.robustness.enabled,
+        ));
+        self.error = None;
+        self.field_note = None;
         let sinks = Sinks {
             out_dir: None,
             rerun: self.launch.rerun.clone(),
@@ -201,7 +345,6 @@ impl WorkbenchApp {
         .map_err(|e| format!("cannot start the evolution thread: {e}"))?;
         self.worker = Some(worker);
         self.frames_at_start = self.frames;
-        self.status = "Evolving…".to_owned();
         if !warnings.is_empty() {
             self.error = Some(warnings.join("; "));
         }
@@ -214,13 +357,11 @@ impl WorkbenchApp {
             Command::Pause => {
                 if let Some(w) = &self.worker {
                     w.control().pause();
-                    self.status = "Paused between generations.".to_owned();
                 }
             }
             Command::Resume => {
                 if let Some(w) = &self.worker {
                     w.control().run();
-                    self.status = "Evolving…".to_owned();
                 }
             }
             Command::Step => match &self.worker {
@@ -235,18 +376,19 @@ impl WorkbenchApp {
             Command::Stop => {
                 if let Some(w) = &self.worker {
                     w.control().stop();
-                    self.status = "Stopping after the current generation…".to_owned();
                 }
             }
             Command::Reset => {
                 if let Some(mut w) = self.worker.take() {
                     w.stop_and_join();
                 }
-                self.view = ExperimentView::default();
-                self.selected = None;
+                self.replace_view(ExperimentView::default());
+                self.progress = None;
                 self.replay = None;
                 self.status = "Reset.".to_owned();
             }
+            Command::Confirmed(c) => self.run_command(*c, ctx)?,
+            Command::CancelConfirmation => self.confirmation = None,
             Command::LoadConfig => {
                 let p = PathBuf::from(&self.settings.config_path);
                 let cfg = ExperimentConfig::load_file(&p).map_err(|e| e.to_string())?;
@@ -254,6 +396,7 @@ impl WorkbenchApp {
                 Experiment::from_config(cfg.clone(), ConfigSource::File(p.clone()))
                     .map_err(|e| e.to_string())?;
                 self.settings.config = cfg;
+                self.error = None;
                 self.status = format!("Loaded {}", p.display());
             }
             Command::SaveConfig => {
@@ -265,6 +408,7 @@ impl WorkbenchApp {
                 self.status = format!("Saved {}", p.display());
             }
             Command::Load => self.load()?,
+            Command::ReplayTrajectories(config) => self.replay_trajectories(&config)?,
             Command::LoadReference => {
                 let p = PathBuf::from(&self.settings.load_path);
                 let loaded = load_results(&p).map_err(|e| e.to_string())?;
@@ -277,10 +421,13 @@ impl WorkbenchApp {
                     front,
                 });
                 self.status = format!("Reference front from {}", p.display());
+                self.error = None;
                 report_problems(&mut self.error, &loaded.problems);
             }
             Command::ClearReference => self.reference = None,
             Command::DismissError => self.error = None,
+            Command::FieldNote(n) => self.field_note = Some(n),
+            Command::DismissNote => self.field_note = None,
             Command::Select(key) => {
                 let entry = self
                     .view
@@ -290,8 +437,19 @@ impl WorkbenchApp {
                 self.selected = Some(entry.clone());
                 self.replay_with(Driver::Ann(Box::new(entry)))?;
             }
+            Command::ReplaySelected => {
+                let entry = self.selected.clone().ok_or_else(|| {
+                    "no controller selected: pick one in the Evolution tab first".to_owned()
+                })?;
+                self.replay_with(Driver::Ann(Box::new(entry)))?;
+            }
             Command::ReplayBaseline => {
                 self.replay_with(Driver::Baseline(self.settings.baseline))?;
+            }
+            Command::ReplayAgain => {
+                if let Some(driver) = self.replay.as_ref().map(|r| r.driver.clone()) {
+                    self.replay_with(driver)?;
+                }
             }
             Command::UseForEvolution(path) => {
                 self.settings.config.evolution.mazes = vec![path.clone()];
@@ -308,18 +466,31 @@ impl WorkbenchApp {
                 self.editor.save(force);
             }
             Command::TryEditorMaze { baseline } => {
-                self.settings.replay_maze = EDITOR_MAZE.to_owned();
-                self.settings.tab = Tab::Replay;
-                match (&self.selected, baseline) {
-                    (Some(s), false) => self.replay_with(Driver::Ann(Box::new(s.clone())))?,
+                // Checked before leaving the editor: an invalid maze stays in view with why.
+                if let Err(e) = self.editor.valid_maze() {
+                    self.editor.error = Some(e);
+                    return Ok(());
+                }
+                let driver = match (&self.selected, baseline) {
+                    (_, true) => Driver::Baseline(self.settings.baseline),
+                    (Some(s), false) => Driver::Ann(Box::new(s.clone())),
                     (None, false) => {
-                        return Err(
+                        self.editor.error = Some(
                             "no controller selected: pick one in the Evolution tab first"
                                 .to_owned(),
                         );
+                        return Ok(());
                     }
-                    (_, true) => self.replay_with(Driver::Baseline(self.settings.baseline))?,
+                };
+                let previous_maze =
+                    std::mem::replace(&mut self.settings.replay_maze, EDITOR_MAZE.to_owned());
+                if let Err(e) = self.replay_with(driver) {
+                    self.settings.replay_maze = previous_maze;
+                    self.editor.error = Some(e);
+                    return Ok(());
                 }
+                self.editor.error = None;
+                self.settings.tab = Tab::Replay;
             }
         }
         Ok(())
@@ -345,12 +516,17 @@ impl WorkbenchApp {
     fn replay_with(&mut self, driver: Driver) -> Result<(), String> {
         let (name, maze) = self.replay_maze()?;
         let model = robot_model(self.settings.config.noise);
+        let speed = self
+            .replay
+            .as_ref()
+            .map_or(self.settings.replay_speed, |r| r.speed);
         self.replay = Some(Replay::new(
             driver,
             name,
             maze,
             &model,
             self.settings.replay_seed,
+            speed,
         ));
         Ok(())
     }
@@ -359,28 +535,79 @@ impl WorkbenchApp {
         let p = PathBuf::from(&self.settings.load_path);
         if p.is_dir() {
             let loaded = load_results(&p).map_err(|e| e.to_string())?;
+            if let Some(mut w) = self.worker.take() {
+                w.stop_and_join();
+            }
+            self.progress = None;
             self.settings.config = loaded.summary.config.clone();
-            self.view = ExperimentView::from_loaded(&loaded, &p);
+            self.replace_view(ExperimentView::from_loaded(&loaded, &p));
             self.preview.refresh(&self.settings.config);
             self.evolution_maze = self.preview.get();
             let controllers: usize = loaded.fronts.iter().map(|(_, f)| f.len()).sum();
             self.status = format!(
-                "Loaded {} runs ({controllers} controllers) from {}",
+                "Loaded {} runs ({controllers} controllers) from {}; replaying their trajectories…",
                 loaded.summary.runs.len(),
                 p.display()
             );
+            self.error = None;
             report_problems(&mut self.error, &loaded.problems);
+            // Next frame: the status above shows first.
+            self.commands.push(Command::ReplayTrajectories(Box::new(
+                loaded.summary.config.clone(),
+            )));
         } else {
             let c = load_controller(&p).map_err(|e| e.to_string())?;
+            if self.view.origin == ViewOrigin::Empty {
+                self.view.origin = ViewOrigin::Loaded;
+            }
             self.view
                 .runs
                 .entry(c.key.run)
                 .or_default()
                 .loaded_front
                 .push(c.clone());
+            self.view.touch();
             self.selected = Some(c.clone());
             self.replay_with(Driver::Ann(Box::new(c)))?;
             self.status = format!("Loaded controller {}", p.display());
+            self.error = None;
+            let config = self.settings.config.clone();
+            self.commands
+                .push(Command::ReplayTrajectories(Box::new(config)));
+        }
+        Ok(())
+    }
+
+    /// Replays the loaded controllers that have no trajectory, in the evolution mazes of
+    /// `config` (with its noise and time limit).
+    fn replay_trajectories(&mut self, config: &ExperimentConfig) -> Result<(), String> {
+        let t = config.episode.time_limit_secs;
+        let evolution_mazes = config
+            .evolution
+            .mazes
+            .iter()
+            .map(|r| resolve_maze(r, None, t))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| format!("cannot replay the front's trajectories: {e}"))?;
+        let experiment = Experiment {
+            config: config.clone(),
+            source: ConfigSource::Settings,
+            evolution_mazes,
+            test_mazes: Vec::new(),
+        };
+        let (replayed, problems) = self
+            .view
+            .replay_missing_trajectories(&homing_task(&experiment));
+        if let Some(status) = self.status.strip_suffix("; replaying their trajectories…") {
+            self.status = format!("{status}; trajectories replayed.");
+        }
+        if !problems.is_empty() {
+            return Err(format!(
+                "{} of {} controllers could not be replayed: {}",
+                problems.len(),
+                replayed + problems.len(),
+                problems.join("; ")
+            ));
         }
         Ok(())
     }
@@ -389,7 +616,12 @@ impl WorkbenchApp {
         let Some(w) = &self.worker else { return };
         for msg in w.drain() {
             match msg {
-                WorkerMsg::Event(e) => self.view.apply(&e),
+                WorkerMsg::Event(e) => {
+                    if let Some((p, testing_next)) = &mut self.progress {
+                        p.apply(&e, *testing_next);
+                    }
+                    self.view.apply(&e);
+                }
                 WorkerMsg::Warning(w) => self.error = Some(w),
                 WorkerMsg::Finished(Ok(o)) => {
                     let frames = self.frames - self.frames_at_start;
@@ -409,7 +641,10 @@ impl WorkbenchApp {
                         o.episodes
                     );
                 }
-                WorkerMsg::Finished(Err(e)) => self.error = Some(e),
+                WorkerMsg::Finished(Err(e)) => {
+                    self.status = "The experiment failed.".to_owned();
+                    self.error = Some(e);
+                }
             }
         }
     }
@@ -438,6 +673,42 @@ pub fn panel_fill(dark_mode: bool) -> Color32 {
         egui::Visuals::dark().panel_fill
     } else {
         egui::Visuals::light().panel_fill
+    }
+}
+
+/// The settings panel's width at first, and the range it can be dragged to, points.
+pub const SIDE_PANEL_DEFAULT_W: f32 = 270.0;
+/// The narrowest the settings panel can be dragged (narrower, it collapses).
+pub const SIDE_PANEL_MIN_W: f32 = 200.0;
+/// The widest the settings panel can be dragged.
+pub const SIDE_PANEL_MAX_W: f32 = 600.0;
+
+impl WorkbenchApp {
+    /// The dialog of a command that would discard the experiment shown.
+    fn confirmation_ui(&mut self, ctx: &egui::Context) {
+        let Some(c) = &self.confirmation else {
+            return;
+        };
+        let mut answer = None;
+        let modal = egui::Modal::new(egui::Id::unique("confirm-discard")).show(ctx, |ui| {
+            ui.set_max_width(360.0);
+            ui.heading("Discard the experiment?");
+            ui.add(egui::Label::new(c.question.as_str()).wrap());
+            ui.horizontal(|ui| {
+                if ui.button(c.verb).clicked() {
+                    answer = Some(Command::Confirmed(Box::new(c.command.clone())));
+                }
+                if ui.button("Cancel").clicked() {
+                    answer = Some(Command::CancelConfirmation);
+                }
+            });
+        });
+        if answer.is_none() && modal.should_close() {
+            answer = Some(Command::CancelConfirmation);
+        }
+        if let Some(a) = answer {
+            self.commands.push(a);
+        }
     }
 }
 
@@ -479,42 +750,45 @@ impl eframe::App for WorkbenchApp {
         }
         egui::Panel::top("tabs").show(ui, |ui| {
             ui.horizontal(|ui| {
-                ui.strong("rf-homing");
+                ui.toggle_value(&mut self.settings.side_panel_open, "Settings")
+                    .on_hover_text("show or hide the settings panel (drag its edge to resize it)");
                 ui.separator();
                 ui.selectable_value(&mut self.settings.tab, Tab::Evolution, "Evolution");
                 ui.selectable_value(&mut self.settings.tab, Tab::Replay, "Replay");
                 ui.selectable_value(&mut self.settings.tab, Tab::Editor, "Maze editor");
                 ui.separator();
-                ui.label(egui::RichText::new(&self.view.source).weak());
+                ui.add(egui::Label::new(egui::RichText::new(&self.view.source).weak()).truncate());
             });
         });
-        let running = self.is_running();
+        let status = self.status_line();
         let run = RunStatus {
-            running,
-            paused: self
-                .worker
-                .as_ref()
-                .is_some_and(|w| matches!(w.control().state(), RunState::Paused { .. })),
-            reports_seen: self.view.generations_seen,
-            status: &self.status,
+            running: self.is_running(),
+            paused: matches!(self.run_state(), Some(RunState::Paused { .. })),
+            progress: self.progress(),
+            status: &status,
             error: self.error.as_deref(),
+            field_note: self.field_note.as_deref(),
             has_reference: self.reference.is_some(),
             software_renderer: self.software_renderer.unwrap_or(false),
         };
         let commands = &mut self.commands;
         let settings = &mut self.settings;
+        let mut open = settings.side_panel_open;
         egui::Panel::left("controls")
             .resizable(true)
-            .default_size(300.0)
-            .show(ui, |ui| {
+            .default_size(SIDE_PANEL_DEFAULT_W)
+            .size_range(SIDE_PANEL_MIN_W..=SIDE_PANEL_MAX_W)
+            .show_collapsible(ui, &mut open, |ui| {
                 egui::ScrollArea::vertical()
+                    .id_salt("controls-scroll")
                     .show(ui, |ui| settings_ui(ui, settings, &run, commands));
             });
+        settings.side_panel_open = open;
         let selected = self.selected.as_ref().map(|c| (c.key, c.score));
         egui::CentralPanel::default().show(ui, |ui| match self.settings.tab {
             Tab::Evolution => {
                 let maze = self.evolution_maze.clone().or_else(|| self.preview.get());
-                evolution_ui(
+                self.evolution_drawn = Some(evolution_ui(
                     ui,
                     EvolutionPanel {
                         view: &self.view,
@@ -524,9 +798,11 @@ impl eframe::App for WorkbenchApp {
                         canvas: &mut self.settings.evolution_canvas,
                         show_fps: &mut self.show_fps,
                         fps: self.fps,
+                        lower_view: &mut self.settings.lower_view,
+                        raster: &mut self.evolution_raster,
                     },
                     &mut self.commands,
-                );
+                ));
             }
             Tab::Replay => replay_ui(
                 ui,
@@ -536,10 +812,15 @@ impl eframe::App for WorkbenchApp {
                 &mut self.commands,
             ),
             Tab::Editor => {
-                let out = self.editor.ui(ui);
+                let out = self.editor.ui(ui, self.settings.baseline.label());
                 self.commands.extend(out);
             }
         });
+        if let Some(r) = &self.replay {
+            self.settings.replay_speed = r.speed;
+        }
+        self.confirmation_ui(&ctx);
+
         self.run_commands(&ctx);
         if self.preview.refresh(&self.settings.config) {
             ctx.request_repaint();

@@ -52,6 +52,11 @@ impl ScreenFromMaze {
     pub fn scale(&self, m: f64) -> f32 {
         m as f32 * self.px_per_m
     }
+
+    /// Where the maze's origin is on screen, points.
+    pub fn origin_px(&self) -> [f32; 2] {
+        [self.origin.x, self.origin.y]
+    }
 }
 
 /// A trajectory to draw.
@@ -89,9 +94,12 @@ pub mod palette {
     pub const SELECTED: Color32 = Color32::from_rgb(255, 170, 0);
 }
 
-/// Allocates the canvas, handles pan and zoom, draws the maze; returns the response and the
-/// transform, for layers and editing on top.
-pub fn maze_canvas_ui(
+/// How to move a maze view, for hover texts.
+pub const CANVAS_HINT: &str = "Drag to pan, scroll to zoom, double-click to fit the maze again.";
+
+/// Allocates the canvas and handles pan and zoom (a double-click fits the maze again), drawing
+/// nothing; returns the response and the transform.
+pub fn maze_canvas_input_ui(
     ui: &mut egui::Ui,
     maze: &Maze,
     view: &mut CanvasView,
@@ -99,6 +107,9 @@ pub fn maze_canvas_ui(
 ) -> (egui::Response, ScreenFromMaze) {
     let size = ui.available_size().max(vec2(200.0, 200.0));
     let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
+    if response.double_clicked() {
+        *view = CanvasView::default();
+    }
     let pan_button = if pan_with_primary {
         response.dragged_by(egui::PointerButton::Primary)
     } else {
@@ -130,24 +141,55 @@ pub fn maze_canvas_ui(
     let px_per_m = fit * view.zoom;
     let centre = rect.center() + Vec2::from(view.pan_px);
     let origin = pos2(centre.x - w * px_per_m / 2.0, centre.y + h * px_per_m / 2.0);
-    let t = ScreenFromMaze { origin, px_per_m };
-    let painter = ui.painter_at(rect);
+    (response, ScreenFromMaze { origin, px_per_m })
+}
+
+/// Allocates the canvas, handles pan and zoom (a double-click fits the maze again), draws the
+/// maze; returns the response and the transform, for layers and editing on top.
+pub fn maze_canvas_ui(
+    ui: &mut egui::Ui,
+    maze: &Maze,
+    view: &mut CanvasView,
+    pan_with_primary: bool,
+) -> (egui::Response, ScreenFromMaze) {
+    let (response, t) = maze_canvas_input_ui(ui, maze, view, pan_with_primary);
+    ui.painter_at(response.rect).extend(maze_shapes(maze, &t));
+    (response, t)
+}
+
+/// The line segments of an arrow, as egui's `Painter::arrow` draws it.
+fn arrow_shapes(origin: Pos2, vec: Vec2, stroke: Stroke) -> [Shape; 3] {
+    let rot = egui::emath::Rot2::from_angle(std::f32::consts::TAU / 10.0);
+    let tip_length = vec.length() * 0.25;
+    let tip = origin + vec;
+    let dir = vec.normalized();
+    [
+        Shape::line_segment([origin, tip], stroke),
+        Shape::line_segment([tip, tip - tip_length * (rot * dir)], stroke),
+        Shape::line_segment([tip, tip - tip_length * (rot.inverse() * dir)], stroke),
+    ]
+}
+
+/// The maze on screen: floor, walls, obstacles, the emitter and its range, the start pose.
+pub fn maze_shapes(maze: &Maze, t: &ScreenFromMaze) -> Vec<Shape> {
     // No background of its own beyond the floor: every pixel filled costs time on a software
     // rasteriser, and the panel's colour frames the arena well enough.
     let arena = Rect::from_two_pos(
         t.apply([0.0, 0.0]),
         t.apply([maze.arena.width_m, maze.arena.height_m]),
     );
-    painter.rect_filled(arena, 0.0, palette::FLOOR);
-    painter.rect_stroke(
-        arena,
-        0.0,
-        Stroke::new(3.0, palette::WALL),
-        egui::StrokeKind::Outside,
-    );
+    let mut shapes = vec![
+        Shape::rect_filled(arena, 0.0, palette::FLOOR),
+        Shape::rect_stroke(
+            arena,
+            0.0,
+            Stroke::new(3.0, palette::WALL),
+            egui::StrokeKind::Outside,
+        ),
+    ];
     for o in &maze.obstacles {
         let pts: Vec<Pos2> = o.corners_m().iter().map(|c| t.apply(*c)).collect();
-        painter.add(Shape::convex_polygon(
+        shapes.push(Shape::convex_polygon(
             pts,
             palette::OBSTACLE,
             Stroke::new(1.0, Color32::from_rgb(90, 60, 40)),
@@ -155,13 +197,17 @@ pub fn maze_canvas_ui(
     }
     let e = maze.emitter;
     let ec = t.apply(e.position_m);
-    painter.circle(
+    shapes.push(Shape::circle_filled(
         ec,
         t.scale(e.range_m),
         Color32::from_rgba_unmultiplied(215, 45, 45, 28),
+    ));
+    shapes.push(Shape::circle_stroke(
+        ec,
+        t.scale(e.range_m),
         Stroke::new(1.5, palette::EMITTER),
-    );
-    painter.circle_filled(ec, 5.0, palette::EMITTER);
+    ));
+    shapes.push(Shape::circle_filled(ec, 5.0, palette::EMITTER));
     let s = maze.robot_start;
     let sp = t.apply(s.position_m);
     let hd = s.heading_deg.to_radians();
@@ -169,17 +215,26 @@ pub fn maze_canvas_ui(
         s.position_m[0] + 0.07 * hd.cos(),
         s.position_m[1] + 0.07 * hd.sin(),
     ]);
-    painter.circle_stroke(
+    let start = Color32::from_rgb(40, 40, 160);
+    shapes.push(Shape::circle_stroke(
         sp,
         t.scale(KheperaGeometry::default().body_radius_m),
-        Stroke::new(1.5, Color32::from_rgb(40, 40, 160)),
-    );
-    painter.arrow(
-        sp,
-        tip - sp,
-        Stroke::new(2.0, Color32::from_rgb(40, 40, 160)),
-    );
-    (response, t)
+        Stroke::new(1.5, start),
+    ));
+    shapes.extend(arrow_shapes(sp, tip - sp, Stroke::new(2.0, start)));
+    shapes
+}
+
+/// Trajectories on screen, each a polyline without its invisible segments ([`decimate_px`]).
+pub fn trajectory_shapes(t: &ScreenFromMaze, layers: &[TrajectoryLayer<'_>]) -> Vec<Shape> {
+    layers
+        .iter()
+        .filter(|l| l.poses.len() >= 2)
+        .map(|l| {
+            let pts = decimate_px(l.poses.iter().map(|p| t.apply([p.x_m, p.y_m])));
+            Shape::line(pts, Stroke::new(l.width, l.color))
+        })
+        .collect()
 }
 
 /// Draws trajectories.
@@ -188,13 +243,7 @@ pub fn draw_trajectories(
     t: &ScreenFromMaze,
     layers: &[TrajectoryLayer<'_>],
 ) {
-    for l in layers {
-        if l.poses.len() < 2 {
-            continue;
-        }
-        let pts = decimate_px(l.poses.iter().map(|p| t.apply([p.x_m, p.y_m])));
-        painter.add(Shape::line(pts, Stroke::new(l.width, l.color)));
-    }
+    painter.extend(trajectory_shapes(t, layers));
 }
 
 /// Screen points closer than this to the last one drawn are skipped: invisible at this size,

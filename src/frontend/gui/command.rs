@@ -1,5 +1,6 @@
 //! What the panels ask for while they lay out: commands, run by the app after the frame (all file work happens there, none during layout).
 
+use crate::experiment::config::ExperimentConfig;
 use crate::experiment::records::ControllerKey;
 
 /// What the panels asked for this frame.
@@ -11,39 +12,68 @@ pub enum Command {
     Pause,
     /// Resume.
     Resume,
-    /// One generation, then pause (starts paused if idle).
+    /// One generation, then pause (starts a new experiment, paused, if none runs).
     Step,
     /// Stop after the current generation.
     Stop,
     /// Forget the results.
     Reset,
+    /// Run a command the user confirmed would discard the experiment evolved here.
+    Confirmed(Box<Command>),
+    /// The user declined the command waiting for confirmation.
+    CancelConfirmation,
     /// Load the experiment TOML.
     LoadConfig,
     /// Save the experiment TOML.
     SaveConfig,
     /// Load a results folder or a controller file.
     Load,
+    /// Replay every loaded front controller once in its evolution maze, for the trajectory
+    /// view (a results folder keeps no trajectories); the configuration the folder was run with.
+    ReplayTrajectories(Box<ExperimentConfig>),
     /// Load a results folder as a reference front, drawn beside the current one (PDE beside NSGA-II).
     LoadReference,
     /// Stop drawing the reference front.
     ClearReference,
     /// Hide the error shown.
     DismissError,
+    /// A field changed what was typed into it; say so.
+    FieldNote(String),
+    /// Hide the field note.
+    DismissNote,
     /// Select a controller (and replay it).
     Select(ControllerKey),
-    /// Replay the baseline.
+    /// Replay the selected controller in the replay maze.
+    ReplaySelected,
+    /// Replay the chosen hand-written controller.
     ReplayBaseline,
+    /// Replay the driver of the replay shown again, in the replay maze with the replay seed
+    /// as they are now (after either changed).
+    ReplayAgain,
     /// Use a maze file for evolution.
     UseForEvolution(String),
     /// Add a maze file to the robustness tests.
     UseForTests(String),
     /// The maze editor's own file work.
     Editor(EditorCommand),
-    /// Replay in the editor's maze (the baseline, or the selected controller).
+    /// Replay in the editor's maze (the hand-written controller, or the selected one).
     TryEditorMaze {
-        /// Drive with the baseline.
+        /// Drive with the hand-written controller.
         baseline: bool,
     },
+}
+
+impl Command {
+    /// The verb of a confirmation's button for this command, when the command may replace
+    /// the experiment shown.
+    pub fn discarding_verb(&self) -> Option<&'static str> {
+        match self {
+            Self::Start | Self::Step => Some("Discard it and start"),
+            Self::Reset => Some("Discard it"),
+            Self::Load => Some("Discard it and load"),
+            _ => None,
+        }
+    }
 }
 
 /// What the maze editor asks for.

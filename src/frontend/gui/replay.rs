@@ -11,6 +11,8 @@ use crate::model::maze::Maze;
 use crate::model::robot::RobotModel;
 use crate::model::sim::{BaselineKind, Controller, Episode, Pose2, StepRecord};
 
+use super::settings::{DEFAULT_REPLAY_SPEED, REPLAY_SPEED_RANGE};
+
 /// Who drives.
 #[derive(Clone, Debug)]
 pub enum Driver {
@@ -62,13 +64,15 @@ pub struct Replay {
 }
 
 impl Replay {
-    /// Runs the whole episode up front (a few milliseconds) so scrubbing is free.
+    /// Runs the whole episode up front (a few milliseconds) so scrubbing is free; plays at
+    /// `speed` simulated seconds per wall-clock second.
     pub fn new(
         driver: Driver,
         maze_name: String,
         maze: Arc<Maze>,
         model: &RobotModel,
         seed: u64,
+        speed: f32,
     ) -> Self {
         let limit = model.geometry.wheel_speed_limit_rad_per_s;
         let (network, mut controller): (Option<Network>, Box<dyn Controller>) = match &driver {
@@ -96,7 +100,11 @@ impl Replay {
             network,
             cursor: 0,
             playing: true,
-            speed: 4.0,
+            speed: if speed.is_finite() {
+                speed.clamp(*REPLAY_SPEED_RANGE.start(), *REPLAY_SPEED_RANGE.end())
+            } else {
+                DEFAULT_REPLAY_SPEED
+            },
             carry_secs: 0.0,
             step_secs: model.control_step_secs,
             maze,
@@ -131,9 +139,9 @@ impl Replay {
         self.records.get(self.cursor)
     }
 
-    /// Play, pause, scrub and speed.
+    /// Play, pause, scrub (the time slider) and speed.
     pub fn controls_ui(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             if ui
                 .button(if self.playing {
                     "Pause replay"
@@ -152,29 +160,41 @@ impl Replay {
             let t = self.step_secs;
             ui.add(
                 egui::Slider::new(&mut c, 0..=last)
-                    .text("step")
-                    .custom_formatter(move |v, _| format!("{:.1} s", v * t)),
+                    .text("time")
+                    .custom_formatter(move |v, _| format!("{:.1} s", v * t))
+                    .custom_parser(move |s| {
+                        s.trim()
+                            .trim_end_matches('s')
+                            .trim()
+                            .parse::<f64>()
+                            .ok()
+                            .map(|secs| (secs / t).round())
+                    }),
             );
             if c != self.cursor {
                 self.cursor = c;
                 self.playing = false;
             }
             ui.add(
-                egui::Slider::new(&mut self.speed, 0.25..=32.0)
+                egui::Slider::new(&mut self.speed, REPLAY_SPEED_RANGE)
                     .logarithmic(true)
-                    .text("× speed"),
+                    .suffix("×")
+                    .text("speed"),
             );
         });
-        ui.label(format!(
-            "{} in {}: F1 {:.1}, {}",
-            self.driver.label(),
-            self.maze_name,
-            self.fitness_f1,
-            self.reached_at_secs
-                .map_or("emitter not reached".to_owned(), |s| format!(
-                    "reached the emitter at {s:.1} s"
-                ))
-        ));
+        ui.add(
+            egui::Label::new(format!(
+                "{} in {}: F1 {:.1}, {}",
+                self.driver.label(),
+                self.maze_name,
+                self.fitness_f1,
+                self.reached_at_secs
+                    .map_or("emitter not reached".to_owned(), |s| format!(
+                        "reached the emitter at {s:.1} s"
+                    ))
+            ))
+            .wrap(),
+        );
     }
 
     /// Sensor values as bars.
@@ -223,14 +243,16 @@ impl Replay {
             .map(|r| r.observation.network_inputs())
             .unwrap_or([0.0; NUM_INPUTS]);
         let (hidden, outputs) = net.forward_full(&inputs);
-        let col = |k: f32| rect.left() + rect.width() * k;
+        // Room for the input and output names outside their nodes.
+        let inner = rect.shrink2(vec2(34.0, 0.0));
+        let col = |k: f32| inner.left() + inner.width() * k;
         let node = |x: f32, i: usize, n: usize| -> Pos2 {
             pos2(
                 x,
                 rect.top() + 12.0 + (rect.height() - 24.0) * (i as f32 + 0.5) / n as f32,
             )
         };
-        let (xi, xh, xo) = (col(0.1), col(0.5), col(0.9));
+        let (xi, xh, xo) = (col(0.0), col(0.5), col(1.0));
         let weight_stroke = |w: f64| {
             let a = (w.abs() / 3.0).min(1.0) as f32;
             let c = if w >= 0.0 {

@@ -18,6 +18,24 @@ pub enum Tab {
     Editor,
 }
 
+/// Which of the evolution tab's lower views shows when there is room for only one.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LowerView {
+    /// Best F1, hypervolume and evaluations per generation.
+    #[default]
+    History,
+    /// The front's controllers.
+    Controllers,
+    /// The robustness table.
+    Robustness,
+}
+
+/// The replay's speed when none was chosen yet: simulated seconds per wall-clock second.
+pub const DEFAULT_REPLAY_SPEED: f32 = 4.0;
+
+/// The replay speeds offered, simulated seconds per wall-clock second.
+pub const REPLAY_SPEED_RANGE: std::ops::RangeInclusive<f32> = 0.25..=32.0;
+
 /// What the UI remembers between launches (a plain serde struct; runtime handles sit beside it).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default)]
@@ -48,6 +66,12 @@ pub struct Settings {
     pub line_smoothing: LineSmoothing,
     /// The hand-written controller "Replay baseline" uses.
     pub baseline: BaselineKind,
+    /// The settings panel is open (it can be collapsed to give the views the width).
+    pub side_panel_open: bool,
+    /// The replay's speed, kept when the maze or the driver changes.
+    pub replay_speed: f32,
+    /// The evolution tab's lower view when they do not all fit.
+    pub lower_view: LowerView,
 }
 
 /// Whether shapes get egui's anti-aliasing feather: a one-pixel soft edge on every line and
@@ -110,6 +134,9 @@ impl Default for Settings {
             live_refresh_hz: DEFAULT_LIVE_REFRESH_HZ,
             line_smoothing: LineSmoothing::Auto,
             baseline: BaselineKind::Avoider,
+            side_panel_open: true,
+            replay_speed: DEFAULT_REPLAY_SPEED,
+            lower_view: LowerView::History,
         }
     }
 }

@@ -8,8 +8,17 @@ use crate::experiment::records::{
 };
 use crate::experiment::robustness::RobustnessResults;
 use crate::experiment::runner::Event;
+use crate::experiment::task::HomingTask;
+use crate::model::evo::Problem;
 use crate::model::evo::pareto::merge_fronts;
+use crate::model::rng::derive_seed;
 use crate::output::results::LoadedResults;
+
+/// The noise seed a loaded controller is replayed with for the trajectory view: derived from
+/// its run's seed and its id, so the same folder always draws the same paths.
+pub fn trajectory_replay_seed(c: &FrontController) -> u64 {
+    derive_seed(c.run_seed, &[c.key.id])
+}
 
 /// One run's state.
 #[derive(Clone, Debug, Default)]
@@ -38,6 +47,27 @@ impl RunView {
     }
 }
 
+/// Where a view's data came from.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub enum ViewOrigin {
+    /// Nothing yet (or reset).
+    #[default]
+    Empty,
+    /// An experiment evolved in this window (kept in memory only).
+    Live,
+    /// A results folder or a controller file on disk.
+    Loaded,
+}
+
+/// The size of the experiment a view shows: what progress counts against.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Plan {
+    /// Runs.
+    pub runs: usize,
+    /// Generations per run after the initial population.
+    pub generations: usize,
+}
+
 /// Everything the panels draw.
 #[derive(Clone, Debug, Default)]
 pub struct ExperimentView {
@@ -47,13 +77,32 @@ pub struct ExperimentView {
     pub robustness: Option<Arc<RobustnessResults>>,
     /// Where the data came from (for the title).
     pub source: String,
-    /// Generations seen in all runs.
+    /// Live, loaded, or nothing.
+    pub origin: ViewOrigin,
+    /// The experiment's size, when known.
+    pub plan: Option<Plan>,
+    /// Generation reports seen in all runs (initial populations included).
     pub generations_seen: usize,
+    /// The front's trajectories were replayed here, not recorded by evolution (a results
+    /// folder keeps no trajectories).
+    pub trajectories_replayed: bool,
+    /// Changes whenever what the view holds changes, and differs between views: what drawings
+    /// cached from it are keyed on.
+    pub revision: u64,
 }
 
+/// The last revision handed out, shared by every view.
+static REVISION: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
 impl ExperimentView {
+    /// Marks the view as changed ([`ExperimentView::revision`]).
+    pub fn touch(&mut self) {
+        self.revision = REVISION.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+    }
+
     /// Applies one event.
     pub fn apply(&mut self, event: &Event) {
+        self.touch();
         match event {
             Event::RunStarted { run, .. } => {
                 self.runs.entry(*run).or_default();
@@ -67,6 +116,53 @@ impl ExperimentView {
             Event::RunFinished { .. } => {}
             Event::Robustness(r) => self.robustness = Some(r.clone()),
         }
+    }
+
+    /// Generations completed after the initial populations, summed over the runs: what
+    /// progress shows against [`Plan`]'s runs × generations.
+    pub fn generations_done(&self) -> usize {
+        self.runs
+            .values()
+            .map(|r| {
+                r.latest.as_ref().map_or_else(
+                    || r.history.iter().map(|h| h.generation).max().unwrap_or(0),
+                    |g| g.generation,
+                )
+            })
+            .sum()
+    }
+
+    /// Whether this view holds an experiment evolved here that exists nowhere else: replacing
+    /// it loses it.
+    pub fn holds_unsaved_result(&self) -> bool {
+        self.origin == ViewOrigin::Live && self.generations_seen > 0
+    }
+
+    /// What hovering a point of the Pareto plot names: every population member and front
+    /// controller at each (hidden neurons, F1) point, in run order.
+    pub fn point_labels(&self) -> Vec<([f64; 2], String)> {
+        let mut out = Vec::new();
+        for (&run, r) in &self.runs {
+            for c in r.front() {
+                out.push((
+                    [c.score.hidden_neurons as f64, c.score.f1],
+                    format!(
+                        "{} (front)\nF1 {:.2}, {} hidden",
+                        c.key, c.score.f1, c.score.hidden_neurons
+                    ),
+                ));
+            }
+            for m in r.population() {
+                out.push((
+                    [m.score.hidden_neurons as f64, m.score.f1],
+                    format!(
+                        "run {run} id {} (population)\nF1 {:.2}, {} hidden",
+                        m.id, m.score.f1, m.score.hidden_neurons
+                    ),
+                ));
+            }
+        }
+        out
     }
 
     /// One run's current front.
@@ -103,10 +199,46 @@ impl ExperimentView {
             .sum()
     }
 
+    /// Gives every loaded front controller without a trajectory one: an evaluation in `task`
+    /// (one episode per evolution maze) with [`trajectory_replay_seed`], the controllers
+    /// shared out over the cores. Returns how many were replayed and the problems, in words.
+    pub fn replay_missing_trajectories(&mut self, task: &HomingTask) -> (usize, Vec<String>) {
+        use rayon::prelude::*;
+        let mut todo: Vec<&mut FrontController> = self
+            .runs
+            .values_mut()
+            .flat_map(|r| r.loaded_front.iter_mut())
+            .filter(|c| c.trajectory().is_empty())
+            .collect();
+        let problems: Vec<String> = todo
+            .par_iter_mut()
+            .filter_map(
+                |c| match task.evaluate(&c.genome, trajectory_replay_seed(c)) {
+                    Ok(e) => {
+                        c.episodes = Arc::new(e.artifact);
+                        None
+                    }
+                    Err(e) => Some(format!("{}: {e}", c.key)),
+                },
+            )
+            .collect();
+        let replayed = todo.len() - problems.len();
+        if replayed > 0 {
+            self.trajectories_replayed = true;
+            self.touch();
+        }
+        (replayed, problems)
+    }
+
     /// A view of a results folder from headless mode: its fronts, history and robustness.
     pub fn from_loaded(loaded: &LoadedResults, dir: &std::path::Path) -> Self {
         let mut view = Self {
             source: dir.display().to_string(),
+            origin: ViewOrigin::Loaded,
+            plan: Some(Plan {
+                runs: loaded.summary.config.runs,
+                generations: loaded.summary.config.generations,
+            }),
             ..Self::default()
         };
         for (run, front) in &loaded.fronts {
@@ -126,6 +258,7 @@ impl ExperimentView {
                 .push(row.clone());
         }
         view.robustness = loaded.summary.robustness_results().map(Arc::new);
+        view.touch();
         view
     }
 }

@@ -4,17 +4,25 @@ use egui::{Color32, Key, Modifiers, Pos2, Stroke};
 
 use crate::model::maze::{
     Arena, Emitter, Maze, Obstacle, PAPER_EMITTER_RANGE_M, PAPER_TIME_LIMIT_SECS,
-    PAPER_WALL_HEIGHT_M, StartPose,
+    PAPER_WALL_HEIGHT_M, StartPose, bounds,
 };
 use crate::model::robot::KheperaGeometry;
 
 use crate::frontend::gui::canvas::{CanvasView, ScreenFromMaze, maze_canvas_ui, palette};
 use crate::frontend::gui::command::{Command, EditorCommand};
+use crate::frontend::gui::fields::{FieldNotes, bounded};
+use crate::frontend::gui::layout::side_width;
 
 /// The replay-maze name that means "the maze open in the editor".
 pub const EDITOR_MAZE: &str = "(editor)";
+/// Grid cells per metre when snapping.
+pub const GRID_CELLS_PER_M: f64 = 20.0;
 /// Grid spacing when snapping, metres.
-pub const GRID_M: f64 = 0.05;
+pub const GRID_M: f64 = 1.0 / GRID_CELLS_PER_M;
+/// Saved lengths are rounded to this many decimals of a metre (a micrometre), angles to as
+/// many of a degree: far below anything the simulation resolves, and the file reads `0.7`, not
+/// `0.7000000000000001`.
+pub const SAVED_DECIMALS: i32 = 6;
 /// How close (pixels) the pointer must be to grab a handle.
 const HANDLE_PX: f32 = 9.0;
 /// Smallest obstacle side, metres.
@@ -73,16 +81,22 @@ pub struct MazeEditor {
     pub maze: Maze,
     /// Its file.
     pub path: String,
-    /// Unsaved changes.
-    pub dirty: bool,
+    /// The maze as last opened, saved or started: what "unsaved changes" compares against.
+    saved: Maze,
+    /// Where that came from: the file (none for a new maze), and the maze's name and
+    /// description then (a maze saved under another name takes that name unless it was
+    /// renamed meanwhile).
+    origin: Origin,
     /// Selection.
     pub selection: Option<Selection>,
     /// Tool.
     pub tool: Tool,
     /// Snap to the grid.
     pub snap: bool,
-    /// The last error (a bad file, a failed save).
+    /// The last error (a bad file, a failed save, a maze that cannot be driven in).
     pub error: Option<String>,
+    /// A field changed what was typed into it.
+    pub note: Option<String>,
     /// Status line.
     pub status: String,
     /// The canvas transform of the last frame (tests use it to aim the pointer).
@@ -97,6 +111,50 @@ pub struct MazeEditor {
     drag: Option<(Selection, Drag)>,
     pending: Option<Pending>,
     canvas: CanvasView,
+}
+
+/// Where the maze being edited came from.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Origin {
+    /// The file it was opened from or last saved to (`None`: a new maze).
+    path: Option<String>,
+    /// Its name then.
+    name: String,
+    /// Its description then.
+    description: String,
+}
+
+impl Origin {
+    fn of(path: Option<String>, maze: &Maze) -> Self {
+        Self {
+            path,
+            name: maze.name.clone(),
+            description: maze.description.clone(),
+        }
+    }
+}
+
+/// Rounds every length and angle of a maze to [`SAVED_DECIMALS`] decimals.
+pub fn tidy(maze: &mut Maze) {
+    let k = 10f64.powi(SAVED_DECIMALS);
+    let r = |v: &mut f64| {
+        if v.is_finite() {
+            *v = (*v * k).round() / k;
+        }
+    };
+    r(&mut maze.arena.width_m);
+    r(&mut maze.arena.height_m);
+    r(&mut maze.arena.wall_height_m);
+    for o in &mut maze.obstacles {
+        o.center_m.iter_mut().for_each(r);
+        o.size_m.iter_mut().for_each(r);
+        r(&mut o.rotation_deg);
+    }
+    maze.emitter.position_m.iter_mut().for_each(r);
+    r(&mut maze.emitter.range_m);
+    maze.robot_start.position_m.iter_mut().for_each(r);
+    r(&mut maze.robot_start.heading_deg);
+    r(&mut maze.time_limit_secs);
 }
 
 fn blank_maze(width_m: f64, height_m: f64) -> Maze {
@@ -121,8 +179,14 @@ fn blank_maze(width_m: f64, height_m: f64) -> Maze {
     }
 }
 
+/// The nearest grid line when snapping: a whole number of cells divided by the cells per
+/// metre, which is the double nearest the true value (`14 / 20` is `0.7`; `14 × 0.05` is not).
 fn snap_m(v: f64, on: bool) -> f64 {
-    if on { (v / GRID_M).round() * GRID_M } else { v }
+    if on {
+        (v * GRID_CELLS_PER_M).round() / GRID_CELLS_PER_M
+    } else {
+        v
+    }
 }
 
 fn rotate(v: [f64; 2], deg: f64) -> [f64; 2] {
@@ -141,14 +205,17 @@ fn handles_m(o: &Obstacle) -> ([[f64; 2]; 4], [f64; 2]) {
 impl MazeEditor {
     /// An editor with a blank 1 m arena, to be saved at `path`.
     pub fn new(path: String) -> Self {
+        let maze = blank_maze(1.0, 1.0);
         Self {
-            maze: blank_maze(1.0, 1.0),
+            saved: maze.clone(),
+            origin: Origin::of(None, &maze),
+            maze,
             path,
-            dirty: false,
             selection: None,
             tool: Tool::Select,
             snap: true,
             error: None,
+            note: None,
             status: String::new(),
             last_transform: None,
             new_size_m: [1.0, 1.0],
@@ -161,18 +228,22 @@ impl MazeEditor {
         }
     }
 
+    /// Whether the maze differs from the one last opened, saved or started (undoing back to
+    /// it leaves nothing unsaved).
+    pub fn is_dirty(&self) -> bool {
+        self.maze != self.saved
+    }
+
     /// Records the state before an edit.
     fn checkpoint(&mut self) {
         self.undo.push(self.maze.clone());
         self.redo.clear();
-        self.dirty = true;
     }
 
     /// Undoes the last edit.
     pub fn undo(&mut self) {
         if let Some(prev) = self.undo.pop() {
             self.redo.push(std::mem::replace(&mut self.maze, prev));
-            self.dirty = true;
             self.fix_selection();
         }
     }
@@ -181,7 +252,6 @@ impl MazeEditor {
     pub fn redo(&mut self) {
         if let Some(next) = self.redo.pop() {
             self.undo.push(std::mem::replace(&mut self.maze, next));
-            self.dirty = true;
             self.fix_selection();
         }
     }
@@ -223,9 +293,10 @@ impl MazeEditor {
     /// Starts a new blank maze (after the unsaved-changes guard).
     pub fn new_maze(&mut self) {
         self.maze = blank_maze(self.new_size_m[0], self.new_size_m[1]);
+        self.saved = self.maze.clone();
+        self.origin = Origin::of(None, &self.maze);
         self.undo.clear();
         self.redo.clear();
-        self.dirty = false;
         self.selection = None;
         self.status = "New maze.".to_owned();
     }
@@ -234,10 +305,11 @@ impl MazeEditor {
     pub fn open(&mut self) {
         match Maze::load(std::path::Path::new(&self.path)) {
             Ok(m) => {
+                self.saved = m.clone();
+                self.origin = Origin::of(Some(self.path.clone()), &m);
                 self.maze = m;
                 self.undo.clear();
                 self.redo.clear();
-                self.dirty = false;
                 self.selection = None;
                 self.error = None;
                 self.status = format!("Opened {}", self.path);
@@ -246,20 +318,54 @@ impl MazeEditor {
         }
     }
 
-    /// Saves to `path`; an invalid maze needs `force`.
+    /// Saved under another file than it came from with its name unchanged, the maze takes
+    /// the file's stem as its name, and a maze opened from a file notes where it came from in
+    /// place of a description left unchanged; returns what changed, in words.
+    fn rename_for_new_file(&mut self) -> Option<String> {
+        let path = std::path::Path::new(&self.path);
+        let stem = path.file_stem()?.to_str()?.to_owned();
+        if self.origin.path.as_deref() == Some(self.path.as_str())
+            || self.maze.name != self.origin.name
+            || stem == self.maze.name
+        {
+            return None;
+        }
+        let old = std::mem::replace(&mut self.maze.name, stem.clone());
+        let mut what = format!("named '{stem}' after its file");
+        if self.origin.path.is_some() && self.maze.description == self.origin.description {
+            self.maze.description = format!("Edited in the rf-homing maze editor from '{old}'.");
+            what.push_str(", its description says where it came from");
+        }
+        Some(what)
+    }
+
+    /// Saves to `path` (lengths rounded to [`SAVED_DECIMALS`]); an invalid maze needs `force`.
     pub fn save(&mut self, force: bool) -> bool {
         if !force && !self.problems().is_empty() {
             self.pending = Some(Pending::SaveInvalid);
             return false;
         }
+        let before = self.maze.clone();
+        let renamed = self.rename_for_new_file();
+        tidy(&mut self.maze);
         match self.maze.save(std::path::Path::new(&self.path)) {
             Ok(()) => {
-                self.dirty = false;
+                if self.maze != before {
+                    // Renaming and rounding are edits like others: undoable.
+                    self.undo.push(before);
+                    self.redo.clear();
+                }
+                self.saved = self.maze.clone();
+                self.origin = Origin::of(Some(self.path.clone()), &self.maze);
                 self.error = None;
-                self.status = format!("Saved {}", self.path);
+                self.status = match renamed {
+                    Some(what) => format!("Saved {} ({what})", self.path),
+                    None => format!("Saved {}", self.path),
+                };
                 true
             }
             Err(e) => {
+                self.maze = before;
                 self.error = Some(format!("cannot save '{}': {e}", self.path));
                 false
             }
@@ -573,32 +679,52 @@ impl MazeEditor {
         }
     }
 
-    fn properties_ui(&mut self, ui: &mut egui::Ui) {
+    fn properties_ui(&mut self, ui: &mut egui::Ui, notes: &FieldNotes) {
         let before = self.maze.clone();
         let mut m = self.maze.clone();
+        let name_label = ui.label("name").id;
+        ui.add(egui::TextEdit::singleline(&mut m.name).desired_width(f32::INFINITY))
+            .labelled_by(name_label);
+        let description_label = ui.label("description").id;
+        ui.add(
+            egui::TextEdit::multiline(&mut m.description)
+                .desired_rows(2)
+                .desired_width(f32::INFINITY),
+        )
+        .labelled_by(description_label);
         egui::Grid::new("maze-props").num_columns(2).show(ui, |ui| {
-            let name_label = ui.label("name").id;
-            ui.text_edit_singleline(&mut m.name).labelled_by(name_label);
-            ui.end_row();
             let row_label = ui.label("arena m").id;
             ui.horizontal(|ui| {
                 ui.add(
-                    egui::DragValue::new(&mut m.arena.width_m)
-                        .range(0.2..=10.0)
-                        .speed(0.01),
+                    bounded(
+                        &mut m.arena.width_m,
+                        bounds::ARENA_SIDE_M,
+                        "arena width",
+                        notes,
+                    )
+                    .speed(0.01),
                 )
                 .labelled_by(row_label);
                 ui.add(
-                    egui::DragValue::new(&mut m.arena.height_m)
-                        .range(0.2..=10.0)
-                        .speed(0.01),
+                    bounded(
+                        &mut m.arena.height_m,
+                        bounds::ARENA_SIDE_M,
+                        "arena height",
+                        notes,
+                    )
+                    .speed(0.01),
                 )
                 .labelled_by(row_label);
             });
             ui.end_row();
             let row_label = ui.label("time limit s").id;
-            ui.add(egui::DragValue::new(&mut m.time_limit_secs).range(1.0..=600.0))
-                .labelled_by(row_label);
+            ui.add(bounded(
+                &mut m.time_limit_secs,
+                bounds::TIME_LIMIT_SECS,
+                "time limit",
+                notes,
+            ))
+            .labelled_by(row_label);
             ui.end_row();
             let row_label = ui.label("emitter m").id;
             ui.horizontal(|ui| {
@@ -610,9 +736,13 @@ impl MazeEditor {
             ui.end_row();
             let row_label = ui.label("emitter range m").id;
             ui.add(
-                egui::DragValue::new(&mut m.emitter.range_m)
-                    .range(0.01..=5.0)
-                    .speed(0.005),
+                bounded(
+                    &mut m.emitter.range_m,
+                    bounds::EMITTER_RANGE_M,
+                    "emitter range",
+                    notes,
+                )
+                .speed(0.005),
             )
             .labelled_by(row_label);
             ui.end_row();
@@ -644,15 +774,23 @@ impl MazeEditor {
                 let row_label = ui.label("size m").id;
                 ui.horizontal(|ui| {
                     ui.add(
-                        egui::DragValue::new(&mut o.size_m[0])
-                            .range(MIN_SIDE_M..=10.0)
-                            .speed(0.005),
+                        bounded(
+                            &mut o.size_m[0],
+                            bounds::OBSTACLE_SIDE_M,
+                            "obstacle width",
+                            notes,
+                        )
+                        .speed(0.005),
                     )
                     .labelled_by(row_label);
                     ui.add(
-                        egui::DragValue::new(&mut o.size_m[1])
-                            .range(MIN_SIDE_M..=10.0)
-                            .speed(0.005),
+                        bounded(
+                            &mut o.size_m[1],
+                            bounds::OBSTACLE_SIDE_M,
+                            "obstacle height",
+                            notes,
+                        )
+                        .speed(0.005),
                     )
                     .labelled_by(row_label);
                 });
@@ -670,8 +808,9 @@ impl MazeEditor {
     }
 
     /// The whole editor; returns commands for the app (opening and saving among them: the app
-    /// runs them after the frame).
-    pub fn ui(&mut self, ui: &mut egui::Ui) -> Vec<Command> {
+    /// runs them after the frame). `driver` names the hand-written controller chosen for
+    /// replays.
+    pub fn ui(&mut self, ui: &mut egui::Ui, driver: &str) -> Vec<Command> {
         let mut out = Vec::new();
         // Redo first: `consume_key` matches Ctrl+Z logically, so it would also eat Ctrl+Shift+Z.
         let (redo, undo, delete) = ui.input_mut(|i| {
@@ -689,83 +828,178 @@ impl MazeEditor {
         if delete {
             self.delete_selected();
         }
-        egui::Panel::right("editor-side").default_size(300.0).show(ui, |ui| {
-            ui.heading("Maze");
-            ui.horizontal(|ui| {
-                let row_label = ui.label("file").id;
-                ui.add(egui::TextEdit::singleline(&mut self.path).desired_width(170.0)).labelled_by(row_label);
+        egui::Panel::right("editor-side")
+            .resizable(false)
+            .exact_size(side_width(ui.available_width()))
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .id_salt("editor-side-scroll")
+                    .auto_shrink(false)
+                    .show(ui, |ui| self.side_ui(ui, driver, &mut out));
             });
-            ui.horizontal_wrapped(|ui| {
-                if ui.button("New").clicked() {
-                    if self.dirty { self.pending = Some(Pending::New) } else { self.new_maze() }
-                }
-                let size_label = ui.label("size").id;
-                ui.add(egui::DragValue::new(&mut self.new_size_m[0]).range(0.2..=10.0).speed(0.05).suffix(" m")).labelled_by(size_label);
-                ui.label("×");
-                ui.add(egui::DragValue::new(&mut self.new_size_m[1]).range(0.2..=10.0).speed(0.05).suffix(" m")).labelled_by(size_label);
-            });
-            ui.horizontal_wrapped(|ui| {
-                if ui.button("Open").clicked() {
-                    if self.dirty { self.pending = Some(Pending::Open) } else { out.push(Command::Editor(EditorCommand::Open)) }
-                }
-                if ui.button("Save").clicked() {
-                    out.push(Command::Editor(EditorCommand::Save { force: false }));
-                }
-                if ui.add_enabled(!self.undo.is_empty(), egui::Button::new("Undo")).clicked() {
-                    self.undo();
-                }
-                if ui.add_enabled(!self.redo.is_empty(), egui::Button::new("Redo")).clicked() {
-                    self.redo();
-                }
-            });
-            ui.horizontal(|ui| {
-                ui.selectable_value(&mut self.tool, Tool::Select, "Select / move");
-                ui.selectable_value(&mut self.tool, Tool::AddObstacle, "Add obstacle");
-                ui.checkbox(&mut self.snap, "snap");
-            });
-            if ui.add_enabled(matches!(self.selection, Some(Selection::Obstacle(_))), egui::Button::new("Delete obstacle")).clicked() {
-                self.delete_selected();
-            }
-            ui.separator();
-            self.properties_ui(ui);
-            ui.separator();
-            let problems = self.problems();
-            if problems.is_empty() {
-                ui.colored_label(Color32::from_rgb(30, 140, 60), "Valid maze");
-            } else {
-                ui.colored_label(Color32::RED, format!("{} problem(s):", problems.len()));
-                for p in &problems {
-                    ui.colored_label(Color32::RED, format!("• {p}"));
-                }
-            }
-            ui.separator();
-            ui.label("Try it:");
-            ui.horizontal_wrapped(|ui| {
-                if ui.button("Drive baseline here").clicked() {
-                    out.push(Command::TryEditorMaze { baseline: true });
-                }
-                if ui.button("Drive selected controller here").clicked() {
-                    out.push(Command::TryEditorMaze { baseline: false });
-                }
-            });
-            ui.horizontal_wrapped(|ui| {
-                let usable = problems.is_empty() && !self.dirty;
-                if ui.add_enabled(usable, egui::Button::new("Use for evolution")).on_disabled_hover_text("save a valid maze first").clicked() {
-                    out.push(Command::UseForEvolution(self.path.clone()));
-                }
-                if ui.add_enabled(usable, egui::Button::new("Add to robustness tests")).on_disabled_hover_text("save a valid maze first").clicked() {
-                    out.push(Command::UseForTests(self.path.clone()));
-                }
-            });
-            if let Some(e) = self.error.clone() {
-                ui.colored_label(Color32::RED, format!("Error: {e}"));
-            }
-            ui.label(egui::RichText::new(format!("{}{}", self.status, if self.dirty { " (unsaved changes)" } else { "" })).weak());
-            ui.label(egui::RichText::new("Drag to move; corner handles resize, the round handle rotates, the blue dot sets the heading. Right-drag pans, scroll zooms. Ctrl+Z / Ctrl+Shift+Z.").small().weak());
-        });
         egui::CentralPanel::default().show(ui, |ui| self.canvas_ui(ui));
         self.pending_ui(ui, &mut out);
         out
+    }
+
+    fn side_ui(&mut self, ui: &mut egui::Ui, driver: &str, out: &mut Vec<Command>) {
+        ui.heading("Maze");
+        let row_label = ui.label("file").id;
+        ui.add(egui::TextEdit::singleline(&mut self.path).desired_width(f32::INFINITY))
+            .labelled_by(row_label);
+        let notes = FieldNotes::new();
+        ui.horizontal_wrapped(|ui| {
+            if ui.button("New").clicked() {
+                if self.is_dirty() {
+                    self.pending = Some(Pending::New);
+                } else {
+                    self.new_maze();
+                }
+            }
+            let size_label = ui.label("size").id;
+            ui.add(
+                bounded(
+                    &mut self.new_size_m[0],
+                    bounds::ARENA_SIDE_M,
+                    "new maze width",
+                    &notes,
+                )
+                .speed(0.05)
+                .suffix(" m"),
+            )
+            .labelled_by(size_label);
+            ui.label("×");
+            ui.add(
+                bounded(
+                    &mut self.new_size_m[1],
+                    bounds::ARENA_SIDE_M,
+                    "new maze height",
+                    &notes,
+                )
+                .speed(0.05)
+                .suffix(" m"),
+            )
+            .labelled_by(size_label);
+        });
+        ui.horizontal_wrapped(|ui| {
+            if ui.button("Open").clicked() {
+                if self.is_dirty() {
+                    self.pending = Some(Pending::Open);
+                } else {
+                    out.push(Command::Editor(EditorCommand::Open));
+                }
+            }
+            if ui.button("Save").clicked() {
+                out.push(Command::Editor(EditorCommand::Save { force: false }));
+            }
+            if ui
+                .add_enabled(!self.undo.is_empty(), egui::Button::new("Undo"))
+                .clicked()
+            {
+                self.undo();
+            }
+            if ui
+                .add_enabled(!self.redo.is_empty(), egui::Button::new("Redo"))
+                .clicked()
+            {
+                self.redo();
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.selectable_value(&mut self.tool, Tool::Select, "Select / move");
+            ui.selectable_value(&mut self.tool, Tool::AddObstacle, "Add obstacle");
+            ui.checkbox(&mut self.snap, "snap");
+        });
+        if ui
+            .add_enabled(
+                matches!(self.selection, Some(Selection::Obstacle(_))),
+                egui::Button::new("Delete obstacle"),
+            )
+            .clicked()
+        {
+            self.delete_selected();
+        }
+        ui.separator();
+        self.properties_ui(ui, &notes);
+        if let Some(n) = notes.take() {
+            self.note = Some(n);
+        }
+        if let Some(n) = self.note.clone() {
+            ui.add(
+                egui::Label::new(
+                    egui::RichText::new(format!("Note: {n}"))
+                        .color(Color32::from_rgb(220, 170, 40)),
+                )
+                .wrap(),
+            );
+            if ui.small_button("ok").clicked() {
+                self.note = None;
+            }
+        }
+        ui.separator();
+        let problems = self.problems();
+        if problems.is_empty() {
+            ui.colored_label(Color32::from_rgb(30, 140, 60), "Valid maze");
+        } else {
+            ui.colored_label(Color32::RED, format!("{} problem(s):", problems.len()));
+            for p in &problems {
+                ui.colored_label(Color32::RED, format!("• {p}"));
+            }
+        }
+        ui.separator();
+        ui.label("Try it:");
+        ui.horizontal_wrapped(|ui| {
+            if ui.button(format!("Drive {driver} here")).clicked() {
+                out.push(Command::TryEditorMaze { baseline: true });
+            }
+            if ui.button("Drive selected controller here").clicked() {
+                out.push(Command::TryEditorMaze { baseline: false });
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            let usable = problems.is_empty() && !self.is_dirty();
+            if ui
+                .add_enabled(usable, egui::Button::new("Use for evolution"))
+                .on_disabled_hover_text("save a valid maze first")
+                .clicked()
+            {
+                out.push(Command::UseForEvolution(self.path.clone()));
+            }
+            if ui
+                .add_enabled(usable, egui::Button::new("Add to robustness tests"))
+                .on_disabled_hover_text("save a valid maze first")
+                .clicked()
+            {
+                out.push(Command::UseForTests(self.path.clone()));
+            }
+        });
+        if let Some(e) = self.error.clone() {
+            ui.add(
+                egui::Label::new(egui::RichText::new(format!("Error: {e}")).color(Color32::RED))
+                    .wrap(),
+            );
+        }
+        ui.label(
+            egui::RichText::new(format!(
+                "{}{}",
+                self.status,
+                if self.is_dirty() {
+                    " (unsaved changes)"
+                } else {
+                    ""
+                }
+            ))
+            .weak(),
+        );
+        ui.label(
+            egui::RichText::new(
+                "Drag to move; corner handles resize, the round handle rotates, the blue dot \
+                 sets the heading. Right-drag pans, scroll zooms, double-click fits the maze \
+                 again. Ctrl+Z / Ctrl+Shift+Z.",
+            )
+            .small()
+            .weak(),
+        );
     }
 
     fn pending_ui(&mut self, ui: &mut egui::Ui, out: &mut Vec<Command>) {

@@ -1,14 +1,18 @@
 //! The evolution tab: the front's trajectories in the maze, the live Pareto front (population, each run's front, the global front, a reference front), the history plots, the front's controllers and the robustness table.
 
 use egui::Color32;
-use egui_plot::{Legend, Line, MarkerShape, Plot, PlotPoints, Points};
+use egui_plot::{Line, MarkerShape, Plot, PlotPoints, Points};
 
 use crate::experiment::records::{ControllerKey, FrontController, HistoryRow, Score};
 use crate::experiment::robustness::PAPER_TABLE3;
 use crate::frontend::gui::canvas::{
-    CanvasView, TrajectoryLayer, draw_trajectories, maze_canvas_ui, palette,
+    CANVAS_HINT, CanvasView, ScreenFromMaze, TrajectoryLayer, maze_canvas_input_ui, maze_shapes,
+    palette, trajectory_shapes,
 };
 use crate::frontend::gui::command::Command;
+use crate::frontend::gui::layout::{EvolutionLayout, Lower, in_rect};
+use crate::frontend::gui::raster::{RasterLayer, content_key};
+use crate::frontend::gui::settings::LowerView;
 use crate::frontend::gui::view::ExperimentView;
 use crate::model::maze::Maze;
 use crate::output::report::paper_name;
@@ -39,7 +43,15 @@ pub struct EvolutionPanel<'a> {
     pub show_fps: &'a mut bool,
     /// Frames per second over the last second.
     pub fps: f32,
+    /// The lower view shown when they do not all fit.
+    pub lower_view: &'a mut LowerView,
+    /// The maze and its trajectories as last drawn.
+    pub raster: &'a mut RasterLayer,
 }
+
+/// The plots' y axes are at least this wide, points: room for five digits, so that a plot
+/// keeps its place as its values grow.
+const Y_AXIS_MIN_W: f32 = 60.0;
 
 /// A click selects the nearest front point within this many pixels.
 const SELECT_RADIUS_PX: f32 = 14.0;
@@ -49,8 +61,30 @@ fn plot_point(score: &Score) -> [f64; 2] {
     [score.hidden_neurons as f64, score.f1]
 }
 
-/// The tab.
-pub fn evolution_ui(ui: &mut egui::Ui, panel: EvolutionPanel<'_>, out: &mut Vec<Command>) {
+/// A heading cut to its space rather than wrapped.
+fn heading_ui(ui: &mut egui::Ui, text: &str) -> egui::Response {
+    ui.add(egui::Label::new(egui::RichText::new(text).heading()).truncate())
+}
+
+/// Where the evolution tab drew its views this frame (tests aim the pointer with it).
+#[derive(Clone, Copy, Debug)]
+pub struct EvolutionDrawn {
+    /// The places of the views.
+    pub layout: EvolutionLayout,
+    /// The maze view's transform, if a maze was drawn.
+    pub maze: Option<ScreenFromMaze>,
+    /// The Pareto plot's transform.
+    pub pareto: Option<egui_plot::PlotTransform>,
+}
+
+/// The tab: the maze and the Pareto plot side by side above the history plots, the front's
+/// controllers and the robustness table (one at a time, picked from a strip, when they do not
+/// all fit). Every view has a place computed from the tab's size alone ([`EvolutionLayout`]).
+pub fn evolution_ui(
+    ui: &mut egui::Ui,
+    panel: EvolutionPanel<'_>,
+    out: &mut Vec<Command>,
+) -> EvolutionDrawn {
     let EvolutionPanel {
         view,
         selected,
@@ -59,31 +93,93 @@ pub fn evolution_ui(ui: &mut egui::Ui, panel: EvolutionPanel<'_>, out: &mut Vec<
         canvas,
         show_fps,
         fps,
+        lower_view,
+        raster,
     } = panel;
-    egui::Panel::bottom("metrics")
-        .resizable(true)
-        .default_size(260.0)
-        .show(ui, |ui| {
-            metrics_ui(ui, view, show_fps, fps);
-            ui.columns(2, |cols| {
-                front_list_ui(&mut cols[0], view, selected.map(|s| s.0), out);
-                robustness_ui(&mut cols[1], view);
+    let rect = ui.available_rect_before_wrap();
+    ui.allocate_rect(rect, egui::Sense::hover());
+    let layout = EvolutionLayout::new(rect);
+    let maze_t = in_rect(ui, layout.maze, |ui| {
+        trajectories_ui(ui, view, maze, canvas, raster, selected.map(|s| s.0))
+    });
+    let pareto_t = in_rect(ui, layout.pareto, |ui| {
+        heading_ui(ui, "Pareto front");
+        pareto_ui(ui, view, selected, reference, out)
+    });
+    match layout.lower {
+        Lower::AllAtOnce {
+            history,
+            controllers,
+            robustness,
+        } => {
+            in_rect(ui, history, |ui| metrics_ui(ui, view, show_fps, fps));
+            in_rect(ui, controllers, |ui| {
+                front_list_ui(ui, view, selected.map(|s| s.0), out);
             });
-        });
-    egui::Panel::right("pareto-panel")
-        .resizable(true)
-        .default_size(ui.available_width() * 0.5)
-        .show(ui, |ui| {
-            ui.heading("Pareto front");
-            pareto_ui(ui, view, selected, reference, out);
-        });
-    egui::CentralPanel::default().show(ui, |ui| {
-        ui.heading("Front trajectories");
-        let Some(maze) = maze else {
-            ui.label("No evolution maze.");
-            return;
-        };
-        let (response, t) = maze_canvas_ui(ui, maze, canvas, true);
+            in_rect(ui, robustness, |ui| robustness_ui(ui, view));
+        }
+        Lower::Tabbed { strip, body } => {
+            in_rect(ui, strip, |ui| {
+                ui.horizontal(|ui| {
+                    ui.selectable_value(lower_view, LowerView::History, "History");
+                    ui.selectable_value(
+                        lower_view,
+                        LowerView::Controllers,
+                        format!("Front controllers ({})", view.all_fronts().len()),
+                    );
+                    ui.selectable_value(lower_view, LowerView::Robustness, "Robustness");
+                });
+            });
+            in_rect(ui, body, |ui| match lower_view {
+                LowerView::History => metrics_ui(ui, view, show_fps, fps),
+                LowerView::Controllers => front_list_ui(ui, view, selected.map(|s| s.0), out),
+                LowerView::Robustness => robustness_ui(ui, view),
+            });
+        }
+    }
+    EvolutionDrawn {
+        layout,
+        maze: maze_t,
+        pareto: Some(pareto_t),
+    }
+}
+
+/// What the trajectory view says when its paths were replayed rather than recorded.
+pub const REPLAYED_NOTE: &str = "replayed: a results folder keeps no trajectories, so each \
+     front controller was driven once more in the evolution maze (noise seed from its run's \
+     seed and its id); its path differs from evolution's by the noise";
+
+fn trajectories_ui(
+    ui: &mut egui::Ui,
+    view: &ExperimentView,
+    maze: Option<&Maze>,
+    canvas: &mut CanvasView,
+    raster: &mut RasterLayer,
+    selected: Option<ControllerKey>,
+) -> Option<ScreenFromMaze> {
+    if view.trajectories_replayed {
+        heading_ui(ui, "Front trajectories (replayed)")
+            .on_hover_text(format!("{REPLAYED_NOTE}. {CANVAS_HINT}"));
+    } else {
+        heading_ui(ui, "Front trajectories").on_hover_text(CANVAS_HINT);
+    }
+    let Some(maze) = maze else {
+        ui.label("No evolution maze.");
+        return None;
+    };
+    let (response, t) = maze_canvas_input_ui(ui, maze, canvas, true);
+    // Drawn on the CPU into one texture, again only when the front, the selection or the view
+    // changed ([`RasterLayer`]): a software renderer pays for every trajectory segment in
+    // every frame otherwise.
+    let key = content_key((
+        view.revision,
+        selected,
+        std::ptr::from_ref(maze) as usize,
+        t.origin_px().map(f32::to_bits),
+        t.scale(1.0).to_bits(),
+        ui.visuals().dark_mode,
+    ));
+    raster.paint(ui, response.rect, key, || {
         let mut fronts = view.all_fronts();
         // Best last so it is drawn on top; colour by rank so the best stand out.
         fronts.sort_by(|a, b| a.score.f1.total_cmp(&b.score.f1));
@@ -93,7 +189,7 @@ pub fn evolution_ui(ui: &mut egui::Ui, panel: EvolutionPanel<'_>, out: &mut Vec<
             .enumerate()
             .map(|(k, c)| {
                 let rank = k as f32 / n as f32;
-                let is_sel = selected.is_some_and(|s| s.0 == c.key);
+                let is_sel = selected == Some(c.key);
                 TrajectoryLayer {
                     poses: c.trajectory(),
                     color: if is_sel {
@@ -110,20 +206,27 @@ pub fn evolution_ui(ui: &mut egui::Ui, panel: EvolutionPanel<'_>, out: &mut Vec<
                 }
             })
             .collect();
-        draw_trajectories(&ui.painter_at(response.rect), &t, &layers);
+        let mut shapes = maze_shapes(maze, &t);
+        shapes.extend(trajectory_shapes(&t, &layers));
+        shapes
     });
+    Some(t)
 }
 
 /// What a history plot shows of a row.
-#[derive(Clone, Copy)]
-enum HistoryMetric {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HistoryMetric {
+    /// The best F1 on the run's front.
     BestF1,
+    /// The front's hypervolume.
     Hypervolume,
+    /// Evaluations so far.
     Evaluations,
 }
 
 impl HistoryMetric {
-    fn title(self) -> &'static str {
+    /// The plot's axis label.
+    pub fn title(self) -> &'static str {
         match self {
             Self::BestF1 => "best F1",
             Self::Hypervolume => "hypervolume",
@@ -131,7 +234,8 @@ impl HistoryMetric {
         }
     }
 
-    fn of(self, row: &HistoryRow) -> f64 {
+    /// The value of a row.
+    pub fn of(self, row: &HistoryRow) -> f64 {
         match self {
             Self::BestF1 => row.best_f1,
             Self::Hypervolume => row.hypervolume,
@@ -140,29 +244,82 @@ impl HistoryMetric {
     }
 }
 
+/// Each run's points of a history plot, in run order: what the plot draws.
+pub fn history_series(view: &ExperimentView, metric: HistoryMetric) -> Vec<(usize, Vec<[f64; 2]>)> {
+    view.runs
+        .iter()
+        .map(|(&run, r)| {
+            (
+                run,
+                r.history
+                    .iter()
+                    .map(|h| [h.generation as f64, metric.of(h)])
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
+/// The runs' colours, as one key for the three history plots (a legend in each would cover
+/// their newest data).
+fn run_key_ui(ui: &mut egui::Ui, view: &ExperimentView) {
+    let runs: Vec<usize> = match view.plan {
+        Some(p) if p.runs >= view.runs.len() => (0..p.runs).collect(),
+        _ => view.runs.keys().copied().collect(),
+    };
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 6.0;
+        for run in runs {
+            let [r, g, b] = run_color(run);
+            let color = Color32::from_rgb(r, g, b);
+            let (swatch, _) = ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
+            ui.painter().rect_filled(swatch, 2.0, color);
+            ui.label(
+                egui::RichText::new(format!("run {run}"))
+                    .color(color)
+                    .small(),
+            );
+        }
+    });
+}
+
 fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mut bool, fps: f32) {
+    let evals: u64 = view
+        .runs
+        .values()
+        .filter_map(|r| r.history.last().map(|h| h.evaluations))
+        .sum();
+    ui.horizontal(|ui| {
+        ui.checkbox(show_fps, "fps");
+        if *show_fps {
+            ui.label(format!("{fps:.0} frames/s"));
+        }
+        ui.add(
+            egui::Label::new(format!(
+                "{evals} evaluations so far (PDE's rejected children included)"
+            ))
+            .truncate(),
+        );
+    });
+    run_key_ui(ui, view);
     let metrics = [
         HistoryMetric::BestF1,
         HistoryMetric::Hypervolume,
         HistoryMetric::Evaluations,
     ];
+    let height = ui.available_height().max(60.0);
     ui.columns(metrics.len(), |cols| {
         for (col, metric) in cols.iter_mut().zip(metrics) {
             let title = metric.title();
             Plot::new(format!("metric-{title}"))
                 .show_background(false)
-                .legend(Legend::default())
-                .height(140.0)
+                .y_axis_min_width(Y_AXIS_MIN_W)
+                .height(height)
                 .x_axis_label("generation")
                 .y_axis_label(title)
                 .show(col, |plot_ui| {
-                    for (&run, r) in &view.runs {
+                    for (run, pts) in history_series(view, metric) {
                         let [cr, cg, cb] = run_color(run);
-                        let pts: Vec<[f64; 2]> = r
-                            .history
-                            .iter()
-                            .map(|h| [h.generation as f64, metric.of(h)])
-                            .collect();
                         plot_ui.line(
                             Line::new(format!("run {run}"), PlotPoints::from(pts))
                                 .color(Color32::from_rgb(cr, cg, cb)),
@@ -171,51 +328,41 @@ fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mut bool, fps
                 });
         }
     });
-    let evals: u64 = view
-        .runs
-        .values()
-        .filter_map(|r| r.history.last().map(|h| h.evaluations))
-        .sum();
-    ui.horizontal(|ui| {
-        ui.label(format!(
-            "{evals} evaluations so far (PDE's rejected children included)"
-        ));
-        ui.checkbox(show_fps, "fps");
-        if *show_fps {
-            ui.label(format!("{fps:.0} frames/s"));
-        }
-    });
 }
 
 fn robustness_ui(ui: &mut egui::Ui, view: &ExperimentView) {
+    heading_ui(ui, "Robustness (the paper's Table 3)");
     let Some(r) = &view.robustness else {
-        ui.label("Robustness table: after the last run, every front controller is tested in each test maze.");
+        ui.add(
+            egui::Label::new(
+                "After the last run, every front controller is tested in each test maze.",
+            )
+            .wrap(),
+        );
         return;
     };
-    ui.heading("Robustness (the paper's Table 3)");
-    egui::Grid::new("robustness")
-        .striped(true)
-        .num_columns(5)
+    egui::ScrollArea::both()
+        .id_salt("robustness-scroll")
+        .auto_shrink(false)
         .show(ui, |ui| {
-            for h in [
-                "environment",
-                "success %",
-                "mean time s",
-                "paper %",
-                "paper s",
-            ] {
-                ui.strong(h);
-            }
-            ui.end_row();
-            for m in &r.per_maze {
-                let paper = PAPER_TABLE3.iter().find(|p| p.0 == m.maze);
-                ui.label(paper_name(&m.maze));
-                ui.label(format!("{:.1}", m.success_rate));
-                ui.label(m.mean_time_secs.map_or("–".into(), |t| format!("{t:.1}")));
-                ui.label(paper.map_or("–".into(), |p| format!("{:.2}", p.1)));
-                ui.label(paper.map_or("–".into(), |p| format!("{:.2}", p.2)));
-                ui.end_row();
-            }
+            egui::Grid::new("robustness")
+                .striped(true)
+                .num_columns(5)
+                .show(ui, |ui| {
+                    for h in ["maze", "success %", "mean time s", "paper %", "paper s"] {
+                        ui.strong(h);
+                    }
+                    ui.end_row();
+                    for m in &r.per_maze {
+                        let paper = PAPER_TABLE3.iter().find(|p| p.0 == m.maze);
+                        ui.label(paper_name(&m.maze));
+                        ui.label(format!("{:.1}", m.success_rate));
+                        ui.label(m.mean_time_secs.map_or("–".into(), |t| format!("{t:.1}")));
+                        ui.label(paper.map_or("–".into(), |p| format!("{:.2}", p.1)));
+                        ui.label(paper.map_or("–".into(), |p| format!("{:.2}", p.2)));
+                        ui.end_row();
+                    }
+                });
         });
 }
 
@@ -225,7 +372,7 @@ fn front_list_ui(
     selected: Option<ControllerKey>,
     out: &mut Vec<Command>,
 ) {
-    ui.heading("Front controllers");
+    heading_ui(ui, "Front controllers");
     let mut fronts = view.all_fronts();
     fronts.sort_by(|a, b| {
         a.key
@@ -235,19 +382,111 @@ fn front_list_ui(
     });
     egui::ScrollArea::vertical()
         .id_salt("front-list")
-        .max_height(160.0)
+        .auto_shrink(false)
         .show(ui, |ui| {
+            if fronts.is_empty() {
+                ui.weak("None yet: start an experiment or load a results folder.");
+            }
             for c in &fronts {
                 let text = format!(
                     "run {} · id {} · {} hidden · F1 {:.1}",
                     c.key.run, c.key.id, c.score.hidden_neurons, c.score.f1
                 );
-                if ui.selectable_label(selected == Some(c.key), text).clicked() {
-                    out.push(Command::Select(c.key));
-                }
+                // Ids follow the controller, not its place in the list.
+                ui.push_id(c.key, |ui| {
+                    if ui.selectable_label(selected == Some(c.key), text).clicked() {
+                        out.push(Command::Select(c.key));
+                    }
+                });
             }
         });
 }
+
+/// The hover text at a plotted point: every controller there (front, population, reference).
+pub fn hover_text(labels: &[([f64; 2], String)], position: [f64; 2]) -> String {
+    let at: Vec<&str> = labels
+        .iter()
+        .filter(|(p, _)| *p == position)
+        .map(|(_, l)| l.as_str())
+        .collect();
+    match at.as_slice() {
+        [] => format!("{} hidden, F1 {:.1}", position[0], position[1]),
+        [one] => (*one).to_owned(),
+        many => {
+            let shown = many.iter().take(3).copied().collect::<Vec<_>>().join("\n");
+            if many.len() > 3 {
+                format!("{shown}\n… and {} more here", many.len() - 3)
+            } else {
+                shown
+            }
+        }
+    }
+}
+
+/// A mark of the Pareto plot's key.
+#[derive(Clone, Copy)]
+enum KeyMark {
+    /// A filled dot of this radius.
+    Dot(f32),
+    /// A hollow diamond.
+    Diamond,
+    /// A hollow square.
+    Square,
+    /// A hollow circle.
+    Ring,
+}
+
+/// A key of marks and names on one wrapped row (run colours are in the history plots' key).
+fn key_ui(ui: &mut egui::Ui, entries: &[(KeyMark, Color32, String)]) {
+    ui.horizontal_wrapped(|ui| {
+        for (mark, color, name) in entries {
+            // A mark and its name wrap together.
+            ui.horizontal(|ui| key_entry_ui(ui, *mark, *color, name));
+        }
+    });
+}
+
+fn key_entry_ui(ui: &mut egui::Ui, mark: KeyMark, color: Color32, name: &str) {
+    let (r, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
+    let c = r.center();
+    let stroke = egui::Stroke::new(1.5, color);
+    let p = ui.painter();
+    match mark {
+        KeyMark::Dot(radius) => {
+            p.circle_filled(c, radius, color);
+        }
+        KeyMark::Diamond => {
+            let d = 5.5;
+            p.add(egui::Shape::closed_line(
+                vec![
+                    c + egui::vec2(0.0, -d),
+                    c + egui::vec2(d, 0.0),
+                    c + egui::vec2(0.0, d),
+                    c + egui::vec2(-d, 0.0),
+                ],
+                stroke,
+            ));
+        }
+        KeyMark::Square => {
+            p.rect_stroke(
+                egui::Rect::from_center_size(c, egui::vec2(9.0, 9.0)),
+                0.0,
+                stroke,
+                egui::StrokeKind::Middle,
+            );
+        }
+        KeyMark::Ring => {
+            p.circle_stroke(c, 5.5, stroke);
+        }
+    }
+    ui.add(egui::Label::new(egui::RichText::new(name).small()).extend());
+}
+
+/// Names shared by every run's items.
+const POPULATION: &str = "population members";
+const RUN_FRONTS: &str = "runs' fronts";
+const GLOBAL_FRONT: &str = "global front";
+const SELECTED: &str = "selected";
 
 fn pareto_ui(
     ui: &mut egui::Ui,
@@ -255,50 +494,63 @@ fn pareto_ui(
     selected: Option<(ControllerKey, Score)>,
     reference: Option<&ReferenceFront>,
     out: &mut Vec<Command>,
-) {
+) -> egui_plot::PlotTransform {
+    let mut labels = view.point_labels();
+    if let Some(r) = reference {
+        labels.extend(r.front.iter().map(|c| {
+            (
+                plot_point(&c.score),
+                format!(
+                    "{} of the reference {}\nF1 {:.2}, {} hidden",
+                    c.key, r.label, c.score.f1, c.score.hidden_neurons
+                ),
+            )
+        }));
+    }
+    let lookup = &labels;
+    let ink = ui.visuals().strong_text_color();
+    let grey = Color32::from_rgb(150, 150, 150);
+    // The key sits above the plot, where it covers no data.
+    let mut key = vec![
+        (
+            KeyMark::Dot(4.5),
+            Color32::from_rgb(90, 150, 220),
+            RUN_FRONTS.to_owned(),
+        ),
+        (
+            KeyMark::Dot(2.0),
+            Color32::from_gray(150),
+            POPULATION.to_owned(),
+        ),
+        (KeyMark::Diamond, ink, GLOBAL_FRONT.to_owned()),
+    ];
+    if let Some(r) = reference {
+        key.push((KeyMark::Square, grey, format!("reference: {}", r.label)));
+    }
+    if selected.is_some() {
+        key.push((KeyMark::Ring, palette::SELECTED, SELECTED.to_owned()));
+    }
+    key_ui(ui, &key);
     let plot = Plot::new("pareto")
         .show_background(false)
-        .legend(Legend::default())
+        // Wide enough for every F1's digits: the plot does not move when they grow.
+        .y_axis_min_width(Y_AXIS_MIN_W)
         .x_axis_label("hidden neurons (F2, minimised)")
         .y_axis_label("F1 (homing fitness, maximised)")
         .include_x(0.0)
         .include_x(15.0)
         .include_y(0.0)
-        .height(ui.available_height() * 0.55);
-    // Each run's front once per frame: plotted, and looked up by the hover label.
-    let fronts: Vec<(String, &[FrontController])> = view
-        .runs
-        .keys()
-        .map(|&run| (format!("run {run} front"), view.front_of(run)))
-        .collect();
+        .width(ui.available_width())
+        .height(ui.available_height().max(80.0))
+        .label_formatter(move |pos| match pos {
+            egui_plot::HoverPosition::NearDataPoint { position, .. } => {
+                Some(hover_text(lookup, [position.x, position.y]))
+            }
+            egui_plot::HoverPosition::Elsewhere { .. } => None,
+        });
     let global = view.global_front();
-    let lookup = &fronts;
-    let plot = plot.label_formatter(move |pos| match pos {
-        egui_plot::HoverPosition::NearDataPoint {
-            plot_name,
-            index,
-            position,
-        } => lookup
-            .iter()
-            .find(|(n, _)| n == plot_name)
-            .and_then(|(_, v)| v.get(*index))
-            .map(|c| {
-                format!(
-                    "{}\nF1 {:.2}, {} hidden",
-                    c.key, c.score.f1, c.score.hidden_neurons
-                )
-            })
-            .or_else(|| {
-                Some(format!(
-                    "{plot_name}\n{} hidden, F1 {:.1}",
-                    position.x, position.y
-                ))
-            }),
-        egui_plot::HoverPosition::Elsewhere { .. } => None,
-    });
     let response = plot.show(ui, |plot_ui| {
-        // `fronts` was built from `view.runs` in the same (sorted) order.
-        for ((&run, r), (name, front)) in view.runs.iter().zip(&fronts) {
+        for (&run, r) in &view.runs {
             let [cr, cg, cb] = run_color(run);
             let pop: Vec<[f64; 2]> = r
                 .population()
@@ -307,14 +559,17 @@ fn pareto_ui(
                 .collect();
             if !pop.is_empty() {
                 plot_ui.points(
-                    Points::new(format!("run {run} population"), PlotPoints::from(pop))
+                    Points::new(POPULATION, PlotPoints::from(pop))
                         .radius(2.0)
                         .color(Color32::from_rgba_unmultiplied(cr, cg, cb, 90)),
                 );
             }
-            let points: Vec<[f64; 2]> = front.iter().map(|c| plot_point(&c.score)).collect();
+        }
+        for (&run, r) in &view.runs {
+            let [cr, cg, cb] = run_color(run);
+            let points: Vec<[f64; 2]> = r.front().iter().map(|c| plot_point(&c.score)).collect();
             plot_ui.points(
-                Points::new(name.as_str(), PlotPoints::from(points))
+                Points::new(RUN_FRONTS, PlotPoints::from(points))
                     .radius(4.5)
                     .color(Color32::from_rgb(cr, cg, cb))
                     .filled(true),
@@ -324,43 +579,38 @@ fn pareto_ui(
             let mut g: Vec<[f64; 2]> = global.iter().map(|c| plot_point(&c.score)).collect();
             g.sort_by(|a, b| a[0].total_cmp(&b[0]));
             plot_ui.line(
-                Line::new("global front", PlotPoints::from(g.clone()))
-                    .color(Color32::BLACK)
+                Line::new(GLOBAL_FRONT, PlotPoints::from(g.clone()))
+                    .color(ink)
                     .style(egui_plot::LineStyle::dashed_dense()),
             );
             plot_ui.points(
-                Points::new("global front points", PlotPoints::from(g))
+                Points::new(GLOBAL_FRONT, PlotPoints::from(g))
                     .radius(7.0)
                     .shape(MarkerShape::Diamond)
                     .filled(false)
-                    .color(Color32::BLACK),
+                    .color(ink),
             );
         }
         if let Some(r) = reference {
+            let name = format!("reference: {}", r.label);
             let mut g: Vec<[f64; 2]> = r.front.iter().map(|c| plot_point(&c.score)).collect();
             g.sort_by(|a, b| a[0].total_cmp(&b[0]));
             plot_ui.line(
-                Line::new(
-                    format!("reference: {}", r.label),
-                    PlotPoints::from(g.clone()),
-                )
-                .color(Color32::from_rgb(150, 150, 150))
-                .style(egui_plot::LineStyle::dotted_dense()),
+                Line::new(name.as_str(), PlotPoints::from(g.clone()))
+                    .color(grey)
+                    .style(egui_plot::LineStyle::dotted_dense()),
             );
             plot_ui.points(
-                Points::new(
-                    format!("reference: {} points", r.label),
-                    PlotPoints::from(g),
-                )
-                .radius(6.0)
-                .shape(MarkerShape::Square)
-                .filled(false)
-                .color(Color32::from_rgb(150, 150, 150)),
+                Points::new(name.as_str(), PlotPoints::from(g))
+                    .radius(6.0)
+                    .shape(MarkerShape::Square)
+                    .filled(false)
+                    .color(grey),
             );
         }
         if let Some((_, score)) = selected {
             plot_ui.points(
-                Points::new("selected", PlotPoints::from(vec![plot_point(&score)]))
+                Points::new(SELECTED, PlotPoints::from(vec![plot_point(&score)]))
                     .radius(9.0)
                     .shape(MarkerShape::Circle)
                     .filled(false)
@@ -388,4 +638,5 @@ fn pareto_ui(
             out.push(Command::Select(key));
         }
     }
+    response.transform
 }

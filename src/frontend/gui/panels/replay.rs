@@ -7,12 +7,18 @@ use crate::frontend::gui::canvas::{
     RobotLayer, TrajectoryLayer, draw_robot, draw_trajectories, maze_canvas_ui,
 };
 use crate::frontend::gui::command::Command;
+use crate::frontend::gui::layout::side_width;
 use crate::frontend::gui::replay::Replay;
 use crate::frontend::gui::settings::Settings;
 use crate::model::sim::BaselineKind;
 
 use super::editor::EDITOR_MAZE;
 use super::settings::maze_choice_ui;
+
+/// The label of the button that replays the chosen hand-written controller.
+pub fn replay_baseline_label(kind: BaselineKind) -> String {
+    format!("Replay {}", kind.label())
+}
 
 /// The tab.
 pub fn replay_ui(
@@ -23,10 +29,11 @@ pub fn replay_ui(
     out: &mut Vec<Command>,
 ) {
     let mut replay = replay;
+    let has_replay = replay.is_some();
     egui::Panel::top("replay-controls").show(ui, |ui| {
-        ui.horizontal(|ui| {
+        let before = (settings.replay_maze.clone(), settings.replay_seed);
+        ui.horizontal_wrapped(|ui| {
             let maze_label = ui.label("maze").id;
-            let before = settings.replay_maze.clone();
             maze_choice_ui(ui, "replay-maze", &mut settings.replay_maze, maze_label);
             if ui
                 .selectable_label(settings.replay_maze == EDITOR_MAZE, "editor's maze")
@@ -37,11 +44,18 @@ pub fn replay_ui(
             let row_label = ui.label("noise seed").id;
             ui.add(egui::DragValue::new(&mut settings.replay_seed))
                 .labelled_by(row_label);
-            if ui.button("Replay selected").clicked()
-                && let Some(key) = selected
+        });
+        ui.horizontal_wrapped(|ui| {
+            if ui
+                .add_enabled(selected.is_some(), egui::Button::new("Replay selected"))
+                .on_disabled_hover_text(
+                    "select a front controller first: click it in the Pareto plot or the list",
+                )
+                .clicked()
             {
-                out.push(Command::Select(key));
+                out.push(Command::ReplaySelected);
             }
+            ui.separator();
             let before_baseline = settings.baseline;
             let baseline_label = ui.label("hand-written").id;
             egui::ComboBox::from_id_salt("baseline-kind")
@@ -53,20 +67,27 @@ pub fn replay_ui(
                 })
                 .response
                 .labelled_by(baseline_label);
-            if ui.button("Replay baseline").clicked() || before_baseline != settings.baseline {
+            if ui
+                .button(replay_baseline_label(settings.baseline))
+                .clicked()
+                || before_baseline != settings.baseline
+            {
                 out.push(Command::ReplayBaseline);
             }
-            if before != settings.replay_maze {
-                match selected {
-                    Some(key) => out.push(Command::Select(key)),
-                    None => out.push(Command::ReplayBaseline),
-                }
-            }
         });
+        if before != (settings.replay_maze.clone(), settings.replay_seed) {
+            out.push(if has_replay {
+                Command::ReplayAgain
+            } else if selected.is_some() {
+                Command::ReplaySelected
+            } else {
+                Command::ReplayBaseline
+            });
+        }
         match replay.as_deref_mut() {
             Some(r) => r.controls_ui(ui),
             None => {
-                ui.label("Select a front controller (click it in the Pareto plot or the list), load one, or replay the baseline.");
+                ui.add(egui::Label::new("Select a front controller (click it in the Pareto plot or the list), load one, or replay a hand-written one.").wrap());
             }
         }
     });
@@ -74,13 +95,19 @@ pub fn replay_ui(
         return;
     };
     egui::Panel::right("replay-side")
-        .default_size(340.0)
+        .resizable(false)
+        .exact_size(side_width(ui.available_width()))
         .show(ui, |ui| {
-            ui.heading("Sensors");
-            replay.sensors_ui(ui);
-            ui.separator();
-            ui.heading("Network");
-            replay.network_ui(ui);
+            egui::ScrollArea::vertical()
+                .id_salt("replay-side-scroll")
+                .auto_shrink(false)
+                .show(ui, |ui| {
+                    ui.heading("Sensors");
+                    replay.sensors_ui(ui);
+                    ui.separator();
+                    ui.heading("Network");
+                    replay.network_ui(ui);
+                });
         });
     egui::CentralPanel::default().show(ui, |ui| {
         let maze = replay.maze.clone();

@@ -825,9 +825,6 @@ impl eframe::App for WorkbenchApp {
         if self.preview.refresh(&self.settings.config) {
             ctx.request_repaint();
         }
-        if self.is_running() {
-            ctx.request_repaint_after(self.settings.live_refresh_interval());
-        }
     }
 
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {

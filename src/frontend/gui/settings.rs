@@ -99,9 +99,10 @@ impl LineSmoothing {
 }
 
 /// The default of [`Settings::live_refresh_hz`]. On lavapipe a frame of the evolution tab
-/// costs about 70 ms of CPU, and egui adds a settling frame after most updates (new widgets
-/// appear), so 2 updates a second (about 3 frames) leave about 90 % of two cores to evolution.
-pub const DEFAULT_LIVE_REFRESH_HZ: f32 = 2.0;
+/// costs about 50 ms of CPU (the rasteriser's threads, the UI thread and the X server), and
+/// egui draws a widget it has not seen before twice, so one update a second (about 1.2 frames)
+/// leaves about 97 % of two cores to evolution (`BENCHMARKS.md`); on a GPU, raise it freely.
+pub const DEFAULT_LIVE_REFRESH_HZ: f32 = 1.0;
 
 /// The range offered for [`Settings::live_refresh_hz`].
 pub const LIVE_REFRESH_HZ_RANGE: std::ops::RangeInclusive<f32> = 0.5..=60.0;

@@ -202,7 +202,15 @@ fn trajectories_ui(
                             (60.0 + 195.0 * rank) as u8,
                         )
                     },
-                    width: if is_sel { 3.0 } else { 1.0 + 1.5 * rank },
+                    // The three best a little wider; the rest are hairlines, which the
+                    // CPU draws fast (`raster::HAIRLINE_MAX_PX`).
+                    width: if is_sel {
+                        3.0
+                    } else if k + 3 >= n {
+                        2.0
+                    } else {
+                        1.0
+                    },
                 }
             })
             .collect();
@@ -383,6 +391,8 @@ fn front_list_ui(
     egui::ScrollArea::vertical()
         .id_salt("front-list")
         .auto_shrink(false)
+        // A bar that comes and goes as the front grows and shrinks animates over frames.
+        .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
         .show(ui, |ui| {
             if fronts.is_empty() {
                 ui.weak("None yet: start an experiment or load a results folder.");
@@ -392,12 +402,11 @@ fn front_list_ui(
                     "run {} · id {} · {} hidden · F1 {:.1}",
                     c.key.run, c.key.id, c.score.hidden_neurons, c.score.f1
                 );
-                // Ids follow the controller, not its place in the list.
-                ui.push_id(c.key, |ui| {
-                    if ui.selectable_label(selected == Some(c.key), text).clicked() {
-                        out.push(Command::Select(c.key));
-                    }
-                });
+                // Ids by place in the list: a new front reuses them, and egui draws a widget
+                // it has not seen before twice (an extra frame, and CPU, per generation).
+                if ui.selectable_label(selected == Some(c.key), text).clicked() {
+                    out.push(Command::Select(c.key));
+                }
             }
         });
 }

@@ -1085,7 +1085,10 @@ fn every_tab_holds_from_800x600_to_2560x1440() {
             ],
         );
         h.snapshot(format!("layout_{name}_evolution"));
-        save_screenshot(&mut h, &format!("evolution-{name}"));
+        if size.x != 1280.0 {
+            // 1280 × 800 is the other tests' screenshots.
+            save_screenshot(&mut h, &format!("evolution-{name}"));
+        }
 
         let key = h.state().view.global_front()[0].key;
         h.state_mut().push(Command::Select(key));
@@ -1108,7 +1111,10 @@ fn every_tab_holds_from_800x600_to_2560x1440() {
             ],
         );
         h.snapshot(format!("layout_{name}_replay"));
-        save_screenshot(&mut h, &format!("replay-{name}"));
+        if size.x != 1280.0 {
+            // 1280 × 800 is the other tests' screenshots.
+            save_screenshot(&mut h, &format!("replay-{name}"));
+        }
 
         h.state_mut().settings.tab = Tab::Editor;
         h.state_mut().editor.path = repo("mazes/s-maze.json").display().to_string();
@@ -1121,7 +1127,10 @@ fn every_tab_holds_from_800x600_to_2560x1440() {
         h.step();
         visible(&h, &["New", "Open", "Save", "Undo", "name"]);
         h.snapshot(format!("layout_{name}_editor"));
-        save_screenshot(&mut h, &format!("editor-{name}"));
+        if size.x != 1280.0 {
+            // 1280 × 800 is the other tests' screenshots.
+            save_screenshot(&mut h, &format!("editor-{name}"));
+        }
         snapshots.extend_harness(&mut h);
     }
     snapshots.unwrap();

@@ -233,8 +233,10 @@ impl Replay {
             ui.label("The baseline has no network.");
             return;
         };
+        // As wide as the column, a little less high: it grows with the window.
+        let w = ui.available_width().max(160.0);
         let (rect, _) = ui.allocate_exact_size(
-            vec2(ui.available_width().min(320.0), 230.0),
+            vec2(w, (w * 0.75).clamp(230.0, 480.0)),
             egui::Sense::hover(),
         );
         let painter = ui.painter_at(rect);

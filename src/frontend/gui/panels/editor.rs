@@ -686,12 +686,19 @@ impl MazeEditor {
         ui.add(egui::TextEdit::singleline(&mut m.name).desired_width(f32::INFINITY))
             .labelled_by(name_label);
         let description_label = ui.label("description").id;
-        ui.add(
-            egui::TextEdit::multiline(&mut m.description)
-                .desired_rows(2)
-                .desired_width(f32::INFINITY),
-        )
-        .labelled_by(description_label);
+        // Four lines at most; a long description scrolls.
+        let four_lines = 4.0 * ui.text_style_height(&egui::TextStyle::Body) + 8.0;
+        egui::ScrollArea::vertical()
+            .id_salt("maze-description")
+            .max_height(four_lines)
+            .show(ui, |ui| {
+                ui.add(
+                    egui::TextEdit::multiline(&mut m.description)
+                        .desired_rows(2)
+                        .desired_width(f32::INFINITY),
+                )
+                .labelled_by(description_label);
+            });
         egui::Grid::new("maze-props").num_columns(2).show(ui, |ui| {
             let row_label = ui.label("arena m").id;
             ui.horizontal(|ui| {

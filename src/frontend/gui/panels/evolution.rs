@@ -275,20 +275,18 @@ fn run_key_ui(ui: &mut egui::Ui, view: &ExperimentView) {
         Some(p) if p.runs >= view.runs.len() => (0..p.runs).collect(),
         _ => view.runs.keys().copied().collect(),
     };
-    ui.horizontal_wrapped(|ui| {
-        ui.spacing_mut().item_spacing.x = 6.0;
-        for run in runs {
+    let entries: Vec<(KeyMark, Color32, String)> = runs
+        .into_iter()
+        .map(|run| {
             let [r, g, b] = run_color(run);
-            let color = Color32::from_rgb(r, g, b);
-            let (swatch, _) = ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
-            ui.painter().rect_filled(swatch, 2.0, color);
-            ui.label(
-                egui::RichText::new(format!("run {run}"))
-                    .color(color)
-                    .small(),
-            );
-        }
-    });
+            (
+                KeyMark::Swatch,
+                Color32::from_rgb(r, g, b),
+                format!("run {run}"),
+            )
+        })
+        .collect();
+    key_ui(ui, &entries);
 }
 
 fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mut bool, fps: f32) {
@@ -437,6 +435,8 @@ pub fn hover_text(labels: &[([f64; 2], String)], position: [f64; 2]) -> String {
 enum KeyMark {
     /// A filled dot of this radius.
     Dot(f32),
+    /// A filled square: a run's colour.
+    Swatch,
     /// A hollow diamond.
     Diamond,
     /// A hollow square.
@@ -445,24 +445,50 @@ enum KeyMark {
     Ring,
 }
 
-/// A key of marks and names on one wrapped row (run colours are in the history plots' key).
+/// A key of marks and names on wrapped rows; a mark and its name wrap together.
 fn key_ui(ui: &mut egui::Ui, entries: &[(KeyMark, Color32, String)]) {
+    const MARK: f32 = 14.0;
     ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 6.0;
         for (mark, color, name) in entries {
-            // A mark and its name wrap together.
-            ui.horizontal(|ui| key_entry_ui(ui, *mark, *color, name));
+            let galley = egui::WidgetText::from(egui::RichText::new(name).small()).into_galley(
+                ui,
+                Some(egui::TextWrapMode::Extend),
+                f32::INFINITY,
+                egui::TextStyle::Small,
+            );
+            // Known before it is placed, the entry's size lets the row wrap before it.
+            let size = egui::vec2(MARK + 3.0 + galley.size().x, MARK.max(galley.size().y));
+            let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
+            response.widget_info(|| {
+                egui::WidgetInfo::labeled(egui::accesskit::Role::Label, true, name)
+            });
+            let c = egui::pos2(rect.left() + MARK / 2.0, rect.center().y);
+            paint_mark(ui.painter(), *mark, *color, c);
+            ui.painter().galley(
+                egui::pos2(
+                    rect.left() + MARK + 3.0,
+                    rect.center().y - galley.size().y / 2.0,
+                ),
+                galley,
+                ui.visuals().text_color(),
+            );
         }
     });
 }
 
-fn key_entry_ui(ui: &mut egui::Ui, mark: KeyMark, color: Color32, name: &str) {
-    let (r, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
-    let c = r.center();
+fn paint_mark(p: &egui::Painter, mark: KeyMark, color: Color32, c: egui::Pos2) {
     let stroke = egui::Stroke::new(1.5, color);
-    let p = ui.painter();
     match mark {
         KeyMark::Dot(radius) => {
             p.circle_filled(c, radius, color);
+        }
+        KeyMark::Swatch => {
+            p.rect_filled(
+                egui::Rect::from_center_size(c, egui::vec2(10.0, 10.0)),
+                2.0,
+                color,
+            );
         }
         KeyMark::Diamond => {
             let d = 5.5;
@@ -488,7 +514,6 @@ fn key_entry_ui(ui: &mut egui::Ui, mark: KeyMark, color: Color32, name: &str) {
             p.circle_stroke(c, 5.5, stroke);
         }
     }
-    ui.add(egui::Label::new(egui::RichText::new(name).small()).extend());
 }
 
 /// Names shared by every run's items.

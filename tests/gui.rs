@@ -891,6 +891,7 @@ fn a_saved_maze_has_no_float_noise_and_undo_back_to_it_leaves_nothing_unsaved() 
     h.step();
     assert!(!h.state().editor.is_dirty(), "back to what was saved");
     assert!(h.query_by_label_contains("(unsaved changes)").is_none());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -932,6 +933,7 @@ fn a_maze_saved_under_another_file_takes_its_name_unless_renamed() {
     h.step();
     let saved = rf_homing::model::maze::Maze::load(&named).expect("saved");
     assert_eq!(saved.name, "my own name");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

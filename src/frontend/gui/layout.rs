@@ -10,7 +10,7 @@ pub const GAP: f32 = 8.0;
 pub const ALL_AT_ONCE_MIN: egui::Vec2 = vec2(880.0, 640.0);
 
 /// The share of the evolution tab's height given to the maze and the Pareto plot.
-const TOP_SHARE: f32 = 0.56;
+const TOP_SHARE: f32 = 0.52;
 
 /// Where the evolution tab's lower views go.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,7 +1,7 @@
 //! The evolution tab: the front's trajectories in the maze, the live Pareto front (population, each run's front, the global front, a reference front), the history plots, the front's controllers and the robustness table.
 
 use egui::Color32;
-use egui_plot::{Line, MarkerShape, Plot, PlotPoints, Points};
+use egui_plot::{AxisHints, Line, MarkerShape, Plot, PlotPoints, Points};
 
 use crate::experiment::records::{ControllerKey, FrontController, HistoryRow, Score};
 use crate::experiment::robustness::PAPER_TABLE3;
@@ -317,12 +317,22 @@ fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mut bool, fps
     ui.columns(metrics.len(), |cols| {
         for (col, metric) in cols.iter_mut().zip(metrics) {
             let title = metric.title();
+            // Small plots: tick labels closer together than egui_plot's defaults (60 px on x,
+            // 20 px on y), or a plot a few lines high shows no numbers at all.
             Plot::new(format!("metric-{title}"))
                 .show_background(false)
-                .y_axis_min_width(Y_AXIS_MIN_W)
                 .height(height)
-                .x_axis_label("generation")
-                .y_axis_label(title)
+                .custom_x_axes(vec![
+                    AxisHints::new_x()
+                        .label("generation")
+                        .label_spacing(20.0..=36.0),
+                ])
+                .custom_y_axes(vec![
+                    AxisHints::new_y()
+                        .label(title)
+                        .min_thickness(Y_AXIS_MIN_W)
+                        .label_spacing(12.0..=20.0),
+                ])
                 .show(col, |plot_ui| {
                     for (run, pts) in history_series(view, metric) {
                         let [cr, cg, cb] = run_color(run);

@@ -369,7 +369,10 @@ fn trajectories_svg(maze: &Maze, stem: &str, r: &RobustnessResults) -> String {
     svg.text(
         20.0,
         16.0,
-        &format!("{stem}: {ok}/{} trials reach the emitter (green),", of.len()),
+        &format!(
+            "{stem}: {ok}/{} trials reach the emitter (green),",
+            of.len()
+        ),
         13.0,
         "start",
     );

@@ -441,3 +441,76 @@ fn novelty_is_a_third_objective_the_same_for_any_threads_and_the_front_stays_on_
     };
     assert_eq!(keys(&outcome), keys(&outcome2));
 }
+
+#[test]
+fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped() {
+    use rf_homing::model::brain::NetworkKind;
+    let dir = scratch("lift");
+    let earlier = dir.join("earlier");
+    assert!(
+        bin()
+            .args(["--headless", "--quiet", "--config"])
+            .arg(repo("tests/data/tiny.toml"))
+            .arg("--out")
+            .arg(&earlier)
+            .status()
+            .expect("runs")
+            .success()
+    );
+    // A recurrent experiment starting from the feed-forward front.
+    let cfg = config(&dir, "\n[controller]\nkind = \"recurrent\"\n");
+    let mut experiment = Experiment::load(
+        Some(&cfg),
+        &Overrides {
+            init_from: Some(earlier.clone()),
+            generations: Some(1),
+            ..Overrides::default()
+        },
+    )
+    .expect("experiment");
+    rf_homing::session::load_initial_population(&mut experiment).expect("lifted");
+    let summary = json(&earlier.join("summary.json"));
+    let front = summary["global_front"].as_array().expect("front");
+    assert_eq!(experiment.initial_genomes.len(), front.len());
+    for (g, e) in experiment.initial_genomes.iter().zip(front) {
+        let c = json(&earlier.join(e["controller"].as_str().expect("file")));
+        let ff: Vec<f64> = serde_json::from_value(c["weights"].clone()).expect("weights");
+        assert_eq!(g.reals.len(), NetworkKind::Recurrent.num_reals());
+        assert_eq!(g.reals[..ff.len()], ff[..], "the feed-forward genes kept");
+        assert!(
+            g.reals[ff.len()..].iter().all(|&w| w == 0.0),
+            "no memory yet"
+        );
+    }
+    let control = RunControl::default();
+    let outcome = runner::run_experiment(&experiment, Setup::new(&control), |_| {}).expect("runs");
+    assert!(outcome.runs.iter().all(|r| !r.front.is_empty()));
+
+    // Back the other way: a recurrent front has memory, so it cannot seed a feed-forward run.
+    let recurrent = dir.join("recurrent");
+    assert!(
+        bin()
+            .args(["--headless", "--quiet", "--config"])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(&recurrent)
+            .status()
+            .expect("runs")
+            .success()
+    );
+    let mut experiment = Experiment::load(
+        Some(&repo("tests/data/tiny.toml")),
+        &Overrides {
+            init_from: Some(recurrent.clone()),
+            ..Overrides::default()
+        },
+    )
+    .expect("experiment");
+    let e = rf_homing::session::load_initial_population(&mut experiment)
+        .expect_err("memory would be dropped")
+        .to_string();
+    assert!(
+        e.contains("evolution.init_from") && e.contains("recurrent") && e.contains("memory"),
+        "{e}"
+    );
+}

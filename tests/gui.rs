@@ -1138,7 +1138,260 @@ fn every_tab_holds_from_800x600_to_2560x1440() {
             // 1280 × 800 is the other tests' screenshots.
             save_screenshot(&mut h, &format!("editor-{name}"));
         }
+
+        h.state_mut().settings.tab = Tab::Evaluate;
+        h.step();
+        h.get_by_label(rf_homing::frontend::gui::panels::evaluate::EVALUATE_LABEL)
+            .click();
+        h.step();
+        run_until(&mut h, "the evaluation", |a| a.evaluate.job.is_none());
+        // The heading says how long it took: not the same twice, so not in the snapshot.
+        h.state_mut().evaluate.shown.as_mut().expect("shown").wall_time_secs = 0.0;
+        h.step();
+        h.step();
+        visible(
+            &h,
+            &[
+                "the front (3)",
+                "s-maze",
+                "editor's maze",
+                "more mazes",
+                "trials per maze",
+                "evaluation seed",
+                rf_homing::frontend::gui::panels::evaluate::EVALUATE_LABEL,
+                "Per maze",
+                "trials in",
+            ],
+        );
+        h.snapshot(format!("layout_{name}_evaluate"));
         snapshots.extend_harness(&mut h);
     }
     snapshots.unwrap();
+}
+
+#[test]
+fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command_does() {
+    use rf_homing::frontend::gui::evaluate::EvaluateTarget;
+    use rf_homing::frontend::gui::panels::evaluate::EVALUATE_LABEL;
+    use rf_homing::model::evo::RunControl;
+    use rf_homing::session::evaluate::Evaluation;
+
+    let dir = results_folder("evaluate", &[]);
+    let mut h = harness(Launch::default());
+    load_folder(&mut h, &dir);
+    assert!(!h.state().view.all_fronts().is_empty());
+    h.state_mut().settings.tab = Tab::Evaluate;
+    h.step();
+    // Nothing evaluated yet: the tab explains itself; the front is the default target.
+    assert!(h
+        .query_by_label_contains("robustness protocol on controllers you already have")
+        .is_some());
+    assert_eq!(h.state().settings.eval_target, EvaluateTarget::Front);
+    for name in ["arena", "8-maze", "s-maze"] {
+        h.get_by_label(name).click(); // untick: o-maze and t-maze stay
+        h.step();
+    }
+    h.get_by_label("editor's maze").click(); // the editor's blank arena joins
+    h.step();
+    assert_eq!(
+        h.state().settings.eval_mazes,
+        ["o-maze", "t-maze", "(editor)"]
+    );
+    // A folder of mazes joins them by name, sorted.
+    let folder = std::env::temp_dir().join("rf-homing-gui-evaluate-mazes");
+    let _ = std::fs::remove_dir_all(&folder);
+    std::fs::create_dir_all(&folder).unwrap();
+    for m in ["mixed-20261214-0.json", "mixed-20261214-1.json"] {
+        std::fs::copy(repo("mazes/held-out").join(m), folder.join(m)).unwrap();
+    }
+    h.state_mut().settings.eval_extra_mazes = folder.display().to_string();
+    h.state_mut().settings.eval_trials = 2;
+    h.state_mut().settings.eval_seed = 7;
+    // The mazes' own time limits, not the tiny experiment's 6 s.
+    h.state_mut().settings.config.episode.time_limit_secs = None;
+    h.step();
+    h.get_by_label(EVALUATE_LABEL).click();
+    h.step();
+    assert!(
+        h.state().evaluate.job.is_some() || h.state().evaluate.shown.is_some(),
+        "the evaluation started: {:?}",
+        h.state().evaluate.error
+    );
+    run_until(&mut h, "the evaluation", |a| a.evaluate.job.is_none());
+    let shown = h
+        .state()
+        .evaluate
+        .shown
+        .clone()
+        .unwrap_or_else(|| panic!("an evaluation was shown: {:?}", h.state().evaluate.error));
+    assert!(!shown.interrupted);
+
+    // The same controllers, mazes, trials and seed through the library give the same numbers.
+    let controllers: Vec<_> = h
+        .state()
+        .view
+        .all_fronts()
+        .into_iter()
+        .map(|c| (c.clone(), String::new()))
+        .collect();
+    let config = &h.state().settings.config;
+    let direct = Evaluation {
+        controllers: controllers.clone(),
+        mazes: shown.mazes.clone(),
+        trials: 2,
+        seed: 7,
+        noise: config.noise,
+        stride_steps: config.episode.trajectory_stride_steps,
+        threads: 1,
+    }
+    .run(None, None, &RunControl::default(), |_| {})
+    .expect("evaluate");
+    assert_eq!(shown.results.per_maze, direct.results.per_maze);
+    assert_eq!(shown.results.per_controller, direct.results.per_controller);
+    let stems: Vec<&str> = shown.mazes.iter().map(|m| m.stem.as_str()).collect();
+    assert_eq!(
+        stems,
+        [
+            "o-maze",
+            "t-maze",
+            "editor",
+            "mixed-20261214-0",
+            "mixed-20261214-1"
+        ]
+    );
+    assert_eq!(
+        shown.results.trials.len(),
+        controllers.len() * stems.len() * 2
+    );
+    // The tables are on screen: one row per maze, the paper's names.
+    h.step();
+    for row in [
+        "Maze O",
+        "Maze T",
+        "editor",
+        "mixed-20261214-1",
+        "Per maze",
+        "Per controller (every maze)",
+    ] {
+        assert!(
+            h.query_all_by_label(row).next().is_some(),
+            "'{row}' in the evaluate tab"
+        );
+    }
+    // The heading says how long it took: not the same twice, so not in the snapshot.
+    h.state_mut()
+        .evaluate
+        .shown
+        .as_mut()
+        .unwrap()
+        .wall_time_secs = 0.0;
+    h.step();
+    h.snapshot("evaluate_tab");
+    save_screenshot(&mut h, "evaluate");
+
+    // A maze that does not exist is refused, named, and the results shown stay.
+    h.state_mut().settings.eval_extra_mazes = "mazes/no-such-maze.json".to_owned();
+    h.get_by_label(EVALUATE_LABEL).click();
+    h.step();
+    h.step();
+    let e = h.state().evaluate.error.clone().expect("an error");
+    assert!(e.contains("no-such-maze"), "{e}");
+    assert!(h.state().evaluate.shown.is_some());
+
+    // The selected controller alone.
+    h.state_mut().settings.eval_extra_mazes.clear();
+    let key = h.state().view.global_front()[0].key;
+    h.state_mut().push(Command::Select(key));
+    h.state_mut().settings.tab = Tab::Evaluate;
+    h.step();
+    h.get_by_label("the selected one").click();
+    h.step();
+    h.get_by_label(EVALUATE_LABEL).click();
+    h.step();
+    run_until(&mut h, "the evaluation", |a| a.evaluate.job.is_none());
+    let shown = h.state().evaluate.shown.clone().expect("shown");
+    assert_eq!(shown.results.per_controller.len(), 1);
+    assert_eq!(shown.results.per_controller[0].controller, key);
+}
+
+#[test]
+fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory() {
+    use rf_homing::experiment::config::GeneratedTraining;
+    use rf_homing::model::brain::NetworkKind;
+
+    // Tall enough for the network's caption under the sensors, unscrolled.
+    let mut h = harness_sized(tiny_launch(2), Vec2::new(1280.0, 1400.0));
+    {
+        let config = &mut h.state_mut().settings.config;
+        config.controller.kind = NetworkKind::Recurrent;
+        config.runs = 1;
+        config.robustness.enabled = false;
+        // Generated mazes need the time their ways take (the spec's own limit).
+        config.episode.time_limit_secs = None;
+        config.evolution.generated = Some(GeneratedTraining {
+            count: 3,
+            resample_every: 1,
+            spec: Default::default(),
+        });
+    }
+    h.step();
+    h.get_by_label("Start").click();
+    h.step();
+    run_until(&mut h, "the run", |a| {
+        a.status.starts_with("Finished") || a.error.is_some()
+    });
+    assert_eq!(h.state().error, None);
+    let sample = h
+        .state()
+        .view
+        .current_sample()
+        .expect("a sample of generated mazes");
+    assert_eq!(sample.mazes.len(), 3);
+    let caption = "run 0 generation 2: also trained in 3 generated mazes";
+    assert!(
+        h.query_by_label(caption).is_some(),
+        "the strip of generated mazes is drawn above the trajectories"
+    );
+    // Under the trajectories, within the maze view's place.
+    let strip = h.get_by_label(caption).rect();
+    let place = h
+        .state()
+        .evolution_drawn
+        .as_ref()
+        .expect("drawn")
+        .layout
+        .maze;
+    assert!(
+        place.contains_rect(strip) && strip.top() > place.center().y,
+        "{strip:?} in the lower part of {place:?}"
+    );
+
+    let key = h.state().view.global_front()[0].key;
+    h.state_mut().push(Command::Select(key));
+    h.state_mut().settings.tab = Tab::Replay;
+    h.step();
+    h.step();
+    if let Some(r) = h.state_mut().replay.as_mut() {
+        r.playing = false;
+    }
+    h.step();
+    h.step();
+    // The caption names the kind and counts the memory's links (n switched on: n² links).
+    let on = h
+        .state()
+        .selected
+        .as_ref()
+        .expect("selected")
+        .score
+        .hidden_neurons;
+    let caption = format!("recurrent network: {on} of 15 hidden neurons switched on");
+    assert!(
+        h.query_by_label_contains(&caption).is_some(),
+        "'{caption}' under the network"
+    );
+    let links = format!("{} recurrent links", on * on);
+    assert!(
+        h.query_by_label_contains(&links).is_some(),
+        "every link between switched-on neurons is drawn: '{links}'"
+    );
 }

@@ -38,6 +38,44 @@ impl NetworkKind {
     pub fn is_feed_forward(&self) -> bool {
         *self == Self::FeedForward
     }
+
+    /// The real genes of the same controller as a genome of kind `into`: a feed-forward
+    /// genome becomes a recurrent one with zero recurrent weights (the recurrent layout
+    /// extends the feed-forward one, so it drives exactly as before), which lets a curriculum
+    /// start recurrent runs from a feed-forward front. The other way, only a recurrent genome
+    /// whose recurrent weights are all zero converts (anything else would drop its memory).
+    ///
+    /// # Errors
+    /// When `reals` does not fit this kind's layout, or when memory would be dropped.
+    pub fn convert_reals(self, reals: &[f64], into: Self) -> Result<Vec<f64>, String> {
+        if reals.len() != self.num_reals() {
+            return Err(format!(
+                "a {} genome has {} real genes, not {}",
+                self.name(),
+                self.num_reals(),
+                reals.len()
+            ));
+        }
+        match (self, into) {
+            (a, b) if a == b => Ok(reals.to_vec()),
+            (Self::FeedForward, Self::Recurrent) => {
+                let mut out = reals.to_vec();
+                out.resize(NUM_RECURRENT_REAL_GENES, 0.0);
+                Ok(out)
+            }
+            (Self::Recurrent, Self::FeedForward) => {
+                if reals[NUM_REAL_GENES..].iter().any(|&w| w != 0.0) {
+                    return Err(
+                        "a recurrent genome with memory (non-zero recurrent weights) cannot \
+                         become a feed-forward one"
+                            .to_owned(),
+                    );
+                }
+                Ok(reals[..NUM_REAL_GENES].to_vec())
+            }
+            _ => unreachable!("two kinds"),
+        }
+    }
 }
 
 /// A genome that does not fit its kind's layout.
@@ -218,6 +256,37 @@ mod tests {
             let inputs = [0.1 * f64::from(step); NUM_INPUTS];
             assert_eq!(a.think(&inputs).1, b.think(&inputs).1, "step {step}");
         }
+    }
+
+    #[test]
+    fn a_feed_forward_genome_converts_to_the_same_recurrent_controller_and_back() {
+        let (reals, bits) = genome(NetworkKind::FeedForward);
+        let lifted = NetworkKind::FeedForward
+            .convert_reals(&reals, NetworkKind::Recurrent)
+            .expect("lift");
+        assert_eq!(lifted.len(), NetworkKind::Recurrent.num_reals());
+        let ff = Brain::from_genome(NetworkKind::FeedForward, &reals, &bits).expect("ff");
+        let rec = Brain::from_genome(NetworkKind::Recurrent, &lifted, &bits).expect("rec");
+        let (mut a, mut b) = (ff.controller(10.0), rec.controller(10.0));
+        for step in 0..5 {
+            let inputs = [0.2 * f64::from(step) - 0.3; NUM_INPUTS];
+            assert_eq!(a.think(&inputs).1, b.think(&inputs).1, "step {step}");
+        }
+        assert_eq!(
+            NetworkKind::Recurrent.convert_reals(&lifted, NetworkKind::FeedForward),
+            Ok(reals.clone())
+        );
+        // Memory is never dropped silently, and a genome of the wrong length is refused.
+        let (with_memory, _) = genome(NetworkKind::Recurrent);
+        let e = NetworkKind::Recurrent
+            .convert_reals(&with_memory, NetworkKind::FeedForward)
+            .expect_err("memory");
+        assert!(e.contains("memory"), "{e}");
+        assert!(
+            NetworkKind::Recurrent
+                .convert_reals(&reals, NetworkKind::FeedForward)
+                .is_err()
+        );
     }
 
     #[test]

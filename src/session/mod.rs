@@ -116,13 +116,32 @@ pub fn load_initial_population(experiment: &mut Experiment) -> Result<(), Sessio
     }
     let all: Vec<&crate::experiment::records::FrontController> =
         loaded.fronts.iter().flat_map(|(_, f)| f).collect();
+    // The folder's controllers are of its experiment's kind; a feed-forward front seeds a
+    // recurrent experiment as the same controllers with zero recurrent weights.
+    let (from, into) = (
+        loaded.summary.config.controller.kind,
+        experiment.config.controller.kind,
+    );
     let genomes: Vec<crate::model::evo::Genome> = loaded
         .summary
         .global_front
         .iter()
         .filter_map(|e| all.iter().find(|c| c.key == e.key()))
-        .map(|c| c.genome.clone())
-        .collect();
+        .map(|c| {
+            let reals = from.convert_reals(&c.genome.reals, into).map_err(|e| {
+                bad(format!(
+                    "controller {} of a {} experiment cannot seed a {} one: {e}",
+                    c.key,
+                    from.name(),
+                    into.name()
+                ))
+            })?;
+            Ok(crate::model::evo::Genome {
+                reals,
+                bits: c.genome.bits.clone(),
+            })
+        })
+        .collect::<Result<_, SessionError>>()?;
     if genomes.is_empty() {
         return Err(bad(
             "its summary.json has no global front to start from".to_owned()

@@ -5,17 +5,22 @@ use std::sync::Arc;
 
 use egui::Color32;
 
-use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig, resolve_maze};
+use crate::experiment::config::{
+    ConfigSource, Experiment, ExperimentConfig, NamedMaze, bounds, resolve_maze,
+};
 use crate::experiment::records::FrontController;
 use crate::experiment::task::{homing_task, robot_model};
 use crate::model::evo::RunState;
 use crate::model::maze::Maze;
 use crate::output::controllers::load_controller;
 use crate::output::results::load_results;
+use crate::session::evaluate::Evaluation;
 use crate::session::{Launch, Notice, Progress, Session, Sinks};
 
 use super::command::{Command, EditorCommand};
+use super::evaluate::{EvaluateState, EvaluateTarget, EvaluationJob, describe, extra_mazes};
 use super::panels::editor::{EDITOR_MAZE, MazeEditor};
+use super::panels::evaluate::evaluate_ui;
 use super::panels::evolution::{EvolutionDrawn, EvolutionPanel, ReferenceFront, evolution_ui};
 use super::panels::replay::replay_ui;
 use super::panels::settings::{RunStatus, settings_ui};
@@ -84,6 +89,8 @@ pub struct WorkbenchApp {
     pub replay: Option<Replay>,
     /// The maze editor.
     pub editor: MazeEditor,
+    /// The evaluate tab: the evaluation running or last shown.
+    pub evaluate: EvaluateState,
     /// The worker, while one exists.
     pub worker: Option<Worker>,
     /// The outcome of the last thing done, shown while nothing runs (while something runs the
@@ -143,6 +150,7 @@ impl WorkbenchApp {
         }
         let mut app = Self {
             editor: MazeEditor::new(settings.editor_path.clone()),
+            evaluate: EvaluateState::default(),
             settings,
             view: ExperimentView::default(),
             selected: None,
@@ -466,6 +474,16 @@ impl WorkbenchApp {
             Command::Editor(EditorCommand::Save { force }) => {
                 self.editor.save(force);
             }
+            Command::Evaluate => {
+                if let Err(e) = self.start_evaluation(ctx) {
+                    self.evaluate.error = Some(e);
+                }
+            }
+            Command::StopEvaluation => {
+                if let Some(job) = &self.evaluate.job {
+                    job.stop();
+                }
+            }
             Command::TryEditorMaze { baseline } => {
                 // Checked before leaving the editor: an invalid maze stays in view with why.
                 if let Err(e) = self.editor.valid_maze() {
@@ -495,6 +513,105 @@ impl WorkbenchApp {
             }
         }
         Ok(())
+    }
+
+    /// The evaluate tab's mazes: the bundled ones ticked, the editor's if ticked, then the
+    /// files and folders typed, each with the experiment's time-limit override.
+    fn evaluation_mazes(&self) -> Result<Vec<NamedMaze>, String> {
+        let time_limit = self.settings.config.episode.time_limit_secs;
+        let mut mazes = Vec::new();
+        for name in &self.settings.eval_mazes {
+            if name == EDITOR_MAZE {
+                let mut maze = self
+                    .editor
+                    .valid_maze()
+                    .map_err(|e| format!("the editor's maze: {e}"))?;
+                if let Some(t) = time_limit {
+                    maze.time_limit_secs = t;
+                }
+                mazes.push(NamedMaze {
+                    stem: "editor".to_owned(),
+                    maze: Arc::new(maze),
+                });
+            } else {
+                mazes.push(resolve_maze(name, None, time_limit).map_err(|e| e.to_string())?);
+            }
+        }
+        mazes.extend(extra_mazes(&self.settings.eval_extra_mazes, time_limit)?);
+        if !bounds::MAZES.contains(&mazes.len()) {
+            return Err(format!(
+                "{} mazes chosen: tick or name between {} and {}",
+                mazes.len(),
+                bounds::MAZES.start(),
+                bounds::MAZES.end()
+            ));
+        }
+        Ok(mazes)
+    }
+
+    /// Starts the evaluate tab's evaluation in the background (the one running, if any, is
+    /// stopped first).
+    fn start_evaluation(&mut self, ctx: &egui::Context) -> Result<(), String> {
+        let controllers: Vec<FrontController> = match self.settings.eval_target {
+            EvaluateTarget::Front => self.view.all_fronts().into_iter().cloned().collect(),
+            EvaluateTarget::Selected => self.selected.iter().cloned().collect(),
+        };
+        if controllers.is_empty() {
+            return Err(match self.settings.eval_target {
+                EvaluateTarget::Front => {
+                    "no front controllers: evolve or load a results folder first"
+                }
+                EvaluateTarget::Selected => {
+                    "no controller selected: pick one in the Evolution tab first"
+                }
+            }
+            .to_owned());
+        }
+        let mazes = self.evaluation_mazes()?;
+        let config = &self.settings.config;
+        let trials = self
+            .settings
+            .eval_trials
+            .clamp(*bounds::TRIALS.start(), *bounds::TRIALS.end());
+        let what = describe(&controllers);
+        let source = self.view.source.clone();
+        let evaluation = Evaluation {
+            controllers: controllers
+                .into_iter()
+                .map(|c| (c, source.clone()))
+                .collect(),
+            mazes,
+            trials,
+            seed: self.settings.eval_seed,
+            noise: config.noise,
+            stride_steps: config.episode.trajectory_stride_steps,
+            threads: config.threads,
+        };
+        self.evaluate.job = None; // stops and joins the one running, if any
+        let ctx = ctx.clone();
+        self.evaluate.job = Some(
+            EvaluationJob::start(evaluation, what, move || ctx.request_repaint())
+                .map_err(|e| format!("cannot start the evaluation thread: {e}"))?,
+        );
+        self.evaluate.error = None;
+        Ok(())
+    }
+
+    /// Takes the evaluation's outcome once it ended.
+    fn poll_evaluation(&mut self) {
+        let Some(job) = &mut self.evaluate.job else {
+            return;
+        };
+        if let Some(outcome) = job.finished() {
+            self.evaluate.job = None;
+            match outcome {
+                Ok(shown) => {
+                    self.evaluate.shown = Some(shown);
+                    self.evaluate.error = None;
+                }
+                Err(e) => self.evaluate.error = Some(e),
+            }
+        }
     }
 
     /// The replay maze: a bundled name, a path, or the editor's maze, with the experiment's
@@ -744,6 +861,7 @@ impl eframe::App for WorkbenchApp {
             self.fps_window = (std::time::Instant::now(), self.frames);
         }
         self.drain_worker();
+        self.poll_evaluation();
         if let Some(r) = &mut self.replay {
             r.advance(f64::from(dt));
             if r.playing {
@@ -758,6 +876,8 @@ impl eframe::App for WorkbenchApp {
                 ui.selectable_value(&mut self.settings.tab, Tab::Evolution, "Evolution");
                 ui.selectable_value(&mut self.settings.tab, Tab::Replay, "Replay");
                 ui.selectable_value(&mut self.settings.tab, Tab::Editor, "Maze editor");
+                ui.selectable_value(&mut self.settings.tab, Tab::Evaluate, "Evaluate")
+                    .on_hover_text("test the front or the selected controller in any mazes");
                 ui.separator();
                 ui.add(egui::Label::new(egui::RichText::new(&self.view.source).weak()).truncate());
             });
@@ -817,6 +937,14 @@ impl eframe::App for WorkbenchApp {
                 let out = self.editor.ui(ui, self.settings.baseline.label());
                 self.commands.extend(out);
             }
+            Tab::Evaluate => evaluate_ui(
+                ui,
+                &mut self.settings,
+                &mut self.evaluate,
+                self.view.all_fronts().len(),
+                self.selected.is_some(),
+                &mut self.commands,
+            ),
         });
         if let Some(r) = &self.replay {
             self.settings.replay_speed = r.speed;

@@ -32,6 +32,18 @@ pub struct ScreenFromMaze {
 }
 
 impl ScreenFromMaze {
+    /// The transform that fits the whole arena of `maze` in `rect`, centred.
+    pub fn fit(maze: &Maze, rect: Rect) -> Self {
+        let w = maze.arena.width_m.max(0.01) as f32;
+        let h = maze.arena.height_m.max(0.01) as f32;
+        let px_per_m = (rect.width() / w).min(rect.height() / h);
+        let c = rect.center();
+        Self {
+            origin: pos2(c.x - w * px_per_m / 2.0, c.y + h * px_per_m / 2.0),
+            px_per_m,
+        }
+    }
+
     /// A maze point on screen.
     pub fn apply(&self, p_m: [f64; 2]) -> Pos2 {
         pos2(
@@ -142,6 +154,14 @@ pub fn maze_canvas_input_ui(
     let centre = rect.center() + Vec2::from(view.pan_px);
     let origin = pos2(centre.x - w * px_per_m / 2.0, centre.y + h * px_per_m / 2.0);
     (response, ScreenFromMaze { origin, px_per_m })
+}
+
+/// A small picture of a maze, fitted in `size` (no pan, no zoom; hover and click only).
+pub fn maze_thumbnail_ui(ui: &mut egui::Ui, maze: &Maze, size: Vec2) -> egui::Response {
+    let (rect, response) = ui.allocate_exact_size(size, Sense::click());
+    let t = ScreenFromMaze::fit(maze, rect.shrink(2.0));
+    ui.painter_at(rect).extend(maze_shapes(maze, &t));
+    response
 }
 
 /// Allocates the canvas, handles pan and zoom (a double-click fits the maze again), draws the

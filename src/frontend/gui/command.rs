@@ -56,6 +56,10 @@ pub enum Command {
     UseForTests(String),
     /// The maze editor's own file work.
     Editor(EditorCommand),
+    /// Evaluate the controllers the evaluate tab names in its mazes.
+    Evaluate,
+    /// Stop the evaluation running.
+    StopEvaluation,
     /// Replay in the editor's maze (the hand-written controller, or the selected one).
     TryEditorMaze {
         /// Drive with the hand-written controller.

@@ -1,8 +1,9 @@
-//! The GUI workbench (eframe on wgpu): live evolution, Pareto front, trajectories, replay, maze editor — panels that collect commands, an app that runs them, a worker thread on the shared session.
+//! The GUI workbench (eframe on wgpu): live evolution, Pareto front, trajectories, replay, maze editor, evaluation — panels that collect commands, an app that runs them, a worker thread on the shared session.
 
 pub mod app;
 pub mod canvas;
 pub mod command;
+pub mod evaluate;
 pub mod fields;
 pub mod layout;
 pub mod panels;

@@ -297,15 +297,6 @@ impl Replay {
             )
         };
         let (xi, xh, xo) = (col(0.0), col(0.5), col(1.0));
-        let weight_stroke = |w: f64| {
-            let a = (w.abs() / 3.0).min(1.0) as f32;
-            let c = if w >= 0.0 {
-                Color32::from_rgba_unmultiplied(30, 120, 220, (a * 200.0) as u8)
-            } else {
-                Color32::from_rgba_unmultiplied(220, 60, 40, (a * 200.0) as u8)
-            };
-            Stroke::new(0.5 + a * 1.5, c)
-        };
         for h in (0..MAX_HIDDEN).filter(|&h| net.is_active(h)) {
             for i in 0..NUM_INPUTS {
                 painter.line_segment(
@@ -320,6 +311,7 @@ impl Replay {
                 );
             }
         }
+        let recurrent_links = self.recurrent_links_ui(&painter, net, |h| node(xh, h, MAX_HIDDEN));
         let shade = |v: f64| Color32::from_gray((40.0 + 200.0 * v.clamp(0.0, 1.0)) as u8);
         let names = ["ds0", "ds1", "ds2", "ds3", "ds4", "ds5", "ds6", "ds7", "RF"];
         for (i, name) in names.iter().enumerate() {
@@ -352,9 +344,68 @@ impl Replay {
                 ui.visuals().text_color(),
             );
         }
-        ui.label(format!(
-            "{} of {MAX_HIDDEN} hidden neurons switched on (hollow: off); blue +, red − weights",
-            net.active_hidden()
-        ));
+        let memory = match recurrent_links {
+            Some(n) => format!(
+                "; {} recurrent links (last step's hidden state), drawn as arcs right of the hidden column",
+                n
+            ),
+            None => String::new(),
+        };
+        ui.add(
+            egui::Label::new(format!(
+                "{} network: {} of {MAX_HIDDEN} hidden neurons switched on (hollow: off); blue +, red − weights{memory}",
+                net.kind().name(),
+                net.active_hidden(),
+            ))
+            .wrap(),
+        );
     }
+
+    /// A recurrent network's links between its switched-on hidden neurons: a loop for a
+    /// neuron's own, an arc bulging right (wider the further apart) for a lateral one. Returns
+    /// how many it drew, or `None` for a feed-forward network.
+    fn recurrent_links_ui(
+        &self,
+        painter: &egui::Painter,
+        net: &Brain,
+        hidden_node: impl Fn(usize) -> Pos2,
+    ) -> Option<usize> {
+        net.weight_recurrent(0, 0)?;
+        let active: Vec<usize> = (0..MAX_HIDDEN).filter(|&h| net.is_active(h)).collect();
+        let mut drawn = 0;
+        for &to in &active {
+            for &from in &active {
+                let Some(w) = net.weight_recurrent(to, from) else {
+                    continue;
+                };
+                let stroke = weight_stroke(w);
+                let (a, b) = (hidden_node(from), hidden_node(to));
+                if to == from {
+                    painter.circle_stroke(a + vec2(9.0, 0.0), 4.5, stroke);
+                } else {
+                    let bulge = 12.0 + 0.35 * (b.y - a.y).abs();
+                    let control = pos2(a.x + bulge, (a.y + b.y) / 2.0);
+                    painter.add(egui::epaint::QuadraticBezierShape::from_points_stroke(
+                        [a, control, b],
+                        false,
+                        Color32::TRANSPARENT,
+                        stroke,
+                    ));
+                }
+                drawn += 1;
+            }
+        }
+        Some(drawn)
+    }
+}
+
+/// A link's stroke: blue for a positive weight, red for a negative one, bolder the larger.
+fn weight_stroke(w: f64) -> Stroke {
+    let a = (w.abs() / 3.0).min(1.0) as f32;
+    let c = if w >= 0.0 {
+        Color32::from_rgba_unmultiplied(30, 120, 220, (a * 200.0) as u8)
+    } else {
+        Color32::from_rgba_unmultiplied(220, 60, 40, (a * 200.0) as u8)
+    };
+    Stroke::new(0.5 + a * 1.5, c)
 }

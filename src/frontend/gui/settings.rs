@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::canvas::CanvasView;
+use super::evaluate::EvaluateTarget;
 use crate::experiment::config::ExperimentConfig;
 use crate::model::sim::BaselineKind;
 
@@ -16,6 +17,8 @@ pub enum Tab {
     Replay,
     /// Author mazes.
     Editor,
+    /// Evaluate controllers in chosen mazes.
+    Evaluate,
 }
 
 /// Which of the evolution tab's lower views shows when there is room for only one.
@@ -72,7 +75,24 @@ pub struct Settings {
     pub replay_speed: f32,
     /// The evolution tab's lower view when they do not all fit.
     pub lower_view: LowerView,
+    /// What the evaluate tab drives: the front or the selected controller.
+    pub eval_target: EvaluateTarget,
+    /// The bundled mazes (and the editor's, as `EDITOR_MAZE`) the evaluate tab tests in.
+    pub eval_mazes: Vec<String>,
+    /// More mazes for the evaluate tab: files and folders, comma separated.
+    pub eval_extra_mazes: String,
+    /// Trials per controller and maze in the evaluate tab.
+    pub eval_trials: usize,
+    /// The evaluate tab's seed.
+    pub eval_seed: u64,
 }
+
+/// The mazes the evaluate tab tests in at first: the arena and the paper's four test mazes.
+pub const DEFAULT_EVAL_MAZES: [&str; 5] = ["arena", "o-maze", "t-maze", "8-maze", "s-maze"];
+
+/// Trials per controller and maze in the evaluate tab at first (the paper's protocol runs
+/// more; three gives a quick first look).
+pub const DEFAULT_EVAL_TRIALS: usize = 3;
 
 /// Whether shapes get egui's anti-aliasing feather: a one-pixel soft edge on every line and
 /// shape, which on a software rasteriser costs about a quarter of each frame.
@@ -138,6 +158,11 @@ impl Default for Settings {
             side_panel_open: true,
             replay_speed: DEFAULT_REPLAY_SPEED,
             lower_view: LowerView::History,
+            eval_target: EvaluateTarget::Front,
+            eval_mazes: DEFAULT_EVAL_MAZES.map(str::to_owned).to_vec(),
+            eval_extra_mazes: String::new(),
+            eval_trials: DEFAULT_EVAL_TRIALS,
+            eval_seed: 1,
         }
     }
 }

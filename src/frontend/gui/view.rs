@@ -3,6 +3,7 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+use crate::experiment::config::NamedMaze;
 use crate::experiment::records::{
     ControllerKey, FrontController, GenerationRecord, HistoryRow, Objectives, PopulationMember,
 };
@@ -66,6 +67,17 @@ pub struct Plan {
     pub runs: usize,
     /// Generations per run after the initial population.
     pub generations: usize,
+}
+
+/// The generated training mazes of the latest generation (domain randomisation).
+#[derive(Clone, Debug)]
+pub struct CurrentSample {
+    /// The run.
+    pub run: usize,
+    /// The generation evaluated in them.
+    pub generation: usize,
+    /// The mazes.
+    pub mazes: Arc<Vec<NamedMaze>>,
 }
 
 /// Everything the panels draw.
@@ -168,6 +180,19 @@ impl ExperimentView {
     /// One run's current front.
     pub fn front_of(&self, run: usize) -> &[FrontController] {
         self.runs.get(&run).map_or(&[], RunView::front)
+    }
+
+    /// The generated training mazes the latest generation seen was evaluated in (the run
+    /// evolving now), with its run and generation; `None` when the experiment generates none.
+    pub fn current_sample(&self) -> Option<CurrentSample> {
+        self.runs.iter().rev().find_map(|(&run, r)| {
+            let g = r.latest.as_ref()?;
+            Some(CurrentSample {
+                run,
+                generation: g.generation,
+                mazes: g.sample.clone()?,
+            })
+        })
     }
 
     /// Every run's current front, run after run.

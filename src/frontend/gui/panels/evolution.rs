@@ -4,16 +4,16 @@ use egui::Color32;
 use egui_plot::{AxisHints, Line, MarkerShape, Plot, PlotPoints, Points};
 
 use crate::experiment::records::{ControllerKey, FrontController, HistoryRow, Score};
-use crate::experiment::robustness::PAPER_TABLE3;
+use crate::experiment::robustness::{MazeSummary, PAPER_TABLE3};
 use crate::frontend::gui::canvas::{
     CANVAS_HINT, CanvasView, ScreenFromMaze, TrajectoryLayer, maze_canvas_input_ui, maze_shapes,
-    palette, trajectory_shapes,
+    maze_thumbnail_ui, palette, trajectory_shapes,
 };
 use crate::frontend::gui::command::Command;
 use crate::frontend::gui::layout::{EvolutionLayout, Lower, in_rect};
 use crate::frontend::gui::raster::{RasterLayer, content_key};
 use crate::frontend::gui::settings::LowerView;
-use crate::frontend::gui::view::ExperimentView;
+use crate::frontend::gui::view::{CurrentSample, ExperimentView};
 use crate::model::maze::Maze;
 use crate::output::report::paper_name;
 use crate::output::rerun_log::run_color;
@@ -167,7 +167,21 @@ fn trajectories_ui(
         ui.label("No evolution maze.");
         return None;
     };
-    let (response, t) = maze_canvas_input_ui(ui, maze, canvas, true);
+    let sample = view.current_sample();
+    let strip_h = if sample.is_some() {
+        SAMPLE_STRIP_H
+    } else {
+        0.0
+    };
+    let canvas_size = egui::vec2(
+        ui.available_width(),
+        (ui.available_height() - strip_h).max(120.0),
+    );
+    let (response, t) = ui
+        .allocate_ui(canvas_size, |ui| {
+            maze_canvas_input_ui(ui, maze, canvas, true)
+        })
+        .inner;
     // Drawn on the CPU into one texture, again only when the front, the selection or the view
     // changed ([`RasterLayer`]): a software renderer pays for every trajectory segment in
     // every frame otherwise.
@@ -218,7 +232,49 @@ fn trajectories_ui(
         shapes.extend(trajectory_shapes(&t, &layers));
         shapes
     });
+    if let Some(sample) = sample {
+        sample_strip_ui(ui, &sample);
+    }
     Some(t)
+}
+
+/// The height of the strip of generated training mazes under the trajectory view, points.
+const SAMPLE_STRIP_H: f32 = 74.0;
+
+/// The generated training mazes the latest generation was evaluated in, as small pictures
+/// (hover one for its name and its shortest way to the emitter).
+fn sample_strip_ui(ui: &mut egui::Ui, sample: &CurrentSample) {
+    ui.add(
+        egui::Label::new(
+            egui::RichText::new(format!(
+                "run {} generation {}: also trained in {} generated mazes",
+                sample.run,
+                sample.generation,
+                sample.mazes.len()
+            ))
+            .small(),
+        )
+        .truncate(),
+    )
+    .on_hover_text(
+        "Domain randomisation: besides the named evolution mazes, every genome of this \
+         generation was evaluated in these, drawn from the run's seed; a new sample is drawn \
+         every few generations ([evolution.generated] resample_every).",
+    );
+    egui::ScrollArea::horizontal()
+        .id_salt("sample-strip")
+        .auto_shrink(false)
+        .show(ui, |ui| {
+            ui.horizontal(|ui| {
+                let side = (SAMPLE_STRIP_H - 22.0).max(24.0);
+                for m in sample.mazes.iter() {
+                    let aspect = (m.maze.arena.width_m / m.maze.arena.height_m.max(0.01))
+                        .clamp(0.5, 3.0) as f32;
+                    maze_thumbnail_ui(ui, &m.maze, egui::vec2(side * aspect, side))
+                        .on_hover_text(format!("{}: {}", m.stem, m.maze.description));
+                }
+            });
+        });
 }
 
 /// What a history plot shows of a row.
@@ -361,24 +417,55 @@ fn robustness_ui(ui: &mut egui::Ui, view: &ExperimentView) {
         .id_salt("robustness-scroll")
         .auto_shrink(false)
         .show(ui, |ui| {
-            egui::Grid::new("robustness")
-                .striped(true)
-                .num_columns(5)
-                .show(ui, |ui| {
-                    for h in ["maze", "success %", "mean time s", "paper %", "paper s"] {
-                        ui.strong(h);
-                    }
-                    ui.end_row();
-                    for m in &r.per_maze {
-                        let paper = PAPER_TABLE3.iter().find(|p| p.0 == m.maze);
-                        ui.label(paper_name(&m.maze));
-                        ui.label(format!("{:.1}", m.success_rate));
-                        ui.label(m.mean_time_secs.map_or("–".into(), |t| format!("{t:.1}")));
-                        ui.label(paper.map_or("–".into(), |p| format!("{:.2}", p.1)));
-                        ui.label(paper.map_or("–".into(), |p| format!("{:.2}", p.2)));
-                        ui.end_row();
-                    }
-                });
+            robustness_table_ui(ui, "robustness", &r.per_maze, true);
+        });
+}
+
+/// The header of a robustness table's second budget, and its hover text.
+const EXTENDED_HEADER: (&str, &str) = (
+    "within 3× %",
+    "Success within three times the maze's time limit, from the same trials run on: \
+     slow-but-right controllers show here. The limit that counts stays the maze's own.",
+);
+
+/// A per-maze robustness table: success within the limit and within 3× the limit, the mean
+/// time of the successes, and (with `paper`) the paper's Table 3 beside it.
+pub fn robustness_table_ui(ui: &mut egui::Ui, id: &str, per_maze: &[MazeSummary], paper: bool) {
+    let mut headers = vec![
+        "maze",
+        "success %",
+        EXTENDED_HEADER.0,
+        "mean time s",
+        "trials",
+    ];
+    if paper {
+        headers.extend(["paper %", "paper s"]);
+    }
+    egui::Grid::new(id)
+        .striped(true)
+        .num_columns(headers.len())
+        .show(ui, |ui| {
+            for h in &headers {
+                let r = ui.strong(*h);
+                if *h == EXTENDED_HEADER.0 {
+                    r.on_hover_text(EXTENDED_HEADER.1);
+                }
+            }
+            ui.end_row();
+            for m in per_maze {
+                ui.label(paper_name(&m.maze));
+                ui.label(format!("{:.1}", m.success_rate));
+                ui.label(format!("{:.1}", m.extended_success_rate))
+                    .on_hover_text(format!("within {:.0} s", m.extended_limit_secs));
+                ui.label(m.mean_time_secs.map_or("–".into(), |t| format!("{t:.1}")));
+                ui.label(m.trials.to_string());
+                if paper {
+                    let row = PAPER_TABLE3.iter().find(|p| p.0 == m.maze);
+                    ui.label(row.map_or("–".into(), |p| format!("{:.2}", p.1)));
+                    ui.label(row.map_or("–".into(), |p| format!("{:.2}", p.2)));
+                }
+                ui.end_row();
+            }
         });
 }
 

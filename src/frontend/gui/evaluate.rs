@@ -1,0 +1,176 @@
+//! Evaluate from the GUI: the robustness protocol of `rf-homing evaluate` on the shown front or the selected controller, in any mazes (the editor's included), on a background thread.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, channel};
+use std::thread::JoinHandle;
+
+use crate::experiment::config::{NamedMaze, resolve_maze};
+use crate::experiment::records::FrontController;
+use crate::experiment::robustness::RobustnessResults;
+use crate::model::evo::RunControl;
+use crate::session::evaluate::Evaluation;
+
+use super::canvas::CanvasView;
+
+/// Which controllers an evaluation drives.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum EvaluateTarget {
+    /// Every controller of every run's front shown (live or loaded).
+    #[default]
+    Front,
+    /// The selected controller only.
+    Selected,
+}
+
+/// What an evaluation finished with, as the tab shows it.
+#[derive(Clone, Debug)]
+pub struct EvaluationShown {
+    /// What was evaluated, in words (for the heading).
+    pub what: String,
+    /// The mazes, in the order of the results.
+    pub mazes: Vec<NamedMaze>,
+    /// The measurements.
+    pub results: Arc<RobustnessResults>,
+    /// Stopped before every trial ran.
+    pub interrupted: bool,
+    /// Wall-clock seconds it took.
+    pub wall_time_secs: f64,
+}
+
+/// An evaluation running in the background.
+pub struct EvaluationJob {
+    control: Arc<RunControl>,
+    rx: Receiver<Result<EvaluationShown, String>>,
+    handle: Option<JoinHandle<()>>,
+    /// What it evaluates, in words.
+    pub what: String,
+}
+
+impl EvaluationJob {
+    /// Starts `evaluation` on a named thread; `wake` is called when it ends (the UI's
+    /// `request_repaint`).
+    ///
+    /// # Errors
+    /// When the thread cannot start.
+    pub fn start(
+        evaluation: Evaluation,
+        what: String,
+        wake: impl Fn() + Send + 'static,
+    ) -> std::io::Result<Self> {
+        let control = Arc::new(RunControl::default());
+        let (tx, rx) = channel();
+        let c = control.clone();
+        let label = what.clone();
+        let handle = std::thread::Builder::new()
+            .name("rf-homing-evaluate".into())
+            .spawn(move || {
+                let outcome = evaluation
+                    .run(None, None, &c, |_| {})
+                    .map(|e| EvaluationShown {
+                        what: label,
+                        mazes: evaluation.mazes.clone(),
+                        results: e.results,
+                        interrupted: e.summary.interrupted,
+                        wall_time_secs: e.summary.wall_time_secs,
+                    })
+                    .map_err(|e| e.to_string());
+                // The UI may be gone; nothing to tell then.
+                let _ = tx.send(outcome);
+                wake();
+            })?;
+        Ok(Self {
+            control,
+            rx,
+            handle: Some(handle),
+            what,
+        })
+    }
+
+    /// Asks it to stop after the trials in progress.
+    pub fn stop(&self) {
+        self.control.stop();
+    }
+
+    /// The outcome, once it ended (then the thread is joined).
+    pub fn finished(&mut self) -> Option<Result<EvaluationShown, String>> {
+        let outcome = self.rx.try_recv().ok()?;
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+        Some(outcome)
+    }
+}
+
+impl Drop for EvaluationJob {
+    fn drop(&mut self) {
+        self.control.stop();
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+/// The evaluate tab's runtime state (not persisted).
+#[derive(Default)]
+pub struct EvaluateState {
+    /// The evaluation running, if any.
+    pub job: Option<EvaluationJob>,
+    /// The last evaluation that finished.
+    pub shown: Option<EvaluationShown>,
+    /// The maze whose trials the tab draws (index into `shown.mazes`).
+    pub maze_shown: usize,
+    /// That view's pan and zoom.
+    pub canvas: CanvasView,
+    /// The last problem (bad maze, nothing to evaluate, a failure).
+    pub error: Option<String>,
+}
+
+/// The mazes named in the tab's "more mazes" field: bundled names, maze files and folders
+/// (every `*.json` in them, by name), separated by commas or white space.
+///
+/// # Errors
+/// A reference that is not a bundled maze, a readable valid maze file, or a folder of them.
+pub fn extra_mazes(text: &str, time_limit: Option<f64>) -> Result<Vec<NamedMaze>, String> {
+    let mut mazes = Vec::new();
+    for reference in text
+        .split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|s| !s.is_empty())
+    {
+        let p = Path::new(reference);
+        if p.is_dir() {
+            let mut files: Vec<_> = std::fs::read_dir(p)
+                .map_err(|e| format!("cannot read the folder {reference}: {e}"))?
+                .filter_map(Result::ok)
+                .map(|e| e.path())
+                .filter(|f| f.extension().is_some_and(|x| x == "json"))
+                .collect();
+            files.sort();
+            if files.is_empty() {
+                return Err(format!(
+                    "the folder {reference} holds no maze (*.json) files"
+                ));
+            }
+            for f in files {
+                mazes.push(
+                    resolve_maze(&f.display().to_string(), None, time_limit)
+                        .map_err(|e| e.to_string())?,
+                );
+            }
+        } else {
+            mazes.push(resolve_maze(reference, None, time_limit).map_err(|e| e.to_string())?);
+        }
+    }
+    Ok(mazes)
+}
+
+/// The words for what an evaluation drives.
+pub fn describe(controllers: &[FrontController]) -> String {
+    match controllers {
+        [c] => format!(
+            "{} ({} hidden, F1 {:.1})",
+            c.key, c.score.hidden_neurons, c.score.f1
+        ),
+        cs => format!("{} front controllers", cs.len()),
+    }
+}

@@ -1,0 +1,252 @@
+//! The evaluate tab: choose controllers (the front or the selected one), mazes (bundled, files, folders, the editor's) and trials; run the robustness protocol without evolving again; read the tables and see every trial's path.
+
+use egui::Color32;
+
+use crate::experiment::config::bounds;
+use crate::frontend::gui::canvas::{TrajectoryLayer, draw_trajectories, maze_canvas_ui};
+use crate::frontend::gui::command::Command;
+use crate::frontend::gui::evaluate::{EvaluateState, EvaluateTarget, EvaluationShown};
+use crate::frontend::gui::settings::Settings;
+use crate::output::report::paper_name;
+
+use super::editor::EDITOR_MAZE;
+use super::evolution::robustness_table_ui;
+
+/// The label of the button that starts an evaluation.
+pub const EVALUATE_LABEL: &str = "Run evaluation";
+
+/// Colours of a trial's path: reached the emitter within the limit, or not.
+const SUCCESS_COLOR: Color32 = Color32::from_rgba_premultiplied(20, 140, 60, 170);
+const FAILURE_COLOR: Color32 = Color32::from_rgba_premultiplied(180, 40, 30, 110);
+
+/// The tab. `front` is how many front controllers the view holds; `has_selection`, whether
+/// one is selected.
+pub fn evaluate_ui(
+    ui: &mut egui::Ui,
+    settings: &mut Settings,
+    state: &mut EvaluateState,
+    front: usize,
+    has_selection: bool,
+    out: &mut Vec<Command>,
+) {
+    egui::Panel::top("evaluate-controls").show(ui, |ui| {
+        controls_ui(ui, settings, state, front, has_selection, out);
+    });
+    egui::CentralPanel::default().show(ui, |ui| match &state.shown {
+        None => {
+            ui.add(
+                egui::Label::new(
+                    "The paper's robustness protocol on controllers you already have: every \
+                     trial of every controller in each maze, with the success within the \
+                     maze's limit and within three times it. Load a results folder or evolve \
+                     one, pick the mazes above, and press Run evaluation.",
+                )
+                .wrap(),
+            );
+        }
+        Some(shown) => results_ui(ui, shown, &mut state.maze_shown, &mut state.canvas),
+    });
+}
+
+fn controls_ui(
+    ui: &mut egui::Ui,
+    settings: &mut Settings,
+    state: &EvaluateState,
+    front: usize,
+    has_selection: bool,
+    out: &mut Vec<Command>,
+) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("controllers");
+        ui.radio_value(
+            &mut settings.eval_target,
+            EvaluateTarget::Front,
+            format!("the front ({front})"),
+        );
+        ui.add_enabled_ui(has_selection, |ui| {
+            ui.radio_value(
+                &mut settings.eval_target,
+                EvaluateTarget::Selected,
+                "the selected one",
+            )
+            .on_disabled_hover_text("select a front controller first (Evolution tab)");
+        });
+    });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("mazes");
+        let names = crate::experiment::bundled::MAZES
+            .iter()
+            .map(|(stem, _)| *stem)
+            .chain([EDITOR_MAZE]);
+        for name in names {
+            let mut on = settings.eval_mazes.iter().any(|m| m == name);
+            let label = if name == EDITOR_MAZE {
+                "editor's maze"
+            } else {
+                name
+            };
+            if ui.checkbox(&mut on, label).changed() {
+                if on {
+                    settings.eval_mazes.push(name.to_owned());
+                } else {
+                    settings.eval_mazes.retain(|m| m != name);
+                }
+            }
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        let label = ui.label("more mazes").id;
+        ui.add(
+            egui::TextEdit::singleline(&mut settings.eval_extra_mazes)
+                .hint_text("files or folders, e.g. mazes/held-out")
+                .desired_width(260.0),
+        )
+        .labelled_by(label)
+        .on_hover_text("maze files and folders of them (every *.json), separated by commas");
+        let label = ui.label("trials per maze").id;
+        ui.add(egui::DragValue::new(&mut settings.eval_trials).range(bounds::TRIALS))
+            .labelled_by(label);
+        let label = ui.label("evaluation seed").id;
+        ui.add(egui::DragValue::new(&mut settings.eval_seed))
+            .labelled_by(label)
+            .on_hover_text("the trials' noise derives from it, as an experiment's tests derive theirs from its seed");
+    });
+    ui.horizontal_wrapped(|ui| match &state.job {
+        Some(job) => {
+            ui.spinner();
+            ui.label(format!("Evaluating {}…", job.what));
+            if ui.button("Stop").clicked() {
+                out.push(Command::StopEvaluation);
+            }
+        }
+        None => {
+            let ready = match settings.eval_target {
+                EvaluateTarget::Front => front > 0,
+                EvaluateTarget::Selected => has_selection,
+            };
+            if ui
+                .add_enabled(ready, egui::Button::new(EVALUATE_LABEL))
+                .on_disabled_hover_text("no controllers: evolve or load a results folder first")
+                .clicked()
+            {
+                out.push(Command::Evaluate);
+            }
+            if let Some(e) = &state.error {
+                ui.colored_label(ui.visuals().error_fg_color, e);
+            }
+        }
+    });
+}
+
+/// Below this width the tables sit above the trials' view instead of beside it, points.
+const SIDE_BY_SIDE_MIN_W: f32 = 1000.0;
+
+fn results_ui(
+    ui: &mut egui::Ui,
+    shown: &EvaluationShown,
+    maze_shown: &mut usize,
+    canvas: &mut crate::frontend::gui::canvas::CanvasView,
+) {
+    let r = &shown.results;
+    ui.heading(format!(
+        "{}: {} trials in {:.1} s{}",
+        shown.what,
+        r.trials.len(),
+        shown.wall_time_secs,
+        if shown.interrupted {
+            " (stopped before every trial ran)"
+        } else {
+            ""
+        }
+    ));
+    if ui.available_width() >= SIDE_BY_SIDE_MIN_W {
+        ui.columns(2, |cols| {
+            egui::ScrollArea::both()
+                .id_salt("evaluate-tables")
+                .auto_shrink(false)
+                .show(&mut cols[0], |ui| tables_ui(ui, shown));
+            trials_ui(&mut cols[1], shown, maze_shown, canvas);
+        });
+    } else {
+        // Narrow: the tables (scrolling) over the trials' view.
+        let tables_h = (ui.available_height() * 0.45).max(80.0);
+        egui::ScrollArea::both()
+            .id_salt("evaluate-tables")
+            .max_height(tables_h)
+            .auto_shrink([false, true])
+            .show(ui, |ui| tables_ui(ui, shown));
+        ui.separator();
+        trials_ui(ui, shown, maze_shown, canvas);
+    }
+}
+
+/// The per-maze and per-controller tables.
+fn tables_ui(ui: &mut egui::Ui, shown: &EvaluationShown) {
+    let r = &shown.results;
+    ui.strong("Per maze");
+    robustness_table_ui(ui, "evaluate-per-maze", &r.per_maze, false);
+    ui.separator();
+    ui.strong("Per controller (every maze)");
+    egui::Grid::new("evaluate-per-controller")
+        .striped(true)
+        .show(ui, |ui| {
+            for h in ["controller", "hidden", "F1", "success %", "within 3× %"] {
+                ui.strong(h);
+            }
+            ui.end_row();
+            for c in &r.per_controller {
+                ui.label(c.controller.to_string());
+                ui.label(c.evolved.hidden_neurons.to_string());
+                ui.label(format!("{:.1}", c.evolved.f1));
+                ui.label(format!("{:.1}", c.success_rate));
+                ui.label(format!("{:.1}", c.extended_success_rate));
+                ui.end_row();
+            }
+        });
+}
+
+/// One maze (picked from a list) with every trial's path in it.
+fn trials_ui(
+    ui: &mut egui::Ui,
+    shown: &EvaluationShown,
+    maze_shown: &mut usize,
+    canvas: &mut crate::frontend::gui::canvas::CanvasView,
+) {
+    if shown.mazes.is_empty() {
+        return;
+    }
+    *maze_shown = (*maze_shown).min(shown.mazes.len() - 1);
+    let maze = &shown.mazes[*maze_shown];
+    ui.horizontal(|ui| {
+        let label = ui.label("trials in").id;
+        egui::ComboBox::from_id_salt("evaluate-maze")
+            .selected_text(paper_name(&maze.stem))
+            .show_ui(ui, |ui| {
+                for (k, m) in shown.mazes.iter().enumerate() {
+                    ui.selectable_value(maze_shown, k, paper_name(&m.stem));
+                }
+            })
+            .response
+            .labelled_by(label);
+        ui.colored_label(SUCCESS_COLOR, "reached");
+        ui.colored_label(FAILURE_COLOR, "did not");
+    });
+    let maze = &shown.mazes[*maze_shown];
+    let (response, t) = maze_canvas_ui(ui, &maze.maze, canvas, true);
+    let layers: Vec<TrajectoryLayer<'_>> = shown
+        .results
+        .trials
+        .iter()
+        .filter(|trial| trial.maze == maze.stem)
+        .map(|trial| TrajectoryLayer {
+            poses: &trial.trajectory,
+            color: if trial.success {
+                SUCCESS_COLOR
+            } else {
+                FAILURE_COLOR
+            },
+            width: 1.5,
+        })
+        .collect();
+    draw_trajectories(&ui.painter_at(response.rect), &t, &layers);
+}

@@ -1146,7 +1146,12 @@ fn every_tab_holds_from_800x600_to_2560x1440() {
         h.step();
         run_until(&mut h, "the evaluation", |a| a.evaluate.job.is_none());
         // The heading says how long it took: not the same twice, so not in the snapshot.
-        h.state_mut().evaluate.shown.as_mut().expect("shown").wall_time_secs = 0.0;
+        h.state_mut()
+            .evaluate
+            .shown
+            .as_mut()
+            .expect("shown")
+            .wall_time_secs = 0.0;
         h.step();
         h.step();
         visible(
@@ -1183,9 +1188,10 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     h.state_mut().settings.tab = Tab::Evaluate;
     h.step();
     // Nothing evaluated yet: the tab explains itself; the front is the default target.
-    assert!(h
-        .query_by_label_contains("robustness protocol on controllers you already have")
-        .is_some());
+    assert!(
+        h.query_by_label_contains("robustness protocol on controllers you already have")
+            .is_some()
+    );
     assert_eq!(h.state().settings.eval_target, EvaluateTarget::Front);
     for name in ["arena", "8-maze", "s-maze"] {
         h.get_by_label(name).click(); // untick: o-maze and t-maze stay

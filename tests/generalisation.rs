@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use rf_homing::experiment::config::{Experiment, Overrides};
+use rf_homing::experiment::config::{AlgorithmName, Experiment, Overrides};
 use rf_homing::experiment::robustness::Trial;
 use rf_homing::experiment::runner::{self, Checkpoints, Event, RunCheckpoint, Setup};
 use rf_homing::model::evo::RunControl;
@@ -511,6 +511,69 @@ fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped
         .to_string();
     assert!(
         e.contains("evolution.init_from") && e.contains("recurrent") && e.contains("memory"),
+        "{e}"
+    );
+}
+
+/// Every run checkpoint the runner saves (one per generation).
+#[derive(Default)]
+struct AllStates(Mutex<Vec<RunCheckpoint>>);
+
+impl Checkpoints for AllStates {
+    fn save_run(&self, c: &RunCheckpoint) -> Result<(), String> {
+        self.0.lock().unwrap().push(c.clone());
+        Ok(())
+    }
+    fn save_trials(&self, _: &[Trial]) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+#[test]
+fn a_minimum_of_hidden_neurons_holds_for_every_individual_of_both_algorithms() {
+    let dir = scratch("min-hidden");
+    for algorithm in [AlgorithmName::Pde, AlgorithmName::Nsga2] {
+        let cfg = config(&dir, "\n[controller]\nmin_hidden_neurons = 2\n");
+        let mut experiment = Experiment::load(
+            Some(&cfg),
+            &Overrides {
+                algorithm: Some(algorithm),
+                generations: Some(2),
+                ..Overrides::default()
+            },
+        )
+        .expect("experiment");
+        experiment.config.robustness.enabled = false;
+        let states = AllStates::default();
+        let control = RunControl::default();
+        let setup = Setup {
+            checkpoints: Some(&states),
+            ..Setup::new(&control)
+        };
+        let outcome = runner::run_experiment(&experiment, setup, |_| {}).expect("runs");
+        let states = states.0.into_inner().unwrap();
+        assert!(states.len() >= experiment.config.runs * 2, "{algorithm:?}");
+        for s in &states {
+            for i in &s.engine.population {
+                let on = i.genome.bits.iter().filter(|&&b| b).count();
+                assert!(
+                    on >= 2,
+                    "{algorithm:?} run {}: {on} hidden neurons on",
+                    s.run
+                );
+            }
+        }
+        for c in outcome.runs.iter().flat_map(|r| &r.front) {
+            assert!(c.score.hidden_neurons >= 2, "{algorithm:?}: {:?}", c.score);
+        }
+    }
+    // More than the network has is refused, naming the key.
+    let cfg = config(&dir, "\n[controller]\nmin_hidden_neurons = 16\n");
+    let e = Experiment::load(Some(&cfg), &Overrides::default())
+        .expect_err("16 of 15")
+        .to_string();
+    assert!(
+        e.contains("controller.min_hidden_neurons must be from 0 to 15"),
         "{e}"
     );
 }

@@ -131,13 +131,24 @@ pub struct ControllerSettings {
     /// hidden neuron also sees every hidden neuron's last output).
     #[serde(default)]
     pub kind: crate::model::brain::NetworkKind,
+    /// The fewest hidden neurons a controller may have switched on (0, the default, allows
+    /// the empty network, which drives at constant wheel speeds; the paper's Table 2 starts at
+    /// one neuron, as if it excluded empty networks). A new genome with fewer is repaired
+    /// before it is evaluated: the switched-off neurons with the largest output weights are
+    /// switched on (`HomingTask::repair`), so F2 counts what the network uses.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub min_hidden_neurons: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 impl ControllerSettings {
     /// Whether it is the paper's (then it is left out of the files it would otherwise
     /// change).
     pub fn is_paper(&self) -> bool {
-        self.kind.is_feed_forward()
+        self.kind.is_feed_forward() && self.min_hidden_neurons == 0
     }
 }
 
@@ -553,6 +564,12 @@ impl ExperimentConfig {
         if let Some(n) = &self.novelty {
             out.extend(n.problems());
         }
+        check_count(
+            &mut out,
+            "controller.min_hidden_neurons",
+            self.controller.min_hidden_neurons,
+            0..=crate::model::ann::MAX_HIDDEN,
+        );
         let (key, population) = match self.algorithm {
             AlgorithmName::Pde => ("pde.population", self.pde.population),
             AlgorithmName::Nsga2 => ("nsga2.population", self.nsga2.population),

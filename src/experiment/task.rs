@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{Experiment, NamedMaze};
 use super::records::{HomingArtifact, Objective, Objectives, Score};
-use crate::model::ann::MAX_HIDDEN;
+use crate::model::ann::{MAX_HIDDEN, NUM_OUTPUTS};
 use crate::model::brain::{Brain, BrainController, BrainShapeError, NetworkKind};
 use crate::model::evo::novelty::NoveltySettings;
 use crate::model::evo::{Evaluation, EvaluationError, Genome, Problem, Sense};
@@ -47,6 +47,8 @@ pub struct HomingTask {
     pub objectives: Objectives,
     /// The kind of network a genome encodes.
     pub kind: NetworkKind,
+    /// The fewest switched-on hidden neurons a genome may have (`controller.min_hidden_neurons`).
+    pub min_hidden_neurons: usize,
     /// Novelty search's settings, when novelty is a third objective.
     pub novelty: Option<NoveltySettings>,
     /// Each maze's size, to put behaviours of every maze on one scale.
@@ -104,6 +106,7 @@ pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingT
             Objectives::paper()
         },
         kind: experiment.config.controller.kind,
+        min_hidden_neurons: experiment.config.controller.min_hidden_neurons,
         novelty,
         arena_m,
     }
@@ -143,6 +146,29 @@ impl Problem for HomingTask {
     }
     fn reference_point(&self) -> Vec<f64> {
         self.objectives.reference_point()
+    }
+    /// Switches on hidden neurons until `min_hidden_neurons` are on: the switched-off ones
+    /// whose output weights are largest in magnitude (summed over both outputs; ties to the
+    /// lower index), a deterministic rule, so results stay the same for any thread count.
+    fn repair(&self, genome: &mut Genome) {
+        let on = genome.bits.iter().filter(|&&b| b).count();
+        if on >= self.min_hidden_neurons {
+            return;
+        }
+        let Ok(net) = self.network(genome) else {
+            return; // the evaluation reports the shape
+        };
+        let mut off: Vec<(usize, f64)> = (0..genome.bits.len().min(MAX_HIDDEN))
+            .filter(|&h| !genome.bits[h])
+            .map(|h| {
+                let w: f64 = (0..NUM_OUTPUTS).map(|o| net.weight_out(o, h).abs()).sum();
+                (h, w)
+            })
+            .collect();
+        off.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        for (h, _) in off.into_iter().take(self.min_hidden_neurons - on) {
+            genome.bits[h] = true;
+        }
     }
     fn novelty(&self) -> Option<(usize, NoveltySettings)> {
         let index = self.objectives.index_of(Objective::Novelty)?;
@@ -223,5 +249,56 @@ impl Problem for HomingTask {
             objectives: self.objectives.values(&score),
             artifact: HomingArtifact { episodes },
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::config::Overrides;
+    use crate::model::ann::NUM_INPUTS;
+
+    #[test]
+    fn repair_switches_on_the_neurons_with_the_largest_output_weights() {
+        let experiment = Experiment::load(None, &Overrides::default()).expect("paper");
+        let mut task = homing_task(&experiment);
+        let w_out = |o: usize, h: usize| MAX_HIDDEN * NUM_INPUTS + MAX_HIDDEN + o * MAX_HIDDEN + h;
+        let mut reals = vec![0.0; task.num_reals()];
+        reals[w_out(0, 7)] = 3.0;
+        reals[w_out(1, 4)] = -2.5;
+        reals[w_out(0, 4)] = 0.2; // neuron 4: 2.7 in all
+        reals[w_out(1, 11)] = 2.6;
+        let mut genome = Genome {
+            reals,
+            bits: vec![false; MAX_HIDDEN],
+        };
+        let net = task.network(&genome).expect("net");
+        assert_eq!((net.weight_out(0, 7), net.weight_out(1, 4)), (3.0, -2.5));
+
+        let paper = genome.clone();
+        task.repair(&mut genome);
+        assert_eq!(
+            genome, paper,
+            "the paper's setting leaves genomes as they are"
+        );
+
+        task.min_hidden_neurons = 2;
+        task.repair(&mut genome);
+        let on: Vec<usize> = (0..MAX_HIDDEN).filter(|&h| genome.bits[h]).collect();
+        assert_eq!(
+            on,
+            [4, 7],
+            "the two largest |w_out| sums: 3.0 and 2.7, not 2.6"
+        );
+        assert_eq!(genome.reals, paper.reals, "only bits change");
+        // One already on counts; enough on: untouched.
+        let mut g = paper.clone();
+        g.bits[0] = true;
+        task.repair(&mut g);
+        assert_eq!(g.bits.iter().filter(|&&b| b).count(), 2);
+        assert!(g.bits[0] && g.bits[7]);
+        let before = g.clone();
+        task.repair(&mut g);
+        assert_eq!(g, before);
     }
 }

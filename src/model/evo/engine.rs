@@ -394,6 +394,9 @@ impl<P: Problem> Engine<P> {
                 for (slot, g) in genomes.iter_mut().zip(&self.initial) {
                     slot.0.clone_from(g);
                 }
+                for (g, _) in &mut genomes {
+                    self.problem.repair(g);
+                }
                 let mut offspring = evaluator.evaluate_all(genomes)?;
                 self.score_initial_novelty(&mut offspring);
                 let next = (0..offspring.len()).map(Slot::Offspring).collect();

@@ -91,6 +91,11 @@ pub trait Problem: Send + Sync {
         seed: u64,
     ) -> Result<Evaluation<Self::Artifact>, EvaluationError>;
 
+    /// Makes a new genome feasible before it is evaluated (for example, switches on as many
+    /// binary genes as the problem needs); the algorithms call it on every initial genome and
+    /// every child. The default leaves it as it is.
+    fn repair(&self, _genome: &mut Genome) {}
+
     /// Novelty search: the index of the objective that is an individual's novelty (the engine
     /// computes it from [`Problem::behaviour`]; the evaluation's own value there is ignored),
     /// and how it is measured. `None` (the default): no novelty.

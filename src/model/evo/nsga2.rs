@@ -281,8 +281,9 @@ impl<P: Problem> Algorithm<P> for Nsga2 {
                 bounds,
                 &mut rng,
             );
-            for c in children {
+            for mut c in children {
                 if genomes.len() < params.population {
+                    cx.evaluator.problem().repair(&mut c);
                     let slot = genomes.len() as u64;
                     genomes.push((c, derive_seed(seed, &[g, slot, 0])));
                 }

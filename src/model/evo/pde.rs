@@ -349,7 +349,7 @@ impl<P: Problem> Algorithm<P> for Pde {
             let mut attempt = 0u64;
             loop {
                 let [a, b, c] = pick_parents(survivors.len(), &mut rng);
-                let child = make_child(
+                let mut child = make_child(
                     params,
                     &survivors[a].genome,
                     &survivors[b].genome,
@@ -357,6 +357,7 @@ impl<P: Problem> Algorithm<P> for Pde {
                     bounds,
                     &mut rng,
                 );
+                cx.evaluator.problem().repair(&mut child);
                 let eval_seed = derive_seed(seed, &[g, slot as u64, attempt]);
                 let evaluation = cx.evaluator.evaluate(&child, eval_seed)?;
                 attempt += 1;

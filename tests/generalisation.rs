@@ -577,3 +577,65 @@ fn a_minimum_of_hidden_neurons_holds_for_every_individual_of_both_algorithms() {
         "{e}"
     );
 }
+
+#[test]
+fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
+    use rf_homing::experiment::task::homing_task;
+    use rf_homing::model::evo::Problem;
+    let dir = scratch("repeats");
+    let load = |extra: &str| {
+        let cfg = config(&dir, extra);
+        Experiment::load(Some(&cfg), &Overrides::default()).expect("experiment")
+    };
+    let one = homing_task(&load(""));
+    let mut e = load("");
+    e.config.evolution.episodes_per_maze = 3;
+    let three = homing_task(&e);
+    // A front controller of the tiny experiment: it hears the emitter, so its F1 varies with
+    // the noise.
+    let earlier = dir.join("earlier");
+    assert!(
+        bin()
+            .args(["--headless", "--quiet", "--config"])
+            .arg(repo("tests/data/tiny.toml"))
+            .arg("--out")
+            .arg(&earlier)
+            .status()
+            .expect("runs")
+            .success()
+    );
+    let summary = json(&earlier.join("summary.json"));
+    let file = summary["global_front"][0]["controller"]
+        .as_str()
+        .expect("file");
+    let genome = rf_homing::output::controllers::load_controller(&earlier.join(file))
+        .expect("controller")
+        .genome;
+    let a = one.evaluate(&genome, 42).expect("one");
+    let b = three.evaluate(&genome, 42).expect("three");
+    // The first episode is the paper's one: same trajectory kept.
+    assert_eq!(
+        a.artifact.episodes[0].fitness_f1,
+        b.artifact.episodes[0].fitness_f1
+    );
+    assert_eq!(b.artifact.episodes.len(), 1, "one kept per maze");
+    // F1 is the mean of three episodes with their own noise: not the first alone.
+    assert_ne!(a.objectives[0], b.objectives[0]);
+    // The same three again: deterministic.
+    assert_eq!(
+        three.evaluate(&genome, 42).expect("again").objectives,
+        b.objectives
+    );
+    let text = std::fs::read_to_string(repo("tests/data/tiny.toml"))
+        .expect("tiny")
+        .replace("[evolution]\n", "[evolution]\nepisodes_per_maze = 0\n");
+    let cfg = dir.join("zero.toml");
+    std::fs::write(&cfg, text).expect("write");
+    let e = Experiment::load(Some(&cfg), &Overrides::default())
+        .expect_err("zero")
+        .to_string();
+    assert!(
+        e.contains("evolution.episodes_per_maze must be from 1 to 100"),
+        "{e}"
+    );
+}

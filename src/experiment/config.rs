@@ -46,6 +46,8 @@ pub mod bounds {
     pub const PROGRESS_BONUS: RangeInclusive<f64> = 0.0..=10_000.0;
     /// Generated training mazes per evaluation.
     pub const GENERATED_MAZES: RangeInclusive<usize> = 1..=16;
+    /// Episodes per maze in an evaluation.
+    pub const EPISODES_PER_MAZE: RangeInclusive<usize> = 1..=100;
 }
 
 /// Which optimiser.
@@ -75,6 +77,12 @@ pub struct EvolutionSettings {
     /// heard only at the end of a long way. The robustness tests never use it.
     #[serde(default)]
     pub progress_bonus: f64,
+    /// Episodes per maze in each evaluation, each with its own noise (1, the default: the
+    /// paper's one episode). F1 is then aggregated over every episode (`aggregate`), so that a
+    /// controller is kept for what it does, not for one lucky episode; it costs as many times
+    /// the evaluations.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub episodes_per_maze: usize,
     /// Generated training mazes (domain randomisation), beside or instead of `mazes`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub generated: Option<GeneratedTraining>,
@@ -142,6 +150,14 @@ pub struct ControllerSettings {
 
 fn is_zero(n: &usize) -> bool {
     *n == 0
+}
+
+fn one() -> usize {
+    1
+}
+
+fn is_one(n: &usize) -> bool {
+    *n == 1
 }
 
 impl ControllerSettings {
@@ -535,6 +551,12 @@ impl ExperimentConfig {
                 bounds::TRIALS,
             );
         }
+        check_count(
+            &mut out,
+            "evolution.episodes_per_maze",
+            self.evolution.episodes_per_maze,
+            bounds::EPISODES_PER_MAZE,
+        );
         check_real(
             &mut out,
             "evolution.progress_bonus",
@@ -605,7 +627,8 @@ impl ExperimentConfig {
         let episodes = self.runs as f64
             * population
             * (1.0 + self.generations as f64 * attempts)
-            * self.evolution.mazes.len().max(1) as f64;
+            * self.evolution.mazes.len().max(1) as f64
+            * self.evolution.episodes_per_maze.max(1) as f64;
         // 60 s episodes cost about 2 ms of one core on this project's machine (BENCHMARKS.md).
         let core_years = episodes * 2e-3 / (365.25 * 24.0 * 3600.0);
         format!(

@@ -41,6 +41,8 @@ pub struct HomingTask {
     pub trajectory_stride_steps: usize,
     /// How several episodes' F1 combine.
     pub aggregate: Aggregate,
+    /// Episodes per maze in each evaluation (`evolution.episodes_per_maze`; the paper: 1).
+    pub episodes_per_maze: usize,
     /// The optional progress bonus (`None`: the paper's F1).
     pub progress: Option<ProgressShaping>,
     /// The objectives, in the engine's order.
@@ -99,6 +101,7 @@ pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingT
         model,
         trajectory_stride_steps: experiment.config.episode.trajectory_stride_steps,
         aggregate: experiment.config.evolution.aggregate,
+        episodes_per_maze: experiment.config.evolution.episodes_per_maze.max(1),
         progress,
         objectives: if novelty.is_some() {
             Objectives::with_novelty()
@@ -210,34 +213,46 @@ impl Problem for HomingTask {
             .network(genome)
             .map_err(|e| EvaluationError(e.to_string()))?;
         let hidden = network.active_hidden();
-        let episodes: Vec<EpisodeOutcome> = self
-            .mazes
-            .iter()
-            .enumerate()
-            .map(|(k, maze)| {
-                let s = crate::model::rng::derive_seed(seed, &[k as u64]);
-                // A fresh controller per episode: a recurrent one starts from rest each time.
-                let mut controller = ann_controller(&network, &self.model);
-                run_episode(
-                    maze,
-                    &self.model,
-                    &mut controller,
-                    s,
-                    self.trajectory_stride_steps,
-                )
-            })
-            .collect();
-        let scores = episodes.iter().enumerate().map(|(k, e)| {
+        // One episode per maze and repeat; the first repeat keeps the seeds of the paper's
+        // single episode.
+        let run = |k: usize, maze: &Arc<Maze>, repeat: usize| {
+            let s = if repeat == 0 {
+                crate::model::rng::derive_seed(seed, &[k as u64])
+            } else {
+                crate::model::rng::derive_seed(seed, &[k as u64, repeat as u64])
+            };
+            // A fresh controller per episode: a recurrent one starts from rest each time.
+            let mut controller = ann_controller(&network, &self.model);
+            run_episode(
+                maze,
+                &self.model,
+                &mut controller,
+                s,
+                self.trajectory_stride_steps,
+            )
+        };
+        let score_of = |k: usize, e: &EpisodeOutcome| {
             let bonus = self.progress.as_ref().map_or(0.0, |p| {
                 p.fields.get(k).map_or(0.0, |f| {
                     p.weight * f.progress(e.trajectory.iter().map(|q| [q.x_m, q.y_m]))
                 })
             });
             e.fitness_f1 + bonus
-        });
+        };
+        let mut episodes = Vec::with_capacity(self.mazes.len());
+        let mut scores = Vec::with_capacity(self.mazes.len() * self.episodes_per_maze);
+        for (k, maze) in self.mazes.iter().enumerate() {
+            let first = run(k, maze, 0);
+            scores.push(score_of(k, &first));
+            for repeat in 1..self.episodes_per_maze {
+                scores.push(score_of(k, &run(k, maze, repeat)));
+            }
+            // The artifact keeps the first episode of each maze (trajectories, behaviour).
+            episodes.push(first);
+        }
         let f1 = match self.aggregate {
-            Aggregate::Mean => scores.sum::<f64>() / episodes.len().max(1) as f64,
-            Aggregate::Min => scores.fold(f64::INFINITY, f64::min),
+            Aggregate::Mean => scores.iter().sum::<f64>() / scores.len().max(1) as f64,
+            Aggregate::Min => scores.iter().copied().fold(f64::INFINITY, f64::min),
         };
         let score = Score {
             f1,

@@ -104,7 +104,8 @@ impl<'a> TrainingMazes<'a> {
             .generated
             .as_ref()
             .map_or(0, |g| g.count);
-        (self.experiment.evolution_mazes.len() + generated) as u64
+        let repeats = self.experiment.config.evolution.episodes_per_maze.max(1);
+        ((self.experiment.evolution_mazes.len() + generated) * repeats) as u64
     }
 
     /// The task of the named mazes alone (its robot model and objectives are every epoch's).

@@ -1,4 +1,4 @@
-//! Fuzzing the parsers and loaders (`rf_homing::fuzzing`): mutated seed files — bytes flipped, spans cut or doubled, numbers swapped for the values that break parsers — must never make one panic or hang. Briefly in CI; `RF_HOMING_FUZZ_SECS=N` fuzzes each target for N seconds, `RF_HOMING_FUZZ_CASES` sets the count. Every input that ever broke a target is replayed from `tests/data/fuzz/regressions/<target>/`.
+//! Fuzzing the parsers and loaders (`rf_homing::fuzzing`): mutated seed files — bytes flipped, spans cut or doubled, numbers swapped for the values that break parsers — must never make one panic or hang. Briefly in CI; `RF_HOMING_FUZZ_SECS=N` fuzzes each target for N seconds, `RF_HOMING_FUZZ_CASES` sets the count, `RF_HOMING_FUZZ_FIRST_ROUND` continues an earlier campaign. Every input that ever broke a target is replayed from `tests/data/fuzz/regressions/<target>/`.
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
@@ -377,7 +377,10 @@ fn fuzz(name: &str) {
     );
     let started = Instant::now();
     let mut total = 0u64;
-    let mut round = 0u64;
+    // A later campaign goes on where an earlier one stopped (`RF_HOMING_FUZZ_FIRST_ROUND`, the
+    // round count it printed), so that no input is tried twice.
+    let first_round = env_number("RF_HOMING_FUZZ_FIRST_ROUND").unwrap_or(0);
+    let mut round = first_round;
     loop {
         // A fresh, reproducible stream per round: round r of every campaign is the same.
         let mut seed = [0u8; 32];
@@ -414,7 +417,7 @@ fn fuzz(name: &str) {
         }
     }
     eprintln!(
-        "fuzz {name}: {total} inputs in {:.1} s, no panic, no hang",
+        "fuzz {name}: {total} inputs (rounds {first_round}..{round}) in {:.1} s, no panic, no hang",
         started.elapsed().as_secs_f64()
     );
 }

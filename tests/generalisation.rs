@@ -161,6 +161,19 @@ fn evaluate_tests_controller_files_in_any_maze_and_refuses_ambiguous_sources() {
         .expect("runs");
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("comes from both"));
+    // So would two mazes of one name (the bundled S-maze and its file).
+    let out = bin()
+        .args(["evaluate", "--quiet"])
+        .arg(&controllers[0])
+        .args(["--mazes", "s-maze"])
+        .arg(repo("mazes/s-maze.json"))
+        .arg("--out")
+        .arg(dir.join("dup-maze"))
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("two mazes are named 's-maze'"), "{err}");
 }
 
 /// Checkpoints held in memory: the first state of each run.

@@ -1193,6 +1193,16 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
             .is_some()
     );
     assert_eq!(h.state().settings.eval_target, EvaluateTarget::Front);
+    // As `rf-homing evaluate` on the folder: its trials and seed (the tiny experiment's 1 and
+    // 7), each maze's own time limit.
+    assert_eq!(
+        (
+            h.state().settings.eval_trials,
+            h.state().settings.eval_seed,
+            h.state().settings.eval_time_limit_secs
+        ),
+        (1, 7, None)
+    );
     for name in ["arena", "8-maze", "s-maze"] {
         h.get_by_label(name).click(); // untick: o-maze and t-maze stay
         h.step();
@@ -1212,9 +1222,6 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     }
     h.state_mut().settings.eval_extra_mazes = folder.display().to_string();
     h.state_mut().settings.eval_trials = 2;
-    h.state_mut().settings.eval_seed = 7;
-    // The mazes' own time limits, not the tiny experiment's 6 s.
-    h.state_mut().settings.config.episode.time_limit_secs = None;
     h.step();
     h.get_by_label(EVALUATE_LABEL).click();
     h.step();
@@ -1295,6 +1302,14 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     h.snapshot("evaluate_tab");
     save_screenshot(&mut h, "evaluate");
 
+    // Two mazes of one name would share a table row: refused, named.
+    h.state_mut().settings.eval_extra_mazes = repo("mazes/o-maze.json").display().to_string();
+    h.get_by_label(EVALUATE_LABEL).click();
+    h.step();
+    h.step();
+    let e = h.state().evaluate.error.clone().expect("an error");
+    assert!(e.contains("two mazes are named 'o-maze'"), "{e}");
+
     // A maze that does not exist is refused, named, and the results shown stay.
     h.state_mut().settings.eval_extra_mazes = "mazes/no-such-maze.json".to_owned();
     h.get_by_label(EVALUATE_LABEL).click();
@@ -1312,12 +1327,20 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     h.step();
     h.get_by_label("the selected one").click();
     h.step();
+    // One time limit for every maze, as --time-limit.
+    h.get_by_label("one time limit").click();
+    h.step();
+    h.state_mut().settings.eval_time_limit_secs = Some(20.0);
     h.get_by_label(EVALUATE_LABEL).click();
     h.step();
     run_until(&mut h, "the evaluation", |a| a.evaluate.job.is_none());
     let shown = h.state().evaluate.shown.clone().expect("shown");
     assert_eq!(shown.results.per_controller.len(), 1);
     assert_eq!(shown.results.per_controller[0].controller, key);
+    assert!(
+        shown.mazes.iter().all(|m| m.maze.time_limit_secs == 20.0),
+        "every maze under the one limit"
+    );
 }
 
 #[test]
@@ -1382,20 +1405,24 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory() {
     }
     h.step();
     h.step();
-    // The caption names the kind and counts the memory's links (n switched on: n² links).
-    let on = h
-        .state()
-        .selected
-        .as_ref()
-        .expect("selected")
-        .score
-        .hidden_neurons;
+    // The caption names the kind and counts the memory's links: the non-zero weights between
+    // switched-on neurons, counted here from the network itself.
+    let selected = h.state().selected.clone().expect("selected");
+    let on = selected.score.hidden_neurons;
     let caption = format!("recurrent network: {on} of 15 hidden neurons switched on");
     assert!(
         h.query_by_label_contains(&caption).is_some(),
         "'{caption}' under the network"
     );
-    let links = format!("{} recurrent links", on * on);
+    let net = &selected.network;
+    let active: Vec<usize> = (0..15).filter(|&k| net.is_active(k)).collect();
+    let nonzero = active
+        .iter()
+        .flat_map(|&to| active.iter().map(move |&from| (to, from)))
+        .filter(|&(to, from)| net.weight_recurrent(to, from).is_some_and(|w| w != 0.0))
+        .count();
+    assert!(nonzero > 0, "an evolved recurrent network has memory");
+    let links = format!("{nonzero} recurrent links");
     assert!(
         h.query_by_label_contains(&links).is_some(),
         "every link between switched-on neurons is drawn: '{links}'"

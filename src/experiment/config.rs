@@ -46,6 +46,8 @@ pub mod bounds {
     pub const PROGRESS_BONUS: RangeInclusive<f64> = 0.0..=10_000.0;
     /// Generated training mazes per evaluation.
     pub const GENERATED_MAZES: RangeInclusive<usize> = 1..=16;
+    /// The floor of switched-on hidden neurons (at most every one of the network's).
+    pub const MIN_HIDDEN_NEURONS: RangeInclusive<usize> = 0..=crate::model::ann::MAX_HIDDEN;
     /// Episodes per maze in an evaluation.
     pub const EPISODES_PER_MAZE: RangeInclusive<usize> = 1..=100;
 }
@@ -590,7 +592,7 @@ impl ExperimentConfig {
             &mut out,
             "controller.min_hidden_neurons",
             self.controller.min_hidden_neurons,
-            0..=crate::model::ann::MAX_HIDDEN,
+            bounds::MIN_HIDDEN_NEURONS,
         );
         let (key, population) = match self.algorithm {
             AlgorithmName::Pde => ("pde.population", self.pde.population),

@@ -29,6 +29,9 @@ pub const EVALUATION_FORMAT: &str = "rf-homing-evaluation/1";
 /// paper's 3).
 pub const DEFAULT_TRIALS: usize = 3;
 
+/// The seed of an evaluation of controller files alone (a results folder brings its own).
+pub const DEFAULT_SEED: u64 = 1;
+
 /// What to evaluate, as the command line or the GUI says it.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct EvaluateRequest {
@@ -109,6 +112,22 @@ pub struct EvaluationSummary {
     pub robustness_per_controller: Vec<ControllerEntry>,
 }
 
+/// Refuses two mazes of the same name (file stem): their trials would share table rows.
+///
+/// # Errors
+/// Naming the stem.
+pub fn check_distinct_stems(mazes: &[NamedMaze]) -> Result<(), String> {
+    for (k, m) in mazes.iter().enumerate() {
+        if mazes[..k].iter().any(|o| o.stem == m.stem) {
+            return Err(format!(
+                "two mazes are named '{}'; their trials would share one table row — rename one file",
+                m.stem
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn bad(message: impl Into<String>) -> SessionError {
     SessionError::BadInput(message.into())
 }
@@ -172,7 +191,7 @@ impl EvaluateRequest {
                 (
                     Vec::new(),
                     DEFAULT_TRIALS,
-                    1,
+                    DEFAULT_SEED,
                     NoiseConfig::default(),
                     DEFAULT_TRAJECTORY_STRIDE_STEPS,
                 )
@@ -190,6 +209,7 @@ impl EvaluateRequest {
                 "evaluate: name the mazes to evaluate in with --mazes (bundled names or maze files)",
             ));
         }
+        check_distinct_stems(&mazes).map_err(|e| bad(format!("evaluate: {e}")))?;
         if !bounds::MAZES.contains(&mazes.len()) {
             return Err(bad(format!(
                 "evaluate: {} mazes, at most {} are allowed",

@@ -516,9 +516,9 @@ impl WorkbenchApp {
     }
 
     /// The evaluate tab's mazes: the bundled ones ticked, the editor's if ticked, then the
-    /// files and folders typed, each with the experiment's time-limit override.
+    /// files and folders typed, each with its own time limit or the tab's override.
     fn evaluation_mazes(&self) -> Result<Vec<NamedMaze>, String> {
-        let time_limit = self.settings.config.episode.time_limit_secs;
+        let time_limit = self.settings.eval_time_limit_secs;
         let mut mazes = Vec::new();
         for name in &self.settings.eval_mazes {
             if name == EDITOR_MAZE {
@@ -538,6 +538,7 @@ impl WorkbenchApp {
             }
         }
         mazes.extend(extra_mazes(&self.settings.eval_extra_mazes, time_limit)?);
+        crate::session::evaluate::check_distinct_stems(&mazes)?;
         if !bounds::MAZES.contains(&mazes.len()) {
             return Err(format!(
                 "{} mazes chosen: tick or name between {} and {}",
@@ -658,6 +659,10 @@ impl WorkbenchApp {
             }
             self.progress = None;
             self.settings.config = loaded.summary.config.clone();
+            // The evaluate tab starts from the folder's trials and seed, as `rf-homing
+            // evaluate` does.
+            self.settings.eval_trials = loaded.summary.config.robustness.trials;
+            self.settings.eval_seed = loaded.summary.config.seed;
             self.replace_view(ExperimentView::from_loaded(&loaded, &p));
             self.preview.refresh(&self.settings.config);
             self.evolution_maze = self.preview.get();

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 use std::sync::Arc;
-use std::sync::mpsc::{Receiver, channel};
+use std::sync::mpsc::{Receiver, TryRecvError, channel};
 use std::thread::JoinHandle;
 
 use crate::experiment::config::{NamedMaze, resolve_maze};
@@ -92,9 +92,23 @@ impl EvaluationJob {
         self.control.stop();
     }
 
-    /// The outcome, once it ended (then the thread is joined).
+    /// The outcome, once it ended (then the thread is joined); a thread that died without
+    /// one (a panic) is an error that says so, never a wait without end.
     pub fn finished(&mut self) -> Option<Result<EvaluationShown, String>> {
-        let outcome = self.rx.try_recv().ok()?;
+        let outcome = match self.rx.try_recv() {
+            Ok(outcome) => outcome,
+            Err(TryRecvError::Empty) => return None,
+            Err(TryRecvError::Disconnected) => Err(self.handle.take().map_or_else(
+                || "the evaluation thread ended without a result".to_owned(),
+                |h| match h.join() {
+                    Err(panic) => format!(
+                        "the evaluation thread panicked: {}",
+                        panic_message(panic.as_ref())
+                    ),
+                    Ok(()) => "the evaluation thread ended without a result".to_owned(),
+                },
+            )),
+        };
         if let Some(h) = self.handle.take() {
             let _ = h.join();
         }
@@ -109,6 +123,15 @@ impl Drop for EvaluationJob {
             let _ = h.join();
         }
     }
+}
+
+/// A panic's message, when it has one.
+fn panic_message(panic: &(dyn std::any::Any + Send)) -> &str {
+    panic
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| panic.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("no message")
 }
 
 /// The evaluate tab's runtime state (not persisted).
@@ -127,16 +150,13 @@ pub struct EvaluateState {
 }
 
 /// The mazes named in the tab's "more mazes" field: bundled names, maze files and folders
-/// (every `*.json` in them, by name), separated by commas or white space.
+/// (every `*.json` in them, by name), separated by commas (a path may hold spaces).
 ///
 /// # Errors
 /// A reference that is not a bundled maze, a readable valid maze file, or a folder of them.
 pub fn extra_mazes(text: &str, time_limit: Option<f64>) -> Result<Vec<NamedMaze>, String> {
     let mut mazes = Vec::new();
-    for reference in text
-        .split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|s| !s.is_empty())
-    {
+    for reference in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let p = Path::new(reference);
         if p.is_dir() {
             let mut files: Vec<_> = std::fs::read_dir(p)

@@ -361,21 +361,25 @@ impl Replay {
         );
     }
 
-    /// A recurrent network's links between its switched-on hidden neurons: a loop for a
-    /// neuron's own, an arc bulging right (wider the further apart) for a lateral one. Returns
-    /// how many it drew, or `None` for a feed-forward network.
+    /// A recurrent network's links between its switched-on hidden neurons (the non-zero
+    /// weights): a loop for a neuron's own, an arc bulging right (wider the further apart) for
+    /// a lateral one. Returns how many it drew, or `None` for a feed-forward network.
     fn recurrent_links_ui(
         &self,
         painter: &egui::Painter,
         net: &Brain,
         hidden_node: impl Fn(usize) -> Pos2,
     ) -> Option<usize> {
-        net.weight_recurrent(0, 0)?;
+        if net.kind().is_feed_forward() {
+            return None;
+        }
         let active: Vec<usize> = (0..MAX_HIDDEN).filter(|&h| net.is_active(h)).collect();
         let mut drawn = 0;
         for &to in &active {
             for &from in &active {
-                let Some(w) = net.weight_recurrent(to, from) else {
+                // A zero weight is no link (a feed-forward genome lifted into a recurrent one
+                // has only those).
+                let Some(w) = net.weight_recurrent(to, from).filter(|&w| w != 0.0) else {
                     continue;
                 };
                 let stroke = weight_stroke(w);

@@ -81,18 +81,18 @@ pub struct Settings {
     pub eval_mazes: Vec<String>,
     /// More mazes for the evaluate tab: files and folders, comma separated.
     pub eval_extra_mazes: String,
-    /// Trials per controller and maze in the evaluate tab.
+    /// Trials per controller and maze in the evaluate tab (a results folder loaded sets its
+    /// own, as `rf-homing evaluate` defaults to it).
     pub eval_trials: usize,
-    /// The evaluate tab's seed.
+    /// The evaluate tab's seed (likewise).
     pub eval_seed: u64,
+    /// The evaluate tab's time limit for every maze, seconds; `None`: each maze's own (as
+    /// `rf-homing evaluate` without `--time-limit`).
+    pub eval_time_limit_secs: Option<f64>,
 }
 
 /// The mazes the evaluate tab tests in at first: the arena and the paper's four test mazes.
 pub const DEFAULT_EVAL_MAZES: [&str; 5] = ["arena", "o-maze", "t-maze", "8-maze", "s-maze"];
-
-/// Trials per controller and maze in the evaluate tab at first (the paper's protocol runs
-/// more; three gives a quick first look).
-pub const DEFAULT_EVAL_TRIALS: usize = 3;
 
 /// Whether shapes get egui's anti-aliasing feather: a one-pixel soft edge on every line and
 /// shape, which on a software rasteriser costs about a quarter of each frame.
@@ -161,8 +161,9 @@ impl Default for Settings {
             eval_target: EvaluateTarget::Front,
             eval_mazes: DEFAULT_EVAL_MAZES.map(str::to_owned).to_vec(),
             eval_extra_mazes: String::new(),
-            eval_trials: DEFAULT_EVAL_TRIALS,
-            eval_seed: 1,
+            eval_trials: crate::session::evaluate::DEFAULT_TRIALS,
+            eval_seed: crate::session::evaluate::DEFAULT_SEED,
+            eval_time_limit_secs: None,
         }
     }
 }

@@ -109,7 +109,20 @@ fn controls_ui(
         let label = ui.label("evaluation seed").id;
         ui.add(egui::DragValue::new(&mut settings.eval_seed))
             .labelled_by(label)
-            .on_hover_text("the trials' noise derives from it, as an experiment's tests derive theirs from its seed");
+            .on_hover_text("the trials' noise derives from it, as an experiment's tests derive theirs from its seed (loading a results folder sets its seed)");
+        let mut fixed = settings.eval_time_limit_secs.is_some();
+        if ui
+            .checkbox(&mut fixed, "one time limit")
+            .on_hover_text("off: each maze's own limit, as `rf-homing evaluate`; on: this limit for every maze, as its --time-limit")
+            .changed()
+        {
+            settings.eval_time_limit_secs = fixed.then_some(crate::model::maze::PAPER_TIME_LIMIT_SECS);
+        }
+        if let Some(t) = &mut settings.eval_time_limit_secs {
+            let label = ui.label("time limit s").id;
+            ui.add(egui::DragValue::new(t).range(bounds::TIME_LIMIT_SECS))
+                .labelled_by(label);
+        }
     });
     ui.horizontal_wrapped(|ui| match &state.job {
         Some(job) => {
@@ -124,9 +137,17 @@ fn controls_ui(
                 EvaluateTarget::Front => front > 0,
                 EvaluateTarget::Selected => has_selection,
             };
+            let why_not = match settings.eval_target {
+                EvaluateTarget::Front => {
+                    "no front controllers: evolve or load a results folder first"
+                }
+                EvaluateTarget::Selected => {
+                    "no controller selected: pick one in the Evolution tab first"
+                }
+            };
             if ui
                 .add_enabled(ready, egui::Button::new(EVALUATE_LABEL))
-                .on_disabled_hover_text("no controllers: evolve or load a results folder first")
+                .on_disabled_hover_text(why_not)
                 .clicked()
             {
                 out.push(Command::Evaluate);

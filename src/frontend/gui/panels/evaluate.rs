@@ -160,7 +160,7 @@ fn controls_ui(
 }
 
 /// Below this width the tables sit above the trials' view instead of beside it, points.
-const SIDE_BY_SIDE_MIN_W: f32 = 1000.0;
+const SIDE_BY_SIDE_MIN_W: f32 = 900.0;
 
 fn results_ui(
     ui: &mut egui::Ui,

@@ -626,7 +626,9 @@ fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
         .genome;
     let a = one.evaluate(&genome, 42).expect("one");
     let b = three.evaluate(&genome, 42).expect("three");
-    // The first episode is the paper's one: same trajectory kept.
+    // The first episode is the paper's one: same trajectory kept. (That the default of one
+    // episode gives the results of before, bit for bit, is the golden summary's test in
+    // tests/headless.rs.)
     assert_eq!(
         a.artifact.episodes[0].fitness_f1,
         b.artifact.episodes[0].fitness_f1

@@ -25,6 +25,22 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// Runs `rf-homing --headless` on `config` into `out`, which must succeed.
+fn headless(config: impl AsRef<std::ffi::OsStr>, out: &Path) {
+    let run = bin()
+        .args(["--headless", "--quiet", "--config"])
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .expect("runs");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("file")).expect("JSON")
 }
@@ -46,18 +62,7 @@ fn evaluate_reproduces_an_experiments_robustness_numbers_bit_for_bit() {
     let dir = scratch("evaluate");
     let cfg = config(&dir, "");
     let results = dir.join("results");
-    let out = bin()
-        .args(["--headless", "--quiet", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&results)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    headless(&cfg, &results);
     let evaluation = dir.join("evaluation");
     let out = bin()
         .args(["evaluate", "--quiet"])
@@ -98,16 +103,7 @@ fn evaluate_reproduces_an_experiments_robustness_numbers_bit_for_bit() {
 fn evaluate_tests_controller_files_in_any_maze_and_refuses_ambiguous_sources() {
     let dir = scratch("files");
     let results = dir.join("results");
-    assert!(
-        bin()
-            .args(["--headless", "--quiet", "--config"])
-            .arg(repo("tests/data/tiny.toml"))
-            .arg("--out")
-            .arg(&results)
-            .status()
-            .expect("runs")
-            .success()
-    );
+    headless(repo("tests/data/tiny.toml"), &results);
     let mazes = dir.join("mazes");
     assert!(
         bin()
@@ -176,16 +172,26 @@ fn evaluate_tests_controller_files_in_any_maze_and_refuses_ambiguous_sources() {
     assert!(err.contains("two mazes are named 's-maze'"), "{err}");
 }
 
-/// Checkpoints held in memory: the first state of each run.
+/// Every run checkpoint the runner saves (one per generation).
 #[derive(Default)]
-struct FirstStates(Mutex<Vec<RunCheckpoint>>);
+struct AllStates(Mutex<Vec<RunCheckpoint>>);
 
-impl Checkpoints for FirstStates {
-    fn save_run(&self, c: &RunCheckpoint) -> Result<(), String> {
-        let mut v = self.0.lock().unwrap();
-        if !v.iter().any(|k| k.run == c.run) {
-            v.push(c.clone());
+impl AllStates {
+    /// The first state each run saved, in the order saved.
+    fn first_of_each_run(self) -> Vec<RunCheckpoint> {
+        let mut first: Vec<RunCheckpoint> = Vec::new();
+        for c in self.0.into_inner().unwrap() {
+            if !first.iter().any(|k| k.run == c.run) {
+                first.push(c);
+            }
         }
+        first
+    }
+}
+
+impl Checkpoints for AllStates {
+    fn save_run(&self, c: &RunCheckpoint) -> Result<(), String> {
+        self.0.lock().unwrap().push(c.clone());
         Ok(())
     }
     fn save_trials(&self, _: &[Trial]) -> Result<(), String> {
@@ -197,16 +203,7 @@ impl Checkpoints for FirstStates {
 fn init_from_starts_every_run_with_the_earlier_global_front() {
     let dir = scratch("init");
     let earlier = dir.join("earlier");
-    assert!(
-        bin()
-            .args(["--headless", "--quiet", "--config"])
-            .arg(repo("tests/data/tiny.toml"))
-            .arg("--out")
-            .arg(&earlier)
-            .status()
-            .expect("runs")
-            .success()
-    );
+    headless(repo("tests/data/tiny.toml"), &earlier);
     let launch = rf_homing::session::Launch {
         config: Some(repo("tests/data/tiny.toml")),
         overrides: Overrides {
@@ -234,14 +231,14 @@ fn init_from_starts_every_run_with_the_earlier_global_front() {
         .map(|g| g.reals.clone())
         .collect();
     assert_eq!(seeds, front, "the earlier global front, in order");
-    let states = FirstStates::default();
+    let states = AllStates::default();
     let control = RunControl::default();
     let setup = Setup {
         checkpoints: Some(&states),
         ..Setup::new(&control)
     };
     let outcome = runner::run_experiment(&experiment, setup, |_| {}).expect("runs");
-    let states = states.0.into_inner().unwrap();
+    let states = states.first_of_each_run();
     assert_eq!(states.len(), experiment.config.runs);
     for s in &states {
         assert_eq!(s.engine.generation, Some(0));
@@ -337,18 +334,7 @@ fn recurrent_controllers_are_saved_as_such_and_replay_as_evolved() {
     let dir = scratch("memory");
     let cfg = memory_and_novelty(&dir);
     let results = dir.join("results");
-    let out = bin()
-        .args(["--headless", "--quiet", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&results)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    headless(&cfg, &results);
     let summary = json(&results.join("summary.json"));
     for e in summary["global_front"].as_array().expect("front") {
         let path = results.join(e["controller"].as_str().expect("file"));
@@ -460,16 +446,7 @@ fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped
     use rf_homing::model::brain::NetworkKind;
     let dir = scratch("lift");
     let earlier = dir.join("earlier");
-    assert!(
-        bin()
-            .args(["--headless", "--quiet", "--config"])
-            .arg(repo("tests/data/tiny.toml"))
-            .arg("--out")
-            .arg(&earlier)
-            .status()
-            .expect("runs")
-            .success()
-    );
+    headless(repo("tests/data/tiny.toml"), &earlier);
     // A recurrent experiment starting from the feed-forward front.
     let cfg = config(&dir, "\n[controller]\nkind = \"recurrent\"\n");
     let mut experiment = Experiment::load(
@@ -501,16 +478,7 @@ fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped
 
     // Back the other way: a recurrent front has memory, so it cannot seed a feed-forward run.
     let recurrent = dir.join("recurrent");
-    assert!(
-        bin()
-            .args(["--headless", "--quiet", "--config"])
-            .arg(&cfg)
-            .arg("--out")
-            .arg(&recurrent)
-            .status()
-            .expect("runs")
-            .success()
-    );
+    headless(&cfg, &recurrent);
     let mut experiment = Experiment::load(
         Some(&repo("tests/data/tiny.toml")),
         &Overrides {
@@ -526,20 +494,6 @@ fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped
         e.contains("evolution.init_from") && e.contains("recurrent") && e.contains("memory"),
         "{e}"
     );
-}
-
-/// Every run checkpoint the runner saves (one per generation).
-#[derive(Default)]
-struct AllStates(Mutex<Vec<RunCheckpoint>>);
-
-impl Checkpoints for AllStates {
-    fn save_run(&self, c: &RunCheckpoint) -> Result<(), String> {
-        self.0.lock().unwrap().push(c.clone());
-        Ok(())
-    }
-    fn save_trials(&self, _: &[Trial]) -> Result<(), String> {
-        Ok(())
-    }
 }
 
 #[test]
@@ -607,16 +561,7 @@ fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
     // A front controller of the tiny experiment: it hears the emitter, so its F1 varies with
     // the noise.
     let earlier = dir.join("earlier");
-    assert!(
-        bin()
-            .args(["--headless", "--quiet", "--config"])
-            .arg(repo("tests/data/tiny.toml"))
-            .arg("--out")
-            .arg(&earlier)
-            .status()
-            .expect("runs")
-            .success()
-    );
+    headless(repo("tests/data/tiny.toml"), &earlier);
     let summary = json(&earlier.join("summary.json"));
     let file = summary["global_front"][0]["controller"]
         .as_str()

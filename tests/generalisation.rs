@@ -145,6 +145,34 @@ fn evaluate_tests_controller_files_in_any_maze_and_refuses_ambiguous_sources() {
         "controllers × mazes × trials"
     );
     assert_eq!(s["mazes"][0], "s-maze");
+    // A folder of mazes names every maze file in it, in natural order.
+    let out_dir = dir.join("eval-folder");
+    let out = bin()
+        .args(["evaluate", "--quiet", "--trials", "1"])
+        .arg(&controllers[0])
+        .arg("--mazes")
+        .arg(&mazes)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .expect("evaluates");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut stems: Vec<String> = generated
+        .iter()
+        .map(|p| p.file_stem().expect("stem").to_string_lossy().into_owned())
+        .collect();
+    stems.sort();
+    let listed: Vec<String> = json(&out_dir.join("summary.json"))["mazes"]
+        .as_array()
+        .expect("mazes")
+        .iter()
+        .map(|m| m.as_str().expect("name").to_owned())
+        .collect();
+    assert_eq!(listed, stems);
     // The same controller from two sources would share seeds and rows: refused.
     let out = bin()
         .args(["evaluate", "--quiet"])

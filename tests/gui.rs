@@ -1193,20 +1193,24 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
             .is_some()
     );
     assert_eq!(h.state().settings.eval_target, EvaluateTarget::Front);
-    // As `rf-homing evaluate` on the folder: its trials and seed (the tiny experiment's 1 and
-    // 7), each maze's own time limit.
+    // As `rf-homing evaluate` on the folder: its own test — the tiny experiment's trials (1),
+    // seed (7), time limit (6 s) and test mazes (the arena and the O-maze).
     assert_eq!(
         (
             h.state().settings.eval_trials,
             h.state().settings.eval_seed,
             h.state().settings.eval_time_limit_secs
         ),
-        (1, 7, None)
+        (1, 7, Some(6.0))
     );
-    for name in ["arena", "8-maze", "s-maze"] {
-        h.get_by_label(name).click(); // untick: o-maze and t-maze stay
-        h.step();
-    }
+    assert_eq!(h.state().settings.eval_mazes, ["arena", "o-maze"]);
+    h.get_by_label("arena").click(); // untick
+    h.step();
+    h.get_by_label("t-maze").click(); // tick
+    h.step();
+    h.get_by_label("one time limit").click(); // each maze's own limit
+    h.step();
+    assert_eq!(h.state().settings.eval_time_limit_secs, None);
     h.get_by_label("editor's maze").click(); // the editor's blank arena joins
     h.step();
     assert_eq!(
@@ -1276,8 +1280,15 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
         shown.results.trials.len(),
         controllers.len() * stems.len() * 2
     );
-    // The tables are on screen: one row per maze, the paper's names.
+    // The tables are on screen: one row per maze, the paper's names; the heading says what
+    // produced them.
     h.step();
+    assert!(
+        h.query_by_label_contains(
+            "5 mazes · 2 trials per controller and maze · seed 7 · each maze's own time limit"
+        )
+        .is_some()
+    );
     for row in [
         "Maze O",
         "Maze T",

@@ -15,8 +15,9 @@ pub struct EvaluateArgs {
     /// Results folders (every run's final front is evaluated) and controller files.
     #[arg(required = true, value_name = "RESULTS_DIR | CONTROLLER.json")]
     pub sources: Vec<PathBuf>,
-    /// Mazes: bundled names (arena, o-maze, t-maze, 8-maze, s-maze) or maze files (default:
-    /// the results folder's own test mazes); name the sources before this list.
+    /// Mazes: bundled names (arena, o-maze, t-maze, 8-maze, s-maze), maze files, or folders of
+    /// them (every *.json, in natural order) (default: the results folder's own test mazes);
+    /// name the sources before this list.
     #[arg(long, num_args = 1.., value_name = "MAZE")]
     pub mazes: Vec<String>,
     /// Trials per controller and maze (default: the results folder's, else 3).

@@ -112,6 +112,76 @@ pub struct EvaluationSummary {
     pub robustness_per_controller: Vec<ControllerEntry>,
 }
 
+/// The mazes that references name: bundled names, maze files, and folders (every `*.json` in
+/// them, in natural order: `maze-2` before `maze-10`); `time_limit` overrides each maze's own.
+///
+/// # Errors
+/// A reference that is none of these, or a maze that does not load, named.
+pub fn expand_maze_refs(
+    references: &[String],
+    time_limit: Option<f64>,
+) -> Result<Vec<NamedMaze>, String> {
+    let mut mazes = Vec::new();
+    for reference in references {
+        let p = Path::new(reference);
+        if p.is_dir() {
+            let mut files: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| format!("cannot read the folder {reference}: {e}"))?
+                .filter_map(Result::ok)
+                .map(|e| e.path())
+                .filter(|f| f.is_file() && f.extension().is_some_and(|x| x == "json"))
+                .collect();
+            files.sort_by(|a, b| natural_cmp(&a.display().to_string(), &b.display().to_string()));
+            if files.is_empty() {
+                return Err(format!(
+                    "the folder {reference} holds no maze (*.json) files"
+                ));
+            }
+            for f in files {
+                mazes.push(
+                    resolve_maze(&f.display().to_string(), None, time_limit)
+                        .map_err(|e| e.to_string())?,
+                );
+            }
+        } else {
+            mazes.push(resolve_maze(reference, None, time_limit).map_err(|e| e.to_string())?);
+        }
+    }
+    Ok(mazes)
+}
+
+/// Compares names with their runs of digits as numbers (`a-2` < `a-10`).
+fn natural_cmp(a: &str, b: &str) -> std::cmp::Ordering {
+    fn chunks(s: &str) -> Vec<(bool, &str)> {
+        let mut out = Vec::new();
+        let mut start = 0;
+        let bytes = s.as_bytes();
+        for i in 1..=bytes.len() {
+            if i == bytes.len() || bytes[i].is_ascii_digit() != bytes[start].is_ascii_digit() {
+                out.push((bytes[start].is_ascii_digit(), &s[start..i]));
+                start = i;
+            }
+        }
+        out
+    }
+    let (ca, cb) = (chunks(a), chunks(b));
+    for ((da, xa), (db, xb)) in ca.iter().zip(&cb) {
+        let o = if *da && *db {
+            let (ta, tb) = (xa.trim_start_matches('0'), xb.trim_start_matches('0'));
+            ta.len()
+                .cmp(&tb.len())
+                .then(ta.cmp(tb))
+                .then(xa.len().cmp(&xb.len()))
+        } else {
+            xa.cmp(xb)
+        };
+        if o.is_ne() {
+            return o;
+        }
+    }
+    ca.len().cmp(&cb.len())
+}
+
 /// Refuses two mazes of the same name (file stem): their trials would share table rows.
 ///
 /// # Errors
@@ -120,7 +190,7 @@ pub fn check_distinct_stems(mazes: &[NamedMaze]) -> Result<(), String> {
     for (k, m) in mazes.iter().enumerate() {
         if mazes[..k].iter().any(|o| o.stem == m.stem) {
             return Err(format!(
-                "two mazes are named '{}'; their trials would share one table row — rename one file",
+                "two mazes are named '{}'; their trials would share one table row — name each maze once (or rename a file)",
                 m.stem
             ));
         }
@@ -199,10 +269,7 @@ impl EvaluateRequest {
         let mut mazes = if self.mazes.is_empty() {
             default_mazes
         } else {
-            self.mazes
-                .iter()
-                .map(|m| resolve_maze(m, None, None).map_err(|e| bad(e.to_string())))
-                .collect::<Result<_, _>>()?
+            expand_maze_refs(&self.mazes, None).map_err(|e| bad(format!("evaluate: {e}")))?
         };
         if mazes.is_empty() {
             return Err(bad(
@@ -396,4 +463,16 @@ fn unique<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn maze_folders_list_in_natural_order() {
+        let mut names = vec!["m-10", "m-2", "m-1", "m-02", "b", "m-19"];
+        names.sort_by(|a, b| natural_cmp(a, b));
+        assert_eq!(names, ["b", "m-1", "m-2", "m-02", "m-10", "m-19"]);
+    }
 }

@@ -591,8 +591,13 @@ impl WorkbenchApp {
         self.evaluate.job = None; // stops and joins the one running, if any
         let ctx = ctx.clone();
         self.evaluate.job = Some(
-            EvaluationJob::start(evaluation, what, move || ctx.request_repaint())
-                .map_err(|e| format!("cannot start the evaluation thread: {e}"))?,
+            EvaluationJob::start(
+                evaluation,
+                what,
+                self.settings.eval_time_limit_secs,
+                move || ctx.request_repaint(),
+            )
+            .map_err(|e| format!("cannot start the evaluation thread: {e}"))?,
         );
         self.evaluate.error = None;
         Ok(())
@@ -659,10 +664,26 @@ impl WorkbenchApp {
             }
             self.progress = None;
             self.settings.config = loaded.summary.config.clone();
-            // The evaluate tab starts from the folder's trials and seed, as `rf-homing
-            // evaluate` does.
-            self.settings.eval_trials = loaded.summary.config.robustness.trials;
-            self.settings.eval_seed = loaded.summary.config.seed;
+            // The evaluate tab starts from the folder's own test: its trials, seed, time limit
+            // and bundled test mazes, as `rf-homing evaluate` on the folder does.
+            let c = &loaded.summary.config;
+            self.settings.eval_trials = c.robustness.trials;
+            self.settings.eval_seed = c.seed;
+            self.settings.eval_time_limit_secs = c.episode.time_limit_secs;
+            let bundled: Vec<String> = c
+                .robustness
+                .mazes
+                .iter()
+                .filter(|m| {
+                    crate::experiment::bundled::MAZES
+                        .iter()
+                        .any(|(s, _)| s == m)
+                })
+                .cloned()
+                .collect();
+            if !bundled.is_empty() {
+                self.settings.eval_mazes = bundled;
+            }
             self.replace_view(ExperimentView::from_loaded(&loaded, &p));
             self.preview.refresh(&self.settings.config);
             self.evolution_maze = self.preview.get();

@@ -1,15 +1,14 @@
 //! Evaluate from the GUI: the robustness protocol of `rf-homing evaluate` on the shown front or the selected controller, in any mazes (the editor's included), on a background thread.
 
-use std::path::Path;
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 use std::thread::JoinHandle;
 
-use crate::experiment::config::{NamedMaze, resolve_maze};
+use crate::experiment::config::NamedMaze;
 use crate::experiment::records::FrontController;
 use crate::experiment::robustness::RobustnessResults;
 use crate::model::evo::RunControl;
-use crate::session::evaluate::Evaluation;
+use crate::session::evaluate::{Evaluation, expand_maze_refs};
 
 use super::canvas::CanvasView;
 
@@ -30,6 +29,12 @@ pub struct EvaluationShown {
     pub what: String,
     /// The mazes, in the order of the results.
     pub mazes: Vec<NamedMaze>,
+    /// Trials per controller and maze asked for.
+    pub trials_per_maze: usize,
+    /// The seed.
+    pub seed: u64,
+    /// The one time limit every maze had, seconds (`None`: each its own).
+    pub time_limit_secs: Option<f64>,
     /// The measurements.
     pub results: Arc<RobustnessResults>,
     /// Stopped before every trial ran.
@@ -56,6 +61,7 @@ impl EvaluationJob {
     pub fn start(
         evaluation: Evaluation,
         what: String,
+        time_limit_secs: Option<f64>,
         wake: impl Fn() + Send + 'static,
     ) -> std::io::Result<Self> {
         let control = Arc::new(RunControl::default());
@@ -70,6 +76,9 @@ impl EvaluationJob {
                     .map(|e| EvaluationShown {
                         what: label,
                         mazes: evaluation.mazes.clone(),
+                        trials_per_maze: evaluation.trials,
+                        seed: evaluation.seed,
+                        time_limit_secs,
                         results: e.results,
                         interrupted: e.summary.interrupted,
                         wall_time_secs: e.summary.wall_time_secs,
@@ -90,6 +99,11 @@ impl EvaluationJob {
     /// Asks it to stop after the trials in progress.
     pub fn stop(&self) {
         self.control.stop();
+    }
+
+    /// Whether it was asked to stop.
+    pub fn is_stopping(&self) -> bool {
+        self.control.state() == crate::model::evo::RunState::Stopped
     }
 
     /// The outcome, once it ended (then the thread is joined); a thread that died without
@@ -150,38 +164,18 @@ pub struct EvaluateState {
 }
 
 /// The mazes named in the tab's "more mazes" field: bundled names, maze files and folders
-/// (every `*.json` in them, by name), separated by commas (a path may hold spaces).
+/// (every `*.json` in them), separated by commas (a path may hold spaces).
 ///
 /// # Errors
 /// A reference that is not a bundled maze, a readable valid maze file, or a folder of them.
 pub fn extra_mazes(text: &str, time_limit: Option<f64>) -> Result<Vec<NamedMaze>, String> {
-    let mut mazes = Vec::new();
-    for reference in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let p = Path::new(reference);
-        if p.is_dir() {
-            let mut files: Vec<_> = std::fs::read_dir(p)
-                .map_err(|e| format!("cannot read the folder {reference}: {e}"))?
-                .filter_map(Result::ok)
-                .map(|e| e.path())
-                .filter(|f| f.extension().is_some_and(|x| x == "json"))
-                .collect();
-            files.sort();
-            if files.is_empty() {
-                return Err(format!(
-                    "the folder {reference} holds no maze (*.json) files"
-                ));
-            }
-            for f in files {
-                mazes.push(
-                    resolve_maze(&f.display().to_string(), None, time_limit)
-                        .map_err(|e| e.to_string())?,
-                );
-            }
-        } else {
-            mazes.push(resolve_maze(reference, None, time_limit).map_err(|e| e.to_string())?);
-        }
-    }
-    Ok(mazes)
+    let references: Vec<String> = text
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(str::to_owned)
+        .collect();
+    expand_maze_refs(&references, time_limit)
 }
 
 /// The words for what an evaluation drives.

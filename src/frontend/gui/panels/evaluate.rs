@@ -6,6 +6,7 @@ use crate::experiment::config::bounds;
 use crate::frontend::gui::canvas::{TrajectoryLayer, draw_trajectories, maze_canvas_ui};
 use crate::frontend::gui::command::Command;
 use crate::frontend::gui::evaluate::{EvaluateState, EvaluateTarget, EvaluationShown};
+use crate::frontend::gui::fields::{FieldNotes, bounded};
 use crate::frontend::gui::settings::Settings;
 use crate::output::report::paper_name;
 
@@ -29,9 +30,14 @@ pub fn evaluate_ui(
     has_selection: bool,
     out: &mut Vec<Command>,
 ) {
+    let before = asked(settings);
     egui::Panel::top("evaluate-controls").show(ui, |ui| {
         controls_ui(ui, settings, state, front, has_selection, out);
     });
+    if asked(settings) != before {
+        // The problem shown was with what was asked before.
+        state.error = None;
+    }
     egui::CentralPanel::default().show(ui, |ui| match &state.shown {
         None => {
             ui.add(
@@ -46,6 +52,18 @@ pub fn evaluate_ui(
         }
         Some(shown) => results_ui(ui, shown, &mut state.maze_shown, &mut state.canvas),
     });
+}
+
+/// What the controls ask for (to see when it changes).
+fn asked(s: &Settings) -> impl PartialEq + use<> {
+    (
+        s.eval_target,
+        s.eval_mazes.clone(),
+        s.eval_extra_mazes.clone(),
+        s.eval_trials,
+        s.eval_seed,
+        s.eval_time_limit_secs.map(f64::to_bits),
+    )
 }
 
 fn controls_ui(
@@ -103,9 +121,16 @@ fn controls_ui(
         )
         .labelled_by(label)
         .on_hover_text("maze files and folders of them (every *.json), separated by commas");
+        let notes = FieldNotes::new();
         let label = ui.label("trials per maze").id;
-        ui.add(egui::DragValue::new(&mut settings.eval_trials).range(bounds::TRIALS))
-            .labelled_by(label);
+        ui.add(bounded(
+            &mut settings.eval_trials,
+            bounds::TRIALS,
+            "trials per maze",
+            &notes,
+        ))
+        .labelled_by(label)
+        .on_hover_text("trials of each controller in each maze (the table's trials column counts them over the controllers)");
         let label = ui.label("evaluation seed").id;
         ui.add(egui::DragValue::new(&mut settings.eval_seed))
             .labelled_by(label)
@@ -116,15 +141,28 @@ fn controls_ui(
             .on_hover_text("off: each maze's own limit, as `rf-homing evaluate`; on: this limit for every maze, as its --time-limit")
             .changed()
         {
-            settings.eval_time_limit_secs = fixed.then_some(crate::model::maze::PAPER_TIME_LIMIT_SECS);
+            settings.eval_time_limit_secs = fixed.then(|| {
+                settings
+                    .config
+                    .episode
+                    .time_limit_secs
+                    .unwrap_or(crate::model::maze::PAPER_TIME_LIMIT_SECS)
+            });
         }
         if let Some(t) = &mut settings.eval_time_limit_secs {
             let label = ui.label("time limit s").id;
-            ui.add(egui::DragValue::new(t).range(bounds::TIME_LIMIT_SECS))
+            ui.add(bounded(t, bounds::TIME_LIMIT_SECS, "time limit", &notes))
                 .labelled_by(label);
+        }
+        if let Some(n) = notes.take() {
+            out.push(Command::FieldNote(n));
         }
     });
     ui.horizontal_wrapped(|ui| match &state.job {
+        Some(job) if job.is_stopping() => {
+            ui.spinner();
+            ui.label("Stopping after the trials in progress…");
+        }
         Some(job) => {
             ui.spinner();
             ui.label(format!("Evaluating {}…", job.what));
@@ -178,6 +216,16 @@ fn results_ui(
             " (stopped before every trial ran)"
         } else {
             ""
+        }
+    ));
+    ui.label(format!(
+        "{} mazes · {} trials per controller and maze · seed {} · {}",
+        shown.mazes.len(),
+        shown.trials_per_maze,
+        shown.seed,
+        match shown.time_limit_secs {
+            Some(t) => format!("every maze limited to {t} s"),
+            None => "each maze's own time limit".to_owned(),
         }
     ));
     if ui.available_width() >= SIDE_BY_SIDE_MIN_W {

@@ -454,8 +454,16 @@ pub fn robustness_table_ui(ui: &mut egui::Ui, id: &str, per_maze: &[MazeSummary]
             ui.end_row();
             for m in per_maze {
                 ui.label(paper_name(&m.maze));
-                ui.label(format!("{:.1}", m.success_rate));
-                ui.label(format!("{:.1}", m.extended_success_rate))
+                // A maze whose trials never ran (an evaluation stopped early) has no rate.
+                let rate = |v: f64| {
+                    if m.trials == 0 {
+                        "–".to_owned()
+                    } else {
+                        format!("{v:.1}")
+                    }
+                };
+                ui.label(rate(m.success_rate));
+                ui.label(rate(m.extended_success_rate))
                     .on_hover_text(format!("within {:.0} s", m.extended_limit_secs));
                 ui.label(m.mean_time_secs.map_or("–".into(), |t| format!("{t:.1}")));
                 ui.label(m.trials.to_string());

@@ -1313,6 +1313,50 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     h.snapshot("evaluate_tab");
     save_screenshot(&mut h, "evaluate");
 
+    // Scrolling an open maze list that lies over the trials' view scrolls the list, not the
+    // view; with the list closed, the same scroll there zooms the view.
+    h.get_by_label("trials in").click();
+    h.step();
+    h.step();
+    let item = h
+        .query_all_by_label("mixed-20261214-1")
+        .last()
+        .expect("the list's last maze")
+        .rect()
+        .center();
+    let wheel = |h: &mut Harness<'static, WorkbenchApp>| {
+        h.event(egui::Event::PointerMoved(item));
+        h.step();
+        h.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: Vec2::new(0.0, -60.0),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Wheel,
+            modifiers: egui::Modifiers::NONE,
+        });
+        for _ in 0..10 {
+            h.step();
+        }
+    };
+    let zoom = h.state().evaluate.canvas.zoom;
+    wheel(&mut h);
+    assert_eq!(
+        h.state().evaluate.canvas.zoom,
+        zoom,
+        "the list took the scroll"
+    );
+    h.key_press(egui::Key::Escape);
+    h.step();
+    h.step();
+    wheel(&mut h);
+    assert_ne!(
+        h.state().evaluate.canvas.zoom,
+        zoom,
+        "the view zooms without the list"
+    );
+    h.state_mut().evaluate.canvas = Default::default();
+    h.step();
+
     // Two mazes of one name would share a table row: refused, named.
     h.state_mut().settings.eval_extra_mazes = repo("mazes/o-maze.json").display().to_string();
     h.get_by_label(EVALUATE_LABEL).click();

@@ -552,6 +552,11 @@ fn a_loaded_results_folder_shows_replayed_trajectories_and_its_history() {
     let dir = results_folder("replayed", &[]);
     let mut h = harness(Launch::default());
     load_folder(&mut h, &dir);
+    // Save TOML would write the folder's settings beside it, not over the file named before.
+    assert_eq!(
+        h.state().settings.config_path,
+        format!("{}.toml", dir.display())
+    );
     let view = &h.state().view;
     assert!(!view.all_fronts().is_empty());
     for c in view.all_fronts() {

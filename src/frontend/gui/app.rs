@@ -664,6 +664,10 @@ impl WorkbenchApp {
             }
             self.progress = None;
             self.settings.config = loaded.summary.config.clone();
+            // Its settings are no longer the file named before: Save TOML writes them beside
+            // the folder, never over another experiment's file.
+            let folder: PathBuf = p.components().collect();
+            self.settings.config_path = format!("{}.toml", folder.display());
             // The evaluate tab starts from the folder's own test: its trials, seed, time limit
             // and bundled test mazes, as `rf-homing evaluate` on the folder does.
             let c = &loaded.summary.config;

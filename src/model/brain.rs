@@ -57,7 +57,9 @@ impl NetworkKind {
             ));
         }
         match (self, into) {
-            (a, b) if a == b => Ok(reals.to_vec()),
+            (Self::FeedForward, Self::FeedForward) | (Self::Recurrent, Self::Recurrent) => {
+                Ok(reals.to_vec())
+            }
             (Self::FeedForward, Self::Recurrent) => {
                 let mut out = reals.to_vec();
                 out.resize(NUM_RECURRENT_REAL_GENES, 0.0);
@@ -73,7 +75,6 @@ impl NetworkKind {
                 }
                 Ok(reals[..NUM_REAL_GENES].to_vec())
             }
-            _ => unreachable!("two kinds"),
         }
     }
 }

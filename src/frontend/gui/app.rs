@@ -558,15 +558,7 @@ impl WorkbenchApp {
             EvaluateTarget::Selected => self.selected.iter().cloned().collect(),
         };
         if controllers.is_empty() {
-            return Err(match self.settings.eval_target {
-                EvaluateTarget::Front => {
-                    "no front controllers: evolve or load a results folder first"
-                }
-                EvaluateTarget::Selected => {
-                    "no controller selected: pick one in the Evolution tab first"
-                }
-            }
-            .to_owned());
+            return Err(self.settings.eval_target.missing().to_owned());
         }
         let mazes = self.evaluation_mazes()?;
         let config = &self.settings.config;

@@ -22,6 +22,16 @@ pub enum EvaluateTarget {
     Selected,
 }
 
+impl EvaluateTarget {
+    /// What is missing when there is nothing of this kind to evaluate.
+    pub fn missing(self) -> &'static str {
+        match self {
+            Self::Front => "no front controllers: evolve or load a results folder first",
+            Self::Selected => "no controller selected: pick one in the Evolution tab first",
+        }
+    }
+}
+
 /// What an evaluation finished with, as the tab shows it.
 #[derive(Clone, Debug)]
 pub struct EvaluationShown {

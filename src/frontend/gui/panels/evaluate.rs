@@ -175,14 +175,7 @@ fn controls_ui(
                 EvaluateTarget::Front => front > 0,
                 EvaluateTarget::Selected => has_selection,
             };
-            let why_not = match settings.eval_target {
-                EvaluateTarget::Front => {
-                    "no front controllers: evolve or load a results folder first"
-                }
-                EvaluateTarget::Selected => {
-                    "no controller selected: pick one in the Evolution tab first"
-                }
-            };
+            let why_not = settings.eval_target.missing();
             if ui
                 .add_enabled(ready, egui::Button::new(EVALUATE_LABEL))
                 .on_disabled_hover_text(why_not)

@@ -1401,6 +1401,44 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
         shown.mazes.iter().all(|m| m.maze.time_limit_secs == 20.0),
         "every maze under the one limit"
     );
+
+    // A long evaluation counts its trials, and Stop ends it between two batches: the mazes
+    // it never reached show no rate.
+    h.get_by_label("the front (3)").click();
+    h.state_mut().settings.eval_trials = 1_000;
+    h.step();
+    h.get_by_label(EVALUATE_LABEL).click();
+    h.step();
+    let total = h
+        .state()
+        .evaluate
+        .job
+        .as_ref()
+        .expect("running")
+        .total_trials;
+    assert_eq!(total, 3 * h.state().settings.eval_mazes.len() * 1_000);
+    run_until(&mut h, "the first batch", |a| {
+        a.evaluate.job.as_ref().is_none_or(|j| j.done_trials() > 0)
+    });
+    h.step();
+    assert!(
+        h.query_by_label_contains(&format!("of {total} trials"))
+            .is_some(),
+        "the count is shown"
+    );
+    h.get_by_label("Stop evaluation").click();
+    h.step();
+    run_until(&mut h, "the stop", |a| a.evaluate.job.is_none());
+    let shown = h.state().evaluate.shown.clone().expect("shown");
+    assert!(shown.interrupted, "stopped before the end");
+    assert!(shown.results.trials.len() < total);
+    let untried = shown
+        .results
+        .per_maze
+        .iter()
+        .filter(|m| m.trials == 0)
+        .count();
+    assert!(untried > 0, "the last mazes were never reached");
 }
 
 #[test]

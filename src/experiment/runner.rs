@@ -497,7 +497,7 @@ pub fn run_robustness(
 }
 
 /// What a panic carried, in words.
-fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
+pub fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
     panic
         .downcast_ref::<&str>()
         .map(|s| (*s).to_owned())

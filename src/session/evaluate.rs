@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
@@ -9,8 +10,10 @@ use serde::{Deserialize, Serialize};
 use super::{Notice, OutMode, SessionError, open_logger, prepare_folder};
 use crate::experiment::config::{NamedMaze, bounds, resolve_maze};
 use crate::experiment::records::FrontController;
-use crate::experiment::robustness::{MazeSummary, Protocol, RobustnessResults};
-use crate::experiment::runner::{Event, robustness_seed, run_robustness};
+use crate::experiment::robustness::{MazeSummary, Protocol, RobustnessResults, Trial};
+use crate::experiment::runner::{
+    Checkpoints, Event, RunCheckpoint, robustness_seed, run_robustness,
+};
 use crate::experiment::task::robot_model;
 use crate::model::evo::RunControl;
 use crate::model::robot::NoiseConfig;
@@ -110,6 +113,19 @@ pub struct EvaluationSummary {
     pub robustness_summary: Vec<MazeSummary>,
     /// Per controller.
     pub robustness_per_controller: Vec<ControllerEntry>,
+}
+
+/// Counts the trials of each batch as it finishes (an evaluation keeps no checkpoint).
+struct TrialCounter<'a>(&'a AtomicUsize);
+
+impl Checkpoints for TrialCounter<'_> {
+    fn save_run(&self, _: &RunCheckpoint) -> Result<(), String> {
+        Ok(())
+    }
+    fn save_trials(&self, trials: &[Trial]) -> Result<(), String> {
+        self.0.fetch_add(trials.len(), Ordering::Relaxed);
+        Ok(())
+    }
 }
 
 /// The mazes that references name: bundled names, maze files, and folders (every `*.json` in
@@ -344,7 +360,28 @@ impl Evaluation {
         out: Option<(&Path, OutMode)>,
         rerun: Option<&Destination>,
         control: &RunControl,
+        notice: impl FnMut(Notice<'_>),
+    ) -> Result<Evaluated, SessionError> {
+        self.run_counting(out, rerun, control, notice, &AtomicUsize::new(0))
+    }
+
+    /// Trials in all: controllers × mazes × trials.
+    pub fn total_trials(&self) -> usize {
+        self.controllers.len() * self.mazes.len() * self.trials
+    }
+
+    /// [`Evaluation::run`], adding to `done` the trials finished, batch by batch (for a
+    /// progress display).
+    ///
+    /// # Errors
+    /// As [`Evaluation::run`].
+    pub fn run_counting(
+        &self,
+        out: Option<(&Path, OutMode)>,
+        rerun: Option<&Destination>,
+        control: &RunControl,
         mut notice: impl FnMut(Notice<'_>),
+        done: &AtomicUsize,
     ) -> Result<Evaluated, SessionError> {
         let started = Instant::now();
         let _lock: Option<FolderLock> = match out {
@@ -376,8 +413,15 @@ impl Evaluation {
             stride_steps: self.stride_steps,
         };
         let mut failures = Vec::new();
-        let (results, complete) =
-            run_robustness(&protocol, &pool, &[], control, None, &mut failures);
+        let counter = TrialCounter(done);
+        let (results, complete) = run_robustness(
+            &protocol,
+            &pool,
+            &[],
+            control,
+            Some(&counter),
+            &mut failures,
+        );
         let results = Arc::new(results);
         let summary = EvaluationSummary {
             format: EVALUATION_FORMAT.to_owned(),

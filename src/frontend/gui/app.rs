@@ -595,11 +595,15 @@ impl WorkbenchApp {
         Ok(())
     }
 
-    /// Takes the evaluation's outcome once it ended.
-    fn poll_evaluation(&mut self) {
+    /// Takes the evaluation's outcome once it ended; while it runs, redraws a few times a
+    /// second for its count of trials.
+    fn poll_evaluation(&mut self, ctx: &egui::Context) {
         let Some(job) = &mut self.evaluate.job else {
             return;
         };
+        if self.settings.tab == Tab::Evaluate {
+            ctx.request_repaint_after(EVALUATION_PROGRESS_INTERVAL);
+        }
         if let Some(outcome) = job.finished() {
             self.evaluate.job = None;
             match outcome {
@@ -817,6 +821,9 @@ pub fn panel_fill(dark_mode: bool) -> Color32 {
     }
 }
 
+/// How often the evaluate tab redraws its count of trials while an evaluation runs.
+const EVALUATION_PROGRESS_INTERVAL: std::time::Duration = std::time::Duration::from_millis(250);
+
 /// The settings panel's width at first, and the range it can be dragged to, points.
 pub const SIDE_PANEL_DEFAULT_W: f32 = 270.0;
 /// The narrowest the settings panel can be dragged (narrower, it collapses).
@@ -883,7 +890,7 @@ impl eframe::App for WorkbenchApp {
             self.fps_window = (std::time::Instant::now(), self.frames);
         }
         self.drain_worker();
-        self.poll_evaluation();
+        self.poll_evaluation(&ctx);
         if let Some(r) = &mut self.replay {
             r.advance(f64::from(dt));
             if r.playing {

@@ -1,6 +1,7 @@
 //! Evaluate from the GUI: the robustness protocol of `rf-homing evaluate` on the shown front or the selected controller, in any mazes (the editor's included), on a background thread.
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 use std::thread::JoinHandle;
 
@@ -56,6 +57,9 @@ pub struct EvaluationShown {
 /// An evaluation running in the background.
 pub struct EvaluationJob {
     control: Arc<RunControl>,
+    done: Arc<AtomicUsize>,
+    /// Trials in all.
+    pub total_trials: usize,
     rx: Receiver<Result<EvaluationShown, String>>,
     handle: Option<JoinHandle<()>>,
     /// What it evaluates, in words.
@@ -75,14 +79,17 @@ impl EvaluationJob {
         wake: impl Fn() + Send + 'static,
     ) -> std::io::Result<Self> {
         let control = Arc::new(RunControl::default());
+        let done = Arc::new(AtomicUsize::new(0));
+        let total_trials = evaluation.total_trials();
         let (tx, rx) = channel();
         let c = control.clone();
+        let counted = done.clone();
         let label = what.clone();
         let handle = std::thread::Builder::new()
             .name("rf-homing-evaluate".into())
             .spawn(move || {
                 let outcome = evaluation
-                    .run(None, None, &c, |_| {})
+                    .run_counting(None, None, &c, |_| {}, &counted)
                     .map(|e| EvaluationShown {
                         what: label,
                         mazes: evaluation.mazes.clone(),
@@ -100,6 +107,8 @@ impl EvaluationJob {
             })?;
         Ok(Self {
             control,
+            done,
+            total_trials,
             rx,
             handle: Some(handle),
             what,
@@ -109,6 +118,11 @@ impl EvaluationJob {
     /// Asks it to stop after the trials in progress.
     pub fn stop(&self) {
         self.control.stop();
+    }
+
+    /// Trials finished so far.
+    pub fn done_trials(&self) -> usize {
+        self.done.load(Ordering::Relaxed)
     }
 
     /// Whether it was asked to stop.
@@ -127,7 +141,7 @@ impl EvaluationJob {
                 |h| match h.join() {
                     Err(panic) => format!(
                         "the evaluation thread panicked: {}",
-                        panic_message(panic.as_ref())
+                        crate::experiment::runner::panic_message(&panic)
                     ),
                     Ok(()) => "the evaluation thread ended without a result".to_owned(),
                 },
@@ -147,15 +161,6 @@ impl Drop for EvaluationJob {
             let _ = h.join();
         }
     }
-}
-
-/// A panic's message, when it has one.
-fn panic_message(panic: &(dyn std::any::Any + Send)) -> &str {
-    panic
-        .downcast_ref::<&str>()
-        .copied()
-        .or_else(|| panic.downcast_ref::<String>().map(String::as_str))
-        .unwrap_or("no message")
 }
 
 /// The evaluate tab's runtime state (not persisted).

@@ -165,8 +165,13 @@ fn controls_ui(
         }
         Some(job) => {
             ui.spinner();
-            ui.label(format!("Evaluating {}…", job.what));
-            if ui.button("Stop").clicked() {
+            ui.label(format!(
+                "Evaluating {}… {} of {} trials",
+                job.what,
+                job.done_trials(),
+                job.total_trials
+            ));
+            if ui.button("Stop evaluation").clicked() {
                 out.push(Command::StopEvaluation);
             }
         }

@@ -1318,6 +1318,35 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     h.snapshot("evaluate_tab");
     save_screenshot(&mut h, "evaluate");
 
+    // Save report writes what `rf-homing evaluate --out` writes; never over earlier results.
+    let saved = std::env::temp_dir().join(format!("rf-homing-gui-saved-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&saved);
+    h.state_mut().settings.eval_save_path = saved.display().to_string();
+    h.step();
+    h.get_by_label(rf_homing::frontend::gui::panels::evaluate::SAVE_LABEL)
+        .click();
+    h.step();
+    h.step();
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(saved.join("summary.json")).expect("summary.json"),
+    )
+    .expect("JSON");
+    let per_maze: Vec<rf_homing::experiment::robustness::MazeSummary> =
+        serde_json::from_value(summary["robustness_summary"].clone()).expect("per maze");
+    assert_eq!(per_maze, shown.results.per_maze);
+    assert!(saved.join("REPORT.md").is_file());
+    assert!(h.state().evaluate.saved.is_some());
+    h.get_by_label(rf_homing::frontend::gui::panels::evaluate::SAVE_LABEL)
+        .click();
+    h.step();
+    h.step();
+    let e = h.state().evaluate.error.clone().expect("refused");
+    assert!(e.contains("not empty"), "{e}");
+    let _ = std::fs::remove_dir_all(&saved);
+    h.state_mut().evaluate.error = None;
+    h.state_mut().evaluate.saved = None;
+    h.step();
+
     // Scrolling an open maze list that lies over the trials' view scrolls the list, not the
     // view; with the list closed, the same scroll there zooms the view.
     h.get_by_label("trials in").click();

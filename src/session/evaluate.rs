@@ -340,7 +340,7 @@ impl EvaluateRequest {
 }
 
 /// How an evaluation ended.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Evaluated {
     /// What the protocol measured.
     pub results: Arc<RobustnessResults>,
@@ -464,6 +464,22 @@ impl Evaluation {
     }
 
     /// The figures, `REPORT.md`, then `summary.json`.
+    /// Writes an evaluation already run (`evaluated`) to `dir` as `run` with an output folder
+    /// would: `summary.json`, `REPORT.md` and the figures.
+    ///
+    /// # Errors
+    /// A folder that holds earlier results (with [`OutMode::Fresh`]) or a failure to write.
+    pub fn save(
+        &self,
+        evaluated: &Evaluated,
+        dir: &Path,
+        mode: OutMode,
+    ) -> Result<(), SessionError> {
+        let _lock = prepare_folder(dir, mode)?;
+        self.write(dir, &evaluated.results, &evaluated.summary)
+            .map_err(|e| SessionError::Failed(e.to_string()))
+    }
+
     fn write(
         &self,
         dir: &Path,

@@ -484,6 +484,22 @@ impl WorkbenchApp {
                     job.stop();
                 }
             }
+            Command::SaveEvaluation => {
+                if let Some(shown) = &self.evaluate.shown {
+                    let dir = PathBuf::from(&self.settings.eval_save_path);
+                    let (evaluation, evaluated) = &*shown.evaluated;
+                    match evaluation.save(evaluated, &dir, crate::session::OutMode::Fresh) {
+                        Ok(()) => {
+                            self.evaluate.saved = Some(format!(
+                                "saved to {} (summary.json, REPORT.md, figures)",
+                                dir.display()
+                            ));
+                            self.evaluate.error = None;
+                        }
+                        Err(e) => self.evaluate.error = Some(e.to_string()),
+                    }
+                }
+            }
             Command::TryEditorMaze { baseline } => {
                 // Checked before leaving the editor: an invalid maze stays in view with why.
                 if let Err(e) = self.editor.valid_maze() {
@@ -610,6 +626,7 @@ impl WorkbenchApp {
                 Ok(shown) => {
                     self.evaluate.shown = Some(shown);
                     self.evaluate.error = None;
+                    self.evaluate.saved = None;
                 }
                 Err(e) => self.evaluate.error = Some(e),
             }

@@ -60,6 +60,8 @@ pub enum Command {
     Evaluate,
     /// Stop the evaluation running.
     StopEvaluation,
+    /// Save the evaluation shown (summary.json, REPORT.md, figures) to the folder named.
+    SaveEvaluation,
     /// Replay in the editor's maze (the hand-written controller, or the selected one).
     TryEditorMaze {
         /// Drive with the hand-written controller.

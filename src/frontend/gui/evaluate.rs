@@ -9,7 +9,7 @@ use crate::experiment::config::NamedMaze;
 use crate::experiment::records::FrontController;
 use crate::experiment::robustness::RobustnessResults;
 use crate::model::evo::RunControl;
-use crate::session::evaluate::{Evaluation, expand_maze_refs};
+use crate::session::evaluate::{Evaluated, Evaluation, expand_maze_refs};
 
 use super::canvas::CanvasView;
 
@@ -48,6 +48,8 @@ pub struct EvaluationShown {
     pub time_limit_secs: Option<f64>,
     /// The measurements.
     pub results: Arc<RobustnessResults>,
+    /// The evaluation and its outcome, to save them as `rf-homing evaluate --out` would.
+    pub evaluated: Arc<(Evaluation, Evaluated)>,
     /// Stopped before every trial ran.
     pub interrupted: bool,
     /// Wall-clock seconds it took.
@@ -96,9 +98,10 @@ impl EvaluationJob {
                         trials_per_maze: evaluation.trials,
                         seed: evaluation.seed,
                         time_limit_secs,
-                        results: e.results,
+                        results: e.results.clone(),
                         interrupted: e.summary.interrupted,
                         wall_time_secs: e.summary.wall_time_secs,
+                        evaluated: Arc::new((evaluation.clone(), e)),
                     })
                     .map_err(|e| e.to_string());
                 // The UI may be gone; nothing to tell then.
@@ -176,6 +179,8 @@ pub struct EvaluateState {
     pub canvas: CanvasView,
     /// The last problem (bad maze, nothing to evaluate, a failure).
     pub error: Option<String>,
+    /// Where the evaluation shown was last saved.
+    pub saved: Option<String>,
 }
 
 /// The mazes named in the tab's "more mazes" field: bundled names, maze files and folders

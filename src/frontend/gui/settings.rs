@@ -89,6 +89,8 @@ pub struct Settings {
     /// The evaluate tab's time limit for every maze, seconds; `None`: each maze's own (as
     /// `rf-homing evaluate` without `--time-limit`).
     pub eval_time_limit_secs: Option<f64>,
+    /// Where the evaluate tab saves a report (a folder, as `rf-homing evaluate --out`).
+    pub eval_save_path: String,
 }
 
 /// The mazes the evaluate tab tests in at first: the arena and the paper's four test mazes.
@@ -164,6 +166,7 @@ impl Default for Settings {
             eval_trials: crate::session::evaluate::DEFAULT_TRIALS,
             eval_seed: crate::session::evaluate::DEFAULT_SEED,
             eval_time_limit_secs: None,
+            eval_save_path: "results/evaluation".to_owned(),
         }
     }
 }

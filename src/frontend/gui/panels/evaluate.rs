@@ -13,6 +13,9 @@ use crate::output::report::paper_name;
 use super::editor::EDITOR_MAZE;
 use super::evolution::robustness_table_ui;
 
+/// The label of the button that saves the evaluation shown.
+pub const SAVE_LABEL: &str = "Save report";
+
 /// The label of the button that starts an evaluation.
 pub const EVALUATE_LABEL: &str = "Run evaluation";
 
@@ -187,6 +190,22 @@ fn controls_ui(
                 .clicked()
             {
                 out.push(Command::Evaluate);
+            }
+            if state.shown.is_some() {
+                ui.separator();
+                let label = ui.label("save to").id;
+                ui.add(
+                    egui::TextEdit::singleline(&mut settings.eval_save_path)
+                        .desired_width(180.0),
+                )
+                .labelled_by(label)
+                .on_hover_text("a new or empty folder: summary.json, REPORT.md and the figures, as rf-homing evaluate --out writes them");
+                if ui.button(SAVE_LABEL).clicked() {
+                    out.push(Command::SaveEvaluation);
+                }
+                if let Some(s) = &state.saved {
+                    ui.weak(s);
+                }
             }
             if let Some(e) = &state.error {
                 ui.colored_label(ui.visuals().error_fg_color, e);

@@ -385,9 +385,13 @@ impl Replay {
                 let stroke = weight_stroke(w);
                 let (a, b) = (hidden_node(from), hidden_node(to));
                 if to == from {
-                    painter.circle_stroke(a + vec2(9.0, 0.0), 4.5, stroke);
+                    painter.circle_stroke(
+                        a + vec2(SELF_LOOP_OFFSET_PX, 0.0),
+                        SELF_LOOP_RADIUS_PX,
+                        stroke,
+                    );
                 } else {
-                    let bulge = 12.0 + 0.35 * (b.y - a.y).abs();
+                    let bulge = ARC_BULGE_PX + ARC_BULGE_PER_PX * (b.y - a.y).abs();
                     let control = pos2(a.x + bulge, (a.y + b.y) / 2.0);
                     painter.add(egui::epaint::QuadraticBezierShape::from_points_stroke(
                         [a, control, b],
@@ -402,6 +406,14 @@ impl Replay {
         Some(drawn)
     }
 }
+
+/// A self-connection's loop: its centre right of the neuron, and its radius, points.
+const SELF_LOOP_OFFSET_PX: f32 = 9.0;
+const SELF_LOOP_RADIUS_PX: f32 = 4.5;
+/// A lateral link's arc bulges right of the hidden column by this much, plus a share of the
+/// distance between its two neurons (so nested arcs do not overlap), points.
+const ARC_BULGE_PX: f32 = 12.0;
+const ARC_BULGE_PER_PX: f32 = 0.35;
 
 /// A link's stroke: blue for a positive weight, red for a negative one, bolder the larger.
 fn weight_stroke(w: f64) -> Stroke {

@@ -216,6 +216,10 @@ fn controls_ui(
 
 /// Below this width the tables sit above the trials' view instead of beside it, points.
 const SIDE_BY_SIDE_MIN_W: f32 = 900.0;
+/// Narrow: the share of the height the tables take above the trials' view.
+const NARROW_TABLES_SHARE: f32 = 0.45;
+/// Narrow: the tables' least height, points.
+const NARROW_TABLES_MIN_H: f32 = 80.0;
 
 fn results_ui(
     ui: &mut egui::Ui,
@@ -255,7 +259,7 @@ fn results_ui(
         });
     } else {
         // Narrow: the tables (scrolling) over the trials' view.
-        let tables_h = (ui.available_height() * 0.45).max(80.0);
+        let tables_h = (ui.available_height() * NARROW_TABLES_SHARE).max(NARROW_TABLES_MIN_H);
         egui::ScrollArea::both()
             .id_salt("evaluate-tables")
             .max_height(tables_h)

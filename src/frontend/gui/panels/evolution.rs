@@ -175,7 +175,7 @@ fn trajectories_ui(
     };
     let canvas_size = egui::vec2(
         ui.available_width(),
-        (ui.available_height() - strip_h).max(120.0),
+        (ui.available_height() - strip_h).max(MIN_CANVAS_H),
     );
     let (response, t) = ui
         .allocate_ui(canvas_size, |ui| {
@@ -240,6 +240,14 @@ fn trajectories_ui(
 
 /// The height of the strip of generated training mazes under the trajectory view, points.
 const SAMPLE_STRIP_H: f32 = 74.0;
+/// The strip's caption line and the room its scroll bar takes, points.
+const SAMPLE_CAPTION_H: f32 = 22.0;
+/// The smallest side of a maze's thumbnail, points.
+const MIN_THUMBNAIL_SIDE: f32 = 24.0;
+/// The range of widths to heights a thumbnail is drawn at (a very long maze is squeezed).
+const THUMBNAIL_ASPECT: (f64, f64) = (0.5, 3.0);
+/// The trajectory view's least height when the strip is shown, points.
+const MIN_CANVAS_H: f32 = 120.0;
 
 /// The generated training mazes the latest generation was evaluated in, as small pictures
 /// (hover one for its name and its shortest way to the emitter).
@@ -266,10 +274,11 @@ fn sample_strip_ui(ui: &mut egui::Ui, sample: &CurrentSample) {
         .auto_shrink(false)
         .show(ui, |ui| {
             ui.horizontal(|ui| {
-                let side = (SAMPLE_STRIP_H - 22.0).max(24.0);
+                let side = (SAMPLE_STRIP_H - SAMPLE_CAPTION_H).max(MIN_THUMBNAIL_SIDE);
                 for m in sample.mazes.iter() {
                     let aspect = (m.maze.arena.width_m / m.maze.arena.height_m.max(0.01))
-                        .clamp(0.5, 3.0) as f32;
+                        .clamp(THUMBNAIL_ASPECT.0, THUMBNAIL_ASPECT.1)
+                        as f32;
                     maze_thumbnail_ui(ui, &m.maze, egui::vec2(side * aspect, side))
                         .on_hover_text(format!("{}: {}", m.stem, m.maze.description));
                 }

@@ -25,19 +25,25 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// Runs `rf-homing --headless` on `config` into `out`, which must succeed.
-fn headless(config: impl AsRef<std::ffi::OsStr>, out: &Path) {
-    let run = bin()
-        .args(["--headless", "--quiet", "--config"])
-        .arg(config)
-        .arg("--out")
-        .arg(out)
-        .output()
-        .expect("runs");
+/// Runs `command`, which must succeed (its stderr says why not); its output.
+fn succeeds(command: &mut std::process::Command) -> std::process::Output {
+    let run = command.output().expect("runs");
     assert!(
         run.status.success(),
         "{}",
         String::from_utf8_lossy(&run.stderr)
+    );
+    run
+}
+
+/// Runs `rf-homing --headless` on `config` into `out`, which must succeed.
+fn headless(config: impl AsRef<std::ffi::OsStr>, out: &Path) {
+    succeeds(
+        bin()
+            .args(["--headless", "--quiet", "--config"])
+            .arg(config)
+            .arg("--out")
+            .arg(out),
     );
 }
 
@@ -64,17 +70,12 @@ fn evaluate_reproduces_an_experiments_robustness_numbers_bit_for_bit() {
     let results = dir.join("results");
     headless(&cfg, &results);
     let evaluation = dir.join("evaluation");
-    let out = bin()
-        .args(["evaluate", "--quiet"])
-        .arg(&results)
-        .arg("--out")
-        .arg(&evaluation)
-        .output()
-        .expect("evaluates");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeeds(
+        bin()
+            .args(["evaluate", "--quiet"])
+            .arg(&results)
+            .arg("--out")
+            .arg(&evaluation),
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
@@ -123,20 +124,15 @@ fn evaluate_tests_controller_files_in_any_maze_and_refuses_ambiguous_sources() {
         .map(|e| e.expect("entry").path())
         .collect();
     let out_dir = dir.join("eval");
-    let out = bin()
-        .args(["evaluate", "--quiet", "--trials", "2", "--seed", "9"])
-        .args(&controllers[..2])
-        .arg("--mazes")
-        .arg("s-maze")
-        .args(&generated)
-        .arg("--out")
-        .arg(&out_dir)
-        .output()
-        .expect("evaluates");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeeds(
+        bin()
+            .args(["evaluate", "--quiet", "--trials", "2", "--seed", "9"])
+            .args(&controllers[..2])
+            .arg("--mazes")
+            .arg("s-maze")
+            .args(&generated)
+            .arg("--out")
+            .arg(&out_dir),
     );
     let s = json(&out_dir.join("summary.json"));
     assert_eq!(
@@ -147,19 +143,14 @@ fn evaluate_tests_controller_files_in_any_maze_and_refuses_ambiguous_sources() {
     assert_eq!(s["mazes"][0], "s-maze");
     // A folder of mazes names every maze file in it, in natural order.
     let out_dir = dir.join("eval-folder");
-    let out = bin()
-        .args(["evaluate", "--quiet", "--trials", "1"])
-        .arg(&controllers[0])
-        .arg("--mazes")
-        .arg(&mazes)
-        .arg("--out")
-        .arg(&out_dir)
-        .output()
-        .expect("evaluates");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeeds(
+        bin()
+            .args(["evaluate", "--quiet", "--trials", "1"])
+            .arg(&controllers[0])
+            .arg("--mazes")
+            .arg(&mazes)
+            .arg("--out")
+            .arg(&out_dir),
     );
     let mut stems: Vec<String> = generated
         .iter()
@@ -388,17 +379,12 @@ fn recurrent_controllers_are_saved_as_such_and_replay_as_evolved() {
     }
     // The trials evaluate the controllers as loaded: evaluate reproduces them from the files.
     let evaluation = dir.join("evaluation");
-    let out = bin()
-        .args(["evaluate", "--quiet"])
-        .arg(&results)
-        .arg("--out")
-        .arg(&evaluation)
-        .output()
-        .expect("evaluates");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeeds(
+        bin()
+            .args(["evaluate", "--quiet"])
+            .arg(&results)
+            .arg("--out")
+            .arg(&evaluation),
     );
     assert_eq!(
         summary["robustness"],

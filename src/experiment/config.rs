@@ -400,13 +400,8 @@ impl ExperimentConfig {
     /// # Errors
     /// A [`ConfigError`] naming the file.
     pub fn load_file(path: &Path) -> Result<Self, ConfigError> {
-        let source = ConfigSource::File(path.to_owned());
-        let text = crate::model::input::read_text(path, crate::model::input::MAX_INPUT_FILE_BYTES)
-            .map_err(|error| ConfigError::Io {
-                source_of: source.clone(),
-                error,
-            })?;
-        Self::from_toml_str(&text, &source)
+        let text = read_config_text(path)?;
+        Self::from_toml_str(&text, &ConfigSource::File(path.to_owned()))
     }
 
     /// The bundled paper configuration.
@@ -637,6 +632,19 @@ impl ExperimentConfig {
             " (it would simulate about {episodes:.1e} episodes, some {core_years:.1e} core-years)"
         )
     }
+}
+
+/// A config file's text, bounded as every input file is; a failure names the file.
+///
+/// # Errors
+/// [`ConfigError::Io`] when it cannot be read.
+pub fn read_config_text(path: &Path) -> Result<String, ConfigError> {
+    crate::model::input::read_text(path, crate::model::input::MAX_INPUT_FILE_BYTES).map_err(
+        |error| ConfigError::Io {
+            source_of: ConfigSource::File(path.to_owned()),
+            error,
+        },
+    )
 }
 
 /// The 64-bit FNV-1a hash: simple, stable across platforms and versions.

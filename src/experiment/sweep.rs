@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::config::{ConfigError, ConfigSource, ExperimentConfig};
+use super::config::{ConfigError, ConfigSource, ExperimentConfig, read_config_text};
 
 /// The most settings one sweep may have.
 pub const MAX_SETTINGS: usize = 10_000;
@@ -40,12 +40,7 @@ impl Sweep {
     /// # Errors
     /// A [`ConfigError`] naming the file and the key.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
-        let source = ConfigSource::File(path.to_owned());
-        let text = crate::model::input::read_text(path, crate::model::input::MAX_INPUT_FILE_BYTES)
-            .map_err(|error| ConfigError::Io {
-                source_of: source.clone(),
-                error,
-            })?;
+        let text = read_config_text(path)?;
         Self::from_toml_str(&text, path)
     }
 

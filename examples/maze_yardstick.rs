@@ -1,6 +1,7 @@
 //! What hand-written reactive controllers reach in each bundled maze: the Braitenberg baseline
 //! and right- and left-hand wall followers, 20 noise seeds each, within the maze's time limit
-//! and within three times it (how long the way really takes). A yardstick for the robustness
+//! and within three times it (how long the way really takes); and left followers with one bit
+//! of memory (`sim::WallFollowerWithMemory`). A yardstick for the robustness
 //! table: `cargo run --release --example maze_yardstick [MAZE.json...]`.
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // an example reports failure by panicking
@@ -8,15 +9,16 @@
 use rf_homing::experiment::bundled;
 use rf_homing::model::maze::Maze;
 use rf_homing::model::robot::RobotModel;
-use rf_homing::model::sim::{BaselineKind, Controller, WallFollower, WallSide, run_episode};
+use rf_homing::model::sim::{
+    BaselineKind, Controller, WIDE_SEARCH_TURN, WallFollower, WallFollowerWithMemory, WallSide,
+    run_episode,
+};
 
 /// Builds a fresh controller for each episode.
 type MakeController = Box<dyn Fn() -> Box<dyn Controller>>;
 
-/// The wide-search follower's inner-wheel slow-down while it sees no wall (the default
-/// follower's is 0.4): circles of about a third of a metre, wide enough to find walls in the
-/// open arena.
-const WIDE_SEARCH_TURN: f64 = 0.15;
+/// How long the follower with a short memory remembers a wall: 60 control steps, 1.9 s.
+const SHORT_MEMORY_STEPS: u32 = 60;
 
 /// Noise seeds per controller and maze.
 const SEEDS: u64 = 20;
@@ -47,7 +49,8 @@ fn main() {
     for (stem, maze) in bundled.chain(extra) {
         let mut long = maze.clone();
         long.time_limit_secs *= LONG_LIMIT_FACTOR;
-        // The hand-written controllers the GUI replays, then a wide-searching left follower.
+        // The hand-written controllers the GUI replays, a wide-searching left follower, and two
+        // left followers with memory (wide search until a wall is seen, then the tight arc).
         let mut make: Vec<(&str, MakeController)> = BaselineKind::ALL
             .into_iter()
             .map(|kind| {
@@ -62,6 +65,20 @@ fn main() {
                     search_turn: WIDE_SEARCH_TURN,
                     ..WallFollower::new(limit, WallSide::Left)
                 })
+            }),
+        ));
+        make.push((
+            "left-hand follower, memory (latched)",
+            Box::new(move || Box::new(WallFollowerWithMemory::new(limit, WallSide::Left, None))),
+        ));
+        make.push((
+            "left-hand follower, memory (1.9 s)",
+            Box::new(move || {
+                Box::new(WallFollowerWithMemory::new(
+                    limit,
+                    WallSide::Left,
+                    Some(SHORT_MEMORY_STEPS),
+                ))
             }),
         ));
         for (name, new) in &make {

@@ -134,6 +134,69 @@ impl Controller for WallFollower {
     }
 }
 
+/// A wall follower with one bit of memory: it searches with a wide arc (wide enough to find
+/// the walls of an open arena) until it has seen a wall, then with the tight arc that keeps
+/// to a winding wall — for good (`hold_steps: None`, a latch) or for `hold_steps` control
+/// steps after the last wall seen. The yardstick for what memory adds to a reactive
+/// controller: a purely reactive follower has to choose one arc for both (see REPRODUCTION.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallFollowerWithMemory {
+    /// The follower (its `search_turn` is set before every step).
+    pub follower: WallFollower,
+    /// The search arc before a wall is seen (or once the memory has faded).
+    pub wide_search_turn: f64,
+    /// The search arc after a wall is seen.
+    pub tight_search_turn: f64,
+    /// How long a wall is remembered, control steps (`None`: for the rest of the episode).
+    pub hold_steps: Option<u32>,
+    /// Control steps since a wall was last seen (`None`: not yet).
+    since_wall_steps: Option<u32>,
+}
+
+impl WallFollowerWithMemory {
+    /// A follower that remembers a wall for `hold_steps` (`None`: for good), with the
+    /// default follower's tight arc and the wide-search yardstick's arc.
+    pub fn new(limit_rad_per_s: f64, side: WallSide, hold_steps: Option<u32>) -> Self {
+        let follower = WallFollower::new(limit_rad_per_s, side);
+        Self {
+            tight_search_turn: follower.search_turn,
+            wide_search_turn: WIDE_SEARCH_TURN,
+            follower,
+            hold_steps,
+            since_wall_steps: None,
+        }
+    }
+}
+
+/// The wide search arc (inner wheel 15 % slower): circles of about a third of a metre, wide
+/// enough to find walls in the open arena.
+pub const WIDE_SEARCH_TURN: f64 = 0.15;
+
+impl Controller for WallFollowerWithMemory {
+    fn wheel_speeds(&mut self, observation: &Observation) -> WheelSpeeds {
+        // Any of the six front and side sensors counts (the rear pair sees what is behind).
+        let seen = observation.ir_norm[..6]
+            .iter()
+            .any(|&r| r > self.follower.lost_threshold);
+        self.since_wall_steps = if seen {
+            Some(0)
+        } else {
+            self.since_wall_steps.map(|n| n.saturating_add(1))
+        };
+        let remembered = match (self.since_wall_steps, self.hold_steps) {
+            (None, _) => false,
+            (Some(_), None) => true,
+            (Some(n), Some(hold)) => n < hold,
+        };
+        self.follower.search_turn = if remembered {
+            self.tight_search_turn
+        } else {
+            self.wide_search_turn
+        };
+        self.follower.wheel_speeds(observation)
+    }
+}
+
 /// The hand-written controllers, by name: for replays and yardsticks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum BaselineKind {

@@ -5,7 +5,10 @@ pub mod episode;
 pub mod sensors;
 pub mod world;
 
-pub use baseline::{BaselineKind, BraitenbergAvoider, WallFollower, WallSide};
+pub use baseline::{
+    BaselineKind, BraitenbergAvoider, WIDE_SEARCH_TURN, WallFollower, WallFollowerWithMemory,
+    WallSide,
+};
 pub use episode::{Episode, EpisodeOutcome, StepRecord, run_episode};
 pub use sensors::Observation;
 pub use world::{ContactModel, Pose2, World};

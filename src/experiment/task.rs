@@ -316,4 +316,13 @@ mod tests {
         task.repair(&mut g);
         assert_eq!(g, before);
     }
+
+    #[test]
+    fn time_constant_genes_span_the_genes_bounds() {
+        assert_eq!(
+            crate::model::recurrent::TIME_CONSTANT_GENE_RANGE,
+            (-WEIGHT_LIMIT, WEIGHT_LIMIT),
+            "a time-constant gene reaches both ends of its range"
+        );
+    }
 }

@@ -1,9 +1,12 @@
-//! A controller's network of either kind — the paper's feed-forward one or the recurrent one — as every consumer holds and drives it: decoding a genome of its kind, its hidden neurons and weights for drawing, and a controller that carries the recurrent state through an episode.
+//! A controller's network of any kind — the paper's feed-forward one, the Elman recurrent one or the continuous-time one (CTRNN) — as every consumer holds and drives it: decoding a genome of its kind, its hidden neurons and weights for drawing, and a controller that carries the recurrent state through an episode.
 
 use serde::{Deserialize, Serialize};
 
 use super::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, NUM_REAL_GENES, Network};
-use super::recurrent::{HiddenState, NUM_RECURRENT_REAL_GENES, RecurrentNetwork};
+use super::recurrent::{
+    HiddenState, NUM_CTRNN_REAL_GENES, NUM_RECURRENT_REAL_GENES, RecurrentNetwork,
+    TIME_CONSTANT_GENE_RANGE, time_constant_steps,
+};
 use super::sim::{Controller, Observation, WheelSpeeds};
 
 /// Which kind of network a genome encodes.
@@ -15,6 +18,9 @@ pub enum NetworkKind {
     FeedForward,
     /// Elman-style: the hidden neurons also see their own and each other's last outputs.
     Recurrent,
+    /// Continuous-time (CTRNN): the Elman network's links, and each hidden neuron's evolved
+    /// time constant (`model::recurrent`'s module doc).
+    Ctrnn,
 }
 
 impl NetworkKind {
@@ -23,6 +29,7 @@ impl NetworkKind {
         match self {
             Self::FeedForward => NUM_REAL_GENES,
             Self::Recurrent => NUM_RECURRENT_REAL_GENES,
+            Self::Ctrnn => NUM_CTRNN_REAL_GENES,
         }
     }
 
@@ -31,6 +38,7 @@ impl NetworkKind {
         match self {
             Self::FeedForward => "feedforward",
             Self::Recurrent => "recurrent",
+            Self::Ctrnn => "ctrnn",
         }
     }
 
@@ -39,11 +47,12 @@ impl NetworkKind {
         *self == Self::FeedForward
     }
 
-    /// The real genes of the same controller as a genome of kind `into`: a feed-forward
-    /// genome becomes a recurrent one with zero recurrent weights (the recurrent layout
-    /// extends the feed-forward one, so it drives exactly as before), which lets a curriculum
-    /// start recurrent runs from a feed-forward front. The other way, only a recurrent genome
-    /// whose recurrent weights are all zero converts (anything else would drop its memory).
+    /// The real genes of the same controller as a genome of kind `into`. Each layout extends
+    /// the one before (feed-forward ⊂ Elman ⊂ CTRNN), so a genome is lifted by appending
+    /// genes that change nothing — zero recurrent weights, time constants of one step — and
+    /// drives exactly as before: a curriculum can start recurrent runs from a feed-forward
+    /// front. The other way, only genes that change nothing may be dropped (anything else
+    /// would drop memory).
     ///
     /// # Errors
     /// When `reals` does not fit this kind's layout, or when memory would be dropped.
@@ -56,26 +65,40 @@ impl NetworkKind {
                 reals.len()
             ));
         }
-        match (self, into) {
-            (Self::FeedForward, Self::FeedForward) | (Self::Recurrent, Self::Recurrent) => {
-                Ok(reals.to_vec())
-            }
-            (Self::FeedForward, Self::Recurrent) => {
-                let mut out = reals.to_vec();
-                out.resize(NUM_RECURRENT_REAL_GENES, 0.0);
-                Ok(out)
-            }
-            (Self::Recurrent, Self::FeedForward) => {
-                if reals[NUM_REAL_GENES..].iter().any(|&w| w != 0.0) {
-                    return Err(
-                        "a recurrent genome with memory (non-zero recurrent weights) cannot \
-                         become a feed-forward one"
-                            .to_owned(),
-                    );
-                }
-                Ok(reals[..NUM_REAL_GENES].to_vec())
-            }
+        if into.num_reals() >= self.num_reals() {
+            let mut out = reals.to_vec();
+            out.resize(NUM_REAL_GENES.max(out.len()), 0.0);
+            out.resize(NUM_RECURRENT_REAL_GENES.max(out.len()), 0.0);
+            out.resize(
+                NUM_CTRNN_REAL_GENES.max(out.len()),
+                TIME_CONSTANT_GENE_RANGE.0,
+            );
+            out.truncate(into.num_reals());
+            return Ok(out);
         }
+        let end = into.num_reals();
+        let weights_kept = reals
+            [end.min(NUM_RECURRENT_REAL_GENES)..NUM_RECURRENT_REAL_GENES.min(reals.len())]
+            .iter()
+            .all(|&w| w == 0.0);
+        let times_kept = reals[NUM_RECURRENT_REAL_GENES.min(reals.len())..]
+            .iter()
+            .all(|&g| time_constant_steps(g) == 1.0);
+        if !weights_kept {
+            return Err(format!(
+                "a {} genome with memory (non-zero recurrent weights) cannot become a {} one",
+                self.name(),
+                into.name()
+            ));
+        }
+        if !times_kept {
+            return Err(format!(
+                "a {} genome with memory (time constants of more than one step) cannot become a {} one",
+                self.name(),
+                into.name()
+            ));
+        }
+        Ok(reals[..end].to_vec())
     }
 }
 
@@ -104,6 +127,8 @@ pub enum Brain {
     FeedForward(Network),
     /// The recurrent network.
     Recurrent(RecurrentNetwork),
+    /// The continuous-time recurrent network.
+    Ctrnn(RecurrentNetwork),
 }
 
 impl Brain {
@@ -129,6 +154,9 @@ impl Brain {
             NetworkKind::Recurrent => RecurrentNetwork::from_genome(reals, bits)
                 .map(Self::Recurrent)
                 .ok_or_else(shape),
+            NetworkKind::Ctrnn => RecurrentNetwork::from_ctrnn_genome(reals, bits)
+                .map(Self::Ctrnn)
+                .ok_or_else(shape),
         }
     }
 
@@ -137,6 +165,7 @@ impl Brain {
         match self {
             Self::FeedForward(_) => NetworkKind::FeedForward,
             Self::Recurrent(_) => NetworkKind::Recurrent,
+            Self::Ctrnn(_) => NetworkKind::Ctrnn,
         }
     }
 
@@ -144,7 +173,7 @@ impl Brain {
     pub fn active_hidden(&self) -> usize {
         match self {
             Self::FeedForward(n) => n.active_hidden(),
-            Self::Recurrent(n) => n.active_hidden(),
+            Self::Recurrent(n) | Self::Ctrnn(n) => n.active_hidden(),
         }
     }
 
@@ -152,7 +181,7 @@ impl Brain {
     pub fn is_active(&self, h: usize) -> bool {
         match self {
             Self::FeedForward(n) => n.is_active(h),
-            Self::Recurrent(n) => n.is_active(h),
+            Self::Recurrent(n) | Self::Ctrnn(n) => n.is_active(h),
         }
     }
 
@@ -160,7 +189,7 @@ impl Brain {
     pub fn weight_in(&self, hidden: usize, input: usize) -> f64 {
         match self {
             Self::FeedForward(n) => n.weight_in(hidden, input),
-            Self::Recurrent(n) => n.weight_in(hidden, input),
+            Self::Recurrent(n) | Self::Ctrnn(n) => n.weight_in(hidden, input),
         }
     }
 
@@ -168,7 +197,7 @@ impl Brain {
     pub fn weight_out(&self, output: usize, hidden: usize) -> f64 {
         match self {
             Self::FeedForward(n) => n.weight_out(output, hidden),
-            Self::Recurrent(n) => n.weight_out(output, hidden),
+            Self::Recurrent(n) | Self::Ctrnn(n) => n.weight_out(output, hidden),
         }
     }
 
@@ -176,7 +205,15 @@ impl Brain {
     pub fn weight_recurrent(&self, to: usize, from: usize) -> Option<f64> {
         match self {
             Self::FeedForward(_) => None,
-            Self::Recurrent(n) => Some(n.weight_recurrent(to, from)),
+            Self::Recurrent(n) | Self::Ctrnn(n) => Some(n.weight_recurrent(to, from)),
+        }
+    }
+
+    /// Hidden neuron `h`'s time constant, control steps (`None` but for a CTRNN).
+    pub fn time_constant_steps(&self, h: usize) -> Option<f64> {
+        match self {
+            Self::Ctrnn(n) => Some(n.time_constant_steps(h)),
+            Self::FeedForward(_) | Self::Recurrent(_) => None,
         }
     }
 
@@ -207,7 +244,7 @@ impl BrainController {
                 let (hidden, out) = n.forward_full(inputs);
                 (hidden, out)
             }
-            Brain::Recurrent(n) => {
+            Brain::Recurrent(n) | Brain::Ctrnn(n) => {
                 let out = n.step(inputs, &mut self.state);
                 (self.state, out)
             }
@@ -225,7 +262,9 @@ impl Controller for BrainController {
         let [l, r] = match &self.brain {
             // The feed-forward path as the paper's controller computes it, bit for bit.
             Brain::FeedForward(n) => n.forward(&observation.network_inputs()),
-            Brain::Recurrent(n) => n.step(&observation.network_inputs(), &mut self.state),
+            Brain::Recurrent(n) | Brain::Ctrnn(n) => {
+                n.step(&observation.network_inputs(), &mut self.state)
+            }
         };
         WheelSpeeds {
             left_rad_per_s: (2.0 * l - 1.0) * self.limit_rad_per_s,
@@ -316,5 +355,65 @@ mod tests {
             }
         }
         assert!(Brain::from_genome(NetworkKind::Recurrent, &reals[1..], &bits).is_err());
+    }
+
+    #[test]
+    fn a_ctrnn_of_one_step_time_constants_is_the_elman_network_and_slow_neurons_remember() {
+        let (reals, bits) = genome(NetworkKind::Recurrent);
+        let elman = Brain::from_genome(NetworkKind::Recurrent, &reals, &bits).expect("rec");
+        let lifted = NetworkKind::Recurrent
+            .convert_reals(&reals, NetworkKind::Ctrnn)
+            .expect("lift");
+        assert_eq!(lifted.len(), NetworkKind::Ctrnn.num_reals());
+        let fast = Brain::from_genome(NetworkKind::Ctrnn, &lifted, &bits).expect("ctrnn");
+        assert_eq!(fast.kind(), NetworkKind::Ctrnn);
+        assert_eq!(fast.time_constant_steps(0), Some(1.0));
+        assert_eq!(elman.time_constant_steps(0), None);
+        let (mut a, mut b) = (elman.controller(10.0), fast.controller(10.0));
+        for step in 0..6 {
+            let inputs = [0.15 * f64::from(step) - 0.2; NUM_INPUTS];
+            assert_eq!(a.think(&inputs), b.think(&inputs), "step {step}");
+        }
+        // Back down only while nothing would be lost.
+        assert_eq!(
+            NetworkKind::Ctrnn.convert_reals(&lifted, NetworkKind::Recurrent),
+            Ok(reals.clone())
+        );
+        let mut slow = lifted.clone();
+        let (_, hi) = TIME_CONSTANT_GENE_RANGE;
+        for g in &mut slow[NUM_RECURRENT_REAL_GENES..] {
+            *g = hi;
+        }
+        let e = NetworkKind::Ctrnn
+            .convert_reals(&slow, NetworkKind::Recurrent)
+            .expect_err("memory");
+        assert!(e.contains("time constants"), "{e}");
+
+        // A neuron of τ steps moves 1/τ of the way to its Elman value each step: from rest,
+        // h₁ = σ(a)/τ for a network whose recurrent weights are zero.
+        let mut no_links = slow.clone();
+        for w in &mut no_links[NUM_REAL_GENES..NUM_RECURRENT_REAL_GENES] {
+            *w = 0.0;
+        }
+        let net = Brain::from_genome(NetworkKind::Ctrnn, &no_links, &bits).expect("ctrnn");
+        let tau = net.time_constant_steps(1).expect("τ");
+        assert!((tau - crate::model::recurrent::MAX_TIME_CONSTANT_STEPS).abs() < 1e-9);
+        let ff = Brain::from_genome(NetworkKind::FeedForward, &no_links[..NUM_REAL_GENES], &bits)
+            .expect("ff");
+        let inputs = [0.4; NUM_INPUTS];
+        let (instant, _) = ff.controller(10.0).think(&inputs);
+        let mut c = net.controller(10.0);
+        let (h1, _) = c.think(&inputs);
+        let (h2, _) = c.think(&inputs);
+        for h in (0..MAX_HIDDEN).filter(|&h| net.is_active(h)) {
+            assert!((h1[h] - instant[h] / tau).abs() < 1e-12, "neuron {h}");
+            assert!(h2[h] > h1[h] && h2[h] < instant[h], "still on its way");
+        }
+        // The gene's range maps onto 1 … MAX steps, log-uniformly.
+        let (lo, hi) = TIME_CONSTANT_GENE_RANGE;
+        assert_eq!(time_constant_steps(lo), 1.0);
+        assert_eq!(time_constant_steps(lo - 3.0), 1.0);
+        assert!((time_constant_steps((lo + hi) / 2.0) - 300f64.sqrt()).abs() < 1e-9);
+        assert_eq!(time_constant_steps(f64::NAN), 1.0);
     }
 }

@@ -1,4 +1,12 @@
-//! The recurrent controller: Elman-style hidden neurons with self and lateral connections (each hidden neuron also sees every hidden neuron's output of the last control step), with the feed-forward network's 15 switch bits and its layout extended.
+//! The recurrent controllers: Elman-style hidden neurons with self and lateral connections (each hidden neuron also sees every hidden neuron's output of the last control step), and continuous-time ones (CTRNN) that also have evolved time constants; both with the feed-forward network's 15 switch bits and its layout extended.
+//!
+//! # Continuous-time neurons
+//! A CTRNN hidden neuron follows τ_h dh/dt = −h + σ(W_in x + W_rec h + b) (the firing-rate
+//! form of a continuous-time recurrent network, Beer 1995), Euler-integrated at the control
+//! step: h ← h + α_h (σ(…) − h) with α_h = 1 / τ_h, τ_h in control steps. So a neuron of
+//! τ = 1 step is an Elman neuron, and a slow one remembers for about τ steps — how long ago it
+//! last saw a wall, say. τ_h is drawn log-uniformly from its gene: τ = `MAX_TIME_CONSTANT_STEPS`
+//! ^ ((g − g_min) / (g_max − g_min)) over the genes' range (so g = 0 gives √300 ≈ 17 steps).
 //!
 //! # Genome layout
 //! The feed-forward network's real genes in its order (`model::ann`'s module doc), then the
@@ -15,6 +23,28 @@ use super::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, NUM_REAL_GENES, sigmoid};
 /// Real genes of a recurrent genome: the feed-forward ones and the recurrent weights.
 pub const NUM_RECURRENT_REAL_GENES: usize = NUM_REAL_GENES + MAX_HIDDEN * MAX_HIDDEN;
 
+/// Real genes of a CTRNN genome: the recurrent ones, then one time-constant gene per hidden
+/// neuron.
+pub const NUM_CTRNN_REAL_GENES: usize = NUM_RECURRENT_REAL_GENES + MAX_HIDDEN;
+
+/// The slowest time constant a CTRNN neuron may have, control steps (our choice: 300 steps,
+/// 9.6 s at the 32-ms step, a sixth of the paper's 60-s episode).
+pub const MAX_TIME_CONSTANT_STEPS: f64 = 300.0;
+
+/// The range of a time-constant gene (the genes' bounds, `experiment::task::WEIGHT_LIMIT`):
+/// its lower end is τ = 1 step (an Elman neuron), its upper end `MAX_TIME_CONSTANT_STEPS`.
+pub const TIME_CONSTANT_GENE_RANGE: (f64, f64) = (-5.0, 5.0);
+
+/// A neuron's time constant, control steps, from its gene (clamped to the gene's range).
+pub fn time_constant_steps(gene: f64) -> f64 {
+    let (lo, hi) = TIME_CONSTANT_GENE_RANGE;
+    let share = ((gene - lo) / (hi - lo)).clamp(0.0, 1.0);
+    if share.is_nan() {
+        return 1.0;
+    }
+    MAX_TIME_CONSTANT_STEPS.powf(share)
+}
+
 /// The state a recurrent network carries from one control step to the next: each hidden
 /// neuron's last output (0 for switched-off neurons, and at the start of an episode).
 pub type HiddenState = SVector<f64, MAX_HIDDEN>;
@@ -28,11 +58,35 @@ pub struct RecurrentNetwork {
     w_out: SMatrix<f64, NUM_OUTPUTS, MAX_HIDDEN>,
     b_out: SVector<f64, NUM_OUTPUTS>,
     mask: SVector<f64, MAX_HIDDEN>,
+    /// Each neuron's α = 1/τ (1 for every neuron of an Elman network).
+    rate: SVector<f64, MAX_HIDDEN>,
 }
 
 impl RecurrentNetwork {
-    /// Decodes a genome laid out as the module doc says; `None` for another shape.
+    /// Decodes an Elman genome laid out as the module doc says; `None` for another shape.
     pub fn from_genome(reals: &[f64], bits: &[bool]) -> Option<Self> {
+        if reals.len() != NUM_RECURRENT_REAL_GENES {
+            return None;
+        }
+        Self::decode(reals, bits)
+    }
+
+    /// Decodes a CTRNN genome (the Elman layout, then the time-constant genes); `None` for
+    /// another shape.
+    pub fn from_ctrnn_genome(reals: &[f64], bits: &[bool]) -> Option<Self> {
+        if reals.len() != NUM_CTRNN_REAL_GENES {
+            return None;
+        }
+        let mut net = Self::decode(&reals[..NUM_RECURRENT_REAL_GENES], bits)?;
+        net.rate = SVector::<f64, MAX_HIDDEN>::from_iterator(
+            reals[NUM_RECURRENT_REAL_GENES..]
+                .iter()
+                .map(|&g| time_constant_steps(g).recip()),
+        );
+        Some(net)
+    }
+
+    fn decode(reals: &[f64], bits: &[bool]) -> Option<Self> {
         if reals.len() != NUM_RECURRENT_REAL_GENES || bits.len() != MAX_HIDDEN {
             return None;
         }
@@ -60,6 +114,7 @@ impl RecurrentNetwork {
             w_out,
             b_out,
             mask,
+            rate: SVector::<f64, MAX_HIDDEN>::repeat(1.0),
         })
     }
 
@@ -74,11 +129,16 @@ impl RecurrentNetwork {
     }
 
     /// One control step: the hidden outputs from the inputs and the last step's hidden outputs
-    /// (`state`, which becomes this step's), and the two outputs in [0, 1].
+    /// (`state`, which becomes this step's), and the two outputs in [0, 1]. A neuron of
+    /// α = 1 (every Elman neuron) takes its new value outright; a slower one moves the share α
+    /// of the way towards it.
     pub fn step(&self, inputs: &[f64; NUM_INPUTS], state: &mut HiddenState) -> [f64; NUM_OUTPUTS] {
         let x = SVector::<f64, NUM_INPUTS>::from_column_slice(inputs);
-        let hidden = (self.w_hidden * x + self.w_recurrent * *state + self.b_hidden)
-            .map(sigmoid)
+        let target = (self.w_hidden * x + self.w_recurrent * *state + self.b_hidden).map(sigmoid);
+        let hidden = state
+            .zip_zip_map(&target, &self.rate, |h, t, a| {
+                if a == 1.0 { t } else { h + a * (t - h) }
+            })
             .component_mul(&self.mask);
         *state = hidden;
         let out = (self.w_out * hidden + self.b_out).map(sigmoid);
@@ -93,6 +153,11 @@ impl RecurrentNetwork {
     /// Hidden → output weight.
     pub fn weight_out(&self, output: usize, hidden: usize) -> f64 {
         self.w_out[(output, hidden)]
+    }
+
+    /// Hidden neuron `h`'s time constant, control steps (1 for an Elman neuron).
+    pub fn time_constant_steps(&self, h: usize) -> f64 {
+        self.rate.get(h).map_or(1.0, |a| a.recip())
     }
 
     /// The recurrent weight into hidden neuron `to` from `from`'s last output.

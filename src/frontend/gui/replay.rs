@@ -351,6 +351,20 @@ impl Replay {
             ),
             None => String::new(),
         };
+        // A CTRNN's time constants, top to bottom.
+        let times: Vec<String> = (0..MAX_HIDDEN)
+            .filter(|&h| net.is_active(h))
+            .filter_map(|h| net.time_constant_steps(h))
+            .map(|t| format!("{t:.1}"))
+            .collect();
+        let memory = if times.is_empty() {
+            memory
+        } else {
+            format!(
+                "{memory}; time constants, top to bottom: {} control steps",
+                times.join(", ")
+            )
+        };
         ui.add(
             egui::Label::new(format!(
                 "{} network: {} of {MAX_HIDDEN} hidden neurons switched on (hollow: off); blue +, red − weights{memory}",

@@ -613,3 +613,157 @@ fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
         "{e}"
     );
 }
+
+#[test]
+fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any_threads() {
+    use rf_homing::experiment::validation::Validation;
+    use rf_homing::model::evo::Sense;
+    use rf_homing::model::evo::pareto::non_dominated;
+    let dir = scratch("validation");
+    let cfg = config(
+        &dir,
+        "\n[evolution.validation]\ncount = 3\n\n[evolution.validation.spec]\nkind = \"mixed\"\n",
+    );
+    let experiment = |threads: usize| {
+        let mut e = Experiment::load(
+            Some(&cfg),
+            &Overrides {
+                threads: Some(threads),
+                ..Overrides::default()
+            },
+        )
+        .expect("experiment");
+        e.config.robustness.enabled = false;
+        e
+    };
+    // Every run's front as validated, the fronts the Validated events carried and each run's
+    // last training front (ids and F1).
+    type Front = Vec<(u64, f64, usize)>;
+    let ids = |front: &[rf_homing::experiment::records::FrontController]| -> Front {
+        front
+            .iter()
+            .map(|c| (c.key.id, c.score.f1, c.score.hidden_neurons))
+            .collect()
+    };
+    let run = |threads: usize, resume: runner::Resume| {
+        let e = experiment(threads);
+        let states = AllStates::default();
+        let control = RunControl::default();
+        let mut setup = Setup::new(&control);
+        setup.checkpoints = Some(&states);
+        setup.resume = resume;
+        let (mut events, mut training) = (Vec::new(), std::collections::BTreeMap::new());
+        let outcome = runner::run_experiment(&e, setup, |ev| match ev {
+            Event::Validated(v) => events.push((v.run, v.mazes, v.candidates, ids(&v.front))),
+            Event::Generation(g) => {
+                training.insert(g.run, ids(&g.front));
+            }
+            _ => {}
+        })
+        .expect("runs");
+        let fronts: Vec<Front> = outcome.runs.iter().map(|r| ids(&r.front)).collect();
+        let last: Vec<RunCheckpoint> = {
+            let mut all = states.0.into_inner().unwrap();
+            all.reverse();
+            let mut last: Vec<RunCheckpoint> = Vec::new();
+            for c in all {
+                if !last.iter().any(|k| k.run == c.run) {
+                    last.push(c);
+                }
+            }
+            last.sort_by_key(|c| c.run);
+            last
+        };
+        (fronts, events, training, last)
+    };
+    let (fronts, mut events, training, last) = run(1, runner::Resume::default());
+    events.sort_by_key(|e| e.0);
+    assert_eq!(events.len(), 2, "one validated front per run");
+    for (r, (run_index, mazes, candidates, front)) in events.iter().enumerate() {
+        assert_eq!((*run_index, *mazes, *candidates), (r, 3, 8));
+        assert_eq!(
+            front, &fronts[r],
+            "the run's record keeps the validated front"
+        );
+    }
+
+    // Each run's front is the non-dominated set of its last population on (validation F1,
+    // F2), each member scored in the three validation mazes with the same noise.
+    let e = experiment(1);
+    let validation = Validation::new(&e).expect("mazes").expect("asked for");
+    assert_eq!(validation.mazes(), 3);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut any_changed = false;
+    for (r, c) in last.iter().enumerate() {
+        assert_eq!(c.engine.generation, Some(3));
+        let members: Vec<(u64, &rf_homing::model::evo::Genome)> = c
+            .engine
+            .population
+            .iter()
+            .map(|i| (i.id, &i.genome))
+            .collect();
+        let f1 = validation.scores(&members, c.seed, &pool).expect("scores");
+        let points: Vec<Vec<f64>> = c
+            .engine
+            .population
+            .iter()
+            .zip(&f1)
+            .map(|(i, &f)| vec![f, i.genome.bits.iter().filter(|&&b| b).count() as f64])
+            .collect();
+        let mut keep = non_dominated(&points, &[Sense::Maximize, Sense::Minimize]);
+        keep.sort_unstable();
+        let expected: Front = keep
+            .iter()
+            .map(|&k| {
+                let i = &c.engine.population[k];
+                (i.id, f1[k], points[k][1] as usize)
+            })
+            .collect();
+        assert_eq!(fronts[r], expected, "run {r}");
+        // Validation F1 is not training F1: the same genomes score otherwise elsewhere.
+        any_changed |= training[&r] != fronts[r];
+    }
+    assert!(any_changed, "validation changed some run's front or scores");
+
+    // The same for two threads, and from the runs' last checkpoints (a resume after the end).
+    assert_eq!(run(2, runner::Resume::default()).0, fronts);
+    let resume = runner::Resume {
+        runs: last.into_iter().map(|c| (c.run, c)).collect(),
+        trials: Vec::new(),
+    };
+    assert_eq!(
+        run(1, resume).0,
+        fronts,
+        "resumed: the same validated fronts"
+    );
+}
+
+#[test]
+fn validation_settings_are_checked_and_named() {
+    let dir = scratch("validation-bad");
+    for (extra, expected) in [
+        (
+            "\n[evolution.validation]\ncount = 0\n",
+            "evolution.validation.count",
+        ),
+        (
+            "\n[evolution.validation]\ncount = 2\nepisodes_per_maze = 0\n",
+            "evolution.validation.episodes_per_maze",
+        ),
+        ("\n[evolution.validation]\ncount = 2\nseeds = 3\n", "seeds"),
+        (
+            "\n[evolution.validation]\ncount = 2\n\n[evolution.validation.spec]\nwidth_m = -1.0\n",
+            "evolution.validation.spec",
+        ),
+    ] {
+        let cfg = config(&dir, extra);
+        let err = Experiment::load(Some(&cfg), &Overrides::default())
+            .expect_err(extra)
+            .to_string();
+        assert!(err.contains(expected), "{extra}: {err}");
+        assert!(err.contains("experiment.toml"), "names the file: {err}");
+    }
+}

@@ -50,6 +50,8 @@ pub mod bounds {
     pub const MIN_HIDDEN_NEURONS: RangeInclusive<usize> = 0..=crate::model::ann::MAX_HIDDEN;
     /// Episodes per maze in an evaluation.
     pub const EPISODES_PER_MAZE: RangeInclusive<usize> = 1..=100;
+    /// Generated validation mazes (`evolution.validation.count`).
+    pub const VALIDATION_MAZES: RangeInclusive<usize> = 1..=100;
 }
 
 /// Which optimiser.
@@ -88,6 +90,11 @@ pub struct EvolutionSettings {
     /// Generated training mazes (domain randomisation), beside or instead of `mazes`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub generated: Option<GeneratedTraining>,
+    /// Model selection after evolution: each run's final front drawn afresh from its last
+    /// population on generated validation mazes (`None`, the default: the paper's front, on
+    /// training F1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<ValidationSettings>,
     /// An earlier results folder whose global front seeds every run's initial population (the
     /// rest random): incremental evolution, curricula (relative to the config file).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -106,6 +113,25 @@ pub struct GeneratedTraining {
     pub count: usize,
     /// Generations between two samples (k).
     pub resample_every: usize,
+    /// What to generate (kind, size, time limit…); the experiment's `episode.time_limit_secs`
+    /// overrides its time limit when set.
+    #[serde(default)]
+    pub spec: crate::model::maze::generate::GeneratorSpec,
+}
+
+/// Validation mazes ([`crate::experiment::validation`]): after a run's last generation every
+/// member of its population is scored in `count` generated mazes that no run trains on (the
+/// same for every run, drawn from the experiment's seed), and the run's final front is the
+/// population's non-dominated set on (that F1, F2). It costs `count × episodes_per_maze`
+/// episodes per member, once per run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValidationSettings {
+    /// Validation mazes.
+    pub count: usize,
+    /// Episodes per validation maze (default 1).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub episodes_per_maze: usize,
     /// What to generate (kind, size, time limit…); the experiment's `episode.time_limit_secs`
     /// overrides its time limit when set.
     #[serde(default)]
@@ -137,8 +163,9 @@ fn yes() -> bool {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSettings {
-    /// `feedforward` (the paper's, the default) or `recurrent` (Elman-style memory: each
-    /// hidden neuron also sees every hidden neuron's last output).
+    /// `feedforward` (the paper's, the default), `recurrent` (Elman-style memory: each
+    /// hidden neuron also sees every hidden neuron's last output) or `ctrnn` (the same links,
+    /// continuous-time neurons with evolved time constants of 1–300 control steps).
     #[serde(default)]
     pub kind: crate::model::brain::NetworkKind,
     /// The fewest hidden neurons a controller may have switched on (0, the default, allows
@@ -532,6 +559,29 @@ impl ExperimentConfig {
                 spec.problems()
                     .into_iter()
                     .map(|p| format!("evolution.generated.spec: {p}")),
+            );
+        }
+        if let Some(v) = &self.evolution.validation {
+            check_count(
+                &mut out,
+                "evolution.validation.count",
+                v.count,
+                bounds::VALIDATION_MAZES,
+            );
+            check_count(
+                &mut out,
+                "evolution.validation.episodes_per_maze",
+                v.episodes_per_maze,
+                bounds::EPISODES_PER_MAZE,
+            );
+            let mut spec = v.spec;
+            if let Some(t) = self.episode.time_limit_secs {
+                spec.time_limit_secs = t;
+            }
+            out.extend(
+                spec.problems()
+                    .into_iter()
+                    .map(|p| format!("evolution.validation.spec: {p}")),
             );
         }
         if self.robustness.enabled {

@@ -10,3 +10,4 @@ pub mod runner;
 pub mod sweep;
 pub mod task;
 pub mod training;
+pub mod validation;

@@ -14,6 +14,7 @@ use super::records::{
 };
 use super::robustness::{Protocol, RobustnessResults, Trial, TrialJob, summarise};
 use super::training::TrainingMazes;
+use super::validation::{Validation, ValidationError};
 use crate::model::evo::pareto::merge_fronts;
 use crate::model::evo::{Engine, EngineError, EngineState, RunControl};
 use crate::model::rng::derive_seed;
@@ -30,6 +31,9 @@ pub enum Event {
     },
     /// A generation of a run finished.
     Generation(Arc<GenerationRecord>),
+    /// A run's final front, drawn afresh on the validation mazes (`evolution.validation`),
+    /// after its last generation and before it ends.
+    Validated(Arc<ValidatedFront>),
     /// A run ended (normally or stopped).
     RunFinished {
         /// 0-based.
@@ -37,6 +41,19 @@ pub enum Event {
     },
     /// The robustness protocol finished.
     Robustness(Arc<RobustnessResults>),
+}
+
+/// A run's final front chosen on the validation mazes ([`crate::experiment::validation`]).
+#[derive(Clone, Debug)]
+pub struct ValidatedFront {
+    /// The run.
+    pub run: usize,
+    /// Validation mazes it was scored in.
+    pub mazes: usize,
+    /// Members of the last population scored.
+    pub candidates: usize,
+    /// The front, each scored with its validation F1.
+    pub front: Vec<FrontController>,
 }
 
 /// An experiment that could not run to its end.
@@ -61,6 +78,17 @@ pub enum RunError {
     /// The shared evaluation threads could not start.
     #[error("cannot start the evaluation threads: {0}")]
     Threads(#[from] rayon::ThreadPoolBuildError),
+    /// The validation mazes could not be generated.
+    #[error("cannot generate the validation mazes: {0}")]
+    ValidationMazes(#[from] crate::model::maze::generate::GenerateError),
+    /// A run's final population could not be validated.
+    #[error("run {run}: validation: {source}")]
+    Validation {
+        /// The run.
+        run: usize,
+        /// Why.
+        source: ValidationError,
+    },
     /// A run's thread could not start or ended in a panic.
     #[error("run {run}: {message}")]
     Thread {
@@ -303,6 +331,7 @@ pub fn run_experiment(
     let control = setup.control;
     let options = setup.options;
     let training = TrainingMazes::new(experiment);
+    let validation = Validation::new(experiment)?;
     let task = training.named_task().clone();
     let episodes_per_evaluation = training.episodes_per_evaluation();
     let pool = Arc::new(
@@ -343,6 +372,7 @@ pub fn run_experiment(
                         kind: task.kind,
                     };
                     let from = resume.runs.get(&run);
+                    let validation = validation.as_ref();
                     let handle = std::thread::Builder::new()
                         .name(format!("rf-homing-run-{run}"))
                         .spawn_scoped(scope, move || {
@@ -355,6 +385,7 @@ pub fn run_experiment(
                                     context: &context,
                                     from,
                                     checkpoints,
+                                    validation,
                                 },
                                 control,
                                 &tx,
@@ -397,6 +428,12 @@ pub fn run_experiment(
             match r {
                 Ok((record, interrupted)) => {
                     outcome.episodes += record.evaluations * episodes_per_evaluation;
+                    if let Some(v) = &validation
+                        && !interrupted
+                        && record.generations == cfg.generations
+                    {
+                        outcome.episodes += v.episodes_per_run(cfg.algorithm_config().population());
+                    }
                     outcome.interrupted |= interrupted;
                     outcome.runs.push(record);
                 }
@@ -529,6 +566,7 @@ struct RunParts<'a> {
     context: &'a RunContext,
     from: Option<&'a RunCheckpoint>,
     checkpoints: Option<&'a dyn Checkpoints>,
+    validation: Option<&'a Validation>,
 }
 
 /// One run, on its own thread: restores its checkpoint if it has one, then sends its events
@@ -547,6 +585,7 @@ fn run_one(
         context,
         from,
         checkpoints,
+        validation,
     } = parts;
     let run = context.run;
     // A send fails only when the receiver is gone; the run then simply ends.
@@ -567,15 +606,14 @@ fn run_one(
                 task,
                 cfg.algorithm_config(),
                 context.seed,
-                pool,
+                pool.clone(),
                 c.engine.clone(),
             ),
-            None => {
-                Engine::with_pool(task, cfg.algorithm_config(), context.seed, pool).map(|mut e| {
+            None => Engine::with_pool(task, cfg.algorithm_config(), context.seed, pool.clone())
+                .map(|mut e| {
                     e.seed_initial(experiment.initial_genomes.clone());
                     e
-                })
-            }
+                }),
         }
         .map_err(engine_error)?;
         let _ = tx.send(Event::RunStarted {
@@ -630,6 +668,22 @@ fn run_one(
             let g = generation.generation;
             let _ = tx.send(Event::Generation(Arc::new(generation)));
             super::faults::after_generation(run, g);
+        }
+        // A finished run (now or before a resume: the same population, the same front).
+        if let Some(v) =
+            validation.filter(|_| !interrupted && record.generations == cfg.generations)
+        {
+            let population = engine.population();
+            let front = v
+                .front(population, context, record.generations, &pool)
+                .map_err(|source| RunError::Validation { run, source })?;
+            record.front.clone_from(&front);
+            let _ = tx.send(Event::Validated(Arc::new(ValidatedFront {
+                run,
+                mazes: v.mazes(),
+                candidates: population.len(),
+                front,
+            })));
         }
         Ok((record, interrupted))
     })();

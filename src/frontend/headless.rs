@@ -162,6 +162,20 @@ pub fn run_session(session: Session, dir: &std::path::Path, quiet: bool) -> Exit
                 }
             }
             Event::Robustness(_) => bar.set_message("robustness tests done"),
+            Event::Validated(v) => {
+                let line = format!(
+                    "run {}: front of {} chosen from {} on {} validation mazes",
+                    v.run,
+                    v.front.len(),
+                    v.candidates,
+                    v.mazes
+                );
+                if quiet {
+                    eprintln!("{line}");
+                } else {
+                    bar.set_message(line);
+                }
+            }
             Event::RunFinished { .. } | Event::RunStarted { .. } => {
                 if progress.testing && !quiet {
                     bar.set_message("robustness tests…");

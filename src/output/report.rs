@@ -130,6 +130,13 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
             ""
         }
     );
+    if let Some(v) = &c.evolution.validation {
+        let _ = writeln!(
+            s,
+            "Each run's final front was chosen on {} generated validation mazes ({}, never trained on): its whole last population was scored there, {} episode(s) per maze, and the fronts below carry that validation F1.\n",
+            v.count, v.spec.kind, v.episodes_per_maze
+        );
+    }
     let _ = writeln!(
         s,
         "## Global Pareto front (the paper's Table 2)\n\n{}",

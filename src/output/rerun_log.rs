@@ -9,9 +9,9 @@ use std::path::Path;
 use rerun::{Color, RecordingStream};
 
 use crate::experiment::config::NamedMaze;
-use crate::experiment::records::{FrontController, GenerationRecord, Score};
+use crate::experiment::records::{FrontController, GenerationRecord, Score, best_f1};
 use crate::experiment::robustness::{RobustnessResults, TrialOutcome};
-use crate::experiment::runner::{Event, Outcome};
+use crate::experiment::runner::{Event, Outcome, ValidatedFront};
 use crate::model::maze::Maze;
 use crate::model::sim::Pose2;
 
@@ -193,8 +193,35 @@ impl RerunLogger {
         match event {
             Event::Generation(record) => self.log_generation(record, evolution_maze),
             Event::Robustness(results) => self.log_robustness(results),
+            Event::Validated(v) => self.log_validated(v),
             Event::RunStarted { .. } | Event::RunFinished { .. } => Ok(()),
         }
+    }
+
+    /// A run's front chosen on the validation mazes, at its last generation, beside the
+    /// training front (its F1 is validation F1).
+    fn log_validated(&self, v: &ValidatedFront) -> anyhow::Result<()> {
+        let Some(generation) = v.front.first().map(|c| c.generation) else {
+            return Ok(());
+        };
+        let rec = &self.rec;
+        let run = v.run;
+        rec.set_time_sequence(GENERATION_TIMELINE, generation as i64);
+        let [r, g, b] = run_color(run);
+        let front: Vec<[f32; 2]> = v.front.iter().map(|c| pareto_view(&c.score)).collect();
+        let labels: Vec<String> = v.front.iter().map(controller_label).collect();
+        rec.log(
+            format!("pareto/run_{run}/validated_front"),
+            &rerun::Points2D::new(front)
+                .with_radii([0.2])
+                .with_colors([Color::from_rgb(r, g, b)])
+                .with_labels(labels),
+        )?;
+        rec.log(
+            format!("metrics/validated_best_f1/run_{run}"),
+            &rerun::Scalars::single(best_f1(&v.front)),
+        )?;
+        Ok(())
     }
 
     fn log_generation(

@@ -232,7 +232,7 @@ impl Progress {
                     self.testing = true;
                 }
             }
-            Event::RunStarted { .. } => {}
+            Event::RunStarted { .. } | Event::Validated(_) => {}
             Event::Robustness(_) => {
                 self.testing = false;
                 self.tested = true;

@@ -8,7 +8,7 @@ use crate::experiment::records::{
     ControllerKey, FrontController, GenerationRecord, HistoryRow, Objectives, PopulationMember,
 };
 use crate::experiment::robustness::RobustnessResults;
-use crate::experiment::runner::Event;
+use crate::experiment::runner::{Event, ValidatedFront};
 use crate::experiment::task::HomingTask;
 use crate::model::evo::Problem;
 use crate::model::evo::pareto::merge_fronts;
@@ -30,11 +30,17 @@ pub struct RunView {
     pub history: Vec<HistoryRow>,
     /// The front when loaded from disk.
     pub loaded_front: Vec<FrontController>,
+    /// The final front chosen on the validation mazes, when the experiment validates.
+    pub validated: Option<Arc<ValidatedFront>>,
 }
 
 impl RunView {
-    /// The current front: the latest generation's, or the one loaded from disk.
+    /// The current front: the one chosen on the validation mazes after the last generation,
+    /// else the latest generation's, or the one loaded from disk.
     pub fn front(&self) -> &[FrontController] {
+        if let Some(v) = &self.validated {
+            return &v.front;
+        }
         self.latest
             .as_ref()
             .map_or(self.loaded_front.as_slice(), |g| g.front.as_slice())
@@ -124,6 +130,9 @@ impl ExperimentView {
                 r.history.push(g.history_row());
                 r.latest = Some(g.clone());
                 self.generations_seen += 1;
+            }
+            Event::Validated(v) => {
+                self.runs.entry(v.run).or_default().validated = Some(v.clone());
             }
             Event::RunFinished { .. } => {}
             Event::Robustness(r) => self.robustness = Some(r.clone()),

@@ -254,4 +254,18 @@ fn the_progress_bonus_adds_the_share_of_the_way_covered_to_f1() {
         a.hidden_neurons, b.hidden_neurons,
         "neurons are not touched"
     );
+    // progress_measure = "over_time": the bonus is the share averaged over the episode.
+    let mut e =
+        Experiment::load(Some(&repo("tests/data/tiny.toml")), &Overrides::default()).expect("tiny");
+    e.config.evolution.progress_bonus = 250.0;
+    e.config.evolution.progress_measure = rf_homing::experiment::task::ProgressMeasure::OverTime;
+    let timed = rf_homing::experiment::task::homing_task(&e);
+    let c = timed.evaluate(&genome, 42).expect("the genome fits");
+    let c = timed.objectives.score(&c.objectives).expect("a score");
+    let over_time = field.progress_over_time(episode.trajectory.iter().map(|p| [p.x_m, p.y_m]));
+    assert!(
+        over_time > 0.0 && over_time < progress,
+        "{over_time} < {progress}"
+    );
+    assert!((c.f1 - (a.f1 + 250.0 * over_time)).abs() < 1e-9);
 }

@@ -524,6 +524,22 @@ fn progress_measures_the_share_of_the_way_covered() {
     assert!((half - 0.5).abs() < 0.06, "{half}");
     let all = field.progress([[0.9, 0.1], [0.06, 0.94]]);
     assert!(all > 0.97, "{all}");
+
+    // Over time: the mean of the progress so far at each pose, so sooner is more.
+    assert_eq!(field.progress_over_time(std::iter::empty()), 0.0);
+    let (start, goal) = ([0.9, 0.1], [0.06, 0.94]);
+    let early = field.progress_over_time([start, goal, goal, goal]);
+    let late = field.progress_over_time([start, start, start, goal]);
+    assert!((early - 0.75 * all).abs() < 1e-12, "{early}");
+    assert!((late - 0.25 * all).abs() < 1e-12, "{late}");
+    assert_eq!(
+        field.progress([start, start, start, goal]),
+        all,
+        "the furthest measure does not see when"
+    );
+    // Going back does not undo what was covered.
+    let back = field.progress_over_time([start, goal, start, start]);
+    assert_eq!(back, early);
 }
 
 #[test]

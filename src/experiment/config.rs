@@ -81,6 +81,11 @@ pub struct EvolutionSettings {
     /// heard only at the end of a long way. The robustness tests never use it.
     #[serde(default)]
     pub progress_bonus: f64,
+    /// What the bonus measures: `furthest` (the default: the share of the way covered by the
+    /// end) or `over_time` (that share averaged over the episode: getting there sooner
+    /// scores more).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub progress_measure: super::task::ProgressMeasure,
     /// Episodes per maze in each evaluation, each with its own noise (1, the default: the
     /// paper's one episode). F1 is then aggregated over every episode (`aggregate`), so that a
     /// controller is kept for what it does, not for one lucky episode; it costs as many times
@@ -175,6 +180,10 @@ pub struct ControllerSettings {
     /// switched on (`HomingTask::repair`), so F2 counts what the network uses.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub min_hidden_neurons: usize,
+}
+
+fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
 }
 
 fn is_zero(n: &usize) -> bool {

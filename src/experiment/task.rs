@@ -30,6 +30,18 @@ pub enum Aggregate {
     Min,
 }
 
+/// What the progress bonus measures.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProgressMeasure {
+    /// The share of the way covered by the episode's end (the furthest the robot got).
+    #[default]
+    Furthest,
+    /// The share covered so far, averaged over the episode's time: the sooner the further,
+    /// the more (a gradient towards speed, not only towards arriving).
+    OverTime,
+}
+
 /// The homing problem: one or more mazes (the paper: one, the arena), one episode in each.
 #[derive(Clone, Debug)]
 pub struct HomingTask {
@@ -63,6 +75,8 @@ pub struct HomingTask {
 pub struct ProgressShaping {
     /// Points for covering the whole way.
     pub weight: f64,
+    /// At the end, or averaged over the episode.
+    pub measure: ProgressMeasure,
     /// One distance field per maze, in the task's order.
     pub fields: Vec<Arc<DistanceField>>,
 }
@@ -91,6 +105,7 @@ pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingT
     let weight = experiment.config.evolution.progress_bonus;
     let progress = (weight > 0.0).then(|| ProgressShaping {
         weight,
+        measure: experiment.config.evolution.progress_measure,
         fields: mazes
             .iter()
             .map(|m| Arc::new(DistanceField::new(&m.maze, model.geometry.body_radius_m)))
@@ -234,7 +249,12 @@ impl Problem for HomingTask {
         let score_of = |k: usize, e: &EpisodeOutcome| {
             let bonus = self.progress.as_ref().map_or(0.0, |p| {
                 p.fields.get(k).map_or(0.0, |f| {
-                    p.weight * f.progress(e.trajectory.iter().map(|q| [q.x_m, q.y_m]))
+                    let path = e.trajectory.iter().map(|q| [q.x_m, q.y_m]);
+                    p.weight
+                        * match p.measure {
+                            ProgressMeasure::Furthest => f.progress(path),
+                            ProgressMeasure::OverTime => f.progress_over_time(path),
+                        }
                 })
             });
             e.fitness_f1 + bonus

@@ -99,6 +99,27 @@ impl DistanceField {
         let nearest = path.map(|p| self.distance_m(p)).fold(d0, f64::min);
         (1.0 - nearest / d0).clamp(0.0, 1.0)
     }
+
+    /// How far along the way a trajectory got, on average over its poses (evenly spaced in
+    /// time): the mean of [`DistanceField::progress`] of each of its beginnings, so that a
+    /// robot that gets there sooner scores more; in [0, 1], 0 as `progress`'s.
+    pub fn progress_over_time(&self, path_m: impl IntoIterator<Item = [f64; 2]>) -> f64 {
+        let mut path = path_m.into_iter();
+        let Some(first) = path.next() else {
+            return 0.0;
+        };
+        let d0 = self.distance_m(first);
+        if !d0.is_finite() || d0 <= 0.0 {
+            return 0.0;
+        }
+        let (mut nearest, mut sum, mut poses) = (d0, 0.0, 1usize);
+        for p in path {
+            nearest = nearest.min(self.distance_m(p));
+            sum += (1.0 - nearest / d0).clamp(0.0, 1.0);
+            poses += 1;
+        }
+        sum / poses as f64
+    }
 }
 
 /// The maze on a grid of [`GEODESIC_CELL_M`] cells, each free or not for a robot of a radius.

@@ -653,15 +653,27 @@ fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any
         setup.checkpoints = Some(&states);
         setup.resume = resume;
         let (mut events, mut training) = (Vec::new(), std::collections::BTreeMap::new());
-        let outcome = runner::run_experiment(&e, setup, |ev| match ev {
-            Event::Validated(v) => events.push((v.run, v.mazes, v.candidates, ids(&v.front))),
-            Event::Generation(g) => {
-                training.insert(g.run, ids(&g.front));
+        // The GUI's view of the same stream.
+        let mut view = rf_homing::frontend::gui::view::ExperimentView::default();
+        let outcome = runner::run_experiment(&e, setup, |ev| {
+            view.apply(ev);
+            match ev {
+                Event::Validated(v) => events.push((v.run, v.mazes, v.candidates, ids(&v.front))),
+                Event::Generation(g) => {
+                    training.insert(g.run, ids(&g.front));
+                }
+                _ => {}
             }
-            _ => {}
         })
         .expect("runs");
         let fronts: Vec<Front> = outcome.runs.iter().map(|r| ids(&r.front)).collect();
+        for (r, front) in fronts.iter().enumerate() {
+            assert_eq!(
+                &ids(view.runs[&r].front()),
+                front,
+                "the GUI shows the validated front"
+            );
+        }
         let last: Vec<RunCheckpoint> = {
             let mut all = states.0.into_inner().unwrap();
             all.reverse();

@@ -659,11 +659,25 @@ fn pareto_ui(
     let ink = ui.visuals().strong_text_color();
     let grey = Color32::from_rgb(150, 150, 150);
     // The key sits above the plot, where it covers no data.
+    // Once a run's front has been chosen on the validation mazes, its F1 is validation F1.
+    let fronts_label = view
+        .runs
+        .values()
+        .find_map(|r| r.validated.as_ref())
+        .map_or_else(
+            || RUN_FRONTS.to_owned(),
+            |v| {
+                format!(
+                    "{RUN_FRONTS} (validated: F1 in {} validation mazes)",
+                    v.mazes
+                )
+            },
+        );
     let mut key = vec![
         (
             KeyMark::Dot(4.5),
             Color32::from_rgb(90, 150, 220),
-            RUN_FRONTS.to_owned(),
+            fronts_label,
         ),
         (
             KeyMark::Dot(2.0),

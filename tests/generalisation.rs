@@ -667,6 +667,19 @@ fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any
         })
         .expect("runs");
         let fronts: Vec<Front> = outcome.runs.iter().map(|r| ids(&r.front)).collect();
+        let validated: Vec<Front> = outcome
+            .runs
+            .iter()
+            .map(|r| {
+                r.front
+                    .iter()
+                    .map(|c| {
+                        let v = c.validation.expect("a validated front");
+                        (c.key.id, v.success_pct, c.score.hidden_neurons)
+                    })
+                    .collect()
+            })
+            .collect();
         for (r, front) in fronts.iter().enumerate() {
             assert_eq!(
                 &ids(view.runs[&r].front()),
@@ -686,9 +699,9 @@ fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any
             last.sort_by_key(|c| c.run);
             last
         };
-        (fronts, events, training, last)
+        (fronts, events, training, last, validated)
     };
-    let (fronts, mut events, training, last) = run(1, runner::Resume::default());
+    let (fronts, mut events, training, last, validated) = run(1, runner::Resume::default());
     events.sort_by_key(|e| e.0);
     assert_eq!(events.len(), 2, "one validated front per run");
     for (r, (run_index, mazes, candidates, front)) in events.iter().enumerate() {
@@ -699,8 +712,9 @@ fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any
         );
     }
 
-    // Each run's front is the non-dominated set of its last population on (validation F1,
-    // F2), each member scored in the three validation mazes with the same noise.
+    // Each run's front is the non-dominated set of its last population on (validation
+    // success, F2), each member driving in the three validation mazes with the same noise;
+    // of members equal in both, the one of highest validation F1.
     let e = experiment(1);
     let validation = Validation::new(&e).expect("mazes").expect("asked for");
     assert_eq!(validation.mazes(), 3);
@@ -717,28 +731,48 @@ fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any
             .iter()
             .map(|i| (i.id, &i.genome))
             .collect();
-        let f1 = validation.scores(&members, c.seed, &pool).expect("scores");
-        let points: Vec<Vec<f64>> = c
-            .engine
-            .population
-            .iter()
-            .zip(&f1)
-            .map(|(i, &f)| vec![f, i.genome.bits.iter().filter(|&&b| b).count() as f64])
+        let scores = validation.scores(&members, c.seed, &pool).expect("scores");
+        for s in &scores {
+            let thirds = s.success_pct * 3.0 / 100.0;
+            assert!(
+                (thirds - thirds.round()).abs() < 1e-9,
+                "a share of 3 episodes: {s:?}"
+            );
+        }
+        let hidden = |k: usize| {
+            c.engine.population[k]
+                .genome
+                .bits
+                .iter()
+                .filter(|&&b| b)
+                .count()
+        };
+        let points: Vec<Vec<f64>> = (0..members.len())
+            .map(|k| vec![scores[k].success_pct, hidden(k) as f64])
             .collect();
         let mut keep = non_dominated(&points, &[Sense::Maximize, Sense::Minimize]);
         keep.sort_unstable();
-        let expected: Front = keep
+        let mut expected: Vec<usize> = Vec::new();
+        for k in keep {
+            match expected.iter().position(|&b| points[b] == points[k]) {
+                Some(i) if scores[k].f1 > scores[expected[i]].f1 => expected[i] = k,
+                Some(_) => {}
+                None => expected.push(k),
+            }
+        }
+        expected.sort_unstable();
+        let expected: Vec<(u64, f64, usize)> = expected
             .iter()
-            .map(|&k| {
-                let i = &c.engine.population[k];
-                (i.id, f1[k], points[k][1] as usize)
-            })
+            .map(|&k| (c.engine.population[k].id, scores[k].success_pct, hidden(k)))
             .collect();
-        assert_eq!(fronts[r], expected, "run {r}");
-        // Validation F1 is not training F1: the same genomes score otherwise elsewhere.
-        any_changed |= training[&r] != fronts[r];
+        assert_eq!(validated[r], expected, "run {r}");
+        any_changed |= training[&r].iter().map(|t| t.0).collect::<Vec<_>>()
+            != fronts[r].iter().map(|t| t.0).collect::<Vec<_>>();
     }
-    assert!(any_changed, "validation changed some run's front or scores");
+    assert!(
+        any_changed,
+        "validation chose other controllers than training F1 did"
+    );
 
     // The same for two threads, and from the runs' last checkpoints (a resume after the end).
     assert_eq!(run(2, runner::Resume::default()).0, fronts);
@@ -778,4 +812,54 @@ fn validation_settings_are_checked_and_named() {
         assert!(err.contains(expected), "{extra}: {err}");
         assert!(err.contains("experiment.toml"), "names the file: {err}");
     }
+}
+
+#[test]
+fn validated_fronts_are_saved_reported_and_reloaded_with_their_validation() {
+    let dir = scratch("validation-files");
+    let cfg = config(
+        &dir,
+        "\n[evolution.validation]\ncount = 2\nepisodes_per_maze = 2\n",
+    );
+    let results = dir.join("results");
+    headless(&cfg, &results);
+    let summary = json(&results.join("summary.json"));
+    let runs = summary["runs"].as_array().expect("runs");
+    assert_eq!(runs.len(), 2);
+    for entry in runs
+        .iter()
+        .flat_map(|r| r["front"].as_array().expect("front"))
+        .chain(summary["global_front"].as_array().expect("global"))
+    {
+        let v = &entry["validation"];
+        let pct = v["success_pct"].as_f64().expect("a validation success");
+        assert!(
+            (0.0..=100.0).contains(&pct) && v["f1"].as_f64().is_some(),
+            "{entry}"
+        );
+        // Two mazes, two episodes each: a multiple of 25 %.
+        assert!((pct / 25.0 - (pct / 25.0).round()).abs() < 1e-9, "{pct}");
+        let file = results.join(entry["controller"].as_str().expect("file"));
+        let c = rf_homing::output::controllers::load_controller(&file).expect("loads");
+        assert_eq!(c.validation.map(|v| v.success_pct), Some(pct));
+    }
+    let report = std::fs::read_to_string(results.join("REPORT.md")).expect("report");
+    assert!(report.contains("validation success %"), "{report}");
+    assert!(
+        report.contains("chosen on 2 generated validation mazes"),
+        "{report}"
+    );
+    // The episodes counted include validation's: 2 runs × 8 members × 2 mazes × 2 episodes.
+    let plain = dir.join("plain");
+    let plain_dir = dir.join("plain-config");
+    std::fs::create_dir_all(&plain_dir).expect("dir");
+    let plain_cfg = config(&plain_dir, "");
+    headless(&plain_cfg, &plain);
+    // Evolution's episodes (the same runs either way) and validation's, the tests' apart.
+    let evolution = |p: &Path| {
+        let s = json(&p.join("summary.json"));
+        s["episodes"].as_u64().expect("n")
+            - s["robustness"].as_array().expect("trials").len() as u64
+    };
+    assert_eq!(evolution(&results), evolution(&plain) + 2 * 8 * 2 * 2);
 }

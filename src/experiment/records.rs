@@ -255,6 +255,19 @@ pub struct FrontController {
     pub origin: Origin,
     /// The episodes of its evaluation, for drawing (empty when loaded from a file).
     pub episodes: Arc<HomingArtifact>,
+    /// How it did on the validation mazes, when its run's front was chosen there
+    /// (`evolution.validation`).
+    pub validation: Option<ValidationScore>,
+}
+
+/// How a controller did on the validation mazes (`evolution.validation`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValidationScore {
+    /// Share of its validation episodes that reached the emitter's range within the limit, %.
+    pub success_pct: f64,
+    /// Its mean F1 there (the training objective's, the progress bonus included).
+    pub f1: f64,
 }
 
 impl FrontController {
@@ -281,7 +294,16 @@ impl FrontController {
             network,
             origin,
             episodes: Arc::default(),
+            validation: None,
         })
+    }
+
+    /// What fronts of runs are merged on: (validation success %, F2) when its run's front was
+    /// chosen on the validation mazes, else (F1, F2); both maximise the first, minimise the
+    /// second ([`Objectives::paper`]'s senses).
+    pub fn selection_values(&self) -> Vec<f64> {
+        let first = self.validation.map_or(self.score.f1, |v| v.success_pct);
+        vec![first, self.score.hidden_neurons as f64]
     }
 
     /// Its path in its first evolution maze, if known.

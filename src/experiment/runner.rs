@@ -542,14 +542,15 @@ pub fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
         .unwrap_or_else(|| "(no message)".to_owned())
 }
 
-/// The non-dominated union of the runs' fronts, each objective vector once (the first met).
+/// The non-dominated union of the runs' fronts, each objective vector once (the first met),
+/// on [`FrontController::selection_values`] (validation success when the runs were validated).
 pub fn global_front(runs: &[RunRecord], objectives: &Objectives) -> Vec<FrontController> {
     let fronts: Vec<Vec<Vec<f64>>> = runs
         .iter()
         .map(|r| {
             r.front
                 .iter()
-                .map(|c| objectives.values(&c.score))
+                .map(FrontController::selection_values)
                 .collect()
         })
         .collect();

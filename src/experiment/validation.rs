@@ -1,11 +1,15 @@
-//! Model selection after evolution (`evolution.validation`): a run's final population scored again on generated mazes held apart from training, and the run's front drawn afresh on (validation F1, F2).
+//! Model selection after evolution (`evolution.validation`): a run's final population tried again in generated mazes held apart from training, and the run's front drawn afresh on (validation success, F2).
 //!
 //! Training F1 is one noisy episode in each maze of the current sample, and a front kept for
-//! it keeps lucky controllers too. With validation, every member of a run's last population
-//! is evaluated once more — in `count` generated mazes that no run trains on, the same for
-//! every run (drawn from the experiment's seed), with the same noise seeds for every member
-//! (common random numbers) — and the run's final front is the non-dominated set of the
-//! population on (that F1, F2). The validation mazes are not the robustness tests and not
+//! it keeps lucky controllers too; F1 also rewards what the robustness tests do not measure
+//! (time spent near the emitter, the progress bonus). With validation, every member of a
+//! run's last population drives again — in `count` generated mazes that no run trains on, the
+//! same for every run (drawn from the experiment's seed), `episodes_per_maze` times each, with
+//! the same noise seeds for every member (common random numbers) — and the run's final front
+//! is the non-dominated set of the population on (the share of those episodes that reach the
+//! emitter within the limit, F2), the robustness protocol's own measure; of members equal in
+//! both, the one of highest validation F1 is kept. Each keeps its evolved score beside its
+//! [`ValidationScore`]. The validation mazes are not the robustness tests and not
 //! `mazes/held-out`: they choose, the others measure.
 
 use std::sync::Arc;
@@ -13,7 +17,10 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use super::config::{Experiment, NamedMaze};
-use super::records::{FrontController, HomingArtifact, Objectives, RecordError, RunContext};
+use super::records::{
+    ControllerKey, FrontController, HomingArtifact, Objectives, RecordError, RunContext,
+    ValidationScore,
+};
 use super::task::{HomingTask, homing_task_in};
 use crate::model::evo::pareto::non_dominated;
 use crate::model::evo::{Genome, Individual, Problem};
@@ -27,8 +34,10 @@ pub const VALIDATION_MAZES_PATH: u64 = 0x6d61_7a65_735f_7661; // "mazes_va"
 /// The seed path's first element for the noise of a run's validation episodes.
 pub const VALIDATION_EPISODES_PATH: u64 = 0x7661_6c69_6461_7465; // "validate"
 
-/// An experiment's validation mazes and the task that scores in them.
+/// An experiment's validation mazes and the task that drives in them.
 pub struct Validation {
+    /// One entry per episode: the mazes, `episodes_per_maze` times over (each entry its own
+    /// noise), one episode each.
     task: HomingTask,
     mazes: usize,
 }
@@ -72,26 +81,29 @@ impl Validation {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let mut task = homing_task_in(experiment, mazes);
-        task.episodes_per_maze = v.episodes_per_maze.max(1);
+        let episodes: Vec<NamedMaze> = (0..v.episodes_per_maze.max(1))
+            .flat_map(|_| mazes.iter().cloned())
+            .collect();
+        let mut task = homing_task_in(experiment, episodes);
+        task.episodes_per_maze = 1;
         Ok(Some(Self {
             task,
             mazes: v.count,
         }))
     }
 
-    /// How many mazes it scores in.
+    /// How many mazes it drives in.
     pub fn mazes(&self) -> usize {
         self.mazes
     }
 
     /// The episodes validating one run of a `population` costs.
     pub fn episodes_per_run(&self, population: usize) -> u64 {
-        (population * self.mazes * self.task.episodes_per_maze) as u64
+        (population * self.task.mazes.len()) as u64
     }
 
-    /// The validation F1 of each member (id, genes) of a run's population, in its order: the
-    /// same noise seeds for every member, derived from the run's seed.
+    /// How each member (id, genes) of a run's population does in the validation mazes, in
+    /// its order: the same noise seeds for every member, derived from the run's seed.
     ///
     /// # Errors
     /// The first member whose evaluation fails.
@@ -100,7 +112,7 @@ impl Validation {
         members: &[(u64, &Genome)],
         run_seed: u64,
         pool: &rayon::ThreadPool,
-    ) -> Result<Vec<f64>, ValidationError> {
+    ) -> Result<Vec<ValidationScore>, ValidationError> {
         let seed = derive_seed(run_seed, &[VALIDATION_EPISODES_PATH]);
         let objectives = &self.task.objectives;
         pool.install(|| {
@@ -116,15 +128,21 @@ impl Validation {
                     let score = objectives
                         .score(&e.objectives)
                         .map_err(|source| RecordError::Score { id, source })?;
-                    Ok(score.f1)
+                    let episodes = &e.artifact.episodes;
+                    let reached = episodes
+                        .iter()
+                        .filter(|o| o.reached_at_secs.is_some())
+                        .count();
+                    Ok(ValidationScore {
+                        success_pct: 100.0 * reached as f64 / episodes.len().max(1) as f64,
+                        f1: score.f1,
+                    })
                 })
                 .collect()
         })
     }
 
-    /// A run's final front drawn afresh: the population's non-dominated members on
-    /// (validation F1, F2), in population order, each scored with its validation F1 (its
-    /// other objectives and its training episodes, for drawing, as evolved).
+    /// A run's final front drawn afresh, as the module doc says, in population order.
     ///
     /// # Errors
     /// A member that cannot be evaluated or recorded.
@@ -136,38 +154,57 @@ impl Validation {
         pool: &rayon::ThreadPool,
     ) -> Result<Vec<FrontController>, ValidationError> {
         let members: Vec<(u64, &Genome)> = population.iter().map(|i| (i.id, &i.genome)).collect();
-        let f1 = self.scores(&members, context.seed, pool)?;
-        let mut scores = Vec::with_capacity(population.len());
-        for (i, &f1) in population.iter().zip(&f1) {
-            let trained = context
+        let validated = self.scores(&members, context.seed, pool)?;
+        let mut candidates = Vec::with_capacity(population.len());
+        for (i, v) in population.iter().zip(validated) {
+            let score = context
                 .objectives
                 .score(&i.objectives)
                 .map_err(|source| RecordError::Score { id: i.id, source })?;
-            scores.push(super::records::Score { f1, ..trained });
+            let mut c = FrontController::new(
+                ControllerKey {
+                    run: context.run,
+                    id: i.id,
+                },
+                generation,
+                context.seed,
+                score,
+                i.genome.clone(),
+                context.kind,
+                context.origin.clone(),
+            )
+            .map_err(|source| RecordError::Genome { id: i.id, source })?;
+            c.episodes = i.artifact.clone();
+            c.validation = Some(v);
+            candidates.push(c);
         }
-        let paper = Objectives::paper();
-        let points: Vec<Vec<f64>> = scores.iter().map(|s| paper.values(s)).collect();
-        let mut keep = non_dominated(&points, &paper.senses());
-        keep.sort_unstable();
-        keep.into_iter()
-            .map(|k| {
-                let i = &population[k];
-                let mut c = FrontController::new(
-                    super::records::ControllerKey {
-                        run: context.run,
-                        id: i.id,
-                    },
-                    generation,
-                    context.seed,
-                    scores[k],
-                    i.genome.clone(),
-                    context.kind,
-                    context.origin.clone(),
-                )
-                .map_err(|source| RecordError::Genome { id: i.id, source })?;
-                c.episodes = i.artifact.clone();
-                Ok(c)
-            })
-            .collect()
+        Ok(select(candidates))
     }
+}
+
+/// The non-dominated candidates on [`FrontController::selection_values`], one per point (the
+/// one of highest validation F1, the first on a tie), in their order.
+pub fn select(candidates: Vec<FrontController>) -> Vec<FrontController> {
+    let points: Vec<Vec<f64>> = candidates
+        .iter()
+        .map(FrontController::selection_values)
+        .collect();
+    let f1 = |c: &FrontController| c.validation.map_or(c.score.f1, |v| v.f1);
+    let mut keep = non_dominated(&points, &Objectives::paper().senses());
+    keep.sort_unstable();
+    let mut best: Vec<usize> = Vec::new();
+    for k in keep {
+        match best.iter_mut().find(|b| points[**b] == points[k]) {
+            Some(b) if f1(&candidates[k]) > f1(&candidates[*b]) => *b = k,
+            Some(_) => {}
+            None => best.push(k),
+        }
+    }
+    best.sort_unstable();
+    candidates
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| best.binary_search(k).is_ok())
+        .map(|(_, c)| c)
+        .collect()
 }

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::records::{ControllerKey, FrontController, Origin, Score};
+use crate::experiment::records::{ControllerKey, FrontController, Origin, Score, ValidationScore};
 use crate::model::brain::NetworkKind;
 use crate::model::evo::Genome;
 
@@ -27,6 +27,9 @@ struct ProvenanceFile {
     maze: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     init_from: Option<String>,
+    /// How it did on the validation mazes that chose its run's front.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    validation: Option<ValidationScore>,
 }
 
 /// A controller file's schema.
@@ -83,6 +86,7 @@ pub fn controller_json(c: &FrontController) -> serde_json::Result<String> {
             algorithm: c.origin.algorithm.clone(),
             maze: c.origin.mazes.clone(),
             init_from: c.origin.init_from.clone(),
+            validation: c.validation,
         },
         weights: c.genome.reals.clone(),
         hidden_on: c.genome.bits.clone(),
@@ -139,7 +143,14 @@ pub fn parse_controller(text: &str, path: &Path) -> Result<FrontController, Cont
             "provenance.fitness_f1 is not a finite number".to_owned(),
         ));
     }
-    let controller = FrontController::new(
+    if let Some(v) = p.validation
+        && !(v.f1.is_finite() && (0.0..=100.0).contains(&v.success_pct))
+    {
+        return Err(invalid(
+            "provenance.validation needs a finite f1 and a success_pct in 0–100".to_owned(),
+        ));
+    }
+    let mut controller = FrontController::new(
         ControllerKey {
             run: p.run,
             id: p.id,
@@ -170,5 +181,6 @@ pub fn parse_controller(text: &str, path: &Path) -> Result<FrontController, Cont
             p.hidden
         )));
     }
+    controller.validation = p.validation;
     Ok(controller)
 }

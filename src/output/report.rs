@@ -49,9 +49,16 @@ pub fn robustness_markdown(results: &RobustnessResults) -> String {
 
 /// Table 2 beside the paper's: the global front.
 pub fn global_front_markdown(summary: &Summary) -> String {
-    let mut s = String::from(
-        "| no | hidden neurons | F1 (ours) | run | id | paper F1 at that size |\n|---|---|---|---|---|---|\n",
-    );
+    let validated = summary.global_front.iter().any(|e| e.validation.is_some());
+    let mut s = if validated {
+        String::from(
+            "| no | hidden neurons | F1 (ours, evolved) | validation success % | validation F1 | run | id | paper F1 at that size |\n|---|---|---|---|---|---|---|---|\n",
+        )
+    } else {
+        String::from(
+            "| no | hidden neurons | F1 (ours) | run | id | paper F1 at that size |\n|---|---|---|---|---|---|\n",
+        )
+    };
     let mut front = summary.global_front.clone();
     front.sort_by(|a, b| {
         a.hidden
@@ -60,9 +67,12 @@ pub fn global_front_markdown(summary: &Summary) -> String {
     });
     for (k, e) in front.iter().enumerate() {
         let paper = PAPER_TABLE2.iter().find(|p| p.1 == e.hidden).map(|p| p.0);
+        let validation = e.validation.map_or_else(String::new, |v| {
+            format!(" {:.1} | {:.2} |", v.success_pct, v.f1)
+        });
         let _ = writeln!(
             s,
-            "| {} | {} | {:.2} | {} | {} | {} |",
+            "| {} | {} | {:.2} |{validation} {} | {} | {} |",
             k + 1,
             e.hidden,
             e.fitness,
@@ -93,7 +103,13 @@ pub fn runs_markdown(summary: &Summary) -> String {
         f.sort_by_key(|e| e.hidden);
         let front = f
             .iter()
-            .map(|e| format!("{}: {:.1}", e.hidden, e.fitness))
+            .map(|e| match e.validation {
+                Some(v) => format!(
+                    "{}: {:.1} (validation {:.0} %)",
+                    e.hidden, e.fitness, v.success_pct
+                ),
+                None => format!("{}: {:.1}", e.hidden, e.fitness),
+            })
             .collect::<Vec<_>>()
             .join(", ");
         let _ = writeln!(
@@ -133,7 +149,7 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
     if let Some(v) = &c.evolution.validation {
         let _ = writeln!(
             s,
-            "Each run's final front was chosen on {} generated validation mazes ({}, never trained on): its whole last population was scored there, {} episode(s) per maze, and the fronts below carry that validation F1.\n",
+            "Each run's final front was chosen on {} generated validation mazes ({}, never trained on): its whole last population drove there, {} episode(s) per maze, and the front is the non-dominated set on (validation success, hidden neurons); the global front is merged on the same.\n",
             v.count, v.spec.kind, v.episodes_per_maze
         );
     }

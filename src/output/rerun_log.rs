@@ -9,7 +9,7 @@ use std::path::Path;
 use rerun::{Color, RecordingStream};
 
 use crate::experiment::config::NamedMaze;
-use crate::experiment::records::{FrontController, GenerationRecord, Score, best_f1};
+use crate::experiment::records::{FrontController, GenerationRecord, Score};
 use crate::experiment::robustness::{RobustnessResults, TrialOutcome};
 use crate::experiment::runner::{Event, Outcome, ValidatedFront};
 use crate::model::maze::Maze;
@@ -49,7 +49,7 @@ fn pareto_view(score: &Score) -> [f32; 2] {
 fn controller_label(c: &FrontController) -> String {
     let kind = c.network.kind();
     format!(
-        "{}: F1 {:.1}, {} hidden{}",
+        "{}: F1 {:.1}, {} hidden{}{}",
         c.key,
         c.score.f1,
         c.score.hidden_neurons,
@@ -57,7 +57,11 @@ fn controller_label(c: &FrontController) -> String {
             String::new()
         } else {
             format!(" ({})", kind.name())
-        }
+        },
+        c.validation.map_or_else(String::new, |v| format!(
+            ", validation {:.0} % (F1 {:.1})",
+            v.success_pct, v.f1
+        ))
     )
 }
 
@@ -199,7 +203,7 @@ impl RerunLogger {
     }
 
     /// A run's front chosen on the validation mazes, at its last generation, beside the
-    /// training front (its F1 is validation F1).
+    /// training front (at their evolved F1; the labels give validation success).
     fn log_validated(&self, v: &ValidatedFront) -> anyhow::Result<()> {
         let Some(generation) = v.front.first().map(|c| c.generation) else {
             return Ok(());
@@ -217,9 +221,14 @@ impl RerunLogger {
                 .with_colors([Color::from_rgb(r, g, b)])
                 .with_labels(labels),
         )?;
+        let best = v
+            .front
+            .iter()
+            .filter_map(|c| c.validation.map(|s| s.success_pct))
+            .fold(0.0, f64::max);
         rec.log(
-            format!("metrics/validated_best_f1/run_{run}"),
-            &rerun::Scalars::single(best_f1(&v.front)),
+            format!("metrics/validated_success_pct/run_{run}"),
+            &rerun::Scalars::single(best),
         )?;
         Ok(())
     }

@@ -7,7 +7,9 @@ use serde::{Deserialize, Serialize};
 use super::controllers::{ControllerFileError, load_controller, save_controller};
 use super::files::{AppendFile, write_atomically};
 use crate::experiment::config::Experiment;
-use crate::experiment::records::{ControllerKey, FrontController, FrontPoint, HistoryRow, Score};
+use crate::experiment::records::{
+    ControllerKey, FrontController, FrontPoint, HistoryRow, Score, ValidationScore,
+};
 use crate::experiment::robustness::{ControllerSummary, MazeSummary, RobustnessResults, Trial};
 use crate::experiment::runner::{Event, Outcome, ShardSpec};
 
@@ -27,6 +29,9 @@ pub struct FrontEntry {
     pub hidden: usize,
     /// The controller file, relative to the results folder.
     pub controller: String,
+    /// How it did on the validation mazes that chose its run's front (`evolution.validation`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<ValidationScore>,
 }
 
 impl FrontEntry {
@@ -37,6 +42,7 @@ impl FrontEntry {
             fitness: c.score.f1,
             hidden: c.score.hidden_neurons,
             controller: controller_file(c.key),
+            validation: c.validation,
         }
     }
 

@@ -168,8 +168,14 @@ impl ExperimentView {
                 out.push((
                     [c.score.hidden_neurons as f64, c.score.f1],
                     format!(
-                        "{} (front)\nF1 {:.2}, {} hidden",
-                        c.key, c.score.f1, c.score.hidden_neurons
+                        "{} (front)\nF1 {:.2}, {} hidden{}",
+                        c.key,
+                        c.score.f1,
+                        c.score.hidden_neurons,
+                        c.validation.map_or_else(String::new, |v| format!(
+                            "\nvalidation: {:.0} % success, F1 {:.2}",
+                            v.success_pct, v.f1
+                        ))
                     ),
                 ));
             }
@@ -213,7 +219,7 @@ impl ExperimentView {
     pub fn global_front(&self) -> Vec<FrontController> {
         let all = self.all_fronts();
         let objectives = Objectives::paper();
-        let points: Vec<Vec<f64>> = all.iter().map(|c| objectives.values(&c.score)).collect();
+        let points: Vec<Vec<f64>> = all.iter().map(|c| c.selection_values()).collect();
         merge_fronts(&[points], &objectives.senses())
             .into_iter()
             .filter_map(|(_, i)| all.get(i).map(|c| (*c).clone()))

@@ -668,7 +668,7 @@ fn pareto_ui(
             || RUN_FRONTS.to_owned(),
             |v| {
                 format!(
-                    "{RUN_FRONTS} (validated: F1 in {} validation mazes)",
+                    "{RUN_FRONTS} (chosen on success in {} validation mazes)",
                     v.mazes
                 )
             },

@@ -616,13 +616,27 @@ fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
 
 #[test]
 fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any_threads() {
+    check_validation(0);
+}
+
+#[test]
+fn validation_with_a_hall_of_fame_also_chooses_among_earlier_fronts() {
+    check_validation(1);
+}
+
+/// Runs the tiny experiment with three validation mazes (and a hall of fame of every
+/// `hall_every`-th generation's front, 0: none) and checks each run's front against its last
+/// checkpoint: the candidates, the choice, the same for two threads and after a resume.
+fn check_validation(hall_every: usize) {
     use rf_homing::experiment::validation::Validation;
     use rf_homing::model::evo::Sense;
     use rf_homing::model::evo::pareto::non_dominated;
-    let dir = scratch("validation");
+    let dir = scratch(&format!("validation-{hall_every}"));
     let cfg = config(
         &dir,
-        "\n[evolution.validation]\ncount = 3\n\n[evolution.validation.spec]\nkind = \"mixed\"\n",
+        &format!(
+            "\n[evolution.validation]\ncount = 3\nhall_of_fame_every = {hall_every}\n\n[evolution.validation.spec]\nkind = \"mixed\"\n"
+        ),
     );
     let experiment = |threads: usize| {
         let mut e = Experiment::load(
@@ -687,25 +701,50 @@ fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any
                 "the GUI shows the validated front"
             );
         }
-        let last: Vec<RunCheckpoint> = {
-            let mut all = states.0.into_inner().unwrap();
-            all.reverse();
-            let mut last: Vec<RunCheckpoint> = Vec::new();
-            for c in all {
-                if !last.iter().any(|k| k.run == c.run) {
-                    last.push(c);
-                }
-            }
-            last.sort_by_key(|c| c.run);
-            last
+        // Each run's checkpoint after generation 2 and its last one.
+        let all = states.0.into_inner().unwrap();
+        let at = |generation: usize| -> Vec<RunCheckpoint> {
+            let mut out: Vec<RunCheckpoint> = all
+                .iter()
+                .filter(|c| c.engine.generation == Some(generation))
+                .cloned()
+                .collect();
+            out.sort_by_key(|c| c.run);
+            out
         };
-        (fronts, events, training, last, validated)
+        let (middle, last) = (at(2), at(3));
+        (fronts, events, training, last, validated, middle)
     };
-    let (fronts, mut events, training, last, validated) = run(1, runner::Resume::default());
+    let (fronts, mut events, training, last, validated, middle) = run(1, runner::Resume::default());
+    assert_eq!((middle.len(), last.len()), (2, 2));
     events.sort_by_key(|e| e.0);
     assert_eq!(events.len(), 2, "one validated front per run");
+    // Each run's candidates: its last population, then its hall of fame's others.
+    let candidates_of = |c: &RunCheckpoint| -> Vec<(u64, rf_homing::model::evo::Genome)> {
+        let pop = &c.engine.population;
+        pop.iter()
+            .map(|i| (i.id, i.genome.clone()))
+            .chain(
+                c.hall_of_fame
+                    .iter()
+                    .filter(|h| pop.iter().all(|i| i.id != h.id))
+                    .map(|h| (h.id, h.genome.clone())),
+            )
+            .collect()
+    };
+    if hall_every == 0 {
+        assert!(last.iter().all(|c| c.hall_of_fame.is_empty()));
+    } else {
+        assert!(
+            last.iter().any(|c| candidates_of(c).len() > 8),
+            "earlier fronts add candidates"
+        );
+    }
     for (r, (run_index, mazes, candidates, front)) in events.iter().enumerate() {
-        assert_eq!((*run_index, *mazes, *candidates), (r, 3, 8));
+        assert_eq!(
+            (*run_index, *mazes, *candidates),
+            (r, 3, candidates_of(&last[r]).len())
+        );
         assert_eq!(
             front, &fronts[r],
             "the run's record keeps the validated front"
@@ -725,12 +764,9 @@ fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any
     let mut any_changed = false;
     for (r, c) in last.iter().enumerate() {
         assert_eq!(c.engine.generation, Some(3));
-        let members: Vec<(u64, &rf_homing::model::evo::Genome)> = c
-            .engine
-            .population
-            .iter()
-            .map(|i| (i.id, &i.genome))
-            .collect();
+        let all = candidates_of(c);
+        let members: Vec<(u64, &rf_homing::model::evo::Genome)> =
+            all.iter().map(|(id, g)| (*id, g)).collect();
         let scores = validation.scores(&members, c.seed, &pool).expect("scores");
         for s in &scores {
             let thirds = s.success_pct * 3.0 / 100.0;
@@ -739,14 +775,7 @@ fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any
                 "a share of 3 episodes: {s:?}"
             );
         }
-        let hidden = |k: usize| {
-            c.engine.population[k]
-                .genome
-                .bits
-                .iter()
-                .filter(|&&b| b)
-                .count()
-        };
+        let hidden = |k: usize| all[k].1.bits.iter().filter(|&&b| b).count();
         let points: Vec<Vec<f64>> = (0..members.len())
             .map(|k| vec![scores[k].success_pct, hidden(k) as f64])
             .collect();
@@ -763,7 +792,7 @@ fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any
         expected.sort_unstable();
         let expected: Vec<(u64, f64, usize)> = expected
             .iter()
-            .map(|&k| (c.engine.population[k].id, scores[k].success_pct, hidden(k)))
+            .map(|&k| (all[k].0, scores[k].success_pct, hidden(k)))
             .collect();
         assert_eq!(validated[r], expected, "run {r}");
         any_changed |= training[&r].iter().map(|t| t.0).collect::<Vec<_>>()
@@ -784,6 +813,17 @@ fn validation_redraws_each_runs_final_front_on_held_apart_mazes_the_same_for_any
         run(1, resume).0,
         fronts,
         "resumed: the same validated fronts"
+    );
+    let resume = runner::Resume {
+        runs: middle.into_iter().map(|c| (c.run, c)).collect(),
+        trials: Vec::new(),
+    };
+    let mut resumed = run(1, resume);
+    resumed.1.sort_by_key(|e| e.0);
+    assert_eq!(
+        (resumed.0, resumed.4, resumed.1),
+        (fronts, validated, events),
+        "resumed after generation 2 (the hall of fame from its checkpoint): the same"
     );
 }
 

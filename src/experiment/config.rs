@@ -137,6 +137,10 @@ pub struct ValidationSettings {
     /// Episodes per validation maze (default 1).
     #[serde(default = "one", skip_serializing_if = "is_one")]
     pub episodes_per_maze: usize,
+    /// Also validate every member of the run's front at each k-th generation (a hall of
+    /// fame, kept in the checkpoints), not only the last population (0, the default).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub hall_of_fame_every: usize,
     /// What to generate (kind, size, time limit…); the experiment's `episode.time_limit_secs`
     /// overrides its time limit when set.
     #[serde(default)]
@@ -582,6 +586,12 @@ impl ExperimentConfig {
                 "evolution.validation.episodes_per_maze",
                 v.episodes_per_maze,
                 bounds::EPISODES_PER_MAZE,
+            );
+            check_count(
+                &mut out,
+                "evolution.validation.hall_of_fame_every",
+                v.hall_of_fame_every,
+                0..=self.generations,
             );
             let mut spec = v.spec;
             if let Some(t) = self.episode.time_limit_secs {

@@ -16,7 +16,7 @@ use super::robustness::{Protocol, RobustnessResults, Trial, TrialJob, summarise}
 use super::training::TrainingMazes;
 use super::validation::{Validation, ValidationError};
 use crate::model::evo::pareto::merge_fronts;
-use crate::model::evo::{Engine, EngineError, EngineState, RunControl};
+use crate::model::evo::{Engine, EngineError, EngineState, IndividualState, RunControl};
 use crate::model::rng::derive_seed;
 
 /// Something that happened in an experiment.
@@ -173,6 +173,10 @@ pub struct RunCheckpoint {
     pub engine: EngineState,
     /// One row per generation so far.
     pub history: Vec<HistoryRow>,
+    /// The validation candidates kept from earlier fronts
+    /// (`evolution.validation.hall_of_fame_every`), in the order kept.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub hall_of_fame: Vec<IndividualState>,
 }
 
 /// Where checkpoints go (the output layer writes them; the runner says when).
@@ -600,6 +604,12 @@ fn run_one(
             message: format!("cannot generate its training mazes: {e}"),
         };
         let mut history = from.map(|c| c.history.clone()).unwrap_or_default();
+        let mut hall = from.map(|c| c.hall_of_fame.clone()).unwrap_or_default();
+        let hall_every = cfg
+            .evolution
+            .validation
+            .as_ref()
+            .map_or(0, |v| v.hall_of_fame_every);
         let mut epoch = training.epoch(from.and_then(|c| c.engine.generation).unwrap_or(0));
         let (task, mut sample) = training.task(context.seed, epoch).map_err(sample_error)?;
         let mut engine = match from {
@@ -651,12 +661,16 @@ fn run_one(
                 .map_err(|source| RunError::Record { run, source })?;
             generation.sample.clone_from(&sample);
             history.push(generation.history_row());
+            if hall_every > 0 && g % hall_every == 0 {
+                keep_front(&mut hall, &report, engine.population());
+            }
             if let Some(c) = checkpoints {
                 c.save_run(&RunCheckpoint {
                     run,
                     seed: context.seed,
                     engine: engine.snapshot(),
                     history: history.clone(),
+                    hall_of_fame: hall.clone(),
                 })
                 .map_err(|message| RunError::Thread {
                     run,
@@ -676,13 +690,17 @@ fn run_one(
         {
             let population = engine.population();
             let front = v
-                .front(population, context, record.generations, &pool)
+                .front(population, &hall, context, record.generations, &pool)
                 .map_err(|source| RunError::Validation { run, source })?;
             record.front.clone_from(&front);
             let _ = tx.send(Event::Validated(Arc::new(ValidatedFront {
                 run,
                 mazes: v.mazes(),
-                candidates: population.len(),
+                candidates: population.len()
+                    + hall
+                        .iter()
+                        .filter(|h| population.iter().all(|i| i.id != h.id))
+                        .count(),
                 front,
             })));
         }
@@ -690,6 +708,28 @@ fn run_one(
     })();
     finished();
     result
+}
+
+/// Adds a generation's front members to the hall of fame (each id once, in the order met).
+fn keep_front(
+    hall: &mut Vec<IndividualState>,
+    report: &crate::model::evo::GenerationReport<super::records::HomingArtifact>,
+    population: &[crate::model::evo::Individual<super::records::HomingArtifact>],
+) {
+    for m in &report.front {
+        if hall.iter().any(|h| h.id == m.id) {
+            continue;
+        }
+        if let Some(i) = population.iter().find(|i| i.id == m.id) {
+            hall.push(IndividualState {
+                id: i.id,
+                genome: i.genome.clone(),
+                objectives: i.objectives.clone(),
+                born: i.born,
+                eval_seed: i.eval_seed,
+            });
+        }
+    }
 }
 
 /// Every final-front controller of every run, in run order: the robustness candidates.

@@ -7,7 +7,9 @@
 //! same for every run (drawn from the experiment's seed), `episodes_per_maze` times each, with
 //! the same noise seeds for every member (common random numbers) — and the run's final front
 //! is the non-dominated set of the population on (the share of those episodes that reach the
-//! emitter within the limit, F2), the robustness protocol's own measure; of members equal in
+//! emitter within the limit, F2), the robustness protocol's own measure — with
+//! `hall_of_fame_every = k`, also every member of the run's front at each k-th generation
+//! (good generalisers that the noise of training F1 dropped later); of members equal in
 //! both, the one of highest validation F1 is kept. Each keeps its evolved score beside its
 //! [`ValidationScore`]. The validation mazes are not the robustness tests and not
 //! `mazes/held-out`: they choose, the others measure.
@@ -23,7 +25,7 @@ use super::records::{
 };
 use super::task::{HomingTask, homing_task_in};
 use crate::model::evo::pareto::non_dominated;
-use crate::model::evo::{Genome, Individual, Problem};
+use crate::model::evo::{Genome, Individual, IndividualState, Problem};
 use crate::model::maze::generate::{GenerateError, generate};
 use crate::model::rng::derive_seed;
 
@@ -149,32 +151,45 @@ impl Validation {
     pub fn front(
         &self,
         population: &[Individual<HomingArtifact>],
+        hall_of_fame: &[IndividualState],
         context: &RunContext,
         generation: usize,
         pool: &rayon::ThreadPool,
     ) -> Result<Vec<FrontController>, ValidationError> {
-        let members: Vec<(u64, &Genome)> = population.iter().map(|i| (i.id, &i.genome)).collect();
+        // The last population (with its training episodes, for drawing), then the hall of
+        // fame's members not in it (their episodes are not kept).
+        let none = Arc::new(HomingArtifact::default());
+        let mut all: Vec<(u64, &Genome, &[f64], &Arc<HomingArtifact>)> = population
+            .iter()
+            .map(|i| (i.id, &i.genome, i.objectives.as_slice(), &i.artifact))
+            .collect();
+        for h in hall_of_fame {
+            if population.iter().all(|i| i.id != h.id) {
+                all.push((h.id, &h.genome, h.objectives.as_slice(), &none));
+            }
+        }
+        let members: Vec<(u64, &Genome)> = all.iter().map(|m| (m.0, m.1)).collect();
         let validated = self.scores(&members, context.seed, pool)?;
-        let mut candidates = Vec::with_capacity(population.len());
-        for (i, v) in population.iter().zip(validated) {
+        let mut candidates = Vec::with_capacity(all.len());
+        for (&(id, genome, objectives, artifact), v) in all.iter().zip(validated) {
             let score = context
                 .objectives
-                .score(&i.objectives)
-                .map_err(|source| RecordError::Score { id: i.id, source })?;
+                .score(objectives)
+                .map_err(|source| RecordError::Score { id, source })?;
             let mut c = FrontController::new(
                 ControllerKey {
                     run: context.run,
-                    id: i.id,
+                    id,
                 },
                 generation,
                 context.seed,
                 score,
-                i.genome.clone(),
+                genome.clone(),
                 context.kind,
                 context.origin.clone(),
             )
-            .map_err(|source| RecordError::Genome { id: i.id, source })?;
-            c.episodes = i.artifact.clone();
+            .map_err(|source| RecordError::Genome { id, source })?;
+            c.episodes = artifact.clone();
             c.validation = Some(v);
             candidates.push(c);
         }

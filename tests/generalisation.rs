@@ -903,3 +903,20 @@ fn validated_fronts_are_saved_reported_and_reloaded_with_their_validation() {
     };
     assert_eq!(evolution(&results), evolution(&plain) + 2 * 8 * 2 * 2);
 }
+
+#[test]
+fn validation_can_include_the_named_training_mazes() {
+    use rf_homing::experiment::validation::Validation;
+    let dir = scratch("validation-named");
+    let load = |extra: &str| {
+        let cfg = config(&dir, extra);
+        Experiment::load(Some(&cfg), &Overrides::default()).expect("experiment")
+    };
+    let generated = load("\n[evolution.validation]\ncount = 2\n");
+    let both = load("\n[evolution.validation]\ncount = 2\nwith_training_mazes = true\n");
+    assert_eq!(both.evolution_mazes.len(), 1, "the tiny experiment's arena");
+    let v = |e: &Experiment| Validation::new(e).expect("mazes").expect("asked for");
+    assert_eq!(v(&generated).mazes(), 2);
+    assert_eq!(v(&both).mazes(), 3);
+    assert_eq!(v(&both).episodes_per_run(8), 24);
+}

@@ -141,6 +141,11 @@ pub struct ValidationSettings {
     /// fame, kept in the checkpoints), not only the last population (0, the default).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub hall_of_fame_every: usize,
+    /// Validate in the named training mazes (`evolution.mazes`) too, beside the generated
+    /// ones, so that the chosen controllers still do what they were evolved for (default
+    /// false).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub with_training_mazes: bool,
     /// What to generate (kind, size, time limit…); the experiment's `episode.time_limit_secs`
     /// overrides its time limit when set.
     #[serde(default)]

@@ -9,7 +9,8 @@
 //! is the non-dominated set of the population on (the share of those episodes that reach the
 //! emitter within the limit, F2), the robustness protocol's own measure — with
 //! `hall_of_fame_every = k`, also every member of the run's front at each k-th generation
-//! (good generalisers that the noise of training F1 dropped later); of members equal in
+//! (good generalisers that the noise of training F1 dropped later), and with
+//! `with_training_mazes` in the named training mazes too; of members equal in
 //! both, the one of highest validation F1 is kept. Each keeps its evolved score beside its
 //! [`ValidationScore`]. The validation mazes are not the robustness tests and not
 //! `mazes/held-out`: they choose, the others measure.
@@ -83,18 +84,21 @@ impl Validation {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let mut mazes = mazes;
+        if v.with_training_mazes {
+            mazes.extend(experiment.evolution_mazes.iter().cloned());
+        }
+        let count = mazes.len();
         let episodes: Vec<NamedMaze> = (0..v.episodes_per_maze.max(1))
             .flat_map(|_| mazes.iter().cloned())
             .collect();
         let mut task = homing_task_in(experiment, episodes);
         task.episodes_per_maze = 1;
-        Ok(Some(Self {
-            task,
-            mazes: v.count,
-        }))
+        Ok(Some(Self { task, mazes: count }))
     }
 
-    /// How many mazes it drives in.
+    /// How many mazes it drives in (the generated ones and, with `with_training_mazes`, the
+    /// named training mazes).
     pub fn mazes(&self) -> usize {
         self.mazes
     }

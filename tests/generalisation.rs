@@ -919,4 +919,32 @@ fn validation_can_include_the_named_training_mazes() {
     assert_eq!(v(&generated).mazes(), 2);
     assert_eq!(v(&both).mazes(), 3);
     assert_eq!(v(&both).episodes_per_run(8), 24);
+    // A member's success is the lower of the generated mazes' and the arena's (there, one
+    // episode: 0 or 100 %); its generated episodes are the same ones either way.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let n = rf_homing::model::brain::NetworkKind::FeedForward.num_reals();
+    let genomes: Vec<rf_homing::model::evo::Genome> = (0..6u64)
+        .map(|g| rf_homing::model::evo::Genome {
+            reals: (0..n)
+                .map(|k| (((k as u64) * (7 + g)) % 11) as f64 / 5.0 - 1.0)
+                .collect(),
+            bits: (0..15).map(|h| (h + g) % 3 != 0).collect(),
+        })
+        .collect();
+    let members: Vec<(u64, &rf_homing::model::evo::Genome)> = genomes
+        .iter()
+        .enumerate()
+        .map(|(i, g)| (i as u64, g))
+        .collect();
+    let alone = v(&generated).scores(&members, 99, &pool).expect("scores");
+    let guarded = v(&both).scores(&members, 99, &pool).expect("scores");
+    for (a, g) in alone.iter().zip(&guarded) {
+        assert!(
+            g.success_pct == a.success_pct || (g.success_pct == 0.0 && a.success_pct > 0.0),
+            "{a:?} {g:?}"
+        );
+    }
 }

@@ -142,8 +142,9 @@ pub struct ValidationSettings {
     #[serde(default, skip_serializing_if = "is_zero")]
     pub hall_of_fame_every: usize,
     /// Validate in the named training mazes (`evolution.mazes`) too, beside the generated
-    /// ones, so that the chosen controllers still do what they were evolved for (default
-    /// false).
+    /// ones, so that the chosen controllers still do what they were evolved for: a member's
+    /// validation success is then the lower of its success in the generated mazes and in the
+    /// named ones (default false).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub with_training_mazes: bool,
     /// What to generate (kind, size, time limit…); the experiment's `episode.time_limit_secs`

@@ -10,7 +10,9 @@
 //! emitter within the limit, F2), the robustness protocol's own measure — with
 //! `hall_of_fame_every = k`, also every member of the run's front at each k-th generation
 //! (good generalisers that the noise of training F1 dropped later), and with
-//! `with_training_mazes` in the named training mazes too; of members equal in
+//! `with_training_mazes` in the named training mazes too (a member's success is then the
+//! lower of its success in the generated mazes and in the named ones: one that forgets the
+//! environment it was evolved in is not chosen for doing well elsewhere); of members equal in
 //! both, the one of highest validation F1 is kept. Each keeps its evolved score beside its
 //! [`ValidationScore`]. The validation mazes are not the robustness tests and not
 //! `mazes/held-out`: they choose, the others measure.
@@ -43,6 +45,9 @@ pub struct Validation {
     /// noise), one episode each.
     task: HomingTask,
     mazes: usize,
+    /// How many of the mazes (the first ones) are generated; the rest are the named
+    /// training mazes.
+    generated: usize,
 }
 
 /// Why a run's front could not be validated.
@@ -94,7 +99,11 @@ impl Validation {
             .collect();
         let mut task = homing_task_in(experiment, episodes);
         task.episodes_per_maze = 1;
-        Ok(Some(Self { task, mazes: count }))
+        Ok(Some(Self {
+            task,
+            mazes: count,
+            generated: v.count,
+        }))
     }
 
     /// How many mazes it drives in (the generated ones and, with `with_training_mazes`, the
@@ -134,13 +143,21 @@ impl Validation {
                     let score = objectives
                         .score(&e.objectives)
                         .map_err(|source| RecordError::Score { id, source })?;
-                    let episodes = &e.artifact.episodes;
-                    let reached = episodes
-                        .iter()
-                        .filter(|o| o.reached_at_secs.is_some())
-                        .count();
+                    // Success in the generated mazes and in the named ones, apart.
+                    let (mut reached, mut tried) = ([0usize; 2], [0usize; 2]);
+                    for (j, o) in e.artifact.episodes.iter().enumerate() {
+                        let named = usize::from(j % self.mazes.max(1) >= self.generated);
+                        tried[named] += 1;
+                        reached[named] += usize::from(o.reached_at_secs.is_some());
+                    }
+                    let pct = |g: usize| 100.0 * reached[g] as f64 / tried[g].max(1) as f64;
+                    let success_pct = if tried[1] == 0 {
+                        pct(0)
+                    } else {
+                        pct(0).min(pct(1))
+                    };
                     Ok(ValidationScore {
-                        success_pct: 100.0 * reached as f64 / episodes.len().max(1) as f64,
+                        success_pct,
                         f1: score.f1,
                     })
                 })

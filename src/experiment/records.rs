@@ -534,6 +534,8 @@ pub struct RunRecord {
     pub generations: usize,
     /// Its final front.
     pub front: Vec<FrontController>,
+    /// Episodes its validation cost (`evolution.validation`; 0 without).
+    pub validation_episodes: u64,
 }
 
 #[cfg(test)]

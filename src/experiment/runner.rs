@@ -431,13 +431,8 @@ pub fn run_experiment(
         for r in results {
             match r {
                 Ok((record, interrupted)) => {
-                    outcome.episodes += record.evaluations * episodes_per_evaluation;
-                    if let Some(v) = &validation
-                        && !interrupted
-                        && record.generations == cfg.generations
-                    {
-                        outcome.episodes += v.episodes_per_run(cfg.algorithm_config().population());
-                    }
+                    outcome.episodes +=
+                        record.evaluations * episodes_per_evaluation + record.validation_episodes;
                     outcome.interrupted |= interrupted;
                     outcome.runs.push(record);
                 }
@@ -637,6 +632,7 @@ fn run_one(
             evaluations: engine.evaluations(),
             generations: engine.generation().unwrap_or(0),
             front: Vec::new(),
+            validation_episodes: 0,
         };
         if let Some(report) = engine.last_report() {
             let g = GenerationRecord::from_report(context, &report)
@@ -693,14 +689,16 @@ fn run_one(
                 .front(population, &hall, context, record.generations, &pool)
                 .map_err(|source| RunError::Validation { run, source })?;
             record.front.clone_from(&front);
+            let candidates = population.len()
+                + hall
+                    .iter()
+                    .filter(|h| population.iter().all(|i| i.id != h.id))
+                    .count();
+            record.validation_episodes = v.episodes_per_run(candidates);
             let _ = tx.send(Event::Validated(Arc::new(ValidatedFront {
                 run,
                 mazes: v.mazes(),
-                candidates: population.len()
-                    + hall
-                        .iter()
-                        .filter(|h| population.iter().all(|i| i.id != h.id))
-                        .count(),
+                candidates,
                 front,
             })));
         }

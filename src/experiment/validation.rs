@@ -112,9 +112,9 @@ impl Validation {
         self.mazes
     }
 
-    /// The episodes validating one run of a `population` costs.
-    pub fn episodes_per_run(&self, population: usize) -> u64 {
-        (population * self.task.mazes.len()) as u64
+    /// The episodes validating a run's `candidates` costs.
+    pub fn episodes_per_run(&self, candidates: usize) -> u64 {
+        (candidates * self.task.mazes.len()) as u64
     }
 
     /// How each member (id, genes) of a run's population does in the validation mazes, in

@@ -263,6 +263,8 @@ fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionErr
                 evaluations: entry.evaluations,
                 generations: entry.generations,
                 front,
+                // Counted in the shard's episodes above.
+                validation_episodes: 0,
             });
         }
         history.extend(s.results.history.iter().cloned());

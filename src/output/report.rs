@@ -147,9 +147,22 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
         }
     );
     if let Some(v) = &c.evolution.validation {
+        let candidates = if v.hall_of_fame_every > 0 {
+            format!(
+                "its whole last population and its fronts of every {} generation(s)",
+                v.hall_of_fame_every
+            )
+        } else {
+            "its whole last population".to_owned()
+        };
+        let named = if v.with_training_mazes {
+            " and in the named training mazes (a controller's success: the lower of the two)"
+        } else {
+            ""
+        };
         let _ = writeln!(
             s,
-            "Each run's final front was chosen on {} generated validation mazes ({}, never trained on): its whole last population drove there, {} episode(s) per maze, and the front is the non-dominated set on (validation success, hidden neurons); the global front is merged on the same.\n",
+            "Each run's final front was chosen on {} generated validation mazes ({}, never trained on){named}: {candidates} drove there, {} episode(s) per maze, and the front is the non-dominated set on (validation success, hidden neurons); the global front is merged on the same.\n",
             v.count, v.spec.kind, v.episodes_per_maze
         );
     }

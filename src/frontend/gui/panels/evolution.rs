@@ -511,8 +511,15 @@ fn front_list_ui(
             }
             for c in &fronts {
                 let text = format!(
-                    "run {} · id {} · {} hidden · F1 {:.1}",
-                    c.key.run, c.key.id, c.score.hidden_neurons, c.score.f1
+                    "run {} · id {} · {} hidden · F1 {:.1}{}",
+                    c.key.run,
+                    c.key.id,
+                    c.score.hidden_neurons,
+                    c.score.f1,
+                    c.validation.map_or_else(String::new, |v| format!(
+                        " · validation {:.0} %",
+                        v.success_pct
+                    ))
                 );
                 // Ids by place in the list: a new front reuses them, and egui draws a widget
                 // it has not seen before twice (an extra frame, and CPU, per generation).
@@ -659,20 +666,17 @@ fn pareto_ui(
     let ink = ui.visuals().strong_text_color();
     let grey = Color32::from_rgb(150, 150, 150);
     // The key sits above the plot, where it covers no data.
-    // Once a run's front has been chosen on the validation mazes, its F1 is validation F1.
-    let fronts_label = view
+    // Once the runs' fronts have been chosen on the validation mazes, they (and the global
+    // front merged from them) are drawn at their evolved F1 but were chosen on success.
+    let validated = view
         .runs
         .values()
-        .find_map(|r| r.validated.as_ref())
-        .map_or_else(
-            || RUN_FRONTS.to_owned(),
-            |v| {
-                format!(
-                    "{RUN_FRONTS} (chosen on success in {} validation mazes)",
-                    v.mazes
-                )
-            },
-        );
+        .any(|r| r.front().iter().any(|c| c.validation.is_some()));
+    let fronts_label = if validated {
+        format!("{RUN_FRONTS} (chosen on validation success)")
+    } else {
+        RUN_FRONTS.to_owned()
+    };
     let mut key = vec![
         (
             KeyMark::Dot(4.5),
@@ -684,7 +688,15 @@ fn pareto_ui(
             Color32::from_gray(150),
             POPULATION.to_owned(),
         ),
-        (KeyMark::Diamond, ink, GLOBAL_FRONT.to_owned()),
+        (
+            KeyMark::Diamond,
+            ink,
+            if validated {
+                format!("{GLOBAL_FRONT} (merged on validation success)")
+            } else {
+                GLOBAL_FRONT.to_owned()
+            },
+        ),
     ];
     if let Some(r) = reference {
         key.push((KeyMark::Square, grey, format!("reference: {}", r.label)));
@@ -740,11 +752,14 @@ fn pareto_ui(
         if !global.is_empty() {
             let mut g: Vec<[f64; 2]> = global.iter().map(|c| plot_point(&c.score)).collect();
             g.sort_by(|a, b| a[0].total_cmp(&b[0]));
-            plot_ui.line(
-                Line::new(GLOBAL_FRONT, PlotPoints::from(g.clone()))
-                    .color(ink)
-                    .style(egui_plot::LineStyle::dashed_dense()),
-            );
+            // A staircase in (F2, F1) only when the front was merged on F1.
+            if !validated {
+                plot_ui.line(
+                    Line::new(GLOBAL_FRONT, PlotPoints::from(g.clone()))
+                        .color(ink)
+                        .style(egui_plot::LineStyle::dashed_dense()),
+                );
+            }
             plot_ui.points(
                 Points::new(GLOBAL_FRONT, PlotPoints::from(g))
                     .radius(7.0)

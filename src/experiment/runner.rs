@@ -48,11 +48,11 @@ pub enum Event {
 pub struct ValidatedFront {
     /// The run.
     pub run: usize,
-    /// Validation mazes it was scored in.
+    /// Validation mazes its candidates drove in.
     pub mazes: usize,
-    /// Members of the last population scored.
+    /// Candidates validated: the last population and the hall of fame's others.
     pub candidates: usize,
-    /// The front, each scored with its validation F1.
+    /// The front, each with its evolved score and its validation.
     pub front: Vec<FrontController>,
 }
 

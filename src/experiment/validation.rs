@@ -2,20 +2,24 @@
 //!
 //! Training F1 is one noisy episode in each maze of the current sample, and a front kept for
 //! it keeps lucky controllers too; F1 also rewards what the robustness tests do not measure
-//! (time spent near the emitter, the progress bonus). With validation, every member of a
-//! run's last population drives again — in `count` generated mazes that no run trains on, the
-//! same for every run (drawn from the experiment's seed), `episodes_per_maze` times each, with
-//! the same noise seeds for every member (common random numbers) — and the run's final front
-//! is the non-dominated set of the population on (the share of those episodes that reach the
-//! emitter within the limit, F2), the robustness protocol's own measure — with
-//! `hall_of_fame_every = k`, also every member of the run's front at each k-th generation
-//! (good generalisers that the noise of training F1 dropped later), and with
-//! `with_training_mazes` in the named training mazes too (a member's success is then the
-//! lower of its success in the generated mazes and in the named ones: one that forgets the
-//! environment it was evolved in is not chosen for doing well elsewhere); of members equal in
-//! both, the one of highest validation F1 is kept. Each keeps its evolved score beside its
-//! [`ValidationScore`]. The validation mazes are not the robustness tests and not
-//! `mazes/held-out`: they choose, the others measure.
+//! (time spent near the emitter, the progress bonus). With validation, after a run's last
+//! generation:
+//! - the **candidates** are its last population and, with `hall_of_fame_every = k`, every
+//!   member of its front at each k-th generation (good generalisers that the noise of
+//!   training F1 dropped later);
+//! - each drives in `count` generated mazes that no run trains on, the same for every run
+//!   (drawn from the experiment's seed), `episodes_per_maze` times each, with the same noise
+//!   seeds for every candidate (common random numbers); its **validation success** is the
+//!   share of those episodes that reach the emitter within the limit — the robustness
+//!   protocol's own measure — and, with `with_training_mazes`, the lower of that and its
+//!   share in the named training mazes (one that forgets the environment it was evolved in is
+//!   not chosen for doing well elsewhere);
+//! - the run's final front is the candidates' non-dominated set on (validation success, F2),
+//!   of candidates equal in both the one of highest validation F1; each keeps its evolved
+//!   score beside its [`ValidationScore`].
+//!
+//! The validation mazes are not the robustness tests and not `mazes/held-out`: they choose,
+//! the others measure.
 
 use std::sync::Arc;
 

@@ -77,21 +77,21 @@ impl NetworkKind {
             return Ok(out);
         }
         let end = into.num_reals();
-        let weights_kept = reals
+        let dropped_weights_are_zero = reals
             [end.min(NUM_RECURRENT_REAL_GENES)..NUM_RECURRENT_REAL_GENES.min(reals.len())]
             .iter()
             .all(|&w| w == 0.0);
-        let times_kept = reals[NUM_RECURRENT_REAL_GENES.min(reals.len())..]
+        let dropped_times_are_one_step = reals[NUM_RECURRENT_REAL_GENES.min(reals.len())..]
             .iter()
             .all(|&g| time_constant_steps(g) == 1.0);
-        if !weights_kept {
+        if !dropped_weights_are_zero {
             return Err(format!(
                 "a {} genome with memory (non-zero recurrent weights) cannot become a {} one",
                 self.name(),
                 into.name()
             ));
         }
-        if !times_kept {
+        if !dropped_times_are_one_step {
             return Err(format!(
                 "a {} genome with memory (time constants of more than one step) cannot become a {} one",
                 self.name(),

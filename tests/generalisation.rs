@@ -767,7 +767,9 @@ fn check_validation(hall_every: usize) {
         let all = candidates_of(c);
         let members: Vec<(u64, &rf_homing::model::evo::Genome)> =
             all.iter().map(|(id, g)| (*id, g)).collect();
-        let scores = validation.scores(&members, c.seed, &pool).expect("scores");
+        let scores = validation
+            .scores(&members, c.seed, &pool, &|| false)
+            .expect("scores");
         for s in &scores {
             let thirds = s.success_pct * 3.0 / 100.0;
             assert!(
@@ -841,6 +843,10 @@ fn validation_settings_are_checked_and_named() {
         ),
         ("\n[evolution.validation]\ncount = 2\nseeds = 3\n", "seeds"),
         (
+            "\n[evolution.validation]\ncount = 2\nhall_of_fame_every = 4\n",
+            "evolution.validation.hall_of_fame_every",
+        ),
+        (
             "\n[evolution.validation]\ncount = 2\n\n[evolution.validation.spec]\nwidth_m = -1.0\n",
             "evolution.validation.spec",
         ),
@@ -852,6 +858,22 @@ fn validation_settings_are_checked_and_named() {
         assert!(err.contains(expected), "{extra}: {err}");
         assert!(err.contains("experiment.toml"), "names the file: {err}");
     }
+    // The arena's guard needs named training mazes.
+    let cfg = config(
+        &dir,
+        "\n[evolution.generated]\ncount = 1\nresample_every = 1\n\n[evolution.validation]\ncount = 2\nwith_training_mazes = true\n",
+    );
+    let text = std::fs::read_to_string(&cfg)
+        .expect("config")
+        .replace("mazes = [\"arena\"]\n", "mazes = []\n");
+    std::fs::write(&cfg, text).expect("config");
+    let err = Experiment::load(Some(&cfg), &Overrides::default())
+        .expect_err("no named mazes")
+        .to_string();
+    assert!(
+        err.contains("evolution.validation.with_training_mazes"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -939,12 +961,68 @@ fn validation_can_include_the_named_training_mazes() {
         .enumerate()
         .map(|(i, g)| (i as u64, g))
         .collect();
-    let alone = v(&generated).scores(&members, 99, &pool).expect("scores");
-    let guarded = v(&both).scores(&members, 99, &pool).expect("scores");
+    let alone = v(&generated)
+        .scores(&members, 99, &pool, &|| false)
+        .expect("scores");
+    let guarded = v(&both)
+        .scores(&members, 99, &pool, &|| false)
+        .expect("scores");
     for (a, g) in alone.iter().zip(&guarded) {
         assert!(
             g.success_pct == a.success_pct || (g.success_pct == 0.0 && a.success_pct > 0.0),
             "{a:?} {g:?}"
         );
     }
+}
+
+#[test]
+fn a_stop_during_validation_ends_the_run_interrupted_and_a_resume_validates_it() {
+    let dir = scratch("validation-stop");
+    let cfg = config(&dir, "\n[evolution.validation]\ncount = 3\n");
+    let mut e = Experiment::load(Some(&cfg), &Overrides::default()).expect("experiment");
+    e.config.robustness.enabled = false;
+    let last = e.config.generations;
+    // Stopped as the runs' last generation is reported: validation starts stopped.
+    let control = RunControl::default();
+    let states = AllStates::default();
+    let mut setup = Setup::new(&control);
+    setup.checkpoints = Some(&states);
+    let mut validated = 0;
+    let outcome = runner::run_experiment(&e, setup, |ev| match ev {
+        Event::Generation(g) if g.generation == last => control.stop(),
+        Event::Validated(_) => validated += 1,
+        _ => {}
+    })
+    .expect("runs");
+    assert!(
+        outcome.interrupted,
+        "a stopped validation is an interrupted run"
+    );
+    assert_eq!(validated, 0);
+    assert!(
+        outcome
+            .runs
+            .iter()
+            .flat_map(|r| &r.front)
+            .all(|c| c.validation.is_none()),
+        "the training fronts are kept"
+    );
+    // Resumed from the last checkpoints, validation runs and the experiment completes.
+    let mut all = states.0.into_inner().unwrap();
+    all.retain(|c| c.engine.generation == Some(last));
+    let control = RunControl::default();
+    let mut setup = Setup::new(&control);
+    setup.resume = runner::Resume {
+        runs: all.into_iter().map(|c| (c.run, c)).collect(),
+        trials: Vec::new(),
+    };
+    let resumed = runner::run_experiment(&e, setup, |_| {}).expect("resumes");
+    assert!(!resumed.interrupted);
+    assert!(
+        resumed
+            .runs
+            .iter()
+            .flat_map(|r| &r.front)
+            .all(|c| c.validation.is_some())
+    );
 }

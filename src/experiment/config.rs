@@ -124,11 +124,12 @@ pub struct GeneratedTraining {
     pub spec: crate::model::maze::generate::GeneratorSpec,
 }
 
-/// Validation mazes ([`crate::experiment::validation`]): after a run's last generation every
-/// member of its population is scored in `count` generated mazes that no run trains on (the
-/// same for every run, drawn from the experiment's seed), and the run's final front is the
-/// population's non-dominated set on (that F1, F2). It costs `count × episodes_per_maze`
-/// episodes per member, once per run.
+/// Validation mazes ([`crate::experiment::validation`], whose module doc has the rule): after a
+/// run's last generation its candidates (the last population, and the hall of fame's others)
+/// drive in `count` generated mazes that no run trains on (the same for every run, drawn from
+/// the experiment's seed) and, with `with_training_mazes`, in the named training mazes; the
+/// run's final front is the candidates' non-dominated set on (validation success, F2). It
+/// costs (`count` + named mazes) × `episodes_per_maze` episodes per candidate, once per run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ValidationSettings {
@@ -608,6 +609,12 @@ impl ExperimentConfig {
                     .into_iter()
                     .map(|p| format!("evolution.validation.spec: {p}")),
             );
+            if v.with_training_mazes && self.evolution.mazes.is_empty() {
+                out.push(
+                    "evolution.validation.with_training_mazes needs named evolution.mazes to validate in"
+                        .to_owned(),
+                );
+            }
         }
         if self.robustness.enabled {
             check_count(

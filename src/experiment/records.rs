@@ -266,7 +266,8 @@ pub struct FrontController {
 pub struct ValidationScore {
     /// Share of its validation episodes that reached the emitter's range within the limit, %.
     pub success_pct: f64,
-    /// Its mean F1 there (the training objective's, the progress bonus included).
+    /// Its F1 there, as the training objective makes it (over the episodes by
+    /// `evolution.aggregate`, the progress bonus included).
     pub f1: f64,
 }
 
@@ -298,11 +299,15 @@ impl FrontController {
         })
     }
 
-    /// What fronts of runs are merged on: (validation success %, F2) when its run's front was
-    /// chosen on the validation mazes, else (F1, F2); both maximise the first, minimise the
-    /// second ([`Objectives::paper`]'s senses).
-    pub fn selection_values(&self) -> Vec<f64> {
-        let first = self.validation.map_or(self.score.f1, |v| v.success_pct);
+    /// What fronts are chosen and merged on: (validation success %, F2) `on_validation` (when
+    /// every controller merged has a validation), else (F1, F2) — never the two scales
+    /// together; both maximise the first and minimise the second ([`Objectives::paper`]'s
+    /// senses).
+    pub fn selection_values(&self, on_validation: bool) -> Vec<f64> {
+        let first = match self.validation {
+            Some(v) if on_validation => v.success_pct,
+            _ => self.score.f1,
+        };
         vec![first, self.score.hidden_neurons as f64]
     }
 

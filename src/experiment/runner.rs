@@ -9,13 +9,12 @@ use serde::{Deserialize, Serialize};
 
 use super::config::Experiment;
 use super::records::{
-    ControllerKey, FrontController, GenerationRecord, HistoryRow, Objectives, Origin, RecordError,
-    RunContext, RunRecord,
+    ControllerKey, FrontController, GenerationRecord, HistoryRow, Origin, RecordError, RunContext,
+    RunRecord,
 };
 use super::robustness::{Protocol, RobustnessResults, Trial, TrialJob, summarise};
 use super::training::TrainingMazes;
 use super::validation::{Validation, ValidationError};
-use crate::model::evo::pareto::merge_fronts;
 use crate::model::evo::{Engine, EngineError, EngineState, IndividualState, RunControl};
 use crate::model::rng::derive_seed;
 
@@ -445,7 +444,7 @@ pub fn run_experiment(
     }
     outcome.runs.sort_by_key(|r| r.run);
     // On (F1, F2) whatever else a run optimised: novelties of different runs do not compare.
-    outcome.global_front = global_front(&outcome.runs, &Objectives::paper());
+    outcome.global_front = global_front(&outcome.runs);
     if cfg.robustness.enabled && !outcome.interrupted && !control.is_stopped() {
         let controllers = front_controllers(&outcome.runs);
         let protocol = Protocol {
@@ -541,22 +540,11 @@ pub fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
         .unwrap_or_else(|| "(no message)".to_owned())
 }
 
-/// The non-dominated union of the runs' fronts, each objective vector once (the first met),
-/// on [`FrontController::selection_values`] (validation success when the runs were validated).
-pub fn global_front(runs: &[RunRecord], objectives: &Objectives) -> Vec<FrontController> {
-    let fronts: Vec<Vec<Vec<f64>>> = runs
-        .iter()
-        .map(|r| {
-            r.front
-                .iter()
-                .map(FrontController::selection_values)
-                .collect()
-        })
-        .collect();
-    merge_fronts(&fronts, &objectives.senses())
-        .into_iter()
-        .filter_map(|(r, i)| runs.get(r).and_then(|run| run.front.get(i)).cloned())
-        .collect()
+/// The runs' global front ([`crate::experiment::validation::merge`]: on validation success
+/// when every front controller was validated, else the non-dominated union on (F1, F2)).
+pub fn global_front(runs: &[RunRecord]) -> Vec<FrontController> {
+    let fronts: Vec<&[FrontController]> = runs.iter().map(|r| r.front.as_slice()).collect();
+    super::validation::merge(&fronts)
 }
 
 /// What a run thread needs besides the experiment.
@@ -684,23 +672,30 @@ fn run_one(
         if let Some(v) =
             validation.filter(|_| !interrupted && record.generations == cfg.generations)
         {
-            let population = engine.population();
-            let front = v
-                .front(population, &hall, context, record.generations, &pool)
-                .map_err(|source| RunError::Validation { run, source })?;
-            record.front.clone_from(&front);
-            let candidates = population.len()
-                + hall
-                    .iter()
-                    .filter(|h| population.iter().all(|i| i.id != h.id))
-                    .count();
-            record.validation_episodes = v.episodes_per_run(candidates);
-            let _ = tx.send(Event::Validated(Arc::new(ValidatedFront {
-                run,
-                mazes: v.mazes(),
-                candidates,
-                front,
-            })));
+            let chosen = v.front(
+                engine.population(),
+                &hall,
+                context,
+                record.generations,
+                &pool,
+                &|| control.is_stopped(),
+            );
+            match chosen {
+                Ok((front, candidates)) => {
+                    record.front.clone_from(&front);
+                    record.validation_episodes = v.episodes_per_run(candidates);
+                    let _ = tx.send(Event::Validated(Arc::new(ValidatedFront {
+                        run,
+                        mazes: v.mazes(),
+                        candidates,
+                        front,
+                    })));
+                }
+                // Stopped while validating: the run ends interrupted, its training front
+                // kept; a resume validates it again from its last checkpoint.
+                Err(ValidationError::Stopped) => interrupted = true,
+                Err(source) => return Err(RunError::Validation { run, source }),
+            }
         }
         Ok((record, interrupted))
     })();

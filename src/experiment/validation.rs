@@ -60,6 +60,10 @@ pub enum ValidationError {
     /// A member's genome does not decode, or its validated score is not a score.
     #[error(transparent)]
     Record(#[from] RecordError),
+    /// The experiment was stopped while it validated (the run then ends as interrupted, and
+    /// a resume validates it again).
+    #[error("stopped")]
+    Stopped,
     /// A member's evaluation failed.
     #[error("individual {id}: {message}")]
     Evaluation {
@@ -125,12 +129,15 @@ impl Validation {
     /// its order: the same noise seeds for every member, derived from the run's seed.
     ///
     /// # Errors
-    /// The first member whose evaluation fails.
+    /// The first member whose evaluation fails, or [`ValidationError::Stopped`] when
+    /// `stopped` says so.
+    /// `stopped` is asked before each member.
     pub fn scores(
         &self,
         members: &[(u64, &Genome)],
         run_seed: u64,
         pool: &rayon::ThreadPool,
+        stopped: &(dyn Fn() -> bool + Sync),
     ) -> Result<Vec<ValidationScore>, ValidationError> {
         let seed = derive_seed(run_seed, &[VALIDATION_EPISODES_PATH]);
         let objectives = &self.task.objectives;
@@ -138,6 +145,9 @@ impl Validation {
             members
                 .par_iter()
                 .map(|&(id, genome)| {
+                    if stopped() {
+                        return Err(ValidationError::Stopped);
+                    }
                     let e = self.task.evaluate(genome, seed).map_err(|e| {
                         ValidationError::Evaluation {
                             id,
@@ -147,21 +157,14 @@ impl Validation {
                     let score = objectives
                         .score(&e.objectives)
                         .map_err(|source| RecordError::Score { id, source })?;
-                    // Success in the generated mazes and in the named ones, apart.
-                    let (mut reached, mut tried) = ([0usize; 2], [0usize; 2]);
-                    for (j, o) in e.artifact.episodes.iter().enumerate() {
-                        let named = usize::from(j % self.mazes.max(1) >= self.generated);
-                        tried[named] += 1;
-                        reached[named] += usize::from(o.reached_at_secs.is_some());
-                    }
-                    let pct = |g: usize| 100.0 * reached[g] as f64 / tried[g].max(1) as f64;
-                    let success_pct = if tried[1] == 0 {
-                        pct(0)
-                    } else {
-                        pct(0).min(pct(1))
-                    };
+                    let reached: Vec<bool> = e
+                        .artifact
+                        .episodes
+                        .iter()
+                        .map(|o| o.reached_at_secs.is_some())
+                        .collect();
                     Ok(ValidationScore {
-                        success_pct,
+                        success_pct: guarded_success_pct(&reached, self.mazes, self.generated),
                         f1: score.f1,
                     })
                 })
@@ -169,10 +172,11 @@ impl Validation {
         })
     }
 
-    /// A run's final front drawn afresh, as the module doc says, in population order.
+    /// A run's final front drawn afresh, as the module doc says, in population order, and
+    /// how many candidates it was chosen from.
     ///
     /// # Errors
-    /// A member that cannot be evaluated or recorded.
+    /// A member that cannot be evaluated or recorded, or a stop (`stopped`).
     pub fn front(
         &self,
         population: &[Individual<HomingArtifact>],
@@ -180,7 +184,8 @@ impl Validation {
         context: &RunContext,
         generation: usize,
         pool: &rayon::ThreadPool,
-    ) -> Result<Vec<FrontController>, ValidationError> {
+        stopped: &(dyn Fn() -> bool + Sync),
+    ) -> Result<(Vec<FrontController>, usize), ValidationError> {
         // The last population (with its training episodes, for drawing), then the hall of
         // fame's members not in it (their episodes are not kept).
         let none = Arc::new(HomingArtifact::default());
@@ -194,7 +199,7 @@ impl Validation {
             }
         }
         let members: Vec<(u64, &Genome)> = all.iter().map(|m| (m.0, m.1)).collect();
-        let validated = self.scores(&members, context.seed, pool)?;
+        let validated = self.scores(&members, context.seed, pool, stopped)?;
         let mut candidates = Vec::with_capacity(all.len());
         for (&(id, genome, objectives, artifact), v) in all.iter().zip(validated) {
             let score = context
@@ -218,16 +223,37 @@ impl Validation {
             c.validation = Some(v);
             candidates.push(c);
         }
-        Ok(select(candidates))
+        let count = candidates.len();
+        Ok((select(candidates), count))
     }
 }
 
-/// The non-dominated candidates on [`FrontController::selection_values`], one per point (the
-/// one of highest validation F1, the first on a tie), in their order.
+/// A candidate's validation success from whether each of its episodes reached the emitter,
+/// the episodes going round the `mazes` (`generated` of them first, then the named ones) once
+/// per repeat: the share in the generated mazes, or, with named ones, the lower of that and
+/// the share in the named ones.
+pub fn guarded_success_pct(reached: &[bool], mazes: usize, generated: usize) -> f64 {
+    let (mut hits, mut tried) = ([0usize; 2], [0usize; 2]);
+    for (j, &r) in reached.iter().enumerate() {
+        let named = usize::from(j % mazes.max(1) >= generated);
+        tried[named] += 1;
+        hits[named] += usize::from(r);
+    }
+    let pct = |g: usize| 100.0 * hits[g] as f64 / tried[g].max(1) as f64;
+    if tried[1] == 0 {
+        pct(0)
+    } else {
+        pct(0).min(pct(1))
+    }
+}
+
+/// The non-dominated candidates on (validation success, F2), one per point (the one of
+/// highest validation F1, the first on a tie), in their order; every candidate must have a
+/// validation (one without counts at its F1: [`merge`] checks first).
 pub fn select(candidates: Vec<FrontController>) -> Vec<FrontController> {
     let points: Vec<Vec<f64>> = candidates
         .iter()
-        .map(FrontController::selection_values)
+        .map(|c| c.selection_values(true))
         .collect();
     let f1 = |c: &FrontController| c.validation.map_or(c.score.f1, |v| v.f1);
     let mut keep = non_dominated(&points, &Objectives::paper().senses());
@@ -247,4 +273,124 @@ pub fn select(candidates: Vec<FrontController>) -> Vec<FrontController> {
         .filter(|(k, _)| best.binary_search(k).is_ok())
         .map(|(_, c)| c)
         .collect()
+}
+
+/// Whether every controller has a validation (and there is one): then fronts merge on
+/// validation success, else on F1 — never on both scales at once (a run stopped before its
+/// validation, a live view while some runs still evolve).
+pub fn all_validated(controllers: &[&FrontController]) -> bool {
+    !controllers.is_empty() && controllers.iter().all(|c| c.validation.is_some())
+}
+
+/// The global front of several fronts (given in run order): with every controller validated,
+/// [`select`]'s rule over them all (ties across runs to the higher validation F1); else the
+/// non-dominated union on (F1, F2), each objective vector once (the first met).
+pub fn merge(fronts: &[&[FrontController]]) -> Vec<FrontController> {
+    let all: Vec<&FrontController> = fronts.iter().flat_map(|f| f.iter()).collect();
+    if all_validated(&all) {
+        return select(all.into_iter().cloned().collect());
+    }
+    let points: Vec<Vec<Vec<f64>>> = fronts
+        .iter()
+        .map(|f| f.iter().map(|c| c.selection_values(false)).collect())
+        .collect();
+    crate::model::evo::pareto::merge_fronts(&points, &Objectives::paper().senses())
+        .into_iter()
+        .filter_map(|(r, i)| fronts.get(r).and_then(|f| f.get(i)).cloned())
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::records::{Origin, Score};
+    use crate::model::ann::MAX_HIDDEN;
+    use crate::model::brain::NetworkKind;
+
+    fn candidate(id: u64, hidden: usize, success_pct: f64, f1: f64) -> FrontController {
+        let mut c = FrontController::new(
+            ControllerKey { run: 0, id },
+            3,
+            1,
+            Score {
+                f1: 1000.0 - f1, // evolved F1: not what chooses
+                hidden_neurons: hidden,
+                novelty: None,
+            },
+            Genome {
+                reals: vec![0.0; NetworkKind::FeedForward.num_reals()],
+                bits: (0..MAX_HIDDEN).map(|h| h < hidden).collect(),
+            },
+            NetworkKind::FeedForward,
+            Origin::default(),
+        )
+        .expect("a genome of the layout");
+        c.validation = Some(ValidationScore { success_pct, f1 });
+        c
+    }
+
+    fn ids(front: &[FrontController]) -> Vec<u64> {
+        front.iter().map(|c| c.key.id).collect()
+    }
+
+    #[test]
+    fn select_keeps_the_success_staircase_and_breaks_ties_on_validation_f1() {
+        let front = select(vec![
+            candidate(1, 1, 60.0, 200.0),
+            candidate(2, 1, 60.0, 250.0), // the same point, higher validation F1: kept
+            candidate(3, 2, 55.0, 900.0), // dominated: more neurons, less success
+            candidate(4, 2, 80.0, 100.0),
+            candidate(5, 3, 80.0, 300.0), // dominated by 4 (same success, more neurons)
+            candidate(6, 4, 95.0, 10.0),
+            candidate(7, 1, 60.0, 250.0), // tied with 2 in all: the first stays
+        ]);
+        assert_eq!(ids(&front), [2, 4, 6]);
+        // Unvalidated controllers merge on F1 instead, never mixed with success.
+        let mut plain = candidate(8, 1, 0.0, 0.0);
+        plain.validation = None;
+        let validated = candidate(9, 1, 100.0, -500.0); // evolved F1 1500, success 100 %
+        assert!(!all_validated(&[&plain, &validated]));
+        // On success 100 would lose to the plain one's F1 of 1000; on F1 1500 wins.
+        let merged = merge(&[
+            std::slice::from_ref(&plain),
+            std::slice::from_ref(&validated),
+        ]);
+        assert_eq!(ids(&merged), [9], "merged on F1");
+        let mut better = plain.clone();
+        better.score.f1 = 2000.0;
+        assert_eq!(ids(&merge(&[&[validated], &[better]])), [8]);
+        // Every one validated: on success, ties across fronts to the higher validation F1.
+        let a = candidate(10, 1, 70.0, 100.0);
+        let b = candidate(11, 1, 70.0, 300.0);
+        assert_eq!(ids(&merge(&[&[a], &[b]])), [11]);
+    }
+
+    #[test]
+    fn the_guard_takes_the_lower_of_the_generated_and_named_shares() {
+        // Two generated mazes and one named, two repeats: episodes g g n g g n.
+        let reached = [true, true, false, true, false, false];
+        assert_eq!(
+            guarded_success_pct(&reached, 3, 2),
+            0.0,
+            "never in the arena"
+        );
+        let reached = [true, false, true, true, true, true];
+        assert_eq!(
+            guarded_success_pct(&reached, 3, 2),
+            75.0,
+            "3 of 4 generated"
+        );
+        let reached = [true, true, true, true, true, false];
+        assert_eq!(
+            guarded_success_pct(&reached, 3, 2),
+            50.0,
+            "1 of 2 in the arena"
+        );
+        // No named mazes: the generated share alone.
+        assert_eq!(
+            guarded_success_pct(&[true, false, false, false], 2, 2),
+            25.0
+        );
+        assert_eq!(guarded_success_pct(&[], 2, 2), 0.0);
+    }
 }

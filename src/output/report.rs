@@ -49,7 +49,9 @@ pub fn robustness_markdown(results: &RobustnessResults) -> String {
 
 /// Table 2 beside the paper's: the global front.
 pub fn global_front_markdown(summary: &Summary) -> String {
-    let validated = summary.global_front.iter().any(|e| e.validation.is_some());
+    // Validation columns only when the front was merged on validation (every entry has one).
+    let validated = !summary.global_front.is_empty()
+        && summary.global_front.iter().all(|e| e.validation.is_some());
     let mut s = if validated {
         String::from(
             "| no | hidden neurons | F1 (ours, evolved) | validation success % | validation F1 | run | id | paper F1 at that size |\n|---|---|---|---|---|---|---|---|\n",
@@ -67,9 +69,10 @@ pub fn global_front_markdown(summary: &Summary) -> String {
     });
     for (k, e) in front.iter().enumerate() {
         let paper = PAPER_TABLE2.iter().find(|p| p.1 == e.hidden).map(|p| p.0);
-        let validation = e.validation.map_or_else(String::new, |v| {
-            format!(" {:.1} | {:.2} |", v.success_pct, v.f1)
-        });
+        let validation = match e.validation {
+            Some(v) if validated => format!(" {:.1} | {:.2} |", v.success_pct, v.f1),
+            _ => String::new(),
+        };
         let _ = writeln!(
             s,
             "| {} | {} | {:.2} |{validation} {} | {} | {} |",

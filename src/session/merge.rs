@@ -315,7 +315,7 @@ fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionErr
         None => None,
     };
     let mut outcome = Outcome {
-        global_front: global_front(&runs, &Objectives::paper()),
+        global_front: global_front(&runs),
         runs,
         robustness,
         interrupted: false,

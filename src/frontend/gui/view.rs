@@ -5,13 +5,12 @@ use std::sync::Arc;
 
 use crate::experiment::config::NamedMaze;
 use crate::experiment::records::{
-    ControllerKey, FrontController, GenerationRecord, HistoryRow, Objectives, PopulationMember,
+    ControllerKey, FrontController, GenerationRecord, HistoryRow, PopulationMember,
 };
 use crate::experiment::robustness::RobustnessResults;
 use crate::experiment::runner::{Event, ValidatedFront};
 use crate::experiment::task::HomingTask;
 use crate::model::evo::Problem;
-use crate::model::evo::pareto::merge_fronts;
 use crate::model::rng::derive_seed;
 use crate::output::results::LoadedResults;
 
@@ -217,13 +216,8 @@ impl ExperimentView {
 
     /// The global front over the runs.
     pub fn global_front(&self) -> Vec<FrontController> {
-        let all = self.all_fronts();
-        let objectives = Objectives::paper();
-        let points: Vec<Vec<f64>> = all.iter().map(|c| c.selection_values()).collect();
-        merge_fronts(&[points], &objectives.senses())
-            .into_iter()
-            .filter_map(|(_, i)| all.get(i).map(|c| (*c).clone()))
-            .collect()
+        let fronts: Vec<&[FrontController]> = self.runs.values().map(RunView::front).collect();
+        crate::experiment::validation::merge(&fronts)
     }
 
     /// Finds a controller by run and id.

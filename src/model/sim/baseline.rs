@@ -168,14 +168,18 @@ impl WallFollowerWithMemory {
     }
 }
 
+/// The IR sensors ds0–ds5 (the front and both sides; ds6, ds7 look behind): what counts as
+/// seeing a wall for the memory.
+pub const FRONT_AND_SIDE_SENSORS: usize = 6;
+
 /// The wide search arc (inner wheel 15 % slower): circles of about a third of a metre, wide
 /// enough to find walls in the open arena.
 pub const WIDE_SEARCH_TURN: f64 = 0.15;
 
 impl Controller for WallFollowerWithMemory {
     fn wheel_speeds(&mut self, observation: &Observation) -> WheelSpeeds {
-        // Any of the six front and side sensors counts (the rear pair sees what is behind).
-        let seen = observation.ir_norm[..6]
+        // Any of the front and side sensors counts (the rear pair sees what is behind).
+        let seen = observation.ir_norm[..FRONT_AND_SIDE_SENSORS]
             .iter()
             .any(|&r| r > self.follower.lost_threshold);
         self.since_wall_steps = if seen {

@@ -668,10 +668,13 @@ fn pareto_ui(
     // The key sits above the plot, where it covers no data.
     // Once the runs' fronts have been chosen on the validation mazes, they (and the global
     // front merged from them) are drawn at their evolved F1 but were chosen on success.
-    let validated = view
-        .runs
-        .values()
-        .any(|r| r.front().iter().any(|c| c.validation.is_some()));
+    let validated = crate::experiment::validation::all_validated(
+        &view
+            .runs
+            .values()
+            .flat_map(|r| r.front())
+            .collect::<Vec<_>>(),
+    );
     let fronts_label = if validated {
         format!("{RUN_FRONTS} (chosen on validation success)")
     } else {

@@ -681,6 +681,12 @@ fn check_validation(hall_every: usize) {
         })
         .expect("runs");
         let fronts: Vec<Front> = outcome.runs.iter().map(|r| ids(&r.front)).collect();
+        // Each chosen controller's generation: the last, or the one it was kept at.
+        let generations: Vec<Vec<(u64, usize)>> = outcome
+            .runs
+            .iter()
+            .map(|r| r.front.iter().map(|c| (c.key.id, c.generation)).collect())
+            .collect();
         let validated: Vec<Front> = outcome
             .runs
             .iter()
@@ -713,9 +719,18 @@ fn check_validation(hall_every: usize) {
             out
         };
         let (middle, last) = (at(2), at(3));
-        (fronts, events, training, last, validated, middle)
+        (
+            fronts,
+            events,
+            training,
+            last,
+            validated,
+            middle,
+            generations,
+        )
     };
-    let (fronts, mut events, training, last, validated, middle) = run(1, runner::Resume::default());
+    let (fronts, mut events, training, last, validated, middle, generations) =
+        run(1, runner::Resume::default());
     assert_eq!((middle.len(), last.len()), (2, 2));
     events.sort_by_key(|e| e.0);
     assert_eq!(events.len(), 2, "one validated front per run");
@@ -727,6 +742,7 @@ fn check_validation(hall_every: usize) {
             .chain(
                 c.hall_of_fame
                     .iter()
+                    .map(|h| &h.individual)
                     .filter(|h| pop.iter().all(|i| i.id != h.id))
                     .map(|h| (h.id, h.genome.clone())),
             )
@@ -797,6 +813,17 @@ fn check_validation(hall_every: usize) {
             .map(|&k| (all[k].0, scores[k].success_pct, hidden(k)))
             .collect();
         assert_eq!(validated[r], expected, "run {r}");
+        for &(id, generation) in &generations[r] {
+            let kept = c.hall_of_fame.iter().find(|h| h.individual.id == id);
+            let in_population = c.engine.population.iter().any(|i| i.id == id);
+            match kept {
+                Some(h) if !in_population => {
+                    assert_eq!(generation, h.generation, "kept at its front's generation");
+                    assert!(generation < 3);
+                }
+                _ => assert_eq!(generation, 3, "from the last population"),
+            }
+        }
         any_changed |= training[&r].iter().map(|t| t.0).collect::<Vec<_>>()
             != fronts[r].iter().map(|t| t.0).collect::<Vec<_>>();
     }

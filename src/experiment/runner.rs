@@ -9,13 +9,15 @@ use serde::{Deserialize, Serialize};
 
 use super::config::Experiment;
 use super::records::{
-    ControllerKey, FrontController, GenerationRecord, HistoryRow, Origin, RecordError, RunContext,
-    RunRecord,
+    ControllerKey, FrontController, GenerationRecord, HistoryRow, HomingArtifact, Origin,
+    RecordError, RunContext, RunRecord,
 };
 use super::robustness::{Protocol, RobustnessResults, Trial, TrialJob, summarise};
 use super::training::TrainingMazes;
-use super::validation::{Validation, ValidationError};
-use crate::model::evo::{Engine, EngineError, EngineState, IndividualState, RunControl};
+use super::validation::{HallEntry, Validation, ValidationError};
+use crate::model::evo::{
+    Engine, EngineError, EngineState, GenerationReport, Individual, IndividualState, RunControl,
+};
 use crate::model::rng::derive_seed;
 
 /// Something that happened in an experiment.
@@ -175,7 +177,7 @@ pub struct RunCheckpoint {
     /// The validation candidates kept from earlier fronts
     /// (`evolution.validation.hall_of_fame_every`), in the order kept.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub hall_of_fame: Vec<IndividualState>,
+    pub hall_of_fame: Vec<HallEntry>,
 }
 
 /// Where checkpoints go (the output layer writes them; the runner says when).
@@ -646,7 +648,7 @@ fn run_one(
             generation.sample.clone_from(&sample);
             history.push(generation.history_row());
             if hall_every > 0 && g % hall_every == 0 {
-                keep_front(&mut hall, &report, engine.population());
+                keep_front(&mut hall, &report, engine.population(), g);
             }
             if let Some(c) = checkpoints {
                 c.save_run(&RunCheckpoint {
@@ -705,21 +707,25 @@ fn run_one(
 
 /// Adds a generation's front members to the hall of fame (each id once, in the order met).
 fn keep_front(
-    hall: &mut Vec<IndividualState>,
-    report: &crate::model::evo::GenerationReport<super::records::HomingArtifact>,
-    population: &[crate::model::evo::Individual<super::records::HomingArtifact>],
+    hall: &mut Vec<HallEntry>,
+    report: &GenerationReport<HomingArtifact>,
+    population: &[Individual<HomingArtifact>],
+    generation: usize,
 ) {
     for m in &report.front {
-        if hall.iter().any(|h| h.id == m.id) {
+        if hall.iter().any(|h| h.individual.id == m.id) {
             continue;
         }
         if let Some(i) = population.iter().find(|i| i.id == m.id) {
-            hall.push(IndividualState {
-                id: i.id,
-                genome: i.genome.clone(),
-                objectives: i.objectives.clone(),
-                born: i.born,
-                eval_seed: i.eval_seed,
+            hall.push(HallEntry {
+                generation,
+                individual: IndividualState {
+                    id: i.id,
+                    genome: i.genome.clone(),
+                    objectives: i.objectives.clone(),
+                    born: i.born,
+                    eval_seed: i.eval_seed,
+                },
             });
         }
     }

@@ -24,6 +24,7 @@
 use std::sync::Arc;
 
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use super::config::{Experiment, NamedMaze};
 use super::records::{
@@ -42,6 +43,17 @@ pub const VALIDATION_MAZES_PATH: u64 = 0x6d61_7a65_735f_7661; // "mazes_va"
 
 /// The seed path's first element for the noise of a run's validation episodes.
 pub const VALIDATION_EPISODES_PATH: u64 = 0x7661_6c69_6461_7465; // "validate"
+
+/// A validation candidate kept from an earlier front (`hall_of_fame_every`), with the
+/// generation whose front it was on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HallEntry {
+    /// The generation it was kept at (its front's).
+    pub generation: usize,
+    /// The individual as it was then (its objectives scored on that epoch's mazes).
+    pub individual: IndividualState,
+}
 
 /// An experiment's validation mazes and the task that drives in them.
 pub struct Validation {
@@ -180,7 +192,7 @@ impl Validation {
     pub fn front(
         &self,
         population: &[Individual<HomingArtifact>],
-        hall_of_fame: &[IndividualState],
+        hall_of_fame: &[HallEntry],
         context: &RunContext,
         generation: usize,
         pool: &rayon::ThreadPool,
@@ -189,19 +201,30 @@ impl Validation {
         // The last population (with its training episodes, for drawing), then the hall of
         // fame's members not in it (their episodes are not kept).
         let none = Arc::new(HomingArtifact::default());
-        let mut all: Vec<(u64, &Genome, &[f64], &Arc<HomingArtifact>)> = population
+        type Candidate<'a> = (u64, &'a Genome, &'a [f64], &'a Arc<HomingArtifact>, usize);
+        let mut all: Vec<Candidate<'_>> = population
             .iter()
-            .map(|i| (i.id, &i.genome, i.objectives.as_slice(), &i.artifact))
+            .map(|i| {
+                let o = i.objectives.as_slice();
+                (i.id, &i.genome, o, &i.artifact, generation)
+            })
             .collect();
         for h in hall_of_fame {
-            if population.iter().all(|i| i.id != h.id) {
-                all.push((h.id, &h.genome, h.objectives.as_slice(), &none));
+            let i = &h.individual;
+            if population.iter().all(|p| p.id != i.id) {
+                all.push((
+                    i.id,
+                    &i.genome,
+                    i.objectives.as_slice(),
+                    &none,
+                    h.generation,
+                ));
             }
         }
         let members: Vec<(u64, &Genome)> = all.iter().map(|m| (m.0, m.1)).collect();
         let validated = self.scores(&members, context.seed, pool, stopped)?;
         let mut candidates = Vec::with_capacity(all.len());
-        for (&(id, genome, objectives, artifact), v) in all.iter().zip(validated) {
+        for (&(id, genome, objectives, artifact, generation), v) in all.iter().zip(validated) {
             let score = context
                 .objectives
                 .score(objectives)

@@ -47,6 +47,13 @@ fn headless(config: impl AsRef<std::ffi::OsStr>, out: &Path) {
     );
 }
 
+/// The error loading the experiment file `cfg` must give (`why`: what is wrong in it).
+fn refused(cfg: &Path, why: &str) -> String {
+    Experiment::load(Some(cfg), &Overrides::default())
+        .expect_err(why)
+        .to_string()
+}
+
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("file")).expect("JSON")
 }
@@ -550,9 +557,7 @@ fn a_minimum_of_hidden_neurons_holds_for_every_individual_of_both_algorithms() {
     }
     // More than the network has is refused, naming the key.
     let cfg = config(&dir, "\n[controller]\nmin_hidden_neurons = 16\n");
-    let e = Experiment::load(Some(&cfg), &Overrides::default())
-        .expect_err("16 of 15")
-        .to_string();
+    let e = refused(&cfg, "16 of 15");
     assert!(
         e.contains("controller.min_hidden_neurons must be from 0 to 15"),
         "{e}"
@@ -605,9 +610,7 @@ fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
         .replace("[evolution]\n", "[evolution]\nepisodes_per_maze = 0\n");
     let cfg = dir.join("zero.toml");
     std::fs::write(&cfg, text).expect("write");
-    let e = Experiment::load(Some(&cfg), &Overrides::default())
-        .expect_err("zero")
-        .to_string();
+    let e = refused(&cfg, "zero");
     assert!(
         e.contains("evolution.episodes_per_maze must be from 1 to 100"),
         "{e}"
@@ -879,9 +882,7 @@ fn validation_settings_are_checked_and_named() {
         ),
     ] {
         let cfg = config(&dir, extra);
-        let err = Experiment::load(Some(&cfg), &Overrides::default())
-            .expect_err(extra)
-            .to_string();
+        let err = refused(&cfg, extra);
         assert!(err.contains(expected), "{extra}: {err}");
         assert!(err.contains("experiment.toml"), "names the file: {err}");
     }
@@ -894,9 +895,7 @@ fn validation_settings_are_checked_and_named() {
         .expect("config")
         .replace("mazes = [\"arena\"]\n", "mazes = []\n");
     std::fs::write(&cfg, text).expect("config");
-    let err = Experiment::load(Some(&cfg), &Overrides::default())
-        .expect_err("no named mazes")
-        .to_string();
+    let err = refused(&cfg, "no named mazes");
     assert!(
         err.contains("evolution.validation.with_training_mazes"),
         "{err}"

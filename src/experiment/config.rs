@@ -431,6 +431,19 @@ pub struct Experiment {
 }
 
 impl ExperimentConfig {
+    /// A generator spec as the experiment uses it: with the episode's time limit
+    /// (`episode.time_limit_secs`), when set, instead of its own (generated training mazes
+    /// and validation mazes alike).
+    pub fn generator_spec(
+        &self,
+        mut spec: crate::model::maze::generate::GeneratorSpec,
+    ) -> crate::model::maze::generate::GeneratorSpec {
+        if let Some(t) = self.episode.time_limit_secs {
+            spec.time_limit_secs = t;
+        }
+        spec
+    }
+
     /// Parses TOML; `source` names it in errors.
     ///
     /// # Errors
@@ -571,12 +584,9 @@ impl ExperimentConfig {
                 1..=self.generations.max(1),
             );
             // Checked as it will be used: with the episode's time limit, when set.
-            let mut spec = g.spec;
-            if let Some(t) = self.episode.time_limit_secs {
-                spec.time_limit_secs = t;
-            }
             out.extend(
-                spec.problems()
+                self.generator_spec(g.spec)
+                    .problems()
                     .into_iter()
                     .map(|p| format!("evolution.generated.spec: {p}")),
             );
@@ -600,12 +610,9 @@ impl ExperimentConfig {
                 v.hall_of_fame_every,
                 0..=self.generations,
             );
-            let mut spec = v.spec;
-            if let Some(t) = self.episode.time_limit_secs {
-                spec.time_limit_secs = t;
-            }
             out.extend(
-                spec.problems()
+                self.generator_spec(v.spec)
+                    .problems()
                     .into_iter()
                     .map(|p| format!("evolution.validation.spec: {p}")),
             );

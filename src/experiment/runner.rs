@@ -49,6 +49,8 @@ pub enum Event {
 pub struct ValidatedFront {
     /// The run.
     pub run: usize,
+    /// Its last generation (its front's members may come from earlier ones' fronts).
+    pub generation: usize,
     /// Validation mazes its candidates drove in.
     pub mazes: usize,
     /// Candidates validated: the last population and the hall of fame's others.
@@ -688,6 +690,7 @@ fn run_one(
                     record.validation_episodes = v.episodes_per_run(candidates);
                     let _ = tx.send(Event::Validated(Arc::new(ValidatedFront {
                         run,
+                        generation: record.generations,
                         mazes: v.mazes(),
                         candidates,
                         front,

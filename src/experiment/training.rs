@@ -58,10 +58,7 @@ impl<'a> TrainingMazes<'a> {
         let Some(g) = &self.experiment.config.evolution.generated else {
             return Ok(Vec::new());
         };
-        let mut spec = g.spec;
-        if let Some(t) = self.experiment.config.episode.time_limit_secs {
-            spec.time_limit_secs = t;
-        }
+        let spec = self.experiment.config.generator_spec(g.spec);
         (0..g.count)
             .map(|k| {
                 let seed = derive_seed(run_seed, &[GENERATED_MAZES_PATH, epoch as u64, k as u64]);

@@ -96,11 +96,8 @@ impl Validation {
         let Some(v) = &experiment.config.evolution.validation else {
             return Ok(None);
         };
-        let mut spec = v.spec;
-        if let Some(t) = experiment.config.episode.time_limit_secs {
-            spec.time_limit_secs = t;
-        }
-        let mazes = (0..v.count)
+        let spec = experiment.config.generator_spec(v.spec);
+        let mut mazes = (0..v.count)
             .map(|k| {
                 let seed = derive_seed(experiment.config.seed, &[VALIDATION_MAZES_PATH, k as u64]);
                 generate(&spec, seed).map(|m| NamedMaze {
@@ -109,7 +106,6 @@ impl Validation {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let mut mazes = mazes;
         if v.with_training_mazes {
             mazes.extend(experiment.evolution_mazes.iter().cloned());
         }

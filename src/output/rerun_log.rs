@@ -205,21 +205,14 @@ impl RerunLogger {
     /// A run's front chosen on the validation mazes, at its last generation, beside the
     /// training front (at their evolved F1; the labels give validation success).
     fn log_validated(&self, v: &ValidatedFront) -> anyhow::Result<()> {
-        let Some(generation) = v.front.first().map(|c| c.generation) else {
-            return Ok(());
-        };
         let rec = &self.rec;
         let run = v.run;
-        rec.set_time_sequence(GENERATION_TIMELINE, generation as i64);
-        let [r, g, b] = run_color(run);
-        let front: Vec<[f32; 2]> = v.front.iter().map(|c| pareto_view(&c.score)).collect();
-        let labels: Vec<String> = v.front.iter().map(controller_label).collect();
-        rec.log(
-            format!("pareto/run_{run}/validated_front"),
-            &rerun::Points2D::new(front)
-                .with_radii([0.2])
-                .with_colors([Color::from_rgb(r, g, b)])
-                .with_labels(labels),
+        rec.set_time_sequence(GENERATION_TIMELINE, v.generation as i64);
+        self.log_front(
+            &format!("pareto/run_{run}/validated_front"),
+            run,
+            &v.front,
+            0.2,
         )?;
         let best = v
             .front
@@ -231,6 +224,27 @@ impl RerunLogger {
             &rerun::Scalars::single(best),
         )?;
         Ok(())
+    }
+
+    /// A front as points in the Pareto plane, in its run's colour; returns their labels.
+    fn log_front(
+        &self,
+        entity: &str,
+        run: usize,
+        front: &[FrontController],
+        radius: f32,
+    ) -> anyhow::Result<Vec<String>> {
+        let [r, g, b] = run_color(run);
+        let points: Vec<[f32; 2]> = front.iter().map(|c| pareto_view(&c.score)).collect();
+        let labels: Vec<String> = front.iter().map(controller_label).collect();
+        self.rec.log(
+            entity,
+            &rerun::Points2D::new(points)
+                .with_radii([radius])
+                .with_colors([Color::from_rgb(r, g, b)])
+                .with_labels(labels.clone()),
+        )?;
+        Ok(labels)
     }
 
     fn log_generation(
@@ -259,15 +273,8 @@ impl RerunLogger {
                 .with_colors([Color::from_unmultiplied_rgba(r, g, b, 90)])
                 .with_labels(pop_labels),
         )?;
-        let front: Vec<[f32; 2]> = record.front.iter().map(|c| pareto_view(&c.score)).collect();
-        let labels: Vec<String> = record.front.iter().map(controller_label).collect();
-        rec.log(
-            format!("pareto/run_{run}/front"),
-            &rerun::Points2D::new(front)
-                .with_radii([0.15])
-                .with_colors([Color::from_rgb(r, g, b)])
-                .with_labels(labels.clone()),
-        )?;
+        let labels =
+            self.log_front(&format!("pareto/run_{run}/front"), run, &record.front, 0.15)?;
         let strips: Vec<Vec<[f32; 2]>> = record
             .front
             .iter()

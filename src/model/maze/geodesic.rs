@@ -89,13 +89,9 @@ impl DistanceField {
     /// unreachable emitter.
     pub fn progress(&self, path_m: impl IntoIterator<Item = [f64; 2]>) -> f64 {
         let mut path = path_m.into_iter();
-        let Some(first) = path.next() else {
+        let Some(d0) = self.start_distance_m(&mut path) else {
             return 0.0;
         };
-        let d0 = self.distance_m(first);
-        if !d0.is_finite() || d0 <= 0.0 {
-            return 0.0;
-        }
         let nearest = path.map(|p| self.distance_m(p)).fold(d0, f64::min);
         (1.0 - nearest / d0).clamp(0.0, 1.0)
     }
@@ -105,13 +101,9 @@ impl DistanceField {
     /// robot that gets there sooner scores more; in [0, 1], 0 as `progress`'s.
     pub fn progress_over_time(&self, path_m: impl IntoIterator<Item = [f64; 2]>) -> f64 {
         let mut path = path_m.into_iter();
-        let Some(first) = path.next() else {
+        let Some(d0) = self.start_distance_m(&mut path) else {
             return 0.0;
         };
-        let d0 = self.distance_m(first);
-        if !d0.is_finite() || d0 <= 0.0 {
-            return 0.0;
-        }
         let (mut nearest, mut sum, mut poses) = (d0, 0.0, 1usize);
         for p in path {
             nearest = nearest.min(self.distance_m(p));
@@ -119,6 +111,13 @@ impl DistanceField {
             poses += 1;
         }
         sum / poses as f64
+    }
+
+    /// The way from a path's first pose (taken from it), when there is one to cover: `None`
+    /// for an empty path, an unreachable emitter or a start already there.
+    fn start_distance_m(&self, path: &mut impl Iterator<Item = [f64; 2]>) -> Option<f64> {
+        let d0 = self.distance_m(path.next()?);
+        (d0.is_finite() && d0 > 0.0).then_some(d0)
     }
 }
 

@@ -196,6 +196,14 @@ fn bundled_experiments_are_valid() {
         (10, 100, 30),
         "the paper's Table 1"
     );
+    let generalise = ExperimentConfig::generalise();
+    assert!(
+        generalise.novelty.is_some()
+            && generalise.evolution.generated.is_some()
+            && generalise.evolution.validation.is_some()
+            && !generalise.controller.is_paper(),
+        "the compiled-in generalise.toml holds every setting the GUI switches on from it"
+    );
     assert!(
         (paper.pde.crossover_rate - 0.7).abs() < 1e-12
             && (paper.pde.mutation_rate - 0.01).abs() < 1e-12

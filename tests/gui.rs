@@ -1555,3 +1555,150 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory() {
         "every link between switched-on neurons is drawn: '{links}'"
     );
 }
+
+/// Scrolls the panel until the widget labelled `label` is in view (below the fold at 800 px)
+/// and stops moving (egui animates the scroll).
+fn scroll_to(h: &mut Harness<'static, WorkbenchApp>, label: &str) {
+    h.get_by_label(label).scroll_to_me();
+    let mut rect = Rect::NOTHING;
+    for _ in 0..60 {
+        h.step();
+        let now = h.get_by_label(label).rect();
+        if now == rect {
+            return;
+        }
+        rect = now;
+    }
+    panic!("{label} keeps moving");
+}
+
+/// Types `text` into the numeric field labelled `label`, scrolled into view and focused first,
+/// and ends the edit with Enter.
+fn type_in_view(h: &mut Harness<'static, WorkbenchApp>, label: &str, text: &str) {
+    scroll_to(h, label);
+    h.get_by_label(label).focus();
+    h.step();
+    h.step();
+    h.event(egui::Event::Text(text.to_owned()));
+    h.step();
+    h.key_press(egui::Key::Enter);
+    h.step();
+    h.step();
+}
+
+/// Clicks the widget labelled `label`, scrolled into view first (as assistive technology
+/// does: a pointer click lands where the scroll animation left the widget a frame before).
+fn click_in_view(h: &mut Harness<'static, WorkbenchApp>, label: &str) {
+    scroll_to(h, label);
+    h.get_by_label(label).click_accesskit();
+    h.step();
+    h.step();
+}
+
+/// The settings beyond the paper: switched on in the panel they take `generalise.toml`'s
+/// values, Start accepts them, Save TOML writes them and Load TOML reads them back; a loaded
+/// configuration's extras show on the closed section's header.
+#[test]
+fn the_settings_beyond_the_paper_switch_on_save_and_load() {
+    let mut h = harness(tiny_launch(3));
+    // Saved to a file of its own, never over the tiny experiment's.
+    let path = std::env::temp_dir().join("rf-homing-gui-beyond.toml");
+    let _ = std::fs::remove_file(&path);
+    h.state_mut().settings.config_path = path.display().to_string();
+    h.step();
+    assert!(h.query_by_label("network").is_none(), "closed by default");
+    h.get_by_label("Beyond the paper (0 on)").click();
+    h.step();
+    click_in_view(&mut h, "network");
+    h.get_by_label("recurrent").click();
+    h.step();
+    for l in ["novelty", "generated mazes", "validation"] {
+        click_in_view(&mut h, l);
+        h.step();
+    }
+    h.step();
+    let mut generalise = rf_homing::experiment::config::ExperimentConfig::generalise();
+    // Its periods, clamped to the tiny experiment's 3 generations.
+    let generations = h.state().settings.config.generations;
+    generalise
+        .evolution
+        .generated
+        .as_mut()
+        .unwrap()
+        .resample_every = generations;
+    generalise
+        .evolution
+        .validation
+        .as_mut()
+        .unwrap()
+        .hall_of_fame_every = generations;
+    {
+        let cfg = &h.state().settings.config;
+        assert_eq!(cfg.controller.kind, generalise.controller.kind);
+        assert_eq!(cfg.novelty, generalise.novelty);
+        assert_eq!(cfg.evolution.generated, generalise.evolution.generated);
+        assert_eq!(cfg.evolution.validation, generalise.evolution.validation);
+    }
+    assert!(h.query_by_label("Beyond the paper (4 on)").is_some());
+    save_screenshot(&mut h, "settings-beyond-the-paper");
+    // The rows of what is on show, bounded as the validation bounds them.
+    type_in_view(&mut h, "per evaluation", "99");
+    assert_eq!(
+        h.state()
+            .settings
+            .config
+            .evolution
+            .generated
+            .as_ref()
+            .map(|g| g.count),
+        Some(*bounds::GENERATED_MAZES.end())
+    );
+    type_in_view(&mut h, "validation mazes", "3");
+    type_in_view(&mut h, "per evaluation", "2");
+    type_in_view(&mut h, "hall every", "1");
+    // The tiny experiment's 6-s episodes are too short for any generated maze: Start says
+    // so, naming the settings and the remedy; with 30 s it accepts them (its 3 generations,
+    // a hall of fame of every one).
+    click_in_view(&mut h, "Start");
+    let err = h.state().error.clone().expect("refused");
+    assert!(
+        err.starts_with("the experiment settings: evolution.generated.spec: ")
+            && err.contains("raise time_limit_secs"),
+        "{err}"
+    );
+    click_in_view(&mut h, "dismiss");
+    type_in_view(&mut h, "time limit s", "30");
+    click_in_view(&mut h, "Start");
+    assert_eq!(h.state().error, None);
+    click_in_view(&mut h, "Stop");
+    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+    // Saved and loaded back as they are.
+    click_in_view(&mut h, "Save TOML");
+    let saved = h.state().settings.config.clone();
+    let text = std::fs::read_to_string(&path).expect("saved");
+    assert!(
+        text.contains("kind = \"recurrent\"") && text.contains("[novelty]"),
+        "{text}"
+    );
+    h.state_mut().settings.config = rf_homing::experiment::config::ExperimentConfig::paper();
+    h.step();
+    assert!(h.query_by_label("Beyond the paper (0 on)").is_some());
+    click_in_view(&mut h, "Load TOML");
+    h.step();
+    assert_eq!(h.state().error, None);
+    assert_eq!(h.state().settings.config, saved);
+    // Switched off again: the paper's settings.
+    click_in_view(&mut h, "network");
+    h.get_by_label("feed-forward").click();
+    h.step();
+    for l in ["novelty", "generated mazes", "validation"] {
+        click_in_view(&mut h, l);
+        h.step();
+    }
+    h.step();
+    let cfg = &h.state().settings.config;
+    assert!(cfg.controller.is_paper() && cfg.novelty.is_none());
+    assert!(cfg.evolution.generated.is_none() && cfg.evolution.validation.is_none());
+    assert!(h.query_by_label("per evaluation").is_none());
+    assert!(h.query_by_label("Beyond the paper (0 on)").is_some());
+}

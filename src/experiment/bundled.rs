@@ -12,6 +12,10 @@ pub const MAZES: [(&str, &str); 5] = [
 /// The paper's experiment (its Table 1), the default configuration.
 pub const PAPER_TOML: &str = include_str!("../../assets/experiments/paper.toml");
 
+/// The configuration of controllers that generalise (issue 14): the settings the GUI switches
+/// on beyond the paper come from it.
+pub const GENERALISE_TOML: &str = include_str!("../../assets/experiments/generalise.toml");
+
 /// The JSON of a bundled maze, by stem.
 pub fn maze_json(stem: &str) -> Option<&'static str> {
     MAZES.iter().find(|(s, _)| *s == stem).map(|(_, j)| *j)

@@ -477,6 +477,20 @@ impl ExperimentConfig {
         .expect("bundled paper.toml parses")
     }
 
+    /// The bundled `generalise.toml` (memory, novelty, generated mazes, validation): where the
+    /// GUI takes each setting beyond the paper from when it is switched on.
+    ///
+    /// # Panics
+    /// Never: the bundled file is checked by the tests.
+    pub fn generalise() -> Self {
+        #[allow(clippy::expect_used)] // compiled-in asset, covered by tests
+        Self::from_toml_str(
+            crate::experiment::bundled::GENERALISE_TOML,
+            &ConfigSource::Bundled,
+        )
+        .expect("bundled generalise.toml parses")
+    }
+
     /// Applies command-line overrides.
     pub fn apply(&mut self, o: &Overrides) {
         if let Some(v) = o.runs {

@@ -2,12 +2,14 @@
 
 use egui::{Color32, vec2};
 
-use crate::experiment::config::{AlgorithmName, bounds};
+use crate::experiment::config::{AlgorithmName, ExperimentConfig, bounds};
 use crate::frontend::gui::command::Command;
 use crate::frontend::gui::fields::{FieldNotes, bounded};
 use crate::frontend::gui::layout::in_rect;
 use crate::frontend::gui::settings::{LIVE_REFRESH_HZ_RANGE, LineSmoothing, Settings};
+use crate::model::brain::NetworkKind;
 use crate::model::maze::PAPER_TIME_LIMIT_SECS;
+use crate::model::maze::generate::MazeKind;
 
 /// The crossover and mutation rates' bounds: what `PdeParams::problems` accepts.
 pub const RATE: std::ops::RangeInclusive<f64> = 0.0..=1.0;
@@ -164,6 +166,7 @@ pub fn settings_ui(
     ui.separator();
     let notes = FieldNotes::new();
     experiment_grid_ui(ui, settings, run.software_renderer, &notes);
+    beyond_paper_ui(ui, &mut settings.config, &notes);
     if let Some(n) = notes.take() {
         out.push(Command::FieldNote(n));
     }
@@ -366,6 +369,244 @@ fn experiment_grid_ui(
                 );
         });
     });
+}
+
+/// How many of the settings beyond the paper are on (the section's header says it, so a
+/// loaded configuration's extras show while it is closed).
+pub fn extras_on(cfg: &ExperimentConfig) -> usize {
+    let e = &cfg.evolution;
+    [
+        !cfg.controller.kind.is_feed_forward(),
+        cfg.controller.min_hidden_neurons > 0,
+        cfg.novelty.is_some(),
+        e.progress_bonus > 0.0,
+        e.generated.is_some(),
+        e.episodes_per_maze > 1,
+        e.validation.is_some(),
+    ]
+    .into_iter()
+    .filter(|on| *on)
+    .count()
+}
+
+fn network_name(kind: NetworkKind) -> &'static str {
+    match kind {
+        NetworkKind::FeedForward => "feed-forward",
+        NetworkKind::Recurrent => "recurrent",
+        NetworkKind::Ctrnn => "CTRNN",
+    }
+}
+
+fn maze_kind_combo(ui: &mut egui::Ui, id: &str, kind: &mut MazeKind, label: egui::Id) {
+    egui::ComboBox::from_id_salt(id)
+        .selected_text(kind.name())
+        .width(ui.available_width().clamp(60.0, 110.0))
+        .show_ui(ui, |ui| {
+            for k in MazeKind::LAYOUTS.into_iter().chain([MazeKind::Mixed]) {
+                ui.selectable_value(kind, k, k.name());
+            }
+        })
+        .response
+        .labelled_by(label);
+}
+
+/// The settings beyond the paper (`generalise.toml`'s ingredients, REPRODUCTION.md): the
+/// network, novelty, the progress bonus, generated training mazes, episodes per maze and
+/// validation. Each switched on takes its values from the bundled `generalise.toml`; the
+/// paper's settings are every one off.
+fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldNotes) {
+    let on = extras_on(cfg);
+    egui::CollapsingHeader::new(format!("Beyond the paper ({on} on)"))
+        .id_salt("beyond-the-paper")
+        .show(ui, |ui| {
+            egui::Grid::new("beyond").num_columns(2).show(ui, |ui| {
+                row(ui, "network", |ui, l| {
+                    let kind = &mut cfg.controller.kind;
+                    egui::ComboBox::from_id_salt("network")
+                        .selected_text(network_name(*kind))
+                        .width(ui.available_width().clamp(60.0, 110.0))
+                        .show_ui(ui, |ui| {
+                            for k in [
+                                NetworkKind::FeedForward,
+                                NetworkKind::Recurrent,
+                                NetworkKind::Ctrnn,
+                            ] {
+                                ui.selectable_value(kind, k, network_name(k));
+                            }
+                        })
+                        .response
+                        .labelled_by(l)
+                        .on_hover_text(
+                            "feed-forward: the paper's network; recurrent (Elman): each hidden neuron also sees every hidden neuron's last \
+                             output (memory); CTRNN: the same links, continuous-time neurons \
+                             with evolved time constants. F2 still counts the switched-on \
+                             hidden neurons.",
+                        );
+                });
+                row(ui, "min hidden", |ui, l| {
+                    ui.add(bounded(
+                        &mut cfg.controller.min_hidden_neurons,
+                        bounds::MIN_HIDDEN_NEURONS,
+                        "min hidden",
+                        notes,
+                    ))
+                    .labelled_by(l)
+                    .on_hover_text(
+                        "the fewest switched-on hidden neurons: a new genome with fewer is repaired before it is evaluated (0: the \
+                         empty network, a constant arc, is allowed)",
+                    );
+                });
+                row(ui, "novelty", |ui, l| {
+                    let mut novelty = cfg.novelty.is_some();
+                    if ui
+                        .checkbox(&mut novelty, "on")
+                        .labelled_by(l)
+                        .on_hover_text(
+                            "a third objective: how far the robot's positions at fixed times \
+                             lie from the population's and an archive's (the front and its \
+                             hypervolume stay on F1, F2)",
+                        )
+                        .changed()
+                    {
+                        cfg.novelty = novelty
+                            .then(|| ExperimentConfig::generalise().novelty.unwrap_or_default());
+                    }
+                });
+                row(ui, "progress bonus", |ui, l| {
+                    ui.add(
+                        bounded(
+                            &mut cfg.evolution.progress_bonus,
+                            bounds::PROGRESS_BONUS,
+                            "progress bonus",
+                            notes,
+                        )
+                        .speed(10.0),
+                    )
+                    .labelled_by(l)
+                    .on_hover_text(
+                        "F1 points for the share of the shortest way to the emitter covered \
+                         (0: the paper's F1); never used in the tests",
+                    );
+                });
+                row(ui, "generated mazes", |ui, l| {
+                    let mut generated = cfg.evolution.generated.is_some();
+                    if ui
+                        .checkbox(&mut generated, "on")
+                        .labelled_by(l)
+                        .on_hover_text(
+                            "train in generated mazes too, drawn afresh from each run's seed \
+                             (domain randomisation)",
+                        )
+                        .changed()
+                    {
+                        // Clamped to this experiment's generations, as the field would be.
+                        let generations = cfg.generations.max(1);
+                        cfg.evolution.generated = generated
+                            .then(|| ExperimentConfig::generalise().evolution.generated)
+                            .flatten()
+                            .map(|mut g| {
+                                g.resample_every = g.resample_every.min(generations);
+                                g
+                            });
+                    }
+                });
+                let max_every = cfg.generations.max(1);
+                if let Some(g) = &mut cfg.evolution.generated {
+                    row(ui, "per evaluation", |ui, l| {
+                        ui.add(bounded(
+                            &mut g.count,
+                            bounds::GENERATED_MAZES,
+                            "per evaluation",
+                            notes,
+                        ))
+                        .labelled_by(l);
+                    });
+                    row(ui, "resample every", |ui, l| {
+                        ui.add(bounded(
+                            &mut g.resample_every,
+                            1..=max_every,
+                            "resample every",
+                            notes,
+                        ))
+                        .labelled_by(l)
+                        .on_hover_text("generations between two samples of training mazes");
+                    });
+                    row(ui, "layout", |ui, l| {
+                        maze_kind_combo(ui, "generated-kind", &mut g.spec.kind, l);
+                    });
+                }
+                row(ui, "episodes/maze", |ui, l| {
+                    ui.add(bounded(
+                        &mut cfg.evolution.episodes_per_maze,
+                        bounds::EPISODES_PER_MAZE,
+                        "episodes/maze",
+                        notes,
+                    ))
+                    .labelled_by(l)
+                    .on_hover_text("episodes per training maze, each with its own noise, F1 aggregated over them");
+                });
+                row(ui, "validation", |ui, l| {
+                    let mut validated = cfg.evolution.validation.is_some();
+                    if ui
+                        .checkbox(&mut validated, "on")
+                        .labelled_by(l)
+                        .on_hover_text(
+                            "choose each run's final front on success in generated mazes no \
+                             run trains on",
+                        )
+                        .changed()
+                    {
+                        let named = !cfg.evolution.mazes.is_empty();
+                        let generations = cfg.generations;
+                        cfg.evolution.validation = validated
+                            .then(|| ExperimentConfig::generalise().evolution.validation)
+                            .flatten()
+                            .map(|mut v| {
+                                v.with_training_mazes &= named;
+                                v.hall_of_fame_every = v.hall_of_fame_every.min(generations);
+                                v
+                            });
+                    }
+                });
+                let generations = cfg.generations;
+                let named = !cfg.evolution.mazes.is_empty();
+                if let Some(v) = &mut cfg.evolution.validation {
+                    row(ui, "validation mazes", |ui, l| {
+                        ui.add(bounded(
+                            &mut v.count,
+                            bounds::VALIDATION_MAZES,
+                            "validation mazes",
+                            notes,
+                        ))
+                        .labelled_by(l);
+                    });
+                    row(ui, "hall every", |ui, l| {
+                        ui.add(bounded(
+                            &mut v.hall_of_fame_every,
+                            0..=generations,
+                            "hall every",
+                            notes,
+                        ))
+                        .labelled_by(l)
+                        .on_hover_text(
+                            "a hall of fame: also validate the fronts of every k-th generation (0: the last \
+                             population only)",
+                        );
+                    });
+                    row(ui, "guard", |ui, l| {
+                        ui.add_enabled(
+                            named,
+                            egui::Checkbox::new(&mut v.with_training_mazes, "on"),
+                        )
+                        .labelled_by(l)
+                        .on_hover_text(
+                            "the arena's guard: a controller's validation success is the lower of the \
+                                 generated mazes' and the named training mazes'",
+                        );
+                    });
+                }
+            });
+        });
 }
 
 /// A combo box of the bundled mazes, or a path typed in.

@@ -147,6 +147,54 @@ fn trajectories_drop_only_invisible_segments() {
 }
 
 #[test]
+fn the_emitters_range_is_drawn_inside_the_arena_only() {
+    use egui::{Color32, Shape, Stroke};
+    use rf_homing::frontend::gui::canvas::range_shapes;
+    let arena = Rect::from_min_max(Pos2::new(0.0, 0.0), Pos2::new(100.0, 100.0));
+    let stroke = Stroke::new(1.0, Color32::RED);
+    let points = |shapes: &[Shape]| -> Vec<(bool, Vec<Pos2>)> {
+        shapes
+            .iter()
+            .map(|s| match s {
+                Shape::Path(p) => (p.closed, p.points.clone()),
+                other => panic!("a path, not {other:?}"),
+            })
+            .collect()
+    };
+    // Wholly inside: the whole circle, stroked round.
+    let whole = points(&range_shapes(
+        Pos2::new(50.0, 50.0),
+        30.0,
+        arena,
+        Color32::RED,
+        stroke,
+    ));
+    assert_eq!(whole.len(), 2);
+    assert!(whole[1].0, "one closed circle");
+    // Near a corner (the paper's arena: the emitter 0.3 m from two walls is heard past them
+    // in the model, but drawn only where there is floor).
+    let corner = points(&range_shapes(
+        Pos2::new(20.0, 20.0),
+        30.0,
+        arena,
+        Color32::RED,
+        stroke,
+    ));
+    let inside = |p: &Pos2| arena.expand(1e-3).contains(*p);
+    for (_, pts) in &corner {
+        assert!(pts.iter().all(inside), "every point drawn is on the floor");
+    }
+    let (fill, arcs) = corner.split_first().expect("a fill");
+    assert!(fill.1.iter().any(|p| p.x == 0.0) && fill.1.iter().any(|p| p.y == 0.0));
+    assert_eq!(arcs.len(), 1, "one arc: the corner cuts it once");
+    assert!(!arcs[0].0);
+    for p in &arcs[0].1 {
+        let r = p.distance(Pos2::new(20.0, 20.0));
+        assert!((r - 30.0).abs() < 1e-3, "the arc is the circle's: {r}");
+    }
+}
+
+#[test]
 fn live_refresh_rate_is_bounded() {
     use rf_homing::frontend::gui::settings::{
         DEFAULT_LIVE_REFRESH_HZ, LIVE_REFRESH_HZ_RANGE, Settings,

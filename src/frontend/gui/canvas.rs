@@ -190,6 +190,59 @@ fn arrow_shapes(origin: Pos2, vec: Vec2, stroke: Stroke) -> [Shape; 3] {
     ]
 }
 
+/// Segments of the emitter's range circle as drawn (enough for a smooth circle at any zoom a
+/// maze view allows).
+const RANGE_SEGMENTS: usize = 96;
+
+/// The emitter's range, a circle of `radius_px` about `centre`, cut to the arena's rectangle
+/// (the signal is heard beyond a wall, but there is no floor there to hear it on): the disc
+/// filled, the arc stroked only where it lies inside.
+pub fn range_shapes(
+    centre: Pos2,
+    radius_px: f32,
+    arena: Rect,
+    fill: Color32,
+    stroke: Stroke,
+) -> Vec<Shape> {
+    let points: Vec<Pos2> = (0..RANGE_SEGMENTS)
+        .map(|i| {
+            let a = std::f32::consts::TAU * i as f32 / RANGE_SEGMENTS as f32;
+            centre + radius_px * Vec2::angled(a)
+        })
+        .collect();
+    // Clamping a circle's points to a rectangle around its centre traces their intersection.
+    let clamped: Vec<Pos2> = points
+        .iter()
+        .map(|p| p.clamp(arena.min, arena.max))
+        .collect();
+    let mut shapes = vec![Shape::convex_polygon(clamped, fill, Stroke::NONE)];
+    let inside: Vec<bool> = points.iter().map(|p| arena.contains(*p)).collect();
+    if inside.iter().all(|i| *i) {
+        shapes.push(Shape::closed_line(points, stroke));
+        return shapes;
+    }
+    // The arcs inside, each from the first point inside after one outside.
+    let n = points.len();
+    let Some(first_out) = inside.iter().position(|i| !i) else {
+        return shapes;
+    };
+    let mut arc: Vec<Pos2> = Vec::new();
+    for k in 1..=n {
+        let i = (first_out + k) % n;
+        if inside[i] {
+            arc.push(points[i]);
+        } else if arc.len() >= 2 {
+            shapes.push(Shape::line(std::mem::take(&mut arc), stroke));
+        } else {
+            arc.clear();
+        }
+    }
+    if arc.len() >= 2 {
+        shapes.push(Shape::line(arc, stroke));
+    }
+    shapes
+}
+
 /// The maze on screen: floor, walls, obstacles, the emitter and its range, the start pose.
 pub fn maze_shapes(maze: &Maze, t: &ScreenFromMaze) -> Vec<Shape> {
     // No background of its own beyond the floor: every pixel filled costs time on a software
@@ -217,14 +270,11 @@ pub fn maze_shapes(maze: &Maze, t: &ScreenFromMaze) -> Vec<Shape> {
     }
     let e = maze.emitter;
     let ec = t.apply(e.position_m);
-    shapes.push(Shape::circle_filled(
+    shapes.extend(range_shapes(
         ec,
         t.scale(e.range_m),
+        arena,
         Color32::from_rgba_unmultiplied(215, 45, 45, 28),
-    ));
-    shapes.push(Shape::circle_stroke(
-        ec,
-        t.scale(e.range_m),
         Stroke::new(1.5, palette::EMITTER),
     ));
     shapes.push(Shape::circle_filled(ec, 5.0, palette::EMITTER));

@@ -1750,3 +1750,41 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     assert!(h.query_by_label("per evaluation").is_none());
     assert!(h.query_by_label("Beyond the paper (0 on)").is_some());
 }
+
+/// A live run whose front is chosen on validation: a member from an earlier generation's front
+/// (the hall of fame) carries no episodes of its own, so its path is driven once more in the
+/// evolution maze and the view says so; the members from the last population keep theirs.
+#[test]
+fn a_validated_front_draws_every_chosen_controllers_path() {
+    // Seed 14: run 0's front takes id 6 from the initial population's front.
+    let launch = Launch {
+        config: Some(repo("tests/data/tiny-validation.toml")),
+        overrides: Overrides {
+            seed: Some(14),
+            ..Overrides::default()
+        },
+        ..Launch::default()
+    };
+    let mut h = harness(launch);
+    h.step();
+    h.get_by_label("Start").click();
+    h.step();
+    run_until(&mut h, "the run", |a| {
+        a.status.starts_with("Finished") || a.error.is_some()
+    });
+    h.step();
+    h.step();
+    assert_eq!(h.state().error, None);
+    let view = &h.state().view;
+    let hall_member = view
+        .front_of(0)
+        .iter()
+        .find(|c| c.key.id == 6)
+        .expect("the hall-of-fame member is chosen");
+    assert!(hall_member.generation < 3, "{}", hall_member.generation);
+    for c in view.all_fronts() {
+        assert!(!c.trajectory().is_empty(), "{} has a path", c.key);
+    }
+    assert!(view.trajectories_replayed);
+    assert!(h.query_by_label("Front trajectories (replayed)").is_some());
+}

@@ -9,6 +9,7 @@ use crate::experiment::config::{
     ConfigSource, Experiment, ExperimentConfig, NamedMaze, bounds, resolve_maze,
 };
 use crate::experiment::records::FrontController;
+use crate::experiment::runner::Event;
 use crate::experiment::task::{homing_task, robot_model};
 use crate::model::evo::RunState;
 use crate::model::maze::Maze;
@@ -126,6 +127,9 @@ pub struct WorkbenchApp {
     progress: Option<(Progress, bool)>,
     /// The running or loaded experiment's evolution maze.
     evolution_maze: Option<Arc<Maze>>,
+    /// The configuration the live experiment runs (the settings may change meanwhile): its
+    /// validated fronts' paths are replayed with it.
+    live_config: Option<Box<ExperimentConfig>>,
     preview: MazePreview,
 }
 
@@ -173,6 +177,7 @@ impl WorkbenchApp {
             progress: None,
             evolution_maze: None,
             preview: MazePreview::default(),
+            live_config: None,
             launch,
         };
         app.preview.refresh(&app.settings.config);
@@ -320,6 +325,7 @@ impl WorkbenchApp {
             w.stop_and_join();
         }
         self.evolution_maze = experiment.evolution_mazes.first().map(|m| m.maze.clone());
+        self.live_config = Some(Box::new(experiment.config.clone()));
         self.replace_view(ExperimentView {
             source: format!("live: {}", experiment.config.name),
             origin: ViewOrigin::Live,
@@ -783,6 +789,14 @@ impl WorkbenchApp {
                         p.apply(&e, *testing_next);
                     }
                     self.view.apply(&e);
+                    // Hall-of-fame members chosen on validation carry no episodes: drive
+                    // them once in the evolution maze, next frame.
+                    if let (Event::Validated(_), Some(config)) = (&e, &self.live_config)
+                        && !config.evolution.mazes.is_empty()
+                    {
+                        self.commands
+                            .push(Command::ReplayTrajectories(config.clone()));
+                    }
                 }
                 WorkerMsg::Warning(w) => self.error = Some(w),
                 WorkerMsg::Finished(Ok(o)) => {

@@ -100,8 +100,9 @@ pub struct ExperimentView {
     pub plan: Option<Plan>,
     /// Generation reports seen in all runs (initial populations included).
     pub generations_seen: usize,
-    /// The front's trajectories were replayed here, not recorded by evolution (a results
-    /// folder keeps no trajectories).
+    /// Some of the front's trajectories were replayed here, not recorded by evolution (a
+    /// results folder keeps no trajectories, nor does a hall-of-fame member chosen on
+    /// validation).
     pub trajectories_replayed: bool,
     /// Changes whenever what the view holds changes, and differs between views: what drawings
     /// cached from it are keyed on.
@@ -233,7 +234,8 @@ impl ExperimentView {
             .sum()
     }
 
-    /// Gives every loaded front controller without a trajectory one: an evaluation in `task`
+    /// Gives every front controller without a trajectory one (loaded from a results folder,
+    /// or chosen on validation from an earlier generation's front): an evaluation in `task`
     /// (one episode per evolution maze) with [`trajectory_replay_seed`], the controllers
     /// shared out over the cores. Returns how many were replayed and the problems, in words.
     pub fn replay_missing_trajectories(&mut self, task: &HomingTask) -> (usize, Vec<String>) {
@@ -241,7 +243,22 @@ impl ExperimentView {
         let mut todo: Vec<&mut FrontController> = self
             .runs
             .values_mut()
-            .flat_map(|r| r.loaded_front.iter_mut())
+            .flat_map(|r| {
+                let RunView {
+                    loaded_front,
+                    validated,
+                    ..
+                } = r;
+                // A front chosen on validation holds members of earlier generations' fronts
+                // (the hall of fame), which carry no episodes of their own.
+                let chosen = validated
+                    .as_mut()
+                    .filter(|v| v.front.iter().any(|c| c.trajectory().is_empty()))
+                    .map(|v| Arc::make_mut(v).front.iter_mut())
+                    .into_iter()
+                    .flatten();
+                loaded_front.iter_mut().chain(chosen)
+            })
             .filter(|c| c.trajectory().is_empty())
             .collect();
         let problems: Vec<String> = todo

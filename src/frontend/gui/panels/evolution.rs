@@ -145,9 +145,10 @@ pub fn evolution_ui(
 }
 
 /// What the trajectory view says when its paths were replayed rather than recorded.
-pub const REPLAYED_NOTE: &str = "replayed: a results folder keeps no trajectories, so each \
-     front controller was driven once more in the evolution maze (noise seed from its run's \
-     seed and its id); its path differs from evolution's by the noise";
+pub const REPLAYED_NOTE: &str = "replayed: a results folder keeps no trajectories, nor does a \
+     controller chosen on validation from an earlier generation's front, so each of those was \
+     driven once more in the evolution maze (noise seed from its run's seed and its id); its \
+     path differs from evolution's by the noise";
 
 fn trajectories_ui(
     ui: &mut egui::Ui,

@@ -565,6 +565,76 @@ fn a_minimum_of_hidden_neurons_holds_for_every_individual_of_both_algorithms() {
 }
 
 #[test]
+fn direct_links_are_saved_as_such_replay_as_evolved_and_need_a_recurrent_network() {
+    use rf_homing::model::recurrent::{NUM_DIRECT_REAL_GENES, NUM_RECURRENT_REAL_GENES};
+    let dir = scratch("direct-links");
+    let cfg = config(
+        &dir,
+        "\n[controller]\nkind = \"recurrent\"\ndirect_links = true\nmin_hidden_neurons = 1\n",
+    );
+    let results = dir.join("results");
+    headless(&cfg, &results);
+    let summary = json(&results.join("summary.json"));
+    let mut first = None;
+    for e in summary["global_front"].as_array().expect("front") {
+        let path = results.join(e["controller"].as_str().expect("file"));
+        let file = json(&path);
+        assert_eq!(file["network"], "recurrent");
+        assert_eq!(file["direct_links"], true, "the file says it has them");
+        let c = rf_homing::output::controllers::load_controller(&path).expect("loads");
+        assert!(c.network.has_direct_links());
+        assert_eq!(
+            c.genome.reals.len(),
+            NUM_RECURRENT_REAL_GENES + NUM_DIRECT_REAL_GENES
+        );
+        assert!(
+            (0..2).any(|o| (0..9).any(|i| c.network.weight_direct(o, i) != Some(0.0))),
+            "evolved links"
+        );
+        first.get_or_insert(path);
+    }
+    // evaluate reproduces the experiment's trials from the files.
+    let evaluation = dir.join("evaluation");
+    succeeds(
+        bin()
+            .args(["evaluate", "--quiet"])
+            .arg(&results)
+            .arg("--out")
+            .arg(&evaluation),
+    );
+    assert_eq!(
+        summary["robustness"],
+        json(&evaluation.join("summary.json"))["robustness"]
+    );
+    // A file whose flag and weights disagree is refused, naming both.
+    let path = first.expect("a front");
+    let text = std::fs::read_to_string(&path)
+        .expect("file")
+        .replace("\"direct_links\": true,", "\"direct_links\": false,");
+    let tampered = dir.join("tampered.json");
+    std::fs::write(&tampered, text).expect("write");
+    let e = rf_homing::output::controllers::load_controller(&tampered)
+        .expect_err("disagree")
+        .to_string();
+    assert!(
+        e.contains("tampered.json")
+            && e.contains(&format!(
+                "a recurrent network needs {NUM_RECURRENT_REAL_GENES} weights, got {}",
+                NUM_RECURRENT_REAL_GENES + NUM_DIRECT_REAL_GENES
+            )),
+        "{e}"
+    );
+    // The paper's network has no direct links: refused, naming the key.
+    let cfg = config(&dir, "\n[controller]\ndirect_links = true\n");
+    let e = refused(&cfg, "feed-forward with direct links");
+    assert!(
+        e.contains("controller.direct_links needs a recurrent network")
+            && e.contains("kind = \"feedforward\""),
+        "{e}"
+    );
+}
+
+#[test]
 fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
     use rf_homing::experiment::task::homing_task;
     use rf_homing::model::evo::Problem;

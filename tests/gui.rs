@@ -1519,7 +1519,7 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
 }
 
 #[test]
-fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory() {
+fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory_and_direct_links() {
     use rf_homing::experiment::config::GeneratedTraining;
     use rf_homing::model::brain::NetworkKind;
 
@@ -1528,6 +1528,7 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory() {
     {
         let config = &mut h.state_mut().settings.config;
         config.controller.kind = NetworkKind::Recurrent;
+        config.controller.direct_links = true;
         config.runs = 1;
         config.robustness.enabled = false;
         // Generated mazes need the time their ways take (the spec's own limit).
@@ -1602,6 +1603,18 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory() {
         h.query_by_label_contains(&links).is_some(),
         "every link between switched-on neurons is drawn: '{links}'"
     );
+    // And its direct input → output links, counted the same way.
+    let direct = (0..2)
+        .flat_map(|o| (0..9).map(move |i| (o, i)))
+        .filter(|&(o, i)| net.weight_direct(o, i).is_some_and(|w| w != 0.0))
+        .count();
+    assert!(direct > 0, "evolved direct links");
+    let links = format!("{direct} direct input-to-output links");
+    assert!(
+        h.query_by_label_contains(&links).is_some(),
+        "every direct link is drawn: '{links}'"
+    );
+    save_screenshot(&mut h, "replay-recurrent-direct-links");
 }
 
 /// Scrolls the panel until the widget labelled `label` is in view (below the fold at 800 px)
@@ -1688,6 +1701,22 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
         assert_eq!(cfg.evolution.validation, generalise.evolution.validation);
     }
     assert!(h.query_by_label("Beyond the paper (4 on)").is_some());
+    click_in_view(&mut h, "direct links");
+    assert!(h.state().settings.config.controller.direct_links);
+    assert!(h.query_by_label("Beyond the paper (5 on)").is_some());
+    // The bonus's measure shows with a bonus.
+    assert!(h.query_by_label("progress measure").is_none());
+    type_in_view(&mut h, "progress bonus", "300");
+    assert_eq!(h.state().settings.config.evolution.progress_bonus, 300.0);
+    click_in_view(&mut h, "progress measure");
+    h.get_by_label("over time").click();
+    h.step();
+    h.step();
+    assert_eq!(
+        h.state().settings.config.evolution.progress_measure,
+        rf_homing::experiment::task::ProgressMeasure::OverTime
+    );
+    assert!(h.query_by_label("Beyond the paper (7 on)").is_some());
     save_screenshot(&mut h, "settings-beyond-the-paper");
     // The rows of what is on show, bounded as the validation bounds them.
     type_in_view(&mut h, "per evaluation", "99");
@@ -1725,7 +1754,9 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     let saved = h.state().settings.config.clone();
     let text = std::fs::read_to_string(&path).expect("saved");
     assert!(
-        text.contains("kind = \"recurrent\"") && text.contains("[novelty]"),
+        text.contains("kind = \"recurrent\"")
+            && text.contains("direct_links = true")
+            && text.contains("[novelty]"),
         "{text}"
     );
     h.state_mut().settings.config = rf_homing::experiment::config::ExperimentConfig::paper();
@@ -1743,6 +1774,7 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
         click_in_view(&mut h, l);
         h.step();
     }
+    type_in_view(&mut h, "progress bonus", "0");
     h.step();
     let cfg = &h.state().settings.config;
     assert!(cfg.controller.is_paper() && cfg.novelty.is_none());

@@ -191,6 +191,11 @@ pub struct ControllerSettings {
     /// switched on (`HomingTask::repair`), so F2 counts what the network uses.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub min_hidden_neurons: usize,
+    /// Direct input → output links beside the hidden layer (`model::recurrent`'s module doc;
+    /// a recurrent or CTRNN network only; false, the default: the paper's layers). F2 still
+    /// counts the hidden neurons only.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub direct_links: bool,
 }
 
 fn is_default<T: Default + PartialEq>(v: &T) -> bool {
@@ -213,7 +218,7 @@ impl ControllerSettings {
     /// Whether it is the paper's (then it is left out of the files it would otherwise
     /// change).
     pub fn is_paper(&self) -> bool {
-        self.kind.is_feed_forward() && self.min_hidden_neurons == 0
+        self.kind.is_feed_forward() && self.min_hidden_neurons == 0 && !self.direct_links
     }
 }
 
@@ -692,6 +697,12 @@ impl ExperimentConfig {
             self.controller.min_hidden_neurons,
             bounds::MIN_HIDDEN_NEURONS,
         );
+        if self.controller.direct_links && !self.controller.kind.supports_direct_links() {
+            out.push(format!(
+                "controller.direct_links needs a recurrent network (kind = \"recurrent\" or \"ctrnn\"), not kind = \"{}\"",
+                self.controller.kind.name()
+            ));
+        }
         let (key, population) = match self.algorithm {
             AlgorithmName::Pde => ("pde.population", self.pde.population),
             AlgorithmName::Nsga2 => ("nsga2.population", self.nsga2.population),

@@ -61,6 +61,8 @@ pub struct HomingTask {
     pub objectives: Objectives,
     /// The kind of network a genome encodes.
     pub kind: NetworkKind,
+    /// Its genomes end with direct input → output links (`controller.direct_links`).
+    pub direct_links: bool,
     /// The fewest switched-on hidden neurons a genome may have (`controller.min_hidden_neurons`).
     pub min_hidden_neurons: usize,
     /// Novelty search's settings, when novelty is a third objective.
@@ -124,6 +126,7 @@ pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingT
             Objectives::paper()
         },
         kind: experiment.config.controller.kind,
+        direct_links: experiment.config.controller.direct_links,
         min_hidden_neurons: experiment.config.controller.min_hidden_neurons,
         novelty,
         arena_m,
@@ -148,7 +151,7 @@ impl HomingTask {
 impl Problem for HomingTask {
     type Artifact = HomingArtifact;
     fn num_reals(&self) -> usize {
-        self.kind.num_reals()
+        self.kind.num_reals_with(self.direct_links)
     }
     fn num_bits(&self) -> usize {
         MAX_HIDDEN

@@ -4,8 +4,8 @@ use serde::{Deserialize, Serialize};
 
 use super::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, NUM_REAL_GENES, Network};
 use super::recurrent::{
-    HiddenState, NUM_CTRNN_REAL_GENES, NUM_RECURRENT_REAL_GENES, RecurrentNetwork,
-    TIME_CONSTANT_GENE_RANGE, time_constant_steps,
+    HiddenState, NUM_CTRNN_REAL_GENES, NUM_DIRECT_REAL_GENES, NUM_RECURRENT_REAL_GENES,
+    RecurrentNetwork, TIME_CONSTANT_GENE_RANGE, time_constant_steps,
 };
 use super::sim::{Controller, Observation, WheelSpeeds};
 
@@ -33,6 +33,34 @@ impl NetworkKind {
         }
     }
 
+    /// Whether its genomes may end with direct input → output links (`model::recurrent`'s
+    /// module doc): the recurrent kinds.
+    pub fn supports_direct_links(self) -> bool {
+        !self.is_feed_forward()
+    }
+
+    /// Real genes of a genome of this kind, with or without direct links.
+    pub fn num_reals_with(self, direct_links: bool) -> usize {
+        self.num_reals()
+            + if direct_links {
+                NUM_DIRECT_REAL_GENES
+            } else {
+                0
+            }
+    }
+
+    /// Whether `reals` genes make a genome of this kind with direct links (`Some(true)`),
+    /// without (`Some(false)`), or neither.
+    pub fn has_direct_links(self, reals: usize) -> Option<bool> {
+        if reals == self.num_reals() {
+            Some(false)
+        } else if self.supports_direct_links() && reals == self.num_reals_with(true) {
+            Some(true)
+        } else {
+            None
+        }
+    }
+
     /// Its name in files and reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -56,7 +84,46 @@ impl NetworkKind {
     ///
     /// # Errors
     /// When `reals` does not fit this kind's layout, or when memory would be dropped.
-    pub fn convert_reals(self, reals: &[f64], into: Self) -> Result<Vec<f64>, String> {
+    ///
+    /// Direct links (`into_direct`) are kept, added as zero weights, or dropped when every
+    /// one is zero.
+    pub fn convert_reals(
+        self,
+        reals: &[f64],
+        into: Self,
+        into_direct: bool,
+    ) -> Result<Vec<f64>, String> {
+        let Some(direct) = self.has_direct_links(reals.len()) else {
+            return Err(format!(
+                "a {} genome has {} real genes, not {}",
+                self.name(),
+                self.num_reals(),
+                reals.len()
+            ));
+        };
+        let (core, tail) = reals.split_at(self.num_reals());
+        if into_direct && !into.supports_direct_links() {
+            return Err(format!("a {} network has no direct links", into.name()));
+        }
+        if direct && !into_direct && tail.iter().any(|&w| w != 0.0) {
+            return Err(format!(
+                "a {} genome with direct links (non-zero) cannot become one without",
+                self.name()
+            ));
+        }
+        let mut out = self.convert_core(core, into)?;
+        if into_direct {
+            if direct {
+                out.extend_from_slice(tail);
+            } else {
+                out.resize(out.len() + NUM_DIRECT_REAL_GENES, 0.0);
+            }
+        }
+        Ok(out)
+    }
+
+    /// [`NetworkKind::convert_reals`] of the genes before any direct links.
+    fn convert_core(self, reals: &[f64], into: Self) -> Result<Vec<f64>, String> {
         if reals.len() != self.num_reals() {
             return Err(format!(
                 "a {} genome has {} real genes, not {}",
@@ -105,8 +172,13 @@ impl NetworkKind {
 /// A genome that does not fit its kind's layout.
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 #[error(
-    "a {} controller genome needs {expected} real genes and {MAX_HIDDEN} bits, got {reals} and {bits}",
-    kind.name()
+    "a {} controller genome needs {expected} real genes{} and {MAX_HIDDEN} bits, got {reals} and {bits}",
+    kind.name(),
+    if kind.supports_direct_links() {
+        format!(" ({} with direct links)", kind.num_reals_with(true))
+    } else {
+        String::new()
+    }
 )]
 pub struct BrainShapeError {
     /// The kind asked for.
@@ -199,6 +271,27 @@ impl Brain {
             Self::FeedForward(n) => n.weight_out(output, hidden),
             Self::Recurrent(n) | Self::Ctrnn(n) => n.weight_out(output, hidden),
         }
+    }
+
+    /// Whether it has direct input → output links.
+    pub fn has_direct_links(&self) -> bool {
+        match self {
+            Self::FeedForward(_) => false,
+            Self::Recurrent(n) | Self::Ctrnn(n) => n.has_direct_links(),
+        }
+    }
+
+    /// The direct weight into `output` from `input` (`None` without direct links).
+    pub fn weight_direct(&self, output: usize, input: usize) -> Option<f64> {
+        match self {
+            Self::FeedForward(_) => None,
+            Self::Recurrent(n) | Self::Ctrnn(n) => n.weight_direct(output, input),
+        }
+    }
+
+    /// The real genes of a genome of its shape: its kind's, with its direct links.
+    pub fn num_reals(&self) -> usize {
+        self.kind().num_reals_with(self.has_direct_links())
     }
 
     /// The recurrent weight into `to` from `from` (`None` for a feed-forward network).
@@ -302,7 +395,7 @@ mod tests {
     fn a_feed_forward_genome_converts_to_the_same_recurrent_controller_and_back() {
         let (reals, bits) = genome(NetworkKind::FeedForward);
         let lifted = NetworkKind::FeedForward
-            .convert_reals(&reals, NetworkKind::Recurrent)
+            .convert_reals(&reals, NetworkKind::Recurrent, false)
             .expect("lift");
         assert_eq!(lifted.len(), NetworkKind::Recurrent.num_reals());
         let ff = Brain::from_genome(NetworkKind::FeedForward, &reals, &bits).expect("ff");
@@ -313,18 +406,18 @@ mod tests {
             assert_eq!(a.think(&inputs).1, b.think(&inputs).1, "step {step}");
         }
         assert_eq!(
-            NetworkKind::Recurrent.convert_reals(&lifted, NetworkKind::FeedForward),
+            NetworkKind::Recurrent.convert_reals(&lifted, NetworkKind::FeedForward, false),
             Ok(reals.clone())
         );
         // Memory is never dropped silently, and a genome of the wrong length is refused.
         let (with_memory, _) = genome(NetworkKind::Recurrent);
         let e = NetworkKind::Recurrent
-            .convert_reals(&with_memory, NetworkKind::FeedForward)
+            .convert_reals(&with_memory, NetworkKind::FeedForward, false)
             .expect_err("memory");
         assert!(e.contains("memory"), "{e}");
         assert!(
             NetworkKind::Recurrent
-                .convert_reals(&reals, NetworkKind::FeedForward)
+                .convert_reals(&reals, NetworkKind::FeedForward, false)
                 .is_err()
         );
     }
@@ -362,7 +455,7 @@ mod tests {
         let (reals, bits) = genome(NetworkKind::Recurrent);
         let elman = Brain::from_genome(NetworkKind::Recurrent, &reals, &bits).expect("rec");
         let lifted = NetworkKind::Recurrent
-            .convert_reals(&reals, NetworkKind::Ctrnn)
+            .convert_reals(&reals, NetworkKind::Ctrnn, false)
             .expect("lift");
         assert_eq!(lifted.len(), NetworkKind::Ctrnn.num_reals());
         let fast = Brain::from_genome(NetworkKind::Ctrnn, &lifted, &bits).expect("ctrnn");
@@ -376,7 +469,7 @@ mod tests {
         }
         // Back down only while nothing would be lost.
         assert_eq!(
-            NetworkKind::Ctrnn.convert_reals(&lifted, NetworkKind::Recurrent),
+            NetworkKind::Ctrnn.convert_reals(&lifted, NetworkKind::Recurrent, false),
             Ok(reals.clone())
         );
         let mut slow = lifted.clone();
@@ -385,7 +478,7 @@ mod tests {
             *g = hi;
         }
         let e = NetworkKind::Ctrnn
-            .convert_reals(&slow, NetworkKind::Recurrent)
+            .convert_reals(&slow, NetworkKind::Recurrent, false)
             .expect_err("memory");
         assert!(e.contains("time constants"), "{e}");
 
@@ -415,5 +508,84 @@ mod tests {
         assert_eq!(time_constant_steps(lo - 3.0), 1.0);
         assert!((time_constant_steps((lo + hi) / 2.0) - 300f64.sqrt()).abs() < 1e-9);
         assert_eq!(time_constant_steps(f64::NAN), 1.0);
+    }
+}
+
+#[cfg(test)]
+mod direct_link_tests {
+    use super::*;
+
+    fn genome(kind: NetworkKind, direct: bool) -> (Vec<f64>, Vec<bool>) {
+        let reals = (0..kind.num_reals_with(direct))
+            .map(|k| ((k * 5) % 13) as f64 / 6.0 - 1.0)
+            .collect();
+        (reals, (0..MAX_HIDDEN).map(|h| h % 4 == 1).collect())
+    }
+
+    fn outputs(brain: &Brain, steps: usize) -> Vec<[f64; NUM_OUTPUTS]> {
+        let mut c = brain.controller(10.0);
+        (0..steps)
+            .map(|k| {
+                let mut inputs = [0.0; NUM_INPUTS];
+                for (i, x) in inputs.iter_mut().enumerate() {
+                    *x = ((i + k) % 4) as f64 / 3.0;
+                }
+                c.think(&inputs).1
+            })
+            .collect()
+    }
+
+    #[test]
+    fn zero_direct_links_are_the_network_without_them_and_others_steer_the_wheels() {
+        for kind in [NetworkKind::Recurrent, NetworkKind::Ctrnn] {
+            let (reals, bits) = genome(kind, false);
+            let without = Brain::from_genome(kind, &reals, &bits).expect("without");
+            assert!(!without.has_direct_links());
+            let lifted = kind.convert_reals(&reals, kind, true).expect("lift");
+            assert_eq!(lifted.len(), kind.num_reals() + NUM_DIRECT_REAL_GENES);
+            let zero = Brain::from_genome(kind, &lifted, &bits).expect("zero links");
+            assert!(zero.has_direct_links());
+            assert_eq!(zero.num_reals(), lifted.len());
+            assert_eq!(outputs(&without, 6), outputs(&zero, 6), "{}", kind.name());
+            // Back without them: the zero links are dropped, the rest kept.
+            assert_eq!(kind.convert_reals(&lifted, kind, false), Ok(reals.clone()));
+            // Non-zero links change what the wheels do, and are never dropped silently.
+            let (linked, _) = genome(kind, true);
+            let with = Brain::from_genome(kind, &linked, &bits).expect("with");
+            assert_eq!(
+                with.weight_direct(1, 2),
+                Some(linked[kind.num_reals() + NUM_INPUTS + 2])
+            );
+            assert_ne!(outputs(&with, 6), outputs(&without, 6));
+            let e = kind
+                .convert_reals(&linked, kind, false)
+                .expect_err("links dropped");
+            assert!(e.contains("direct links"), "{e}");
+        }
+        // A feed-forward network has none: refused both ways, and named in the shape error.
+        let (reals, bits) = genome(NetworkKind::FeedForward, false);
+        assert!(
+            NetworkKind::FeedForward
+                .convert_reals(&reals, NetworkKind::FeedForward, true)
+                .is_err()
+        );
+        let longer = [reals.clone(), vec![0.0; NUM_DIRECT_REAL_GENES]].concat();
+        assert!(Brain::from_genome(NetworkKind::FeedForward, &longer, &bits).is_err());
+        let e = Brain::from_genome(NetworkKind::Recurrent, &reals, &bits).expect_err("short");
+        assert!(
+            e.to_string().contains(&format!(
+                "({} with direct links)",
+                NetworkKind::Recurrent.num_reals_with(true)
+            )),
+            "{e}"
+        );
+        // A feed-forward front lifted into a recurrent network with direct links drives as
+        // before.
+        let ff = Brain::from_genome(NetworkKind::FeedForward, &reals, &bits).expect("ff");
+        let lifted = NetworkKind::FeedForward
+            .convert_reals(&reals, NetworkKind::Ctrnn, true)
+            .expect("lift");
+        let ctrnn = Brain::from_genome(NetworkKind::Ctrnn, &lifted, &bits).expect("ctrnn");
+        assert_eq!(outputs(&ff, 6), outputs(&ctrnn, 6));
     }
 }

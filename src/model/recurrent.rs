@@ -15,6 +15,13 @@
 //! genome with zero recurrent weights is the same controller. Then the `H` switch bits: a
 //! switched-off neuron takes no part, neither forward nor through the recurrent links, and F2
 //! is still the number switched on.
+//!
+//! # Direct links
+//! A recurrent or CTRNN genome may end with `O × I` more genes, row-major: direct input →
+//! output weights (shortcut links past the hidden layer, as in Braitenberg's vehicles and the
+//! perceptron controllers of early evolutionary robotics), so that the sensors steer the wheels
+//! at once and the hidden neurons add memory and non-linearity. The genome's length says
+//! whether it has them; zero direct weights are the same controller as none.
 
 use nalgebra::{SMatrix, SVector};
 
@@ -26,6 +33,9 @@ pub const NUM_RECURRENT_REAL_GENES: usize = NUM_REAL_GENES + MAX_HIDDEN * MAX_HI
 /// Real genes of a CTRNN genome: the recurrent ones, then one time-constant gene per hidden
 /// neuron.
 pub const NUM_CTRNN_REAL_GENES: usize = NUM_RECURRENT_REAL_GENES + MAX_HIDDEN;
+
+/// Real genes of the direct input → output links a recurrent or CTRNN genome may end with.
+pub const NUM_DIRECT_REAL_GENES: usize = NUM_OUTPUTS * NUM_INPUTS;
 
 /// The slowest time constant a CTRNN neuron may have, control steps (our choice: 300 steps,
 /// 9.6 s at the 32-ms step, a sixth of the paper's 60-s episode).
@@ -57,32 +67,34 @@ pub struct RecurrentNetwork {
     b_hidden: SVector<f64, MAX_HIDDEN>,
     w_out: SMatrix<f64, NUM_OUTPUTS, MAX_HIDDEN>,
     b_out: SVector<f64, NUM_OUTPUTS>,
+    /// Direct input → output weights, when the genome has them.
+    w_direct: Option<SMatrix<f64, NUM_OUTPUTS, NUM_INPUTS>>,
     mask: SVector<f64, MAX_HIDDEN>,
     /// Each neuron's α = 1/τ (1 for every neuron of an Elman network).
     rate: SVector<f64, MAX_HIDDEN>,
 }
 
 impl RecurrentNetwork {
-    /// Decodes an Elman genome laid out as the module doc says; `None` for another shape.
+    /// Decodes an Elman genome laid out as the module doc says, with or without direct links
+    /// (its length says which); `None` for another shape.
     pub fn from_genome(reals: &[f64], bits: &[bool]) -> Option<Self> {
-        if reals.len() != NUM_RECURRENT_REAL_GENES {
-            return None;
-        }
-        Self::decode(reals, bits)
+        let (core, direct) = split_direct(reals, NUM_RECURRENT_REAL_GENES)?;
+        let mut net = Self::decode(core, bits)?;
+        net.w_direct = direct;
+        Some(net)
     }
 
-    /// Decodes a CTRNN genome (the Elman layout, then the time-constant genes); `None` for
-    /// another shape.
+    /// Decodes a CTRNN genome (the Elman layout, then the time-constant genes, then the
+    /// direct links if it has them); `None` for another shape.
     pub fn from_ctrnn_genome(reals: &[f64], bits: &[bool]) -> Option<Self> {
-        if reals.len() != NUM_CTRNN_REAL_GENES {
-            return None;
-        }
-        let mut net = Self::decode(&reals[..NUM_RECURRENT_REAL_GENES], bits)?;
+        let (core, direct) = split_direct(reals, NUM_CTRNN_REAL_GENES)?;
+        let mut net = Self::decode(&core[..NUM_RECURRENT_REAL_GENES], bits)?;
         net.rate = SVector::<f64, MAX_HIDDEN>::from_iterator(
-            reals[NUM_RECURRENT_REAL_GENES..]
+            core[NUM_RECURRENT_REAL_GENES..]
                 .iter()
                 .map(|&g| time_constant_steps(g).recip()),
         );
+        net.w_direct = direct;
         Some(net)
     }
 
@@ -113,6 +125,7 @@ impl RecurrentNetwork {
             b_hidden,
             w_out,
             b_out,
+            w_direct: None,
             mask,
             rate: SVector::<f64, MAX_HIDDEN>::repeat(1.0),
         })
@@ -141,7 +154,11 @@ impl RecurrentNetwork {
             })
             .component_mul(&self.mask);
         *state = hidden;
-        let out = (self.w_out * hidden + self.b_out).map(sigmoid);
+        let net_out = match &self.w_direct {
+            Some(w) => self.w_out * hidden + w * x + self.b_out,
+            None => self.w_out * hidden + self.b_out,
+        };
+        let out = net_out.map(sigmoid);
         [out[0], out[1]]
     }
 
@@ -160,8 +177,37 @@ impl RecurrentNetwork {
         self.rate.get(h).map_or(1.0, |a| a.recip())
     }
 
+    /// Whether it has direct input → output links.
+    pub fn has_direct_links(&self) -> bool {
+        self.w_direct.is_some()
+    }
+
+    /// The direct weight into output `output` from input `input` (`None` without direct
+    /// links).
+    pub fn weight_direct(&self, output: usize, input: usize) -> Option<f64> {
+        self.w_direct.as_ref().map(|w| w[(output, input)])
+    }
+
     /// The recurrent weight into hidden neuron `to` from `from`'s last output.
     pub fn weight_recurrent(&self, to: usize, from: usize) -> f64 {
         self.w_recurrent[(to, from)]
+    }
+}
+
+/// A genome's genes before the direct links and the direct links' weights, when its length is
+/// `core` (none) or `core` + [`NUM_DIRECT_REAL_GENES`]; `None` for any other length.
+fn split_direct(
+    reals: &[f64],
+    core: usize,
+) -> Option<(&[f64], Option<SMatrix<f64, NUM_OUTPUTS, NUM_INPUTS>>)> {
+    match reals.len() {
+        n if n == core => Some((reals, None)),
+        n if n == core + NUM_DIRECT_REAL_GENES => Some((
+            &reals[..core],
+            Some(SMatrix::<f64, NUM_OUTPUTS, NUM_INPUTS>::from_row_slice(
+                &reals[core..],
+            )),
+        )),
+        _ => None,
     }
 }

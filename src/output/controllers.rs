@@ -40,8 +40,11 @@ struct ControllerFile {
     /// The kind of network (absent: the paper's feed-forward one).
     #[serde(default, skip_serializing_if = "NetworkKind::is_feed_forward")]
     network: NetworkKind,
+    /// The genome ends with direct input → output links (`model::recurrent`'s module doc).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    direct_links: bool,
     provenance: ProvenanceFile,
-    /// Real genes, in `model::ann`'s layout.
+    /// Real genes, in `model::ann`'s layout (extended by `model::recurrent`'s).
     weights: Vec<f64>,
     /// Hidden-neuron switches.
     hidden_on: Vec<bool>,
@@ -76,6 +79,7 @@ pub fn controller_json(c: &FrontController) -> serde_json::Result<String> {
     let file = ControllerFile {
         format: CONTROLLER_FORMAT.to_owned(),
         network: c.network.kind(),
+        direct_links: c.network.has_direct_links(),
         provenance: ProvenanceFile {
             run: c.key.run,
             generation: c.generation,
@@ -136,6 +140,25 @@ pub fn parse_controller(text: &str, path: &Path) -> Result<FrontController, Cont
     }
     if file.weights.iter().any(|w| !w.is_finite()) {
         return Err(invalid("a weight is not a finite number".to_owned()));
+    }
+    if file.direct_links && !file.network.supports_direct_links() {
+        return Err(invalid(format!(
+            "direct_links is true, but a {} network has none",
+            file.network.name()
+        )));
+    }
+    let expected = file.network.num_reals_with(file.direct_links);
+    if file.weights.len() != expected {
+        return Err(invalid(format!(
+            "a {} network{} needs {expected} weights, got {}",
+            file.network.name(),
+            if file.direct_links {
+                " with direct links"
+            } else {
+                ""
+            },
+            file.weights.len()
+        )));
     }
     let p = file.provenance;
     if !p.fitness_f1.is_finite() {

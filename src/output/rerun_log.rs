@@ -53,10 +53,10 @@ fn controller_label(c: &FrontController) -> String {
         c.key,
         c.score.f1,
         c.score.hidden_neurons,
-        if kind.is_feed_forward() {
-            String::new()
-        } else {
-            format!(" ({})", kind.name())
+        match (kind.is_feed_forward(), c.network.has_direct_links()) {
+            (true, _) => String::new(),
+            (false, false) => format!(" ({})", kind.name()),
+            (false, true) => format!(" ({}, direct links)", kind.name()),
         },
         c.validation.map_or_else(String::new, |v| format!(
             ", validation {:.0} % (F1 {:.1})",

@@ -128,14 +128,17 @@ pub fn load_initial_population(experiment: &mut Experiment) -> Result<(), Sessio
         .iter()
         .filter_map(|e| all.iter().find(|c| c.key == e.key()))
         .map(|c| {
-            let reals = from.convert_reals(&c.genome.reals, into).map_err(|e| {
-                bad(format!(
-                    "controller {} of a {} experiment cannot seed a {} one: {e}",
-                    c.key,
-                    from.name(),
-                    into.name()
-                ))
-            })?;
+            let into_direct = experiment.config.controller.direct_links;
+            let reals = from
+                .convert_reals(&c.genome.reals, into, into_direct)
+                .map_err(|e| {
+                    bad(format!(
+                        "controller {} of a {} experiment cannot seed a {} one: {e}",
+                        c.key,
+                        from.name(),
+                        into.name()
+                    ))
+                })?;
             Ok(crate::model::evo::Genome {
                 reals,
                 bits: c.genome.bits.clone(),

@@ -312,6 +312,24 @@ impl Replay {
             }
         }
         let recurrent_links = self.recurrent_links_ui(&painter, net, |h| node(xh, h, MAX_HIDDEN));
+        // Direct input → output links: curves sagging under the hidden column.
+        let mut direct_links = 0;
+        for i in 0..NUM_INPUTS {
+            for o in 0..NUM_OUTPUTS {
+                let Some(w) = net.weight_direct(o, i).filter(|&w| w != 0.0) else {
+                    continue;
+                };
+                let (a, b) = (node(xi, i, NUM_INPUTS), node(xo, o, NUM_OUTPUTS));
+                let control = pos2(xh, rect.bottom() + DIRECT_SAG_PX);
+                painter.add(egui::epaint::QuadraticBezierShape::from_points_stroke(
+                    [a, control, b],
+                    false,
+                    Color32::TRANSPARENT,
+                    weight_stroke(w),
+                ));
+                direct_links += 1;
+            }
+        }
         let shade = |v: f64| Color32::from_gray((40.0 + 200.0 * v.clamp(0.0, 1.0)) as u8);
         let names = ["ds0", "ds1", "ds2", "ds3", "ds4", "ds5", "ds6", "ds7", "RF"];
         for (i, name) in names.iter().enumerate() {
@@ -350,6 +368,13 @@ impl Replay {
                 n
             ),
             None => String::new(),
+        };
+        let memory = if net.has_direct_links() {
+            format!(
+                "{memory}; {direct_links} direct input-to-output links, drawn as curves under the hidden column"
+            )
+        } else {
+            memory
         };
         // A CTRNN's time constants, top to bottom.
         let times: Vec<String> = (0..MAX_HIDDEN)
@@ -420,6 +445,10 @@ impl Replay {
         Some(drawn)
     }
 }
+
+/// How far below the network's rectangle a direct link's curve is pulled (it reaches about
+/// half as far), points.
+const DIRECT_SAG_PX: f32 = 40.0;
 
 /// A self-connection's loop: its centre right of the neuron, and its radius, points.
 const SELF_LOOP_OFFSET_PX: f32 = 9.0;

@@ -3,6 +3,7 @@
 use egui::{Color32, vec2};
 
 use crate::experiment::config::{AlgorithmName, ExperimentConfig, bounds};
+use crate::experiment::task::ProgressMeasure;
 use crate::frontend::gui::command::Command;
 use crate::frontend::gui::fields::{FieldNotes, bounded};
 use crate::frontend::gui::layout::in_rect;
@@ -378,8 +379,10 @@ pub fn extras_on(cfg: &ExperimentConfig) -> usize {
     [
         !cfg.controller.kind.is_feed_forward(),
         cfg.controller.min_hidden_neurons > 0,
+        cfg.controller.direct_links,
         cfg.novelty.is_some(),
         e.progress_bonus > 0.0,
+        e.progress_bonus > 0.0 && e.progress_measure != ProgressMeasure::default(),
         e.generated.is_some(),
         e.episodes_per_maze > 1,
         e.validation.is_some(),
@@ -397,6 +400,13 @@ fn network_name(kind: NetworkKind) -> &'static str {
     }
 }
 
+fn progress_measure_name(m: ProgressMeasure) -> &'static str {
+    match m {
+        ProgressMeasure::Furthest => "furthest",
+        ProgressMeasure::OverTime => "over time",
+    }
+}
+
 fn maze_kind_combo(ui: &mut egui::Ui, id: &str, kind: &mut MazeKind, label: egui::Id) {
     egui::ComboBox::from_id_salt(id)
         .selected_text(kind.name())
@@ -411,7 +421,7 @@ fn maze_kind_combo(ui: &mut egui::Ui, id: &str, kind: &mut MazeKind, label: egui
 }
 
 /// The settings beyond the paper (`generalise.toml`'s ingredients, REPRODUCTION.md): the
-/// network, novelty, the progress bonus, generated training mazes, episodes per maze and
+/// network and its direct links, novelty, the progress bonus, generated training mazes, episodes per maze and
 /// validation. Each switched on takes its values from the bundled `generalise.toml`; the
 /// paper's settings are every one off.
 fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldNotes) {
@@ -442,6 +452,22 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                              with evolved time constants. F2 still counts the switched-on \
                              hidden neurons.",
                         );
+                });
+                // The paper's network has none.
+                if cfg.controller.kind.is_feed_forward() {
+                    cfg.controller.direct_links = false;
+                }
+                row(ui, "direct links", |ui, l| {
+                    ui.add_enabled(
+                        cfg.controller.kind.supports_direct_links(),
+                        egui::Checkbox::new(&mut cfg.controller.direct_links, "on"),
+                    )
+                    .labelled_by(l)
+                    .on_hover_text(
+                        "input-to-output links beside the hidden layer: the sensors steer the \
+                         wheels at once, the hidden neurons add memory (a recurrent network \
+                         only)",
+                    );
                 });
                 row(ui, "min hidden", |ui, l| {
                     ui.add(bounded(
@@ -488,6 +514,25 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                          (0: the paper's F1); never used in the tests",
                     );
                 });
+                if cfg.evolution.progress_bonus > 0.0 {
+                    row(ui, "progress measure", |ui, l| {
+                        let m = &mut cfg.evolution.progress_measure;
+                        egui::ComboBox::from_id_salt("progress-measure")
+                            .selected_text(progress_measure_name(*m))
+                            .width(ui.available_width().clamp(60.0, 110.0))
+                            .show_ui(ui, |ui| {
+                                for k in [ProgressMeasure::Furthest, ProgressMeasure::OverTime] {
+                                    ui.selectable_value(m, k, progress_measure_name(k));
+                                }
+                            })
+                            .response
+                            .labelled_by(l)
+                            .on_hover_text(
+                                "furthest: the share of the way covered by the end; over time: \
+                                 that share averaged over the episode (sooner scores more)",
+                            );
+                    });
+                }
                 row(ui, "generated mazes", |ui, l| {
                     let mut generated = cfg.evolution.generated.is_some();
                     if ui

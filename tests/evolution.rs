@@ -356,3 +356,36 @@ fn seeded_runs_repeat_exactly_and_threads_do_not_matter() {
     assert_eq!(one, run(1, 5));
     assert_ne!(one, run(1, 6));
 }
+
+#[test]
+fn a_checkpoint_whose_genomes_do_not_fit_the_problem_is_refused_by_name() {
+    let algorithm = AlgorithmConfig::Pde(PdeParams {
+        population: 8,
+        ..PdeParams::default()
+    });
+    let problem = Arc::new(Zdt::new(ZdtKind::Zdt1));
+    let mut engine = Engine::new(problem.clone(), algorithm.clone(), 3, 1).expect("engine");
+    engine.step().expect("a generation");
+    let state = engine.snapshot();
+    let pool = Arc::new(
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("pool"),
+    );
+    Engine::restore(problem.clone(), algorithm.clone(), 3, pool.clone(), state.clone())
+        .expect("the state as saved restores");
+    // One more real gene (a checkpoint of another configuration, or edited by hand): a
+    // later child would index past the shorter parents' genes.
+    let mut longer = state;
+    let id = longer.population[2].id;
+    longer.population[2].genome.reals.push(0.0);
+    let e = Engine::restore(problem, algorithm, 3, pool, longer)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains(&format!("individual {id} has")) && e.contains("real genes"),
+        "{e}"
+    );
+}

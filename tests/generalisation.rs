@@ -518,6 +518,57 @@ fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped
 }
 
 #[test]
+fn a_feed_forward_front_seeds_direct_links_as_zeros_and_links_are_never_dropped() {
+    use rf_homing::model::brain::NetworkKind;
+    use rf_homing::model::recurrent::NUM_DIRECT_REAL_GENES;
+    let dir = scratch("lift-direct");
+    let earlier = dir.join("earlier");
+    headless(repo("tests/data/tiny.toml"), &earlier);
+    let linked = config(
+        &dir,
+        "\n[controller]\nkind = \"recurrent\"\ndirect_links = true\n",
+    );
+    let load = |cfg: &Path, from: &Path| {
+        Experiment::load(
+            Some(cfg),
+            &Overrides {
+                init_from: Some(from.to_owned()),
+                generations: Some(1),
+                ..Overrides::default()
+            },
+        )
+        .expect("experiment")
+    };
+    let mut experiment = load(&linked, &earlier);
+    rf_homing::session::load_initial_population(&mut experiment).expect("lifted");
+    assert!(!experiment.initial_genomes.is_empty());
+    for g in &experiment.initial_genomes {
+        assert_eq!(g.reals.len(), NetworkKind::Recurrent.num_reals_with(true));
+        assert!(
+            g.reals[g.reals.len() - NUM_DIRECT_REAL_GENES..]
+                .iter()
+                .all(|&w| w == 0.0),
+            "no direct links yet"
+        );
+    }
+    let control = RunControl::default();
+    let outcome = runner::run_experiment(&experiment, Setup::new(&control), |_| {}).expect("runs");
+    assert!(outcome.runs.iter().all(|r| !r.front.is_empty()));
+    // An evolved front with direct links cannot seed a recurrent run without them.
+    let with_links = dir.join("with-links");
+    headless(&linked, &with_links);
+    let without = config(&dir, "\n[controller]\nkind = \"recurrent\"\n");
+    let mut experiment = load(&without, &with_links);
+    let e = rf_homing::session::load_initial_population(&mut experiment)
+        .expect_err("links would be dropped")
+        .to_string();
+    assert!(
+        e.contains("evolution.init_from") && e.contains("controller.direct_links"),
+        "{e}"
+    );
+}
+
+#[test]
 fn a_minimum_of_hidden_neurons_holds_for_every_individual_of_both_algorithms() {
     let dir = scratch("min-hidden");
     for algorithm in [AlgorithmName::Pde, AlgorithmName::Nsga2] {
@@ -566,6 +617,7 @@ fn a_minimum_of_hidden_neurons_holds_for_every_individual_of_both_algorithms() {
 
 #[test]
 fn direct_links_are_saved_as_such_replay_as_evolved_and_need_a_recurrent_network() {
+    use rf_homing::model::ann::{NUM_INPUTS, NUM_OUTPUTS};
     use rf_homing::model::recurrent::{NUM_DIRECT_REAL_GENES, NUM_RECURRENT_REAL_GENES};
     let dir = scratch("direct-links");
     let cfg = config(
@@ -588,7 +640,8 @@ fn direct_links_are_saved_as_such_replay_as_evolved_and_need_a_recurrent_network
             NUM_RECURRENT_REAL_GENES + NUM_DIRECT_REAL_GENES
         );
         assert!(
-            (0..2).any(|o| (0..9).any(|i| c.network.weight_direct(o, i) != Some(0.0))),
+            (0..NUM_OUTPUTS)
+                .any(|o| (0..NUM_INPUTS).any(|i| c.network.weight_direct(o, i) != Some(0.0))),
             "evolved links"
         );
         first.get_or_insert(path);

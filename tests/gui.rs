@@ -1604,8 +1604,8 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory_and_
         "every link between switched-on neurons is drawn: '{links}'"
     );
     // And its direct input → output links, counted the same way.
-    let direct = (0..2)
-        .flat_map(|o| (0..9).map(move |i| (o, i)))
+    let direct = (0..rf_homing::model::ann::NUM_OUTPUTS)
+        .flat_map(|o| (0..rf_homing::model::ann::NUM_INPUTS).map(move |i| (o, i)))
         .filter(|&(o, i)| net.weight_direct(o, i).is_some_and(|w| w != 0.0))
         .count();
     assert!(direct > 0, "evolved direct links");
@@ -1663,7 +1663,8 @@ fn click_in_view(h: &mut Harness<'static, WorkbenchApp>, label: &str) {
 fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     let mut h = harness(tiny_launch(3));
     // Saved to a file of its own, never over the tiny experiment's.
-    let path = std::env::temp_dir().join("rf-homing-gui-beyond.toml");
+    let path =
+        std::env::temp_dir().join(format!("rf-homing-gui-beyond-{}.toml", std::process::id()));
     let _ = std::fs::remove_file(&path);
     h.state_mut().settings.config_path = path.display().to_string();
     h.step();
@@ -1680,7 +1681,8 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     h.step();
     let mut generalise = rf_homing::experiment::config::ExperimentConfig::generalise();
     // Its periods, clamped to the tiny experiment's 3 generations.
-    let generations = h.state().settings.config.generations;
+    let generations = 3;
+    assert_eq!(h.state().settings.config.generations, generations);
     generalise
         .evolution
         .generated

@@ -144,6 +144,15 @@ impl HomingTask {
     /// # Errors
     /// When the genome does not fit the network's layout.
     pub fn network(&self, genome: &Genome) -> Result<Brain, BrainShapeError> {
+        let expected = self.kind.num_reals_with(self.direct_links);
+        if genome.reals.len() != expected {
+            return Err(BrainShapeError {
+                kind: self.kind,
+                expected,
+                reals: genome.reals.len(),
+                bits: genome.bits.len(),
+            });
+        }
         Brain::from_genome(self.kind, &genome.reals, &genome.bits)
     }
 }

@@ -51,7 +51,7 @@ impl NetworkKind {
 
     /// Whether `reals` genes make a genome of this kind with direct links (`Some(true)`),
     /// without (`Some(false)`), or neither.
-    pub fn has_direct_links(self, reals: usize) -> Option<bool> {
+    pub fn direct_links_for_len(self, reals: usize) -> Option<bool> {
         if reals == self.num_reals() {
             Some(false)
         } else if self.supports_direct_links() && reals == self.num_reals_with(true) {
@@ -80,24 +80,29 @@ impl NetworkKind {
     /// genes that change nothing — zero recurrent weights, time constants of one step — and
     /// drives exactly as before: a curriculum can start recurrent runs from a feed-forward
     /// front. The other way, only genes that change nothing may be dropped (anything else
-    /// would drop memory).
+    /// would drop memory). Direct links (`into_direct`) are kept, added as zero weights, or
+    /// dropped when every one is zero.
     ///
     /// # Errors
-    /// When `reals` does not fit this kind's layout, or when memory would be dropped.
-    ///
-    /// Direct links (`into_direct`) are kept, added as zero weights, or dropped when every
-    /// one is zero.
+    /// When `reals` does not fit this kind's layout (with or without direct links), when
+    /// memory or non-zero direct links would be dropped, or when `into` has no direct links
+    /// to give.
     pub fn convert_reals(
         self,
         reals: &[f64],
         into: Self,
         into_direct: bool,
     ) -> Result<Vec<f64>, String> {
-        let Some(direct) = self.has_direct_links(reals.len()) else {
+        let Some(direct) = self.direct_links_for_len(reals.len()) else {
             return Err(format!(
-                "a {} genome has {} real genes, not {}",
+                "a {} genome has {} real genes{}, not {}",
                 self.name(),
                 self.num_reals(),
+                if self.supports_direct_links() {
+                    format!(" ({} with direct links)", self.num_reals_with(true))
+                } else {
+                    String::new()
+                },
                 reals.len()
             ));
         };
@@ -107,7 +112,7 @@ impl NetworkKind {
         }
         if direct && !into_direct && tail.iter().any(|&w| w != 0.0) {
             return Err(format!(
-                "a {} genome with direct links (non-zero) cannot become one without",
+                "a {} genome with (non-zero) direct links cannot become one without (controller.direct_links = false)",
                 self.name()
             ));
         }
@@ -371,7 +376,13 @@ mod tests {
     use super::*;
 
     fn genome(kind: NetworkKind) -> (Vec<f64>, Vec<bool>) {
-        let reals = (0..kind.num_reals())
+        genome_with(kind, false)
+    }
+
+    /// A genome of `kind` (with direct links or not) whose genes all differ from their
+    /// neighbours, and every third hidden neuron switched off.
+    pub(super) fn genome_with(kind: NetworkKind, direct: bool) -> (Vec<f64>, Vec<bool>) {
+        let reals = (0..kind.num_reals_with(direct))
             .map(|k| ((k * 7) % 11) as f64 / 5.0 - 1.0)
             .collect();
         (reals, (0..MAX_HIDDEN).map(|h| h % 3 != 0).collect())
@@ -513,14 +524,8 @@ mod tests {
 
 #[cfg(test)]
 mod direct_link_tests {
+    use super::tests::genome_with as genome;
     use super::*;
-
-    fn genome(kind: NetworkKind, direct: bool) -> (Vec<f64>, Vec<bool>) {
-        let reals = (0..kind.num_reals_with(direct))
-            .map(|k| ((k * 5) % 13) as f64 / 6.0 - 1.0)
-            .collect();
-        (reals, (0..MAX_HIDDEN).map(|h| h % 4 == 1).collect())
-    }
 
     fn outputs(brain: &Brain, steps: usize) -> Vec<[f64; NUM_OUTPUTS]> {
         let mut c = brain.controller(10.0);

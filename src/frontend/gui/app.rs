@@ -707,6 +707,7 @@ impl WorkbenchApp {
             if !bundled.is_empty() {
                 self.settings.eval_mazes = bundled;
             }
+            self.live_config = None;
             self.replace_view(ExperimentView::from_loaded(&loaded, &p));
             self.preview.refresh(&self.settings.config);
             self.evolution_maze = self.preview.get();

@@ -320,7 +320,10 @@ impl Replay {
                     continue;
                 };
                 let (a, b) = (node(xi, i, NUM_INPUTS), node(xo, o, NUM_OUTPUTS));
-                let control = pos2(xh, rect.bottom() + DIRECT_SAG_PX);
+                // A quadratic curve's midpoint is a quarter of each end and half its control
+                // point: put it just inside the bottom edge, where the painter clips.
+                let lowest = rect.bottom() - DIRECT_LOWEST_INSET_PX;
+                let control = pos2(xh, 2.0 * lowest - (a.y + b.y) / 2.0);
                 painter.add(egui::epaint::QuadraticBezierShape::from_points_stroke(
                     [a, control, b],
                     false,
@@ -446,9 +449,8 @@ impl Replay {
     }
 }
 
-/// How far below the network's rectangle a direct link's curve is pulled (it reaches about
-/// half as far), points.
-const DIRECT_SAG_PX: f32 = 40.0;
+/// How far above the network's bottom edge a direct link's curve passes at its lowest, points.
+const DIRECT_LOWEST_INSET_PX: f32 = 4.0;
 
 /// A self-connection's loop: its centre right of the neuron, and its radius, points.
 const SELF_LOOP_OFFSET_PX: f32 = 9.0;

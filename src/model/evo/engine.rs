@@ -290,6 +290,19 @@ impl<P: Problem> Engine<P> {
         if ids.last().is_some_and(|&last| last >= state.next_id) {
             return bad(format!("an id is not below next_id {}", state.next_id));
         }
+        let (reals, bits) = (engine.problem.num_reals(), engine.problem.num_bits());
+        if let Some(i) = state
+            .population
+            .iter()
+            .find(|i| i.genome.reals.len() != reals || i.genome.bits.len() != bits)
+        {
+            return bad(format!(
+                "individual {} has {} real genes and {} bits, the problem {reals} and {bits} (another configuration?)",
+                i.id,
+                i.genome.reals.len(),
+                i.genome.bits.len()
+            ));
+        }
         let generation = state.generation.unwrap_or(0);
         if state.population.iter().any(|i| i.born > generation) {
             return bad("an individual is born after the state's generation".into());

@@ -15,6 +15,10 @@ use crate::model::maze::generate::MazeKind;
 /// The crossover and mutation rates' bounds: what `PdeParams::problems` accepts.
 pub const RATE: std::ops::RangeInclusive<f64> = 0.0..=1.0;
 
+/// The narrowest and widest a combo box of the *Beyond the paper* section is, points.
+const COMBO_MIN_W: f32 = 60.0;
+const COMBO_MAX_W: f32 = 110.0;
+
 /// Width of each run-control button, so that none moves when another changes its label.
 const RUN_BUTTON_W: f32 = 54.0;
 
@@ -374,7 +378,7 @@ fn experiment_grid_ui(
 
 /// How many of the settings beyond the paper are on (the section's header says it, so a
 /// loaded configuration's extras show while it is closed).
-pub fn extras_on(cfg: &ExperimentConfig) -> usize {
+fn extras_on(cfg: &ExperimentConfig) -> usize {
     let e = &cfg.evolution;
     [
         !cfg.controller.kind.is_feed_forward(),
@@ -410,7 +414,7 @@ fn progress_measure_name(m: ProgressMeasure) -> &'static str {
 fn maze_kind_combo(ui: &mut egui::Ui, id: &str, kind: &mut MazeKind, label: egui::Id) {
     egui::ComboBox::from_id_salt(id)
         .selected_text(kind.name())
-        .width(ui.available_width().clamp(60.0, 110.0))
+        .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W))
         .show_ui(ui, |ui| {
             for k in MazeKind::LAYOUTS.into_iter().chain([MazeKind::Mixed]) {
                 ui.selectable_value(kind, k, k.name());
@@ -421,9 +425,10 @@ fn maze_kind_combo(ui: &mut egui::Ui, id: &str, kind: &mut MazeKind, label: egui
 }
 
 /// The settings beyond the paper (`generalise.toml`'s ingredients, REPRODUCTION.md): the
-/// network and its direct links, novelty, the progress bonus, generated training mazes, episodes per maze and
-/// validation. Each switched on takes its values from the bundled `generalise.toml`; the
-/// paper's settings are every one off.
+/// network and its direct links, the floor of hidden neurons, novelty, the progress bonus and
+/// its measure, generated training mazes, episodes per maze and validation. The sections
+/// switched on by a tick (novelty, generated mazes, validation) take their values from the
+/// bundled `generalise.toml`; the paper's settings are every one off.
 fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldNotes) {
     let on = extras_on(cfg);
     egui::CollapsingHeader::new(format!("Beyond the paper ({on} on)"))
@@ -431,10 +436,11 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
         .show(ui, |ui| {
             egui::Grid::new("beyond").num_columns(2).show(ui, |ui| {
                 row(ui, "network", |ui, l| {
+                    let before = cfg.controller.kind;
                     let kind = &mut cfg.controller.kind;
                     egui::ComboBox::from_id_salt("network")
                         .selected_text(network_name(*kind))
-                        .width(ui.available_width().clamp(60.0, 110.0))
+                        .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W))
                         .show_ui(ui, |ui| {
                             for k in [
                                 NetworkKind::FeedForward,
@@ -452,11 +458,12 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                              with evolved time constants. F2 still counts the switched-on \
                              hidden neurons.",
                         );
+                    // The paper's network has no direct links.
+                    if cfg.controller.kind != before && !cfg.controller.kind.supports_direct_links()
+                    {
+                        cfg.controller.direct_links = false;
+                    }
                 });
-                // The paper's network has none.
-                if cfg.controller.kind.is_feed_forward() {
-                    cfg.controller.direct_links = false;
-                }
                 row(ui, "direct links", |ui, l| {
                     ui.add_enabled(
                         cfg.controller.kind.supports_direct_links(),
@@ -465,8 +472,8 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                     .labelled_by(l)
                     .on_hover_text(
                         "input-to-output links beside the hidden layer: the sensors steer the \
-                         wheels at once, the hidden neurons add memory (a recurrent network \
-                         only)",
+                         wheels at once, the hidden neurons add memory (a recurrent or CTRNN \
+                         network only)",
                     );
                 });
                 row(ui, "min hidden", |ui, l| {
@@ -519,7 +526,7 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                         let m = &mut cfg.evolution.progress_measure;
                         egui::ComboBox::from_id_salt("progress-measure")
                             .selected_text(progress_measure_name(*m))
-                            .width(ui.available_width().clamp(60.0, 110.0))
+                            .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W))
                             .show_ui(ui, |ui| {
                                 for k in [ProgressMeasure::Furthest, ProgressMeasure::OverTime] {
                                     ui.selectable_value(m, k, progress_measure_name(k));

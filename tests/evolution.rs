@@ -373,8 +373,14 @@ fn a_checkpoint_whose_genomes_do_not_fit_the_problem_is_refused_by_name() {
             .build()
             .expect("pool"),
     );
-    Engine::restore(problem.clone(), algorithm.clone(), 3, pool.clone(), state.clone())
-        .expect("the state as saved restores");
+    Engine::restore(
+        problem.clone(),
+        algorithm.clone(),
+        3,
+        pool.clone(),
+        state.clone(),
+    )
+    .expect("the state as saved restores");
     // One more real gene (a checkpoint of another configuration, or edited by hand): a
     // later child would index past the shorter parents' genes.
     let mut longer = state;

@@ -149,6 +149,7 @@ impl HomingTask {
             return Err(BrainShapeError {
                 kind: self.kind,
                 expected,
+                or_with_direct_links: None,
                 reals: genome.reals.len(),
                 bits: genome.bits.len(),
             });

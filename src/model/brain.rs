@@ -179,17 +179,16 @@ impl NetworkKind {
 #[error(
     "a {} controller genome needs {expected} real genes{} and {MAX_HIDDEN} bits, got {reals} and {bits}",
     kind.name(),
-    if kind.supports_direct_links() {
-        format!(" ({} with direct links)", kind.num_reals_with(true))
-    } else {
-        String::new()
-    }
+    or_with_direct_links.map_or_else(String::new, |n| format!(" (or {n} with direct links)"))
 )]
 pub struct BrainShapeError {
     /// The kind asked for.
     pub kind: NetworkKind,
     /// Real genes it needs.
     pub expected: usize,
+    /// The other length it would take: the kind's with direct links, where either is
+    /// accepted.
+    pub or_with_direct_links: Option<usize>,
     /// Real genes given.
     pub reals: usize,
     /// Bits given.
@@ -221,6 +220,9 @@ impl Brain {
         let shape = || BrainShapeError {
             kind,
             expected: kind.num_reals(),
+            or_with_direct_links: kind
+                .supports_direct_links()
+                .then(|| kind.num_reals_with(true)),
             reals: reals.len(),
             bits: bits.len(),
         };
@@ -579,7 +581,7 @@ mod direct_link_tests {
         let e = Brain::from_genome(NetworkKind::Recurrent, &reals, &bits).expect_err("short");
         assert!(
             e.to_string().contains(&format!(
-                "({} with direct links)",
+                "(or {} with direct links)",
                 NetworkKind::Recurrent.num_reals_with(true)
             )),
             "{e}"

@@ -689,7 +689,8 @@ fn fields_have_the_validation_bounds_and_say_when_they_change_what_was_typed() {
             "{label}"
         );
     }
-    // Out of range: set to the bound, and said so.
+    // Out of range: set to the bound, and said so, over the panel's foot: no field moves.
+    let runs_at = h.get_by_label("runs").rect();
     type_into(&mut h, "robustness trials", "-2");
     assert_eq!(h.state().settings.config.robustness.trials, 1);
     let note = h.state().field_note.clone().expect("a note");
@@ -698,6 +699,11 @@ fn fields_have_the_validation_bounds_and_say_when_they_change_what_was_typed() {
         "robustness trials: -2 is below the least allowed, 1; set to 1"
     );
     assert!(h.query_by_label_contains(&note).is_some(), "on screen");
+    assert_eq!(
+        h.get_by_label("runs").rect(),
+        runs_at,
+        "the fields stay put"
+    );
     type_into(&mut h, "crossover", "5");
     assert_eq!(h.state().settings.config.pde.crossover_rate, 1.0);
     assert!(
@@ -1753,6 +1759,13 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     run_until(&mut h, "the worker to stop", |app| !app.is_running());
     // Saved and loaded back as they are.
     click_in_view(&mut h, "Save TOML");
+    // Said where the buttons are, with the whole path.
+    let said = format!("Saved {}", path.display());
+    scroll_to(&mut h, &said);
+    assert!(
+        h.get_by_label(&said).rect().top() >= h.get_by_label("Save TOML").rect().bottom(),
+        "under the buttons"
+    );
     let saved = h.state().settings.config.clone();
     let text = std::fs::read_to_string(&path).expect("saved");
     assert!(

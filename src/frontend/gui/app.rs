@@ -101,6 +101,8 @@ pub struct WorkbenchApp {
     pub error: Option<String>,
     /// A field changed what was typed into it (out of its bounds, not a number).
     pub field_note: Option<String>,
+    /// What the last Load TOML or Save TOML did (the full path), shown under those buttons.
+    pub config_note: Option<String>,
     /// A command waiting for the user to confirm that it may discard the experiment shown.
     pub confirmation: Option<Confirmation>,
     /// Where the evolution tab drew its views last (tests aim the pointer with it).
@@ -164,6 +166,7 @@ impl WorkbenchApp {
             status: "Ready. Press Start to evolve.".to_owned(),
             error,
             field_note: None,
+            config_note: None,
             confirmation: None,
             evolution_drawn: None,
             evolution_raster: RasterLayer::default(),
@@ -412,7 +415,8 @@ impl WorkbenchApp {
                     .map_err(|e| e.to_string())?;
                 self.settings.config = cfg;
                 self.error = None;
-                self.status = format!("Loaded {}", p.display());
+                self.status = format!("Loaded {}", file_name(&p));
+                self.config_note = Some(format!("Loaded {}", p.display()));
             }
             Command::SaveConfig => {
                 let p = PathBuf::from(&self.settings.config_path);
@@ -420,7 +424,8 @@ impl WorkbenchApp {
                     toml::to_string_pretty(&self.settings.config).map_err(|e| e.to_string())?;
                 crate::output::files::write_atomically(&p, text.as_bytes())
                     .map_err(|e| e.to_string())?;
-                self.status = format!("Saved {}", p.display());
+                self.status = format!("Saved {}", file_name(&p));
+                self.config_note = Some(format!("Saved {}", p.display()));
             }
             Command::Load => self.load()?,
             Command::ReplayTrajectories(config) => self.replay_trajectories(&config)?,
@@ -827,6 +832,14 @@ impl WorkbenchApp {
     }
 }
 
+/// A path's file name, for the status line (the whole path where there is room for it).
+fn file_name(p: &std::path::Path) -> String {
+    p.file_name().map_or_else(
+        || p.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
 /// Shows what could not be loaded from a results folder (every file named).
 fn report_problems(error: &mut Option<String>, problems: &[String]) {
     if !problems.is_empty() {
@@ -951,6 +964,7 @@ impl eframe::App for WorkbenchApp {
             status: &status,
             error: self.error.as_deref(),
             field_note: self.field_note.as_deref(),
+            config_note: self.config_note.as_deref(),
             has_reference: self.reference.is_some(),
             software_renderer: self.software_renderer.unwrap_or(false),
         };

@@ -290,10 +290,16 @@ impl Replay {
         // Room for the input and output names outside their nodes.
         let inner = rect.shrink2(vec2(34.0, 0.0));
         let col = |k: f32| inner.left() + inner.width() * k;
+        // Direct links pass in a band of their own under the columns.
+        let band = if net.has_direct_links() {
+            DIRECT_LOWEST_INSET_PX + DIRECT_NEST_PX * NUM_INPUTS as f32
+        } else {
+            0.0
+        };
         let node = |x: f32, i: usize, n: usize| -> Pos2 {
             pos2(
                 x,
-                rect.top() + 12.0 + (rect.height() - 24.0) * (i as f32 + 0.5) / n as f32,
+                rect.top() + 12.0 + (rect.height() - 24.0 - band) * (i as f32 + 0.5) / n as f32,
             )
         };
         let (xi, xh, xo) = (col(0.0), col(0.5), col(1.0));
@@ -320,10 +326,15 @@ impl Replay {
                     continue;
                 };
                 let (a, b) = (node(xi, i, NUM_INPUTS), node(xo, o, NUM_OUTPUTS));
-                // A quadratic curve's midpoint is a quarter of each end and half its control
-                // point: put it just inside the bottom edge, where the painter clips.
-                let lowest = rect.bottom() - DIRECT_LOWEST_INSET_PX;
-                let control = pos2(xh, 2.0 * lowest - (a.y + b.y) / 2.0);
+                // Each input's curves pass at their own depth (the lowest input's lowest),
+                // inside the bottom edge where the painter clips. A quadratic curve from a to
+                // b with control c has its extreme at (ab − c²)/(a + b − 2c): for a lowest
+                // point L, c = L + √((L − a)(L − b)).
+                let lowest = rect.bottom()
+                    - DIRECT_LOWEST_INSET_PX
+                    - DIRECT_NEST_PX * (NUM_INPUTS - 1 - i) as f32;
+                let reach = ((lowest - a.y).max(0.0) * (lowest - b.y).max(0.0)).sqrt();
+                let control = pos2(xh, lowest + reach);
                 painter.add(egui::epaint::QuadraticBezierShape::from_points_stroke(
                     [a, control, b],
                     false,
@@ -449,8 +460,10 @@ impl Replay {
     }
 }
 
-/// How far above the network's bottom edge a direct link's curve passes at its lowest, points.
+/// How far above the network's bottom edge the lowest input's direct links pass at their
+/// lowest, and how much higher each input above it passes, points.
 const DIRECT_LOWEST_INSET_PX: f32 = 4.0;
+const DIRECT_NEST_PX: f32 = 5.0;
 
 /// A self-connection's loop: its centre right of the neuron, and its radius, points.
 const SELF_LOOP_OFFSET_PX: f32 = 9.0;

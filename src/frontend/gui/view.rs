@@ -168,12 +168,17 @@ impl ExperimentView {
                 out.push((
                     [c.score.hidden_neurons as f64, c.score.f1],
                     format!(
-                        "{} (front)\nF1 {:.2}, {} hidden{}",
+                        "{} (front)\nF1 {}{:.2}, {} hidden{}",
                         c.key,
+                        if c.validation.is_some() {
+                            "as evolved "
+                        } else {
+                            ""
+                        },
                         c.score.f1,
                         c.score.hidden_neurons,
                         c.validation.map_or_else(String::new, |v| format!(
-                            "\nvalidation: {:.0} % success, F1 {:.2}",
+                            "\nin the validation mazes: {:.0} % success, F1 {:.2}",
                             v.success_pct, v.f1
                         ))
                     ),

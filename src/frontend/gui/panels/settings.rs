@@ -15,6 +15,10 @@ use crate::model::maze::generate::MazeKind;
 /// The crossover and mutation rates' bounds: what `PdeParams::problems` accepts.
 pub const RATE: std::ops::RangeInclusive<f64> = 0.0..=1.0;
 
+/// The field note's margin from the window's bottom-left corner, and its least width, points.
+const FIELD_NOTE_MARGIN_PX: f32 = 8.0;
+const FIELD_NOTE_MIN_W: f32 = 160.0;
+
 /// The narrowest and widest a combo box of the *Beyond the paper* section is, points.
 const COMBO_MIN_W: f32 = 60.0;
 const COMBO_MAX_W: f32 = 110.0;
@@ -36,6 +40,8 @@ pub struct RunStatus<'a> {
     pub error: Option<&'a str>,
     /// A note on a field that changed what was typed.
     pub field_note: Option<&'a str>,
+    /// What the last Load TOML or Save TOML did, shown under those buttons.
+    pub config_note: Option<&'a str>,
     /// A reference front is drawn.
     pub has_reference: bool,
     /// wgpu runs on a CPU.
@@ -136,12 +142,7 @@ pub fn settings_ui(
         }
     }
     if let Some(n) = run.field_note {
-        ui.add(egui::Label::new(
-            egui::RichText::new(format!("Note: {n}")).color(Color32::from_rgb(220, 170, 40)),
-        ));
-        if ui.small_button("ok").clicked() {
-            out.push(Command::DismissNote);
-        }
+        field_note_ui(ui, n, out);
     }
     ui.separator();
     let l = ui.label("results folder or controller file").id;
@@ -187,6 +188,33 @@ pub fn settings_ui(
             out.push(Command::SaveConfig);
         }
     });
+    if let Some(n) = run.config_note {
+        ui.add(egui::Label::new(egui::RichText::new(n).weak()).wrap());
+    }
+}
+
+/// A note on a field that changed what was typed: over the panel's foot, where it shows
+/// whatever the panel is scrolled to, and where it moves no field when it comes or goes.
+fn field_note_ui(ui: &egui::Ui, note: &str, out: &mut Vec<Command>) {
+    let width = ui.available_width().max(FIELD_NOTE_MIN_W);
+    egui::Area::new(egui::Id::unique("field-note"))
+        .order(egui::Order::Foreground)
+        .anchor(
+            egui::Align2::LEFT_BOTTOM,
+            vec2(FIELD_NOTE_MARGIN_PX, -FIELD_NOTE_MARGIN_PX),
+        )
+        .show(ui.ctx(), |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                ui.set_max_width(width);
+                ui.add(egui::Label::new(
+                    egui::RichText::new(format!("Note: {note}"))
+                        .color(Color32::from_rgb(220, 170, 40)),
+                ));
+                if ui.small_button("ok").clicked() {
+                    out.push(Command::DismissNote);
+                }
+            });
+        });
 }
 
 /// A labelled row of the settings grid.

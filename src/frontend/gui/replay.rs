@@ -253,7 +253,12 @@ impl Replay {
             ui.add(
                 egui::ProgressBar::new(r.observation.rf_norm as f32)
                     .desired_width(120.0)
-                    .text(format!("{:.1}", r.observation.rf_signal)),
+                    // S is at its floor out of the emitter's range: the network hears 0.
+                    .text(if r.observation.rf_norm > 0.0 {
+                        format!("{:.1}", r.observation.rf_signal)
+                    } else {
+                        format!("{:.1} (not heard)", r.observation.rf_signal)
+                    }),
             );
             ui.end_row();
             ui.label("wheels");

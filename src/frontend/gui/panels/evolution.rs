@@ -431,6 +431,12 @@ fn robustness_ui(ui: &mut egui::Ui, view: &ExperimentView) {
         });
 }
 
+/// The trials column's header and what it counts.
+const TRIALS_HEADER: (&str, &str) = (
+    "trials",
+    "every front controller's trials in this maze, together (controllers × trials each)",
+);
+
 /// The header of a robustness table's second budget, and its hover text.
 const EXTENDED_HEADER: (&str, &str) = (
     "within 3× %",
@@ -446,7 +452,7 @@ pub fn robustness_table_ui(ui: &mut egui::Ui, id: &str, per_maze: &[MazeSummary]
         "success %",
         EXTENDED_HEADER.0,
         "mean time s",
-        "trials",
+        TRIALS_HEADER.0,
     ];
     if paper {
         headers.extend(["paper %", "paper s"]);
@@ -459,6 +465,8 @@ pub fn robustness_table_ui(ui: &mut egui::Ui, id: &str, per_maze: &[MazeSummary]
                 let r = ui.strong(*h);
                 if *h == EXTENDED_HEADER.0 {
                     r.on_hover_text(EXTENDED_HEADER.1);
+                } else if *h == TRIALS_HEADER.0 {
+                    r.on_hover_text(TRIALS_HEADER.1);
                 }
             }
             ui.end_row();

@@ -224,6 +224,19 @@ fn row(ui: &mut egui::Ui, label: &str, add: impl FnOnce(&mut egui::Ui, egui::Id)
     ui.end_row();
 }
 
+/// A row whose label says on hover what its widget says (`add` gives the widget the same
+/// `hint`): terse labels such as "guard" explain themselves wherever the pointer rests.
+fn hint_row(
+    ui: &mut egui::Ui,
+    label: &str,
+    hint: &str,
+    add: impl FnOnce(&mut egui::Ui, egui::Id, &str),
+) {
+    let id = ui.label(label).on_hover_text(hint).id;
+    add(ui, id, hint);
+    ui.end_row();
+}
+
 fn experiment_grid_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
@@ -404,6 +417,32 @@ fn experiment_grid_ui(
     });
 }
 
+/// What each row of the *Beyond the paper* section says on hover (its label and its widget).
+const HINT_NETWORK: &str = "feed-forward: the paper's network; recurrent (Elman): each hidden neuron also sees every \
+     hidden neuron's last output (memory); CTRNN: the same links, continuous-time neurons \
+     with evolved time constants. F2 still counts the switched-on hidden neurons.";
+const HINT_DIRECT_LINKS: &str = "input-to-output links beside the hidden layer: the sensors steer the wheels at once, the \
+     hidden neurons add memory (a recurrent or CTRNN network only)";
+const HINT_MIN_HIDDEN: &str = "the fewest switched-on hidden neurons: a new genome with fewer is repaired before it is \
+     evaluated (0: the empty network, a constant arc, is allowed)";
+const HINT_NOVELTY: &str = "a third objective: how far the robot's positions at fixed times lie from the \
+     population's and an archive's (the front and its hypervolume stay on F1, F2)";
+const HINT_PROGRESS_BONUS: &str = "F1 points for the share of the shortest way to the emitter covered (0: the paper's F1); \
+     never used in the tests";
+const HINT_PROGRESS_MEASURE: &str = "furthest: the share of the way covered by the end; over time: that share averaged over \
+     the episode (sooner scores more)";
+const HINT_GENERATED_MAZES: &str =
+    "train in generated mazes too, drawn afresh from each run's seed (domain randomisation)";
+const HINT_RESAMPLE_EVERY: &str = "generations between two samples of training mazes";
+const HINT_EPISODES_MAZE: &str =
+    "episodes per training maze, each with its own noise, F1 aggregated over them";
+const HINT_VALIDATION: &str =
+    "choose each run's final front on success in generated mazes no run trains on";
+const HINT_HALL_EVERY: &str = "a hall of fame: also validate the fronts of every k-th generation (0: the last \
+     population only)";
+const HINT_GUARD: &str = "the arena's guard: a controller's validation success is the lower of the generated \
+     mazes' and the named training mazes'";
+
 /// How many of the settings beyond the paper are on (the section's header says it, so a
 /// loaded configuration's extras show while it is closed).
 fn extras_on(cfg: &ExperimentConfig) -> usize {
@@ -463,7 +502,7 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
         .id_salt("beyond-the-paper")
         .show(ui, |ui| {
             egui::Grid::new("beyond").num_columns(2).show(ui, |ui| {
-                row(ui, "network", |ui, l| {
+                hint_row(ui, "network", HINT_NETWORK, |ui, l, hint| {
                     let before = cfg.controller.kind;
                     let kind = &mut cfg.controller.kind;
                     egui::ComboBox::from_id_salt("network")
@@ -480,31 +519,22 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                         })
                         .response
                         .labelled_by(l)
-                        .on_hover_text(
-                            "feed-forward: the paper's network; recurrent (Elman): each hidden neuron also sees every hidden neuron's last \
-                             output (memory); CTRNN: the same links, continuous-time neurons \
-                             with evolved time constants. F2 still counts the switched-on \
-                             hidden neurons.",
-                        );
+                        .on_hover_text(hint);
                     // The paper's network has no direct links.
                     if cfg.controller.kind != before && !cfg.controller.kind.supports_direct_links()
                     {
                         cfg.controller.direct_links = false;
                     }
                 });
-                row(ui, "direct links", |ui, l| {
+                hint_row(ui, "direct links", HINT_DIRECT_LINKS, |ui, l, hint| {
                     ui.add_enabled(
                         cfg.controller.kind.supports_direct_links(),
                         egui::Checkbox::new(&mut cfg.controller.direct_links, "on"),
                     )
                     .labelled_by(l)
-                    .on_hover_text(
-                        "input-to-output links beside the hidden layer: the sensors steer the \
-                         wheels at once, the hidden neurons add memory (a recurrent or CTRNN \
-                         network only)",
-                    );
+                    .on_hover_text(hint);
                 });
-                row(ui, "min hidden", |ui, l| {
+                hint_row(ui, "min hidden", HINT_MIN_HIDDEN, |ui, l, hint| {
                     ui.add(bounded(
                         &mut cfg.controller.min_hidden_neurons,
                         bounds::MIN_HIDDEN_NEURONS,
@@ -512,28 +542,21 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                         notes,
                     ))
                     .labelled_by(l)
-                    .on_hover_text(
-                        "the fewest switched-on hidden neurons: a new genome with fewer is repaired before it is evaluated (0: the \
-                         empty network, a constant arc, is allowed)",
-                    );
+                    .on_hover_text(hint);
                 });
-                row(ui, "novelty", |ui, l| {
+                hint_row(ui, "novelty", HINT_NOVELTY, |ui, l, hint| {
                     let mut novelty = cfg.novelty.is_some();
                     if ui
                         .checkbox(&mut novelty, "on")
                         .labelled_by(l)
-                        .on_hover_text(
-                            "a third objective: how far the robot's positions at fixed times \
-                             lie from the population's and an archive's (the front and its \
-                             hypervolume stay on F1, F2)",
-                        )
+                        .on_hover_text(hint)
                         .changed()
                     {
                         cfg.novelty = novelty
                             .then(|| ExperimentConfig::generalise().novelty.unwrap_or_default());
                     }
                 });
-                row(ui, "progress bonus", |ui, l| {
+                hint_row(ui, "progress bonus", HINT_PROGRESS_BONUS, |ui, l, hint| {
                     ui.add(
                         bounded(
                             &mut cfg.evolution.progress_bonus,
@@ -544,52 +567,54 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                         .speed(10.0),
                     )
                     .labelled_by(l)
-                    .on_hover_text(
-                        "F1 points for the share of the shortest way to the emitter covered \
-                         (0: the paper's F1); never used in the tests",
-                    );
+                    .on_hover_text(hint);
                 });
                 if cfg.evolution.progress_bonus > 0.0 {
-                    row(ui, "progress measure", |ui, l| {
-                        let m = &mut cfg.evolution.progress_measure;
-                        egui::ComboBox::from_id_salt("progress-measure")
-                            .selected_text(progress_measure_name(*m))
-                            .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W))
-                            .show_ui(ui, |ui| {
-                                for k in [ProgressMeasure::Furthest, ProgressMeasure::OverTime] {
-                                    ui.selectable_value(m, k, progress_measure_name(k));
-                                }
-                            })
-                            .response
-                            .labelled_by(l)
-                            .on_hover_text(
-                                "furthest: the share of the way covered by the end; over time: \
-                                 that share averaged over the episode (sooner scores more)",
-                            );
-                    });
+                    hint_row(
+                        ui,
+                        "progress measure",
+                        HINT_PROGRESS_MEASURE,
+                        |ui, l, hint| {
+                            let m = &mut cfg.evolution.progress_measure;
+                            egui::ComboBox::from_id_salt("progress-measure")
+                                .selected_text(progress_measure_name(*m))
+                                .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W))
+                                .show_ui(ui, |ui| {
+                                    for k in [ProgressMeasure::Furthest, ProgressMeasure::OverTime]
+                                    {
+                                        ui.selectable_value(m, k, progress_measure_name(k));
+                                    }
+                                })
+                                .response
+                                .labelled_by(l)
+                                .on_hover_text(hint);
+                        },
+                    );
                 }
-                row(ui, "generated mazes", |ui, l| {
-                    let mut generated = cfg.evolution.generated.is_some();
-                    if ui
-                        .checkbox(&mut generated, "on")
-                        .labelled_by(l)
-                        .on_hover_text(
-                            "train in generated mazes too, drawn afresh from each run's seed \
-                             (domain randomisation)",
-                        )
-                        .changed()
-                    {
-                        // Clamped to this experiment's generations, as the field would be.
-                        let generations = cfg.generations.max(1);
-                        cfg.evolution.generated = generated
-                            .then(|| ExperimentConfig::generalise().evolution.generated)
-                            .flatten()
-                            .map(|mut g| {
-                                g.resample_every = g.resample_every.min(generations);
-                                g
-                            });
-                    }
-                });
+                hint_row(
+                    ui,
+                    "generated mazes",
+                    HINT_GENERATED_MAZES,
+                    |ui, l, hint| {
+                        let mut generated = cfg.evolution.generated.is_some();
+                        if ui
+                            .checkbox(&mut generated, "on")
+                            .labelled_by(l)
+                            .on_hover_text(hint)
+                            .changed()
+                        {
+                            // Clamped to this experiment's generations, as the field would be.
+                            let generations = cfg.generations.max(1);
+                            cfg.evolution.generated = generated
+                                .then(|| ExperimentConfig::generalise().evolution.generated)
+                                .flatten()
+                                .map(|mut g| {
+                                    g.resample_every = g.resample_every.min(generations);
+                                    g
+                                });
+                        }
+                    },
+                );
                 let max_every = cfg.generations.max(1);
                 if let Some(g) = &mut cfg.evolution.generated {
                     row(ui, "per evaluation", |ui, l| {
@@ -601,7 +626,7 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                         ))
                         .labelled_by(l);
                     });
-                    row(ui, "resample every", |ui, l| {
+                    hint_row(ui, "resample every", HINT_RESAMPLE_EVERY, |ui, l, hint| {
                         ui.add(bounded(
                             &mut g.resample_every,
                             1..=max_every,
@@ -609,13 +634,13 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                             notes,
                         ))
                         .labelled_by(l)
-                        .on_hover_text("generations between two samples of training mazes");
+                        .on_hover_text(hint);
                     });
                     row(ui, "layout", |ui, l| {
                         maze_kind_combo(ui, "generated-kind", &mut g.spec.kind, l);
                     });
                 }
-                row(ui, "episodes/maze", |ui, l| {
+                hint_row(ui, "episodes/maze", HINT_EPISODES_MAZE, |ui, l, hint| {
                     ui.add(bounded(
                         &mut cfg.evolution.episodes_per_maze,
                         bounds::EPISODES_PER_MAZE,
@@ -623,17 +648,14 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                         notes,
                     ))
                     .labelled_by(l)
-                    .on_hover_text("episodes per training maze, each with its own noise, F1 aggregated over them");
+                    .on_hover_text(hint);
                 });
-                row(ui, "validation", |ui, l| {
+                hint_row(ui, "validation", HINT_VALIDATION, |ui, l, hint| {
                     let mut validated = cfg.evolution.validation.is_some();
                     if ui
                         .checkbox(&mut validated, "on")
                         .labelled_by(l)
-                        .on_hover_text(
-                            "choose each run's final front on success in generated mazes no \
-                             run trains on",
-                        )
+                        .on_hover_text(hint)
                         .changed()
                     {
                         let named = !cfg.evolution.mazes.is_empty();
@@ -660,7 +682,7 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                         ))
                         .labelled_by(l);
                     });
-                    row(ui, "hall every", |ui, l| {
+                    hint_row(ui, "hall every", HINT_HALL_EVERY, |ui, l, hint| {
                         ui.add(bounded(
                             &mut v.hall_of_fame_every,
                             0..=generations,
@@ -668,21 +690,15 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                             notes,
                         ))
                         .labelled_by(l)
-                        .on_hover_text(
-                            "a hall of fame: also validate the fronts of every k-th generation (0: the last \
-                             population only)",
-                        );
+                        .on_hover_text(hint);
                     });
-                    row(ui, "guard", |ui, l| {
+                    hint_row(ui, "guard", HINT_GUARD, |ui, l, hint| {
                         ui.add_enabled(
                             named,
                             egui::Checkbox::new(&mut v.with_training_mazes, "on"),
                         )
                         .labelled_by(l)
-                        .on_hover_text(
-                            "the arena's guard: a controller's validation success is the lower of the \
-                                 generated mazes' and the named training mazes'",
-                        );
+                        .on_hover_text(hint);
                     });
                 }
             });

@@ -1627,11 +1627,13 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory_and_
 /// and stops moving (egui animates the scroll).
 fn scroll_to(h: &mut Harness<'static, WorkbenchApp>, label: &str) {
     h.get_by_label(label).scroll_to_me();
-    let mut rect = Rect::NOTHING;
-    for _ in 0..60 {
+    // The animation may start a frame late: wait for a few still frames in a row.
+    let (mut rect, mut still) = (Rect::NOTHING, 0);
+    for _ in 0..120 {
         h.step();
         let now = h.get_by_label(label).rect();
-        if now == rect {
+        still = if now == rect { still + 1 } else { 0 };
+        if still >= 5 {
             return;
         }
         rect = now;
@@ -1738,6 +1740,18 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
         h.query_by_label_contains("the arena's guard: a controller's validation success")
             .is_some(),
         "the label's hover text"
+    );
+    // And so does the paper's grid: "seed" says what it seeds.
+    scroll_to(&mut h, "seed");
+    h.get(By::new().role(egui::accesskit::Role::Label).value("seed"))
+        .hover();
+    for _ in 0..60 {
+        h.step();
+    }
+    assert!(
+        h.query_by_label_contains("every run's seed, noise and generated maze derive from it")
+            .is_some(),
+        "the seed label's hover text"
     );
     // The rows of what is on show, bounded as the validation bounds them.
     type_in_view(&mut h, "per evaluation", "99");

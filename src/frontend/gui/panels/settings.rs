@@ -237,6 +237,23 @@ fn hint_row(
     ui.end_row();
 }
 
+/// What the experiment grid's rows say on hover (their labels and their widgets).
+const HINT_SEED: &str = "the experiment's seed: every run's seed, noise and generated maze derive from it (the \
+     same seed and settings give the same results on any number of threads)";
+const HINT_RUNS: &str = "independent runs of evolution (the paper: 10); each keeps its own front, merged into the \
+     global front";
+const HINT_GENERATIONS: &str = "generations per run after the initial population (the paper: 100)";
+const HINT_ALGORITHM: &str = "PDE: the paper's Pareto-frontier Differential Evolution; NSGA-II: the usual baseline, on \
+     the same objectives";
+const HINT_CROSSOVER: &str = "the probability that a child's gene comes from the differential step rather than its \
+     parent (the paper: 0.7)";
+const HINT_MUTATION: &str = "the probability of a Gaussian mutation per gene, and its standard deviation (the paper: \
+     0.01)";
+const HINT_CHILD_ATTEMPTS: &str = "children PDE tries for an empty slot before it keeps the last, dominated or not (our \
+     choice: 2)";
+const HINT_TIME_LIMIT: &str =
+    "simulated seconds per episode, in evolution and the tests (the paper: 60)";
+
 fn experiment_grid_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
@@ -245,23 +262,27 @@ fn experiment_grid_ui(
 ) {
     let cfg = &mut settings.config;
     egui::Grid::new("settings").num_columns(2).show(ui, |ui| {
-        row(ui, "seed", |ui, l| {
-            ui.add(egui::DragValue::new(&mut cfg.seed)).labelled_by(l);
+        hint_row(ui, "seed", HINT_SEED, |ui, l, hint| {
+            ui.add(egui::DragValue::new(&mut cfg.seed))
+                .labelled_by(l)
+                .on_hover_text(hint);
         });
-        row(ui, "runs", |ui, l| {
+        hint_row(ui, "runs", HINT_RUNS, |ui, l, hint| {
             ui.add(bounded(&mut cfg.runs, bounds::RUNS, "runs", notes))
-                .labelled_by(l);
+                .labelled_by(l)
+                .on_hover_text(hint);
         });
-        row(ui, "generations", |ui, l| {
+        hint_row(ui, "generations", HINT_GENERATIONS, |ui, l, hint| {
             ui.add(bounded(
                 &mut cfg.generations,
                 bounds::GENERATIONS,
                 "generations",
                 notes,
             ))
-            .labelled_by(l);
+            .labelled_by(l)
+            .on_hover_text(hint);
         });
-        row(ui, "algorithm", |ui, l| {
+        hint_row(ui, "algorithm", HINT_ALGORITHM, |ui, l, hint| {
             egui::ComboBox::from_id_salt("algorithm")
                 .selected_text(match cfg.algorithm {
                     AlgorithmName::Pde => "PDE",
@@ -272,7 +293,8 @@ fn experiment_grid_ui(
                     ui.selectable_value(&mut cfg.algorithm, AlgorithmName::Nsga2, "NSGA-II");
                 })
                 .response
-                .labelled_by(l);
+                .labelled_by(l)
+                .on_hover_text(hint);
         });
         match cfg.algorithm {
             AlgorithmName::Pde => {
@@ -285,26 +307,29 @@ fn experiment_grid_ui(
                     ))
                     .labelled_by(l);
                 });
-                row(ui, "crossover", |ui, l| {
+                hint_row(ui, "crossover", HINT_CROSSOVER, |ui, l, hint| {
                     ui.add(
                         bounded(&mut cfg.pde.crossover_rate, RATE, "crossover", notes).speed(0.01),
                     )
-                    .labelled_by(l);
+                    .labelled_by(l)
+                    .on_hover_text(hint);
                 });
-                row(ui, "mutation", |ui, l| {
+                hint_row(ui, "mutation", HINT_MUTATION, |ui, l, hint| {
                     ui.add(
                         bounded(&mut cfg.pde.mutation_rate, RATE, "mutation", notes).speed(0.001),
                     )
-                    .labelled_by(l);
+                    .labelled_by(l)
+                    .on_hover_text(hint);
                 });
-                row(ui, "child attempts", |ui, l| {
+                hint_row(ui, "child attempts", HINT_CHILD_ATTEMPTS, |ui, l, hint| {
                     ui.add(bounded(
                         &mut cfg.pde.max_child_attempts,
                         bounds::CHILD_ATTEMPTS,
                         "child attempts",
                         notes,
                     ))
-                    .labelled_by(l);
+                    .labelled_by(l)
+                    .on_hover_text(hint);
                 });
             }
             AlgorithmName::Nsga2 => {
@@ -335,7 +360,7 @@ fn experiment_grid_ui(
                 cfg.evolution.mazes = vec![m];
             }
         });
-        row(ui, "time limit s", |ui, l| {
+        hint_row(ui, "time limit s", HINT_TIME_LIMIT, |ui, l, hint| {
             let mut t = cfg.episode.time_limit_secs.unwrap_or(PAPER_TIME_LIMIT_SECS);
             if ui
                 .add(bounded(
@@ -345,6 +370,7 @@ fn experiment_grid_ui(
                     notes,
                 ))
                 .labelled_by(l)
+                .on_hover_text(hint)
                 .changed()
             {
                 cfg.episode.time_limit_secs = Some(t);

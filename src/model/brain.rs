@@ -127,16 +127,10 @@ impl NetworkKind {
         Ok(out)
     }
 
-    /// [`NetworkKind::convert_reals`] of the genes before any direct links.
+    /// [`NetworkKind::convert_reals`] of the genes before any direct links (`reals` holds
+    /// exactly this kind's: `convert_reals` checked the length and split them off).
     fn convert_core(self, reals: &[f64], into: Self) -> Result<Vec<f64>, String> {
-        if reals.len() != self.num_reals() {
-            return Err(format!(
-                "a {} genome has {} real genes, not {}",
-                self.name(),
-                self.num_reals(),
-                reals.len()
-            ));
-        }
+        debug_assert_eq!(reals.len(), self.num_reals());
         if into.num_reals() >= self.num_reals() {
             let mut out = reals.to_vec();
             out.resize(NUM_REAL_GENES.max(out.len()), 0.0);

@@ -254,6 +254,28 @@ const HINT_CHILD_ATTEMPTS: &str = "children PDE tries for an empty slot before i
 const HINT_TIME_LIMIT: &str =
     "simulated seconds per episode, in evolution and the tests (the paper: 60)";
 
+/// A row of one bounded number whose label is also the name its notes give, saying `hint` on
+/// hover (label and field) when there is one.
+fn bounded_row<Num: egui::emath::Numeric>(
+    ui: &mut egui::Ui,
+    label: &str,
+    hint: Option<&str>,
+    value: &mut Num,
+    range: std::ops::RangeInclusive<Num>,
+    notes: &FieldNotes,
+) {
+    let field =
+        |ui: &mut egui::Ui, l: egui::Id| ui.add(bounded(value, range, label, notes)).labelled_by(l);
+    match hint {
+        Some(hint) => hint_row(ui, label, hint, |ui, l, hint| {
+            field(ui, l).on_hover_text(hint);
+        }),
+        None => row(ui, label, |ui, l| {
+            field(ui, l);
+        }),
+    }
+}
+
 fn experiment_grid_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
@@ -267,21 +289,22 @@ fn experiment_grid_ui(
                 .labelled_by(l)
                 .on_hover_text(hint);
         });
-        hint_row(ui, "runs", HINT_RUNS, |ui, l, hint| {
-            ui.add(bounded(&mut cfg.runs, bounds::RUNS, "runs", notes))
-                .labelled_by(l)
-                .on_hover_text(hint);
-        });
-        hint_row(ui, "generations", HINT_GENERATIONS, |ui, l, hint| {
-            ui.add(bounded(
-                &mut cfg.generations,
-                bounds::GENERATIONS,
-                "generations",
-                notes,
-            ))
-            .labelled_by(l)
-            .on_hover_text(hint);
-        });
+        bounded_row(
+            ui,
+            "runs",
+            Some(HINT_RUNS),
+            &mut cfg.runs,
+            bounds::RUNS,
+            notes,
+        );
+        bounded_row(
+            ui,
+            "generations",
+            Some(HINT_GENERATIONS),
+            &mut cfg.generations,
+            bounds::GENERATIONS,
+            notes,
+        );
         hint_row(ui, "algorithm", HINT_ALGORITHM, |ui, l, hint| {
             egui::ComboBox::from_id_salt("algorithm")
                 .selected_text(match cfg.algorithm {
@@ -298,15 +321,14 @@ fn experiment_grid_ui(
         });
         match cfg.algorithm {
             AlgorithmName::Pde => {
-                row(ui, "population", |ui, l| {
-                    ui.add(bounded(
-                        &mut cfg.pde.population,
-                        bounds::POPULATION,
-                        "population",
-                        notes,
-                    ))
-                    .labelled_by(l);
-                });
+                bounded_row(
+                    ui,
+                    "population",
+                    None,
+                    &mut cfg.pde.population,
+                    bounds::POPULATION,
+                    notes,
+                );
                 hint_row(ui, "crossover", HINT_CROSSOVER, |ui, l, hint| {
                     ui.add(
                         bounded(&mut cfg.pde.crossover_rate, RATE, "crossover", notes).speed(0.01),
@@ -321,16 +343,14 @@ fn experiment_grid_ui(
                     .labelled_by(l)
                     .on_hover_text(hint);
                 });
-                hint_row(ui, "child attempts", HINT_CHILD_ATTEMPTS, |ui, l, hint| {
-                    ui.add(bounded(
-                        &mut cfg.pde.max_child_attempts,
-                        bounds::CHILD_ATTEMPTS,
-                        "child attempts",
-                        notes,
-                    ))
-                    .labelled_by(l)
-                    .on_hover_text(hint);
-                });
+                bounded_row(
+                    ui,
+                    "child attempts",
+                    Some(HINT_CHILD_ATTEMPTS),
+                    &mut cfg.pde.max_child_attempts,
+                    bounds::CHILD_ATTEMPTS,
+                    notes,
+                );
             }
             AlgorithmName::Nsga2 => {
                 row(ui, "population", |ui, l| {
@@ -560,16 +580,14 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                     .labelled_by(l)
                     .on_hover_text(hint);
                 });
-                hint_row(ui, "min hidden", HINT_MIN_HIDDEN, |ui, l, hint| {
-                    ui.add(bounded(
-                        &mut cfg.controller.min_hidden_neurons,
-                        bounds::MIN_HIDDEN_NEURONS,
-                        "min hidden",
-                        notes,
-                    ))
-                    .labelled_by(l)
-                    .on_hover_text(hint);
-                });
+                bounded_row(
+                    ui,
+                    "min hidden",
+                    Some(HINT_MIN_HIDDEN),
+                    &mut cfg.controller.min_hidden_neurons,
+                    bounds::MIN_HIDDEN_NEURONS,
+                    notes,
+                );
                 hint_row(ui, "novelty", HINT_NOVELTY, |ui, l, hint| {
                     let mut novelty = cfg.novelty.is_some();
                     if ui
@@ -643,39 +661,34 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                 );
                 let max_every = cfg.generations.max(1);
                 if let Some(g) = &mut cfg.evolution.generated {
-                    row(ui, "per evaluation", |ui, l| {
-                        ui.add(bounded(
-                            &mut g.count,
-                            bounds::GENERATED_MAZES,
-                            "per evaluation",
-                            notes,
-                        ))
-                        .labelled_by(l);
-                    });
-                    hint_row(ui, "resample every", HINT_RESAMPLE_EVERY, |ui, l, hint| {
-                        ui.add(bounded(
-                            &mut g.resample_every,
-                            1..=max_every,
-                            "resample every",
-                            notes,
-                        ))
-                        .labelled_by(l)
-                        .on_hover_text(hint);
-                    });
+                    bounded_row(
+                        ui,
+                        "per evaluation",
+                        None,
+                        &mut g.count,
+                        bounds::GENERATED_MAZES,
+                        notes,
+                    );
+                    bounded_row(
+                        ui,
+                        "resample every",
+                        Some(HINT_RESAMPLE_EVERY),
+                        &mut g.resample_every,
+                        1..=max_every,
+                        notes,
+                    );
                     row(ui, "layout", |ui, l| {
                         maze_kind_combo(ui, "generated-kind", &mut g.spec.kind, l);
                     });
                 }
-                hint_row(ui, "episodes/maze", HINT_EPISODES_MAZE, |ui, l, hint| {
-                    ui.add(bounded(
-                        &mut cfg.evolution.episodes_per_maze,
-                        bounds::EPISODES_PER_MAZE,
-                        "episodes/maze",
-                        notes,
-                    ))
-                    .labelled_by(l)
-                    .on_hover_text(hint);
-                });
+                bounded_row(
+                    ui,
+                    "episodes/maze",
+                    Some(HINT_EPISODES_MAZE),
+                    &mut cfg.evolution.episodes_per_maze,
+                    bounds::EPISODES_PER_MAZE,
+                    notes,
+                );
                 hint_row(ui, "validation", HINT_VALIDATION, |ui, l, hint| {
                     let mut validated = cfg.evolution.validation.is_some();
                     if ui
@@ -699,25 +712,22 @@ fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldN
                 let generations = cfg.generations;
                 let named = !cfg.evolution.mazes.is_empty();
                 if let Some(v) = &mut cfg.evolution.validation {
-                    row(ui, "validation mazes", |ui, l| {
-                        ui.add(bounded(
-                            &mut v.count,
-                            bounds::VALIDATION_MAZES,
-                            "validation mazes",
-                            notes,
-                        ))
-                        .labelled_by(l);
-                    });
-                    hint_row(ui, "hall every", HINT_HALL_EVERY, |ui, l, hint| {
-                        ui.add(bounded(
-                            &mut v.hall_of_fame_every,
-                            0..=generations,
-                            "hall every",
-                            notes,
-                        ))
-                        .labelled_by(l)
-                        .on_hover_text(hint);
-                    });
+                    bounded_row(
+                        ui,
+                        "validation mazes",
+                        None,
+                        &mut v.count,
+                        bounds::VALIDATION_MAZES,
+                        notes,
+                    );
+                    bounded_row(
+                        ui,
+                        "hall every",
+                        Some(HINT_HALL_EVERY),
+                        &mut v.hall_of_fame_every,
+                        0..=generations,
+                        notes,
+                    );
                     hint_row(ui, "guard", HINT_GUARD, |ui, l, hint| {
                         ui.add_enabled(
                             named,

@@ -1728,31 +1728,29 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     );
     assert!(h.query_by_label("Beyond the paper (7 on)").is_some());
     save_screenshot(&mut h, "settings-beyond-the-paper");
-    // A terse label explains itself on hover, as its widget does.
-    scroll_to(&mut h, "guard");
-    h.get(By::new().role(egui::accesskit::Role::Label).value("guard"))
-        .hover();
-    // egui waits a moment before it shows a tooltip.
-    for _ in 0..60 {
-        h.step();
+    // A terse label explains itself on hover, as its widget does; so does the paper's grid.
+    for (label, says) in [
+        (
+            "guard",
+            "the arena's guard: a controller's validation success",
+        ),
+        (
+            "seed",
+            "every run's seed, noise and generated maze derive from it",
+        ),
+    ] {
+        scroll_to(&mut h, label);
+        h.get(By::new().role(egui::accesskit::Role::Label).value(label))
+            .hover();
+        // egui waits a moment before it shows a tooltip.
+        for _ in 0..60 {
+            h.step();
+        }
+        assert!(
+            h.query_by_label_contains(says).is_some(),
+            "the {label} label's hover text"
+        );
     }
-    assert!(
-        h.query_by_label_contains("the arena's guard: a controller's validation success")
-            .is_some(),
-        "the label's hover text"
-    );
-    // And so does the paper's grid: "seed" says what it seeds.
-    scroll_to(&mut h, "seed");
-    h.get(By::new().role(egui::accesskit::Role::Label).value("seed"))
-        .hover();
-    for _ in 0..60 {
-        h.step();
-    }
-    assert!(
-        h.query_by_label_contains("every run's seed, noise and generated maze derive from it")
-            .is_some(),
-        "the seed label's hover text"
-    );
     // The rows of what is on show, bounded as the validation bounds them.
     type_in_view(&mut h, "per evaluation", "99");
     assert_eq!(

@@ -1860,3 +1860,86 @@ fn a_validated_front_draws_every_chosen_controllers_path() {
     assert!(view.trajectories_replayed);
     assert!(h.query_by_label("Front trajectories (replayed)").is_some());
 }
+
+/// Every shape of the last frame, with the clip rectangle it was drawn under.
+fn drawn_shapes(h: &Harness<'static, WorkbenchApp>) -> Vec<(Rect, egui::Shape)> {
+    fn flatten(clip: Rect, shape: &egui::Shape, out: &mut Vec<(Rect, egui::Shape)>) {
+        match shape {
+            egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| flatten(clip, s, out)),
+            s => out.push((clip, s.clone())),
+        }
+    }
+    let mut out = Vec::new();
+    for c in &h.output().shapes {
+        flatten(c.clip_rect, &c.shape, &mut out);
+    }
+    out
+}
+
+#[test]
+fn the_plots_axis_titles_are_drawn_whole_f2_is_numbered_and_the_key_shows_each_runs_colour() {
+    let dir = results_folder("axis-titles", &["--runs", "3"]);
+    // At the smallest size, where F2's neurons lie too close together to number each.
+    let mut h = harness_sized(Launch::default(), Vec2::new(800.0, 600.0));
+    load_folder(&mut h, &dir);
+    h.run_steps(2);
+    let shapes = drawn_shapes(&h);
+    let texts: Vec<(Rect, egui::epaint::TextShape)> = shapes
+        .iter()
+        .filter_map(|(clip, s)| match s {
+            egui::Shape::Text(t) => Some((*clip, t.clone())),
+            _ => None,
+        })
+        .collect();
+    // egui_plot draws the y-axis titles rotated, left of their plots.
+    for title in [
+        "F1 (homing fitness, maximised)",
+        "hidden neurons (F2, minimised)",
+        "best F1",
+        "hypervolume",
+        "generation",
+    ] {
+        let (clip, t) = texts
+            .iter()
+            .find(|(_, t)| t.galley.text() == title)
+            .unwrap_or_else(|| panic!("the axis title {title:?} was drawn"));
+        let drawn = t.visual_bounding_rect();
+        assert!(
+            clip.expand(0.5).contains_rect(drawn),
+            "the axis title {title:?} at {drawn:?} is cut by its clip {clip:?}"
+        );
+    }
+    // F2 counts neurons: its axis numbers each fifth at least (egui_plot's own only 0 and 10).
+    let frame = *h
+        .state()
+        .evolution_drawn
+        .and_then(|d| d.pareto)
+        .expect("the Pareto plot was drawn")
+        .frame();
+    for n in ["0", "5", "10", "15"] {
+        assert!(
+            texts.iter().any(|(_, t)| t.galley.text() == n
+                && t.pos.y >= frame.bottom()
+                && frame.x_range().contains(t.pos.x)),
+            "the F2 axis is numbered {n}"
+        );
+    }
+    // The key's dots for the runs' fronts and the population are in the runs' colours.
+    for (entry, alpha) in [("runs' fronts", 255), ("population members", 90)] {
+        let key = h.get_by_label(entry).rect();
+        let fills: Vec<egui::Color32> = shapes
+            .iter()
+            .filter_map(|(_, s)| match s {
+                egui::Shape::Circle(c) if key.contains(c.center) => Some(c.fill),
+                _ => None,
+            })
+            .collect();
+        let want: Vec<egui::Color32> = (0..3)
+            .map(|run| {
+                let [r, g, b] = rf_homing::output::rerun_log::run_color(run);
+                egui::Color32::from_rgba_unmultiplied(r, g, b, alpha)
+            })
+            .collect();
+        assert_eq!(fills, want, "the key of {entry:?} shows each run's colour");
+    }
+}

@@ -93,6 +93,22 @@ pub fn side_width(available_w: f32) -> f32 {
         .min(available_w * 0.6)
 }
 
+/// How far left of its plot egui_plot draws a y axis's title, in text rows (its private
+/// `AXIS_LABEL_GAP`): inside a clipped [`in_rect`] the overhang cut off the title's first
+/// letter ("F1" read "I-1").
+pub const PLOT_Y_TITLE_OVERHANG_ROWS: f32 = 0.25;
+
+/// Runs `add` (which shows a plot with a y-axis title) in a child of `ui` indented by that
+/// overhang, so the whole title is drawn.
+pub fn room_for_y_title<R>(ui: &mut egui::Ui, add: impl FnOnce(&mut egui::Ui) -> R) -> R {
+    let row_h = ui.text_style_height(&egui::TextStyle::Body);
+    let mut rect = ui.available_rect_before_wrap();
+    rect.min.x += (row_h * PLOT_Y_TITLE_OVERHANG_ROWS).ceil() + 1.0;
+    let layout = *ui.layout();
+    ui.scope_builder(egui::UiBuilder::new().max_rect(rect).layout(layout), add)
+        .inner
+}
+
 /// Runs `add` in a child of `ui` that fills `rect` and draws nothing outside it.
 pub fn in_rect<R>(ui: &mut egui::Ui, rect: Rect, add: impl FnOnce(&mut egui::Ui) -> R) -> R {
     let mut child = ui.new_child(

@@ -10,7 +10,7 @@ use crate::frontend::gui::canvas::{
     maze_thumbnail_ui, palette, trajectory_shapes,
 };
 use crate::frontend::gui::command::Command;
-use crate::frontend::gui::layout::{EvolutionLayout, Lower, in_rect};
+use crate::frontend::gui::layout::{EvolutionLayout, Lower, in_rect, room_for_y_title};
 use crate::frontend::gui::raster::{RasterLayer, content_key};
 use crate::frontend::gui::settings::LowerView;
 use crate::frontend::gui::view::{CurrentSample, ExperimentView};
@@ -385,29 +385,31 @@ fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mut bool, fps
             let title = metric.title();
             // Small plots: tick labels closer together than egui_plot's defaults (60 px on x,
             // 20 px on y), or a plot a few lines high shows no numbers at all.
-            Plot::new(format!("metric-{title}"))
-                .show_background(false)
-                .height(height)
-                .custom_x_axes(vec![
-                    AxisHints::new_x()
-                        .label("generation")
-                        .label_spacing(20.0..=36.0),
-                ])
-                .custom_y_axes(vec![
-                    AxisHints::new_y()
-                        .label(title)
-                        .min_thickness(Y_AXIS_MIN_W)
-                        .label_spacing(12.0..=20.0),
-                ])
-                .show(col, |plot_ui| {
-                    for (run, pts) in history_series(view, metric) {
-                        let [cr, cg, cb] = run_color(run);
-                        plot_ui.line(
-                            Line::new(format!("run {run}"), PlotPoints::from(pts))
-                                .color(Color32::from_rgb(cr, cg, cb)),
-                        );
-                    }
-                });
+            room_for_y_title(col, |col| {
+                Plot::new(format!("metric-{title}"))
+                    .show_background(false)
+                    .height(height)
+                    .custom_x_axes(vec![
+                        AxisHints::new_x()
+                            .label("generation")
+                            .label_spacing(20.0..=36.0),
+                    ])
+                    .custom_y_axes(vec![
+                        AxisHints::new_y()
+                            .label(title)
+                            .min_thickness(Y_AXIS_MIN_W)
+                            .label_spacing(12.0..=20.0),
+                    ])
+                    .show(col, |plot_ui| {
+                        for (run, pts) in history_series(view, metric) {
+                            let [cr, cg, cb] = run_color(run);
+                            plot_ui.line(
+                                Line::new(format!("run {run}"), PlotPoints::from(pts))
+                                    .color(Color32::from_rgb(cr, cg, cb)),
+                            );
+                        }
+                    });
+            });
         }
     });
 }
@@ -560,11 +562,28 @@ pub fn hover_text(labels: &[([f64; 2], String)], position: [f64; 2]) -> String {
     }
 }
 
+/// How many runs' colours a key's dots show at most.
+const KEY_RUN_DOTS: usize = 3;
+
+/// The colours of the first [`KEY_RUN_DOTS`] runs (fewer when the experiment has fewer).
+fn key_run_colors(view: &ExperimentView, alpha: u8) -> [Option<Color32>; KEY_RUN_DOTS] {
+    let runs = view
+        .plan
+        .map_or(view.runs.len(), |p| p.runs.max(view.runs.len()));
+    std::array::from_fn(|i| {
+        (i < runs.max(1)).then(|| {
+            let [r, g, b] = run_color(i);
+            Color32::from_rgba_unmultiplied(r, g, b, alpha)
+        })
+    })
+}
+
 /// A mark of the Pareto plot's key.
 #[derive(Clone, Copy)]
 enum KeyMark {
-    /// A filled dot of this radius.
-    Dot(f32),
+    /// Filled dots of this radius side by side, one in each colour given (the first runs'
+    /// colours: each run's points are drawn in its own).
+    Dots(f32, [Option<Color32>; KEY_RUN_DOTS]),
     /// A filled square: a run's colour.
     Swatch,
     /// A hollow diamond.
@@ -577,7 +596,6 @@ enum KeyMark {
 
 /// A key of marks and names on wrapped rows; a mark and its name wrap together.
 fn key_ui(ui: &mut egui::Ui, entries: &[(KeyMark, Color32, String)]) {
-    const MARK: f32 = 14.0;
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 6.0;
         for (mark, color, name) in entries {
@@ -587,17 +605,19 @@ fn key_ui(ui: &mut egui::Ui, entries: &[(KeyMark, Color32, String)]) {
                 f32::INFINITY,
                 egui::TextStyle::Small,
             );
+
             // Known before it is placed, the entry's size lets the row wrap before it.
-            let size = egui::vec2(MARK + 3.0 + galley.size().x, MARK.max(galley.size().y));
+            let mark_w = mark_width(*mark);
+            let size = egui::vec2(mark_w + 3.0 + galley.size().x, MARK.max(galley.size().y));
             let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
             response.widget_info(|| {
                 egui::WidgetInfo::labeled(egui::accesskit::Role::Label, true, name)
             });
-            let c = egui::pos2(rect.left() + MARK / 2.0, rect.center().y);
+            let c = egui::pos2(rect.left() + mark_w / 2.0, rect.center().y);
             paint_mark(ui.painter(), *mark, *color, c);
             ui.painter().galley(
                 egui::pos2(
-                    rect.left() + MARK + 3.0,
+                    rect.left() + mark_w + 3.0,
                     rect.center().y - galley.size().y / 2.0,
                 ),
                 galley,
@@ -607,11 +627,33 @@ fn key_ui(ui: &mut egui::Ui, entries: &[(KeyMark, Color32, String)]) {
     });
 }
 
+/// A key mark's height, and the width of every mark but a row of dots.
+const MARK: f32 = 14.0;
+
+/// The distance between the centres of a key's dots, in their radii.
+const DOT_SPACING_RADII: f32 = 2.4;
+
+fn mark_width(mark: KeyMark) -> f32 {
+    match mark {
+        KeyMark::Dots(radius, colors) => {
+            let n = colors.iter().flatten().count().max(1) as f32;
+            MARK.max(2.0 * radius + (n - 1.0) * DOT_SPACING_RADII * radius)
+        }
+        _ => MARK,
+    }
+}
+
+/// Paints `mark` centred on `c`; `color` is the mark's, unless the mark carries its own.
 fn paint_mark(p: &egui::Painter, mark: KeyMark, color: Color32, c: egui::Pos2) {
     let stroke = egui::Stroke::new(1.5, color);
     match mark {
-        KeyMark::Dot(radius) => {
-            p.circle_filled(c, radius, color);
+        KeyMark::Dots(radius, colors) => {
+            let shown: Vec<Color32> = colors.iter().flatten().copied().collect();
+            let step = DOT_SPACING_RADII * radius;
+            let first = c.x - step * (shown.len().max(1) - 1) as f32 / 2.0;
+            for (i, dot) in shown.iter().enumerate() {
+                p.circle_filled(egui::pos2(first + step * i as f32, c.y), radius, *dot);
+            }
         }
         KeyMark::Swatch => {
             p.rect_filled(
@@ -645,6 +687,17 @@ fn paint_mark(p: &egui::Painter, mark: KeyMark, color: Color32, c: egui::Pos2) {
         }
     }
 }
+
+/// The Pareto plot's points of a run's front and of its population (radius in points, and
+/// the population's opacity), in the plot and its key alike.
+const FRONT_POINT_RADIUS: f32 = 4.5;
+const POPULATION_POINT_RADIUS: f32 = 2.0;
+const POPULATION_ALPHA: u8 = 90;
+
+/// The Pareto plot's grid steps along F2 (neurons), and how far apart its numbers must be
+/// to be drawn (points; faint below the range's end).
+const F2_GRID_STEPS: [f64; 3] = [1.0, 5.0, 10.0];
+const F2_LABEL_SPACING_PX: std::ops::RangeInclusive<f32> = 22.0..=34.0;
 
 /// Names shared by every run's items.
 const POPULATION: &str = "population members";
@@ -691,13 +744,16 @@ fn pareto_ui(
     };
     let mut key = vec![
         (
-            KeyMark::Dot(4.5),
-            Color32::from_rgb(90, 150, 220),
+            KeyMark::Dots(FRONT_POINT_RADIUS, key_run_colors(view, 255)),
+            ink,
             fronts_label,
         ),
         (
-            KeyMark::Dot(2.0),
-            Color32::from_gray(150),
+            KeyMark::Dots(
+                POPULATION_POINT_RADIUS,
+                key_run_colors(view, POPULATION_ALPHA),
+            ),
+            ink,
             POPULATION.to_owned(),
         ),
         (
@@ -721,13 +777,18 @@ fn pareto_ui(
         .show_background(false)
         // Wide enough for every F1's digits: the plot does not move when they grow.
         .y_axis_min_width(Y_AXIS_MIN_W)
-        .x_axis_label("hidden neurons (F2, minimised)")
+        // F2 counts neurons: a line at each, numbered at each where there is room, else at
+        // each fifth (egui_plot's default numbers only 0 and 10 of the 16).
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(|_| F2_GRID_STEPS))
+        .custom_x_axes(vec![
+            AxisHints::new_x()
+                .label("hidden neurons (F2, minimised)")
+                .label_spacing(F2_LABEL_SPACING_PX),
+        ])
         .y_axis_label("F1 (homing fitness, maximised)")
         .include_x(0.0)
         .include_x(15.0)
         .include_y(0.0)
-        .width(ui.available_width())
-        .height(ui.available_height().max(80.0))
         .label_formatter(move |pos| match pos {
             egui_plot::HoverPosition::NearDataPoint { position, .. } => {
                 Some(hover_text(lookup, [position.x, position.y]))
@@ -735,77 +796,88 @@ fn pareto_ui(
             egui_plot::HoverPosition::Elsewhere { .. } => None,
         });
     let global = view.global_front();
-    let response = plot.show(ui, |plot_ui| {
-        for (&run, r) in &view.runs {
-            let [cr, cg, cb] = run_color(run);
-            let pop: Vec<[f64; 2]> = r
-                .population()
-                .iter()
-                .map(|i| plot_point(&i.score))
-                .collect();
-            if !pop.is_empty() {
+    let response = room_for_y_title(ui, |ui| {
+        let plot = plot
+            .width(ui.available_width())
+            .height(ui.available_height().max(80.0));
+        plot.show(ui, |plot_ui| {
+            for (&run, r) in &view.runs {
+                let [cr, cg, cb] = run_color(run);
+                let pop: Vec<[f64; 2]> = r
+                    .population()
+                    .iter()
+                    .map(|i| plot_point(&i.score))
+                    .collect();
+                if !pop.is_empty() {
+                    plot_ui.points(
+                        Points::new(POPULATION, PlotPoints::from(pop))
+                            .radius(POPULATION_POINT_RADIUS)
+                            .color(Color32::from_rgba_unmultiplied(
+                                cr,
+                                cg,
+                                cb,
+                                POPULATION_ALPHA,
+                            )),
+                    );
+                }
+            }
+            for (&run, r) in &view.runs {
+                let [cr, cg, cb] = run_color(run);
+                let points: Vec<[f64; 2]> =
+                    r.front().iter().map(|c| plot_point(&c.score)).collect();
                 plot_ui.points(
-                    Points::new(POPULATION, PlotPoints::from(pop))
-                        .radius(2.0)
-                        .color(Color32::from_rgba_unmultiplied(cr, cg, cb, 90)),
+                    Points::new(RUN_FRONTS, PlotPoints::from(points))
+                        .radius(FRONT_POINT_RADIUS)
+                        .color(Color32::from_rgb(cr, cg, cb))
+                        .filled(true),
                 );
             }
-        }
-        for (&run, r) in &view.runs {
-            let [cr, cg, cb] = run_color(run);
-            let points: Vec<[f64; 2]> = r.front().iter().map(|c| plot_point(&c.score)).collect();
-            plot_ui.points(
-                Points::new(RUN_FRONTS, PlotPoints::from(points))
-                    .radius(4.5)
-                    .color(Color32::from_rgb(cr, cg, cb))
-                    .filled(true),
-            );
-        }
-        if !global.is_empty() {
-            let mut g: Vec<[f64; 2]> = global.iter().map(|c| plot_point(&c.score)).collect();
-            g.sort_by(|a, b| a[0].total_cmp(&b[0]));
-            // A staircase in (F2, F1) only when the front was merged on F1.
-            if !validated {
+            if !global.is_empty() {
+                let mut g: Vec<[f64; 2]> = global.iter().map(|c| plot_point(&c.score)).collect();
+                g.sort_by(|a, b| a[0].total_cmp(&b[0]));
+                // A staircase in (F2, F1) only when the front was merged on F1.
+                if !validated {
+                    plot_ui.line(
+                        Line::new(GLOBAL_FRONT, PlotPoints::from(g.clone()))
+                            .color(ink)
+                            .style(egui_plot::LineStyle::dashed_dense()),
+                    );
+                }
+                plot_ui.points(
+                    Points::new(GLOBAL_FRONT, PlotPoints::from(g))
+                        .radius(7.0)
+                        .shape(MarkerShape::Diamond)
+                        .filled(false)
+                        .color(ink),
+                );
+            }
+            if let Some(r) = reference {
+                let name = format!("reference: {}", r.label);
+                let mut g: Vec<[f64; 2]> = r.front.iter().map(|c| plot_point(&c.score)).collect();
+                g.sort_by(|a, b| a[0].total_cmp(&b[0]));
                 plot_ui.line(
-                    Line::new(GLOBAL_FRONT, PlotPoints::from(g.clone()))
-                        .color(ink)
-                        .style(egui_plot::LineStyle::dashed_dense()),
+                    Line::new(name.as_str(), PlotPoints::from(g.clone()))
+                        .color(grey)
+                        .style(egui_plot::LineStyle::dotted_dense()),
+                );
+                plot_ui.points(
+                    Points::new(name.as_str(), PlotPoints::from(g))
+                        .radius(6.0)
+                        .shape(MarkerShape::Square)
+                        .filled(false)
+                        .color(grey),
                 );
             }
-            plot_ui.points(
-                Points::new(GLOBAL_FRONT, PlotPoints::from(g))
-                    .radius(7.0)
-                    .shape(MarkerShape::Diamond)
-                    .filled(false)
-                    .color(ink),
-            );
-        }
-        if let Some(r) = reference {
-            let name = format!("reference: {}", r.label);
-            let mut g: Vec<[f64; 2]> = r.front.iter().map(|c| plot_point(&c.score)).collect();
-            g.sort_by(|a, b| a[0].total_cmp(&b[0]));
-            plot_ui.line(
-                Line::new(name.as_str(), PlotPoints::from(g.clone()))
-                    .color(grey)
-                    .style(egui_plot::LineStyle::dotted_dense()),
-            );
-            plot_ui.points(
-                Points::new(name.as_str(), PlotPoints::from(g))
-                    .radius(6.0)
-                    .shape(MarkerShape::Square)
-                    .filled(false)
-                    .color(grey),
-            );
-        }
-        if let Some((_, score)) = selected {
-            plot_ui.points(
-                Points::new(SELECTED, PlotPoints::from(vec![plot_point(&score)]))
-                    .radius(9.0)
-                    .shape(MarkerShape::Circle)
-                    .filled(false)
-                    .color(palette::SELECTED),
-            );
-        }
+            if let Some((_, score)) = selected {
+                plot_ui.points(
+                    Points::new(SELECTED, PlotPoints::from(vec![plot_point(&score)]))
+                        .radius(9.0)
+                        .shape(MarkerShape::Circle)
+                        .filled(false)
+                        .color(palette::SELECTED),
+                );
+            }
+        })
     });
     if response.response.clicked()
         && let Some(pointer) = response.response.interact_pointer_pos()

@@ -320,6 +320,23 @@ fn finished_run_select_a_controller_and_replay_it() {
     h.snapshot("replay_tab");
     save_screenshot(&mut h, "replay");
 
+    // The episode's F1 and evolution's are told apart, and why the first can be small.
+    let summary = h.get_by_label_contains("this episode's F1");
+    let node = summary.accesskit_node();
+    let text = node.label().or_else(|| node.value()).unwrap_or_default();
+    assert!(
+        text.contains("evolved F1") && text.contains("of it while the emitter was heard"),
+        "{text}"
+    );
+    summary.hover();
+    // egui waits a moment before it shows a tooltip.
+    h.run_steps(60);
+    assert!(
+        h.query_by_label_contains("S is 1 out of the emitter's range (0.3 m) and 11.1 to 50")
+            .is_some(),
+        "hovering the episode's F1 explains it"
+    );
+
     // A hand-written driver chosen from the menu replays at once in the same maze.
     h.get_by_label("hand-written").click();
     h.step();

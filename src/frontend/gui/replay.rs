@@ -10,10 +10,28 @@ use crate::model::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS};
 use crate::model::brain::{Brain, BrainController};
 use crate::model::maze::Maze;
 use crate::model::recurrent::HiddenState;
-use crate::model::robot::RobotModel;
+use crate::model::robot::{RadioModel, RobotModel};
 use crate::model::sim::{BaselineKind, Controller, Episode, Pose2, StepRecord, WheelSpeeds};
 
 use super::settings::{DEFAULT_REPLAY_SPEED, REPLAY_SPEED_RANGE};
+
+/// What the replay's two F1s are, on hover: the paper's formula (REFERENCE.md) with this
+/// model's signal range.
+pub fn f1_hover(radio: &RadioModel, range_m: f64) -> String {
+    format!(
+        "F1 = (1/T) × the sum over control steps of (1 − i)·S·V·W_L·W_R. The receiver's \
+         signal S is {:.0} out of the emitter's range ({range_m} m) and {:.1} to {:.0} within \
+         it, so F1 is earned mostly near the emitter, the more the faster and straighter the \
+         robot drives clear of walls (i: the highest IR activity; V: the mean wheel speed; \
+         W_L, W_R: each wheel's speed from full reverse to full ahead, in [0, 1]); the sooner \
+         it arrives, the more steps it earns there. The episode's F1 is this drive's; the \
+         evolved F1 is what evolution scored (over its training mazes, with the progress \
+         bonus when one is set).",
+        radio.signal_min,
+        radio.signal(range_m, range_m),
+        radio.signal_max,
+    )
+}
 
 /// Who drives.
 #[derive(Clone, Debug)]
@@ -29,7 +47,7 @@ impl Driver {
     pub fn label(&self) -> String {
         match self {
             Self::Ann(c) => format!(
-                "{} ({} hidden, F1 {:.1})",
+                "{} ({} hidden, evolved F1 {:.1})",
                 c.key, c.score.hidden_neurons, c.score.f1
             ),
             Self::Baseline(kind) => kind.label().to_owned(),
@@ -71,6 +89,10 @@ pub struct Replay {
     pub reached_at_secs: Option<f64>,
     /// F1 of this episode.
     pub fitness_f1: f64,
+    /// The part of it earned while the receiver heard the emitter.
+    pub fitness_f1_heard: f64,
+    /// What the two F1s are (the summary's hover).
+    pub f1_hover: String,
     /// The network, for drawing.
     pub network: Option<Brain>,
     /// Its hidden and output activations at every step (a recurrent network's depend on the
@@ -127,6 +149,13 @@ impl Replay {
         let final_pose = episode.pose();
         let reached_at_secs = episode.reached_at_secs();
         let fitness_f1 = episode.fitness_f1();
+        let fitness_f1_heard = records
+            .iter()
+            .filter(|r| r.observation.rf_norm > 0.0)
+            // From +0.0: an empty f64 sum is −0.0, which would print as "-0.0".
+            .fold(0.0, |sum, r| sum + r.fitness_term)
+            / maze.time_limit_secs;
+        let f1_hover = f1_hover(&model.radio, maze.emitter.range_m);
         Self {
             driver,
             maze_name,
@@ -134,6 +163,8 @@ impl Replay {
             final_pose,
             reached_at_secs,
             fitness_f1,
+            fitness_f1_heard,
+            f1_hover,
             network,
             activations,
             cursor: 0,
@@ -222,17 +253,19 @@ impl Replay {
         });
         ui.add(
             egui::Label::new(format!(
-                "{} in {}: F1 {:.1}, {}",
+                "{} in {}: this episode's F1 {:.1} ({:.1} of it while the emitter was heard), {}",
                 self.driver.label(),
                 self.maze_name,
                 self.fitness_f1,
+                self.fitness_f1_heard,
                 self.reached_at_secs
                     .map_or("emitter not reached".to_owned(), |s| format!(
                         "reached the emitter at {s:.1} s"
                     ))
             ))
             .wrap(),
-        );
+        )
+        .on_hover_text(&self.f1_hover);
     }
 
     /// Sensor values as bars.
@@ -487,4 +520,63 @@ fn weight_stroke(w: f64) -> Stroke {
         Color32::from_rgba_unmultiplied(220, 60, 40, (a * 200.0) as u8)
     };
     Stroke::new(0.5 + a * 1.5, c)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::expect_used)] // a panic is how a test reports failure
+
+    use super::*;
+
+    fn arena(range_m: Option<f64>) -> Arc<Maze> {
+        let json = crate::experiment::bundled::maze_json("arena").expect("bundled");
+        let mut maze = Maze::from_json_str(json, std::path::Path::new("arena.json"))
+            .expect("the arena parses");
+        if let Some(r) = range_m {
+            maze.emitter.range_m = r;
+        }
+        Arc::new(maze)
+    }
+
+    fn replay(maze: Arc<Maze>) -> Replay {
+        let driver = Driver::Baseline(BaselineKind::Avoider);
+        Replay::new(driver, "arena".into(), maze, &RobotModel::default(), 3, 1.0)
+    }
+
+    #[test]
+    fn the_f1_earned_while_the_emitter_is_heard_is_split_out() {
+        // With a range over the whole arena every step is heard: all of F1 is earned in it.
+        let heard_everywhere = replay(arena(Some(5.0)));
+        assert!(heard_everywhere.fitness_f1 > 0.0);
+        assert!(
+            (heard_everywhere.fitness_f1_heard - heard_everywhere.fitness_f1).abs() < 1e-9,
+            "{} of {}",
+            heard_everywhere.fitness_f1_heard,
+            heard_everywhere.fitness_f1
+        );
+        // From the arena's start the avoider earns F1 out of range too (S is 1 there).
+        let from_start = replay(arena(None));
+        let out_of_range: f64 = from_start
+            .records
+            .iter()
+            .take_while(|r| r.observation.rf_norm == 0.0)
+            .map(|r| r.fitness_term)
+            .sum();
+        assert!(out_of_range > 0.0);
+        assert!(
+            from_start.fitness_f1_heard < from_start.fitness_f1,
+            "{} of {}",
+            from_start.fitness_f1_heard,
+            from_start.fitness_f1
+        );
+        // Never heard: none of it, printed as 0.0.
+        let never = replay(arena(Some(1e-3)));
+        assert!(never.fitness_f1 > 0.0);
+        assert_eq!(format!("{:.1}", never.fitness_f1_heard), "0.0");
+        assert!(
+            from_start
+                .f1_hover
+                .contains("S is 1 out of the emitter's range (0.3 m)")
+        );
+    }
 }

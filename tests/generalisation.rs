@@ -70,12 +70,40 @@ fn config(dir: &Path, extra: &str) -> PathBuf {
     path
 }
 
+/// Runs the experiment file `cfg` headless into `dir/results`; returns the folder and its
+/// summary.
+fn run_into_results(dir: &Path, cfg: &Path) -> (PathBuf, serde_json::Value) {
+    let results = dir.join("results");
+    headless(cfg, &results);
+    let summary = json(&results.join("summary.json"));
+    (results, summary)
+}
+
+/// `rf-homing evaluate` of a results folder into `dir/evaluation`; returns its summary, whose
+/// trials must be the experiment's own, bit for bit (it evaluates the controllers as saved).
+fn evaluate_reproduces(
+    dir: &Path,
+    results: &Path,
+    summary: &serde_json::Value,
+) -> serde_json::Value {
+    let evaluation = dir.join("evaluation");
+    succeeds(
+        bin()
+            .args(["evaluate", "--quiet"])
+            .arg(results)
+            .arg("--out")
+            .arg(&evaluation),
+    );
+    let evaluated = json(&evaluation.join("summary.json"));
+    assert_eq!(summary["robustness"], evaluated["robustness"]);
+    evaluated
+}
+
 #[test]
 fn evaluate_reproduces_an_experiments_robustness_numbers_bit_for_bit() {
     let dir = scratch("evaluate");
     let cfg = config(&dir, "");
-    let results = dir.join("results");
-    headless(&cfg, &results);
+    let (results, experiment) = run_into_results(&dir, &cfg);
     let evaluation = dir.join("evaluation");
     let out = succeeds(
         bin()
@@ -89,10 +117,7 @@ fn evaluate_reproduces_an_experiments_robustness_numbers_bit_for_bit() {
         stdout.contains("Maze O") && stdout.contains("within 3×"),
         "{stdout}"
     );
-    let (experiment, evaluated) = (
-        json(&results.join("summary.json")),
-        json(&evaluation.join("summary.json")),
-    );
+    let evaluated = json(&evaluation.join("summary.json"));
     assert_eq!(evaluated["format"], "rf-homing-evaluation/1");
     for key in [
         "robustness",
@@ -359,9 +384,7 @@ fn memory_and_novelty(dir: &Path) -> PathBuf {
 fn recurrent_controllers_are_saved_as_such_and_replay_as_evolved() {
     let dir = scratch("memory");
     let cfg = memory_and_novelty(&dir);
-    let results = dir.join("results");
-    headless(&cfg, &results);
-    let summary = json(&results.join("summary.json"));
+    let (results, summary) = run_into_results(&dir, &cfg);
     for e in summary["global_front"].as_array().expect("front") {
         let path = results.join(e["controller"].as_str().expect("file"));
         let file = json(&path);
@@ -385,18 +408,7 @@ fn recurrent_controllers_are_saved_as_such_and_replay_as_evolved() {
         );
     }
     // The trials evaluate the controllers as loaded: evaluate reproduces them from the files.
-    let evaluation = dir.join("evaluation");
-    succeeds(
-        bin()
-            .args(["evaluate", "--quiet"])
-            .arg(&results)
-            .arg("--out")
-            .arg(&evaluation),
-    );
-    assert_eq!(
-        summary["robustness"],
-        json(&evaluation.join("summary.json"))["robustness"]
-    );
+    evaluate_reproduces(&dir, &results, &summary);
 }
 
 #[test]
@@ -624,9 +636,7 @@ fn direct_links_are_saved_as_such_replay_as_evolved_and_need_a_recurrent_network
         &dir,
         "\n[controller]\nkind = \"recurrent\"\ndirect_links = true\nmin_hidden_neurons = 1\n",
     );
-    let results = dir.join("results");
-    headless(&cfg, &results);
-    let summary = json(&results.join("summary.json"));
+    let (results, summary) = run_into_results(&dir, &cfg);
     let mut first = None;
     for e in summary["global_front"].as_array().expect("front") {
         let path = results.join(e["controller"].as_str().expect("file"));
@@ -647,18 +657,7 @@ fn direct_links_are_saved_as_such_replay_as_evolved_and_need_a_recurrent_network
         first.get_or_insert(path);
     }
     // evaluate reproduces the experiment's trials from the files.
-    let evaluation = dir.join("evaluation");
-    succeeds(
-        bin()
-            .args(["evaluate", "--quiet"])
-            .arg(&results)
-            .arg("--out")
-            .arg(&evaluation),
-    );
-    assert_eq!(
-        summary["robustness"],
-        json(&evaluation.join("summary.json"))["robustness"]
-    );
+    evaluate_reproduces(&dir, &results, &summary);
     // A file whose flag and weights disagree is refused, naming both.
     let path = first.expect("a front");
     let text = std::fs::read_to_string(&path)
@@ -1032,9 +1031,7 @@ fn validated_fronts_are_saved_reported_and_reloaded_with_their_validation() {
         &dir,
         "\n[evolution.validation]\ncount = 2\nepisodes_per_maze = 2\n",
     );
-    let results = dir.join("results");
-    headless(&cfg, &results);
-    let summary = json(&results.join("summary.json"));
+    let (results, summary) = run_into_results(&dir, &cfg);
     let runs = summary["runs"].as_array().expect("runs");
     assert_eq!(runs.len(), 2);
     for entry in runs

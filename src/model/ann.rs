@@ -48,6 +48,38 @@ pub struct Network {
     active_count: usize,
 }
 
+/// The paper's layers, decoded from the front of a genome (the recurrent networks' genomes
+/// begin with the same layout).
+pub(crate) struct Layers {
+    pub w_hidden: SMatrix<f64, MAX_HIDDEN, NUM_INPUTS>,
+    pub b_hidden: SVector<f64, MAX_HIDDEN>,
+    pub w_out: SMatrix<f64, NUM_OUTPUTS, MAX_HIDDEN>,
+    pub b_out: SVector<f64, NUM_OUTPUTS>,
+}
+
+impl Layers {
+    /// Decodes the first [`NUM_REAL_GENES`] of `reals`, which must hold at least that many;
+    /// returns the layers and the genes after them.
+    pub(crate) fn decode(reals: &[f64]) -> (Self, &[f64]) {
+        let (w_hidden, rest) = reals.split_at(MAX_HIDDEN * NUM_INPUTS);
+        let (b_hidden, rest) = rest.split_at(MAX_HIDDEN);
+        let (w_out, rest) = rest.split_at(NUM_OUTPUTS * MAX_HIDDEN);
+        let (b_out, rest) = rest.split_at(NUM_OUTPUTS);
+        let layers = Self {
+            w_hidden: SMatrix::from_row_slice(w_hidden),
+            b_hidden: SVector::from_column_slice(b_hidden),
+            w_out: SMatrix::from_row_slice(w_out),
+            b_out: SVector::from_column_slice(b_out),
+        };
+        (layers, rest)
+    }
+}
+
+/// The switch bits as a mask: 1.0 for a switched-on neuron, 0.0 for a switched-off one.
+pub(crate) fn switch_mask(bits: &[bool]) -> SVector<f64, MAX_HIDDEN> {
+    SVector::from_iterator(bits.iter().map(|&b| if b { 1.0 } else { 0.0 }))
+}
+
 /// A genome that does not fit the layout.
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 #[error(
@@ -72,21 +104,16 @@ impl Network {
                 bits: bits.len(),
             });
         }
-        let mut k = 0;
-        let mut take = |n: usize| {
-            let s = &reals[k..k + n];
-            k += n;
-            s
-        };
-        let w_hidden =
-            SMatrix::<f64, MAX_HIDDEN, NUM_INPUTS>::from_row_slice(take(MAX_HIDDEN * NUM_INPUTS));
-        let b_hidden = SVector::<f64, MAX_HIDDEN>::from_column_slice(take(MAX_HIDDEN));
-        let w_out =
-            SMatrix::<f64, NUM_OUTPUTS, MAX_HIDDEN>::from_row_slice(take(NUM_OUTPUTS * MAX_HIDDEN));
-        let b_out = SVector::<f64, NUM_OUTPUTS>::from_column_slice(take(NUM_OUTPUTS));
-        let mask = SVector::<f64, MAX_HIDDEN>::from_iterator(
-            bits.iter().map(|&b| if b { 1.0 } else { 0.0 }),
-        );
+        let (
+            Layers {
+                w_hidden,
+                b_hidden,
+                w_out,
+                b_out,
+            },
+            _,
+        ) = Layers::decode(reals);
+        let mask = switch_mask(bits);
         let mut active = [0u8; MAX_HIDDEN];
         let mut active_count = 0;
         for (h, _) in bits.iter().enumerate().filter(|(_, b)| **b) {

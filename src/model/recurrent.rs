@@ -25,7 +25,9 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, NUM_REAL_GENES, sigmoid};
+use super::ann::{
+    Layers, MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, NUM_REAL_GENES, sigmoid, switch_mask,
+};
 
 /// Real genes of a recurrent genome: the feed-forward ones and the recurrent weights.
 pub const NUM_RECURRENT_REAL_GENES: usize = NUM_REAL_GENES + MAX_HIDDEN * MAX_HIDDEN;
@@ -102,23 +104,18 @@ impl RecurrentNetwork {
         if reals.len() != NUM_RECURRENT_REAL_GENES || bits.len() != MAX_HIDDEN {
             return None;
         }
-        let mut k = 0;
-        let mut take = |n: usize| {
-            let s = &reals[k..k + n];
-            k += n;
-            s
-        };
-        let w_hidden =
-            SMatrix::<f64, MAX_HIDDEN, NUM_INPUTS>::from_row_slice(take(MAX_HIDDEN * NUM_INPUTS));
-        let b_hidden = SVector::<f64, MAX_HIDDEN>::from_column_slice(take(MAX_HIDDEN));
-        let w_out =
-            SMatrix::<f64, NUM_OUTPUTS, MAX_HIDDEN>::from_row_slice(take(NUM_OUTPUTS * MAX_HIDDEN));
-        let b_out = SVector::<f64, NUM_OUTPUTS>::from_column_slice(take(NUM_OUTPUTS));
-        let w_recurrent =
-            SMatrix::<f64, MAX_HIDDEN, MAX_HIDDEN>::from_row_slice(take(MAX_HIDDEN * MAX_HIDDEN));
-        let mask = SVector::<f64, MAX_HIDDEN>::from_iterator(
-            bits.iter().map(|&b| if b { 1.0 } else { 0.0 }),
-        );
+        // The feed-forward layout first, then the recurrent weights.
+        let (
+            Layers {
+                w_hidden,
+                b_hidden,
+                w_out,
+                b_out,
+            },
+            recurrent,
+        ) = Layers::decode(reals);
+        let w_recurrent = SMatrix::<f64, MAX_HIDDEN, MAX_HIDDEN>::from_row_slice(recurrent);
+        let mask = switch_mask(bits);
         Some(Self {
             w_hidden,
             w_recurrent,

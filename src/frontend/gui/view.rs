@@ -104,6 +104,8 @@ pub struct ExperimentView {
     /// results folder keeps no trajectories, nor does a hall-of-fame member chosen on
     /// validation).
     pub trajectories_replayed: bool,
+    /// Controllers whose replay failed (reported once, then left without a trajectory).
+    pub unreplayable: std::collections::BTreeSet<ControllerKey>,
     /// Changes whenever what the view holds changes, and differs between views: what drawings
     /// cached from it are keyed on.
     pub revision: u64,
@@ -242,7 +244,8 @@ impl ExperimentView {
     /// Gives every front controller without a trajectory one (loaded from a results folder,
     /// or chosen on validation from an earlier generation's front): an evaluation in `task`
     /// (one episode per evolution maze) with [`trajectory_replay_seed`], the controllers
-    /// shared out over the cores. Returns how many were replayed and the problems, in words.
+    /// shared out over the cores. Returns how many were replayed and the problems, in words;
+    /// a controller whose replay failed is not tried (nor reported) again.
     pub fn replay_missing_trajectories(&mut self, task: &HomingTask) -> (usize, Vec<String>) {
         use rayon::prelude::*;
         let mut todo: Vec<&mut FrontController> = self
@@ -264,9 +267,9 @@ impl ExperimentView {
                     .flatten();
                 loaded_front.iter_mut().chain(chosen)
             })
-            .filter(|c| c.trajectory().is_empty())
+            .filter(|c| c.trajectory().is_empty() && !self.unreplayable.contains(&c.key))
             .collect();
-        let problems: Vec<String> = todo
+        let failed: Vec<(ControllerKey, String)> = todo
             .par_iter_mut()
             .filter_map(
                 |c| match task.evaluate(&c.genome, trajectory_replay_seed(c)) {
@@ -274,11 +277,14 @@ impl ExperimentView {
                         c.episodes = Arc::new(e.artifact);
                         None
                     }
-                    Err(e) => Some(format!("{}: {e}", c.key)),
+                    Err(e) => Some((c.key, format!("{}: {e}", c.key))),
                 },
             )
             .collect();
-        let replayed = todo.len() - problems.len();
+        let replayed = todo.len() - failed.len();
+        // Not tried again: a validated front is replayed after each run's validation.
+        self.unreplayable.extend(failed.iter().map(|(key, _)| *key));
+        let problems = failed.into_iter().map(|(_, p)| p).collect();
         if replayed > 0 {
             self.trajectories_replayed = true;
             self.touch();
@@ -316,5 +322,68 @@ impl ExperimentView {
         view.robustness = loaded.summary.robustness_results().map(Arc::new);
         view.touch();
         view
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::expect_used)] // a panic is how a test reports failure
+
+    use super::*;
+    use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig, resolve_maze};
+    use crate::experiment::records::{ControllerKey, Origin, Score};
+    use crate::experiment::task::homing_task;
+    use crate::model::ann::MAX_HIDDEN;
+    use crate::model::brain::NetworkKind;
+    use crate::model::evo::Genome;
+
+    fn loaded(id: u64, kind: NetworkKind) -> FrontController {
+        FrontController::new(
+            ControllerKey { run: 0, id },
+            3,
+            1,
+            Score {
+                f1: 1.0,
+                hidden_neurons: 2,
+                novelty: None,
+            },
+            Genome {
+                reals: vec![0.1; kind.num_reals()],
+                bits: (0..MAX_HIDDEN).map(|h| h < 2).collect(),
+            },
+            kind,
+            Origin::default(),
+        )
+        .expect("a genome of the layout")
+    }
+
+    #[test]
+    fn a_controller_that_cannot_be_replayed_is_reported_once() {
+        let mut config = ExperimentConfig::paper();
+        config.episode.time_limit_secs = Some(2.0);
+        let t = config.episode.time_limit_secs;
+        let experiment = Experiment {
+            evolution_mazes: vec![resolve_maze("arena", None, t).expect("arena")],
+            config,
+            source: ConfigSource::Settings,
+            test_mazes: Vec::new(),
+            initial_genomes: Vec::new(),
+        };
+        let task = homing_task(&experiment);
+        let mut view = ExperimentView::default();
+        // A recurrent genome does not fit the paper's feed-forward task: it cannot be replayed.
+        view.runs.entry(0).or_default().loaded_front = vec![
+            loaded(1, NetworkKind::FeedForward),
+            loaded(2, NetworkKind::Recurrent),
+        ];
+        let (replayed, problems) = view.replay_missing_trajectories(&task);
+        assert_eq!(replayed, 1);
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(problems[0].starts_with("run 0 id 2"), "{problems:?}");
+        // The next replay (after another run's validation) neither retries nor reports it.
+        let (replayed, problems) = view.replay_missing_trajectories(&task);
+        assert_eq!((replayed, problems.len()), (0, 0), "{problems:?}");
+        // A new experiment's view starts afresh.
+        assert!(ExperimentView::default().unreplayable.is_empty());
     }
 }

@@ -1388,6 +1388,25 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     h.step();
     h.snapshot("evaluate_tab");
     save_screenshot(&mut h, "evaluate");
+    // The trials' paths are drawn once and reused while nothing changes; another maze is
+    // drawn anew.
+    let drawn = h.state().evaluate.raster.rasterised;
+    assert!(drawn > 0, "the trials' view was drawn");
+    h.run_steps(5);
+    assert_eq!(
+        h.state().evaluate.raster.rasterised,
+        drawn,
+        "idle frames redraw nothing"
+    );
+    h.state_mut().evaluate.maze_shown = 1;
+    h.step();
+    assert_eq!(
+        h.state().evaluate.raster.rasterised,
+        drawn + 1,
+        "another maze is drawn"
+    );
+    h.state_mut().evaluate.maze_shown = 0;
+    h.step();
 
     // Save report writes what `rf-homing evaluate --out` writes; never over earlier results.
     let saved = std::env::temp_dir().join(format!("rf-homing-gui-saved-{}", std::process::id()));

@@ -177,6 +177,8 @@ pub struct EvaluateState {
     pub maze_shown: usize,
     /// That view's pan and zoom.
     pub canvas: CanvasView,
+    /// That view's maze and paths, drawn again only when they or the view change.
+    pub raster: crate::frontend::gui::raster::RasterLayer,
     /// The last problem (bad maze, nothing to evaluate, a failure).
     pub error: Option<String>,
     /// Where the evaluation shown was last saved.

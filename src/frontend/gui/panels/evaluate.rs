@@ -3,10 +3,13 @@
 use egui::Color32;
 
 use crate::experiment::config::bounds;
-use crate::frontend::gui::canvas::{TrajectoryLayer, draw_trajectories, maze_canvas_ui};
+use crate::frontend::gui::canvas::{
+    CanvasView, TrajectoryLayer, maze_canvas_input_ui, maze_shapes, trajectory_shapes,
+};
 use crate::frontend::gui::command::Command;
 use crate::frontend::gui::evaluate::{EvaluateState, EvaluateTarget, EvaluationShown};
 use crate::frontend::gui::fields::{FieldNotes, bounded};
+use crate::frontend::gui::raster::{RasterLayer, content_key};
 use crate::frontend::gui::settings::Settings;
 use crate::output::report::paper_name;
 
@@ -22,6 +25,9 @@ pub const EVALUATE_LABEL: &str = "Run evaluation";
 /// Colours of a trial's path: reached the emitter within the limit, or not.
 const SUCCESS_COLOR: Color32 = Color32::from_rgba_premultiplied(20, 140, 60, 170);
 const FAILURE_COLOR: Color32 = Color32::from_rgba_premultiplied(180, 40, 30, 110);
+
+/// The width of a trial's path, points.
+const TRIAL_PATH_WIDTH_PX: f32 = 1.5;
 
 /// The tab. `front` is how many front controllers the view holds; `has_selection`, whether
 /// one is selected.
@@ -53,7 +59,13 @@ pub fn evaluate_ui(
                 .wrap(),
             );
         }
-        Some(shown) => results_ui(ui, shown, &mut state.maze_shown, &mut state.canvas),
+        Some(shown) => results_ui(
+            ui,
+            shown,
+            &mut state.maze_shown,
+            &mut state.canvas,
+            &mut state.raster,
+        ),
     });
 }
 
@@ -225,7 +237,8 @@ fn results_ui(
     ui: &mut egui::Ui,
     shown: &EvaluationShown,
     maze_shown: &mut usize,
-    canvas: &mut crate::frontend::gui::canvas::CanvasView,
+    canvas: &mut CanvasView,
+    raster: &mut RasterLayer,
 ) {
     let r = &shown.results;
     ui.heading(format!(
@@ -255,7 +268,7 @@ fn results_ui(
                 .id_salt("evaluate-tables")
                 .auto_shrink(false)
                 .show(&mut cols[0], |ui| tables_ui(ui, shown));
-            trials_ui(&mut cols[1], shown, maze_shown, canvas);
+            trials_ui(&mut cols[1], shown, maze_shown, canvas, raster);
         });
     } else {
         // Narrow: the tables (scrolling) over the trials' view.
@@ -266,7 +279,7 @@ fn results_ui(
             .auto_shrink([false, true])
             .show(ui, |ui| tables_ui(ui, shown));
         ui.separator();
-        trials_ui(ui, shown, maze_shown, canvas);
+        trials_ui(ui, shown, maze_shown, canvas, raster);
     }
 }
 
@@ -300,7 +313,8 @@ fn trials_ui(
     ui: &mut egui::Ui,
     shown: &EvaluationShown,
     maze_shown: &mut usize,
-    canvas: &mut crate::frontend::gui::canvas::CanvasView,
+    canvas: &mut CanvasView,
+    raster: &mut RasterLayer,
 ) {
     if shown.mazes.is_empty() {
         return;
@@ -322,21 +336,36 @@ fn trials_ui(
         ui.colored_label(FAILURE_COLOR, "did not");
     });
     let maze = &shown.mazes[*maze_shown];
-    let (response, t) = maze_canvas_ui(ui, &maze.maze, canvas, true);
-    let layers: Vec<TrajectoryLayer<'_>> = shown
-        .results
-        .trials
-        .iter()
-        .filter(|trial| trial.maze == maze.stem)
-        .map(|trial| TrajectoryLayer {
-            poses: &trial.trajectory,
-            color: if trial.success {
-                SUCCESS_COLOR
-            } else {
-                FAILURE_COLOR
-            },
-            width: 1.5,
-        })
-        .collect();
-    draw_trajectories(&ui.painter_at(response.rect), &t, &layers);
+    let (response, t) = maze_canvas_input_ui(ui, &maze.maze, canvas, true);
+    // Drawn on the CPU into one texture, again only when the evaluation, the maze or the
+    // view changed ([`RasterLayer`]): hundreds of paths cost a software renderer every frame
+    // otherwise. The results' allocation names the evaluation: a new one is made while the
+    // one shown is still alive, so the two never share it.
+    let key = content_key((
+        std::sync::Arc::as_ptr(&shown.results) as usize,
+        *maze_shown,
+        t.origin_px().map(f32::to_bits),
+        t.scale(1.0).to_bits(),
+        ui.visuals().dark_mode,
+    ));
+    raster.paint(ui, response.rect, key, || {
+        let layers: Vec<TrajectoryLayer<'_>> = shown
+            .results
+            .trials
+            .iter()
+            .filter(|trial| trial.maze == maze.stem)
+            .map(|trial| TrajectoryLayer {
+                poses: &trial.trajectory,
+                color: if trial.success {
+                    SUCCESS_COLOR
+                } else {
+                    FAILURE_COLOR
+                },
+                width: TRIAL_PATH_WIDTH_PX,
+            })
+            .collect();
+        let mut shapes = maze_shapes(&maze.maze, &t);
+        shapes.extend(trajectory_shapes(&t, &layers));
+        shapes
+    });
 }

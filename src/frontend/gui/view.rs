@@ -172,10 +172,12 @@ impl ExperimentView {
                     format!(
                         "{} (front)\nF1 {}{:.2}, {} hidden{}",
                         c.key,
+                        // A member chosen from the hall of fame was scored in the training
+                        // mazes of its own generation, which may not be the last one's.
                         if c.validation.is_some() {
-                            "as evolved "
+                            format!("as evolved in generation {}'s mazes ", c.generation)
                         } else {
-                            ""
+                            String::new()
                         },
                         c.score.f1,
                         c.score.hidden_neurons,
@@ -385,5 +387,30 @@ mod tests {
         assert_eq!((replayed, problems.len()), (0, 0), "{problems:?}");
         // A new experiment's view starts afresh.
         assert!(ExperimentView::default().unreplayable.is_empty());
+    }
+
+    #[test]
+    fn a_validated_members_hover_says_which_generations_mazes_its_f1_is_from() {
+        let mut member = loaded(7, NetworkKind::FeedForward);
+        member.generation = 28;
+        member.validation = Some(crate::experiment::records::ValidationScore {
+            success_pct: 75.0,
+            f1: 300.0,
+        });
+        let mut view = ExperimentView::default();
+        view.runs.entry(0).or_default().validated = Some(Arc::new(ValidatedFront {
+            run: 0,
+            generation: 100,
+            mazes: 40,
+            candidates: 90,
+            front: vec![member],
+        }));
+        let labels = view.point_labels();
+        let (_, text) = labels.first().expect("the member's label");
+        assert!(
+            text.contains("F1 as evolved in generation 28's mazes 1.00")
+                && text.contains("in the validation mazes: 75 % success"),
+            "{text}"
+        );
     }
 }

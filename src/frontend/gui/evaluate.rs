@@ -54,7 +54,12 @@ pub struct EvaluationShown {
     pub interrupted: bool,
     /// Wall-clock seconds it took.
     pub wall_time_secs: f64,
+    /// Differs between evaluations: what drawings cached from one are keyed on.
+    pub revision: u64,
 }
+
+/// The last [`EvaluationShown::revision`] handed out.
+static REVISION: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 
 /// An evaluation running in the background.
 pub struct EvaluationJob {
@@ -101,6 +106,7 @@ impl EvaluationJob {
                         results: e.results.clone(),
                         interrupted: e.summary.interrupted,
                         wall_time_secs: e.summary.wall_time_secs,
+                        revision: REVISION.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
                         evaluated: Arc::new((evaluation.clone(), e)),
                     })
                     .map_err(|e| e.to_string());

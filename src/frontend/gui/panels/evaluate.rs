@@ -339,10 +339,9 @@ fn trials_ui(
     let (response, t) = maze_canvas_input_ui(ui, &maze.maze, canvas, true);
     // Drawn on the CPU into one texture, again only when the evaluation, the maze or the
     // view changed ([`RasterLayer`]): hundreds of paths cost a software renderer every frame
-    // otherwise. The results' allocation names the evaluation: a new one is made while the
-    // one shown is still alive, so the two never share it.
+    // otherwise.
     let key = content_key((
-        std::sync::Arc::as_ptr(&shown.results) as usize,
+        shown.revision,
         *maze_shown,
         t.origin_px().map(f32::to_bits),
         t.scale(1.0).to_bits(),

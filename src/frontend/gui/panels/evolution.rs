@@ -605,7 +605,6 @@ fn key_ui(ui: &mut egui::Ui, entries: &[(KeyMark, Color32, String)]) {
                 f32::INFINITY,
                 egui::TextStyle::Small,
             );
-
             // Known before it is placed, the entry's size lets the row wrap before it.
             let mark_w = mark_width(*mark);
             let size = egui::vec2(mark_w + 3.0 + galley.size().x, MARK.max(galley.size().y));

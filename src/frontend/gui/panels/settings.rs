@@ -251,6 +251,7 @@ const HINT_MUTATION: &str = "the probability of a Gaussian mutation per gene, an
      0.01)";
 const HINT_CHILD_ATTEMPTS: &str = "children PDE tries for an empty slot before it keeps the last, dominated or not (our \
      choice: 2)";
+const HINT_THREADS: &str = "evaluation threads; 0: every core (results do not depend on it)";
 const HINT_TIME_LIMIT: &str =
     "simulated seconds per episode, in evolution and the tests (the paper: 60)";
 
@@ -368,11 +369,14 @@ fn experiment_grid_ui(
                 });
             }
         }
-        row(ui, "threads", |ui, l| {
-            ui.add(bounded(&mut cfg.threads, bounds::THREADS, "threads", notes))
-                .labelled_by(l)
-                .on_hover_text("evaluation threads; 0: every core (results do not depend on it)");
-        });
+        bounded_row(
+            ui,
+            "threads",
+            Some(HINT_THREADS),
+            &mut cfg.threads,
+            bounds::THREADS,
+            notes,
+        );
         row(ui, "evolution maze", |ui, l| {
             let mut m = cfg.evolution.mazes.first().cloned().unwrap_or_default();
             maze_choice_ui(ui, "evo-maze", &mut m, l);

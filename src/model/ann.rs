@@ -37,10 +37,7 @@ pub fn sigmoid(x: f64) -> f64 {
 /// a sum does not change the sum's bits (see [`Network::forward_full`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Network {
-    w_hidden: SMatrix<f64, MAX_HIDDEN, NUM_INPUTS>,
-    b_hidden: SVector<f64, MAX_HIDDEN>,
-    w_out: SMatrix<f64, NUM_OUTPUTS, MAX_HIDDEN>,
-    b_out: SVector<f64, NUM_OUTPUTS>,
+    layers: Layers,
     /// 1.0 for a switched-on neuron, 0.0 for a switched-off one.
     mask: SVector<f64, MAX_HIDDEN>,
     /// The switched-on neurons, increasing; the first `active_count` entries count.
@@ -50,6 +47,7 @@ pub struct Network {
 
 /// The paper's layers, decoded from the front of a genome (the recurrent networks' genomes
 /// begin with the same layout).
+#[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Layers {
     pub w_hidden: SMatrix<f64, MAX_HIDDEN, NUM_INPUTS>,
     pub b_hidden: SVector<f64, MAX_HIDDEN>,
@@ -104,15 +102,7 @@ impl Network {
                 bits: bits.len(),
             });
         }
-        let (
-            Layers {
-                w_hidden,
-                b_hidden,
-                w_out,
-                b_out,
-            },
-            _,
-        ) = Layers::decode(reals);
+        let (layers, _) = Layers::decode(reals);
         let mask = switch_mask(bits);
         let mut active = [0u8; MAX_HIDDEN];
         let mut active_count = 0;
@@ -121,10 +111,7 @@ impl Network {
             active_count += 1;
         }
         Ok(Self {
-            w_hidden,
-            b_hidden,
-            w_out,
-            b_out,
+            layers,
             mask,
             active,
             active_count,
@@ -157,21 +144,21 @@ impl Network {
         let mut hidden = SVector::<f64, MAX_HIDDEN>::zeros();
         for &h in &self.active[..self.active_count] {
             let h = usize::from(h);
-            let mut sum = self.w_hidden[(h, 0)] * inputs[0];
+            let mut sum = self.layers.w_hidden[(h, 0)] * inputs[0];
             for (j, x) in inputs.iter().enumerate().skip(1) {
-                sum += self.w_hidden[(h, j)] * x;
+                sum += self.layers.w_hidden[(h, j)] * x;
             }
-            hidden[h] = sigmoid(sum + self.b_hidden[h]);
+            hidden[h] = sigmoid(sum + self.layers.b_hidden[h]);
         }
         let mut out = [0.0; NUM_OUTPUTS];
         for (k, o) in out.iter_mut().enumerate() {
             let mut sum = None;
             for &h in &self.active[..self.active_count] {
                 let h = usize::from(h);
-                let term = self.w_out[(k, h)] * hidden[h];
+                let term = self.layers.w_out[(k, h)] * hidden[h];
                 sum = Some(sum.map_or(term, |s| term + s));
             }
-            *o = sigmoid(sum.unwrap_or(0.0) + self.b_out[k]);
+            *o = sigmoid(sum.unwrap_or(0.0) + self.layers.b_out[k]);
         }
         (hidden, out)
     }
@@ -183,12 +170,12 @@ impl Network {
 
     /// Input → hidden weight.
     pub fn weight_in(&self, hidden: usize, input: usize) -> f64 {
-        self.w_hidden[(hidden, input)]
+        self.layers.w_hidden[(hidden, input)]
     }
 
     /// Hidden → output weight.
     pub fn weight_out(&self, output: usize, hidden: usize) -> f64 {
-        self.w_out[(output, hidden)]
+        self.layers.w_out[(output, hidden)]
     }
 }
 

@@ -64,11 +64,9 @@ pub type HiddenState = SVector<f64, MAX_HIDDEN>;
 /// A decoded recurrent network.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RecurrentNetwork {
-    w_hidden: SMatrix<f64, MAX_HIDDEN, NUM_INPUTS>,
+    /// The feed-forward network's layers.
+    layers: Layers,
     w_recurrent: SMatrix<f64, MAX_HIDDEN, MAX_HIDDEN>,
-    b_hidden: SVector<f64, MAX_HIDDEN>,
-    w_out: SMatrix<f64, NUM_OUTPUTS, MAX_HIDDEN>,
-    b_out: SVector<f64, NUM_OUTPUTS>,
     /// Direct input → output weights, when the genome has them.
     w_direct: Option<SMatrix<f64, NUM_OUTPUTS, NUM_INPUTS>>,
     mask: SVector<f64, MAX_HIDDEN>,
@@ -105,23 +103,12 @@ impl RecurrentNetwork {
             return None;
         }
         // The feed-forward layout first, then the recurrent weights.
-        let (
-            Layers {
-                w_hidden,
-                b_hidden,
-                w_out,
-                b_out,
-            },
-            recurrent,
-        ) = Layers::decode(reals);
+        let (layers, recurrent) = Layers::decode(reals);
         let w_recurrent = SMatrix::<f64, MAX_HIDDEN, MAX_HIDDEN>::from_row_slice(recurrent);
         let mask = switch_mask(bits);
         Some(Self {
-            w_hidden,
+            layers,
             w_recurrent,
-            b_hidden,
-            w_out,
-            b_out,
             w_direct: None,
             mask,
             rate: SVector::<f64, MAX_HIDDEN>::repeat(1.0),
@@ -144,7 +131,8 @@ impl RecurrentNetwork {
     /// of the way towards it.
     pub fn step(&self, inputs: &[f64; NUM_INPUTS], state: &mut HiddenState) -> [f64; NUM_OUTPUTS] {
         let x = SVector::<f64, NUM_INPUTS>::from_column_slice(inputs);
-        let target = (self.w_hidden * x + self.w_recurrent * *state + self.b_hidden).map(sigmoid);
+        let target = (self.layers.w_hidden * x + self.w_recurrent * *state + self.layers.b_hidden)
+            .map(sigmoid);
         let hidden = state
             .zip_zip_map(&target, &self.rate, |h, t, a| {
                 if a == 1.0 { t } else { h + a * (t - h) }
@@ -152,8 +140,8 @@ impl RecurrentNetwork {
             .component_mul(&self.mask);
         *state = hidden;
         let net_out = match &self.w_direct {
-            Some(w) => self.w_out * hidden + w * x + self.b_out,
-            None => self.w_out * hidden + self.b_out,
+            Some(w) => self.layers.w_out * hidden + w * x + self.layers.b_out,
+            None => self.layers.w_out * hidden + self.layers.b_out,
         };
         let out = net_out.map(sigmoid);
         [out[0], out[1]]
@@ -161,12 +149,12 @@ impl RecurrentNetwork {
 
     /// Input → hidden weight.
     pub fn weight_in(&self, hidden: usize, input: usize) -> f64 {
-        self.w_hidden[(hidden, input)]
+        self.layers.w_hidden[(hidden, input)]
     }
 
     /// Hidden → output weight.
     pub fn weight_out(&self, output: usize, hidden: usize) -> f64 {
-        self.w_out[(output, hidden)]
+        self.layers.w_out[(output, hidden)]
     }
 
     /// Hidden neuron `h`'s time constant, control steps (1 for an Elman neuron).

@@ -29,10 +29,51 @@ fn tiny_launch(generations: usize) -> Launch {
     }
 }
 
+/// kittest's wgpu renderer with each frame laid on the window's clear colour.
+///
+/// The panels are transparent and the window's clear colour fills in behind them
+/// (`WorkbenchApp::clear_color`); kittest clears to transparent, so that its frames (which hold
+/// premultiplied alpha) would show holes where the live window shows the panels' colour. Laid
+/// on that colour, as the window does, snapshots and screenshots look like the app.
+struct OnClearColour(egui_kittest::wgpu::WgpuTestRenderer);
+
+impl egui_kittest::TestRenderer for OnClearColour {
+    fn setup_eframe(&self, cc: &mut eframe::CreationContext<'_>, frame: &mut eframe::Frame) {
+        self.0.setup_eframe(cc, frame);
+    }
+
+    fn handle_delta(&mut self, delta: &mut egui::TexturesDelta) {
+        self.0.handle_delta(delta);
+    }
+
+    fn render(
+        &mut self,
+        ctx: &egui::Context,
+        output: &egui::FullOutput,
+    ) -> Result<image::RgbaImage, String> {
+        let mut image = self.0.render(ctx, output)?;
+        let bg = rf_homing::frontend::gui::app::panel_fill(ctx.global_style().visuals.dark_mode);
+        for p in image.pixels_mut() {
+            let a = f32::from(p.0[3]) / 255.0;
+            for (c, b) in p.0.iter_mut().zip([bg.r(), bg.g(), bg.b()]) {
+                *c = (f32::from(*c) + f32::from(b) * (1.0 - a))
+                    .round()
+                    .min(255.0) as u8;
+            }
+            p.0[3] = 255;
+        }
+        Ok(image)
+    }
+}
+
 fn harness_sized(launch: Launch, size: Vec2) -> Harness<'static, WorkbenchApp> {
     let mut h = Harness::builder()
         .with_size(size)
-        .wgpu()
+        .renderer(OnClearColour(
+            egui_kittest::wgpu::WgpuTestRenderer::with_render_options(
+                eframe::egui_wgpu::RendererOptions::PREDICTABLE,
+            ),
+        ))
         .build_eframe(move |_cc| WorkbenchApp::new(launch, None));
     // Snapshots must not depend on where the checkout lives.
     h.state_mut().settings.config_path = "tests/data/tiny.toml".to_owned();
@@ -103,21 +144,9 @@ fn run_until(
 
 fn save_screenshot(h: &mut Harness<'static, WorkbenchApp>, name: &str) {
     if std::env::var_os("RF_HOMING_SCREENSHOTS").is_some() {
-        let mut image = h.render().expect("render");
-        // The panels are transparent and the window's clear colour fills in behind them
-        // (`WorkbenchApp::clear_color`); kittest clears to transparent, so lay the picture on
-        // that colour the way the window does. The frame holds premultiplied alpha.
-        let bg = rf_homing::frontend::gui::app::panel_fill(true);
-        for p in image.pixels_mut() {
-            let a = f32::from(p.0[3]) / 255.0;
-            for (c, b) in p.0.iter_mut().zip([bg.r(), bg.g(), bg.b()]) {
-                *c = (f32::from(*c) + f32::from(b) * (1.0 - a))
-                    .round()
-                    .min(255.0) as u8;
-            }
-            p.0[3] = 255;
-        }
-        image
+        // Laid on the window's clear colour by the harness's renderer (`OnClearColour`).
+        h.render()
+            .expect("render")
             .save(repo(&format!("screenshots/{name}.png")))
             .expect("save screenshot");
     }

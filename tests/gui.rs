@@ -1735,9 +1735,9 @@ fn click_in_view(h: &mut Harness<'static, WorkbenchApp>, label: &str) {
 #[test]
 fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     let mut h = harness(tiny_launch(3));
-    // Saved to a file of its own, never over the tiny experiment's.
-    let path =
-        std::env::temp_dir().join(format!("rf-homing-gui-beyond-{}.toml", std::process::id()));
+    // Saved to a file of its own, never over the tiny experiment's; a fixed name (like the
+    // results folders' here), since its path shows in the screenshot.
+    let path = std::env::temp_dir().join("rf-homing-gui-beyond.toml");
     let _ = std::fs::remove_file(&path);
     h.state_mut().settings.config_path = path.display().to_string();
     h.step();

@@ -80,6 +80,14 @@ fn harness_sized(launch: Launch, size: Vec2) -> Harness<'static, WorkbenchApp> {
     h
 }
 
+/// Where the last frame drew the Pareto plot (its axes' transform).
+fn pareto_transform(h: &Harness<'static, WorkbenchApp>) -> egui_plot::PlotTransform {
+    h.state()
+        .evolution_drawn
+        .and_then(|d| d.pareto)
+        .expect("the Pareto plot was drawn")
+}
+
 fn harness(launch: Launch) -> Harness<'static, WorkbenchApp> {
     harness_sized(launch, Vec2::new(1280.0, 800.0))
 }
@@ -842,11 +850,7 @@ fn hovering_a_point_of_the_global_front_names_its_controller() {
     let mut h = harness(Launch::default());
     load_folder(&mut h, &dir);
     let c = h.state().view.global_front()[0].clone();
-    let t = h
-        .state()
-        .evolution_drawn
-        .and_then(|d| d.pareto)
-        .expect("the Pareto plot was drawn");
+    let t = pareto_transform(&h);
     let p = t.position_from_point(&egui_plot::PlotPoint::new(
         c.score.hidden_neurons as f64,
         c.score.f1,
@@ -867,12 +871,7 @@ fn the_plots_draw_no_legend_over_their_data() {
     let dir = results_folder("legends", &["--runs", "10"]);
     let mut h = harness(Launch::default());
     load_folder(&mut h, &dir);
-    let frame = *h
-        .state()
-        .evolution_drawn
-        .and_then(|d| d.pareto)
-        .expect("the Pareto plot was drawn")
-        .frame();
+    let frame = *pareto_transform(&h).frame();
     // egui_plot's legend entries are check boxes inside the plot; the keys are labels outside.
     let in_plot_legends: Vec<String> = h
         .query_all(By::new().role(egui::accesskit::Role::CheckBox))
@@ -1975,12 +1974,7 @@ fn the_plots_axis_titles_are_drawn_whole_f2_is_numbered_and_the_key_shows_each_r
         );
     }
     // F2 counts neurons: its axis numbers each fifth at least (egui_plot's own only 0 and 10).
-    let frame = *h
-        .state()
-        .evolution_drawn
-        .and_then(|d| d.pareto)
-        .expect("the Pareto plot was drawn")
-        .frame();
+    let frame = *pareto_transform(&h).frame();
     for n in ["0", "5", "10", "15"] {
         assert!(
             texts.iter().any(|(_, t)| t.galley.text() == n

@@ -58,9 +58,6 @@ pub struct EvaluationShown {
     pub revision: u64,
 }
 
-/// The last [`EvaluationShown::revision`] handed out.
-static REVISION: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
 /// An evaluation running in the background.
 pub struct EvaluationJob {
     control: Arc<RunControl>,
@@ -106,7 +103,7 @@ impl EvaluationJob {
                         results: e.results.clone(),
                         interrupted: e.summary.interrupted,
                         wall_time_secs: e.summary.wall_time_secs,
-                        revision: REVISION.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                        revision: crate::frontend::gui::raster::next_revision(),
                         evaluated: Arc::new((evaluation.clone(), e)),
                     })
                     .map_err(|e| e.to_string());

@@ -31,6 +31,13 @@ pub fn content_key(parts: impl Hash) -> u64 {
     h.finish()
 }
 
+/// A number no earlier call returned (process-wide): the revision of what a cached picture
+/// shows, for the views whose content has no cheap hash ([`content_key`] takes it as a part).
+pub fn next_revision() -> u64 {
+    static LAST: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    LAST.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1
+}
+
 impl RasterLayer {
     /// Paints the shapes `shapes` builds (in screen points) clipped to `rect`; they are built and
     /// drawn again only when `key` (what they show), `rect` or the screen's scale changed.

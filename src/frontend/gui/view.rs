@@ -111,13 +111,10 @@ pub struct ExperimentView {
     pub revision: u64,
 }
 
-/// The last revision handed out, shared by every view.
-static REVISION: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
 impl ExperimentView {
     /// Marks the view as changed ([`ExperimentView::revision`]).
     pub fn touch(&mut self) {
-        self.revision = REVISION.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        self.revision = crate::frontend::gui::raster::next_revision();
     }
 
     /// Applies one event.

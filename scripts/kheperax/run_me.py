@@ -1,0 +1,231 @@
+#!/usr/bin/env python3
+"""Kheperax's own MAP-Elites example (examples/main/me_training.ipynb of Kheperax 0.2.0,
+QDax 0.4.0), as a script, with timing and a per-iteration CSV.
+
+    /var/tmp/kheperax-venv/bin/python scripts/kheperax/run_me.py --seed 0 \
+        --evaluations 1000000 --out tests/data/kheperax/me_seed0.csv
+
+Settings (the notebook's, cells 4-11): standard maze, KheperaxTask (reward
+-|wheel velocities|^2), episode 250, MLP (8,) + tanh output, lecun_uniform kernels and
+zero biases for the initial population, lasers return -1 when out of range, batch 2048,
+a 50 x 50 grid of centroids over the descriptor limits ((0, 0), (1, 1)), MixingEmitter
+with variation_percentage 1.0 and isoline_variation(iso_sigma=0.2, line_sigma=0.0),
+default_qd_metrics with qd_offset 0.5, num_iterations = evaluations // batch (the
+initial batch of `batch` evaluations comes on top, as in the notebook).
+
+The CSV has one row per iteration (row 0 = the repertoire after init):
+iteration, evaluations (cumulative, init batch included), coverage_pct, qd_score,
+max_fitness, wall_s (seconds of that iteration, compile excluded), elapsed_s
+(cumulative, compile excluded).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import functools
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from common import jax, jnp, make_config, make_task, np  # noqa: E402
+
+from qdax.core.containers.mapelites_repertoire import (  # noqa: E402
+    compute_euclidean_centroids,
+)
+from qdax.core.emitters.mutation_operators import isoline_variation  # noqa: E402
+from qdax.core.emitters.standard_emitters import MixingEmitter  # noqa: E402
+from qdax.core.map_elites import MAPElites  # noqa: E402
+from qdax.utils.metrics import default_qd_metrics  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--seed", type=int, default=42, help="the notebook uses 42")
+    ap.add_argument("--evaluations", type=float, default=1e6)
+    ap.add_argument("--batch-size", type=int, default=2048)
+    ap.add_argument("--episode-length", type=int, default=250)
+    ap.add_argument("--grid", type=int, default=50)
+    ap.add_argument("--maze", default="standard")
+    ap.add_argument("--iso-sigma", type=float, default=0.2)
+    ap.add_argument("--line-sigma", type=float, default=0.0)
+    ap.add_argument("--qd-offset", type=float, default=0.5)
+    ap.add_argument("--out", default=None, help="CSV file of per-iteration metrics")
+    ap.add_argument(
+        "--repertoire-out",
+        default=None,
+        help="optional .npz with the final repertoire (fitnesses, descriptors, centroids)",
+    )
+    args = ap.parse_args()
+
+    t_start = time.perf_counter()
+    batch_size = args.batch_size
+    num_iterations = int(args.evaluations) // batch_size
+    grid_shape = (args.grid, args.grid)
+
+    random_key = jax.random.PRNGKey(args.seed)
+
+    # Task (notebook cell 6-7)
+    config_kheperax = make_config(
+        args.maze, episode_length=args.episode_length, lasers_minus_one=True
+    )
+    random_key, subkey = jax.random.split(random_key)
+    env, policy_network, scoring_fn = make_task(config_kheperax, subkey)
+
+    # Initial population (cell 8)
+    random_key, subkey = jax.random.split(random_key)
+    keys = jax.random.split(subkey, num=batch_size)
+    fake_batch = jnp.zeros(shape=(batch_size, env.observation_size))
+    init_variables = jax.vmap(policy_network.init)(keys, fake_batch)
+
+    # Emitter, metrics, MAP-Elites (cell 9)
+    variation_fn = functools.partial(
+        isoline_variation, iso_sigma=args.iso_sigma, line_sigma=args.line_sigma
+    )
+    mixing_emitter = MixingEmitter(
+        mutation_fn=lambda x, y: (x, y),
+        variation_fn=variation_fn,
+        variation_percentage=1.0,
+        batch_size=batch_size,
+    )
+    metrics_fn = functools.partial(default_qd_metrics, qd_offset=args.qd_offset)
+    map_elites = MAPElites(
+        scoring_function=scoring_fn,
+        emitter=mixing_emitter,
+        metrics_function=metrics_fn,
+    )
+
+    # Centroids (cell 10)
+    min_bd, max_bd = env.behavior_descriptor_limits
+    centroids = compute_euclidean_centroids(
+        grid_shape=grid_shape, minval=min_bd, maxval=max_bd
+    )
+    t_setup = time.perf_counter() - t_start
+
+    # init: first call = compile + run; the second (identical, deterministic) call
+    # is the run alone, and its result is the one used.
+    t0 = time.perf_counter()
+    out = map_elites.init(init_variables, centroids, random_key)
+    jax.block_until_ready(out)
+    t_init_first = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    repertoire, emitter_state, random_key = map_elites.init(
+        init_variables, centroids, random_key
+    )
+    jax.block_until_ready(repertoire)
+    t_init_run = time.perf_counter() - t0
+    assert np.array_equal(np.asarray(out[0].fitnesses), np.asarray(repertoire.fitnesses))
+    del out
+
+    # update: compile ahead of time, so the loop times the runs only
+    t0 = time.perf_counter()
+    update_fn = (
+        jax.jit(map_elites.update).lower(repertoire, emitter_state, random_key).compile()
+    )
+    t_update_compile = time.perf_counter() - t0
+    jax_compile_s = (t_init_first - t_init_run) + t_update_compile
+
+    m0 = metrics_fn(repertoire)
+    rows = [
+        dict(
+            iteration=0,
+            evaluations=batch_size,
+            coverage_pct=float(m0["coverage"]),
+            qd_score=float(m0["qd_score"]),
+            max_fitness=float(m0["max_fitness"]),
+            wall_s=t_init_run,
+            elapsed_s=t_init_run,
+        )
+    ]
+    elapsed = t_init_run
+    print(
+        f"init: compile+run {t_init_first:.2f} s, run {t_init_run:.3f} s; "
+        f"update compile {t_update_compile:.2f} s",
+        flush=True,
+    )
+    report_every = max(1, num_iterations // 20)
+    for iteration in range(1, num_iterations + 1):
+        t0 = time.perf_counter()
+        repertoire, emitter_state, metrics, random_key = update_fn(
+            repertoire, emitter_state, random_key
+        )
+        metrics = {k: float(v) for k, v in metrics.items()}  # blocks
+        dt = time.perf_counter() - t0
+        elapsed += dt
+        rows.append(
+            dict(
+                iteration=iteration,
+                evaluations=batch_size * (iteration + 1),
+                coverage_pct=metrics["coverage"],
+                qd_score=metrics["qd_score"],
+                max_fitness=metrics["max_fitness"],
+                wall_s=dt,
+                elapsed_s=elapsed,
+            )
+        )
+        if iteration % report_every == 0 or iteration == num_iterations:
+            r = rows[-1]
+            print(
+                f"{iteration}/{num_iterations} evals={r['evaluations']} "
+                f"coverage={r['coverage_pct']:.2f}% qd={r['qd_score']:.3f} "
+                f"max_fit={r['max_fitness']:.6f} iter={dt:.3f}s elapsed={elapsed:.1f}s",
+                flush=True,
+            )
+
+    total_evals = batch_size * (num_iterations + 1)
+    wall_total = time.perf_counter() - t_start
+    if args.out:
+        os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+        with open(args.out, "w", newline="") as fh:
+            w = csv.DictWriter(
+                fh,
+                fieldnames=[
+                    "iteration",
+                    "evaluations",
+                    "coverage_pct",
+                    "qd_score",
+                    "max_fitness",
+                    "wall_s",
+                    "elapsed_s",
+                ],
+            )
+            w.writeheader()
+            for r in rows:
+                w.writerow(
+                    {
+                        k: (f"{v:.6f}" if k.endswith("_s") else (repr(v) if isinstance(v, float) else v))
+                        for k, v in r.items()
+                    }
+                )
+    if args.repertoire_out:
+        np.savez_compressed(
+            args.repertoire_out,
+            fitnesses=np.asarray(repertoire.fitnesses),
+            descriptors=np.asarray(repertoire.descriptors),
+            centroids=np.asarray(repertoire.centroids),
+        )
+
+    print(
+        f"device={jax.devices()[0]} seed={args.seed} maze={args.maze} "
+        f"iterations={num_iterations} evaluations={total_evals}"
+    )
+    print(
+        f"final: coverage={rows[-1]['coverage_pct']:.2f}% qd_score={rows[-1]['qd_score']:.4f} "
+        f"max_fitness={rows[-1]['max_fitness']:.6f}"
+    )
+    print(
+        f"wall time: total {wall_total:.1f} s (incl. setup {t_setup:.1f} s, JAX compile "
+        f"{jax_compile_s:.1f} s, the init batch run twice); run excl. compile "
+        f"{elapsed:.1f} s"
+    )
+    print(
+        f"episodes/s (excl. compile) = {total_evals / elapsed:.1f}; "
+        f"incl. compile = {total_evals / (elapsed + jax_compile_s):.1f}; "
+        f"env steps/s = {total_evals * args.episode_length / elapsed:.0f}"
+    )
+
+
+if __name__ == "__main__":
+    main()

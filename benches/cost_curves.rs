@@ -16,7 +16,8 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use rand::{RngExt, SeedableRng};
-use rf_homing::experiment::config::{Experiment, NamedMaze, Overrides};
+use rf_homing::experiment::config::{Experiment, Overrides};
+use rf_homing::experiment::mazes::NamedMaze;
 use rf_homing::experiment::runner;
 use rf_homing::experiment::task::ann_controller;
 use rf_homing::model::evo::RunControl;
@@ -417,7 +418,7 @@ fn write_outputs(dir: &Path, curves: &[Curve]) {
     std::fs::write(dir.join("cost-curves.csv"), csv).expect("csv");
     let svg = figure(curves);
     std::fs::write(dir.join("cost-curves.svg"), &svg).expect("svg");
-    rf_homing::output::figures::svg_to_png(&svg, &dir.join("cost-curves.png")).expect("png");
+    rf_homing::output::svg::svg_to_png(&svg, &dir.join("cost-curves.png")).expect("png");
     println!("wrote {}/cost-curves.{{csv,svg,png}}", dir.display());
 }
 

@@ -16,7 +16,8 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use rf_homing::experiment::config::{Experiment, NamedMaze, Overrides};
+use rf_homing::experiment::config::{Experiment, Overrides};
+use rf_homing::experiment::mazes::NamedMaze;
 use rf_homing::experiment::records::{FrontController, Score};
 use rf_homing::experiment::runner;
 use rf_homing::experiment::task::{HomingTask, ann_controller, homing_task};

@@ -42,9 +42,9 @@ fn main() {
             )
         })
         .collect();
-    let bundled = bundled::MAZES.iter().map(|(stem, json)| {
-        let maze = Maze::from_json_str(json, std::path::Path::new(stem)).expect("bundled maze");
-        ((*stem).to_owned(), maze)
+    let bundled = bundled::MAZES.iter().map(|m| {
+        let maze = Maze::from_json_str(m.json, std::path::Path::new(m.stem)).expect("bundled maze");
+        (m.stem.to_owned(), maze)
     });
     for (stem, maze) in bundled.chain(extra) {
         let mut long = maze.clone();

@@ -11,7 +11,7 @@ use crate::model::evo::{AlgorithmConfig, Engine};
 use crate::model::maze::Maze;
 use crate::model::maze::geodesic::DistanceField;
 use crate::model::sim::{BraitenbergAvoider, run_episode};
-use crate::output::results::{Summary, parse_history_line};
+use crate::output::results::parse_history_line;
 
 /// Control steps a fuzzed maze or controller is simulated for: enough to meet walls, cheap
 /// enough for thousands of inputs a second.
@@ -82,7 +82,7 @@ pub fn controller_json(bytes: &[u8]) {
 pub fn summary_and_history(bytes: &[u8]) {
     let Some(text) = text(bytes) else { return };
     let (summary, history) = text.split_once("\nrun,").unwrap_or((text, ""));
-    if let Ok(s) = serde_json::from_str::<Summary>(summary) {
+    if let Ok(s) = crate::output::results::parse_summary(summary, Path::new("summary.json")) {
         let _ = crate::output::report::global_front_markdown(&s);
         let _ = crate::output::report::runs_markdown(&s);
         if let Some(r) = s.robustness_results() {

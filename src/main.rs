@@ -4,22 +4,23 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use rf_homing::frontend::cli::{Cli, Command};
+use rf_homing::frontend::console::Exit;
 use rf_homing::frontend::{cluster, evaluate, generate, gui, headless};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match &cli.command {
         Some(Command::CheckMaze { files }) => check_mazes(files),
-        Some(Command::GenerateMazes(args)) => ExitCode::from(generate::run(args) as u8),
-        Some(Command::Evaluate(args)) => ExitCode::from(evaluate::run(args) as u8),
-        Some(Command::Merge(args)) => ExitCode::from(cluster::merge_command(args) as u8),
-        Some(Command::Sweep(command)) => ExitCode::from(cluster::sweep(command) as u8),
-        None if cli.headless => ExitCode::from(headless::run(&cli) as u8),
+        Some(Command::GenerateMazes(args)) => generate::run(args).code(),
+        Some(Command::Evaluate(args)) => evaluate::run(args).code(),
+        Some(Command::Merge(args)) => cluster::merge_command(args).code(),
+        Some(Command::Sweep(command)) => cluster::sweep(command).code(),
+        None if cli.headless => headless::run(&cli).code(),
         None => match cli.launch() {
             Ok(launch) => gui::run_native(launch),
             Err(e) => {
                 eprintln!("error: {e}");
-                ExitCode::from(headless::Exit::BadInput as u8)
+                Exit::BadInput.code()
             }
         },
     }

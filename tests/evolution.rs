@@ -304,8 +304,10 @@ fn pde_converges_on_zdt1_and_zdt2() {
     while report.evaluations < 20_000 {
         report = engine.step().expect("a generation");
     }
+    let zdt1 = Zdt::new(ZdtKind::Zdt1);
+    assert_eq!(zdt1.true_front_f2(0.25), 0.5, "ZDT1's front is 1 − √f1");
     for m in &report.front {
-        let gap = m.objectives[1] - (1.0 - m.objectives[0].sqrt());
+        let gap = m.objectives[1] - zdt1.true_front_f2(m.objectives[0]);
         assert!(
             (0.0..0.05).contains(&gap),
             "point {:?} is {gap} above the true front",

@@ -2,15 +2,14 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::repo;
+
+use std::path::Path;
 
 use rf_homing::experiment::config::{Experiment, ExperimentConfig, Overrides};
 use rf_homing::experiment::runner;
 use rf_homing::model::evo::RunControl;
-
-fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
-}
 
 type Fingerprint = Vec<(
     usize,
@@ -266,7 +265,7 @@ fn the_progress_bonus_adds_the_share_of_the_way_covered_to_f1() {
     let mut e =
         Experiment::load(Some(&repo("tests/data/tiny.toml")), &Overrides::default()).expect("tiny");
     e.config.evolution.progress_bonus = 250.0;
-    e.config.evolution.progress_measure = rf_homing::experiment::task::ProgressMeasure::OverTime;
+    e.config.evolution.progress_measure = rf_homing::experiment::config::ProgressMeasure::OverTime;
     let timed = rf_homing::experiment::task::homing_task(&e);
     let c = timed.evaluate(&genome, 42).expect("the genome fits");
     let c = timed.objectives.score(&c.objectives).expect("a score");

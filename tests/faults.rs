@@ -2,24 +2,12 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
+mod common;
+use common::{bin, repo, scratch, summary_without_wall_time as summary};
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rf-homing"))
-}
-
-fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rf-homing-faults-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
 
 /// A small experiment whose robustness phase takes long enough to be interrupted: the tiny
 /// one with more generations and trials, and 20-s episodes.
@@ -50,14 +38,6 @@ fn run(args: &[&std::ffi::OsStr]) -> std::process::Output {
         .args(args)
         .output()
         .expect("runs")
-}
-
-/// `summary.json` without its wall time.
-fn summary(dir: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
-    let mut v: serde_json::Value = serde_json::from_str(&text).expect("JSON");
-    v.as_object_mut().expect("object").remove("wall_time_secs");
-    v
 }
 
 /// Everything that must be identical between two complete results folders.

@@ -2,16 +2,15 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
+mod common;
+use common::repo;
+
 use std::panic::AssertUnwindSafe;
-use std::path::PathBuf;
+
 use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
-
-fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
-}
 
 /// Values that break parsers and validators: extremes, non-numbers, wrong types.
 const INTERESTING: &[&str] = &[
@@ -277,12 +276,18 @@ fn targets() -> Vec<Target> {
         read(&format!("{seeds}/checkpoint-trials.jsonl")),
     ]
     .concat();
-    let summary = [
-        read(&format!("{seeds}/summary.json")),
-        b"\n".to_vec(),
-        read(&format!("{seeds}/history.csv")),
-    ]
-    .concat();
+    // Each summary's format (1 and today's) followed by the history.
+    let summaries: Vec<Vec<u8>> = ["summary.json", "summary-v2.json"]
+        .iter()
+        .map(|s| {
+            [
+                read(&format!("{seeds}/{s}")),
+                b"\n".to_vec(),
+                read(&format!("{seeds}/history.csv")),
+            ]
+            .concat()
+        })
+        .collect();
     vec![
         Target {
             name: "maze_json",
@@ -306,13 +311,16 @@ fn targets() -> Vec<Target> {
         },
         Target {
             name: "controller_json",
-            seeds: vec![read(&format!("{seeds}/controller.json"))],
+            seeds: vec![
+                read(&format!("{seeds}/controller.json")),
+                read(&format!("{seeds}/controller-v2.json")),
+            ],
             run: rf_homing::fuzzing::controller_json,
             json: true,
         },
         Target {
             name: "summary_json",
-            seeds: vec![summary],
+            seeds: summaries,
             run: rf_homing::fuzzing::summary_and_history,
             json: false,
         },

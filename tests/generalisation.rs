@@ -2,39 +2,18 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
+mod common;
+use common::{bin, json, repo, scratch, succeeds};
+
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use rf_homing::experiment::config::{AlgorithmName, Experiment, Overrides};
 use rf_homing::experiment::robustness::Trial;
-use rf_homing::experiment::runner::{self, Checkpoints, Event, RunCheckpoint, Setup};
+use rf_homing::experiment::runner::{
+    self, CheckpointWriteError, Checkpoints, Event, RunCheckpoint, Setup,
+};
 use rf_homing::model::evo::RunControl;
-
-fn bin() -> std::process::Command {
-    std::process::Command::new(env!("CARGO_BIN_EXE_rf-homing"))
-}
-
-fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rf-homing-gen-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
-
-/// Runs `command`, which must succeed (its stderr says why not); its output.
-fn succeeds(command: &mut std::process::Command) -> std::process::Output {
-    let run = command.output().expect("runs");
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    run
-}
 
 /// Runs `rf-homing --headless` on `config` into `out`, which must succeed.
 fn headless(config: impl AsRef<std::ffi::OsStr>, out: &Path) {
@@ -52,10 +31,6 @@ fn refused(cfg: &Path, why: &str) -> String {
     Experiment::load(Some(cfg), &Overrides::default())
         .expect_err(why)
         .to_string()
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).expect("file")).expect("JSON")
 }
 
 /// The tiny experiment with 30-s episodes (long enough for some trials to reach the emitter).
@@ -118,7 +93,7 @@ fn evaluate_reproduces_an_experiments_robustness_numbers_bit_for_bit() {
         "{stdout}"
     );
     let evaluated = json(&evaluation.join("summary.json"));
-    assert_eq!(evaluated["format"], "rf-homing-evaluation/1");
+    assert_eq!(evaluated["format"], "rf-homing-evaluation/2");
     for key in [
         "robustness",
         "robustness_summary",
@@ -241,11 +216,11 @@ impl AllStates {
 }
 
 impl Checkpoints for AllStates {
-    fn save_run(&self, c: &RunCheckpoint) -> Result<(), String> {
+    fn save_run(&self, c: &RunCheckpoint) -> Result<(), CheckpointWriteError> {
         self.0.lock().unwrap().push(c.clone());
         Ok(())
     }
-    fn save_trials(&self, _: &[Trial]) -> Result<(), String> {
+    fn save_trials(&self, _: &[Trial]) -> Result<(), CheckpointWriteError> {
         Ok(())
     }
 }
@@ -271,7 +246,7 @@ fn init_from_starts_every_run_with_the_earlier_global_front() {
         .expect("front")
         .iter()
         .map(|e| {
-            let c = json(&earlier.join(e["controller"].as_str().expect("file")));
+            let c = json(&earlier.join(e["file"].as_str().expect("file")));
             serde_json::from_value(c["weights"].clone()).expect("weights")
         })
         .collect();
@@ -386,7 +361,7 @@ fn recurrent_controllers_are_saved_as_such_and_replay_as_evolved() {
     let cfg = memory_and_novelty(&dir);
     let (results, summary) = run_into_results(&dir, &cfg);
     for e in summary["global_front"].as_array().expect("front") {
-        let path = results.join(e["controller"].as_str().expect("file"));
+        let path = results.join(e["file"].as_str().expect("file"));
         let file = json(&path);
         assert_eq!(
             file["network"], "recurrent",
@@ -403,7 +378,7 @@ fn recurrent_controllers_are_saved_as_such_and_replay_as_evolved() {
         );
         assert_eq!(
             c.network.active_hidden() as u64,
-            e["hidden"].as_u64().expect("hidden"),
+            e["score"]["hidden_neurons"].as_u64().expect("hidden"),
             "F2 is still the switched-on neurons"
         );
     }
@@ -496,7 +471,7 @@ fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped
     let front = summary["global_front"].as_array().expect("front");
     assert_eq!(experiment.initial_genomes.len(), front.len());
     for (g, e) in experiment.initial_genomes.iter().zip(front) {
-        let c = json(&earlier.join(e["controller"].as_str().expect("file")));
+        let c = json(&earlier.join(e["file"].as_str().expect("file")));
         let ff: Vec<f64> = serde_json::from_value(c["weights"].clone()).expect("weights");
         assert_eq!(g.reals.len(), NetworkKind::Recurrent.num_reals());
         assert_eq!(g.reals[..ff.len()], ff[..], "the feed-forward genes kept");
@@ -639,7 +614,7 @@ fn direct_links_are_saved_as_such_replay_as_evolved_and_need_a_recurrent_network
     let (results, summary) = run_into_results(&dir, &cfg);
     let mut first = None;
     for e in summary["global_front"].as_array().expect("front") {
-        let path = results.join(e["controller"].as_str().expect("file"));
+        let path = results.join(e["file"].as_str().expect("file"));
         let file = json(&path);
         assert_eq!(file["network"], "recurrent");
         assert_eq!(file["direct_links"], true, "the file says it has them");
@@ -704,9 +679,7 @@ fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
     let earlier = dir.join("earlier");
     headless(repo("tests/data/tiny.toml"), &earlier);
     let summary = json(&earlier.join("summary.json"));
-    let file = summary["global_front"][0]["controller"]
-        .as_str()
-        .expect("file");
+    let file = summary["global_front"][0]["file"].as_str().expect("file");
     let genome = rf_homing::output::controllers::load_controller(&earlier.join(file))
         .expect("controller")
         .genome;
@@ -1047,7 +1020,7 @@ fn validated_fronts_are_saved_reported_and_reloaded_with_their_validation() {
         );
         // Two mazes, two episodes each: a multiple of 25 %.
         assert!((pct / 25.0 - (pct / 25.0).round()).abs() < 1e-9, "{pct}");
-        let file = results.join(entry["controller"].as_str().expect("file"));
+        let file = results.join(entry["file"].as_str().expect("file"));
         let c = rf_homing::output::controllers::load_controller(&file).expect("loads");
         assert_eq!(c.validation.map(|v| v.success_pct), Some(pct));
     }

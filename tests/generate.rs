@@ -7,7 +7,7 @@ use std::process::Command;
 
 use rf_homing::model::maze::generate::{
     GenerateError, GeneratedMaze, GeneratorSpec, MAX_ATTEMPTS, MazeKind, generate, generate_set,
-    maze_seed, recorded_way_m,
+    maze_seed,
 };
 use rf_homing::model::maze::{Maze, Obstacle};
 use rf_homing::model::rng::derive_seed;
@@ -353,13 +353,24 @@ fn every_kind_gives_valid_mazes_solvable_within_the_bound_and_the_same_maze_for_
             let m = &g.maze;
             assert_eq!(m.problems(), Vec::<String>::new(), "{kind} seed {seed}");
             assert!(
-                (spec.min_way_m..=spec.max_way_m()).contains(&g.way_m),
+                (spec.min_way_m..=spec.max_way_m()).contains(&g.way_m()),
                 "{kind} seed {seed}: way {} m",
-                g.way_m
+                g.way_m()
             );
-            assert_eq!(m.shortest_way_to_range_m(robot_radius_m()), g.way_m);
-            let recorded = recorded_way_m(&m.description).expect("the way is recorded");
-            assert!((recorded - g.way_m).abs() <= 5e-4, "{}", m.description);
+            assert_eq!(m.shortest_way_to_range_m(robot_radius_m()), g.way_m());
+            let recorded = m.shortest_way_m.expect("the way is recorded");
+            assert_eq!(recorded, g.way_m(), "{}", m.description);
+            let json = rf_homing::model::maze::json::to_json(m).expect("json");
+            let again = rf_homing::model::maze::Maze::from_json_str(
+                std::str::from_utf8(&json).expect("utf-8"),
+                std::path::Path::new("generated.json"),
+            )
+            .expect("the file reads back");
+            assert_eq!(
+                again.shortest_way_m,
+                Some(recorded),
+                "written and read back"
+            );
             assert!(
                 m.distance_to_emitter_m(m.robot_start.position_m)
                     >= spec.min_start_emitter_distance_m
@@ -407,7 +418,7 @@ fn recorded_way_matches_an_exact_visibility_graph_path_within_the_grids_accuracy
                 inner <= outer + 1e-9 && outer - inner < 0.005,
                 "{kind} seed {seed}: {inner} vs {outer}"
             );
-            let recorded = recorded_way_m(&g.maze.description).unwrap();
+            let recorded = g.way_m();
             assert!(
                 recorded >= inner - GRID_SHORTER_BY_AT_MOST_M
                     && recorded <= OCTILE_STRETCH * outer + GRID_LONGER_BY_AT_MOST_M,
@@ -585,7 +596,7 @@ fn arenas_from_the_smallest_to_large_ones_generate() {
                     (g.maze.arena.width_m, g.maze.arena.height_m),
                     (width_m, height_m)
                 );
-                assert!(g.way_m <= spec.max_way_m());
+                assert!(g.way_m() <= spec.max_way_m());
             }
         }
     }

@@ -1788,7 +1788,7 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     h.step();
     assert_eq!(
         h.state().settings.config.evolution.progress_measure,
-        rf_homing::experiment::task::ProgressMeasure::OverTime
+        rf_homing::experiment::config::ProgressMeasure::OverTime
     );
     assert!(h.query_by_label("Beyond the paper (7 on)").is_some());
     save_screenshot(&mut h, "settings-beyond-the-paper");
@@ -1995,7 +1995,7 @@ fn the_plots_axis_titles_are_drawn_whole_f2_is_numbered_and_the_key_shows_each_r
             .collect();
         let want: Vec<egui::Color32> = (0..3)
             .map(|run| {
-                let [r, g, b] = rf_homing::output::rerun_log::run_color(run);
+                let [r, g, b] = rf_homing::output::style::run_color(run);
                 egui::Color32::from_rgba_unmultiplied(r, g, b, alpha)
             })
             .collect();

@@ -2,25 +2,13 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
 
+mod common;
+use common::{bin, repo, scratch, summary};
+
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rf-homing"))
-}
-
-fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rf-homing-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
 
 /// Entity path → rows, read back with Rerun's own decoder.
 fn rrd_rows(path: &Path) -> BTreeMap<String, usize> {
@@ -36,11 +24,6 @@ fn rrd_rows(path: &Path) -> BTreeMap<String, usize> {
         }
     }
     rows
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
-    serde_json::from_str(&text).expect("summary.json is JSON")
 }
 
 #[test]
@@ -68,7 +51,7 @@ fn tiny_headless_experiment_writes_a_complete_recording_and_summary() {
     );
 
     let s = summary(&dir.join("results"));
-    assert_eq!(s["format"], "rf-homing-summary/1");
+    assert_eq!(s["format"], "rf-homing-summary/2");
     let runs = s["runs"].as_array().expect("runs");
     assert_eq!(runs.len(), 2);
     for r in runs {
@@ -77,15 +60,17 @@ fn tiny_headless_experiment_writes_a_complete_recording_and_summary() {
             "PDE evaluations are counted: {r}"
         );
         for e in r["front"].as_array().expect("front") {
-            assert!(e["fitness"].is_f64() && e["hidden"].is_u64() && e["id"].is_u64());
-            let file = dir
-                .join("results")
-                .join(e["controller"].as_str().expect("controller"));
+            assert!(
+                e["score"]["f1"].is_f64()
+                    && e["score"]["hidden_neurons"].is_u64()
+                    && e["controller"]["id"].is_u64()
+            );
+            let file = dir.join("results").join(e["file"].as_str().expect("file"));
             let c = rf_homing::output::controllers::load_controller(&file)
                 .expect("front controller reloads");
             assert_eq!(
                 c.network.active_hidden() as u64,
-                e["hidden"].as_u64().expect("hidden")
+                e["score"]["hidden_neurons"].as_u64().expect("hidden")
             );
         }
     }

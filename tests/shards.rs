@@ -2,22 +2,10 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
+mod common;
+use common::{bin, repo, scratch, summary_without_wall_time as summary};
+
 use std::path::{Path, PathBuf};
-
-fn bin() -> std::process::Command {
-    std::process::Command::new(env!("CARGO_BIN_EXE_rf-homing"))
-}
-
-fn repo(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rf-homing-shards-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
-}
 
 fn run_ok(args: &[&std::ffi::OsStr]) -> String {
     let out = bin().args(args).output().expect("runs");
@@ -33,14 +21,6 @@ fn refused(args: &[&std::ffi::OsStr]) -> String {
     let out = bin().args(args).output().expect("runs");
     assert_eq!(out.status.code(), Some(2), "{args:?} is refused");
     String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    let mut v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary"))
-            .expect("JSON");
-    v.as_object_mut().expect("object").remove("wall_time_secs");
-    v
 }
 
 fn assert_same(reference: &Path, other: &Path) {

@@ -301,85 +301,48 @@ fn every_bundled_maze_loads_and_validates() {
     assert_eq!(stems, ["8-maze", "arena", "o-maze", "s-maze", "t-maze"]);
 }
 
-fn refused(text: &str) -> String {
+/// The error loading `text` gives, which must name the file.
+fn refused(case: &str, text: &str) -> String {
     let path = Path::new("bad/maze.json");
     match Maze::from_json_str(text, path) {
-        Ok(_) => panic!("accepted a bad maze: {text}"),
+        Ok(_) => panic!("{case}: accepted a bad maze: {text}"),
         Err(e) => {
             let msg = e.to_string();
             assert!(
                 msg.contains("bad/maze.json"),
-                "the error names the file: {msg}"
+                "{case}: the error names the file: {msg}"
             );
             msg
         }
     }
 }
 
+/// A malformed maze: the O-maze with one edit, and what its error must say.
+struct BadMaze {
+    /// What is wrong, as a failure names it.
+    case: &'static str,
+    /// The maze's text.
+    text: String,
+    /// What the error must say.
+    says: &'static str,
+}
+
+/// The O-maze with its first `from` replaced by `to` (which must change it).
+fn edited(from: &str, to: &str) -> String {
+    let good = include_str!("../mazes/o-maze.json");
+    let text = good.replacen(from, to, 1);
+    assert_ne!(text, good, "the edit of '{from}' changes the maze");
+    text
+}
+
+/// The O-maze's one obstacle, as its file writes it.
+const O_MAZE_OBSTACLE: &str =
+    "{ \"center_m\": [0.5, 0.5], \"size_m\": [0.3, 0.3], \"rotation_deg\": 0.0 }";
+
 #[test]
 fn malformed_mazes_are_refused_with_messages_naming_file_and_problem() {
     let good = include_str!("../mazes/o-maze.json");
     assert!(Maze::from_json_str(good, Path::new("o.json")).is_ok());
-    assert!(refused("{ not json").contains("line 1"));
-    assert!(refused(&good.replacen("\"name\"", "\"nmae\"", 1)).contains("unknown field"));
-    assert!(
-        refused(&good.replacen("\"width_m\": 1.0", "\"width_m\": \"wide\"", 1))
-            .contains("invalid type")
-    );
-    assert!(
-        refused(&good.replacen("\"width_m\": 1.0", "\"width_m\": -1.0", 1))
-            .contains("arena.width_m must be from 0.12 to 10 m, got -1")
-    );
-    assert!(
-        refused(&good.replacen("\"size_m\": [0.3, 0.3]", "\"size_m\": [0.3, 0.0]", 1))
-            .contains("obstacles[0].size_m[1]")
-    );
-    assert!(
-        refused(&good.replacen(
-            "\"position_m\": [0.1, 0.9]",
-            "\"position_m\": [1.5, 0.9]",
-            1
-        ))
-        .contains("emitter")
-    );
-    assert!(
-        refused(&good.replacen(
-            "\"position_m\": [0.9, 0.1]",
-            "\"position_m\": [0.5, 0.5]",
-            1
-        ))
-        .contains("overlaps obstacles[0]")
-    );
-    assert!(
-        refused(&good.replacen(
-            "\"position_m\": [0.9, 0.1]",
-            "\"position_m\": [0.99, 0.1]",
-            1
-        ))
-        .contains("boundary wall")
-    );
-    assert!(
-        refused(&good.replacen(
-            "\"position_m\": [0.9, 0.1]",
-            "\"position_m\": [2.0, 0.1]",
-            1
-        ))
-        .contains("outside")
-    );
-    assert!(
-        refused(&good.replacen("\"heading_deg\": 315.0", "\"heading_deg\": 1e999", 1))
-            .contains("out of range"),
-        "a non-finite number is refused"
-    );
-    // Bounds on sizes and times, so that no accepted maze can exhaust time or memory.
-    assert!(
-        refused(&good.replacen("\"time_limit_secs\": 60.0", "\"time_limit_secs\": 1e300", 1))
-            .contains("time_limit_secs must be from 1 to 3600 s")
-    );
-    assert!(
-        refused(&good.replacen("\"width_m\": 1.0", "\"width_m\": 1e6", 1))
-            .contains("arena.width_m")
-    );
     let many: Vec<String> = (0..201)
         .map(|k| {
             format!(
@@ -388,30 +351,106 @@ fn malformed_mazes_are_refused_with_messages_naming_file_and_problem() {
             )
         })
         .collect();
-    let crowded = good.replacen(
-        "{ \"center_m\": [0.5, 0.5], \"size_m\": [0.3, 0.3], \"rotation_deg\": 0.0 }",
-        &many.join(", "),
-        1,
-    );
-    assert_ne!(crowded, good, "the test edits the obstacle list");
-    assert!(refused(&crowded).contains("201 obstacles: at most 200"));
-    // An obstacle is checked whole, not only its centre.
-    assert!(
-        refused(&good.replacen("\"size_m\": [0.3, 0.3]", "\"size_m\": [3.0, 0.3]", 1))
-            .contains("obstacles[0] reaches outside")
-    );
-    // An emitter walled in by obstacles is refused: no way leads into its range.
-    let walled = good.replacen(
-        "{ \"center_m\": [0.5, 0.5], \"size_m\": [0.3, 0.3], \"rotation_deg\": 0.0 }",
-        "{ \"center_m\": [0.5, 0.6], \"size_m\": [1.0, 0.04] }",
-        1,
-    );
-    assert_ne!(walled, good, "the test edits the obstacle list");
-    assert!(
-        refused(&walled).contains("cannot be reached"),
-        "{}",
-        refused(&walled)
-    );
+    let cases = [
+        BadMaze {
+            case: "not JSON",
+            text: "{ not json".to_owned(),
+            says: "line 1",
+        },
+        BadMaze {
+            case: "an unknown field",
+            text: edited("\"name\"", "\"nmae\""),
+            says: "unknown field",
+        },
+        BadMaze {
+            case: "a string for a number",
+            text: edited("\"width_m\": 1.0", "\"width_m\": \"wide\""),
+            says: "invalid type",
+        },
+        BadMaze {
+            case: "a negative width",
+            text: edited("\"width_m\": 1.0", "\"width_m\": -1.0"),
+            says: "arena.width_m must be from 0.12 to 10 m, got -1",
+        },
+        BadMaze {
+            case: "an obstacle of no height",
+            text: edited("\"size_m\": [0.3, 0.3]", "\"size_m\": [0.3, 0.0]"),
+            says: "obstacles[0].size_m[1]",
+        },
+        BadMaze {
+            case: "an emitter outside the arena",
+            text: edited("\"position_m\": [0.1, 0.9]", "\"position_m\": [1.5, 0.9]"),
+            says: "emitter",
+        },
+        BadMaze {
+            case: "a start inside an obstacle",
+            text: edited("\"position_m\": [0.9, 0.1]", "\"position_m\": [0.5, 0.5]"),
+            says: "overlaps obstacles[0]",
+        },
+        BadMaze {
+            case: "a start against the wall",
+            text: edited("\"position_m\": [0.9, 0.1]", "\"position_m\": [0.99, 0.1]"),
+            says: "boundary wall",
+        },
+        BadMaze {
+            case: "a start outside the arena",
+            text: edited("\"position_m\": [0.9, 0.1]", "\"position_m\": [2.0, 0.1]"),
+            says: "outside",
+        },
+        BadMaze {
+            case: "a heading that is not finite",
+            text: edited("\"heading_deg\": 315.0", "\"heading_deg\": 1e999"),
+            says: "out of range",
+        },
+        // Bounds on sizes and times, so that no accepted maze can exhaust time or memory.
+        BadMaze {
+            case: "a time limit beyond its bound",
+            text: edited("\"time_limit_secs\": 60.0", "\"time_limit_secs\": 1e300"),
+            says: "time_limit_secs must be from 1 to 3600 s",
+        },
+        BadMaze {
+            case: "an arena beyond its bound",
+            text: edited("\"width_m\": 1.0", "\"width_m\": 1e6"),
+            says: "arena.width_m",
+        },
+        BadMaze {
+            case: "more obstacles than the bound",
+            text: edited(O_MAZE_OBSTACLE, &many.join(", ")),
+            says: "201 obstacles: at most 200",
+        },
+        // An obstacle is checked whole, not only its centre.
+        BadMaze {
+            case: "an obstacle reaching out of the arena",
+            text: edited("\"size_m\": [0.3, 0.3]", "\"size_m\": [3.0, 0.3]"),
+            says: "obstacles[0] reaches outside",
+        },
+        // An emitter walled in by obstacles is refused: no way leads into its range.
+        BadMaze {
+            case: "an emitter walled in",
+            text: edited(
+                O_MAZE_OBSTACLE,
+                "{ \"center_m\": [0.5, 0.6], \"size_m\": [1.0, 0.04] }",
+            ),
+            says: "cannot be reached",
+        },
+        BadMaze {
+            case: "a recorded way that is not a length",
+            text: edited(
+                "\"time_limit_secs\": 60.0",
+                "\"time_limit_secs\": 60.0, \"shortest_way_m\": -1.0",
+            ),
+            says: "shortest_way_m must be a length",
+        },
+    ];
+    for c in &cases {
+        let msg = refused(c.case, &c.text);
+        assert!(
+            msg.contains(c.says),
+            "{}: the error says '{}': {msg}",
+            c.case,
+            c.says
+        );
+    }
 }
 
 #[test]

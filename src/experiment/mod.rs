@@ -3,6 +3,8 @@
 pub mod bundled;
 pub mod config;
 pub mod faults;
+pub mod mazes;
+pub mod paper;
 pub mod priority;
 pub mod records;
 pub mod robustness;

@@ -10,7 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::ann::MAX_HIDDEN;
 use crate::model::brain::{Brain, BrainShapeError, NetworkKind};
-use crate::model::evo::{FrontMember, GenerationReport, Genome, IndividualSummary, Sense};
+use crate::model::evo::{
+    AlgorithmName, FrontMember, GenerationReport, Genome, IndividualSummary, Sense,
+};
+use crate::model::maze::generate::MazeKind;
 use crate::model::sim::EpisodeOutcome;
 
 /// An objective of the homing task.
@@ -210,6 +213,7 @@ pub struct HomingArtifact {
 
 /// Which controller: its run and its id within the run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ControllerKey {
     /// The run, 0-based.
     pub run: usize,
@@ -225,14 +229,30 @@ impl std::fmt::Display for ControllerKey {
 
 /// Where a controller was evolved: by which algorithm, in which mazes, from which start.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Origin {
-    /// The algorithm's short name (`pde`, `nsga2`).
-    pub algorithm: String,
-    /// The evolution mazes' stems (and the generated ones'), joined by `+`.
-    pub mazes: String,
+    /// The algorithm.
+    pub algorithm: AlgorithmName,
+    /// The named evolution mazes' stems, in the configuration's order.
+    pub mazes: Vec<String>,
+    /// The generated training mazes, when the experiment drew some (`evolution.generated`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generated: Option<GeneratedOrigin>,
     /// The results folder whose front started the initial populations, if one did.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub init_from: Option<String>,
+}
+
+/// The generated training mazes a controller was evolved in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeneratedOrigin {
+    /// Mazes per evaluation.
+    pub count: usize,
+    /// What kind of maze.
+    pub kind: MazeKind,
+    /// Generations between two samples.
+    pub resample_every: usize,
 }
 
 /// A controller of a front: which it is, where it came from, its score and its network.
@@ -375,7 +395,7 @@ pub struct GenerationRecord {
     pub hypervolume: f64,
     /// The generated training mazes this generation was evaluated in (beside the named
     /// ones), when the experiment generates some.
-    pub sample: Option<Arc<Vec<crate::experiment::config::NamedMaze>>>,
+    pub sample: Option<Arc<Vec<crate::experiment::mazes::NamedMaze>>>,
 }
 
 /// The run a generation belongs to, as [`GenerationRecord::from_report`] needs it.

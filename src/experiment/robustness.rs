@@ -1,9 +1,8 @@
 //! The paper's robustness protocol (its section 6): every front controller, several fresh-noise trials in each test maze; success means reaching the emitter's range before the time limit — and, as a second budget, before 3× the limit.
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::config::NamedMaze;
+use super::mazes::NamedMaze;
 use super::records::{ControllerKey, FrontController, Score};
 use super::task::ann_controller;
 use crate::model::rng::derive_seed;
@@ -37,8 +36,9 @@ pub struct Trial {
     pub episode_fitness: f64,
     /// Collisions within the maze's time limit.
     pub collisions: u32,
-    /// The path, down-sampled, to the first arrival or the end of the extended budget (not
-    /// written to `summary.json`).
+    /// The path, down-sampled, to the first arrival or the end of the extended budget (kept
+    /// in checkpoints, left out of `summary.json`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub trajectory: Vec<Pose2>,
 }
 
@@ -66,6 +66,7 @@ impl Trial {
 
 /// Per maze, as the paper's Table 3.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MazeSummary {
     /// The maze's stem.
     pub maze: String,
@@ -89,7 +90,8 @@ pub struct MazeSummary {
 }
 
 /// Per controller, as the paper's Figure 6.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ControllerSummary {
     /// The controller.
     pub controller: ControllerKey,
@@ -212,13 +214,6 @@ impl Protocol<'_> {
     }
 }
 
-/// Runs the whole protocol in parallel on `pool`; results do not depend on threads.
-pub fn run_protocol(protocol: &Protocol<'_>, pool: &rayon::ThreadPool) -> RobustnessResults {
-    let jobs = protocol.jobs();
-    let trials: Vec<Trial> = pool.install(|| jobs.par_iter().map(|&j| protocol.run(j)).collect());
-    summarise(trials, protocol.mazes, protocol.controllers)
-}
-
 /// Builds the per-maze and per-controller tables from the trials.
 pub fn summarise(
     trials: Vec<Trial>,
@@ -268,15 +263,3 @@ pub fn summarise(
         per_controller,
     }
 }
-
-/// The paper's Table 3, for side-by-side reports: (maze stem, success %, time s).
-pub const PAPER_TABLE3: [(&str, f64, f64); 5] = [
-    ("arena", 67.78, 11.668),
-    ("o-maze", 45.67, 28.781),
-    ("t-maze", 40.33, 30.544),
-    ("8-maze", 18.67, 55.67),
-    ("s-maze", 9.79, 58.73),
-];
-
-/// The paper's Table 2, the global front: (F1, hidden neurons).
-pub const PAPER_TABLE2: [(f64, usize); 4] = [(109.9, 1), (195.15, 2), (304.16, 4), (388.95, 10)];

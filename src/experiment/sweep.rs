@@ -19,8 +19,39 @@ pub struct SweepJob {
     pub setting: usize,
     /// Settings in all.
     pub settings: usize,
-    /// The swept keys and this setting's values, as TOML text, in the sweep's key order.
-    pub values: Vec<(String, String)>,
+    /// The swept keys and this setting's values, in the sweep's key order.
+    pub values: Vec<SweptValue>,
+}
+
+/// A swept key and one setting's value of it.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct SweptValue {
+    /// The dotted key (`pde.crossover_rate`).
+    pub key: String,
+    /// Its value, as TOML text.
+    pub value: String,
+}
+
+impl<'de> Deserialize<'de> for SweptValue {
+    /// Reads `{"key", "value"}`, and the `["key", "value"]` pairs that checkpoints written
+    /// before it was named hold.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Named {
+            key: String,
+            value: String,
+        }
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Form {
+            Named(Named),
+            Pair(String, String),
+        }
+        Ok(match Form::deserialize(d)? {
+            Form::Named(Named { key, value }) | Form::Pair(key, value) => Self { key, value },
+        })
+    }
 }
 
 /// A sweep: the experiment TOML without its `[sweep]` table, and the swept keys with their
@@ -153,7 +184,10 @@ impl Sweep {
             values: self
                 .values(setting)
                 .into_iter()
-                .map(|(k, v)| (k, v.to_string()))
+                .map(|(key, v)| SweptValue {
+                    key,
+                    value: v.to_string(),
+                })
                 .collect(),
         }
     }
@@ -237,7 +271,13 @@ mod tests {
         assert_eq!(sweep.keys(), vec!["pde.crossover_rate", "seed"]);
         let c = sweep.config(4).expect("setting 4");
         assert_eq!((c.pde.crossover_rate, c.seed), (0.9, 2));
-        assert_eq!(sweep.job(4).values[1], ("seed".to_owned(), "2".to_owned()));
+        assert_eq!(
+            sweep.job(4).values[1],
+            SweptValue {
+                key: "seed".to_owned(),
+                value: "2".to_owned()
+            }
+        );
         let bad = text.replace("seed = [1, 2, 3]", "\"pde.crossover_rat\" = [0.1]");
         assert!(
             Sweep::from_toml_str(&bad, path)

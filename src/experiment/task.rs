@@ -2,9 +2,8 @@
 
 use std::sync::Arc;
 
-use serde::{Deserialize, Serialize};
-
-use super::config::{Experiment, NamedMaze};
+use super::config::{Aggregate, Experiment, ProgressMeasure};
+use super::mazes::NamedMaze;
 use super::records::{HomingArtifact, Objective, Objectives, Score};
 use crate::model::ann::{MAX_HIDDEN, NUM_OUTPUTS};
 use crate::model::brain::{Brain, BrainController, BrainShapeError, NetworkKind};
@@ -18,29 +17,6 @@ use crate::model::sim::{EpisodeOutcome, run_episode};
 /// Real genes are clamped to ±this (our choice: wide enough for the sigmoids to saturate,
 /// and the range NSGA-II draws its initial weights from).
 pub const WEIGHT_LIMIT: f64 = 5.0;
-
-/// How an individual is scored when evaluated in several environments.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Aggregate {
-    /// The mean F1 over the episodes (the paper has one episode: the same thing).
-    #[default]
-    Mean,
-    /// The worst F1 over the episodes: rewards controllers that never fail.
-    Min,
-}
-
-/// What the progress bonus measures.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ProgressMeasure {
-    /// The share of the way covered by the episode's end (the furthest the robot got).
-    #[default]
-    Furthest,
-    /// The share covered so far, averaged over the episode's time: the sooner the further,
-    /// the more (a gradient towards speed, not only towards arriving).
-    OverTime,
-}
 
 /// The homing problem: one or more mazes (the paper: one, the arena), one episode in each.
 #[derive(Clone, Debug)]
@@ -237,6 +213,27 @@ impl Problem for HomingTask {
         genome: &Genome,
         seed: u64,
     ) -> Result<Evaluation<HomingArtifact>, EvaluationError> {
+        let (score, artifact) = self.score(genome, seed)?;
+        Ok(Evaluation {
+            objectives: self.objectives.values(&score),
+            artifact,
+        })
+    }
+}
+
+impl HomingTask {
+    /// A genome's score and episodes: one episode per maze and repeat, F1 aggregated over
+    /// them (the progress bonus added), F2 its switched-on hidden neurons; with novelty, 0
+    /// (the engine measures it against the generation's reference set). What
+    /// [`Problem::evaluate`] gives the engine as a vector.
+    ///
+    /// # Errors
+    /// A genome that does not fit the task's network.
+    pub fn score(
+        &self,
+        genome: &Genome,
+        seed: u64,
+    ) -> Result<(Score, HomingArtifact), EvaluationError> {
         let network = self
             .network(genome)
             .map_err(|e| EvaluationError(e.to_string()))?;
@@ -293,10 +290,7 @@ impl Problem for HomingTask {
             // The engine measures novelty against the generation's reference set.
             novelty: self.novelty.map(|_| 0.0),
         };
-        Ok(Evaluation {
-            objectives: self.objectives.values(&score),
-            artifact: HomingArtifact { episodes },
-        })
+        Ok((score, HomingArtifact { episodes }))
     }
 }
 

@@ -2,7 +2,8 @@
 
 use std::sync::Arc;
 
-use super::config::{Experiment, NamedMaze};
+use super::config::Experiment;
+use super::mazes::NamedMaze;
 use super::task::{HomingTask, homing_task_in};
 use crate::model::maze::generate::{GenerateError, generate};
 use crate::model::rng::derive_seed;

@@ -26,14 +26,15 @@ use std::sync::Arc;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::config::{Experiment, NamedMaze};
+use super::config::Experiment;
+use super::mazes::NamedMaze;
 use super::records::{
     ControllerKey, FrontController, HomingArtifact, Objectives, RecordError, RunContext,
     ValidationScore,
 };
 use super::task::{HomingTask, homing_task_in};
 use crate::model::evo::pareto::non_dominated;
-use crate::model::evo::{Genome, Individual, IndividualState, Problem};
+use crate::model::evo::{Genome, Individual, IndividualState};
 use crate::model::maze::generate::{GenerateError, generate};
 use crate::model::rng::derive_seed;
 
@@ -148,7 +149,6 @@ impl Validation {
         stopped: &(dyn Fn() -> bool + Sync),
     ) -> Result<Vec<ValidationScore>, ValidationError> {
         let seed = derive_seed(run_seed, &[VALIDATION_EPISODES_PATH]);
-        let objectives = &self.task.objectives;
         pool.install(|| {
             members
                 .par_iter()
@@ -156,17 +156,14 @@ impl Validation {
                     if stopped() {
                         return Err(ValidationError::Stopped);
                     }
-                    let e = self.task.evaluate(genome, seed).map_err(|e| {
-                        ValidationError::Evaluation {
-                            id,
-                            message: e.to_string(),
-                        }
-                    })?;
-                    let score = objectives
-                        .score(&e.objectives)
-                        .map_err(|source| RecordError::Score { id, source })?;
-                    let reached: Vec<bool> = e
-                        .artifact
+                    let (score, artifact) =
+                        self.task
+                            .score(genome, seed)
+                            .map_err(|e| ValidationError::Evaluation {
+                                id,
+                                message: e.to_string(),
+                            })?;
+                    let reached: Vec<bool> = artifact
                         .episodes
                         .iter()
                         .map(|o| o.reached_at_secs.is_some())
@@ -197,54 +194,71 @@ impl Validation {
         // The last population (with its training episodes, for drawing), then the hall of
         // fame's members not in it (their episodes are not kept).
         let none = Arc::new(HomingArtifact::default());
-        type Candidate<'a> = (u64, &'a Genome, &'a [f64], &'a Arc<HomingArtifact>, usize);
         let mut all: Vec<Candidate<'_>> = population
             .iter()
-            .map(|i| {
-                let o = i.objectives.as_slice();
-                (i.id, &i.genome, o, &i.artifact, generation)
+            .map(|i| Candidate {
+                id: i.id,
+                genome: &i.genome,
+                objectives: &i.objectives,
+                episodes: &i.artifact,
+                generation,
             })
             .collect();
         for h in hall_of_fame {
             let i = &h.individual;
             if population.iter().all(|p| p.id != i.id) {
-                all.push((
-                    i.id,
-                    &i.genome,
-                    i.objectives.as_slice(),
-                    &none,
-                    h.generation,
-                ));
+                all.push(Candidate {
+                    id: i.id,
+                    genome: &i.genome,
+                    objectives: &i.objectives,
+                    episodes: &none,
+                    generation: h.generation,
+                });
             }
         }
-        let members: Vec<(u64, &Genome)> = all.iter().map(|m| (m.0, m.1)).collect();
+        let members: Vec<(u64, &Genome)> = all.iter().map(|m| (m.id, m.genome)).collect();
         let validated = self.scores(&members, context.seed, pool, stopped)?;
         let mut candidates = Vec::with_capacity(all.len());
-        for (&(id, genome, objectives, artifact, generation), v) in all.iter().zip(validated) {
+        for (m, v) in all.iter().zip(validated) {
+            let id = m.id;
             let score = context
                 .objectives
-                .score(objectives)
+                .score(m.objectives)
                 .map_err(|source| RecordError::Score { id, source })?;
             let mut c = FrontController::new(
                 ControllerKey {
                     run: context.run,
                     id,
                 },
-                generation,
+                m.generation,
                 context.seed,
                 score,
-                genome.clone(),
+                m.genome.clone(),
                 context.kind,
                 context.origin.clone(),
             )
             .map_err(|source| RecordError::Genome { id, source })?;
-            c.episodes = artifact.clone();
+            c.episodes = m.episodes.clone();
             c.validation = Some(v);
             candidates.push(c);
         }
         let count = candidates.len();
         Ok((select(candidates), count))
     }
+}
+
+/// A validation candidate: a member of the last population or of the hall of fame.
+struct Candidate<'a> {
+    /// Its id within the run.
+    id: u64,
+    /// Its genes.
+    genome: &'a Genome,
+    /// Its training objectives, in the engine's order (scored on its epoch's mazes).
+    objectives: &'a [f64],
+    /// Its training episodes, for drawing (none for the hall of fame's).
+    episodes: &'a Arc<HomingArtifact>,
+    /// The generation whose front or population it comes from.
+    generation: usize,
 }
 
 /// A candidate's validation success from whether each of its episodes reached the emitter,

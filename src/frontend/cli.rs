@@ -77,6 +77,24 @@ pub struct Cli {
     pub quiet: bool,
 }
 
+/// Arguments that do not go together.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum CliError {
+    /// More than one place for the Rerun recording.
+    #[error("choose one of --rerun-save, --rerun-spawn and --rerun-connect")]
+    RerunDestinations,
+}
+
+impl clap::ValueEnum for AlgorithmName {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Self::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.as_str()).help(self.label()))
+    }
+}
+
 /// Subcommands.
 #[derive(Subcommand, Debug, Clone)]
 pub enum Command {
@@ -118,7 +136,7 @@ impl Cli {
     ///
     /// # Errors
     /// When more than one destination is given.
-    pub fn rerun_destination(&self) -> Result<Option<Destination>, String> {
+    pub fn rerun_destination(&self) -> Result<Option<Destination>, CliError> {
         let mut d = Vec::new();
         if let Some(p) = &self.rerun_save {
             d.push(Destination::Save(p.clone()));
@@ -130,7 +148,7 @@ impl Cli {
             d.push(Destination::Connect((!url.is_empty()).then(|| url.clone())));
         }
         if d.len() > 1 {
-            return Err("choose one of --rerun-save, --rerun-spawn and --rerun-connect".to_owned());
+            return Err(CliError::RerunDestinations);
         }
         Ok(d.pop())
     }
@@ -139,7 +157,7 @@ impl Cli {
     ///
     /// # Errors
     /// Conflicting arguments.
-    pub fn launch(&self) -> Result<Launch, String> {
+    pub fn launch(&self) -> Result<Launch, CliError> {
         Ok(Launch {
             config: self.config.clone(),
             overrides: self.overrides(),

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use crate::experiment::config::{ConfigSource, Experiment};
 use crate::experiment::runner::ShardSpec;
 use crate::experiment::sweep::Sweep;
-use crate::frontend::headless::{Exit, run_session};
+use crate::frontend::console::{Exit, fail, run_session};
 use crate::output::checkpoint;
 use crate::session::merge::merge;
 use crate::session::{OutMode, Session, SessionError, Sinks, load_initial_population};
@@ -116,7 +116,7 @@ pub fn sweep(command: &SweepCommand) -> Exit {
                     .job(job.setting)
                     .values
                     .iter()
-                    .map(|(k, v)| format!("{k} = {v}"))
+                    .map(|v| format!("{} = {}", v.key, v.value))
                     .collect::<Vec<_>>()
                     .join(", ");
                 println!(
@@ -157,10 +157,7 @@ pub fn sweep(command: &SweepCommand) -> Exit {
             };
             match open_job(&sweep, this, *threads) {
                 Ok(session) => run_session(session, &this.dir, *quiet),
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    Exit::BadInput
-                }
+                Err(e) => fail(&e),
             }
         }
     }
@@ -223,13 +220,6 @@ pub fn merge_command(args: &MergeArgs) -> Exit {
             );
             Exit::Done
         }
-        Err(e @ SessionError::BadInput(_)) => {
-            eprintln!("error: {e}");
-            Exit::BadInput
-        }
-        Err(SessionError::Failed(e)) => {
-            eprintln!("error: {e}");
-            Exit::Failed
-        }
+        Err(e) => fail(&e),
     }
 }

@@ -2,12 +2,12 @@
 
 use std::path::PathBuf;
 
-use crate::frontend::headless::Exit;
+use crate::frontend::console::{Exit, fail};
 use crate::model::evo::RunControl;
 use crate::output::report;
 use crate::output::rerun_log::Destination;
 use crate::session::evaluate::EvaluateRequest;
-use crate::session::{Notice, OutMode, SessionError};
+use crate::session::{Notice, OutMode};
 
 /// `rf-homing evaluate`.
 #[derive(clap::Args, Debug, Clone)]
@@ -59,10 +59,7 @@ pub fn run(args: &EvaluateArgs) -> Exit {
     };
     let evaluation = match request.load() {
         Ok(e) => e,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return Exit::BadInput;
-        }
+        Err(e) => return fail(&e),
     };
     let out = args
         .out
@@ -117,13 +114,6 @@ pub fn run(args: &EvaluateArgs) -> Exit {
                 Exit::Done
             }
         }
-        Err(e @ SessionError::BadInput(_)) => {
-            eprintln!("error: {e}");
-            Exit::BadInput
-        }
-        Err(SessionError::Failed(e)) => {
-            eprintln!("error: {e}");
-            Exit::Failed
-        }
+        Err(e) => fail(&e),
     }
 }

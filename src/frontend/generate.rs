@@ -1,18 +1,16 @@
 //! The `generate-mazes` subcommand: random valid, solvable mazes written as JSON files, with a PNG contact sheet of the first dozen.
 
-use std::fmt::Write as _;
-use std::io;
 use std::path::PathBuf;
 
-use crate::frontend::headless::Exit;
+use crate::frontend::console::Exit;
 use crate::model::maze::generate::{
     GenerateError, GeneratedMaze, GeneratorSpec, MazeKind, generate_set,
 };
 use crate::model::maze::geodesic::{DistanceField, GEODESIC_CELL_M};
 use crate::model::maze::{Maze, PAPER_TIME_LIMIT_SECS};
 use crate::model::robot::KheperaGeometry;
-use crate::output::figures::svg_to_png;
-use crate::output::files::write_atomically;
+use crate::output::files::save_maze;
+use crate::output::svg::{Svg, draw_maze, svg_to_png};
 
 /// The most mazes one call generates (about two minutes' work on one core).
 pub const MAX_COUNT: usize = 100_000;
@@ -35,8 +33,6 @@ const THUMB_MARGIN_PX: f64 = 14.0;
 const CAPTION_PX: f64 = 34.0;
 /// Height of the sheet's two title lines, SVG pixels.
 const TITLE_PX: f64 = 52.0;
-/// Length of the start's heading line, in body radii from the robot's centre.
-const HEADING_LINE_BODY_RADII: f64 = 2.2;
 
 /// What `generate-mazes` was asked.
 #[derive(clap::Args, Debug, Clone)]
@@ -130,9 +126,7 @@ pub fn run(args: &GenerateArgs) -> Exit {
         .collect();
     for (stem, g) in &named {
         let path = args.out.join(format!("{stem}.json"));
-        let written = maze_json(&g.maze)
-            .map_err(|e| format!("cannot write '{}': {e}", path.display()))
-            .and_then(|bytes| write_atomically(&path, &bytes).map_err(|e| e.to_string()));
+        let written = save_maze(&path, &g.maze);
         if let Err(e) = written {
             eprintln!("error: {e}");
             return Exit::Failed;
@@ -141,7 +135,7 @@ pub fn run(args: &GenerateArgs) -> Exit {
             "wrote {} ({}, way {:.3} m)",
             path.display(),
             g.layout,
-            g.way_m
+            g.way_m()
         );
     }
     let sheet = args.out.join(SHEET_FILE);
@@ -159,111 +153,6 @@ pub fn run(args: &GenerateArgs) -> Exit {
         (draws as usize).saturating_sub(named.len()),
     );
     Exit::Done
-}
-
-/// A maze as pretty JSON in the bundled mazes' layout: each of its keys on a line, each
-/// obstacle on a line, everything deeper inline with spaces; ends with a newline.
-///
-/// # Errors
-/// What serde_json says (nothing a maze's plain data can cause).
-pub fn maze_json(maze: &Maze) -> Result<Vec<u8>, serde_json::Error> {
-    let mut out = Vec::new();
-    let mut ser = serde_json::Serializer::with_formatter(&mut out, MazeFormatter::default());
-    serde::Serialize::serialize(maze, &mut ser)?;
-    out.push(b'\n');
-    Ok(out)
-}
-
-/// A container being written, for [`MazeFormatter`].
-struct Level {
-    multiline: bool,
-    has_value: bool,
-}
-
-/// serde_json's formatter for [`maze_json`]: the top object and the arrays directly in it are
-/// written one item per line, deeper containers inline as `{ "a": 1, "b": [1, 2] }`.
-#[derive(Default)]
-struct MazeFormatter {
-    levels: Vec<Level>,
-}
-
-impl MazeFormatter {
-    fn open<W: ?Sized + io::Write>(&mut self, w: &mut W, array: bool) -> io::Result<()> {
-        let depth = self.levels.len();
-        self.levels.push(Level {
-            multiline: depth == 0 || (array && depth == 1),
-            has_value: false,
-        });
-        w.write_all(if array { b"[" } else { b"{" })
-    }
-
-    fn item<W: ?Sized + io::Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
-        let depth = self.levels.len();
-        let Some(level) = self.levels.last_mut() else {
-            return Ok(());
-        };
-        level.has_value = true;
-        if level.multiline {
-            w.write_all(if first { b"\n" } else { b",\n" })?;
-            w.write_all("  ".repeat(depth).as_bytes())
-        } else {
-            w.write_all(if first { b"" } else { b", " })
-        }
-    }
-
-    fn close<W: ?Sized + io::Write>(&mut self, w: &mut W, array: bool) -> io::Result<()> {
-        let level = self.levels.pop();
-        if let Some(Level {
-            multiline,
-            has_value: true,
-        }) = level
-        {
-            if multiline {
-                w.write_all(b"\n")?;
-                w.write_all("  ".repeat(self.levels.len()).as_bytes())?;
-            } else if !array {
-                w.write_all(b" ")?;
-            }
-        }
-        w.write_all(if array { b"]" } else { b"}" })
-    }
-}
-
-impl serde_json::ser::Formatter for MazeFormatter {
-    fn begin_array<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.open(w, true)
-    }
-    fn end_array<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.close(w, true)
-    }
-    fn begin_array_value<W: ?Sized + io::Write>(
-        &mut self,
-        w: &mut W,
-        first: bool,
-    ) -> io::Result<()> {
-        self.item(w, first)
-    }
-    fn begin_object<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.open(w, false)
-    }
-    fn end_object<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
-        self.close(w, false)
-    }
-    fn begin_object_key<W: ?Sized + io::Write>(
-        &mut self,
-        w: &mut W,
-        first: bool,
-    ) -> io::Result<()> {
-        let inline_first = first && !self.levels.last().is_some_and(|l| l.multiline);
-        self.item(w, first)?;
-        if inline_first {
-            w.write_all(b" ")?;
-        }
-        Ok(())
-    }
-    fn begin_object_value<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
-        w.write_all(b": ")
-    }
 }
 
 /// The way drawn on the contact sheet: steepest descent on the grid's distance field from
@@ -300,8 +189,8 @@ fn way_polyline_m(maze: &Maze) -> Vec<[f64; 2]> {
     way
 }
 
-/// The contact sheet: a grid of thumbnails, each with the walls and obstacles, the emitter and
-/// its range, the robot at its start with its heading, the way, and the way's length.
+/// The contact sheet: a grid of thumbnails, each the maze as every figure draws it
+/// ([`draw_maze`]) with the way and the way's length.
 pub fn contact_sheet_svg(args: &GenerateArgs, mazes: &[(String, GeneratedMaze)]) -> String {
     let cols = SHEET_COLUMNS.min(mazes.len().max(1));
     let rows = mazes.len().div_ceil(SHEET_COLUMNS).max(1);
@@ -309,121 +198,82 @@ pub fn contact_sheet_svg(args: &GenerateArgs, mazes: &[(String, GeneratedMaze)])
     let cell_h = THUMB_PX + 2.0 * THUMB_MARGIN_PX + CAPTION_PX;
     let width = (cols as f64 * cell_w).max(4.0 * cell_w);
     let height = TITLE_PX + rows as f64 * cell_h;
-    let mut svg = String::new();
-    let _ = write!(
-        svg,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif"><rect width="{width}" height="{height}" fill="white"/>"#
-    );
+    let mut svg = Svg::new(width, height);
     let spec = args.spec();
-    let _ = write!(
-        svg,
-        r##"<text x="{x}" y="22" font-size="15" fill="#222">rf-homing generate-mazes --kind {} --seed {} --size {} {}: the first {} of {} mazes</text><text x="{x}" y="41" font-size="11.5" fill="#555">start (orange disc, heading), emitter (blue dot) and its {} m range, the way round the walls (dashed) and its length; every way ≤ {:.2} m</text>"##,
-        args.kind,
-        args.seed,
-        spec.width_m,
-        spec.height_m,
-        mazes.len(),
-        args.count,
-        spec.emitter_range_m,
-        spec.max_way_m(),
-        x = THUMB_MARGIN_PX,
+    svg.text(
+        THUMB_MARGIN_PX,
+        22.0,
+        &format!(
+            "rf-homing generate-mazes --kind {} --seed {} --size {} {}: the first {} of {} mazes",
+            args.kind,
+            args.seed,
+            spec.width_m,
+            spec.height_m,
+            mazes.len(),
+            args.count
+        ),
+        15.0,
+        "start",
+    );
+    svg.text(
+        THUMB_MARGIN_PX,
+        41.0,
+        &format!(
+            "start (blue disc, heading), emitter (red dot) and its {} m range, the way round the walls (dashed) and its length; every way ≤ {:.2} m",
+            spec.emitter_range_m,
+            spec.max_way_m()
+        ),
+        11.5,
+        "start",
     );
     for (i, (stem, g)) in mazes.iter().enumerate() {
         let ox = (i % SHEET_COLUMNS) as f64 * cell_w + THUMB_MARGIN_PX;
         let oy = TITLE_PX + (i / SHEET_COLUMNS) as f64 * cell_h + THUMB_MARGIN_PX;
         thumbnail(&mut svg, [ox, oy], stem, g);
     }
-    svg.push_str("</svg>");
-    svg
+    svg.finish()
 }
 
 /// One maze drawn in the square `THUMB_PX` box at `origin_px`, with its caption below.
-fn thumbnail(svg: &mut String, origin_px: [f64; 2], stem: &str, g: &GeneratedMaze) {
+fn thumbnail(svg: &mut Svg, origin_px: [f64; 2], stem: &str, g: &GeneratedMaze) {
     let maze = &g.maze;
     let (w_m, h_m) = (maze.arena.width_m, maze.arena.height_m);
     let px_per_m = THUMB_PX / w_m.max(h_m);
     // Centred in the box; y up in the maze, down on the screen.
     let ox = origin_px[0] + (THUMB_PX - w_m * px_per_m) / 2.0;
     let oy = origin_px[1] + (THUMB_PX - h_m * px_per_m) / 2.0;
-    let screen_from_maze = |p: [f64; 2]| [ox + p[0] * px_per_m, oy + (h_m - p[1]) * px_per_m];
-    let _ = write!(
+    let screen_from_maze = |p: [f64; 2]| (ox + p[0] * px_per_m, oy + (h_m - p[1]) * px_per_m);
+    draw_maze(
         svg,
-        r##"<defs><clipPath id="clip-{stem}"><rect x="{ox:.2}" y="{oy:.2}" width="{:.2}" height="{:.2}"/></clipPath></defs>"##,
-        w_m * px_per_m,
-        h_m * px_per_m
+        maze,
+        &screen_from_maze,
+        px_per_m,
+        &format!("clip-{stem}"),
     );
-    let _ = write!(
-        svg,
-        r##"<rect x="{ox:.2}" y="{oy:.2}" width="{:.2}" height="{:.2}" fill="#f7f5f0"/>"##,
-        w_m * px_per_m,
-        h_m * px_per_m
-    );
-    let e = screen_from_maze(maze.emitter.position_m);
-    let _ = write!(
-        svg,
-        r##"<circle cx="{:.2}" cy="{:.2}" r="{:.2}" fill="#3b82f6" fill-opacity="0.13" stroke="#3b82f6" stroke-width="1" stroke-dasharray="3,2" clip-path="url(#clip-{stem})"/>"##,
-        e[0],
-        e[1],
-        maze.emitter.range_m * px_per_m
-    );
-    for o in &maze.obstacles {
-        let pts: Vec<String> = o
-            .corners_m()
-            .iter()
-            .map(|&c| {
-                let p = screen_from_maze(c);
-                format!("{:.2},{:.2}", p[0], p[1])
-            })
-            .collect();
-        let _ = write!(
-            svg,
-            r##"<polygon points="{}" fill="#4b4f58"/>"##,
-            pts.join(" ")
-        );
-    }
-    let way: Vec<String> = way_polyline_m(maze)
+    let way: Vec<(f64, f64)> = way_polyline_m(maze)
         .into_iter()
-        .map(|p| {
-            let p = screen_from_maze(p);
-            format!("{:.2},{:.2}", p[0], p[1])
-        })
+        .map(screen_from_maze)
         .collect();
-    let _ = write!(
-        svg,
+    svg.raw(&format!(
         r##"<polyline points="{}" fill="none" stroke="#e8590c" stroke-width="1.6" stroke-dasharray="4,2.5" stroke-linejoin="round"/>"##,
-        way.join(" ")
-    );
-    let _ = write!(
-        svg,
-        r##"<rect x="{ox:.2}" y="{oy:.2}" width="{:.2}" height="{:.2}" fill="none" stroke="#222" stroke-width="2"/>"##,
-        w_m * px_per_m,
-        h_m * px_per_m
-    );
-    let _ = write!(
-        svg,
-        r##"<circle cx="{:.2}" cy="{:.2}" r="3" fill="#1d4ed8"/>"##,
-        e[0], e[1]
-    );
-    let s = maze.robot_start;
-    let body_px = KheperaGeometry::default().body_radius_m * px_per_m;
-    let c = screen_from_maze(s.position_m);
-    let (sin, cos) = s.heading_deg.to_radians().sin_cos();
-    let heading_px = HEADING_LINE_BODY_RADII * body_px;
-    let tip = [c[0] + heading_px * cos, c[1] - heading_px * sin];
-    let _ = write!(
-        svg,
-        r##"<circle cx="{:.2}" cy="{:.2}" r="{body_px:.2}" fill="#f08c00" stroke="#7a4500" stroke-width="1"/><line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#7a4500" stroke-width="1.8" stroke-linecap="round"/>"##,
-        c[0], c[1], c[0], c[1], tip[0], tip[1]
-    );
+        way.iter()
+            .map(|(x, y)| format!("{x:.2},{y:.2}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    ));
     let caption_y = origin_px[1] + THUMB_PX + 16.0;
-    let _ = write!(
-        svg,
-        r##"<text x="{x:.2}" y="{caption_y:.2}" font-size="12" fill="#222">{stem}</text><text x="{x:.2}" y="{:.2}" font-size="11.5" fill="#555">{}, {} obstacle{}, way {:.2} m</text>"##,
+    svg.text(origin_px[0], caption_y, stem, 12.0, "start");
+    svg.text(
+        origin_px[0],
         caption_y + 15.0,
-        g.layout,
-        maze.obstacles.len(),
-        if maze.obstacles.len() == 1 { "" } else { "s" },
-        g.way_m,
-        x = origin_px[0],
+        &format!(
+            "{}, {} obstacle{}, way {:.2} m",
+            g.layout,
+            maze.obstacles.len(),
+            if maze.obstacles.len() == 1 { "" } else { "s" },
+            g.way_m()
+        ),
+        11.5,
+        "start",
     );
 }

@@ -2,6 +2,7 @@
 
 pub mod cli;
 pub mod cluster;
+pub mod console;
 pub mod evaluate;
 pub mod generate;
 pub mod gui;

@@ -92,29 +92,19 @@ impl NetworkKind {
         reals: &[f64],
         into: Self,
         into_direct: bool,
-    ) -> Result<Vec<f64>, String> {
+    ) -> Result<Vec<f64>, ConvertError> {
         let Some(direct) = self.direct_links_for_len(reals.len()) else {
-            return Err(format!(
-                "a {} genome has {} real genes{}, not {}",
-                self.name(),
-                self.num_reals(),
-                if self.supports_direct_links() {
-                    format!(" ({} with direct links)", self.num_reals_with(true))
-                } else {
-                    String::new()
-                },
-                reals.len()
-            ));
+            return Err(ConvertError::Length {
+                kind: self,
+                reals: reals.len(),
+            });
         };
         let (core, tail) = reals.split_at(self.num_reals());
         if into_direct && !into.supports_direct_links() {
-            return Err(format!("a {} network has no direct links", into.name()));
+            return Err(ConvertError::NoDirectLinks(into));
         }
         if direct && !into_direct && tail.iter().any(|&w| w != 0.0) {
-            return Err(format!(
-                "a {} genome with (non-zero) direct links cannot become one without (controller.direct_links = false)",
-                self.name()
-            ));
+            return Err(ConvertError::DirectLinksDropped(self));
         }
         let mut out = self.convert_core(core, into)?;
         if into_direct {
@@ -129,7 +119,7 @@ impl NetworkKind {
 
     /// [`NetworkKind::convert_reals`] of the genes before any direct links (`reals` holds
     /// exactly this kind's: `convert_reals` checked the length and split them off).
-    fn convert_core(self, reals: &[f64], into: Self) -> Result<Vec<f64>, String> {
+    fn convert_core(self, reals: &[f64], into: Self) -> Result<Vec<f64>, ConvertError> {
         debug_assert_eq!(reals.len(), self.num_reals());
         if into.num_reals() >= self.num_reals() {
             let mut out = reals.to_vec();
@@ -151,21 +141,50 @@ impl NetworkKind {
             .iter()
             .all(|&g| time_constant_steps(g) == 1.0);
         if !dropped_weights_are_zero {
-            return Err(format!(
-                "a {} genome with memory (non-zero recurrent weights) cannot become a {} one",
-                self.name(),
-                into.name()
-            ));
+            return Err(ConvertError::MemoryDropped {
+                from: self,
+                into,
+                what: "non-zero recurrent weights",
+            });
         }
         if !dropped_times_are_one_step {
-            return Err(format!(
-                "a {} genome with memory (time constants of more than one step) cannot become a {} one",
-                self.name(),
-                into.name()
-            ));
+            return Err(ConvertError::MemoryDropped {
+                from: self,
+                into,
+                what: "time constants of more than one step",
+            });
         }
         Ok(reals[..end].to_vec())
     }
+}
+
+/// A genome that cannot become one of another kind ([`NetworkKind::convert_reals`]).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ConvertError {
+    /// It does not fit its own kind's layout.
+    #[error("a {} genome has {} real genes{}, not {reals}", kind.name(), kind.num_reals(), if kind.supports_direct_links() { format!(" ({} with direct links)", kind.num_reals_with(true)) } else { String::new() })]
+    Length {
+        /// Its kind.
+        kind: NetworkKind,
+        /// Its real genes.
+        reals: usize,
+    },
+    /// Direct links asked of a kind that has none.
+    #[error("a {} network has no direct links", .0.name())]
+    NoDirectLinks(NetworkKind),
+    /// Non-zero direct links that the target would drop.
+    #[error("a {} genome with (non-zero) direct links cannot become one without (controller.direct_links = false)", .0.name())]
+    DirectLinksDropped(NetworkKind),
+    /// Memory that the target kind would drop.
+    #[error("a {} genome with memory ({what}) cannot become a {} one", from.name(), into.name())]
+    MemoryDropped {
+        /// Its kind.
+        from: NetworkKind,
+        /// The kind asked for.
+        into: NetworkKind,
+        /// What would be lost.
+        what: &'static str,
+    },
 }
 
 /// A genome that does not fit its kind's layout.
@@ -421,7 +440,7 @@ mod tests {
         let e = NetworkKind::Recurrent
             .convert_reals(&with_memory, NetworkKind::FeedForward, false)
             .expect_err("memory");
-        assert!(e.contains("memory"), "{e}");
+        assert!(e.to_string().contains("memory"), "{e}");
         assert!(
             NetworkKind::Recurrent
                 .convert_reals(&reals, NetworkKind::FeedForward, false)
@@ -487,7 +506,7 @@ mod tests {
         let e = NetworkKind::Ctrnn
             .convert_reals(&slow, NetworkKind::Recurrent, false)
             .expect_err("memory");
-        assert!(e.contains("time constants"), "{e}");
+        assert!(e.to_string().contains("time constants"), "{e}");
 
         // A neuron of τ steps moves 1/τ of the way to its Elman value each step: from rest,
         // h₁ = σ(a)/τ for a network whose recurrent weights are zero.
@@ -561,7 +580,7 @@ mod direct_link_tests {
             let e = kind
                 .convert_reals(&linked, kind, false)
                 .expect_err("links dropped");
-            assert!(e.contains("direct links"), "{e}");
+            assert!(e.to_string().contains("direct links"), "{e}");
         }
         // A feed-forward network has none: refused both ways, and named in the shape error.
         let (reals, bits) = genome(NetworkKind::FeedForward, false);

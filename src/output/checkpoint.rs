@@ -10,15 +10,21 @@ use std::sync::Mutex;
 
 use serde::{Deserialize, Serialize};
 
-use super::files::{AppendFile, write_atomically};
-use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig, NamedMaze};
+use super::files::{AppendFile, WriteError, write_atomically};
+use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig};
+use crate::experiment::mazes::NamedMaze;
 use crate::experiment::robustness::Trial;
-use crate::experiment::runner::{Checkpoints, Resume, RunCheckpoint, ShardSpec, run_seed};
+use crate::experiment::runner::{
+    CheckpointWriteError, Checkpoints, Resume, RunCheckpoint, ShardSpec, run_seed,
+};
 use crate::experiment::sweep::SweepJob;
 use crate::model::maze::Maze;
 
 /// The checkpoint folder inside a results folder.
 pub const CHECKPOINT_DIR: &str = "checkpoint";
+
+/// The finished robustness trials, one JSON line each, in the checkpoint folder.
+const TRIALS_FILE: &str = "trials.jsonl";
 /// The `format` tag of `checkpoint/experiment.json`.
 pub const CHECKPOINT_FORMAT: &str = "rf-homing-checkpoint/1";
 /// The most bytes a checkpoint file may have (a run of the largest population allowed is
@@ -127,7 +133,7 @@ impl CheckpointWriter {
     /// What could not be opened, naming the file.
     pub fn reopen(results_dir: &Path) -> anyhow::Result<Self> {
         let dir = results_dir.join(CHECKPOINT_DIR);
-        let path = dir.join("trials.jsonl");
+        let path = dir.join(TRIALS_FILE);
         // A line torn by a crash is cut off before anything is appended after it.
         if let Ok(text) = std::fs::read(&path)
             && !text.is_empty()
@@ -148,28 +154,39 @@ impl CheckpointWriter {
     }
 }
 
+impl From<WriteError> for CheckpointWriteError {
+    fn from(e: WriteError) -> Self {
+        Self {
+            path: e.path,
+            source: e.source,
+        }
+    }
+}
+
 impl Checkpoints for CheckpointWriter {
-    fn save_run(&self, checkpoint: &RunCheckpoint) -> Result<(), String> {
-        let json = serde_json::to_string(checkpoint).map_err(|e| e.to_string())? + "\n";
-        write_atomically(
-            &self.dir.join(format!("run{}.json", checkpoint.run)),
-            json.as_bytes(),
-        )
-        .map_err(|e| e.to_string())
+    fn save_run(&self, checkpoint: &RunCheckpoint) -> Result<(), CheckpointWriteError> {
+        let path = self.dir.join(format!("run{}.json", checkpoint.run));
+        let json = serde_json::to_string(checkpoint).map_err(|e| CheckpointWriteError {
+            path: path.clone(),
+            source: std::io::Error::other(e),
+        })? + "\n";
+        Ok(write_atomically(&path, json.as_bytes())?)
     }
 
-    fn save_trials(&self, trials: &[Trial]) -> Result<(), String> {
+    fn save_trials(&self, trials: &[Trial]) -> Result<(), CheckpointWriteError> {
         let mut text = String::new();
         for t in trials {
-            text.push_str(&serde_json::to_string(t).map_err(|e| e.to_string())?);
+            text.push_str(&serde_json::to_string(t).map_err(|e| CheckpointWriteError {
+                path: self.dir.join(TRIALS_FILE),
+                source: std::io::Error::other(e),
+            })?);
             text.push('\n');
         }
         let mut file = self
             .trials
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
-        file.append(text.as_bytes(), true)
-            .map_err(|e| e.to_string())
+        Ok(file.append(text.as_bytes(), true)?)
     }
 }
 
@@ -282,7 +299,7 @@ pub fn load(results_dir: &Path) -> Result<Loaded, CheckpointError> {
         }
         resume.runs.insert(run, c);
     }
-    resume.trials = load_trials(&dir.join("trials.jsonl"), &experiment)?;
+    resume.trials = load_trials(&dir.join(TRIALS_FILE), &experiment)?;
     Ok(Loaded {
         experiment,
         runs,

@@ -2,53 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
-use crate::experiment::records::{ControllerKey, FrontController, Origin, Score, ValidationScore};
-use crate::model::brain::NetworkKind;
+use super::controller_file::{CONTROLLER_FORMAT, ControllerFile, Provenance};
+use crate::experiment::records::FrontController;
 use crate::model::evo::Genome;
-
-/// The `format` tag of controller files.
-pub const CONTROLLER_FORMAT: &str = "rf-homing-controller/1";
-
-/// Where a saved controller came from, as the file holds it.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ProvenanceFile {
-    run: usize,
-    generation: usize,
-    run_seed: u64,
-    id: u64,
-    fitness_f1: f64,
-    hidden: usize,
-    #[serde(default)]
-    algorithm: String,
-    #[serde(default)]
-    maze: String,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    init_from: Option<String>,
-    /// How it did on the validation mazes that chose its run's front.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    validation: Option<ValidationScore>,
-}
-
-/// A controller file's schema.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ControllerFile {
-    format: String,
-    /// The kind of network (absent: the paper's feed-forward one).
-    #[serde(default, skip_serializing_if = "NetworkKind::is_feed_forward")]
-    network: NetworkKind,
-    /// The genome ends with direct input → output links (`model::recurrent`'s module doc).
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    direct_links: bool,
-    provenance: ProvenanceFile,
-    /// Real genes, in `model::ann`'s layout (extended by `model::recurrent`'s).
-    weights: Vec<f64>,
-    /// Hidden-neuron switches.
-    hidden_on: Vec<bool>,
-}
+use crate::output::files::WriteError;
 
 /// A controller file that could not be read.
 #[derive(Debug, thiserror::Error)]
@@ -80,16 +39,12 @@ pub fn controller_json(c: &FrontController) -> serde_json::Result<String> {
         format: CONTROLLER_FORMAT.to_owned(),
         network: c.network.kind(),
         direct_links: c.network.has_direct_links(),
-        provenance: ProvenanceFile {
-            run: c.key.run,
+        provenance: Provenance {
+            controller: c.key,
             generation: c.generation,
             run_seed: c.run_seed,
-            id: c.key.id,
-            fitness_f1: c.score.f1,
-            hidden: c.score.hidden_neurons,
-            algorithm: c.origin.algorithm.clone(),
-            maze: c.origin.mazes.clone(),
-            init_from: c.origin.init_from.clone(),
+            score: c.score,
+            origin: c.origin.clone(),
             validation: c.validation,
         },
         weights: c.genome.reals.clone(),
@@ -102,10 +57,12 @@ pub fn controller_json(c: &FrontController) -> serde_json::Result<String> {
 ///
 /// # Errors
 /// A write error naming the file.
-pub fn save_controller(path: &Path, c: &FrontController) -> anyhow::Result<()> {
-    let text = controller_json(c)?;
-    crate::output::files::write_atomically(path, text.as_bytes())?;
-    Ok(())
+pub fn save_controller(path: &Path, c: &FrontController) -> Result<(), WriteError> {
+    let text = controller_json(c).map_err(|e| WriteError {
+        path: path.to_owned(),
+        source: std::io::Error::other(e),
+    })?;
+    crate::output::files::write_atomically(path, text.as_bytes())
 }
 
 /// Reads and checks a controller file: format, finite weights, a genome that decodes, a
@@ -122,7 +79,8 @@ pub fn load_controller(path: &Path) -> Result<FrontController, ControllerFileErr
     parse_controller(&text, path)
 }
 
-/// [`load_controller`] on text already read; `path` names it in errors.
+/// [`load_controller`] on text already read (today's format or format 1); `path` names it in
+/// errors.
 ///
 /// # Errors
 /// A [`ControllerFileError`] naming the file.
@@ -131,13 +89,23 @@ pub fn parse_controller(text: &str, path: &Path) -> Result<FrontController, Cont
         path: path.to_owned(),
         problem,
     };
-    let file: ControllerFile = serde_json::from_str(text).map_err(|e| invalid(e.to_string()))?;
-    if file.format != CONTROLLER_FORMAT {
-        return Err(invalid(format!(
-            "format is '{}', expected '{CONTROLLER_FORMAT}'",
-            file.format
-        )));
+    #[derive(Deserialize)]
+    struct Tag {
+        format: String,
     }
+    let tag: Tag = serde_json::from_str(text).map_err(|e| invalid(e.to_string()))?;
+    let file: ControllerFile = match tag.format.as_str() {
+        CONTROLLER_FORMAT => serde_json::from_str(text).map_err(|e| invalid(e.to_string()))?,
+        super::legacy::CONTROLLER_FORMAT_V1 => {
+            super::legacy::controller_v1(text).map_err(|e| invalid(e.to_string()))?
+        }
+        other => {
+            return Err(invalid(format!(
+                "format is '{other}', expected '{CONTROLLER_FORMAT}' (or '{}')",
+                super::legacy::CONTROLLER_FORMAT_V1
+            )));
+        }
+    };
     if file.weights.iter().any(|w| !w.is_finite()) {
         return Err(invalid("a weight is not a finite number".to_owned()));
     }
@@ -161,9 +129,16 @@ pub fn parse_controller(text: &str, path: &Path) -> Result<FrontController, Cont
         )));
     }
     let p = file.provenance;
-    if !p.fitness_f1.is_finite() {
+    if !p.score.f1.is_finite() {
         return Err(invalid(
-            "provenance.fitness_f1 is not a finite number".to_owned(),
+            "provenance.score.f1 is not a finite number".to_owned(),
+        ));
+    }
+    if let Some(n) = p.score.novelty
+        && !(n.is_finite() && n >= 0.0)
+    {
+        return Err(invalid(
+            "provenance.score.novelty must be a finite number ≥ 0".to_owned(),
         ));
     }
     if let Some(v) = p.validation
@@ -174,34 +149,23 @@ pub fn parse_controller(text: &str, path: &Path) -> Result<FrontController, Cont
         ));
     }
     let mut controller = FrontController::new(
-        ControllerKey {
-            run: p.run,
-            id: p.id,
-        },
+        p.controller,
         p.generation,
         p.run_seed,
-        Score {
-            f1: p.fitness_f1,
-            hidden_neurons: p.hidden,
-            novelty: None,
-        },
+        p.score,
         Genome {
             reals: file.weights,
             bits: file.hidden_on,
         },
         file.network,
-        Origin {
-            algorithm: p.algorithm,
-            mazes: p.maze,
-            init_from: p.init_from,
-        },
+        p.origin,
     )
     .map_err(|e| invalid(e.to_string()))?;
     let active = controller.network.active_hidden();
-    if active != p.hidden {
+    if active != p.score.hidden_neurons {
         return Err(invalid(format!(
-            "provenance.hidden is {}, but the network has {active} hidden neurons switched on",
-            p.hidden
+            "provenance.score.hidden_neurons is {}, but the network has {active} hidden neurons switched on",
+            p.score.hidden_neurons
         )));
     }
     controller.validation = p.validation;

@@ -49,6 +49,18 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     sync_folder(path.parent()).map_err(fail)
 }
 
+/// Writes a maze file in the bundled mazes' layout ([`crate::model::maze::json`]), atomically.
+///
+/// # Errors
+/// A [`WriteError`] naming the file.
+pub fn save_maze(path: &Path, maze: &crate::model::maze::Maze) -> Result<(), WriteError> {
+    let bytes = crate::model::maze::json::to_json(maze).map_err(|e| WriteError {
+        path: path.to_owned(),
+        source: std::io::Error::other(e),
+    })?;
+    write_atomically(path, &bytes)
+}
+
 /// Syncs a folder's entries (a rename is durable once its folder is).
 fn sync_folder(folder: Option<&Path>) -> std::io::Result<()> {
     let folder = match folder {

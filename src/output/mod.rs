@@ -1,9 +1,15 @@
 //! What an experiment's event stream becomes: results on disk (`summary.json`, controllers, `history.csv`), the Markdown report and its figures, and the Rerun recording.
 
 pub mod checkpoint;
+pub mod controller_file;
 pub mod controllers;
 pub mod figures;
 pub mod files;
+pub mod legacy;
 pub mod report;
 pub mod rerun_log;
 pub mod results;
+pub mod style;
+pub mod summary;
+pub mod svg;
+pub mod sweep_report;

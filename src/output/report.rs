@@ -3,20 +3,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::experiment::robustness::{PAPER_TABLE2, PAPER_TABLE3, RobustnessResults};
-use crate::output::results::Summary;
-
-/// The paper's name for a maze stem.
-pub fn paper_name(stem: &str) -> &str {
-    match stem {
-        "arena" => "Original",
-        "o-maze" => "Maze O",
-        "t-maze" => "Maze T",
-        "8-maze" => "Maze 8",
-        "s-maze" => "Maze -S-",
-        other => other,
-    }
-}
+use crate::experiment::paper::{self, display_name as paper_name};
+use crate::experiment::robustness::RobustnessResults;
+use crate::output::summary::Summary;
 
 fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "–".to_owned(), |x| format!("{x:.digits$}"))
@@ -29,7 +18,7 @@ pub fn robustness_markdown(results: &RobustnessResults) -> String {
         "| environment | success % | time s (successes) | time s (failures = limit) | success % within 3× limit | time s within 3× | trials | paper success % | paper time s |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     for m in &results.per_maze {
-        let paper = PAPER_TABLE3.iter().find(|(stem, _, _)| *stem == m.maze);
+        let paper = paper::environment(&m.maze);
         let _ = writeln!(
             s,
             "| {} | {:.2} | {} | {:.2} | {:.2} | {} | {} | {} | {} |",
@@ -40,8 +29,8 @@ pub fn robustness_markdown(results: &RobustnessResults) -> String {
             m.extended_success_rate,
             fmt_opt(m.extended_mean_time_secs, 2),
             m.trials,
-            fmt_opt(paper.map(|p| p.1), 2),
-            fmt_opt(paper.map(|p| p.2), 3),
+            fmt_opt(paper.map(|p| p.success_pct), 2),
+            fmt_opt(paper.map(|p| p.mean_time_secs), 3),
         );
     }
     s
@@ -63,12 +52,13 @@ pub fn global_front_markdown(summary: &Summary) -> String {
     };
     let mut front = summary.global_front.clone();
     front.sort_by(|a, b| {
-        a.hidden
-            .cmp(&b.hidden)
-            .then(a.fitness.total_cmp(&b.fitness))
+        a.score
+            .hidden_neurons
+            .cmp(&b.score.hidden_neurons)
+            .then(a.score.f1.total_cmp(&b.score.f1))
     });
     for (k, e) in front.iter().enumerate() {
-        let paper = PAPER_TABLE2.iter().find(|p| p.1 == e.hidden).map(|p| p.0);
+        let paper = paper::front_f1(e.score.hidden_neurons);
         let validation = match e.validation {
             Some(v) if validated => format!(" {:.1} | {:.2} |", v.success_pct, v.f1),
             _ => String::new(),
@@ -77,18 +67,18 @@ pub fn global_front_markdown(summary: &Summary) -> String {
             s,
             "| {} | {} | {:.2} |{validation} {} | {} | {} |",
             k + 1,
-            e.hidden,
-            e.fitness,
-            e.run,
-            e.id,
+            e.score.hidden_neurons,
+            e.score.f1,
+            e.controller.run,
+            e.controller.id,
             fmt_opt(paper, 2)
         );
     }
     s.push_str("\nThe paper's global front (its Table 2): ");
     s.push_str(
-        &PAPER_TABLE2
+        &paper::GLOBAL_FRONT
             .iter()
-            .map(|(f, h)| format!("{h} hidden → F1 {f}"))
+            .map(|p| format!("{} hidden → F1 {}", p.hidden_neurons, p.f1))
             .collect::<Vec<_>>()
             .join(", "),
     );
@@ -103,15 +93,15 @@ pub fn runs_markdown(summary: &Summary) -> String {
     );
     for r in &summary.runs {
         let mut f = r.front.clone();
-        f.sort_by_key(|e| e.hidden);
+        f.sort_by_key(|e| e.score.hidden_neurons);
         let front = f
             .iter()
             .map(|e| match e.validation {
                 Some(v) => format!(
                     "{}: {:.1} (validation {:.0} %)",
-                    e.hidden, e.fitness, v.success_pct
+                    e.score.hidden_neurons, e.score.f1, v.success_pct
                 ),
-                None => format!("{}: {:.1}", e.hidden, e.fitness),
+                None => format!("{}: {:.1}", e.score.hidden_neurons, e.score.f1),
             })
             .collect::<Vec<_>>()
             .join(", ");
@@ -197,86 +187,4 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
     }
     crate::output::files::write_atomically(&dir.join("REPORT.md"), s.as_bytes())?;
     Ok(())
-}
-
-/// One sweep setting's line of the sweep report.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SweepRow {
-    /// The setting, 0-based.
-    pub setting: usize,
-    /// Its values of the swept keys.
-    pub values: Vec<(String, String)>,
-    /// The hypervolume of its global front on (F1, F2).
-    pub hypervolume: f64,
-    /// Success per test maze, percent, in the config's order (stem, success, within 3×).
-    pub success: Vec<(String, f64, f64)>,
-}
-
-/// Writes a sweep's report into `dir`: `SWEEP.md` (one row per setting: its values, the
-/// hypervolume of its global front, success per test maze within the limit and within 3×
-/// it), `sweep.json` with the same numbers, and a figure per swept key. Returns the report's
-/// path.
-///
-/// # Errors
-/// I/O errors, naming the file.
-pub fn write_sweep_report(dir: &Path, rows: &[SweepRow]) -> anyhow::Result<std::path::PathBuf> {
-    let keys: Vec<String> = rows
-        .first()
-        .map(|r| r.values.iter().map(|(k, _)| k.clone()).collect())
-        .unwrap_or_default();
-    let mazes: Vec<String> = rows
-        .first()
-        .map(|r| r.success.iter().map(|(m, _, _)| m.clone()).collect())
-        .unwrap_or_default();
-    let mut s = format!(
-        "# rf-homing sweep report\n\n{} settings of {}; each merged into `setting-<k>/`.\n\n",
-        rows.len(),
-        keys.join(", ")
-    );
-    s.push_str("| setting |");
-    for k in &keys {
-        let _ = write!(s, " {k} |");
-    }
-    s.push_str(" hypervolume |");
-    for m in &mazes {
-        let _ = write!(s, " {} success % (3×) |", paper_name(m));
-    }
-    s.push('\n');
-    s.push_str(&"|---".repeat(2 + keys.len() + mazes.len()));
-    s.push_str("|\n");
-    for r in rows {
-        let _ = write!(s, "| {} |", r.setting);
-        for (_, v) in &r.values {
-            let _ = write!(s, " {v} |");
-        }
-        let _ = write!(s, " {:.1} |", r.hypervolume);
-        for (_, ok, late) in &r.success {
-            let _ = write!(s, " {ok:.1} ({late:.1}) |");
-        }
-        s.push('\n');
-    }
-    let figures = crate::output::figures::write_sweep(dir, rows)?;
-    s.push('\n');
-    for (file, caption) in &figures {
-        let _ = writeln!(s, "![{caption}]({file})\n\n*{caption}*\n");
-    }
-    let json: Vec<serde_json::Value> = rows
-        .iter()
-        .map(|r| {
-            serde_json::json!({
-                "setting": r.setting,
-                "values": r.values.iter().map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone()))).collect::<serde_json::Map<_, _>>(),
-                "hypervolume": r.hypervolume,
-                "success_rate": r.success.iter().map(|(m, ok, _)| (m.clone(), serde_json::json!(ok))).collect::<serde_json::Map<_, _>>(),
-                "extended_success_rate": r.success.iter().map(|(m, _, late)| (m.clone(), serde_json::json!(late))).collect::<serde_json::Map<_, _>>(),
-            })
-        })
-        .collect();
-    crate::output::files::write_atomically(
-        &dir.join("sweep.json"),
-        (serde_json::to_string_pretty(&json)? + "\n").as_bytes(),
-    )?;
-    let path = dir.join("SWEEP.md");
-    crate::output::files::write_atomically(&path, s.as_bytes())?;
-    Ok(path)
 }

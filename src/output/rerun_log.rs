@@ -8,12 +8,13 @@ use std::path::Path;
 
 use rerun::{Color, RecordingStream};
 
-use crate::experiment::config::NamedMaze;
+use crate::experiment::mazes::NamedMaze;
 use crate::experiment::records::{FrontController, GenerationRecord, Score};
 use crate::experiment::robustness::{RobustnessResults, TrialOutcome};
 use crate::experiment::runner::{Event, Outcome, ValidatedFront};
 use crate::model::maze::Maze;
 use crate::model::sim::Pose2;
+use crate::output::style::{outcome_color, run_color};
 
 /// The recording's application id.
 pub const APPLICATION_ID: &str = "rf-homing";
@@ -65,25 +66,12 @@ fn controller_label(c: &FrontController) -> String {
     )
 }
 
-fn strip(path: &[Pose2]) -> Vec<[f32; 2]> {
-    path.iter().map(|p| view(p.x_m, p.y_m)).collect()
+fn rgb([r, g, b]: [u8; 3]) -> Color {
+    Color::from_rgb(r, g, b)
 }
 
-/// One colour per run, easy to tell apart.
-pub fn run_color(run: usize) -> [u8; 3] {
-    const PALETTE: [[u8; 3]; 10] = [
-        [31, 119, 180],
-        [255, 127, 14],
-        [44, 160, 44],
-        [214, 39, 40],
-        [148, 103, 189],
-        [140, 86, 75],
-        [227, 119, 194],
-        [127, 127, 127],
-        [188, 189, 34],
-        [23, 190, 207],
-    ];
-    PALETTE[run % PALETTE.len()]
+fn strip(path: &[Pose2]) -> Vec<[f32; 2]> {
+    path.iter().map(|p| view(p.x_m, p.y_m)).collect()
 }
 
 impl RerunLogger {
@@ -105,11 +93,6 @@ impl RerunLogger {
             Destination::Connect(Some(url)) => builder.connect_grpc_opts(url.clone())?,
         };
         Ok(Self { rec })
-    }
-
-    /// A logger over an existing stream (tests, the GUI).
-    pub fn from_stream(rec: RecordingStream) -> Self {
-        Self { rec }
     }
 
     /// Logs the static geometry of every maze under `maze/<stem>/`.
@@ -315,18 +298,18 @@ impl RerunLogger {
                 (
                     TrialOutcome::Success,
                     "success",
-                    Color::from_rgb(40, 170, 60),
+                    rgb(outcome_color(TrialOutcome::Success)),
                 ),
                 (
                     TrialOutcome::LateSuccess,
                     "late_success",
-                    Color::from_rgb(255, 159, 28),
+                    rgb(outcome_color(TrialOutcome::LateSuccess)),
                 ),
-                (
-                    TrialOutcome::Failure,
-                    "failure",
-                    Color::from_unmultiplied_rgba(200, 60, 60, 140),
-                ),
+                (TrialOutcome::Failure, "failure", {
+                    let [r, g, b] = outcome_color(TrialOutcome::Failure);
+                    // Faint, so that the successes drawn over them show.
+                    Color::from_unmultiplied_rgba(r, g, b, 140)
+                }),
             ];
             for (kind, name, color) in kinds {
                 let chosen: Vec<_> = of.iter().filter(|t| t.outcome() == kind).collect();
@@ -380,12 +363,15 @@ impl RerunLogger {
         Ok(())
     }
 
-    /// Flushes everything and closes the recording (an `.rrd` gets its footer).
-    pub fn finish(self) {
-        if let Err(e) = self.rec.flush_blocking() {
-            eprintln!("warning: flushing the Rerun recording failed: {e}");
-        }
+    /// Flushes everything and closes the recording (an `.rrd` gets its footer); it is closed
+    /// even when the flush fails.
+    ///
+    /// # Errors
+    /// The flush's error, for the caller's warning.
+    pub fn finish(self) -> anyhow::Result<()> {
+        let flushed = self.rec.flush_blocking();
         self.rec.disconnect();
+        flushed.map_err(|e| anyhow::anyhow!("flushing the recording failed: {e}"))
     }
 }
 

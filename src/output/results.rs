@@ -2,292 +2,13 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use super::controllers::{ControllerFileError, load_controller, save_controller};
 use super::files::{AppendFile, write_atomically};
-use crate::experiment::config::Experiment;
-use crate::experiment::records::{
-    ControllerKey, FrontController, FrontPoint, HistoryRow, Score, ValidationScore,
-};
-use crate::experiment::robustness::{ControllerSummary, MazeSummary, RobustnessResults, Trial};
-use crate::experiment::runner::{Event, Outcome, ShardSpec};
-
-/// The `format` tag of `summary.json`.
-pub const SUMMARY_FORMAT: &str = "rf-homing-summary/1";
-
-/// A front entry in `summary.json`: which controller, its score, and its file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FrontEntry {
-    /// The run (0-based).
-    pub run: usize,
-    /// The individual's id within its run.
-    pub id: u64,
-    /// F1.
-    pub fitness: f64,
-    /// F2: switched-on hidden neurons.
-    pub hidden: usize,
-    /// The controller file, relative to the results folder.
-    pub controller: String,
-    /// How it did on the validation mazes that chose its run's front (`evolution.validation`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub validation: Option<ValidationScore>,
-}
-
-impl FrontEntry {
-    fn of(c: &FrontController) -> Self {
-        Self {
-            run: c.key.run,
-            id: c.key.id,
-            fitness: c.score.f1,
-            hidden: c.score.hidden_neurons,
-            controller: controller_file(c.key),
-            validation: c.validation,
-        }
-    }
-
-    /// Which controller.
-    pub fn key(&self) -> ControllerKey {
-        ControllerKey {
-            run: self.run,
-            id: self.id,
-        }
-    }
-
-    /// Its score.
-    pub fn score(&self) -> Score {
-        Score {
-            f1: self.fitness,
-            hidden_neurons: self.hidden,
-            novelty: None,
-        }
-    }
-}
-
-/// A run in `summary.json`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunEntry {
-    /// 0-based.
-    pub run: usize,
-    /// Its seed.
-    pub seed: u64,
-    /// Evaluations it cost (PDE's rejected children included).
-    pub evaluations: u64,
-    /// Generations completed after the initial population.
-    pub generations: usize,
-    /// Its final front.
-    pub front: Vec<FrontEntry>,
-}
-
-/// A robustness trial in `summary.json`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct TrialEntry {
-    /// The controller's run.
-    pub run: usize,
-    /// The controller's id.
-    pub id: u64,
-    /// Its hidden neurons.
-    pub hidden: usize,
-    /// Its F1 from evolution.
-    pub fitness: f64,
-    /// The maze's stem.
-    pub maze: String,
-    /// Trial number, 0-based.
-    pub trial: usize,
-    /// Reached the emitter's range within the time limit.
-    pub success: bool,
-    /// When it first did, seconds.
-    pub time_secs: Option<f64>,
-    /// F1 of this episode, over the maze's time limit.
-    pub episode_fitness: f64,
-    /// Collisions within the maze's time limit.
-    pub collisions: u32,
-    /// When it first reached the range within 3× the limit, seconds.
-    #[serde(default)]
-    pub extended_time_secs: Option<f64>,
-}
-
-impl TrialEntry {
-    /// The entry of a trial.
-    pub fn of(t: &Trial) -> Self {
-        Self {
-            run: t.controller.run,
-            id: t.controller.id,
-            hidden: t.evolved.hidden_neurons,
-            fitness: t.evolved.f1,
-            maze: t.maze.clone(),
-            trial: t.trial,
-            success: t.success,
-            time_secs: t.time_secs,
-            episode_fitness: t.episode_fitness,
-            collisions: t.collisions,
-            extended_time_secs: t.extended_time_secs,
-        }
-    }
-
-    fn trial(&self) -> Trial {
-        Trial {
-            controller: ControllerKey {
-                run: self.run,
-                id: self.id,
-            },
-            evolved: Score {
-                f1: self.fitness,
-                hidden_neurons: self.hidden,
-                novelty: None,
-            },
-            maze: self.maze.clone(),
-            trial: self.trial,
-            success: self.success,
-            time_secs: self.time_secs,
-            extended_time_secs: self.extended_time_secs,
-            episode_fitness: self.episode_fitness,
-            collisions: self.collisions,
-            trajectory: Vec::new(),
-        }
-    }
-}
-
-/// A controller's robustness in `summary.json` (the paper's Figure 6).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ControllerEntry {
-    /// Its run.
-    pub run: usize,
-    /// Its id.
-    pub id: u64,
-    /// Its hidden neurons.
-    pub hidden: usize,
-    /// Its F1 from evolution.
-    pub fitness: f64,
-    /// Successful trials over every maze, percent.
-    pub success_rate: f64,
-    /// Mean time over its successful trials, seconds.
-    pub mean_time_secs: Option<f64>,
-    /// Trials that reached the range within 3× the limit, percent.
-    #[serde(default)]
-    pub extended_success_rate: f64,
-}
-
-impl ControllerEntry {
-    /// The entry of a controller's summary.
-    pub fn of(c: &ControllerSummary) -> Self {
-        Self {
-            run: c.controller.run,
-            id: c.controller.id,
-            hidden: c.evolved.hidden_neurons,
-            fitness: c.evolved.f1,
-            success_rate: c.success_rate,
-            mean_time_secs: c.mean_time_secs,
-            extended_success_rate: c.extended_success_rate,
-        }
-    }
-
-    fn summary(&self) -> ControllerSummary {
-        ControllerSummary {
-            controller: ControllerKey {
-                run: self.run,
-                id: self.id,
-            },
-            evolved: Score {
-                f1: self.fitness,
-                hidden_neurons: self.hidden,
-                novelty: None,
-            },
-            success_rate: self.success_rate,
-            mean_time_secs: self.mean_time_secs,
-            extended_success_rate: self.extended_success_rate,
-        }
-    }
-}
-
-/// `summary.json`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Summary {
-    /// [`SUMMARY_FORMAT`].
-    pub format: String,
-    /// The configuration as run.
-    pub config: crate::experiment::config::ExperimentConfig,
-    /// The algorithm's name.
-    pub algorithm: String,
-    /// Stopped before the end (Ctrl-C).
-    pub interrupted: bool,
-    /// Wall time, seconds.
-    pub wall_time_secs: f64,
-    /// Episodes simulated (evolution and robustness).
-    pub episodes: u64,
-    /// The runs.
-    pub runs: Vec<RunEntry>,
-    /// The merged global front.
-    pub global_front: Vec<FrontEntry>,
-    /// Every robustness trial (empty when they did not run).
-    pub robustness: Vec<TrialEntry>,
-    /// Per maze: `{maze, success_rate (%), mean_time_secs, …}`.
-    pub robustness_summary: Vec<MazeSummary>,
-    /// Per controller (the paper's Figure 6).
-    pub robustness_per_controller: Vec<ControllerEntry>,
-    /// What failed, if the experiment did not finish (absent when nothing did).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub failures: Vec<String>,
-    /// The shard these results are (absent for a whole experiment).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shard: Option<ShardSpec>,
-}
-
-impl Summary {
-    /// The summary of an experiment's outcome.
-    pub fn of(experiment: &Experiment, outcome: &Outcome) -> Self {
-        let runs = outcome
-            .runs
-            .iter()
-            .map(|r| RunEntry {
-                run: r.run,
-                seed: r.seed,
-                evaluations: r.evaluations,
-                generations: r.generations,
-                front: r.front.iter().map(FrontEntry::of).collect(),
-            })
-            .collect();
-        let robustness = outcome.robustness.as_deref();
-        Self {
-            format: SUMMARY_FORMAT.to_owned(),
-            config: experiment.config.clone(),
-            algorithm: experiment.config.algorithm_config().name().to_owned(),
-            interrupted: outcome.interrupted,
-            wall_time_secs: outcome.wall_time_secs,
-            episodes: outcome.episodes,
-            runs,
-            global_front: outcome.global_front.iter().map(FrontEntry::of).collect(),
-            robustness: robustness
-                .map(|r| r.trials.iter().map(TrialEntry::of).collect())
-                .unwrap_or_default(),
-            robustness_summary: robustness.map(|r| r.per_maze.clone()).unwrap_or_default(),
-            robustness_per_controller: robustness
-                .map(|r| r.per_controller.iter().map(ControllerEntry::of).collect())
-                .unwrap_or_default(),
-            failures: outcome.failures.clone(),
-            shard: outcome.shard,
-        }
-    }
-
-    /// The robustness tables it holds (`None` when the tests did not run); trajectories are
-    /// not kept in the file.
-    pub fn robustness_results(&self) -> Option<RobustnessResults> {
-        (!self.robustness_summary.is_empty()).then(|| RobustnessResults {
-            trials: self.robustness.iter().map(TrialEntry::trial).collect(),
-            per_maze: self.robustness_summary.clone(),
-            per_controller: self
-                .robustness_per_controller
-                .iter()
-                .map(ControllerEntry::summary)
-                .collect(),
-        })
-    }
-}
-
-/// File name of a front controller, relative to the results folder.
-pub fn controller_file(key: ControllerKey) -> String {
-    format!("controllers/run{}-id{}.json", key.run, key.id)
-}
+use super::summary::{FrontEntry, SUMMARY_FORMAT, Summary, controller_file};
+use crate::experiment::records::{ControllerKey, FrontController, FrontPoint, HistoryRow};
+use crate::experiment::runner::{Event, Outcome};
 
 /// Writes the history as generations come, and everything else at the end.
 pub struct ResultsWriter {
@@ -413,11 +134,30 @@ pub fn history_line(row: &HistoryRow) -> String {
     )
 }
 
+/// A line of `history.csv` that does not parse.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum HistoryLineError {
+    /// Not the header's nine columns.
+    #[error("expected 9 columns, got {0}")]
+    Columns(usize),
+    /// A column that should hold a number.
+    #[error("column {column} is not a number: '{value}'")]
+    NotANumber {
+        /// The column's name.
+        column: &'static str,
+        /// What it holds.
+        value: String,
+    },
+    /// A front point not written `hidden:F1`.
+    #[error("front point '{0}' is not hidden:F1")]
+    FrontPoint(String),
+}
+
 /// Reads one line of `history.csv` back (the values as written, to their printed precision).
 ///
 /// # Errors
 /// What is wrong with the line, naming the column.
-pub fn parse_history_line(line: &str) -> Result<HistoryRow, String> {
+pub fn parse_history_line(line: &str) -> Result<HistoryRow, HistoryLineError> {
     let cols: Vec<&str> = line.splitn(9, ',').collect();
     let [
         run,
@@ -431,12 +171,13 @@ pub fn parse_history_line(line: &str) -> Result<HistoryRow, String> {
         front,
     ] = cols.as_slice()
     else {
-        return Err(format!("expected 9 columns, got {}", cols.len()));
+        return Err(HistoryLineError::Columns(cols.len()));
     };
-    fn num<T: std::str::FromStr>(name: &str, v: &str) -> Result<T, String> {
-        v.trim()
-            .parse()
-            .map_err(|_| format!("column {name} is not a number: '{v}'"))
+    fn num<T: std::str::FromStr>(column: &'static str, v: &str) -> Result<T, HistoryLineError> {
+        v.trim().parse().map_err(|_| HistoryLineError::NotANumber {
+            column,
+            value: v.to_owned(),
+        })
     }
     let front = front
         .split(';')
@@ -444,13 +185,13 @@ pub fn parse_history_line(line: &str) -> Result<HistoryRow, String> {
         .map(|p| {
             let (h, f) = p
                 .split_once(':')
-                .ok_or_else(|| format!("front point '{p}' is not hidden:F1"))?;
+                .ok_or_else(|| HistoryLineError::FrontPoint(p.to_owned()))?;
             Ok(FrontPoint {
                 hidden_neurons: num("front", h)?,
                 f1: num("front", f)?,
             })
         })
-        .collect::<Result<_, String>>()?;
+        .collect::<Result<_, HistoryLineError>>()?;
     Ok(HistoryRow {
         run: num("run", run)?,
         generation: num("generation", generation)?,
@@ -464,24 +205,114 @@ pub fn parse_history_line(line: &str) -> Result<HistoryRow, String> {
     })
 }
 
-/// Loads a results folder's `summary.json`.
+/// A results folder's `summary.json` that cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum SummaryError {
+    /// Missing or unreadable.
+    #[error("'{}': cannot read it: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Not a summary of its format (syntax, types, unknown or missing fields).
+    #[error("'{}': {source}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// What serde said, with line and column.
+        source: serde_json::Error,
+    },
+    /// A format this build does not read.
+    #[error("'{}': format is '{found}', expected '{SUMMARY_FORMAT}' (or '{}')", path.display(), super::legacy::SUMMARY_FORMAT_V1)]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// The format it says it is.
+        found: String,
+    },
+}
+
+/// Loads a results folder's `summary.json`, of today's format or of format 1.
 ///
 /// # Errors
-/// A message naming the file when it is missing or not a summary.
-pub fn load_summary(dir: &Path) -> anyhow::Result<Summary> {
+/// A [`SummaryError`] naming the file.
+pub fn load_summary(dir: &Path) -> Result<Summary, SummaryError> {
     let path = dir.join("summary.json");
     let text = crate::model::input::read_text(&path, crate::model::input::MAX_INPUT_FILE_BYTES * 8)
-        .map_err(|e| anyhow::anyhow!("'{}': cannot read it: {e}", path.display()))?;
-    let summary: Summary =
-        serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("'{}': {e}", path.display()))?;
-    if summary.format != SUMMARY_FORMAT {
-        anyhow::bail!(
-            "'{}': format is '{}', expected '{SUMMARY_FORMAT}'",
-            path.display(),
-            summary.format
-        );
+        .map_err(|source| SummaryError::Io {
+            path: path.clone(),
+            source,
+        })?;
+    parse_summary(&text, &path)
+}
+
+/// [`load_summary`] on text already read; `path` names it in errors.
+///
+/// # Errors
+/// A [`SummaryError`] naming the file.
+pub fn parse_summary(text: &str, path: &Path) -> Result<Summary, SummaryError> {
+    let parse = |source| SummaryError::Parse {
+        path: path.to_owned(),
+        source,
+    };
+    #[derive(Deserialize)]
+    struct Tag {
+        format: String,
     }
-    Ok(summary)
+    let tag: Tag = serde_json::from_str(text).map_err(parse)?;
+    match tag.format.as_str() {
+        SUMMARY_FORMAT => serde_json::from_str(text).map_err(parse),
+        super::legacy::SUMMARY_FORMAT_V1 => super::legacy::summary_v1(text).map_err(parse),
+        _ => Err(SummaryError::Format {
+            path: path.to_owned(),
+            found: tag.format,
+        }),
+    }
+}
+
+/// Something in a results folder that did not load (the folder's other parts still do).
+#[derive(Debug, thiserror::Error)]
+pub enum LoadProblem {
+    /// A controller file the summary lists does not load.
+    #[error(transparent)]
+    Controller(#[from] ControllerFileError),
+    /// A controller file holds another controller than the summary lists there.
+    #[error("controller file '{}' holds {holds}, but summary.json lists {listed} there", path.display())]
+    Mismatch {
+        /// The file.
+        path: PathBuf,
+        /// What it holds.
+        holds: ControllerKey,
+        /// What the summary lists.
+        listed: ControllerKey,
+    },
+    /// `history.csv` cannot be read.
+    #[error("'{}': cannot read it: {source}", path.display())]
+    HistoryFile {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A line of `history.csv` does not parse.
+    #[error("'{}' line {line}: {source}", path.display())]
+    HistoryLine {
+        /// The file.
+        path: PathBuf,
+        /// The line, 1-based.
+        line: usize,
+        /// What is wrong.
+        source: HistoryLineError,
+    },
+}
+
+impl LoadProblem {
+    /// Whether it is about a controller (its genes are missing), not about the history.
+    pub fn is_controller(&self) -> bool {
+        matches!(self, Self::Controller(_) | Self::Mismatch { .. })
+    }
 }
 
 /// A results folder read back: its summary, every front controller that loaded, each problem
@@ -494,8 +325,8 @@ pub struct LoadedResults {
     pub fronts: Vec<(usize, Vec<FrontController>)>,
     /// The history, as far as `history.csv` is there and parses.
     pub history: Vec<HistoryRow>,
-    /// Each thing that could not be loaded, in words naming the file.
-    pub problems: Vec<String>,
+    /// Each thing that could not be loaded, naming the file.
+    pub problems: Vec<LoadProblem>,
 }
 
 /// Reads a results folder: the summary (which must load), then every controller it lists and
@@ -503,7 +334,7 @@ pub struct LoadedResults {
 ///
 /// # Errors
 /// When `summary.json` is missing or not a summary.
-pub fn load_results(dir: &Path) -> anyhow::Result<LoadedResults> {
+pub fn load_results(dir: &Path) -> Result<LoadedResults, SummaryError> {
     let summary = load_summary(dir)?;
     let mut problems = Vec::new();
     let mut fronts = Vec::new();
@@ -527,13 +358,18 @@ pub fn load_results(dir: &Path) -> anyhow::Result<LoadedResults> {
             for (k, line) in text.lines().enumerate().skip(1) {
                 match parse_history_line(line) {
                     Ok(row) => history.push(row),
-                    Err(e) => {
-                        problems.push(format!("'{}' line {}: {e}", history_path.display(), k + 1))
-                    }
+                    Err(source) => problems.push(LoadProblem::HistoryLine {
+                        path: history_path.clone(),
+                        line: k + 1,
+                        source,
+                    }),
                 }
             }
         }
-        Err(e) => problems.push(format!("'{}': cannot read it: {e}", history_path.display())),
+        Err(source) => problems.push(LoadProblem::HistoryFile {
+            path: history_path,
+            source,
+        }),
     }
     Ok(LoadedResults {
         summary,
@@ -544,16 +380,15 @@ pub fn load_results(dir: &Path) -> anyhow::Result<LoadedResults> {
 }
 
 /// A controller a summary lists, checked against the summary's entry.
-fn load_listed_controller(dir: &Path, e: &FrontEntry) -> Result<FrontController, String> {
-    let c = load_controller(&dir.join(&e.controller))
-        .map_err(|e: ControllerFileError| e.to_string())?;
-    if c.key != e.key() {
-        return Err(format!(
-            "controller file '{}' holds {}, but summary.json lists {} there",
-            dir.join(&e.controller).display(),
-            c.key,
-            e.key()
-        ));
+fn load_listed_controller(dir: &Path, e: &FrontEntry) -> Result<FrontController, LoadProblem> {
+    let path = dir.join(&e.file);
+    let c = load_controller(&path)?;
+    if c.key != e.controller {
+        return Err(LoadProblem::Mismatch {
+            path,
+            holds: c.key,
+            listed: e.controller,
+        });
     }
     Ok(c)
 }

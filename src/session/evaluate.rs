@@ -8,11 +8,14 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use super::{Notice, OutMode, SessionError, open_logger, prepare_folder};
-use crate::experiment::config::{NamedMaze, bounds, resolve_maze};
-use crate::experiment::records::FrontController;
-use crate::experiment::robustness::{MazeSummary, Protocol, RobustnessResults, Trial};
+use crate::experiment::config::bounds;
+use crate::experiment::mazes::{NamedMaze, check_distinct_stems, expand_maze_refs};
+use crate::experiment::records::{ControllerKey, FrontController, Score};
+use crate::experiment::robustness::{
+    ControllerSummary, MazeSummary, Protocol, RobustnessResults, Trial,
+};
 use crate::experiment::runner::{
-    Checkpoints, Event, RunCheckpoint, robustness_seed, run_robustness,
+    CheckpointWriteError, Checkpoints, Event, RunCheckpoint, robustness_seed, run_robustness,
 };
 use crate::experiment::task::robot_model;
 use crate::model::evo::RunControl;
@@ -23,10 +26,11 @@ use crate::output::controllers::load_controller;
 use crate::output::files::FolderLock;
 use crate::output::report;
 use crate::output::rerun_log::Destination;
-use crate::output::results::{ControllerEntry, TrialEntry, load_results};
+use crate::output::results::load_results;
+use crate::output::summary::trials_without_paths;
 
 /// The `format` tag of an evaluation's `summary.json`.
-pub const EVALUATION_FORMAT: &str = "rf-homing-evaluation/1";
+pub const EVALUATION_FORMAT: &str = "rf-homing-evaluation/2";
 
 /// Trials per controller and maze when neither the command nor a results folder says (the
 /// paper's 3).
@@ -74,15 +78,12 @@ pub struct Evaluation {
 
 /// A controller in an evaluation's `summary.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct EvaluatedController {
-    /// Its run.
-    pub run: usize,
-    /// Its id.
-    pub id: u64,
-    /// F1 from evolution.
-    pub fitness: f64,
-    /// Hidden neurons.
-    pub hidden: usize,
+    /// Its run and id.
+    pub controller: ControllerKey,
+    /// Its objectives from evolution.
+    pub evolved: Score,
     /// Where it was loaded from.
     pub source: String,
 }
@@ -90,6 +91,7 @@ pub struct EvaluatedController {
 /// An evaluation's `summary.json`: the robustness fields of an experiment's, and what was
 /// evaluated.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct EvaluationSummary {
     /// [`EVALUATION_FORMAT`].
     pub format: String,
@@ -107,111 +109,47 @@ pub struct EvaluationSummary {
     pub interrupted: bool,
     /// Wall time, seconds.
     pub wall_time_secs: f64,
-    /// Every trial.
-    pub robustness: Vec<TrialEntry>,
+    /// Every trial, without its path.
+    pub robustness: Vec<Trial>,
     /// Per maze.
     pub robustness_summary: Vec<MazeSummary>,
     /// Per controller.
-    pub robustness_per_controller: Vec<ControllerEntry>,
+    pub robustness_per_controller: Vec<ControllerSummary>,
 }
 
 /// Counts the trials of each batch as it finishes (an evaluation keeps no checkpoint).
 struct TrialCounter<'a>(&'a AtomicUsize);
 
 impl Checkpoints for TrialCounter<'_> {
-    fn save_run(&self, _: &RunCheckpoint) -> Result<(), String> {
+    fn save_run(&self, _: &RunCheckpoint) -> Result<(), CheckpointWriteError> {
         Ok(())
     }
-    fn save_trials(&self, trials: &[Trial]) -> Result<(), String> {
+    fn save_trials(&self, trials: &[Trial]) -> Result<(), CheckpointWriteError> {
         self.0.fetch_add(trials.len(), Ordering::Relaxed);
         Ok(())
     }
 }
 
-/// The mazes that references name: bundled names, maze files, and folders (every `*.json` in
-/// them, in natural order: `maze-2` before `maze-10`); `time_limit` overrides each maze's own.
-///
-/// # Errors
-/// A reference that is none of these, or a maze that does not load, named.
-pub fn expand_maze_refs(
-    references: &[String],
-    time_limit: Option<f64>,
-) -> Result<Vec<NamedMaze>, String> {
-    let mut mazes = Vec::new();
-    for reference in references {
-        let p = Path::new(reference);
-        if p.is_dir() {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| format!("cannot read the folder {reference}: {e}"))?
-                .filter_map(Result::ok)
-                .map(|e| e.path())
-                .filter(|f| f.is_file() && f.extension().is_some_and(|x| x == "json"))
-                .collect();
-            files.sort_by(|a, b| natural_cmp(&a.display().to_string(), &b.display().to_string()));
-            if files.is_empty() {
-                return Err(format!(
-                    "the folder {reference} holds no maze (*.json) files"
-                ));
-            }
-            for f in files {
-                mazes.push(
-                    resolve_maze(&f.display().to_string(), None, time_limit)
-                        .map_err(|e| e.to_string())?,
-                );
-            }
-        } else {
-            mazes.push(resolve_maze(reference, None, time_limit).map_err(|e| e.to_string())?);
-        }
-    }
-    Ok(mazes)
+/// What an evaluation takes from the first results folder it is given (its experiment's own
+/// test), or the defaults for controller files alone.
+struct TestDefaults {
+    mazes: Vec<NamedMaze>,
+    trials: usize,
+    seed: u64,
+    noise: NoiseConfig,
+    stride_steps: usize,
 }
 
-/// Compares names with their runs of digits as numbers (`a-2` < `a-10`).
-fn natural_cmp(a: &str, b: &str) -> std::cmp::Ordering {
-    fn chunks(s: &str) -> Vec<(bool, &str)> {
-        let mut out = Vec::new();
-        let mut start = 0;
-        let bytes = s.as_bytes();
-        for i in 1..=bytes.len() {
-            if i == bytes.len() || bytes[i].is_ascii_digit() != bytes[start].is_ascii_digit() {
-                out.push((bytes[start].is_ascii_digit(), &s[start..i]));
-                start = i;
-            }
-        }
-        out
-    }
-    let (ca, cb) = (chunks(a), chunks(b));
-    for ((da, xa), (db, xb)) in ca.iter().zip(&cb) {
-        let o = if *da && *db {
-            let (ta, tb) = (xa.trim_start_matches('0'), xb.trim_start_matches('0'));
-            ta.len()
-                .cmp(&tb.len())
-                .then(ta.cmp(tb))
-                .then(xa.len().cmp(&xb.len()))
-        } else {
-            xa.cmp(xb)
-        };
-        if o.is_ne() {
-            return o;
+impl Default for TestDefaults {
+    fn default() -> Self {
+        Self {
+            mazes: Vec::new(),
+            trials: DEFAULT_TRIALS,
+            seed: DEFAULT_SEED,
+            noise: NoiseConfig::default(),
+            stride_steps: DEFAULT_TRAJECTORY_STRIDE_STEPS,
         }
     }
-    ca.len().cmp(&cb.len())
-}
-
-/// Refuses two mazes of the same name (file stem): their trials would share table rows.
-///
-/// # Errors
-/// Naming the stem.
-pub fn check_distinct_stems(mazes: &[NamedMaze]) -> Result<(), String> {
-    for (k, m) in mazes.iter().enumerate() {
-        if mazes[..k].iter().any(|o| o.stem == m.stem) {
-            return Err(format!(
-                "two mazes are named '{}'; their trials would share one table row — name each maze once (or rename a file)",
-                m.stem
-            ));
-        }
-    }
-    Ok(())
 }
 
 fn bad(message: impl Into<String>) -> SessionError {
@@ -230,7 +168,7 @@ impl EvaluateRequest {
             ));
         }
         let mut controllers: Vec<(FrontController, String)> = Vec::new();
-        let mut defaults: Option<(Vec<NamedMaze>, usize, u64, NoiseConfig, usize)> = None;
+        let mut defaults: Option<TestDefaults> = None;
         for source in &self.sources {
             let name = source.display().to_string();
             if source.is_dir() {
@@ -248,13 +186,13 @@ impl EvaluateRequest {
                     } else {
                         Vec::new()
                     };
-                    defaults = Some((
+                    defaults = Some(TestDefaults {
                         mazes,
-                        c.robustness.trials,
-                        c.seed,
-                        c.noise,
-                        c.episode.trajectory_stride_steps,
-                    ));
+                        trials: c.robustness.trials,
+                        seed: c.seed,
+                        noise: c.noise,
+                        stride_steps: c.episode.trajectory_stride_steps,
+                    });
                 }
                 for (_, front) in loaded.fronts {
                     controllers.extend(front.into_iter().map(|c| (c, name.clone())));
@@ -272,16 +210,13 @@ impl EvaluateRequest {
                 )));
             }
         }
-        let (default_mazes, default_trials, default_seed, noise, stride) =
-            defaults.unwrap_or_else(|| {
-                (
-                    Vec::new(),
-                    DEFAULT_TRIALS,
-                    DEFAULT_SEED,
-                    NoiseConfig::default(),
-                    DEFAULT_TRAJECTORY_STRIDE_STEPS,
-                )
-            });
+        let TestDefaults {
+            mazes: default_mazes,
+            trials: default_trials,
+            seed: default_seed,
+            noise,
+            stride_steps: stride,
+        } = defaults.unwrap_or_default();
         let mut mazes = if self.mazes.is_empty() {
             default_mazes
         } else {
@@ -429,10 +364,8 @@ impl Evaluation {
                 .controllers
                 .iter()
                 .map(|(c, source)| EvaluatedController {
-                    run: c.key.run,
-                    id: c.key.id,
-                    fitness: c.score.f1,
-                    hidden: c.score.hidden_neurons,
+                    controller: c.key,
+                    evolved: c.score,
                     source: source.clone(),
                 })
                 .collect(),
@@ -442,19 +375,16 @@ impl Evaluation {
             noise: self.noise,
             interrupted: !complete,
             wall_time_secs: started.elapsed().as_secs_f64(),
-            robustness: results.trials.iter().map(TrialEntry::of).collect(),
+            robustness: trials_without_paths(&results),
             robustness_summary: results.per_maze.clone(),
-            robustness_per_controller: results
-                .per_controller
-                .iter()
-                .map(ControllerEntry::of)
-                .collect(),
+            robustness_per_controller: results.per_controller.clone(),
         };
         if let Some(l) = logger {
-            if let Err(e) = l.log_event(&Event::Robustness(results.clone()), "") {
+            let logged = l.log_event(&Event::Robustness(results.clone()), "");
+            // Closed whether or not the trials were logged, so that the file is complete.
+            for e in [logged, l.finish()].into_iter().filter_map(Result::err) {
                 notice(Notice::Warning(format!("Rerun: {e}")));
             }
-            l.finish();
         }
         if let Some((dir, _)) = out {
             self.write(dir, &results, &summary)
@@ -523,16 +453,4 @@ fn unique<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
         }
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn maze_folders_list_in_natural_order() {
-        let mut names = vec!["m-10", "m-2", "m-1", "m-02", "b", "m-19"];
-        names.sort_by(|a, b| natural_cmp(a, b));
-        assert_eq!(names, ["b", "m-1", "m-2", "m-02", "m-10", "m-19"]);
-    }
 }

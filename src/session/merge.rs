@@ -14,8 +14,9 @@ use crate::experiment::sweep::SweepJob;
 use crate::experiment::task::robot_model;
 use crate::model::evo::pareto::hypervolume_2d;
 use crate::output::checkpoint::{self, CheckpointWriter, Loaded};
-use crate::output::report::SweepRow;
-use crate::output::results::{LoadedResults, ResultsWriter, Summary, load_results};
+use crate::output::results::{LoadedResults, ResultsWriter, load_results};
+use crate::output::summary::Summary;
+use crate::output::sweep_report::{MazeSuccess, SweepRow};
 
 /// One shard's folder, read back.
 struct ShardFolder {
@@ -175,7 +176,7 @@ pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, Sess
         rows.push(sweep_row(&job, &summary, &test_mazes));
         experiments.push((dir, summary));
     }
-    let report = crate::output::report::write_sweep_report(out, &rows)
+    let report = crate::output::sweep_report::write_sweep_report(out, &rows)
         .map_err(|e| SessionError::Failed(e.to_string()))?;
     Ok(Merged {
         experiments,
@@ -190,7 +191,7 @@ fn sweep_row(job: &SweepJob, summary: &Summary, mazes: &[String]) -> SweepRow {
         let points: Vec<Vec<f64>> = summary
             .global_front
             .iter()
-            .map(|e| objectives.values(&e.score()))
+            .map(|e| objectives.values(&e.score))
             .collect();
         SweepRow {
             setting: job.setting,
@@ -207,7 +208,11 @@ fn sweep_row(job: &SweepJob, summary: &Summary, mazes: &[String]) -> SweepRow {
                         .robustness_summary
                         .iter()
                         .find(|s| s.maze == *m)
-                        .map(|s| (m.clone(), s.success_rate, s.extended_success_rate))
+                        .map(|s| MazeSuccess {
+                            maze: m.clone(),
+                            success_pct: s.success_rate,
+                            extended_success_pct: s.extended_success_rate,
+                        })
                 })
                 .collect(),
         }
@@ -332,12 +337,12 @@ fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionErr
     for c in &checkpoints {
         writer_checkpoints
             .save_run(c)
-            .map_err(SessionError::Failed)?;
+            .map_err(|e| SessionError::Failed(e.to_string()))?;
     }
     if let Some(r) = &outcome.robustness {
         writer_checkpoints
             .save_trials(&r.trials)
-            .map_err(SessionError::Failed)?;
+            .map_err(|e| SessionError::Failed(e.to_string()))?;
     }
     let writer = ResultsWriter::resume(out, history).map_err(fail)?;
     let summary = write_results(writer, &experiment, &mut outcome);

@@ -21,7 +21,8 @@ use crate::output::checkpoint::{self, CheckpointWriter};
 use crate::output::files::{FolderLock, clear_folder, holds_files};
 use crate::output::report;
 use crate::output::rerun_log::{Destination, RerunLogger, check_save_path};
-use crate::output::results::{ResultsWriter, Summary, write_summary};
+use crate::output::results::{ResultsWriter, write_summary};
+use crate::output::summary::Summary;
 
 /// What a front-end asks for: which experiment, with which overrides, and where its data goes.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -107,12 +108,8 @@ pub fn load_initial_population(experiment: &mut Experiment) -> Result<(), Sessio
         ))
     };
     let loaded = crate::output::results::load_results(&dir).map_err(|e| bad(e.to_string()))?;
-    if let Some(p) = loaded
-        .problems
-        .iter()
-        .find(|p| p.contains("controller file"))
-    {
-        return Err(bad(p.clone()));
+    if let Some(p) = loaded.problems.iter().find(|p| p.is_controller()) {
+        return Err(bad(p.to_string()));
     }
     let all: Vec<&crate::experiment::records::FrontController> =
         loaded.fronts.iter().flat_map(|(_, f)| f).collect();
@@ -126,7 +123,7 @@ pub fn load_initial_population(experiment: &mut Experiment) -> Result<(), Sessio
         .summary
         .global_front
         .iter()
-        .filter_map(|e| all.iter().find(|c| c.key == e.key()))
+        .filter_map(|e| all.iter().find(|c| c.key == e.controller))
         .map(|c| {
             let into_direct = experiment.config.controller.direct_links;
             let reals = from
@@ -365,6 +362,17 @@ impl Once {
     }
 }
 
+/// Closes the recording, if there is one; a failure to flush it is the sink's warning.
+fn close_logger(
+    logger: Option<RerunLogger>,
+    rerun: &mut Once,
+    notice: &mut impl FnMut(Notice<'_>),
+) {
+    if let Some(l) = logger {
+        rerun.check(l.finish(), notice);
+    }
+}
+
 impl Session {
     /// Opens the sinks: locks and prepares the results folder (refusing one in use unless
     /// `--force`), starts the checkpoints, creates the recording.
@@ -533,15 +541,10 @@ impl Session {
             }
             notice(Notice::Event(event));
         });
-        let close = |logger: Option<RerunLogger>| {
-            if let Some(l) = logger {
-                l.finish();
-            }
-        };
         let mut outcome = match result {
             Ok(o) => o,
             Err(e) => {
-                close(logger);
+                close_logger(logger, &mut rerun, &mut notice);
                 return Err(SessionError::Failed(e.to_string()));
             }
         };
@@ -555,7 +558,7 @@ impl Session {
         if let Some(l) = &logger {
             rerun.check(l.log_outcome(&outcome), &mut notice);
         }
-        close(logger);
+        close_logger(logger, &mut rerun, &mut notice);
         if !outcome.failures.is_empty() {
             return Err(SessionError::Failed(outcome.failures.join("; ")));
         }

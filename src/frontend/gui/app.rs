@@ -5,9 +5,8 @@ use std::sync::Arc;
 
 use egui::Color32;
 
-use crate::experiment::config::{
-    ConfigSource, Experiment, ExperimentConfig, NamedMaze, bounds, resolve_maze,
-};
+use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig, bounds};
+use crate::experiment::mazes::{NamedMaze, resolve_maze};
 use crate::experiment::records::FrontController;
 use crate::experiment::runner::Event;
 use crate::experiment::task::{homing_task, robot_model};
@@ -565,7 +564,7 @@ impl WorkbenchApp {
             }
         }
         mazes.extend(extra_mazes(&self.settings.eval_extra_mazes, time_limit)?);
-        crate::session::evaluate::check_distinct_stems(&mazes)?;
+        crate::experiment::mazes::check_distinct_stems(&mazes).map_err(|e| e.to_string())?;
         if !bounds::MAZES.contains(&mazes.len()) {
             return Err(format!(
                 "{} mazes chosen: tick or name between {} and {}",
@@ -705,7 +704,7 @@ impl WorkbenchApp {
                 .filter(|m| {
                     crate::experiment::bundled::MAZES
                         .iter()
-                        .any(|(s, _)| s == m)
+                        .any(|b| b.stem == m.as_str())
                 })
                 .cloned()
                 .collect();
@@ -841,8 +840,9 @@ fn file_name(p: &std::path::Path) -> String {
 }
 
 /// Shows what could not be loaded from a results folder (every file named).
-fn report_problems(error: &mut Option<String>, problems: &[String]) {
+fn report_problems(error: &mut Option<String>, problems: &[impl ToString]) {
     if !problems.is_empty() {
+        let problems: Vec<String> = problems.iter().map(ToString::to_string).collect();
         *error = Some(format!(
             "{} could not be loaded: {}",
             if problems.len() == 1 {

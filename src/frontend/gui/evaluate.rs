@@ -5,11 +5,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 use std::thread::JoinHandle;
 
-use crate::experiment::config::NamedMaze;
+use crate::experiment::mazes::{NamedMaze, expand_maze_refs};
 use crate::experiment::records::FrontController;
 use crate::experiment::robustness::RobustnessResults;
 use crate::model::evo::RunControl;
-use crate::session::evaluate::{Evaluated, Evaluation, expand_maze_refs};
+use crate::session::evaluate::{Evaluated, Evaluation};
 
 use super::canvas::CanvasView;
 
@@ -200,7 +200,7 @@ pub fn extra_mazes(text: &str, time_limit: Option<f64>) -> Result<Vec<NamedMaze>
         .filter(|s| !s.is_empty())
         .map(str::to_owned)
         .collect();
-    expand_maze_refs(&references, time_limit)
+    expand_maze_refs(&references, time_limit).map_err(|e| e.to_string())
 }
 
 /// The words for what an evaluation drives.

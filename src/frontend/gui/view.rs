@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use crate::experiment::config::NamedMaze;
+use crate::experiment::mazes::NamedMaze;
 use crate::experiment::records::{
     ControllerKey, FrontController, GenerationRecord, HistoryRow, PopulationMember,
 };
@@ -329,7 +329,8 @@ mod tests {
     #![allow(clippy::expect_used)] // a panic is how a test reports failure
 
     use super::*;
-    use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig, resolve_maze};
+    use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig};
+    use crate::experiment::mazes::resolve_maze;
     use crate::experiment::records::{ControllerKey, Origin, Score};
     use crate::experiment::task::homing_task;
     use crate::model::ann::MAX_HIDDEN;

@@ -1,58 +1,36 @@
 //! The algorithm trait: an optimiser makes the initial population and each next generation from the current one, using the engine's evaluator; the engine keeps ids, counts and reports.
 //!
 //! A new algorithm is one file beside `pde.rs` and `nsga2.rs` (its parameters and its
-//! [`Algorithm`] impl) plus a variant of [`AlgorithmConfig`].
+//! [`Algorithm`] impl) plus a variant of [`super::choice::AlgorithmConfig`].
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
-
 use super::novelty::{NoveltySettings, novelty};
-use super::{Evaluation, EvaluationError, Genome, Individual, Problem, Sense, nsga2, pde};
+use super::{Evaluation, EvaluationError, Genome, Individual, Problem, Sense};
+use crate::model::rng::{SimRng, derive_seed, rng_from_seed};
+use rayon::prelude::*;
 
-/// Which algorithm, with its parameters.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "algorithm", rename_all = "lowercase")]
-pub enum AlgorithmConfig {
-    /// Pareto-frontier Differential Evolution (the paper's).
-    Pde(pde::PdeParams),
-    /// NSGA-II.
-    Nsga2(nsga2::Nsga2Params),
-}
-
-impl AlgorithmConfig {
-    /// Short name: `pde` or `nsga2`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Pde(_) => "pde",
-            Self::Nsga2(_) => "nsga2",
-        }
-    }
-
-    /// The population size.
-    pub fn population(&self) -> usize {
-        match self {
-            Self::Pde(p) => p.population,
-            Self::Nsga2(p) => p.population,
-        }
-    }
-
-    /// Problems with the parameters, in words.
-    pub fn problems(&self) -> Vec<String> {
-        match self {
-            Self::Pde(p) => p.problems(),
-            Self::Nsga2(p) => p.problems(),
-        }
-    }
-
-    /// The algorithm these parameters describe.
-    pub fn build<P: Problem>(&self) -> Box<dyn Algorithm<P>> {
-        match self {
-            Self::Pde(p) => Box::new(pde::Pde::new(p.clone())),
-            Self::Nsga2(p) => Box::new(nsga2::Nsga2::new(p.clone())),
-        }
-    }
+/// An initial population of `size` genomes, each drawn by `draw(num_reals, num_bits, bounds,
+/// rng)` from the run's initial stream, with the evaluation seed of its slot: the one rule every
+/// algorithm's initial population follows, so that slot `k` gets the same seed whatever draws it.
+pub fn random_population<P: Problem>(
+    problem: &P,
+    run_seed: u64,
+    size: usize,
+    mut draw: impl FnMut(usize, usize, (f64, f64), &mut SimRng) -> Genome,
+) -> Vec<(Genome, u64)> {
+    let (nr, nb, bounds) = (
+        problem.num_reals(),
+        problem.num_bits(),
+        problem.real_bounds(),
+    );
+    let mut rng = rng_from_seed(derive_seed(run_seed, &[0, u64::MAX]));
+    (0..size)
+        .map(|slot| {
+            let g = draw(nr, nb, bounds, &mut rng);
+            (g, derive_seed(run_seed, &[0, slot as u64, 0]))
+        })
+        .collect()
 }
 
 /// A genome evaluated with a seed.

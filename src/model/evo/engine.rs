@@ -4,9 +4,8 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::algorithm::{
-    Algorithm, AlgorithmConfig, Breeding, Evaluated, Evaluator, Generation, Slot,
-};
+use super::algorithm::{Algorithm, Breeding, Evaluated, Evaluator, Generation, Slot};
+use super::choice::AlgorithmConfig;
 use super::pareto::{hypervolume_2d, non_dominated};
 use super::{EvaluationError, Genome, Individual, Problem, Sense};
 use crate::model::rng::derive_seed;

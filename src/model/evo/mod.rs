@@ -1,6 +1,7 @@
 //! Multi-objective evolution with no UI in it: the problem trait, individuals, Pareto tools, the algorithm trait with PDE and NSGA-II, and the steppable engine.
 
 pub mod algorithm;
+pub mod choice;
 pub mod control;
 pub mod engine;
 pub mod novelty;
@@ -13,7 +14,8 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-pub use algorithm::{Algorithm, AlgorithmConfig, Breeding, Evaluated, Evaluator, Generation, Slot};
+pub use algorithm::{Algorithm, Breeding, Evaluated, Evaluator, Generation, Slot};
+pub use choice::{AlgorithmConfig, AlgorithmName};
 pub use control::{RunControl, RunState};
 pub use engine::{
     Engine, EngineError, EngineState, FrontMember, GenerationReport, IndividualState,

@@ -3,7 +3,7 @@
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
-use super::algorithm::{Algorithm, Breeding, Generation, Slot};
+use super::algorithm::{Algorithm, Breeding, Generation, Slot, random_population};
 use super::pareto::{crowding_distance, non_dominated_sort};
 use super::{EvaluationError, Genome, Problem, Sense};
 use crate::model::rng::{derive_seed, rng_from_seed};
@@ -243,18 +243,7 @@ impl Nsga2 {
 
 impl<P: Problem> Algorithm<P> for Nsga2 {
     fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)> {
-        let (nr, nb, bounds) = (
-            problem.num_reals(),
-            problem.num_bits(),
-            problem.real_bounds(),
-        );
-        let mut rng = rng_from_seed(derive_seed(run_seed, &[0, u64::MAX]));
-        (0..self.params.population)
-            .map(|slot| {
-                let g = initial_genome(nr, nb, bounds, &mut rng);
-                (g, derive_seed(run_seed, &[0, slot as u64, 0]))
-            })
-            .collect()
+        random_population(problem, run_seed, self.params.population, initial_genome)
     }
 
     fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError> {

@@ -27,7 +27,7 @@ use rand::{Rng, RngExt};
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot};
+use super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot, random_population};
 use super::pareto::non_dominated_sort;
 use super::{EvaluationError, Genome, Problem, Sense, dominates};
 use crate::model::rng::{derive_seed, rng_from_seed};
@@ -316,18 +316,12 @@ impl Pde {
 
 impl<P: Problem> Algorithm<P> for Pde {
     fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)> {
-        let (nr, nb, bounds) = (
-            problem.num_reals(),
-            problem.num_bits(),
-            problem.real_bounds(),
-        );
-        let mut rng = rng_from_seed(derive_seed(run_seed, &[0, u64::MAX]));
-        (0..self.params.population)
-            .map(|slot| {
-                let g = initial_genome(&self.params, nr, nb, bounds, &mut rng);
-                (g, derive_seed(run_seed, &[0, slot as u64, 0]))
-            })
-            .collect()
+        random_population(
+            problem,
+            run_seed,
+            self.params.population,
+            |nr, nb, bounds, rng| initial_genome(&self.params, nr, nb, bounds, rng),
+        )
     }
 
     fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError> {

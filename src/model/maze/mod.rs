@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 pub mod generate;
 pub mod geodesic;
+pub mod json;
 
 use serde::{Deserialize, Serialize};
 
@@ -61,6 +62,10 @@ pub struct Maze {
     /// The length of an episode in simulated seconds.
     #[serde(default = "default_time_limit")]
     pub time_limit_secs: f64,
+    /// The shortest way from the start into the emitter's range on the geodesic grid, metres,
+    /// as the generator that drew the maze recorded it (`generate-mazes`; absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shortest_way_m: Option<f64>,
 }
 
 fn default_time_limit() -> f64 {
@@ -213,15 +218,6 @@ impl Maze {
         }
     }
 
-    /// Writes the maze as pretty JSON.
-    ///
-    /// # Errors
-    /// The I/O error, if any.
-    pub fn save(&self, path: &Path) -> std::io::Result<()> {
-        let text = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
-        std::fs::write(path, text + "\n")
-    }
-
     /// Every rule the maze breaks, in words (empty when valid). The same rules serve
     /// `check-maze`, loading, and the editor's live validation.
     pub fn problems(&self) -> Vec<String> {
@@ -241,6 +237,13 @@ impl Maze {
         let a = self.arena;
         if self.name.trim().is_empty() {
             out.push("name is empty".to_owned());
+        }
+        if let Some(w) = self.shortest_way_m
+            && !(w.is_finite() && w >= 0.0)
+        {
+            out.push(format!(
+                "shortest_way_m must be a length of 0 m or more, got {w}"
+            ));
         }
         check_range(
             &mut out,

@@ -176,6 +176,7 @@ fn blank_maze(width_m: f64, height_m: f64) -> Maze {
             heading_deg: 90.0,
         },
         time_limit_secs: PAPER_TIME_LIMIT_SECS,
+        shortest_way_m: None,
     }
 }
 
@@ -348,7 +349,7 @@ impl MazeEditor {
         let before = self.maze.clone();
         let renamed = self.rename_for_new_file();
         tidy(&mut self.maze);
-        match self.maze.save(std::path::Path::new(&self.path)) {
+        match crate::output::files::save_maze(std::path::Path::new(&self.path), &self.maze) {
             Ok(()) => {
                 if self.maze != before {
                     // Renaming and rounding are edits like others: undoable.
@@ -366,7 +367,7 @@ impl MazeEditor {
             }
             Err(e) => {
                 self.maze = before;
-                self.error = Some(format!("cannot save '{}': {e}", self.path));
+                self.error = Some(e.to_string());
                 false
             }
         }

@@ -3,6 +3,7 @@
 use egui::Color32;
 
 use crate::experiment::config::bounds;
+use crate::experiment::paper::display_name as paper_name;
 use crate::frontend::gui::canvas::{
     CanvasView, TrajectoryLayer, maze_canvas_input_ui, maze_shapes, trajectory_shapes,
 };
@@ -11,7 +12,6 @@ use crate::frontend::gui::evaluate::{EvaluateState, EvaluateTarget, EvaluationSh
 use crate::frontend::gui::fields::{FieldNotes, bounded};
 use crate::frontend::gui::raster::{RasterLayer, content_key};
 use crate::frontend::gui::settings::Settings;
-use crate::output::report::paper_name;
 
 use super::editor::EDITOR_MAZE;
 use super::evolution::robustness_table_ui;
@@ -109,7 +109,7 @@ fn controls_ui(
         ui.label("mazes");
         let names = crate::experiment::bundled::MAZES
             .iter()
-            .map(|(stem, _)| *stem)
+            .map(|m| m.stem)
             .chain([EDITOR_MAZE]);
         for name in names {
             let mut on = settings.eval_mazes.iter().any(|m| m == name);

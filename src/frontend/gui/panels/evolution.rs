@@ -3,8 +3,9 @@
 use egui::Color32;
 use egui_plot::{AxisHints, Line, MarkerShape, Plot, PlotPoints, Points};
 
+use crate::experiment::paper;
 use crate::experiment::records::{ControllerKey, FrontController, HistoryRow, Score};
-use crate::experiment::robustness::{MazeSummary, PAPER_TABLE3};
+use crate::experiment::robustness::MazeSummary;
 use crate::frontend::gui::canvas::{
     CANVAS_HINT, CanvasView, ScreenFromMaze, TrajectoryLayer, maze_canvas_input_ui, maze_shapes,
     maze_thumbnail_ui, palette, trajectory_shapes,
@@ -15,8 +16,7 @@ use crate::frontend::gui::raster::{RasterLayer, content_key};
 use crate::frontend::gui::settings::LowerView;
 use crate::frontend::gui::view::{CurrentSample, ExperimentView};
 use crate::model::maze::Maze;
-use crate::output::report::paper_name;
-use crate::output::rerun_log::run_color;
+use crate::output::style::run_color;
 
 /// A results folder's global front, drawn beside the live one.
 #[derive(Clone, Debug)]
@@ -473,7 +473,7 @@ pub fn robustness_table_ui(ui: &mut egui::Ui, id: &str, per_maze: &[MazeSummary]
             }
             ui.end_row();
             for m in per_maze {
-                ui.label(paper_name(&m.maze));
+                ui.label(paper::display_name(&m.maze));
                 // A maze whose trials never ran (an evaluation stopped early) has no rate.
                 let rate = |v: f64| {
                     if m.trials == 0 {
@@ -488,9 +488,9 @@ pub fn robustness_table_ui(ui: &mut egui::Ui, id: &str, per_maze: &[MazeSummary]
                 ui.label(m.mean_time_secs.map_or("–".into(), |t| format!("{t:.1}")));
                 ui.label(m.trials.to_string());
                 if paper {
-                    let row = PAPER_TABLE3.iter().find(|p| p.0 == m.maze);
-                    ui.label(row.map_or("–".into(), |p| format!("{:.2}", p.1)));
-                    ui.label(row.map_or("–".into(), |p| format!("{:.2}", p.2)));
+                    let row = paper::environment(&m.maze);
+                    ui.label(row.map_or("–".into(), |p| format!("{:.2}", p.success_pct)));
+                    ui.label(row.map_or("–".into(), |p| format!("{:.2}", p.mean_time_secs)));
                 }
                 ui.end_row();
             }

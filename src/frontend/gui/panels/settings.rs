@@ -2,8 +2,8 @@
 
 use egui::{Color32, vec2};
 
+use crate::experiment::config::ProgressMeasure;
 use crate::experiment::config::{AlgorithmName, ExperimentConfig, bounds};
-use crate::experiment::task::ProgressMeasure;
 use crate::frontend::gui::command::Command;
 use crate::frontend::gui::fields::{FieldNotes, bounded};
 use crate::frontend::gui::layout::in_rect;
@@ -752,8 +752,8 @@ pub fn maze_choice_ui(ui: &mut egui::Ui, id: &str, value: &mut String, label: eg
         .width(ui.available_width().clamp(60.0, 160.0))
         .truncate()
         .show_ui(ui, |ui| {
-            for (stem, _) in crate::experiment::bundled::MAZES {
-                ui.selectable_value(value, stem.to_owned(), stem);
+            for m in crate::experiment::bundled::MAZES {
+                ui.selectable_value(value, m.stem.to_owned(), m.stem);
             }
         })
         .response

@@ -1,0 +1,73 @@
+//! Helpers every integration test file shares: the repository's files, the binary, scratch folders, and reading a results folder's summary.
+//!
+//! Each test file includes this module (`mod common;`) and uses what it needs of it.
+
+#![allow(dead_code)] // each test binary uses its own part of the helpers
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A path in the repository.
+pub fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+/// The `rf-homing` binary, to run as a user would.
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rf-homing"))
+}
+
+/// A fresh, empty scratch folder of this test process: `<tmp>/rf-homing-<name>-<pid>`.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "rf-homing-{}-{name}-{}",
+        env!("CARGO_CRATE_NAME"),
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+/// Runs `command`, which must succeed (its stderr says why not); its output.
+pub fn succeeds(command: &mut Command) -> std::process::Output {
+    let run = command.output().expect("runs");
+    assert!(
+        run.status.success(),
+        "{:?}: {}",
+        command,
+        String::from_utf8_lossy(&run.stderr)
+    );
+    run
+}
+
+/// A JSON file.
+pub fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("file")).expect("JSON")
+}
+
+/// A results folder's `summary.json`.
+pub fn summary(dir: &Path) -> serde_json::Value {
+    json(&dir.join("summary.json"))
+}
+
+/// A results folder's `summary.json` without its wall time (the one field two runs of the
+/// same experiment may differ in).
+pub fn summary_without_wall_time(dir: &Path) -> serde_json::Value {
+    let mut v = summary(dir);
+    v.as_object_mut().expect("object").remove("wall_time_secs");
+    v
+}
+
+/// `tests/data/tiny.toml` with each `(from, to)` replacement made, written into `dir` as
+/// `name`; its path.
+pub fn tiny_config(dir: &Path, name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let mut text = std::fs::read_to_string(repo("tests/data/tiny.toml")).expect("tiny");
+    for (from, to) in edits {
+        assert!(text.contains(from), "tiny.toml has '{from}'");
+        text = text.replace(from, to);
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("config");
+    path
+}

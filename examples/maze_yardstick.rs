@@ -42,7 +42,7 @@ fn main() {
             )
         })
         .collect();
-    let bundled = bundled::MAZES.iter().map(|m| {
+    let bundled = bundled::mazes().map(|m| {
         let maze = Maze::from_json_str(m.json, std::path::Path::new(m.stem)).expect("bundled maze");
         (m.stem.to_owned(), maze)
     });

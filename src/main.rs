@@ -30,11 +30,18 @@ fn check_mazes(files: &[std::path::PathBuf]) -> ExitCode {
     let mut bad = 0;
     for (path, result) in files.iter().zip(rf_homing::model::maze::check_files(files)) {
         match result {
-            Ok(maze) => println!(
+            Ok(maze) if maze.walls.is_empty() => println!(
                 "ok: {} ({}: {} obstacles)",
                 path.display(),
                 maze.name,
                 maze.obstacles.len()
+            ),
+            Ok(maze) => println!(
+                "ok: {} ({}: {} obstacles, {} walls)",
+                path.display(),
+                maze.name,
+                maze.obstacles.len(),
+                maze.walls.len()
             ),
             Err(e) => {
                 bad += 1;

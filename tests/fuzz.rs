@@ -295,6 +295,7 @@ fn targets() -> Vec<Target> {
                 .iter()
                 .map(|m| read(&format!("mazes/{m}.json")))
                 .chain(std::iter::once(read("mazes/training/pillars.json")))
+                .chain(std::iter::once(read("mazes/kheperax/standard.json")))
                 .collect(),
             run: rf_homing::fuzzing::maze_json,
             json: true,

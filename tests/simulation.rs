@@ -416,7 +416,7 @@ fn malformed_mazes_are_refused_with_messages_naming_file_and_problem() {
         BadMaze {
             case: "more obstacles than the bound",
             text: edited(O_MAZE_OBSTACLE, &many.join(", ")),
-            says: "201 obstacles: at most 200",
+            says: "201 obstacles and walls: at most 200",
         },
         // An obstacle is checked whole, not only its centre.
         BadMaze {

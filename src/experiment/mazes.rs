@@ -49,10 +49,10 @@ pub fn resolve_maze(
     base: Option<&Path>,
     time_limit: Option<f64>,
 ) -> Result<NamedMaze, MazeError> {
-    let (stem, mut maze) = if let Some(json) = super::bundled::maze_json(reference) {
+    let (stem, mut maze) = if let Some(b) = super::bundled::maze(reference) {
         (
             reference.to_owned(),
-            Maze::from_json_str(json, Path::new(&format!("mazes/{reference}.json")))?,
+            Maze::from_json_str(b.json, &Path::new("mazes").join(b.file))?,
         )
     } else {
         let p = Path::new(reference);

@@ -4,6 +4,7 @@ pub mod ann;
 pub mod brain;
 pub mod evo;
 pub mod input;
+pub mod kheperax;
 pub mod maze;
 pub mod recurrent;
 pub mod rng;

@@ -116,9 +116,15 @@ impl RerunLogger {
             view(0.0, h),
             view(0.0, 0.0),
         ];
+        // The boundary, then each wall of no thickness.
+        let strips = std::iter::once(walls).chain(
+            maze.walls
+                .iter()
+                .map(|w| vec![view(w.from_m[0], w.from_m[1]), view(w.to_m[0], w.to_m[1])]),
+        );
         self.rec.log_static(
             format!("{base}/walls"),
-            &rerun::LineStrips2D::new([walls])
+            &rerun::LineStrips2D::new(strips)
                 .with_colors([Color::from_rgb(90, 90, 90)])
                 .with_radii([0.005]),
         )?;

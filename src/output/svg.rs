@@ -248,6 +248,14 @@ pub(crate) fn draw_maze(
         let pts: Vec<(f64, f64)> = o.corners_m().iter().map(|c| screen_from_maze(*c)).collect();
         svg.polygon(&pts, OBSTACLE);
     }
+    for w in &maze.walls {
+        svg.line(
+            &[screen_from_maze(w.from_m), screen_from_maze(w.to_m)],
+            WALL,
+            2.0,
+            false,
+        );
+    }
     svg.line(
         &[
             screen_from_maze([0.0, 0.0]),

@@ -702,7 +702,7 @@ impl WorkbenchApp {
                 .mazes
                 .iter()
                 .filter(|m| {
-                    crate::experiment::bundled::MAZES
+                    crate::experiment::bundled::PAPER_MAZES
                         .iter()
                         .any(|b| b.stem == m.as_str())
                 })

@@ -268,6 +268,12 @@ pub fn maze_shapes(maze: &Maze, t: &ScreenFromMaze) -> Vec<Shape> {
             Stroke::new(1.0, Color32::from_rgb(90, 60, 40)),
         ));
     }
+    for w in &maze.walls {
+        shapes.push(Shape::line_segment(
+            [t.apply(w.from_m), t.apply(w.to_m)],
+            Stroke::new(2.0, palette::WALL),
+        ));
+    }
     let e = maze.emitter;
     let ec = t.apply(e.position_m);
     shapes.extend(range_shapes(

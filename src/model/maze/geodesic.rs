@@ -149,11 +149,7 @@ impl Grid {
                     .min(p[1])
                     .min(maze.arena.width_m - p[0])
                     .min(maze.arena.height_m - p[1]);
-                to_wall >= radius_m
-                    && maze
-                        .obstacles
-                        .iter()
-                        .all(|o| o.distance_to_m(p) >= radius_m)
+                to_wall >= radius_m && maze.solids().all(|o| o.distance_to_m(p) >= radius_m)
             })
             .collect();
         grid

@@ -8,8 +8,11 @@ use std::path::{Path, PathBuf};
 pub mod generate;
 pub mod geodesic;
 pub mod json;
+pub mod walls;
 
 use serde::{Deserialize, Serialize};
+
+pub use walls::Wall;
 
 use crate::model::robot::KheperaGeometry;
 
@@ -55,6 +58,9 @@ pub struct Maze {
     /// Rectangular obstacles inside the arena.
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// Walls of no thickness (Kheperax's mazes are made of them); absent: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub walls: Vec<Wall>,
     /// The RF emitter.
     pub emitter: Emitter,
     /// Where and how the robot starts.
@@ -66,6 +72,12 @@ pub struct Maze {
     /// as the generator that drew the maze recorded it (`generate-mazes`; absent otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shortest_way_m: Option<f64>,
+    /// Where the arena's corner (0, 0) lies in the frame the maze was first drawn in, metres
+    /// (absent: the same frame). Kheperax's quad mazes are drawn on [−1, 1]²: (−1, −1). Its
+    /// robot ([`crate::model::kheperax`]) computes in that frame, in float32, so that its
+    /// roundings are the reference's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame_origin_m: Option<[f64; 2]>,
 }
 
 fn default_time_limit() -> f64 {
@@ -185,6 +197,15 @@ impl Obstacle {
 }
 
 impl Maze {
+    /// Every solid a rigid body meets: the obstacles, then each wall of no thickness as the
+    /// thin box that stands in its place ([`Wall::as_obstacle`]).
+    pub fn solids(&self) -> impl Iterator<Item = Obstacle> + '_ {
+        self.obstacles
+            .iter()
+            .copied()
+            .chain(self.walls.iter().map(Wall::as_obstacle))
+    }
+
     /// Reads and validates a maze file.
     ///
     /// # Errors
@@ -238,6 +259,9 @@ impl Maze {
         if self.name.trim().is_empty() {
             out.push("name is empty".to_owned());
         }
+        if let Some(o) = self.frame_origin_m {
+            check_finite2(&mut out, "frame_origin_m", o);
+        }
         if let Some(w) = self.shortest_way_m
             && !(w.is_finite() && w >= 0.0)
         {
@@ -280,10 +304,10 @@ impl Maze {
             bounds::EMITTER_RANGE_M,
             "m",
         );
-        if self.obstacles.len() > bounds::MAX_OBSTACLES {
+        if self.obstacles.len() + self.walls.len() > bounds::MAX_OBSTACLES {
             out.push(format!(
-                "{} obstacles: at most {} are allowed",
-                self.obstacles.len(),
+                "{} obstacles and walls: at most {} are allowed",
+                self.obstacles.len() + self.walls.len(),
                 bounds::MAX_OBSTACLES
             ));
             return out;
@@ -318,6 +342,11 @@ impl Maze {
                 }
             }
         }
+        if arena_ok {
+            for (i, w) in self.walls.iter().enumerate() {
+                out.extend(w.problems(i, a));
+            }
+        }
         let e = self.emitter.position_m;
         if check_finite2(&mut out, "emitter.position_m", e) && arena_ok && !inside(a, e, 0.0) {
             out.push(format!(
@@ -348,6 +377,14 @@ impl Maze {
                 {
                     out.push(format!(
                         "the robot's start ({:.3}, {:.3}) m overlaps obstacles[{i}]",
+                        r[0], r[1]
+                    ));
+                }
+            }
+            for (i, w) in self.walls.iter().enumerate() {
+                if w.distance_to_m(r) < robot_radius_m {
+                    out.push(format!(
+                        "the robot's start ({:.3}, {:.3}) m overlaps walls[{i}]",
                         r[0], r[1]
                     ));
                 }

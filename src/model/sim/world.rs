@@ -224,7 +224,7 @@ impl World {
             (-t / 2.0, h / 2.0, t / 2.0, h / 2.0 + t),
             (w + t / 2.0, h / 2.0, t / 2.0, h / 2.0 + t),
         ];
-        let mut handles = Vec::with_capacity(walls.len() + maze.obstacles.len());
+        let mut handles = Vec::with_capacity(walls.len() + maze.obstacles.len() + maze.walls.len());
         for (cx, cy, hx, hy) in walls {
             handles.push(
                 physics.insert_collider(
@@ -235,7 +235,7 @@ impl World {
                 ),
             );
         }
-        for o in &maze.obstacles {
+        for o in maze.solids() {
             handles.push(
                 physics.insert_collider(
                     ColliderBuilder::cuboid(

@@ -167,6 +167,7 @@ fn blank_maze(width_m: f64, height_m: f64) -> Maze {
             wall_height_m: PAPER_WALL_HEIGHT_M,
         },
         obstacles: Vec::new(),
+        walls: Vec::new(),
         emitter: Emitter {
             position_m: [width_m * 0.15, height_m * 0.85],
             range_m: PAPER_EMITTER_RANGE_M,
@@ -177,6 +178,7 @@ fn blank_maze(width_m: f64, height_m: f64) -> Maze {
         },
         time_limit_secs: PAPER_TIME_LIMIT_SECS,
         shortest_way_m: None,
+        frame_origin_m: None,
     }
 }
 

@@ -107,7 +107,7 @@ fn controls_ui(
     });
     ui.horizontal_wrapped(|ui| {
         ui.label("mazes");
-        let names = crate::experiment::bundled::MAZES
+        let names = crate::experiment::bundled::PAPER_MAZES
             .iter()
             .map(|m| m.stem)
             .chain([EDITOR_MAZE]);

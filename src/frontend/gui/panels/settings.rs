@@ -752,7 +752,7 @@ pub fn maze_choice_ui(ui: &mut egui::Ui, id: &str, value: &mut String, label: eg
         .width(ui.available_width().clamp(60.0, 160.0))
         .truncate()
         .show_ui(ui, |ui| {
-            for m in crate::experiment::bundled::MAZES {
+            for m in crate::experiment::bundled::PAPER_MAZES {
                 ui.selectable_value(value, m.stem.to_owned(), m.stem);
             }
         })

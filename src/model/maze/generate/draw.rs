@@ -49,6 +49,7 @@ pub(super) fn draw(
             wall_height_m: PAPER_WALL_HEIGHT_M,
         },
         obstacles: layout.blocks.iter().map(Block::obstacle).collect(),
+        walls: Vec::new(),
         emitter: Emitter {
             position_m: emitter_t.map(metres),
             range_m: spec.emitter_range_m,
@@ -59,6 +60,7 @@ pub(super) fn draw(
         },
         time_limit_secs: spec.time_limit_secs,
         shortest_way_m: None,
+        frame_origin_m: None,
     };
     // The checks, cheapest and likeliest to reject first; each grid costs the same.
     let way_m = maze.shortest_way_to_range_m(radius_m);

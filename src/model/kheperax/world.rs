@@ -1,0 +1,252 @@
+//! Kheperax's maze and sensors in float32: the walls as segments (inside walls, then the four borders), the collision test, the two bumpers and the three lasers, each computed as Kheperax's XLA:CPU build computes it (docs/kheperax.md §2, §3.2, §9).
+
+use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+use super::numerics::floored_mod;
+use crate::model::maze::Maze;
+
+/// The robot's radius (`Robot.create_default_robot`).
+pub const ROBOT_RADIUS: f32 = 0.015;
+
+/// The three lasers' directions relative to the heading, radians.
+pub const LASER_ANGLES_RAD: [f32; 3] = [-FRAC_PI_4, 0.0, FRAC_PI_4];
+
+/// The lasers' reach, from the robot's centre (maze units).
+pub const LASER_RANGE: f32 = 0.2;
+
+/// What a laser reads with nothing within its reach in every Kheperax example
+/// (`lasers_return_minus_one_if_out_of_range = True`).
+pub const LASER_OUT_OF_RANGE: f32 = -1.0;
+
+/// What a bumper reads when it fires, and when it does not.
+pub const BUMPER_ON: f32 = 1.0;
+/// See [`BUMPER_ON`].
+pub const BUMPER_OFF: f32 = -1.0;
+
+/// A wall from `(x1, y1)` to `(x2, y2)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    /// One end.
+    pub x1: f32,
+    /// One end.
+    pub y1: f32,
+    /// The other end.
+    pub x2: f32,
+    /// The other end.
+    pub y2: f32,
+}
+
+/// A pose: the centre and the heading (radians, counter-clockwise from +x).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose32 {
+    /// Centre.
+    pub x: f32,
+    /// Centre.
+    pub y: f32,
+    /// Heading.
+    pub angle: f32,
+}
+
+/// How XLA compiled the laser kernel: in every Kheperax maze but `quad_standard` only the ray
+/// end's y is fused and the squared distance's two squares are rounded apart; in
+/// `quad_standard` (40 walls, a loop generated otherwise) both ends and the distance are fused.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LaserCodegen {
+    /// The common case.
+    #[default]
+    Narrow,
+    /// `quad_standard`'s.
+    Wide,
+}
+
+/// The most walls XLA compiled the narrow laser loop for in Kheperax's mazes (`quad_snake`'s
+/// 32); `quad_standard`'s 40 got the wide one. Where between 33 and 40 the switch happens is
+/// not known: no Kheperax maze has such a count.
+pub const NARROW_LASER_LOOP_MAX_WALLS: usize = 32;
+
+impl LaserCodegen {
+    /// The laser loop XLA generates for a maze of `walls` walls, borders included.
+    pub fn for_walls(walls: usize) -> Self {
+        if walls > NARROW_LASER_LOOP_MAX_WALLS {
+            Self::Wide
+        } else {
+            Self::Narrow
+        }
+    }
+}
+
+/// A maze as Kheperax's robot meets it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KheperaxWorld {
+    /// Every wall: the inside walls in order, then the borders (bottom, left, top, right).
+    pub walls: Vec<Segment>,
+    /// Where the robot starts.
+    pub start: Pose32,
+    /// What a laser reads beyond its reach.
+    pub out_of_range: f32,
+    /// The laser kernel's numerics.
+    pub laser_codegen: LaserCodegen,
+    /// Where this world's origin lies in the maze frame, metres: a position `(x, y)` here is
+    /// `(x + origin_m[0], y + origin_m[1])` in the maze (zero but for a maze drawn in another
+    /// frame, [`Maze::frame_origin_m`]).
+    pub origin_m: [f64; 2],
+}
+
+impl KheperaxWorld {
+    /// A world of inside walls and the borders of the box `[min, max]` (Kheperax's `limits`).
+    pub fn new(inside: Vec<Segment>, min: [f32; 2], max: [f32; 2], start: Pose32) -> Self {
+        let mut walls = inside;
+        let [x0, y0] = min;
+        let [x1, y1] = max;
+        walls.extend([
+            Segment {
+                x1: x0,
+                y1: y0,
+                x2: x1,
+                y2: y0,
+            },
+            Segment {
+                x1: x0,
+                y1: y0,
+                x2: x0,
+                y2: y1,
+            },
+            Segment {
+                x1: x0,
+                y1,
+                x2: x1,
+                y2: y1,
+            },
+            Segment {
+                x1,
+                y1,
+                x2: x1,
+                y2: y0,
+            },
+        ]);
+        Self {
+            walls,
+            start,
+            out_of_range: LASER_OUT_OF_RANGE,
+            laser_codegen: LaserCodegen::default(),
+            origin_m: [0.0, 0.0],
+        }
+    }
+
+    /// A maze file as Kheperax's robot meets it: its walls of no thickness, each obstacle's
+    /// four sides, and the arena's borders, in the frame the maze was drawn in
+    /// ([`Maze::frame_origin_m`]; positions go back to the maze frame with
+    /// [`Self::to_maze_m`]).
+    pub fn from_maze(maze: &Maze) -> Self {
+        let [ox, oy] = maze.frame_origin_m.unwrap_or([0.0, 0.0]);
+        let at = |p: [f64; 2]| [(p[0] + ox) as f32, (p[1] + oy) as f32];
+        let seg = |a: [f64; 2], b: [f64; 2]| {
+            let ([x1, y1], [x2, y2]) = (at(a), at(b));
+            Segment { x1, y1, x2, y2 }
+        };
+        let mut inside: Vec<Segment> = maze.walls.iter().map(|w| seg(w.from_m, w.to_m)).collect();
+        for o in &maze.obstacles {
+            let c = o.corners_m();
+            for k in 0..4 {
+                inside.push(seg(c[k], c[(k + 1) % 4]));
+            }
+        }
+        let s = maze.robot_start;
+        let [x, y] = at(s.position_m);
+        let mut world = Self::new(
+            inside,
+            at([0.0, 0.0]),
+            at([maze.arena.width_m, maze.arena.height_m]),
+            Pose32 {
+                x,
+                y,
+                angle: s.heading_deg.to_radians() as f32,
+            },
+        );
+        world.origin_m = [-ox, -oy];
+        world.laser_codegen = LaserCodegen::for_walls(world.walls.len());
+        world
+    }
+
+    /// A position of this world in the maze frame, metres.
+    pub fn to_maze_m(&self, x: f32, y: f32) -> [f64; 2] {
+        [
+            f64::from(x) + self.origin_m[0],
+            f64::from(y) + self.origin_m[1],
+        ]
+    }
+
+    /// Whether the disc at `p` touches a wall (`distance ≤ radius`, Kheperax's
+    /// `Disk.collides`), and the two bumpers there (`distance < radius`, at a relative angle in
+    /// `(−π/2, 0]` for the first, `[0, π/2)` for the second).
+    pub fn collides_and_bumpers(&self, p: Pose32) -> (bool, [f32; 2]) {
+        let mut collides = false;
+        let (mut first, mut second) = (false, false);
+        for w in &self.walls {
+            let (ex, ey) = (w.x2 - w.x1, w.y2 - w.y1);
+            let num = (p.x - w.x1).mul_add(ex, (p.y - w.y1) * ey);
+            let den = ex.mul_add(ex, ey * ey);
+            let u = (num / den).clamp(0.0, 1.0);
+            let (qx, qy) = (u.mul_add(ex, w.x1), u.mul_add(ey, w.y1));
+            let (vx, vy) = (qx - p.x, qy - p.y);
+            let dist = (vx * vx + vy * vy).sqrt();
+            collides |= dist <= ROBOT_RADIUS;
+            if dist < ROBOT_RADIUS {
+                let diff = floored_mod(vy.atan2(vx) - p.angle + PI, 2.0 * PI) - PI;
+                first |= diff <= 0.0 && diff > -FRAC_PI_2; // (−π/2, 0]
+                second |= (0.0..FRAC_PI_2).contains(&diff);
+            }
+        }
+        let bumper = |on: bool| if on { BUMPER_ON } else { BUMPER_OFF };
+        (collides, [bumper(first), bumper(second)])
+    }
+
+    /// The three lasers at `p`: the distance from the centre to the nearest wall each ray
+    /// crosses within [`LASER_RANGE`], or [`Self::out_of_range`].
+    pub fn lasers(&self, p: Pose32) -> [f32; 3] {
+        LASER_ANGLES_RAD.map(|la| self.laser(p, p.angle + la))
+    }
+
+    fn laser(&self, p: Pose32, a: f32) -> f32 {
+        let (x1, y1) = (p.x, p.y);
+        let (x2, y2) = match self.laser_codegen {
+            LaserCodegen::Narrow => (x1 + LASER_RANGE * a.cos(), LASER_RANGE.mul_add(a.sin(), y1)),
+            LaserCodegen::Wide => (
+                LASER_RANGE.mul_add(a.cos(), x1),
+                LASER_RANGE.mul_add(a.sin(), y1),
+            ),
+        };
+        // Strictly counter-clockwise: a point on the other segment's line counts as clockwise.
+        let ccw = |ax: f32, ay: f32, bx: f32, by: f32, cx: f32, cy: f32| {
+            (cy - ay) * (bx - ax) > (by - ay) * (cx - ax)
+        };
+        let (dx12, dy12) = (x1 - x2, y1 - y2);
+        let c12 = x1.mul_add(y2, -(y1 * x2));
+        let mut nearest = f32::INFINITY;
+        for w in &self.walls {
+            let (x3, y3, x4, y4) = (w.x1, w.y1, w.x2, w.y2);
+            let hit = ccw(x1, y1, x3, y3, x4, y4) != ccw(x2, y2, x3, y3, x4, y4)
+                && ccw(x1, y1, x2, y2, x3, y3) != ccw(x1, y1, x2, y2, x4, y4);
+            if !hit {
+                continue;
+            }
+            let (dx34, dy34) = (x3 - x4, y3 - y4);
+            let d = dx12.mul_add(dy34, -(dy12 * dx34));
+            let c34 = x3.mul_add(y4, -(y3 * x4));
+            let ix = c12.mul_add(dx34, -(dx12 * c34)) / d;
+            let iy = c12.mul_add(dy34, -(dy12 * c34)) / d;
+            let (vx, vy) = (x1 - ix, y1 - iy);
+            let squared = match self.laser_codegen {
+                LaserCodegen::Narrow => vx * vx + vy * vy,
+                LaserCodegen::Wide => vx.mul_add(vx, vy * vy),
+            };
+            nearest = nearest.min(squared.sqrt());
+        }
+        let m = nearest.max(0.0);
+        if m.is_infinite() || m > LASER_RANGE {
+            self.out_of_range
+        } else {
+            m
+        }
+    }
+}

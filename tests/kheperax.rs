@@ -1,0 +1,200 @@
+//! Parity with Kheperax itself: the fixture (`tests/data/kheperax/`, written by Kheperax 0.2.0 through `scripts/kheperax/make_fixture.py`) holds 1000 policies' descriptors and fitnesses in each of its six mazes, and the first policies' every step; the re-implementation must reproduce them.
+
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
+
+mod common;
+use common::repo;
+
+use rf_homing::model::kheperax::{
+    Contact, KheperaxWorld, LaserCodegen, Mlp, Pose32, Segment, run_episode,
+};
+use serde_json::Value;
+
+/// The fixture's six mazes (and their file names).
+const MAZES: [&str; 6] = [
+    "standard",
+    "pointmaze",
+    "snake",
+    "quad_standard",
+    "quad_pointmaze",
+    "quad_snake",
+];
+
+fn json(name: &str) -> Value {
+    let text = std::fs::read_to_string(repo(&format!("tests/data/kheperax/{name}.json")))
+        .expect("the fixture");
+    serde_json::from_str(&text).expect("JSON")
+}
+
+fn f32s(v: &Value) -> Vec<f32> {
+    v.as_array()
+        .expect("array")
+        .iter()
+        .map(|x| x.as_f64().expect("number") as f32)
+        .collect()
+}
+
+/// The fixture's policies: flat parameter vectors in `ravel_pytree` order.
+fn policies() -> Vec<Mlp> {
+    json("fixture")["params"]
+        .as_array()
+        .expect("params")
+        .iter()
+        .map(|p| {
+            let flat: Vec<f64> = f32s(p).into_iter().map(f64::from).collect();
+            Mlp::from_params(&flat, &[]).expect("66 parameters")
+        })
+        .collect()
+}
+
+/// A fixture maze's world, from its own list of walls (inside walls and borders, in
+/// Kheperax's frame and order).
+fn world(doc: &Value) -> KheperaxWorld {
+    let walls: Vec<Segment> = doc["walls"]
+        .as_array()
+        .expect("walls")
+        .iter()
+        .map(|w| {
+            let w = f32s(w);
+            Segment {
+                x1: w[0],
+                y1: w[1],
+                x2: w[2],
+                y2: w[3],
+            }
+        })
+        .collect();
+    let s = &doc["start"];
+    let start = Pose32 {
+        x: s["x"].as_f64().unwrap() as f32,
+        y: s["y"].as_f64().unwrap() as f32,
+        angle: s["angle"].as_f64().unwrap() as f32,
+    };
+    let inside = doc["num_inside_walls"].as_u64().unwrap() as usize;
+    let limits = &doc["limits"];
+    let mut w = KheperaxWorld::new(
+        walls[..inside].to_vec(),
+        [
+            limits[0][0].as_f64().unwrap() as f32,
+            limits[0][1].as_f64().unwrap() as f32,
+        ],
+        [
+            limits[1][0].as_f64().unwrap() as f32,
+            limits[1][1].as_f64().unwrap() as f32,
+        ],
+        start,
+    );
+    assert_eq!(w.walls, walls, "the borders in Kheperax's order");
+    if !doc["lasers_return_minus_one_if_out_of_range"]
+        .as_bool()
+        .unwrap()
+    {
+        w.out_of_range = rf_homing::model::kheperax::world::LASER_RANGE;
+    }
+    w.laser_codegen = LaserCodegen::for_walls(w.walls.len());
+    assert_eq!(
+        w.laser_codegen == LaserCodegen::Wide,
+        doc["maze"] == "quad_standard",
+        "only quad_standard's laser loop is the wide one"
+    );
+    w
+}
+
+#[test]
+fn every_fixture_policy_ends_where_kheperax_puts_it_bit_for_bit() {
+    let policies = policies();
+    for maze in MAZES {
+        let doc = json(&format!("fixture_{maze}"));
+        let w = world(&doc);
+        let results = &doc["results"];
+        let (descriptors, fitnesses) = (
+            results["descriptor"].as_array().unwrap(),
+            f32s(&results["fitness"]),
+        );
+        let mut exact = 0;
+        let mut fit_exact = 0;
+        for (k, policy) in policies.iter().enumerate() {
+            let out = run_episode(&w, policy, 250, Contact::KheperaxExact, 1);
+            let want = f32s(&descriptors[k]);
+            if out.descriptor == [want[0], want[1]] {
+                exact += 1;
+            }
+            if out.fitness.to_bits() == fitnesses[k].to_bits() {
+                fit_exact += 1;
+            }
+        }
+        assert_eq!(
+            (exact, fit_exact),
+            (policies.len(), policies.len()),
+            "{maze}: descriptors and fitnesses equal to Kheperax's, bit for bit"
+        );
+    }
+}
+
+#[test]
+fn the_first_policies_follow_kheperax_step_by_step() {
+    let policies = policies();
+    let doc = json("fixture_standard");
+    let w = world(&doc);
+    for tr in doc["trajectories"].as_array().unwrap() {
+        let k = tr["policy"].as_u64().unwrap() as usize;
+        let out = run_episode(&w, &policies[k], 250, Contact::KheperaxExact, 1);
+        let (xs, ys, angles) = (f32s(&tr["x"]), f32s(&tr["y"]), f32s(&tr["angle"]));
+        for (t, pose) in out.trajectory.iter().take(250).enumerate() {
+            assert_eq!(
+                [pose.x, pose.y, pose.angle],
+                [xs[t], ys[t], angles[t]],
+                "policy {k}, step {t}"
+            );
+        }
+    }
+}
+
+/// How far a final position through the workbench's maze files may be from Kheperax's and
+/// still agree: a fiftieth of a 50 × 50 grid's cell (they agree bit for bit; the tolerance is
+/// the stated one, so that a build on another CPU without FMA still passes).
+const FILE_PARITY_TOLERANCE: f32 = 4e-4;
+
+#[test]
+fn through_the_bundled_maze_files_at_least_99_percent_of_policies_agree_in_every_maze() {
+    let policies = policies();
+    for maze in MAZES {
+        let doc = json(&format!("fixture_{maze}"));
+        let path = repo(&format!("mazes/kheperax/{}.json", maze.replace('_', "-")));
+        let file = rf_homing::model::maze::Maze::load(&path).expect("the maze file loads");
+        let w = KheperaxWorld::from_maze(&file);
+        let shift = if maze.starts_with("quad_") { 1.0 } else { 0.0 };
+        let descriptors = doc["results"]["descriptor"].as_array().unwrap();
+        let (mut within, mut exact) = (0, 0);
+        for (k, policy) in policies.iter().enumerate() {
+            let out = run_episode(&w, policy, 250, Contact::KheperaxExact, 250);
+            let want = f32s(&descriptors[k]);
+            let [x, y] = w.to_maze_m(out.descriptor[0], out.descriptor[1]);
+            assert_eq!(
+                [x - shift, y - shift],
+                [f64::from(out.descriptor[0]), f64::from(out.descriptor[1])],
+                "{maze}: the world's frame is Kheperax's"
+            );
+            let got = out.descriptor;
+            if got == [want[0], want[1]] {
+                exact += 1;
+            }
+            if (got[0] - want[0]).abs() <= FILE_PARITY_TOLERANCE
+                && (got[1] - want[1]).abs() <= FILE_PARITY_TOLERANCE
+            {
+                within += 1;
+            }
+        }
+        eprintln!("{maze}: {exact} of 1000 exact, {within} within {FILE_PARITY_TOLERANCE}");
+        assert!(
+            within * 100 >= 99 * policies.len(),
+            "{maze}: only {within} of {} within {FILE_PARITY_TOLERANCE}",
+            policies.len()
+        );
+        assert_eq!(
+            exact,
+            policies.len(),
+            "{maze}: the same frame gives the same bits"
+        );
+    }
+}

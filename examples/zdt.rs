@@ -73,6 +73,12 @@ fn main() -> anyhow::Result<()> {
             population: args.population,
             ..Nsga2Params::default()
         }),
+        qd @ (AlgorithmName::MapElites | AlgorithmName::Mome) => {
+            anyhow::bail!(
+                "{} needs a behaviour descriptor, which the ZDT problems have none of",
+                qd.label()
+            )
+        }
     };
     let mut engine = Engine::new(problem, algorithm, args.seed, 0)?;
     let mut last = engine.step()?;

@@ -145,13 +145,13 @@ fn restore_if_cheap(loaded: &crate::output::checkpoint::Loaded) {
     if let Ok(engine) = Engine::restore(task, algorithm, c.seed, pool.into(), c.engine.clone())
         && let Some(report) = engine.last_report()
     {
-        let context = crate::experiment::records::RunContext {
+        let context = crate::experiment::generation::RunContext {
             run: 0,
             seed: c.seed,
             origin: crate::experiment::runner::origin(e),
             objectives: homing_task(e).objectives,
             kind: e.config.controller.kind,
         };
-        let _ = crate::experiment::records::GenerationRecord::from_report(&context, &report);
+        let _ = crate::experiment::generation::GenerationRecord::from_report(&context, &report);
     }
 }

@@ -116,7 +116,7 @@ fn every_fixture_policy_ends_where_kheperax_puts_it_bit_for_bit() {
         for (k, policy) in policies.iter().enumerate() {
             let out = run_episode(&w, policy, 250, Contact::KheperaxExact, 1);
             let want = f32s(&descriptors[k]);
-            if out.descriptor == [want[0], want[1]] {
+            if out.descriptor() == [want[0], want[1]] {
                 exact += 1;
             }
             if out.fitness.to_bits() == fitnesses[k].to_bits() {
@@ -163,19 +163,21 @@ fn through_the_bundled_maze_files_at_least_99_percent_of_policies_agree_in_every
         let path = repo(&format!("mazes/kheperax/{}.json", maze.replace('_', "-")));
         let file = rf_homing::model::maze::Maze::load(&path).expect("the maze file loads");
         let w = KheperaxWorld::from_maze(&file);
-        let shift = if maze.starts_with("quad_") { 1.0 } else { 0.0 };
+        assert_eq!(
+            w.origin_m,
+            if maze.starts_with("quad_") {
+                [1.0, 1.0]
+            } else {
+                [0.0, 0.0]
+            },
+            "{maze}: the robot computes in Kheperax's frame"
+        );
         let descriptors = doc["results"]["descriptor"].as_array().unwrap();
         let (mut within, mut exact) = (0, 0);
         for (k, policy) in policies.iter().enumerate() {
             let out = run_episode(&w, policy, 250, Contact::KheperaxExact, 250);
             let want = f32s(&descriptors[k]);
-            let [x, y] = w.to_maze_m(out.descriptor[0], out.descriptor[1]);
-            assert_eq!(
-                [x - shift, y - shift],
-                [f64::from(out.descriptor[0]), f64::from(out.descriptor[1])],
-                "{maze}: the world's frame is Kheperax's"
-            );
-            let got = out.descriptor;
+            let got = out.descriptor();
             if got == [want[0], want[1]] {
                 exact += 1;
             }

@@ -1,4 +1,4 @@
-//! The typed vocabulary of results that every consumer reads: objectives by name, a score, a front controller, a generation's record, a history row and a run's record.
+//! The typed vocabulary of results that every consumer reads: objectives by name, a score, a controller's key and origin, a front controller (a generation's record, a history row and a run's record are `generation`'s).
 //!
 //! The evolution engine works on positional objective vectors; this module is the one place
 //! that converts them ([`Objectives::score`], [`Objectives::values`]). Everything above it
@@ -10,9 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::ann::MAX_HIDDEN;
 use crate::model::brain::{Brain, BrainShapeError, NetworkKind};
-use crate::model::evo::{
-    AlgorithmName, FrontMember, GenerationReport, Genome, IndividualSummary, Sense,
-};
+use crate::model::evo::{AlgorithmName, Genome, Sense};
 use crate::model::maze::generate::MazeKind;
 use crate::model::sim::EpisodeOutcome;
 
@@ -27,13 +25,16 @@ pub enum Objective {
     /// Novelty of the behaviour against the population and an archive: maximised (a third
     /// objective for behavioural diversity; not part of the reported front).
     Novelty,
+    /// Kheperax's fitness, minus the sum of the squared wheel moves: maximised (it is kept in
+    /// a score's `f1`, the task's fitness).
+    KheperaxFitness,
 }
 
 impl Objective {
     /// Whether it is maximised or minimised.
     pub fn sense(self) -> Sense {
         match self {
-            Self::HomingFitness | Self::Novelty => Sense::Maximize,
+            Self::HomingFitness | Self::Novelty | Self::KheperaxFitness => Sense::Maximize,
             Self::HiddenNeurons => Sense::Minimize,
         }
     }
@@ -44,22 +45,14 @@ impl Objective {
             Self::HomingFitness => "F1 (homing fitness)",
             Self::HiddenNeurons => "F2 (hidden neurons)",
             Self::Novelty => "novelty",
-        }
-    }
-
-    /// Its coordinate of the hypervolume's reference point: F1 = 0, and one neuron more than
-    /// the most a network can have.
-    pub fn reference(self) -> f64 {
-        match self {
-            Self::HomingFitness | Self::Novelty => 0.0,
-            Self::HiddenNeurons => (MAX_HIDDEN + 1) as f64,
+            Self::KheperaxFitness => "fitness (Kheperax: −Σ squared wheel moves)",
         }
     }
 
     /// Its value in a score.
     pub fn value(self, score: &Score) -> f64 {
         match self {
-            Self::HomingFitness => score.f1,
+            Self::HomingFitness | Self::KheperaxFitness => score.f1,
             Self::HiddenNeurons => score.hidden_neurons as f64,
             Self::Novelty => score.novelty.unwrap_or(0.0),
         }
@@ -70,7 +63,7 @@ impl Objective {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Score {
-    /// F1, the homing fitness (maximised).
+    /// F1, the task's fitness (maximised): the homing fitness, or Kheperax's.
     pub f1: f64,
     /// F2, the switched-on hidden neurons (minimised).
     pub hidden_neurons: usize,
@@ -101,9 +94,16 @@ pub enum ScoreError {
     Novelty(f64),
 }
 
-/// The objectives a run optimises, in the engine's order (the paper: F1, then F2).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Objectives(Vec<Objective>);
+/// The objectives a run optimises, in the engine's order (the paper: F1, then F2), with the
+/// hypervolume's reference point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Objectives {
+    list: Vec<Objective>,
+    reference: Vec<f64>,
+    /// A score's hidden neurons when they are not an objective (a network without on/off genes
+    /// has them all on).
+    hidden_neurons_fixed: usize,
+}
 
 impl Default for Objectives {
     fn default() -> Self {
@@ -111,49 +111,81 @@ impl Default for Objectives {
     }
 }
 
+/// The reference point's F2: one neuron more than the most a network can have.
+const HIDDEN_REFERENCE: f64 = (MAX_HIDDEN + 1) as f64;
+
 impl Objectives {
-    /// The paper's two: F1 maximised, F2 minimised.
+    /// The paper's two: F1 maximised, F2 minimised; the reference point (F1 = 0, F2 = 16).
     pub fn paper() -> Self {
-        Self(vec![Objective::HomingFitness, Objective::HiddenNeurons])
+        Self {
+            list: vec![Objective::HomingFitness, Objective::HiddenNeurons],
+            reference: vec![0.0, HIDDEN_REFERENCE],
+            hidden_neurons_fixed: 0,
+        }
     }
 
     /// The paper's two and novelty third.
     pub fn with_novelty() -> Self {
-        Self(vec![
-            Objective::HomingFitness,
-            Objective::HiddenNeurons,
-            Objective::Novelty,
-        ])
+        Self {
+            list: vec![
+                Objective::HomingFitness,
+                Objective::HiddenNeurons,
+                Objective::Novelty,
+            ],
+            reference: vec![0.0, HIDDEN_REFERENCE, 0.0],
+            hidden_neurons_fixed: 0,
+        }
+    }
+
+    /// Kheperax's fitness over episodes of `steps` steps (its reference point the worst it can
+    /// be, every wheel at its limit every step), and with `hidden_neuron_genes` the switched-on
+    /// neurons as the second objective (reference: one more than its 8).
+    pub fn kheperax(steps: usize, hidden_neuron_genes: bool) -> Self {
+        let worst = -2.0 * steps as f64 * f64::from(crate::model::kheperax::MAX_WHEEL_STEP).powi(2);
+        let hidden = crate::model::kheperax::NUM_HIDDEN;
+        if hidden_neuron_genes {
+            Self {
+                list: vec![Objective::KheperaxFitness, Objective::HiddenNeurons],
+                reference: vec![worst, (hidden + 1) as f64],
+                hidden_neurons_fixed: 0,
+            }
+        } else {
+            Self {
+                list: vec![Objective::KheperaxFitness],
+                reference: vec![worst],
+                hidden_neurons_fixed: hidden,
+            }
+        }
     }
 
     /// The position of an objective, if it is one of these.
     pub fn index_of(&self, objective: Objective) -> Option<usize> {
-        self.0.iter().position(|&o| o == objective)
+        self.list.iter().position(|&o| o == objective)
     }
 
     /// The objectives in order.
     pub fn as_slice(&self) -> &[Objective] {
-        &self.0
+        &self.list
     }
 
     /// Their senses, in order.
     pub fn senses(&self) -> Vec<Sense> {
-        self.0.iter().map(|o| o.sense()).collect()
+        self.list.iter().map(|o| o.sense()).collect()
     }
 
     /// Their names, in order.
     pub fn labels(&self) -> Vec<String> {
-        self.0.iter().map(|o| o.label().to_owned()).collect()
+        self.list.iter().map(|o| o.label().to_owned()).collect()
     }
 
     /// The hypervolume's reference point, in order.
     pub fn reference_point(&self) -> Vec<f64> {
-        self.0.iter().map(|o| o.reference()).collect()
+        self.reference.clone()
     }
 
     /// A score as the engine's objective vector.
     pub fn values(&self, score: &Score) -> Vec<f64> {
-        self.0.iter().map(|o| o.value(score)).collect()
+        self.list.iter().map(|o| o.value(score)).collect()
     }
 
     /// The engine's objective vector as a score.
@@ -161,18 +193,18 @@ impl Objectives {
     /// # Errors
     /// A vector of the wrong length, a non-finite F1, or an F2 that is not a neuron count.
     pub fn score(&self, values: &[f64]) -> Result<Score, ScoreError> {
-        if values.len() != self.0.len() {
+        if values.len() != self.list.len() {
             return Err(ScoreError::Count {
-                expected: self.0.len(),
+                expected: self.list.len(),
                 got: values.len(),
             });
         }
         let mut f1 = None;
         let mut hidden_neurons = None;
         let mut novelty = None;
-        for (&o, &v) in self.0.iter().zip(values) {
+        for (&o, &v) in self.list.iter().zip(values) {
             match o {
-                Objective::HomingFitness => {
+                Objective::HomingFitness | Objective::KheperaxFitness => {
                     if !v.is_finite() {
                         return Err(ScoreError::Fitness(v));
                     }
@@ -189,7 +221,7 @@ impl Objectives {
         }
         Ok(Score {
             f1: f1.unwrap_or(0.0),
-            hidden_neurons: hidden_neurons.unwrap_or(0),
+            hidden_neurons: hidden_neurons.unwrap_or(self.hidden_neurons_fixed),
             novelty,
         })
     }
@@ -360,207 +392,6 @@ pub enum RecordError {
         /// What is wrong.
         source: BrainShapeError,
     },
-}
-
-/// A member of the population as a generation's record carries it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PopulationMember {
-    /// Its id within the run.
-    pub id: u64,
-    /// The generation it was born in.
-    pub born: usize,
-    /// Its score.
-    pub score: Score,
-}
-
-/// What one generation of one run produced, typed: the event the GUI, the Rerun logger and the
-/// results writer consume.
-#[derive(Clone, Debug)]
-pub struct GenerationRecord {
-    /// The run, 0-based.
-    pub run: usize,
-    /// 0 for the initial population, then 1, 2, …
-    pub generation: usize,
-    /// Evaluations so far in this run.
-    pub evaluations: u64,
-    /// Evaluations this generation cost.
-    pub evaluations_this_generation: u64,
-    /// PDE: children that dominated their main parent this generation (NSGA-II: 0).
-    pub children_dominating_parent: u64,
-    /// The whole population after this generation.
-    pub population: Vec<PopulationMember>,
-    /// Its non-dominated members, in increasing id order.
-    pub front: Vec<FrontController>,
-    /// The front's hypervolume on (F1, F2) against the reference point.
-    pub hypervolume: f64,
-    /// The generated training mazes this generation was evaluated in (beside the named
-    /// ones), when the experiment generates some.
-    pub sample: Option<Arc<Vec<crate::experiment::mazes::NamedMaze>>>,
-}
-
-/// The run a generation belongs to, as [`GenerationRecord::from_report`] needs it.
-#[derive(Clone, Debug)]
-pub struct RunContext {
-    /// The run, 0-based.
-    pub run: usize,
-    /// Its seed.
-    pub seed: u64,
-    /// The algorithm and mazes.
-    pub origin: Origin,
-    /// The objectives, in the engine's order.
-    pub objectives: Objectives,
-    /// The kind of network the genomes encode.
-    pub kind: NetworkKind,
-}
-
-impl GenerationRecord {
-    /// Types an engine report.
-    ///
-    /// # Errors
-    /// A [`RecordError`] naming the individual.
-    pub fn from_report(
-        run: &RunContext,
-        report: &GenerationReport<HomingArtifact>,
-    ) -> Result<Self, RecordError> {
-        let score = |id: u64, values: &[f64]| {
-            run.objectives
-                .score(values)
-                .map_err(|source| RecordError::Score { id, source })
-        };
-        let population = report
-            .population
-            .iter()
-            .map(|i: &IndividualSummary| {
-                Ok(PopulationMember {
-                    id: i.id,
-                    born: i.born,
-                    score: score(i.id, &i.objectives)?,
-                })
-            })
-            .collect::<Result<_, RecordError>>()?;
-        let front = report
-            .front
-            .iter()
-            .map(|m: &FrontMember<HomingArtifact>| {
-                let mut c = FrontController::new(
-                    ControllerKey {
-                        run: run.run,
-                        id: m.id,
-                    },
-                    report.generation,
-                    run.seed,
-                    score(m.id, &m.objectives)?,
-                    m.genome.clone(),
-                    run.kind,
-                    run.origin.clone(),
-                )
-                .map_err(|source| RecordError::Genome { id: m.id, source })?;
-                c.episodes = m.artifact.clone();
-                Ok(c)
-            })
-            .collect::<Result<_, RecordError>>()?;
-        Ok(Self {
-            run: run.run,
-            generation: report.generation,
-            evaluations: report.evaluations,
-            evaluations_this_generation: report.evaluations_this_generation,
-            children_dominating_parent: report.children_dominating_parent,
-            population,
-            front,
-            hypervolume: report.hypervolume,
-            sample: None,
-        })
-    }
-
-    /// The best F1 on the front (−∞ for an empty front).
-    pub fn best_f1(&self) -> f64 {
-        best_f1(&self.front)
-    }
-
-    /// This generation as a row of the history.
-    pub fn history_row(&self) -> HistoryRow {
-        let mut front: Vec<FrontPoint> = self
-            .front
-            .iter()
-            .map(|c| FrontPoint {
-                hidden_neurons: c.score.hidden_neurons,
-                f1: c.score.f1,
-            })
-            .collect();
-        front.sort_by(|a, b| {
-            a.hidden_neurons
-                .cmp(&b.hidden_neurons)
-                .then(a.f1.total_cmp(&b.f1))
-        });
-        HistoryRow {
-            run: self.run,
-            generation: self.generation,
-            evaluations: self.evaluations,
-            evaluations_this_generation: self.evaluations_this_generation,
-            children_dominating_parent: self.children_dominating_parent,
-            best_f1: self.best_f1(),
-            front_size: self.front.len(),
-            hypervolume: self.hypervolume,
-            front,
-        }
-    }
-}
-
-/// The best F1 of some controllers (−∞ for none).
-pub fn best_f1(front: &[FrontController]) -> f64 {
-    front
-        .iter()
-        .map(|c| c.score.f1)
-        .fold(f64::NEG_INFINITY, f64::max)
-}
-
-/// A point of a front in a history row.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FrontPoint {
-    /// F2.
-    pub hidden_neurons: usize,
-    /// F1.
-    pub f1: f64,
-}
-
-/// One run's generation as `history.csv` and the GUI's history plots have it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct HistoryRow {
-    /// The run, 0-based.
-    pub run: usize,
-    /// The generation.
-    pub generation: usize,
-    /// Evaluations so far in the run.
-    pub evaluations: u64,
-    /// Evaluations this generation.
-    pub evaluations_this_generation: u64,
-    /// PDE children that dominated their main parent.
-    pub children_dominating_parent: u64,
-    /// The front's best F1.
-    pub best_f1: f64,
-    /// The front's size.
-    pub front_size: usize,
-    /// The front's hypervolume.
-    pub hypervolume: f64,
-    /// The front, by hidden neurons then F1.
-    pub front: Vec<FrontPoint>,
-}
-
-/// One run's end state.
-#[derive(Clone, Debug)]
-pub struct RunRecord {
-    /// The run, 0-based.
-    pub run: usize,
-    /// Its seed.
-    pub seed: u64,
-    /// Evaluations it cost (PDE's rejected children included).
-    pub evaluations: u64,
-    /// Generations completed after the initial population.
-    pub generations: usize,
-    /// Its final front.
-    pub front: Vec<FrontController>,
-    /// Episodes its validation cost (`evolution.validation`; 0 without).
-    pub validation_episodes: u64,
 }
 
 #[cfg(test)]

@@ -2,17 +2,21 @@
 
 use std::sync::Arc;
 
-use super::config::{Aggregate, Experiment, ProgressMeasure};
+use super::config::{
+    Aggregate, Descriptor, Experiment, KheperaxSettings, ProgressMeasure, TaskSettings,
+};
 use super::mazes::NamedMaze;
 use super::records::{HomingArtifact, Objective, Objectives, Score};
 use crate::model::ann::{MAX_HIDDEN, NUM_OUTPUTS};
 use crate::model::brain::{Brain, BrainController, BrainShapeError, NetworkKind};
 use crate::model::evo::novelty::NoveltySettings;
 use crate::model::evo::{Evaluation, EvaluationError, Genome, Problem, Sense};
+use crate::model::kheperax::{KheperaxWorld, Pose32};
 use crate::model::maze::Maze;
 use crate::model::maze::geodesic::DistanceField;
+use crate::model::rng::SimRng;
 use crate::model::robot::{NoiseConfig, RobotModel};
-use crate::model::sim::{EpisodeOutcome, run_episode};
+use crate::model::sim::{EpisodeOutcome, Pose2, run_episode};
 
 /// Real genes are clamped to ±this (our choice: wide enough for the sigmoids to saturate,
 /// and the range NSGA-II draws its initial weights from).
@@ -45,7 +49,25 @@ pub struct HomingTask {
     pub novelty: Option<NoveltySettings>,
     /// Each maze's size, to put behaviours of every maze on one scale.
     pub arena_m: Vec<[f64; 2]>,
+    /// What describes a behaviour (novelty's and the QD archive's).
+    pub descriptor: Descriptor,
+    /// Kheperax's robot and episode instead of the Khepera's (`task.kind = "kheperax"`).
+    pub kheperax: Option<KheperaxTask>,
 }
+
+/// Kheperax's task in the workbench's mazes: its robot's world in each, and its episode.
+#[derive(Clone, Debug)]
+pub struct KheperaxTask {
+    /// One per maze, in the task's order.
+    pub worlds: Vec<Arc<KheperaxWorld>>,
+    /// Its episode.
+    pub settings: KheperaxSettings,
+}
+
+/// Kheperax's policy parameters are kept within ±this: far beyond any its example's
+/// σ = 0.2 reaches in 10⁶ evaluations (a walk of 488 steps spreads about 4.4), so that PDE's
+/// and NSGA-II's bounded operators can run on it and MAP-Elites never meets the bound.
+pub const KHEPERAX_PARAM_LIMIT: f64 = 20.0;
 
 /// The progress bonus: each episode scores F1 + `weight` × the share of the shortest way to
 /// the emitter it covered (see `evolution.progress_bonus` in the config).
@@ -80,6 +102,16 @@ pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingT
         .iter()
         .map(|m| [m.maze.arena.width_m, m.maze.arena.height_m])
         .collect();
+    let kheperax = match &experiment.config.task {
+        TaskSettings::Kheperax(settings) => Some(KheperaxTask {
+            worlds: mazes
+                .iter()
+                .map(|m| Arc::new(KheperaxWorld::from_maze(&m.maze)))
+                .collect(),
+            settings: *settings,
+        }),
+        TaskSettings::Homing => None,
+    };
     let weight = experiment.config.evolution.progress_bonus;
     let progress = (weight > 0.0).then(|| ProgressShaping {
         weight,
@@ -96,16 +128,20 @@ pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingT
         aggregate: experiment.config.evolution.aggregate,
         episodes_per_maze: experiment.config.evolution.episodes_per_maze.max(1),
         progress,
-        objectives: if novelty.is_some() {
-            Objectives::with_novelty()
-        } else {
-            Objectives::paper()
+        objectives: match (&kheperax, novelty) {
+            (Some(k), _) => {
+                Objectives::kheperax(k.settings.episode_steps, k.settings.hidden_neuron_genes)
+            }
+            (None, Some(_)) => Objectives::with_novelty(),
+            (None, None) => Objectives::paper(),
         },
         kind: experiment.config.controller.kind,
         direct_links: experiment.config.controller.direct_links,
         min_hidden_neurons: experiment.config.controller.min_hidden_neurons,
         novelty,
         arena_m,
+        descriptor: experiment.config.descriptor(),
+        kheperax,
     }
 }
 
@@ -140,10 +176,18 @@ impl Problem for HomingTask {
         self.kind.num_reals_with(self.direct_links)
     }
     fn num_bits(&self) -> usize {
-        MAX_HIDDEN
+        match &self.kheperax {
+            Some(k) if k.settings.hidden_neuron_genes => crate::model::kheperax::NUM_HIDDEN,
+            Some(_) => 0,
+            None => MAX_HIDDEN,
+        }
     }
     fn real_bounds(&self) -> (f64, f64) {
-        (-WEIGHT_LIMIT, WEIGHT_LIMIT)
+        if self.kheperax.is_some() {
+            (-KHEPERAX_PARAM_LIMIT, KHEPERAX_PARAM_LIMIT)
+        } else {
+            (-WEIGHT_LIMIT, WEIGHT_LIMIT)
+        }
     }
     fn senses(&self) -> Vec<Sense> {
         self.objectives.senses()
@@ -182,30 +226,33 @@ impl Problem for HomingTask {
         self.novelty.map(|n| (index, n))
     }
 
-    /// Where the robot was at evenly spaced times of each episode, as fractions of its maze's
-    /// size (Lehman & Stanley's maze behaviour, sampled through the run instead of only at
-    /// its end).
+    /// The behaviour by the task's descriptor ([`Descriptor`]), every coordinate a fraction:
+    /// positions of the maze's size, steps of the episode's.
     fn behaviour(&self, artifact: &HomingArtifact) -> Vec<f64> {
-        let samples = self.novelty.map_or(0, |n| n.samples_per_episode);
-        let mut out = Vec::with_capacity(2 * samples * artifact.episodes.len());
-        for (e, size) in artifact.episodes.iter().zip(&self.arena_m) {
-            let path = &e.trajectory;
-            if path.is_empty() {
-                out.extend(std::iter::repeat_n(0.0, 2 * samples));
-                continue;
-            }
-            for j in 1..=samples {
-                let p = path[(j * (path.len() - 1)) / samples];
-                out.push(p.x_m / size[0].max(f64::MIN_POSITIVE));
-                out.push(p.y_m / size[1].max(f64::MIN_POSITIVE));
-            }
-        }
-        out
+        behaviour(self.descriptor, artifact, &self.arena_m)
+    }
+
+    fn behaviour_dims(&self) -> usize {
+        self.descriptor.dims(self.mazes.len())
     }
 
     fn reported_objectives(&self) -> usize {
-        // The front and hypervolume stay on (F1, F2), so runs with novelty compare with others.
-        2
+        // The front and hypervolume stay on the task's own objectives (F1, F2), so runs with
+        // novelty compare with others.
+        self.objectives
+            .as_slice()
+            .iter()
+            .filter(|&&o| o != Objective::Novelty)
+            .count()
+    }
+
+    /// Kheperax's policies start as its example draws them; the homing task's networks as
+    /// each algorithm draws them.
+    fn initial_genome(&self, rng: &mut SimRng) -> Option<Genome> {
+        self.kheperax.as_ref().map(|_| Genome {
+            reals: crate::model::kheperax::initial_params(rng),
+            bits: vec![true; self.num_bits()],
+        })
     }
 
     fn evaluate(
@@ -237,6 +284,14 @@ impl HomingTask {
         let network = self
             .network(genome)
             .map_err(|e| EvaluationError(e.to_string()))?;
+        if let Some(k) = &self.kheperax {
+            return kheperax_score(k, &network, self.aggregate, self.trajectory_stride_steps).map(
+                |(mut score, artifact)| {
+                    score.novelty = self.novelty.map(|_| 0.0);
+                    (score, artifact)
+                },
+            );
+        }
         let hidden = network.active_hidden();
         // One episode per maze and repeat; the first repeat keeps the seeds of the paper's
         // single episode.
@@ -292,6 +347,120 @@ impl HomingTask {
         };
         Ok((score, HomingArtifact { episodes }))
     }
+}
+
+/// A behaviour by `descriptor` from an evaluation's episodes in mazes of `arena_m` sizes.
+pub fn behaviour(
+    descriptor: Descriptor,
+    artifact: &HomingArtifact,
+    arena_m: &[[f64; 2]],
+) -> Vec<f64> {
+    let at = |p: &Pose2, size: &[f64; 2]| {
+        [
+            p.x_m / size[0].max(f64::MIN_POSITIVE),
+            p.y_m / size[1].max(f64::MIN_POSITIVE),
+        ]
+    };
+    match descriptor {
+        Descriptor::FinalPosition => {
+            let first = artifact.episodes.first().zip(arena_m.first());
+            first
+                .and_then(|(e, size)| e.trajectory.last().map(|p| at(p, size).to_vec()))
+                .unwrap_or_else(|| vec![0.0, 0.0])
+        }
+        Descriptor::Positions { samples } => {
+            let mut out = Vec::with_capacity(2 * samples * artifact.episodes.len());
+            for (e, size) in artifact.episodes.iter().zip(arena_m) {
+                let path = &e.trajectory;
+                if path.is_empty() {
+                    out.extend(std::iter::repeat_n(0.0, 2 * samples));
+                    continue;
+                }
+                for j in 1..=samples {
+                    out.extend(at(&path[(j * (path.len() - 1)) / samples], size));
+                }
+            }
+            out
+        }
+        Descriptor::WallsAndSignal => {
+            let (mut near, mut heard, mut steps) = (0u64, 0u64, 0u64);
+            for e in &artifact.episodes {
+                near += u64::from(e.steps_near_wall);
+                heard += u64::from(e.steps_heard);
+                steps += u64::from(e.steps);
+            }
+            let of = |n: u64| n as f64 / steps.max(1) as f64;
+            vec![of(near), of(heard)]
+        }
+    }
+}
+
+/// A Kheperax policy's score and episodes in the task's mazes: its fitness (over the mazes by
+/// `aggregate`), its switched-on hidden neurons; each episode as the workbench keeps one, its
+/// trajectory ending where Kheperax's descriptor is taken (the pose before the last step),
+/// one step counted as a second.
+fn kheperax_score(
+    task: &KheperaxTask,
+    network: &Brain,
+    aggregate: Aggregate,
+    stride: usize,
+) -> Result<(Score, HomingArtifact), EvaluationError> {
+    let policy = network.kheperax().ok_or_else(|| {
+        EvaluationError(format!(
+            "a {} network cannot drive Kheperax's robot",
+            network.kind().name()
+        ))
+    })?;
+    let s = task.settings;
+    let episodes: Vec<EpisodeOutcome> = task
+        .worlds
+        .iter()
+        .map(|w| {
+            let out =
+                crate::model::kheperax::run_episode(w, policy, s.episode_steps, s.contact, stride);
+            let pose = |p: &Pose32| {
+                let [x_m, y_m] = w.to_maze_m(p.x, p.y);
+                Pose2 {
+                    x_m,
+                    y_m,
+                    heading_rad: f64::from(p.angle),
+                }
+            };
+            let mut trajectory: Vec<Pose2> = out.trajectory
+                [..out.trajectory.len().saturating_sub(1)]
+                .iter()
+                .map(pose)
+                .collect();
+            let end = pose(&out.before_last);
+            if trajectory.last() != Some(&end) {
+                trajectory.push(end);
+            }
+            EpisodeOutcome {
+                trajectory,
+                fitness_f1: f64::from(out.fitness),
+                reached_at_secs: None,
+                collisions: u32::from(out.first_contact_step.is_some()),
+                steps_in_contact: out.blocked_steps,
+                steps_near_wall: 0,
+                steps_heard: 0,
+                steps: s.episode_steps as u32,
+                duration_secs: s.episode_steps as f64,
+            }
+        })
+        .collect();
+    let fitness: Vec<f64> = episodes.iter().map(|e| e.fitness_f1).collect();
+    let f1 = match aggregate {
+        Aggregate::Mean => fitness.iter().sum::<f64>() / fitness.len().max(1) as f64,
+        Aggregate::Min => fitness.iter().copied().fold(f64::INFINITY, f64::min),
+    };
+    Ok((
+        Score {
+            f1,
+            hidden_neurons: network.active_hidden(),
+            novelty: None,
+        },
+        HomingArtifact { episodes },
+    ))
 }
 
 #[cfg(test)]

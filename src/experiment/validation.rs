@@ -27,10 +27,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::config::Experiment;
+use super::generation::RunContext;
 use super::mazes::NamedMaze;
 use super::records::{
-    ControllerKey, FrontController, HomingArtifact, Objectives, RecordError, RunContext,
-    ValidationScore,
+    ControllerKey, FrontController, HomingArtifact, Objectives, RecordError, ValidationScore,
 };
 use super::task::{HomingTask, homing_task_in};
 use crate::model::evo::pareto::non_dominated;

@@ -21,6 +21,10 @@ pub enum NetworkKind {
     /// Continuous-time (CTRNN): the Elman network's links, and each hidden neuron's evolved
     /// time constant (`model::recurrent`'s module doc).
     Ctrnn,
+    /// Kheperax's policy (`model::kheperax::policy`): its robot's 5 inputs, 8 ReLU hidden
+    /// neurons (with or without on/off genes), 2 tanh outputs; it drives Kheperax's robot only.
+    #[serde(rename = "kheperax-mlp")]
+    KheperaxMlp,
 }
 
 impl NetworkKind {
@@ -30,13 +34,19 @@ impl NetworkKind {
             Self::FeedForward => NUM_REAL_GENES,
             Self::Recurrent => NUM_RECURRENT_REAL_GENES,
             Self::Ctrnn => NUM_CTRNN_REAL_GENES,
+            Self::KheperaxMlp => crate::model::kheperax::NUM_PARAMS,
         }
     }
 
     /// Whether its genomes may end with direct input → output links (`model::recurrent`'s
     /// module doc): the recurrent kinds.
     pub fn supports_direct_links(self) -> bool {
-        !self.is_feed_forward()
+        matches!(self, Self::Recurrent | Self::Ctrnn)
+    }
+
+    /// Whether it drives Kheperax's robot (else the homing task's Khepera).
+    pub fn is_kheperax(self) -> bool {
+        self == Self::KheperaxMlp
     }
 
     /// Real genes of a genome of this kind, with or without direct links.
@@ -67,6 +77,7 @@ impl NetworkKind {
             Self::FeedForward => "feedforward",
             Self::Recurrent => "recurrent",
             Self::Ctrnn => "ctrnn",
+            Self::KheperaxMlp => "kheperax-mlp",
         }
     }
 
@@ -93,6 +104,9 @@ impl NetworkKind {
         into: Self,
         into_direct: bool,
     ) -> Result<Vec<f64>, ConvertError> {
+        if self.is_kheperax() != into.is_kheperax() {
+            return Err(ConvertError::OtherRobot { from: self, into });
+        }
         let Some(direct) = self.direct_links_for_len(reals.len()) else {
             return Err(ConvertError::Length {
                 kind: self,
@@ -121,6 +135,9 @@ impl NetworkKind {
     /// exactly this kind's: `convert_reals` checked the length and split them off).
     fn convert_core(self, reals: &[f64], into: Self) -> Result<Vec<f64>, ConvertError> {
         debug_assert_eq!(reals.len(), self.num_reals());
+        if self == into {
+            return Ok(reals.to_vec());
+        }
         if into.num_reals() >= self.num_reals() {
             let mut out = reals.to_vec();
             out.resize(NUM_REAL_GENES.max(out.len()), 0.0);
@@ -175,6 +192,14 @@ pub enum ConvertError {
     /// Non-zero direct links that the target would drop.
     #[error("a {} genome with (non-zero) direct links cannot become one without (controller.direct_links = false)", .0.name())]
     DirectLinksDropped(NetworkKind),
+    /// A network of one robot cannot drive the other.
+    #[error("a {} genome cannot become a {} one: they drive different robots", from.name(), into.name())]
+    OtherRobot {
+        /// Its kind.
+        from: NetworkKind,
+        /// The kind asked for.
+        into: NetworkKind,
+    },
     /// Memory that the target kind would drop.
     #[error("a {} genome with memory ({what}) cannot become a {} one", from.name(), into.name())]
     MemoryDropped {
@@ -218,6 +243,8 @@ pub enum Brain {
     Recurrent(RecurrentNetwork),
     /// The continuous-time recurrent network.
     Ctrnn(RecurrentNetwork),
+    /// Kheperax's policy.
+    KheperaxMlp(crate::model::kheperax::Mlp),
 }
 
 impl Brain {
@@ -249,6 +276,17 @@ impl Brain {
             NetworkKind::Ctrnn => RecurrentNetwork::from_ctrnn_genome(reals, bits)
                 .map(Self::Ctrnn)
                 .ok_or_else(shape),
+            NetworkKind::KheperaxMlp => crate::model::kheperax::Mlp::from_params(reals, bits)
+                .map(Self::KheperaxMlp)
+                .ok_or_else(shape),
+        }
+    }
+
+    /// Kheperax's policy, if it is one.
+    pub fn kheperax(&self) -> Option<&crate::model::kheperax::Mlp> {
+        match self {
+            Self::KheperaxMlp(m) => Some(m),
+            _ => None,
         }
     }
 
@@ -258,6 +296,7 @@ impl Brain {
             Self::FeedForward(_) => NetworkKind::FeedForward,
             Self::Recurrent(_) => NetworkKind::Recurrent,
             Self::Ctrnn(_) => NetworkKind::Ctrnn,
+            Self::KheperaxMlp(_) => NetworkKind::KheperaxMlp,
         }
     }
 
@@ -266,6 +305,7 @@ impl Brain {
         match self {
             Self::FeedForward(n) => n.active_hidden(),
             Self::Recurrent(n) | Self::Ctrnn(n) => n.active_hidden(),
+            Self::KheperaxMlp(m) => m.active_hidden(),
         }
     }
 
@@ -274,6 +314,7 @@ impl Brain {
         match self {
             Self::FeedForward(n) => n.is_active(h),
             Self::Recurrent(n) | Self::Ctrnn(n) => n.is_active(h),
+            Self::KheperaxMlp(m) => m.is_active(h),
         }
     }
 
@@ -282,6 +323,7 @@ impl Brain {
         match self {
             Self::FeedForward(n) => n.weight_in(hidden, input),
             Self::Recurrent(n) | Self::Ctrnn(n) => n.weight_in(hidden, input),
+            Self::KheperaxMlp(m) => m.weight_in(hidden, input),
         }
     }
 
@@ -290,13 +332,14 @@ impl Brain {
         match self {
             Self::FeedForward(n) => n.weight_out(output, hidden),
             Self::Recurrent(n) | Self::Ctrnn(n) => n.weight_out(output, hidden),
+            Self::KheperaxMlp(m) => m.weight_out(output, hidden),
         }
     }
 
     /// Whether it has direct input → output links.
     pub fn has_direct_links(&self) -> bool {
         match self {
-            Self::FeedForward(_) => false,
+            Self::FeedForward(_) | Self::KheperaxMlp(_) => false,
             Self::Recurrent(n) | Self::Ctrnn(n) => n.has_direct_links(),
         }
     }
@@ -304,7 +347,7 @@ impl Brain {
     /// The direct weight into `output` from `input` (`None` without direct links).
     pub fn weight_direct(&self, output: usize, input: usize) -> Option<f64> {
         match self {
-            Self::FeedForward(_) => None,
+            Self::FeedForward(_) | Self::KheperaxMlp(_) => None,
             Self::Recurrent(n) | Self::Ctrnn(n) => n.weight_direct(output, input),
         }
     }
@@ -317,7 +360,7 @@ impl Brain {
     /// The recurrent weight into `to` from `from` (`None` for a feed-forward network).
     pub fn weight_recurrent(&self, to: usize, from: usize) -> Option<f64> {
         match self {
-            Self::FeedForward(_) => None,
+            Self::FeedForward(_) | Self::KheperaxMlp(_) => None,
             Self::Recurrent(n) | Self::Ctrnn(n) => Some(n.weight_recurrent(to, from)),
         }
     }
@@ -326,7 +369,7 @@ impl Brain {
     pub fn time_constant_steps(&self, h: usize) -> Option<f64> {
         match self {
             Self::Ctrnn(n) => Some(n.time_constant_steps(h)),
-            Self::FeedForward(_) | Self::Recurrent(_) => None,
+            Self::FeedForward(_) | Self::Recurrent(_) | Self::KheperaxMlp(_) => None,
         }
     }
 
@@ -339,6 +382,9 @@ impl Brain {
         }
     }
 }
+
+/// The output that stops a wheel ((2·o − 1)·limit = 0).
+const REST_OUTPUT: f64 = 0.5;
 
 /// A network driving the robot: outputs o ∈ [0, 1] become wheel speeds (2·o − 1)·limit; a
 /// recurrent network's hidden state is carried from step to step.
@@ -361,6 +407,8 @@ impl BrainController {
                 let out = n.step(inputs, &mut self.state);
                 (self.state, out)
             }
+            // Kheperax's policy takes its own robot's five inputs, not these nine: it rests.
+            Brain::KheperaxMlp(_) => (self.state, [REST_OUTPUT; NUM_OUTPUTS]),
         }
     }
 
@@ -378,6 +426,9 @@ impl Controller for BrainController {
             Brain::Recurrent(n) | Brain::Ctrnn(n) => {
                 n.step(&observation.network_inputs(), &mut self.state)
             }
+            // Never asked: every front-end refuses to drive the Khepera with Kheperax's policy
+            // (`NetworkKind::is_kheperax`); should one, the robot stays where it is.
+            Brain::KheperaxMlp(_) => [REST_OUTPUT; NUM_OUTPUTS],
         };
         WheelSpeeds {
             left_rad_per_s: (2.0 * l - 1.0) * self.limit_rad_per_s,

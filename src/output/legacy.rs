@@ -141,6 +141,8 @@ pub fn summary_v1(text: &str) -> Result<Summary, serde_json::Error> {
                 evaluations: r.evaluations,
                 generations: r.generations,
                 front: r.front.into_iter().map(FrontEntryV1::entry).collect(),
+                qd: None,
+                archive: None,
             })
             .collect(),
         global_front: v
@@ -178,6 +180,7 @@ pub fn summary_v1(text: &str) -> Result<Summary, serde_json::Error> {
             .collect(),
         failures: v.failures,
         shard: v.shard,
+        qd: None,
     })
 }
 

@@ -1,5 +1,6 @@
 //! What an experiment's event stream becomes: results on disk (`summary.json`, controllers, `history.csv`), the Markdown report and its figures, and the Rerun recording.
 
+pub mod archive_file;
 pub mod checkpoint;
 pub mod controller_file;
 pub mod controllers;

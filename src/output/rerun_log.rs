@@ -8,8 +8,9 @@ use std::path::Path;
 
 use rerun::{Color, RecordingStream};
 
+use crate::experiment::generation::GenerationRecord;
 use crate::experiment::mazes::NamedMaze;
-use crate::experiment::records::{FrontController, GenerationRecord, Score};
+use crate::experiment::records::{FrontController, Score};
 use crate::experiment::robustness::{RobustnessResults, TrialOutcome};
 use crate::experiment::runner::{Event, Outcome, ValidatedFront};
 use crate::model::maze::Maze;

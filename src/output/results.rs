@@ -4,27 +4,43 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use super::archive_file::save_archive;
 use super::controllers::{ControllerFileError, load_controller, save_controller};
 use super::files::{AppendFile, write_atomically};
-use super::summary::{FrontEntry, SUMMARY_FORMAT, Summary, controller_file};
-use crate::experiment::records::{ControllerKey, FrontController, FrontPoint, HistoryRow};
+use super::summary::{FrontEntry, SUMMARY_FORMAT, Summary, archive_file, controller_file};
+use crate::experiment::generation::{FrontPoint, HistoryRow};
+use crate::experiment::records::{ControllerKey, FrontController};
 use crate::experiment::runner::{Event, Outcome};
+use crate::model::evo::archive::QdMetrics;
 
 /// Writes the history as generations come, and everything else at the end.
 pub struct ResultsWriter {
     dir: PathBuf,
     history: AppendFile,
     rows: Vec<HistoryRow>,
+    /// The experiment is a quality-diversity one (its history has the archive's columns).
+    qd: bool,
 }
 
 /// The header of `history.csv`.
 pub const HISTORY_HEADER: &str = "run,generation,evaluations,evaluations_this_generation,children_dominating_parent,best_f1,front_size,hypervolume,front";
 
+/// The header of a quality-diversity experiment's `history.csv`: the archive's metrics before
+/// the front.
+pub const HISTORY_QD_HEADER: &str = "run,generation,evaluations,evaluations_this_generation,children_dominating_parent,best_f1,front_size,hypervolume,coverage_pct,qd_score,max_fitness,moqd_score,global_hypervolume,front";
+
 /// `history.csv`'s whole text: the header and the rows by run, then generation.
-fn history_text(rows: &[HistoryRow]) -> String {
+fn history_text(rows: &[HistoryRow], qd: bool) -> String {
     let mut rows: Vec<&HistoryRow> = rows.iter().collect();
     rows.sort_by_key(|r| (r.run, r.generation));
-    let mut text = format!("{HISTORY_HEADER}\n");
+    let mut text = format!(
+        "{}\n",
+        if qd {
+            HISTORY_QD_HEADER
+        } else {
+            HISTORY_HEADER
+        }
+    );
     for r in rows {
         text.push_str(&history_line(r));
         text.push('\n');
@@ -33,12 +49,13 @@ fn history_text(rows: &[HistoryRow]) -> String {
 }
 
 impl ResultsWriter {
-    /// Creates the folder and starts `history.csv`.
+    /// Creates the folder and starts `history.csv` (with the archive's columns for a
+    /// quality-diversity experiment, `qd`).
     ///
     /// # Errors
     /// I/O errors, naming the path.
-    pub fn create(dir: &Path) -> anyhow::Result<Self> {
-        Self::with_history(dir, Vec::new())
+    pub fn create(dir: &Path, qd: bool) -> anyhow::Result<Self> {
+        Self::with_history(dir, Vec::new(), qd)
     }
 
     /// Goes on writing a folder being resumed: `history.csv` is written again from `rows`
@@ -46,20 +63,21 @@ impl ResultsWriter {
     ///
     /// # Errors
     /// I/O errors, naming the path.
-    pub fn resume(dir: &Path, rows: Vec<HistoryRow>) -> anyhow::Result<Self> {
-        Self::with_history(dir, rows)
+    pub fn resume(dir: &Path, rows: Vec<HistoryRow>, qd: bool) -> anyhow::Result<Self> {
+        Self::with_history(dir, rows, qd)
     }
 
-    fn with_history(dir: &Path, rows: Vec<HistoryRow>) -> anyhow::Result<Self> {
+    fn with_history(dir: &Path, rows: Vec<HistoryRow>, qd: bool) -> anyhow::Result<Self> {
         std::fs::create_dir_all(dir.join("controllers")).map_err(|e| {
             anyhow::anyhow!("cannot create the results folder '{}': {e}", dir.display())
         })?;
         let path = dir.join("history.csv");
-        write_atomically(&path, history_text(&rows).as_bytes())?;
+        write_atomically(&path, history_text(&rows, qd).as_bytes())?;
         Ok(Self {
             dir: dir.to_owned(),
             history: AppendFile::open(&path)?,
             rows,
+            qd,
         })
     }
 
@@ -93,9 +111,14 @@ impl ResultsWriter {
         for c in outcome.runs.iter().flat_map(|r| &r.front) {
             save_controller(&self.dir.join(controller_file(c.key)), c)?;
         }
+        for r in &outcome.runs {
+            if let Some(a) = &r.archive {
+                save_archive(&self.dir.join(archive_file(r.run)), a)?;
+            }
+        }
         write_atomically(
             &self.dir.join("history.csv"),
-            history_text(&self.rows).as_bytes(),
+            history_text(&self.rows, self.qd).as_bytes(),
         )?;
         Ok(())
     }
@@ -113,7 +136,7 @@ pub fn write_summary(dir: &Path, summary: &Summary) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// One line of `history.csv`.
+/// One line of `history.csv` (with the archive's columns when the row has them).
 pub fn history_line(row: &HistoryRow) -> String {
     let front = row
         .front
@@ -121,8 +144,19 @@ pub fn history_line(row: &HistoryRow) -> String {
         .map(|p| format!("{}:{:.3}", p.hidden_neurons, p.f1))
         .collect::<Vec<_>>()
         .join(";");
+    let qd = row.qd.map_or_else(String::new, |q| {
+        let opt = |v: Option<f64>| v.map_or_else(String::new, |v| format!("{v:.6}"));
+        format!(
+            "{:.4},{:.6},{:.6},{},{},",
+            q.coverage_pct,
+            q.qd_score,
+            q.max_fitness,
+            opt(q.moqd_score),
+            opt(q.global_hypervolume)
+        )
+    });
     format!(
-        "{},{},{},{},{},{:.4},{},{:.4},{front}",
+        "{},{},{},{},{},{:.4},{},{:.4},{qd}{front}",
         row.run,
         row.generation,
         row.evaluations,
@@ -137,8 +171,8 @@ pub fn history_line(row: &HistoryRow) -> String {
 /// A line of `history.csv` that does not parse.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum HistoryLineError {
-    /// Not the header's nine columns.
-    #[error("expected 9 columns, got {0}")]
+    /// Neither the header's nine columns nor a quality-diversity history's fourteen.
+    #[error("expected 9 columns (14 with the archive's), got {0}")]
     Columns(usize),
     /// A column that should hold a number.
     #[error("column {column} is not a number: '{value}'")]
@@ -158,7 +192,13 @@ pub enum HistoryLineError {
 /// # Errors
 /// What is wrong with the line, naming the column.
 pub fn parse_history_line(line: &str) -> Result<HistoryRow, HistoryLineError> {
-    let cols: Vec<&str> = line.splitn(9, ',').collect();
+    // The front, last, holds no comma: the count of columns tells the two layouts apart.
+    let cols: Vec<&str> = line.split(',').collect();
+    let (head, qd, front) = match cols.len() {
+        9 => (&cols[..8], None, cols[8]),
+        14 => (&cols[..8], Some(&cols[8..13]), cols[13]),
+        n => return Err(HistoryLineError::Columns(n)),
+    };
     let [
         run,
         generation,
@@ -168,8 +208,7 @@ pub fn parse_history_line(line: &str) -> Result<HistoryRow, HistoryLineError> {
         best,
         size,
         hv,
-        front,
-    ] = cols.as_slice()
+    ] = head
     else {
         return Err(HistoryLineError::Columns(cols.len()));
     };
@@ -192,16 +231,39 @@ pub fn parse_history_line(line: &str) -> Result<HistoryRow, HistoryLineError> {
             })
         })
         .collect::<Result<_, HistoryLineError>>()?;
+    let evaluations: u64 = num("evaluations", evaluations)?;
+    let qd = match qd {
+        None => None,
+        Some(&[coverage, score, max, moqd, global]) => {
+            let opt = |column: &'static str, v: &str| {
+                (!v.trim().is_empty())
+                    .then(|| num::<f64>(column, v))
+                    .transpose()
+            };
+            Some(QdMetrics {
+                evaluations,
+                coverage_pct: num("coverage_pct", coverage)?,
+                qd_score: num("qd_score", score)?,
+                max_fitness: num("max_fitness", max)?,
+                moqd_score: opt("moqd_score", moqd)?,
+                global_hypervolume: opt("global_hypervolume", global)?,
+                // The archive's size and the offset are the experiment's, not the line's.
+                ..QdMetrics::default()
+            })
+        }
+        Some(_) => return Err(HistoryLineError::Columns(cols.len())),
+    };
     Ok(HistoryRow {
         run: num("run", run)?,
         generation: num("generation", generation)?,
-        evaluations: num("evaluations", evaluations)?,
+        evaluations,
         evaluations_this_generation: num("evaluations_this_generation", this_gen)?,
         children_dominating_parent: num("children_dominating_parent", dominating)?,
         best_f1: num("best_f1", best)?,
         front_size: num("front_size", size)?,
         hypervolume: num("hypervolume", hv)?,
         front,
+        qd,
     })
 }
 

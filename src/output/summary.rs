@@ -3,12 +3,12 @@
 use serde::{Deserialize, Serialize};
 
 use crate::experiment::config::Experiment;
-use crate::experiment::records::{
-    ControllerKey, FrontController, RunRecord, Score, ValidationScore,
-};
+use crate::experiment::generation::RunRecord;
+use crate::experiment::records::{ControllerKey, FrontController, Score, ValidationScore};
 use crate::experiment::robustness::{ControllerSummary, MazeSummary, RobustnessResults, Trial};
 use crate::experiment::runner::{Outcome, ShardSpec};
 use crate::model::evo::AlgorithmName;
+use crate::model::evo::archive::QdMetrics;
 
 /// The `format` tag of `summary.json` (format 1, read by [`super::legacy`], spelled F1
 /// `fitness` and F2 `hidden` in flat records and kept no novelty).
@@ -55,6 +55,12 @@ pub struct RunEntry {
     pub generations: usize,
     /// Its final front.
     pub front: Vec<FrontEntry>,
+    /// A quality-diversity run's final archive: coverage, QD-score and the rest.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub qd: Option<QdMetrics>,
+    /// A quality-diversity run's archive file, relative to the results folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub archive: Option<String>,
 }
 
 impl RunEntry {
@@ -66,6 +72,8 @@ impl RunEntry {
             evaluations: r.evaluations,
             generations: r.generations,
             front: r.front.iter().map(FrontEntry::of).collect(),
+            qd: r.qd,
+            archive: r.qd.map(|_| archive_file(r.run)),
         }
     }
 }
@@ -103,6 +111,10 @@ pub struct Summary {
     /// The shard these results are (absent for a whole experiment).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<ShardSpec>,
+    /// A quality-diversity experiment's archives: every metric the mean over its runs (each
+    /// run's own in `runs`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub qd: Option<QdMetrics>,
 }
 
 impl Summary {
@@ -125,6 +137,7 @@ impl Summary {
                 .unwrap_or_default(),
             failures: outcome.failures.clone(),
             shard: outcome.shard,
+            qd: mean_qd(outcome.runs.iter().filter_map(|r| r.qd)),
         }
     }
 
@@ -137,6 +150,39 @@ impl Summary {
             per_controller: self.robustness_per_controller.clone(),
         })
     }
+}
+
+/// File name of a run's archive, relative to the results folder.
+pub fn archive_file(run: usize) -> String {
+    format!("archive/run{run}.json")
+}
+
+/// The mean of runs' QD metrics, field by field (`None` without any).
+pub fn mean_qd(runs: impl Iterator<Item = QdMetrics>) -> Option<QdMetrics> {
+    let all: Vec<QdMetrics> = runs.collect();
+    let n = all.len();
+    if n == 0 {
+        return None;
+    }
+    let mean = |f: &dyn Fn(&QdMetrics) -> f64| all.iter().map(f).sum::<f64>() / n as f64;
+    let mean_opt = |f: &dyn Fn(&QdMetrics) -> Option<f64>| {
+        all.iter()
+            .map(f)
+            .collect::<Option<Vec<f64>>>()
+            .map(|v| v.iter().sum::<f64>() / n as f64)
+    };
+    Some(QdMetrics {
+        evaluations: (all.iter().map(|m| m.evaluations).sum::<u64>() as f64 / n as f64).round()
+            as u64,
+        cells: all[0].cells,
+        filled_cells: mean(&|m| m.filled_cells as f64).round() as usize,
+        coverage_pct: mean(&|m| m.coverage_pct),
+        qd_score: mean(&|m| m.qd_score),
+        qd_offset: all[0].qd_offset,
+        max_fitness: mean(&|m| m.max_fitness),
+        moqd_score: mean_opt(&|m| m.moqd_score),
+        global_hypervolume: mean_opt(&|m| m.global_hypervolume),
+    })
 }
 
 /// The trials of a protocol as files keep them: without their paths.

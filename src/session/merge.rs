@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 
 use super::{OutMode, SessionError, prepare_folder, write_results};
 use crate::experiment::config::Experiment;
-use crate::experiment::records::{FrontController, HistoryRow, Objectives, RunRecord};
+use crate::experiment::generation::{HistoryRow, RunRecord};
+use crate::experiment::records::{FrontController, Objectives};
 use crate::experiment::robustness::{Protocol, Trial, summarise};
 use crate::experiment::runner::{
     Checkpoints, Outcome, RunCheckpoint, front_controllers, global_front, robustness_seed,
@@ -250,8 +251,15 @@ fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionErr
         BTreeMap::new();
     let mut episodes = 0;
     let mut wall_time_secs: f64 = 0.0;
+    let mut archive_copies: Vec<(PathBuf, String)> = Vec::new();
     for s in shards {
         let summary = &s.results.summary;
+        archive_copies.extend(
+            summary
+                .runs
+                .iter()
+                .filter_map(|r| r.archive.clone().map(|f| (s.dir.join(&f), f))),
+        );
         episodes += summary.episodes;
         wall_time_secs = wall_time_secs.max(summary.wall_time_secs);
         for entry in &summary.runs {
@@ -270,6 +278,9 @@ fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionErr
                 front,
                 // Counted in the shard's episodes above.
                 validation_episodes: 0,
+                // Its file is copied from the shard as it is.
+                archive: None,
+                qd: entry.qd,
             });
         }
         history.extend(s.results.history.iter().cloned());
@@ -344,7 +355,21 @@ fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionErr
             .save_trials(&r.trials)
             .map_err(|e| SessionError::Failed(e.to_string()))?;
     }
-    let writer = ResultsWriter::resume(out, history).map_err(fail)?;
+    // A quality-diversity experiment's archives are each a shard's, copied as they are.
+    for (from, file) in &archive_copies {
+        let to = out.join(file);
+        if let Some(dir) = to.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| {
+                SessionError::Failed(format!("cannot create '{}': {e}", dir.display()))
+            })?;
+        }
+        let bytes = std::fs::read(from)
+            .map_err(|e| SessionError::Failed(format!("cannot read '{}': {e}", from.display())))?;
+        crate::output::files::write_atomically(&to, &bytes)
+            .map_err(|e| SessionError::Failed(e.to_string()))?;
+    }
+    let writer =
+        ResultsWriter::resume(out, history, experiment.config.algorithm.is_qd()).map_err(fail)?;
     let summary = write_results(writer, &experiment, &mut outcome);
     if !outcome.failures.is_empty() {
         return Err(SessionError::Failed(outcome.failures.join("; ")));

@@ -11,7 +11,7 @@ pub mod merge;
 use std::path::{Path, PathBuf};
 
 use crate::experiment::config::{Experiment, Overrides};
-use crate::experiment::records::GenerationRecord;
+use crate::experiment::generation::GenerationRecord;
 use crate::experiment::runner::{
     self, Checkpoints, Event, Outcome, Resume, RunOptions, Setup, ShardSpec,
 };
@@ -398,7 +398,7 @@ impl Session {
                     sinks.sweep.clone(),
                 )
                 .map_err(|e| SessionError::BadInput(e.to_string()))?;
-                let writer = ResultsWriter::create(dir)
+                let writer = ResultsWriter::create(dir, experiment.config.algorithm.is_qd())
                     .map_err(|e| SessionError::BadInput(e.to_string()))?;
                 (Some(lock), Some(writer), Some(checkpoints))
             }
@@ -458,8 +458,8 @@ impl Session {
             .values()
             .flat_map(|c| c.history.iter().cloned())
             .collect();
-        let writer =
-            ResultsWriter::resume(dir, rows).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        let writer = ResultsWriter::resume(dir, rows, experiment.config.algorithm.is_qd())
+            .map_err(|e| SessionError::BadInput(e.to_string()))?;
         let checkpoints =
             CheckpointWriter::reopen(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
         let logger = open_logger(rerun, Some(&experiment.identity()), &mut notice)?;

@@ -163,7 +163,10 @@ impl ExperimentConfig {
         let (key, population) = match self.algorithm {
             AlgorithmName::Pde => ("pde.population", self.pde.population),
             AlgorithmName::Nsga2 => ("nsga2.population", self.nsga2.population),
+            AlgorithmName::MapElites => ("map_elites.batch_size", self.map_elites.batch_size),
+            AlgorithmName::Mome => ("mome.batch_size", self.mome.batch_size),
         };
+        out.extend(self.task_problems());
         if population > *bounds::POPULATION.end() {
             out.push(format!(
                 "{key} must be at most {}, got {population}{}",
@@ -187,14 +190,10 @@ impl ExperimentConfig {
 
     /// What the experiment would cost, as a note for messages about sizes beyond their bounds.
     fn cost_note(&self) -> String {
-        let population = self.algorithm_config().population() as f64;
-        let attempts = match self.algorithm {
-            AlgorithmName::Pde => f64::from(self.pde.max_child_attempts.max(1)),
-            AlgorithmName::Nsga2 => 1.0,
-        };
+        let algorithm = self.algorithm_config();
         let episodes = self.runs as f64
-            * population
-            * (1.0 + self.generations as f64 * attempts)
+            * (algorithm.population() as f64
+                + self.generations as f64 * algorithm.evaluations_per_generation())
             * self.evolution.mazes.len().max(1) as f64
             * self.evolution.episodes_per_maze.max(1) as f64;
         // 60 s episodes cost about 2 ms of one core on this project's machine (BENCHMARKS.md).

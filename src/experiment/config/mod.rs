@@ -8,6 +8,8 @@ mod checks;
 mod experiment;
 mod overrides;
 mod schema;
+mod task;
+mod task_checks;
 
 pub use crate::model::evo::AlgorithmName;
 pub use experiment::Experiment;
@@ -17,3 +19,4 @@ pub use schema::{
     ExperimentConfig, GeneratedTraining, ProgressMeasure, RobustnessSettings, ValidationSettings,
     read_config_text,
 };
+pub use task::{Descriptor, KheperaxSettings, TaskSettings, bounds as task_bounds};

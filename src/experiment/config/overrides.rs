@@ -68,6 +68,8 @@ impl ExperimentConfig {
             match self.algorithm {
                 AlgorithmName::Pde => self.pde.population = v,
                 AlgorithmName::Nsga2 => self.nsga2.population = v,
+                AlgorithmName::MapElites => self.map_elites.batch_size = v,
+                AlgorithmName::Mome => self.mome.batch_size = v,
             }
         }
         if let Some(dir) = &o.init_from {

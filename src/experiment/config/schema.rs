@@ -4,8 +4,10 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::task::{Descriptor, TaskSettings};
 use crate::model::evo::nsga2::Nsga2Params;
 use crate::model::evo::pde::PdeParams;
+use crate::model::evo::qd::{QdParams, QdSetup, Variation, VariationKind};
 use crate::model::evo::{AlgorithmConfig, AlgorithmName};
 use crate::model::maze::MazeError;
 use crate::model::robot::NoiseConfig;
@@ -263,6 +265,19 @@ pub struct ExperimentConfig {
     /// archive); absent: the paper's two objectives.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub novelty: Option<crate::model::evo::novelty::NoveltySettings>,
+    /// The task (absent: the paper's homing task).
+    #[serde(default, skip_serializing_if = "TaskSettings::is_homing")]
+    pub task: TaskSettings,
+    /// What describes a behaviour, for novelty and the QD archive (absent: novelty's positions
+    /// at `novelty.samples_per_episode` times, the QD algorithms' final position).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub descriptor: Option<Descriptor>,
+    /// MAP-Elites' parameters (`algorithm = "map-elites"`).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub map_elites: QdParams,
+    /// MOME's parameters (`algorithm = "mome"`).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub mome: QdParams,
 }
 
 /// Where a configuration came from, as error messages name it.
@@ -405,7 +420,45 @@ impl ExperimentConfig {
         match self.algorithm {
             AlgorithmName::Pde => AlgorithmConfig::Pde(self.pde.clone()),
             AlgorithmName::Nsga2 => AlgorithmConfig::Nsga2(self.nsga2.clone()),
+            AlgorithmName::MapElites => AlgorithmConfig::MapElites(self.qd_setup(&self.map_elites)),
+            AlgorithmName::Mome => AlgorithmConfig::Mome(self.qd_setup(&self.mome)),
         }
+    }
+
+    /// A QD algorithm's settings with its variation's parameters (PDE's and NSGA-II's from
+    /// their own tables).
+    fn qd_setup(&self, params: &QdParams) -> QdSetup {
+        QdSetup {
+            params: params.clone(),
+            variation: match params.variation {
+                VariationKind::IsoLine => Variation::IsoLine {
+                    iso_sigma: params.iso_sigma,
+                    line_sigma: params.line_sigma,
+                },
+                VariationKind::Pde => Variation::Pde(self.pde.clone()),
+                VariationKind::Nsga2 => Variation::Nsga2(self.nsga2.clone()),
+            },
+        }
+    }
+
+    /// The QD parameters of the algorithm chosen, if it is a QD one.
+    pub fn qd_params(&self) -> Option<&QdParams> {
+        match self.algorithm {
+            AlgorithmName::MapElites => Some(&self.map_elites),
+            AlgorithmName::Mome => Some(&self.mome),
+            AlgorithmName::Pde | AlgorithmName::Nsga2 => None,
+        }
+    }
+
+    /// The behaviour descriptor the experiment uses: the one set, else novelty's positions,
+    /// else the final position.
+    pub fn descriptor(&self) -> Descriptor {
+        self.descriptor.unwrap_or(match &self.novelty {
+            Some(n) => Descriptor::Positions {
+                samples: n.samples_per_episode,
+            },
+            None => Descriptor::FinalPosition,
+        })
     }
 }
 

@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::records::HistoryRow;
+use crate::experiment::generation::HistoryRow;
 use crate::experiment::robustness::Trial;
 use crate::experiment::validation::HallEntry;
 use crate::model::evo::EngineState;

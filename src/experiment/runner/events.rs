@@ -4,7 +4,8 @@ use std::sync::Arc;
 
 use super::checkpoints::CheckpointWriteError;
 use super::shard::ShardSpec;
-use crate::experiment::records::{FrontController, GenerationRecord, RecordError, RunRecord};
+use crate::experiment::generation::{GenerationRecord, RunRecord};
+use crate::experiment::records::{FrontController, RecordError};
 use crate::experiment::robustness::RobustnessResults;
 use crate::experiment::validation::ValidationError;
 use crate::model::evo::EngineError;

@@ -5,7 +5,8 @@ use std::sync::Arc;
 use super::checkpoints::{Checkpoints, RunCheckpoint};
 use super::events::{Event, RunError, ValidatedFront};
 use crate::experiment::config::Experiment;
-use crate::experiment::records::{GenerationRecord, HomingArtifact, RunContext, RunRecord};
+use crate::experiment::generation::{GenerationRecord, RunContext, RunRecord};
+use crate::experiment::records::HomingArtifact;
 use crate::experiment::training::TrainingMazes;
 use crate::experiment::validation::{HallEntry, Validation, ValidationError};
 use crate::model::evo::{Engine, GenerationReport, Individual, IndividualState, RunControl};
@@ -84,11 +85,15 @@ pub(super) fn run_one(
             generations: engine.generation().unwrap_or(0),
             front: Vec::new(),
             validation_episodes: 0,
+            archive: None,
+            qd: None,
         };
         if let Some(report) = engine.last_report() {
             let g = GenerationRecord::from_report(context, &report)
                 .map_err(|source| RunError::Record { run, source })?;
             record.front = g.front;
+            record.qd = g.archive.as_ref().map(|a| a.metrics());
+            record.archive = g.archive;
         }
         let first = engine.generation().map_or(0, |g| g + 1);
         let mut interrupted = false;
@@ -124,6 +129,8 @@ pub(super) fn run_one(
             record.evaluations = generation.evaluations;
             record.generations = generation.generation;
             record.front.clone_from(&generation.front);
+            record.archive.clone_from(&generation.archive);
+            record.qd = generation.archive.as_ref().map(|a| a.metrics());
             let g = generation.generation;
             let _ = tx.send(Event::Generation(Arc::new(generation)));
             crate::experiment::faults::after_generation(run, g);

@@ -11,9 +11,8 @@ use super::events::{Event, Outcome, RunError};
 use super::run::{RunParts, run_one};
 use super::shard::ShardSpec;
 use crate::experiment::config::Experiment;
-use crate::experiment::records::{
-    ControllerKey, FrontController, GeneratedOrigin, Origin, RunContext, RunRecord,
-};
+use crate::experiment::generation::{RunContext, RunRecord};
+use crate::experiment::records::{ControllerKey, FrontController, GeneratedOrigin, Origin};
 use crate::experiment::robustness::{Protocol, RobustnessResults, Trial, TrialJob, summarise};
 use crate::experiment::training::TrainingMazes;
 use crate::experiment::validation::Validation;

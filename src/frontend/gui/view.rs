@@ -3,10 +3,9 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+use crate::experiment::generation::{GenerationRecord, HistoryRow, PopulationMember};
 use crate::experiment::mazes::NamedMaze;
-use crate::experiment::records::{
-    ControllerKey, FrontController, GenerationRecord, HistoryRow, PopulationMember,
-};
+use crate::experiment::records::{ControllerKey, FrontController};
 use crate::experiment::robustness::RobustnessResults;
 use crate::experiment::runner::{Event, ValidatedFront};
 use crate::experiment::task::HomingTask;

@@ -5,6 +5,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::archive::ArchiveReport;
 use super::novelty::{NoveltySettings, novelty};
 use super::{Evaluation, EvaluationError, Genome, Individual, Problem, Sense};
 use crate::model::rng::{SimRng, derive_seed, rng_from_seed};
@@ -179,9 +180,25 @@ pub trait Algorithm<P: Problem>: Send + Sync {
     /// The initial population's `(genome, evaluation seed)` pairs.
     fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)>;
 
+    /// Which of the evaluated initial genomes make the first population, in order (default:
+    /// all of them; a quality-diversity algorithm keeps its archive's elites).
+    fn initial_survivors(&self, _problem: &P, offspring: &[Evaluated<P::Artifact>]) -> Vec<Slot> {
+        (0..offspring.len()).map(Slot::Offspring).collect()
+    }
+
     /// The next generation from `cx.population`.
     ///
     /// # Errors
     /// A failed evaluation.
     fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError>;
+
+    /// The archive the population is, for a quality-diversity algorithm (default: none); its
+    /// metrics' `evaluations` is the engine's to fill.
+    fn archive(
+        &self,
+        _problem: &P,
+        _population: &[Individual<P::Artifact>],
+    ) -> Option<ArchiveReport> {
+        None
+    }
 }

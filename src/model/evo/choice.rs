@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::algorithm::Algorithm;
-use super::{Problem, nsga2, pde};
+use super::{Problem, nsga2, pde, qd};
 
 /// Which optimiser, by name: the one algorithm type of configs, results and the command line.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -14,26 +14,40 @@ pub enum AlgorithmName {
     Pde,
     /// NSGA-II.
     Nsga2,
+    /// MAP-Elites (quality-diversity).
+    #[serde(rename = "map-elites")]
+    MapElites,
+    /// Multi-objective MAP-Elites (quality-diversity with a front per cell).
+    Mome,
 }
 
 impl AlgorithmName {
     /// Every algorithm, in the order menus list them.
-    pub const ALL: [Self; 2] = [Self::Pde, Self::Nsga2];
+    pub const ALL: [Self; 4] = [Self::Pde, Self::Nsga2, Self::MapElites, Self::Mome];
 
-    /// Its name in files and on the command line (`pde`, `nsga2`).
+    /// Its name in files and on the command line (`pde`, `nsga2`, `map-elites`, `mome`).
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Pde => "pde",
             Self::Nsga2 => "nsga2",
+            Self::MapElites => "map-elites",
+            Self::Mome => "mome",
         }
     }
 
-    /// Its name for people (`PDE`, `NSGA-II`).
+    /// Its name for people (`PDE`, `NSGA-II`, `MAP-Elites`, `MOME`).
     pub fn label(self) -> &'static str {
         match self {
             Self::Pde => "PDE",
             Self::Nsga2 => "NSGA-II",
+            Self::MapElites => "MAP-Elites",
+            Self::Mome => "MOME",
         }
+    }
+
+    /// Whether it is a quality-diversity algorithm (its population is an archive).
+    pub fn is_qd(self) -> bool {
+        matches!(self, Self::MapElites | Self::Mome)
     }
 }
 
@@ -51,6 +65,11 @@ pub enum AlgorithmConfig {
     Pde(pde::PdeParams),
     /// NSGA-II.
     Nsga2(nsga2::Nsga2Params),
+    /// MAP-Elites.
+    #[serde(rename = "map-elites")]
+    MapElites(qd::QdSetup),
+    /// MOME.
+    Mome(qd::QdSetup),
 }
 
 impl AlgorithmConfig {
@@ -59,14 +78,34 @@ impl AlgorithmConfig {
         match self {
             Self::Pde(_) => AlgorithmName::Pde,
             Self::Nsga2(_) => AlgorithmName::Nsga2,
+            Self::MapElites(_) => AlgorithmName::MapElites,
+            Self::Mome(_) => AlgorithmName::Mome,
         }
     }
 
-    /// The population size.
+    /// The initial population's size (a QD algorithm's archive then grows and shrinks).
     pub fn population(&self) -> usize {
         match self {
             Self::Pde(p) => p.population,
             Self::Nsga2(p) => p.population,
+            Self::MapElites(q) | Self::Mome(q) => q.params.initial_size(),
+        }
+    }
+
+    /// The population every generation keeps, if it is fixed (`None`: an archive's).
+    pub fn fixed_population(&self) -> Option<usize> {
+        match self {
+            Self::Pde(_) | Self::Nsga2(_) => Some(self.population()),
+            Self::MapElites(_) | Self::Mome(_) => None,
+        }
+    }
+
+    /// Evaluations a generation makes at most, per maze and episode.
+    pub fn evaluations_per_generation(&self) -> f64 {
+        match self {
+            Self::Pde(p) => p.population as f64 * f64::from(p.max_child_attempts.max(1)),
+            Self::Nsga2(p) => p.population as f64,
+            Self::MapElites(q) | Self::Mome(q) => q.params.batch_size as f64,
         }
     }
 
@@ -75,6 +114,8 @@ impl AlgorithmConfig {
         match self {
             Self::Pde(p) => p.problems(),
             Self::Nsga2(p) => p.problems(),
+            Self::MapElites(q) => q.params.problems("map_elites"),
+            Self::Mome(q) => q.params.problems("mome"),
         }
     }
 
@@ -83,6 +124,8 @@ impl AlgorithmConfig {
         match self {
             Self::Pde(p) => Box::new(pde::Pde::new(p.clone())),
             Self::Nsga2(p) => Box::new(nsga2::Nsga2::new(p.clone())),
+            Self::MapElites(q) => Box::new(qd::map_elites::MapElites::new(q.clone())),
+            Self::Mome(q) => Box::new(qd::mome::Mome::new(q.clone())),
         }
     }
 }

@@ -5,6 +5,7 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use super::algorithm::{Algorithm, Breeding, Evaluated, Evaluator, Generation, Slot};
+use super::archive::ArchiveReport;
 use super::choice::AlgorithmConfig;
 use super::pareto::{hypervolume_2d, non_dominated};
 use super::{EvaluationError, Genome, Individual, Problem, Sense};
@@ -115,6 +116,8 @@ pub struct GenerationReport<A> {
     pub front: Vec<FrontMember<A>>,
     /// The front's hypervolume against the problem's reference point.
     pub hypervolume: f64,
+    /// A quality-diversity algorithm's archive (the population is its elites).
+    pub archive: Option<Arc<ArchiveReport>>,
 }
 
 /// One run of one algorithm on one problem, one generation per [`Engine::step`].
@@ -266,17 +269,18 @@ impl<P: Problem> Engine<P> {
         pool: Arc<rayon::ThreadPool>,
         state: EngineState,
     ) -> Result<Self, EngineError> {
-        let expected = algorithm.population();
+        let expected = algorithm.fixed_population();
         let mut engine = Self::with_pool(problem, algorithm, seed, pool)?;
         let bad = |m: String| Err(EngineError::Restore(m));
         match state.generation {
             None if !state.population.is_empty() => {
                 return bad("a run that has not started has no population".into());
             }
-            Some(_) if state.population.len() != expected => {
+            Some(_) if expected.is_some_and(|n| state.population.len() != n) => {
                 return bad(format!(
-                    "the population has {} members, the algorithm keeps {expected}",
-                    state.population.len()
+                    "the population has {} members, the algorithm keeps {}",
+                    state.population.len(),
+                    expected.unwrap_or_default()
                 ));
             }
             _ => {}
@@ -411,7 +415,7 @@ impl<P: Problem> Engine<P> {
                 }
                 let mut offspring = evaluator.evaluate_all(genomes)?;
                 self.score_initial_novelty(&mut offspring);
-                let next = (0..offspring.len()).map(Slot::Offspring).collect();
+                let next = self.algorithm.initial_survivors(&self.problem, &offspring);
                 Breeding {
                     offspring,
                     next,
@@ -568,16 +572,28 @@ impl<P: Problem> Engine<P> {
         front.sort_by_key(|m| m.id);
         let front_objectives: Vec<Vec<f64>> =
             front.iter().map(|m| reported(&m.objectives)).collect();
-        let hypervolume = if k == 2 {
-            hypervolume_2d(
-                &front_objectives,
-                &self.problem.reference_point()[..2],
-                &self.senses[..2],
-            )
-        } else {
-            f64::NAN
+        let reference = self.problem.reference_point();
+        let hypervolume = match k {
+            2 => hypervolume_2d(&front_objectives, &reference[..2], &self.senses[..2]),
+            // One objective: the best value's distance beyond the reference.
+            1 => front_objectives
+                .iter()
+                .map(|o| {
+                    (self.senses[0].to_min(reference[0]) - self.senses[0].to_min(o[0])).max(0.0)
+                })
+                .fold(0.0, f64::max),
+            _ => f64::NAN,
         };
+        let archive = self
+            .algorithm
+            .archive(&self.problem, &self.population)
+            .map(|mut a| {
+                a.metrics.evaluations = self.evaluations;
+                a.genomes = self.population.iter().map(|i| i.genome.clone()).collect();
+                Arc::new(a)
+            });
         GenerationReport {
+            archive,
             generation,
             evaluations: self.evaluations,
             evaluations_this_generation,

@@ -1,6 +1,7 @@
 //! Multi-objective evolution with no UI in it: the problem trait, individuals, Pareto tools, the algorithm trait with PDE and NSGA-II, and the steppable engine.
 
 pub mod algorithm;
+pub mod archive;
 pub mod choice;
 pub mod control;
 pub mod engine;
@@ -8,6 +9,7 @@ pub mod novelty;
 pub mod nsga2;
 pub mod pareto;
 pub mod pde;
+pub mod qd;
 pub mod zdt;
 
 use std::sync::Arc;
@@ -114,6 +116,17 @@ pub trait Problem: Send + Sync {
     /// all; a problem with novelty reports the front of the others).
     fn reported_objectives(&self) -> usize {
         self.senses().len()
+    }
+
+    /// The dimensions of [`Problem::behaviour`] (default: 0, no behaviour).
+    fn behaviour_dims(&self) -> usize {
+        0
+    }
+
+    /// A genome drawn as the problem's own domain draws its initial solutions (Kheperax's
+    /// policies: its initialisation), or `None` for the algorithm's own draw (the default).
+    fn initial_genome(&self, _rng: &mut crate::model::rng::SimRng) -> Option<Genome> {
+        None
     }
 }
 

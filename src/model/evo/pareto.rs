@@ -38,8 +38,21 @@ pub fn non_dominated_sort(objectives: &[Vec<f64>], senses: &[Sense]) -> Vec<Vec<
     fronts
 }
 
-/// The indices of the non-dominated points, in increasing order.
+/// The indices of the non-dominated points, in increasing order. One or two objectives take
+/// a sort (n log n: a quality-diversity archive holds thousands of points), more the pairwise
+/// test; both give the same set.
 pub fn non_dominated(objectives: &[Vec<f64>], senses: &[Sense]) -> Vec<usize> {
+    let finite = objectives
+        .iter()
+        .all(|o| o.len() == senses.len() && o.iter().all(|v| v.is_finite()));
+    match senses.len() {
+        1 | 2 if finite => non_dominated_sorted(objectives, senses),
+        _ => non_dominated_pairwise(objectives, senses),
+    }
+}
+
+/// [`non_dominated`] by testing every pair.
+pub fn non_dominated_pairwise(objectives: &[Vec<f64>], senses: &[Sense]) -> Vec<usize> {
     (0..objectives.len())
         .filter(|&i| {
             !objectives
@@ -47,6 +60,48 @@ pub fn non_dominated(objectives: &[Vec<f64>], senses: &[Sense]) -> Vec<usize> {
                 .any(|o| dominates(o, &objectives[i], senses))
         })
         .collect()
+}
+
+/// [`non_dominated`] of finite points of one or two objectives, by a sweep in sorted order.
+fn non_dominated_sorted(objectives: &[Vec<f64>], senses: &[Sense]) -> Vec<usize> {
+    let key = |i: usize| -> [f64; 2] {
+        let o = &objectives[i];
+        [
+            senses[0].to_min(o[0]),
+            senses.get(1).map_or(0.0, |s| s.to_min(o[1])),
+        ]
+    };
+    let mut order: Vec<usize> = (0..objectives.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (ka, kb) = (key(a), key(b));
+        ka[0].total_cmp(&kb[0]).then(ka[1].total_cmp(&kb[1]))
+    });
+    let mut keep = Vec::new();
+    // The lowest second objective of every point with a strictly lower first one.
+    let mut best_before = f64::INFINITY;
+    let mut g = 0;
+    while g < order.len() {
+        let first = key(order[g])[0];
+        let end = order[g..]
+            .iter()
+            .position(|&i| key(i)[0] != first)
+            .map_or(order.len(), |k| g + k);
+        // In a group of equal first objectives only those of its lowest second one can be
+        // non-dominated, and only if no earlier point is as low in the second.
+        let lowest = key(order[g])[1];
+        if lowest < best_before {
+            keep.extend(
+                order[g..end]
+                    .iter()
+                    .copied()
+                    .filter(|&i| key(i)[1] == lowest),
+            );
+        }
+        best_before = best_before.min(lowest);
+        g = end;
+    }
+    keep.sort_unstable();
+    keep
 }
 
 /// Crowding distance of each point of one front (Deb et al. 2002): boundary points get
@@ -129,4 +184,41 @@ pub fn merge_fronts(fronts: &[Vec<Vec<f64>>], senses: &[Sense]) -> Vec<(usize, u
         out.push((f, i));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    #[test]
+    fn the_sorted_front_is_the_pairwise_one_ties_included() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for case in 0..400 {
+            let n = rng.random_range(0..60);
+            let k = 1 + case % 2;
+            let senses: Vec<Sense> = (0..k)
+                .map(|_| {
+                    if rng.random_bool(0.5) {
+                        Sense::Maximize
+                    } else {
+                        Sense::Minimize
+                    }
+                })
+                .collect();
+            // Few distinct values, so that ties abound.
+            let points: Vec<Vec<f64>> = (0..n)
+                .map(|_| {
+                    (0..k)
+                        .map(|_| f64::from(rng.random_range(0..6u8)))
+                        .collect()
+                })
+                .collect();
+            assert_eq!(
+                non_dominated(&points, &senses),
+                non_dominated_pairwise(&points, &senses),
+                "case {case}: {points:?} {senses:?}"
+            );
+        }
+    }
 }

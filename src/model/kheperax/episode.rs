@@ -39,11 +39,19 @@ pub enum Contact {
     Sliding,
 }
 
+impl KheperaxOutcome {
+    /// Kheperax's descriptor: the position before the last step (its last transition's
+    /// state), not clipped to the maze.
+    pub fn descriptor(&self) -> [f32; 2] {
+        [self.before_last.x, self.before_last.y]
+    }
+}
+
 /// What one episode produced.
 #[derive(Clone, Debug, PartialEq)]
 pub struct KheperaxOutcome {
-    /// Kheperax's descriptor: the position before the last step.
-    pub descriptor: [f32; 2],
+    /// The pose before the last step, where Kheperax takes its descriptor.
+    pub before_last: Pose32,
     /// Kheperax's fitness: minus the sum over steps of the squared wheel moves, in
     /// `[−2 · steps · 0.025², 0]`, summed in XLA's order.
     pub fitness: f32,
@@ -168,13 +176,13 @@ pub fn run_episode(
     };
     let mut rewards = Vec::with_capacity(steps);
     let mut trajectory = Vec::with_capacity(steps / stride + 2);
-    let mut descriptor = [pose.x, pose.y];
+    let mut before_last = pose;
     let mut first_contact_step = None;
     let mut blocked_steps = 0;
     let mut t = 0;
     while t < steps {
         if t + 1 == steps {
-            descriptor = [pose.x, pose.y];
+            before_last = pose;
         }
         if t % stride == 0 {
             trajectory.push(pose);
@@ -198,7 +206,7 @@ pub fn run_episode(
                         rewards.push(r);
                     }
                     blocked_steps += (steps - t) as u32;
-                    descriptor = [pose.x, pose.y];
+                    before_last = pose;
                     break;
                 }
                 pose = moved(pose, d_l, d_r);
@@ -219,7 +227,7 @@ pub fn run_episode(
     }
     trajectory.push(pose);
     KheperaxOutcome {
-        descriptor,
+        before_last,
         fitness: xla_sum(&rewards),
         final_pose: pose,
         trajectory,

@@ -31,9 +31,20 @@ pub struct EpisodeOutcome {
     pub collisions: u32,
     /// Control steps spent touching a wall or an obstacle.
     pub steps_in_contact: u32,
+    /// Control steps with a wall near: some IR sensor at [`NEAR_WALL_IR_NORM`] or more.
+    pub steps_near_wall: u32,
+    /// Control steps with the emitter heard (its signal above the receiver's floor,
+    /// `RadioModel::signal_min`).
+    pub steps_heard: u32,
+    /// Control steps taken.
+    pub steps: u32,
     /// Simulated time, seconds.
     pub duration_secs: f64,
 }
+
+/// A wall is near when an IR sensor reads at least this, normalised: half its top reading,
+/// which the lookup table gives at about 2 cm (`model::robot`'s IR table).
+pub const NEAR_WALL_IR_NORM: f64 = 0.5;
 
 /// One control step, as the GUI's replay draws it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,6 +73,8 @@ pub struct Episode<'a> {
     reached_at_secs: Option<f64>,
     collisions: u32,
     steps_in_contact: u32,
+    steps_near_wall: u32,
+    steps_heard: u32,
     was_in_contact: bool,
     /// From the robot's centre now to the emitter, metres (computed once per step: the
     /// receiver reads it and the arrival test uses it).
@@ -103,6 +116,8 @@ impl<'a> Episode<'a> {
             reached_at_secs,
             collisions: 0,
             steps_in_contact: 0,
+            steps_near_wall: 0,
+            steps_heard: 0,
             was_in_contact: false,
             distance_to_emitter_m,
         }
@@ -172,6 +187,8 @@ impl<'a> Episode<'a> {
         };
         let fitness_term = fitness_term(&observation, command, limit);
         self.fitness_sum += fitness_term;
+        self.steps_near_wall += u32::from(observation.max_ir_norm() >= NEAR_WALL_IR_NORM);
+        self.steps_heard += u32::from(observation.rf_signal > model.radio.signal_min);
 
         let (mut left, mut right) = (command.left_rad_per_s, command.right_rad_per_s);
         if model.noise.wheels && model.noise.wheel_slip_rel > 0.0 {
@@ -227,6 +244,9 @@ impl<'a> Episode<'a> {
             reached_at_secs: self.reached_at_secs,
             collisions: self.collisions,
             steps_in_contact: self.steps_in_contact,
+            steps_near_wall: self.steps_near_wall,
+            steps_heard: self.steps_heard,
+            steps: self.step_index as u32,
             duration_secs: self.step_index as f64 * self.model.control_step_secs,
         }
     }

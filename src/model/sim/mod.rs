@@ -9,7 +9,7 @@ pub use baseline::{
     BaselineKind, BraitenbergAvoider, WIDE_SEARCH_TURN, WallFollower, WallFollowerWithMemory,
     WallSide,
 };
-pub use episode::{Episode, EpisodeOutcome, StepRecord, run_episode};
+pub use episode::{Episode, EpisodeOutcome, NEAR_WALL_IR_NORM, StepRecord, run_episode};
 pub use sensors::Observation;
 pub use world::{ContactModel, Pose2, World};
 

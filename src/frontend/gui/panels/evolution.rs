@@ -3,8 +3,9 @@
 use egui::Color32;
 use egui_plot::{AxisHints, Line, MarkerShape, Plot, PlotPoints, Points};
 
+use crate::experiment::generation::HistoryRow;
 use crate::experiment::paper;
-use crate::experiment::records::{ControllerKey, FrontController, HistoryRow, Score};
+use crate::experiment::records::{ControllerKey, FrontController, Score};
 use crate::experiment::robustness::MazeSummary;
 use crate::frontend::gui::canvas::{
     CANVAS_HINT, CanvasView, ScreenFromMaze, TrajectoryLayer, maze_canvas_input_ui, maze_shapes,

@@ -308,10 +308,7 @@ fn experiment_grid_ui(
         );
         hint_row(ui, "algorithm", HINT_ALGORITHM, |ui, l, hint| {
             egui::ComboBox::from_id_salt("algorithm")
-                .selected_text(match cfg.algorithm {
-                    AlgorithmName::Pde => "PDE",
-                    AlgorithmName::Nsga2 => "NSGA-II",
-                })
+                .selected_text(cfg.algorithm.label())
                 .show_ui(ui, |ui| {
                     ui.selectable_value(&mut cfg.algorithm, AlgorithmName::Pde, "PDE");
                     ui.selectable_value(&mut cfg.algorithm, AlgorithmName::Nsga2, "NSGA-II");
@@ -367,6 +364,21 @@ fn experiment_grid_ui(
                     .labelled_by(l)
                     .on_hover_text("NSGA-II needs an even number");
                 });
+            }
+            AlgorithmName::MapElites | AlgorithmName::Mome => {
+                let qd = if cfg.algorithm == AlgorithmName::Mome {
+                    &mut cfg.mome
+                } else {
+                    &mut cfg.map_elites
+                };
+                bounded_row(
+                    ui,
+                    "batch",
+                    None,
+                    &mut qd.batch_size,
+                    crate::model::evo::qd::bounds::BATCH_SIZE,
+                    notes,
+                );
             }
         }
         bounded_row(
@@ -518,6 +530,7 @@ fn network_name(kind: NetworkKind) -> &'static str {
         NetworkKind::FeedForward => "feed-forward",
         NetworkKind::Recurrent => "recurrent",
         NetworkKind::Ctrnn => "CTRNN",
+        NetworkKind::KheperaxMlp => "Kheperax MLP",
     }
 }
 

@@ -1,0 +1,239 @@
+//! MAP-Elites (Mouret & Clune 2015) as QDax runs it: each generation a batch of children of elites drawn uniformly (with replacement) is evaluated; in each cell the batch's best child (the last of equals) replaces the elite if it is strictly fitter.
+
+use std::collections::BTreeMap;
+use std::sync::OnceLock;
+
+use super::super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot};
+use super::super::archive::ArchiveReport;
+use super::super::{EvaluationError, Genome, Individual, Problem, Sense};
+use super::metrics::{archive_metrics, ascending};
+use super::{QdSetup, Tessellation, child_streams, initial_genomes, pick};
+
+/// MAP-Elites.
+#[derive(Debug)]
+pub struct MapElites {
+    setup: QdSetup,
+    /// Made on first use, from the problem's behaviour dimensions.
+    tessellation: OnceLock<Tessellation>,
+}
+
+impl MapElites {
+    /// MAP-Elites with these settings.
+    pub fn new(setup: QdSetup) -> Self {
+        Self {
+            setup,
+            tessellation: OnceLock::new(),
+        }
+    }
+
+    fn tessellation(&self, dims: usize) -> &Tessellation {
+        self.tessellation
+            .get_or_init(|| Tessellation::new(&self.setup.params.archive, dims))
+    }
+}
+
+/// A candidate for a cell: its fitness (higher is better) and where it comes from.
+#[derive(Clone, Copy, Debug)]
+struct Candidate {
+    cell: usize,
+    fitness: f64,
+    slot: Slot,
+}
+
+/// QDax's insertion: in each cell the batch's best candidate (the last of equals) replaces the
+/// incumbent if it is strictly fitter (any finite fitness fills an empty cell). Returns the
+/// archive in cell order and how many of the batch entered it.
+fn insert(incumbents: Vec<Candidate>, batch: &[Candidate]) -> (Vec<Slot>, u64) {
+    let mut cells: BTreeMap<usize, Candidate> =
+        incumbents.into_iter().map(|c| (c.cell, c)).collect();
+    let mut best: BTreeMap<usize, Candidate> = BTreeMap::new();
+    for c in batch.iter().filter(|c| !c.fitness.is_nan()) {
+        match best.get(&c.cell) {
+            Some(b) if b.fitness > c.fitness => {}
+            _ => {
+                best.insert(c.cell, *c);
+            }
+        }
+    }
+    let mut entered = 0;
+    for (cell, c) in best {
+        if cells.get(&cell).is_none_or(|i| c.fitness > i.fitness) {
+            cells.insert(cell, c);
+            entered += 1;
+        }
+    }
+    (cells.into_values().map(|c| c.slot).collect(), entered)
+}
+
+fn sense0<P: Problem>(problem: &P) -> Sense {
+    problem.senses().first().copied().unwrap_or(Sense::Maximize)
+}
+
+impl<P: Problem> Algorithm<P> for MapElites {
+    fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)> {
+        initial_genomes(&self.setup.params, problem, run_seed)
+    }
+
+    fn initial_survivors(&self, problem: &P, offspring: &[Evaluated<P::Artifact>]) -> Vec<Slot> {
+        let t = self.tessellation(problem.behaviour_dims());
+        let sense = sense0(problem);
+        let batch: Vec<Candidate> = offspring
+            .iter()
+            .enumerate()
+            .map(|(k, o)| Candidate {
+                cell: t.cell(&problem.behaviour(&o.evaluation.artifact)),
+                fitness: ascending(o.evaluation.objectives[0], sense),
+                slot: Slot::Offspring(k),
+            })
+            .collect();
+        insert(Vec::new(), &batch).0
+    }
+
+    fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError> {
+        let problem = cx.evaluator.problem();
+        let t = self.tessellation(problem.behaviour_dims());
+        let sense = sense0(problem);
+        let params = &self.setup.params;
+        let bounds = problem.real_bounds();
+        let g = cx.generation as u64;
+        let children: Vec<(Genome, u64)> = (0..params.batch_size)
+            .map(|k| {
+                let (mut rng, seed) = child_streams(cx.run_seed, g, k);
+                let mut child = if cx.population.is_empty() {
+                    // Nothing to vary (no initial genome scored): a fresh draw.
+                    super::random_genome(problem, &mut rng)
+                } else {
+                    let parents: Vec<&Genome> = pick(
+                        cx.population.len(),
+                        self.setup.variation.parents(),
+                        &mut rng,
+                    )
+                    .into_iter()
+                    .map(|i| &cx.population[i].genome)
+                    .collect();
+                    self.setup
+                        .variation
+                        .child(&parents, bounds, params.bit_flip_rate, &mut rng)
+                };
+                problem.repair(&mut child);
+                (child, seed)
+            })
+            .collect();
+        let offspring = cx.evaluator.evaluate_all(children)?;
+        let incumbents: Vec<Candidate> = cx
+            .population
+            .iter()
+            .enumerate()
+            .map(|(i, e)| Candidate {
+                cell: t.cell(&problem.behaviour(&e.artifact)),
+                fitness: ascending(e.objectives[0], sense),
+                slot: Slot::Kept(i),
+            })
+            .collect();
+        let batch: Vec<Candidate> = offspring
+            .iter()
+            .enumerate()
+            .map(|(k, o)| Candidate {
+                cell: t.cell(&problem.behaviour(&o.evaluation.artifact)),
+                fitness: ascending(o.evaluation.objectives[0], sense),
+                slot: Slot::Offspring(k),
+            })
+            .collect();
+        let (next, entered) = insert(incumbents, &batch);
+        Ok(Breeding {
+            offspring,
+            next,
+            children_dominating_parent: entered,
+        })
+    }
+
+    fn archive(
+        &self,
+        problem: &P,
+        population: &[Individual<P::Artifact>],
+    ) -> Option<ArchiveReport> {
+        Some(report(
+            self.tessellation(problem.behaviour_dims()),
+            problem,
+            population,
+            self.setup.params.qd_offset,
+            false,
+        ))
+    }
+}
+
+/// An archive's report: its elites' cells and descriptors and its metrics (`fronts`: each
+/// cell holds a front, MOME).
+pub(super) fn report<P: Problem>(
+    t: &Tessellation,
+    problem: &P,
+    population: &[Individual<P::Artifact>],
+    qd_offset: f64,
+    fronts: bool,
+) -> ArchiveReport {
+    let descriptors: Vec<Vec<f64>> = population
+        .iter()
+        .map(|i| problem.behaviour(&i.artifact))
+        .collect();
+    let member_cells: Vec<usize> = descriptors.iter().map(|d| t.cell(d)).collect();
+    let k = problem.reported_objectives();
+    let senses = problem.senses();
+    let objectives: Vec<Vec<f64>> = population
+        .iter()
+        .map(|i| i.objectives[..k.min(i.objectives.len())].to_vec())
+        .collect();
+    let reference = problem.reference_point();
+    let (metrics, cell_values) = archive_metrics(
+        t.cells(),
+        &member_cells,
+        &objectives,
+        &senses[..k.min(senses.len())],
+        &reference[..k.min(reference.len())],
+        qd_offset,
+        fronts,
+    );
+    ArchiveReport {
+        grid_bins: match t {
+            Tessellation::Grid { bins } => Some(bins.clone()),
+            Tessellation::Cvt { .. } => None,
+        },
+        centres: (0..t.cells()).map(|c| t.centre(c)).collect(),
+        member_cells,
+        descriptors,
+        cell_values,
+        metrics,
+        genomes: Vec::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(cell: usize, fitness: f64, slot: Slot) -> Candidate {
+        Candidate {
+            cell,
+            fitness,
+            slot,
+        }
+    }
+
+    #[test]
+    fn the_batch_best_replaces_only_a_strictly_worse_elite_and_the_last_of_equals_wins() {
+        let incumbents = vec![c(3, 1.0, Slot::Kept(0)), c(7, 2.0, Slot::Kept(1))];
+        let batch = [
+            c(3, 1.0, Slot::Offspring(0)),  // equal: does not replace
+            c(7, 2.5, Slot::Offspring(1)),  // better
+            c(7, 2.5, Slot::Offspring(2)),  // as good: the last of equals is the batch best
+            c(5, -9.0, Slot::Offspring(3)), // an empty cell
+            c(5, f64::NAN, Slot::Offspring(4)),
+        ];
+        let (next, entered) = insert(incumbents, &batch);
+        assert_eq!(
+            next,
+            vec![Slot::Kept(0), Slot::Offspring(3), Slot::Offspring(2)],
+            "cell order"
+        );
+        assert_eq!(entered, 2);
+    }
+}

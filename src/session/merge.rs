@@ -86,13 +86,24 @@ pub struct Merged {
     pub sweep_report: Option<PathBuf>,
 }
 
-/// Merges shard folders into `out`: one experiment's shards into one results folder, or a
-/// sweep's jobs into `out/setting-<k>/` each and `out/SWEEP.md`.
-///
-/// # Errors
-/// Folders of different experiments (not one sweep's), a run missing or in two shards, an
-/// incomplete shard, each named; or a failure while writing.
-pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, SessionError> {
+/// One experiment's shards merged in memory and checked: what its folder will hold.
+struct Assembled {
+    experiment: Experiment,
+    outcome: Outcome,
+    checkpoints: Vec<RunCheckpoint>,
+    history: Vec<HistoryRow>,
+}
+
+/// Everything a merge will write, read and checked before anything is written.
+struct Plan {
+    /// The experiments: one (no sweep job), or each setting of a sweep with its job.
+    parts: Vec<(Option<SweepJob>, Assembled)>,
+}
+
+/// Reads every folder and checks everything a merge can check — one experiment or one
+/// sweep, every run in exactly one shard, every setting and every trial there — and merges
+/// them in memory.
+fn plan(dirs: &[PathBuf]) -> Result<Plan, SessionError> {
     if dirs.is_empty() {
         return Err(bad("name the shard folders to merge".to_owned()));
     }
@@ -120,13 +131,10 @@ pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, Sess
             .or_default()
             .push(s);
     }
-    let _lock = prepare_folder(out, mode)?;
     if groups.len() == 1 {
         let group = groups.into_values().next().unwrap_or_default();
-        let summary = merge_one(out, group)?;
-        return Ok(Merged {
-            experiments: vec![(out.to_owned(), summary)],
-            sweep_report: None,
+        return Ok(Plan {
+            parts: vec![(None, assemble(group)?)],
         });
     }
     // Several experiments: they must be settings of one sweep.
@@ -159,28 +167,56 @@ pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, Sess
             "sweep setting {missing} of {expected} is in none of the folders"
         )));
     }
+    let parts = settings
+        .into_values()
+        .map(|(job, group)| Ok((Some(job), assemble(group)?)))
+        .collect::<Result<_, SessionError>>()?;
+    Ok(Plan { parts })
+}
+
+/// Merges shard folders into `out`: one experiment's shards into one results folder, or a
+/// sweep's jobs into `out/setting-<k>/` each and `out/SWEEP.md`. Everything is read and
+/// checked before `out` is touched.
+///
+/// # Errors
+/// Folders of different experiments (not one sweep's), a run missing or in two shards, an
+/// incomplete shard, each named; or a failure while writing.
+pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, SessionError> {
+    let plan = plan(dirs)?;
+    let _lock = prepare_folder(out, mode)?;
+    let fail = |e: &dyn std::fmt::Display| SessionError::Failed(e.to_string());
+    let step = || -> Result<(), SessionError> { Ok(()) };
+    let sweep = plan.parts.first().is_some_and(|(job, _)| job.is_some());
     let mut experiments = Vec::new();
     let mut rows = Vec::new();
-    for (k, (job, group)) in settings {
-        let dir = out.join(format!("setting-{k}"));
+    for (job, assembled) in plan.parts {
+        let dir = match &job {
+            Some(job) => out.join(format!("setting-{}", job.setting)),
+            None => out.to_owned(),
+        };
         std::fs::create_dir_all(&dir)
-            .map_err(|e| SessionError::Failed(format!("cannot create '{}': {e}", dir.display())))?;
-        let test_mazes: Vec<String> = group[0]
-            .checkpoint
+            .map_err(|e| fail(&format!("cannot create '{}': {e}", dir.display())))?;
+        let test_mazes: Vec<String> = assembled
             .experiment
             .test_mazes
             .iter()
             .map(|m| m.stem.clone())
             .collect();
-        let summary = merge_one(&dir, group)?;
-        rows.push(sweep_row(&job, &summary, &test_mazes));
+        let summary = write_merged(&dir, assembled, &step)?;
+        if let Some(job) = &job {
+            rows.push(sweep_row(job, &summary, &test_mazes));
+        }
         experiments.push((dir, summary));
     }
-    let report = crate::output::sweep_report::write_sweep_report(out, &rows)
-        .map_err(|e| SessionError::Failed(e.to_string()))?;
+    let sweep_report = if sweep {
+        step()?;
+        Some(crate::output::sweep_report::write_sweep_report(out, &rows).map_err(|e| fail(&e))?)
+    } else {
+        None
+    };
     Ok(Merged {
         experiments,
-        sweep_report: Some(report),
+        sweep_report,
     })
 }
 
@@ -219,8 +255,9 @@ fn sweep_row(job: &SweepJob, summary: &Summary, mazes: &[String]) -> SweepRow {
     }
 }
 
-/// Merges one experiment's shards into `out`.
-fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionError> {
+/// Merges one experiment's shards in memory, checking that every run is in exactly one shard
+/// and every robustness trial in one of them.
+fn assemble(shards: Vec<ShardFolder>) -> Result<Assembled, SessionError> {
     let experiment: Experiment = shards[0].checkpoint.experiment.clone();
     let total = experiment.config.runs;
     // Every run in exactly one shard.
@@ -319,7 +356,7 @@ fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionErr
         ))),
         None => None,
     };
-    let mut outcome = Outcome {
+    let outcome = Outcome {
         global_front: global_front(&runs),
         runs,
         robustness,
@@ -329,22 +366,44 @@ fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionErr
         episodes,
         shard: None,
     };
+    Ok(Assembled {
+        experiment,
+        outcome,
+        checkpoints,
+        history,
+    })
+}
+
+/// Writes one merged experiment into `out`, calling `step` between files.
+fn write_merged(
+    out: &Path,
+    assembled: Assembled,
+    step: &dyn Fn() -> Result<(), SessionError>,
+) -> Result<Summary, SessionError> {
+    let Assembled {
+        experiment,
+        mut outcome,
+        checkpoints,
+        history,
+    } = assembled;
     // The merged folder is a whole experiment's: its checkpoints too (for evaluate, resume).
-    let all: Vec<usize> = (0..total).collect();
-    let fail = |e: anyhow::Error| SessionError::Failed(e.to_string());
+    let all: Vec<usize> = (0..experiment.config.runs).collect();
+    let fail = |e: &dyn std::fmt::Display| SessionError::Failed(e.to_string());
     let writer_checkpoints =
-        CheckpointWriter::start(out, &experiment, &all, None, None).map_err(fail)?;
+        CheckpointWriter::start(out, &experiment, &all, None, None).map_err(|e| fail(&e))?;
+    step()?;
     for c in &checkpoints {
-        writer_checkpoints
-            .save_run(c)
-            .map_err(|e| SessionError::Failed(e.to_string()))?;
+        writer_checkpoints.save_run(c).map_err(|e| fail(&e))?;
+        step()?;
     }
     if let Some(r) = &outcome.robustness {
         writer_checkpoints
             .save_trials(&r.trials)
-            .map_err(|e| SessionError::Failed(e.to_string()))?;
+            .map_err(|e| fail(&e))?;
+        step()?;
     }
-    let writer = ResultsWriter::resume(out, history).map_err(fail)?;
+    let writer = ResultsWriter::resume(out, history).map_err(|e| fail(&e))?;
+    step()?;
     let summary = write_results(writer, &experiment, &mut outcome);
     if !outcome.failures.is_empty() {
         return Err(SessionError::Failed(outcome.failures.join("; ")));

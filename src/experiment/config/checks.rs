@@ -8,6 +8,9 @@ impl ExperimentConfig {
     /// Every out-of-range value, naming its key.
     pub fn problems(&self) -> Vec<String> {
         let mut out = Vec::new();
+        if let Some(p) = name_problem(&self.name) {
+            out.push(p);
+        }
         for (key, v, range) in [
             ("runs", self.runs, bounds::RUNS),
             ("generations", self.generations, bounds::GENERATIONS),
@@ -203,6 +206,26 @@ impl ExperimentConfig {
             " (it would simulate about {episodes:.1e} episodes, some {core_years:.1e} core-years)"
         )
     }
+}
+
+/// What is wrong with an experiment's name, if anything: it names its results folder
+/// (`results/<name>`), so it must be a plain file name — not empty, no folder separator, not
+/// `.` or `..`, no control character — or `--force` could clear a folder it does not name.
+fn name_problem(name: &str) -> Option<String> {
+    let problem = if name.trim().is_empty() {
+        "it is empty"
+    } else if name.contains(['/', '\\']) {
+        "it has a folder separator (/ or \\)"
+    } else if name == "." || name == ".." {
+        "it names a folder itself"
+    } else if name.chars().any(char::is_control) {
+        "it has a control character"
+    } else {
+        return None;
+    };
+    Some(format!(
+        "name must be a plain file name (it names the results folder results/<name>), got {name:?}: {problem}"
+    ))
 }
 
 /// Checks a count against its bounds.

@@ -135,7 +135,7 @@ impl CheckpointWriter {
         let dir = results_dir.join(CHECKPOINT_DIR);
         let path = dir.join(TRIALS_FILE);
         // A line torn by a crash is cut off before anything is appended after it.
-        if let Ok(text) = std::fs::read(&path)
+        if let Ok(text) = crate::model::input::read_bytes(&path, MAX_CHECKPOINT_FILE_BYTES)
             && !text.is_empty()
             && !text.ends_with(b"\n")
         {

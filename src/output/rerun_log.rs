@@ -375,20 +375,34 @@ impl RerunLogger {
     }
 }
 
-/// Checks that a path is writable for an `.rrd` before a long run starts.
+/// Checks that a path can take an `.rrd` before anything starts (and before any results
+/// folder is cleared): its folder exists, and it names no folder, FIFO or device (opening a
+/// FIFO for writing blocks until a reader comes).
 ///
 /// # Errors
-/// When the parent folder does not exist.
+/// What is wrong with the path, naming it and the flag.
 pub fn check_save_path(path: &Path) -> anyhow::Result<()> {
+    let bad = |problem: String| anyhow::anyhow!("--rerun-save '{}': {problem}", path.display());
     if let Some(parent) = path.parent()
         && !parent.as_os_str().is_empty()
         && !parent.is_dir()
     {
-        anyhow::bail!(
-            "--rerun-save '{}': the folder '{}' does not exist",
-            path.display(),
+        return Err(bad(format!(
+            "the folder '{}' does not exist",
             parent.display()
-        );
+        )));
     }
-    Ok(())
+    if path.file_name().is_none() {
+        return Err(bad("it names no file".to_owned()));
+    }
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_dir() => Err(bad(
+            "it is a folder; name the recording's file (run.rrd)".to_owned()
+        )),
+        Ok(m) if !m.is_file() => Err(bad(
+            "it is not a regular file (a FIFO or a device); a recording is saved to a file"
+                .to_owned(),
+        )),
+        _ => Ok(()),
+    }
 }

@@ -25,7 +25,7 @@ use crate::output::checkpoint;
 use crate::output::controllers::load_controller;
 use crate::output::files::FolderLock;
 use crate::output::report;
-use crate::output::rerun_log::Destination;
+use crate::output::rerun_log::{Destination, check_save_path};
 use crate::output::results::load_results;
 use crate::output::summary::trials_without_paths;
 
@@ -319,6 +319,10 @@ impl Evaluation {
         done: &AtomicUsize,
     ) -> Result<Evaluated, SessionError> {
         let started = Instant::now();
+        // Everything that can be checked is checked before the folder is touched.
+        if let Some(Destination::Save(p)) = rerun {
+            check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        }
         let _lock: Option<FolderLock> = match out {
             Some((dir, mode)) => Some(prepare_folder(dir, mode)?),
             None => None,

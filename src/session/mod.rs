@@ -310,15 +310,19 @@ fn open_logger(
 /// Creates and locks a results folder for a new experiment or evaluation: one that holds
 /// files is refused, or cleared with [`OutMode::Force`].
 fn prepare_folder(dir: &Path, mode: OutMode) -> Result<FolderLock, SessionError> {
+    let not_empty = || {
+        SessionError::BadInput(format!(
+            "results folder '{}' is not empty (it holds earlier results): add --resume '{0}' to continue an interrupted experiment there, --force to clear the folder first, or choose another --out",
+            dir.display()
+        ))
+    };
+    if mode == OutMode::Fresh && holds_files(dir) {
+        return Err(not_empty());
+    }
     let lock = lock_folder(dir)?;
     if holds_files(dir) {
         match mode {
-            OutMode::Fresh => {
-                return Err(SessionError::BadInput(format!(
-                    "results folder '{}' is not empty (it holds earlier results): add --resume '{0}' to continue an interrupted experiment there, --force to clear the folder first, or choose another --out",
-                    dir.display()
-                )));
-            }
+            OutMode::Fresh => return Err(not_empty()),
             OutMode::Force => {
                 clear_folder(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
             }
@@ -384,6 +388,10 @@ impl Session {
         sinks: &Sinks,
         mut notice: impl FnMut(Notice<'_>),
     ) -> Result<Self, SessionError> {
+        // Everything that can be checked is checked before the folder is touched.
+        if let Some(Destination::Save(p)) = &sinks.rerun {
+            check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        }
         let runs = sinks.shard.map(|s| s.runs(experiment.config.runs));
         let (lock, writer, checkpoints) = match &sinks.out_dir {
             None => (None, None, None),
@@ -432,7 +440,9 @@ impl Session {
         rerun: Option<&Destination>,
         mut notice: impl FnMut(Notice<'_>),
     ) -> Result<Self, SessionError> {
-        let lock = lock_folder(dir)?;
+        if let Some(Destination::Save(p)) = rerun {
+            check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        }
         if !checkpoint::exists(dir) {
             return Err(SessionError::BadInput(format!(
                 "--resume '{}': no checkpoint to resume there ({}/experiment.json is missing)",
@@ -440,6 +450,7 @@ impl Session {
                 checkpoint::CHECKPOINT_DIR
             )));
         }
+        let lock = lock_folder(dir)?;
         let loaded = checkpoint::load(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
         let experiment = loaded.experiment;
         if let Some(e) = expected

@@ -181,35 +181,74 @@ impl FolderLock {
     /// # Errors
     /// A [`LockError`].
     pub fn acquire(folder: &Path) -> Result<Self, LockError> {
+        let mut file = Self::try_lock(folder, true)?;
+        let io = |source| LockError::Io {
+            folder: folder.to_owned(),
+            source,
+        };
+        file.set_len(0).map_err(io)?;
+        write!(file, "{}", std::process::id()).map_err(io)?;
+        Ok(Self { _file: file })
+    }
+
+    /// Locks every folder below `folder` that has a lock file (not `folder`'s own) — results
+    /// folders inside it — so that nothing clears a folder while an experiment writes inside
+    /// it; held while the returned locks live. Symbolic links are not followed.
+    ///
+    /// # Errors
+    /// [`LockError::Busy`] naming the first folder in use below, or a lock file that cannot be
+    /// opened.
+    pub fn acquire_below(folder: &Path) -> Result<Vec<Self>, LockError> {
+        let mut held = Vec::new();
+        let mut stack = vec![folder.to_owned()];
+        while let Some(dir) = stack.pop() {
+            let Ok(entries) = std::fs::read_dir(&dir) else {
+                continue;
+            };
+            for entry in entries.flatten() {
+                let Ok(kind) = entry.file_type() else {
+                    continue;
+                };
+                if kind.is_dir() {
+                    stack.push(entry.path());
+                } else if kind.is_file() && dir != folder && entry.file_name() == LOCK_FILE {
+                    held.push(Self {
+                        _file: Self::try_lock(&dir, false)?,
+                    });
+                }
+            }
+        }
+        Ok(held)
+    }
+
+    /// Opens `folder`'s lock file (creating it if `create`) and takes its lock.
+    fn try_lock(folder: &Path, create: bool) -> Result<std::fs::File, LockError> {
         let path = folder.join(LOCK_FILE);
         let io = |source| LockError::Io {
             folder: folder.to_owned(),
             source,
         };
-        let mut file = std::fs::OpenOptions::new()
-            .create(true)
+        let file = std::fs::OpenOptions::new()
+            .create(create)
             .truncate(false)
             .read(true)
             .write(true)
             .open(&path)
             .map_err(io)?;
         match file.try_lock() {
-            Ok(()) => {}
+            Ok(()) => Ok(file),
             Err(std::fs::TryLockError::WouldBlock) => {
-                let holder = std::fs::read_to_string(&path)
+                let holder = crate::model::input::read_text(&path, 64)
                     .ok()
                     .map(|s| s.trim().to_owned())
                     .filter(|s| !s.is_empty());
-                return Err(LockError::Busy {
+                Err(LockError::Busy {
                     folder: folder.to_owned(),
                     holder,
-                });
+                })
             }
-            Err(std::fs::TryLockError::Error(e)) => return Err(io(e)),
+            Err(std::fs::TryLockError::Error(e)) => Err(io(e)),
         }
-        file.set_len(0).map_err(io)?;
-        write!(file, "{}", std::process::id()).map_err(io)?;
-        Ok(Self { _file: file })
     }
 }
 

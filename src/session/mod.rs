@@ -308,7 +308,8 @@ fn open_logger(
 }
 
 /// Creates and locks a results folder for a new experiment or evaluation: one that holds
-/// files is refused, or cleared with [`OutMode::Force`].
+/// files is refused before anything is written into it, or cleared with [`OutMode::Force`] —
+/// unless an experiment is running in a folder inside it.
 fn prepare_folder(dir: &Path, mode: OutMode) -> Result<FolderLock, SessionError> {
     let not_empty = || {
         SessionError::BadInput(format!(
@@ -324,6 +325,8 @@ fn prepare_folder(dir: &Path, mode: OutMode) -> Result<FolderLock, SessionError>
         match mode {
             OutMode::Fresh => return Err(not_empty()),
             OutMode::Force => {
+                let _inside = FolderLock::acquire_below(dir)
+                    .map_err(|e| SessionError::BadInput(e.to_string()))?;
                 clear_folder(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
             }
         }

@@ -31,10 +31,10 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let name = path
         .file_name()
         .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(
-        ".{name}.{}-{}.tmp",
+    let tmp = path.with_file_name(temporary_name(
+        &name,
         std::process::id(),
-        TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
+        TEMP_COUNTER.fetch_add(1, Ordering::Relaxed),
     ));
     let written = (|| {
         let mut f = std::fs::File::create(&tmp)?;
@@ -47,6 +47,47 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
         return Err(fail(e));
     }
     sync_folder(path.parent()).map_err(fail)
+}
+
+/// The name of a temporary sibling of the file `name`: `.<name>.<pid>-<n>.tmp`.
+fn temporary_name(name: &str, pid: u32, n: u64) -> String {
+    format!(".{name}.{pid}-{n}.tmp")
+}
+
+/// Whether a file name is that of a temporary file of [`write_atomically`].
+fn is_temporary(name: &str) -> bool {
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    name.strip_prefix('.')
+        .and_then(|n| n.strip_suffix(".tmp"))
+        .and_then(|n| n.rsplit_once('.'))
+        .and_then(|(_, tag)| tag.split_once('-'))
+        .is_some_and(|(pid, n)| digits(pid) && digits(n))
+}
+
+/// Removes the temporary files that processes killed in the middle of a write (`kill -9`, a
+/// power cut) left anywhere in a results folder; only the folder's lock holder may call it.
+///
+/// # Errors
+/// The first one that could not be removed, named.
+pub fn remove_temporaries(folder: &Path) -> Result<(), WriteError> {
+    let mut stack = vec![folder.to_owned()];
+    while let Some(dir) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let Ok(kind) = entry.file_type() else {
+                continue;
+            };
+            let path = entry.path();
+            if kind.is_dir() {
+                stack.push(path);
+            } else if kind.is_file() && is_temporary(&entry.file_name().to_string_lossy()) {
+                std::fs::remove_file(&path).map_err(|source| WriteError { path, source })?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Writes a maze file in the bundled mazes' layout ([`crate::model::maze::json`]), atomically.

@@ -84,14 +84,32 @@ impl ResultsWriter {
 
     /// Writes the controllers and `history.csv` again in order (by run, then generation,
     /// whatever the order the runs' generations came in), each through a temporary file
-    /// renamed. `summary.json` comes last, with [`write_summary`], once everything else is
-    /// on disk: a folder with a summary is complete.
+    /// renamed; a controller file of no front (the fronts of an interrupted run, before it
+    /// was resumed) is removed. `summary.json` comes last, with [`write_summary`], once
+    /// everything else is on disk: a folder with a summary is complete.
     ///
     /// # Errors
     /// I/O errors, naming the file.
     pub fn finish(self, outcome: &Outcome) -> anyhow::Result<()> {
+        let mut kept = std::collections::BTreeSet::new();
         for c in outcome.runs.iter().flat_map(|r| &r.front) {
-            save_controller(&self.dir.join(controller_file(c.key)), c)?;
+            let path = self.dir.join(controller_file(c.key));
+            save_controller(&path, c)?;
+            kept.insert(path);
+        }
+        let folder = self.dir.join("controllers");
+        for entry in std::fs::read_dir(&folder)
+            .map_err(|e| anyhow::anyhow!("cannot read '{}': {e}", folder.display()))?
+            .flatten()
+        {
+            let path = entry.path();
+            if entry.file_type().is_ok_and(|t| t.is_file())
+                && path.extension().is_some_and(|x| x == "json")
+                && !kept.contains(&path)
+            {
+                std::fs::remove_file(&path)
+                    .map_err(|e| anyhow::anyhow!("cannot remove '{}': {e}", path.display()))?;
+            }
         }
         write_atomically(
             &self.dir.join("history.csv"),

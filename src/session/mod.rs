@@ -18,7 +18,7 @@ use crate::experiment::runner::{
 use crate::experiment::sweep::SweepJob;
 use crate::model::evo::RunControl;
 use crate::output::checkpoint::{self, CheckpointWriter};
-use crate::output::files::{FolderLock, clear_folder, holds_files};
+use crate::output::files::{FolderLock, clear_folder, holds_files, remove_temporaries};
 use crate::output::report;
 use crate::output::rerun_log::{Destination, RerunLogger, check_save_path};
 use crate::output::results::{ResultsWriter, write_summary};
@@ -466,6 +466,7 @@ impl Session {
                 experiment.identity()
             )));
         }
+        remove_temporaries(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
         let rows = loaded
             .resume
             .runs

@@ -9,6 +9,11 @@ use rf_homing::frontend::{cluster, evaluate, generate, gui, headless};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if cli.command.is_some() || cli.headless {
+        // Every command but the window stops cleanly on the first signal (the window keeps the
+        // default: a Ctrl-C in its terminal closes it).
+        rf_homing::frontend::console::install_signal_handler();
+    }
     match &cli.command {
         Some(Command::CheckMaze { files }) => check_mazes(files),
         Some(Command::GenerateMazes(args)) => generate::run(args).code(),

@@ -1,11 +1,13 @@
 //! The subcommands for running beyond one machine: `merge` (shards into one experiment, a sweep's jobs into one folder per setting and a report) and `sweep plan|run` (the jobs of a `[sweep]` × shards; one job by its number, as a Slurm array task runs it).
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use crate::experiment::config::{ConfigSource, Experiment};
 use crate::experiment::runner::ShardSpec;
 use crate::experiment::sweep::Sweep;
-use crate::frontend::console::{Exit, fail, run_session};
+use crate::frontend::console::{Exit, fail, run_session, stop_on_signal};
+use crate::model::evo::RunControl;
 use crate::output::checkpoint;
 use crate::session::merge::merge;
 use crate::session::{OutMode, Session, SessionError, Sinks, load_initial_population};
@@ -199,8 +201,20 @@ pub fn merge_command(args: &MergeArgs) -> Exit {
     } else {
         OutMode::Fresh
     };
+    let control = Arc::new(RunControl::default());
+    stop_on_signal(
+        &control,
+        format!(
+            "stopping the merge after the file it writes… (the same merge again finishes '{}')",
+            args.out.display()
+        ),
+        format!(
+            "merge stopped at once; the same merge again finishes '{}'",
+            args.out.display()
+        ),
+    );
     let started = std::time::Instant::now();
-    match merge(&args.out, mode, &args.shards) {
+    match merge(&args.out, mode, &args.shards, &control) {
         Ok(merged) => {
             for (dir, summary) in &merged.experiments {
                 println!(

@@ -1,7 +1,8 @@
 //! The console front-end's shared pieces: exit codes and the one mapping of a session's errors to them, warnings on stderr, the signal handler, and running an open session to its end with progress and the paper's tables.
 
 use std::path::Path;
-use std::sync::Arc;
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -30,6 +31,7 @@ impl Exit {
         match error {
             SessionError::BadInput(_) => Self::BadInput,
             SessionError::Failed(_) => Self::Failed,
+            SessionError::Interrupted(_) => Self::Interrupted,
         }
     }
 
@@ -41,7 +43,10 @@ impl Exit {
 
 /// Prints a session's error and gives its exit code: the one place errors become exits.
 pub fn fail(error: &SessionError) -> Exit {
-    eprintln!("error: {error}");
+    match error {
+        SessionError::Interrupted(_) => eprintln!("interrupted: {error}"),
+        _ => eprintln!("error: {error}"),
+    }
     Exit::of(error)
 }
 
@@ -58,33 +63,82 @@ pub fn warn(notice: Notice<'_>) {
     }
 }
 
-/// Ctrl-C (or SIGTERM, SIGHUP: a Slurm preemption) stops after the current generation or
-/// robustness batch, with everything written; a second one stops at once (the checkpoints
-/// let `--resume` continue either way).
-pub fn install_signal_handler(control: &Arc<RunControl>, dir: &Path) {
-    let control = control.clone();
-    let dir = dir.display().to_string();
-    let signals = std::sync::atomic::AtomicU32::new(0);
-    if let Err(e) = ctrlc::set_handler(move || {
-        if signals.fetch_add(1, std::sync::atomic::Ordering::SeqCst) == 0 {
-            eprintln!(
-                "\nstopping after the current generation or robustness batch… (again to stop at once; --resume '{dir}' continues)"
-            );
-            control.stop();
-        } else {
-            eprintln!("\nstopped at once; --resume '{dir}' continues from the last checkpoint");
-            std::process::exit(Exit::Interrupted as i32);
+/// What the first signal stops, and what the signals say.
+struct Watch {
+    control: Arc<RunControl>,
+    first: String,
+    at_once: String,
+}
+
+/// The process's signal handling: how many signals came, and what they stop.
+struct Signals {
+    count: AtomicU32,
+    watch: Mutex<Option<Watch>>,
+}
+
+fn signals() -> &'static Signals {
+    static SIGNALS: OnceLock<Signals> = OnceLock::new();
+    SIGNALS.get_or_init(|| Signals {
+        count: AtomicU32::new(0),
+        watch: Mutex::new(None),
+    })
+}
+
+/// Installs the one handler of Ctrl-C, SIGTERM and SIGHUP (a Slurm preemption) for every
+/// command but the GUI's window (later calls do nothing). It catches them even where they
+/// were ignored (a shell's background job ignores SIGINT). Until a command says what to stop
+/// ([`stop_on_signal`]), a signal ends the process at once with exit code 130 (the command
+/// writes nothing); after, the first one stops that control and a second one ends the
+/// process at once.
+pub fn install_signal_handler() {
+    static INSTALLED: OnceLock<()> = OnceLock::new();
+    INSTALLED.get_or_init(|| {
+        let s = signals();
+        if let Err(e) = ctrlc::set_handler(move || {
+            let first = s.count.fetch_add(1, Ordering::SeqCst) == 0;
+            let watch = s.watch.lock().unwrap_or_else(PoisonError::into_inner);
+            match watch.as_ref() {
+                Some(w) if first => {
+                    eprintln!("\n{}", w.first);
+                    w.control.stop();
+                }
+                w => {
+                    if let Some(w) = w {
+                        eprintln!("\n{}", w.at_once);
+                    }
+                    std::process::exit(Exit::Interrupted as i32);
+                }
+            }
+        }) {
+            eprintln!("warning: Ctrl-C will not stop cleanly: {e}");
         }
-    }) {
-        eprintln!("warning: Ctrl-C will not stop cleanly: {e}");
-    }
+    });
+}
+
+/// Makes the first signal stop `control` (saying `first`), a second one end the process at
+/// once (saying `at_once`); installs the handler if it is not.
+pub fn stop_on_signal(control: &Arc<RunControl>, first: String, at_once: String) {
+    install_signal_handler();
+    let s = signals();
+    *s.watch.lock().unwrap_or_else(PoisonError::into_inner) = Some(Watch {
+        control: control.clone(),
+        first,
+        at_once,
+    });
 }
 
 /// Runs an open session to its end with a progress bar (lines with `quiet`), signals handled,
 /// and prints the tables; the exit code says how it ended.
 pub fn run_session(session: Session, dir: &Path, quiet: bool) -> Exit {
     let control = Arc::new(RunControl::default());
-    install_signal_handler(&control, dir);
+    let shown = dir.display();
+    stop_on_signal(
+        &control,
+        format!(
+            "stopping after the current generation or robustness batch… (again to stop at once; --resume '{shown}' continues)"
+        ),
+        format!("stopped at once; --resume '{shown}' continues from the last checkpoint"),
+    );
     let experiment = session.experiment();
     let testing = experiment.config.robustness.enabled;
     let mut progress = Progress::new(experiment);

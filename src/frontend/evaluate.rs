@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use crate::frontend::console::{Exit, fail};
+use crate::frontend::console::{Exit, fail, stop_on_signal};
 use crate::model::evo::RunControl;
 use crate::output::report;
 use crate::output::rerun_log::Destination;
@@ -71,15 +71,12 @@ pub fn run(args: &EvaluateArgs) -> Exit {
         OutMode::Fresh
     };
     let control = std::sync::Arc::new(RunControl::default());
-    {
-        let control = control.clone();
-        if let Err(e) = ctrlc::set_handler(move || {
-            eprintln!("\nstopping after the current batch of trials…");
-            control.stop();
-        }) {
-            eprintln!("warning: Ctrl-C will not stop cleanly: {e}");
-        }
-    }
+    stop_on_signal(
+        &control,
+        "stopping after the current batch of trials… (again to stop at once, writing nothing)"
+            .to_owned(),
+        "stopped at once; nothing written".to_owned(),
+    );
     if !args.quiet {
         eprintln!(
             "evaluating {} controllers in {} mazes, {} trials each…",

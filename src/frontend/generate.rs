@@ -2,9 +2,12 @@
 
 use std::path::PathBuf;
 
-use crate::frontend::console::Exit;
+use std::sync::Arc;
+
+use crate::frontend::console::{Exit, stop_on_signal};
+use crate::model::evo::RunControl;
 use crate::model::maze::generate::{
-    GenerateError, GeneratedMaze, GeneratorSpec, MazeKind, generate_set,
+    GenerateError, GeneratedMaze, GeneratorSpec, MazeKind, generate, maze_seed,
 };
 use crate::model::maze::geodesic::{DistanceField, GEODESIC_CELL_M};
 use crate::model::maze::{Maze, PAPER_TIME_LIMIT_SECS};
@@ -103,17 +106,29 @@ pub fn run(args: &GenerateArgs) -> Exit {
         eprintln!("error: cannot create '{}': {e}", args.out.display());
         return Exit::BadInput;
     }
+    let control = Arc::new(RunControl::default());
+    stop_on_signal(
+        &control,
+        "stopping: the mazes generated so far are written… (again to stop at once)".to_owned(),
+        "stopped at once; the maze files written are whole".to_owned(),
+    );
     let clock = std::time::Instant::now();
-    let mazes = match generate_set(&spec, args.seed, args.count) {
-        Ok(mazes) => mazes,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return match e {
-                GenerateError::InvalidSpec { .. } => Exit::BadInput,
-                GenerateError::Unsolvable { .. } => Exit::Failed,
-            };
+    let mut mazes = Vec::new();
+    for k in 0..args.count as u64 {
+        if control.is_stopped() {
+            break;
         }
-    };
+        match generate(&spec, maze_seed(args.seed, k)) {
+            Ok(m) => mazes.push(m),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return match e {
+                    GenerateError::InvalidSpec { .. } => Exit::BadInput,
+                    GenerateError::Unsolvable { .. } => Exit::Failed,
+                };
+            }
+        }
+    }
     let secs = clock.elapsed().as_secs_f64();
     let named: Vec<(String, GeneratedMaze)> = mazes
         .into_iter()
@@ -140,9 +155,19 @@ pub fn run(args: &GenerateArgs) -> Exit {
     }
     let sheet = args.out.join(SHEET_FILE);
     let shown = &named[..named.len().min(SHEET_MAZES)];
-    if let Err(e) = svg_to_png(&contact_sheet_svg(args, shown), &sheet) {
+    if !shown.is_empty()
+        && let Err(e) = svg_to_png(&contact_sheet_svg(args, shown), &sheet)
+    {
         eprintln!("error: contact sheet: {e}");
         return Exit::Failed;
+    }
+    if control.is_stopped() {
+        eprintln!(
+            "interrupted: the first {} of {} mazes written",
+            named.len(),
+            args.count
+        );
+        return Exit::Interrupted;
     }
     let draws: u32 = named.iter().map(|(_, g)| g.attempts).sum();
     println!(

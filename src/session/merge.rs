@@ -12,11 +12,18 @@ use crate::experiment::runner::{
 };
 use crate::experiment::sweep::SweepJob;
 use crate::experiment::task::robot_model;
+use crate::model::evo::RunControl;
 use crate::model::evo::pareto::hypervolume_2d;
 use crate::output::checkpoint::{self, CheckpointWriter, Loaded};
+use crate::output::files::write_atomically;
 use crate::output::results::{LoadedResults, ResultsWriter, load_results};
 use crate::output::summary::Summary;
 use crate::output::sweep_report::{MazeSuccess, SweepRow};
+
+/// The file a merge writes first into its folder and removes last: a folder that has it holds
+/// a merge that did not finish (stopped by a signal, killed), which the same merge clears and
+/// does again.
+pub const MERGE_MARKER: &str = ".rf-homing-merge";
 
 /// One shard's folder, read back.
 struct ShardFolder {
@@ -98,6 +105,8 @@ struct Assembled {
 struct Plan {
     /// The experiments: one (no sweep job), or each setting of a sweep with its job.
     parts: Vec<(Option<SweepJob>, Assembled)>,
+    /// What the marker of an unfinished merge of these folders says.
+    key: String,
 }
 
 /// Reads every folder and checks everything a merge can check — one experiment or one
@@ -131,10 +140,12 @@ fn plan(dirs: &[PathBuf]) -> Result<Plan, SessionError> {
             .or_default()
             .push(s);
     }
+    let mut key: String = groups.keys().map(|k| format!("{k}\n")).collect();
     if groups.len() == 1 {
         let group = groups.into_values().next().unwrap_or_default();
         return Ok(Plan {
             parts: vec![(None, assemble(group)?)],
+            key,
         });
     }
     // Several experiments: they must be settings of one sweep.
@@ -167,25 +178,58 @@ fn plan(dirs: &[PathBuf]) -> Result<Plan, SessionError> {
             "sweep setting {missing} of {expected} is in none of the folders"
         )));
     }
+    if let Some((id, _)) = &sweep_id {
+        key.push_str(&format!("sweep {id}\n"));
+    }
     let parts = settings
         .into_values()
         .map(|(job, group)| Ok((Some(job), assemble(group)?)))
         .collect::<Result<_, SessionError>>()?;
-    Ok(Plan { parts })
+    Ok(Plan { parts, key })
+}
+
+/// Whether `out` holds a merge of the same folders that did not finish.
+fn unfinished_merge(out: &Path, key: &str) -> bool {
+    crate::model::input::read_text(&out.join(MERGE_MARKER), 1 << 20).is_ok_and(|k| k == key)
 }
 
 /// Merges shard folders into `out`: one experiment's shards into one results folder, or a
 /// sweep's jobs into `out/setting-<k>/` each and `out/SWEEP.md`. Everything is read and
-/// checked before `out` is touched.
+/// checked before `out` is touched; `control` stops it between two files (the same merge
+/// again then finishes it, as after a crash).
 ///
 /// # Errors
 /// Folders of different experiments (not one sweep's), a run missing or in two shards, an
-/// incomplete shard, each named; or a failure while writing.
-pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, SessionError> {
+/// incomplete shard, each named; a failure while
+/// writing; [`SessionError::Interrupted`] when stopped.
+pub fn merge(
+    out: &Path,
+    mode: OutMode,
+    dirs: &[PathBuf],
+    control: &RunControl,
+) -> Result<Merged, SessionError> {
     let plan = plan(dirs)?;
+    let mode = if unfinished_merge(out, &plan.key) {
+        OutMode::Force
+    } else {
+        mode
+    };
     let _lock = prepare_folder(out, mode)?;
     let fail = |e: &dyn std::fmt::Display| SessionError::Failed(e.to_string());
-    let step = || -> Result<(), SessionError> { Ok(()) };
+    let marker = out.join(MERGE_MARKER);
+    write_atomically(&marker, plan.key.as_bytes()).map_err(|e| fail(&e))?;
+    let step = || {
+        crate::experiment::faults::merge_step();
+        if control.is_stopped() {
+            Err(SessionError::Interrupted(format!(
+                "merge stopped before its end: the same merge again finishes '{}'",
+                out.display()
+            )))
+        } else {
+            Ok(())
+        }
+    };
+    step()?;
     let sweep = plan.parts.first().is_some_and(|(job, _)| job.is_some());
     let mut experiments = Vec::new();
     let mut rows = Vec::new();
@@ -214,6 +258,8 @@ pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, Sess
     } else {
         None
     };
+    std::fs::remove_file(&marker)
+        .map_err(|e| fail(&format!("cannot remove '{}': {e}", marker.display())))?;
     Ok(Merged {
         experiments,
         sweep_report,
@@ -374,7 +420,8 @@ fn assemble(shards: Vec<ShardFolder>) -> Result<Assembled, SessionError> {
     })
 }
 
-/// Writes one merged experiment into `out`, calling `step` between files.
+/// Writes one merged experiment into `out`, calling `step` between files (a stop there
+/// ends the merge).
 fn write_merged(
     out: &Path,
     assembled: Assembled,

@@ -182,6 +182,9 @@ pub enum SessionError {
     /// The experiment failed while running or writing.
     #[error("{0}")]
     Failed(String),
+    /// Stopped by a signal before its end (what it wrote says how to go on).
+    #[error("{0}")]
+    Interrupted(String),
 }
 
 /// What a session tells its front-end while it runs.

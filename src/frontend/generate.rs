@@ -12,7 +12,7 @@ use crate::model::maze::generate::{
 use crate::model::maze::geodesic::{DistanceField, GEODESIC_CELL_M};
 use crate::model::maze::{Maze, PAPER_TIME_LIMIT_SECS};
 use crate::model::robot::KheperaGeometry;
-use crate::output::files::save_maze;
+use crate::output::files::{FolderLock, LOCK_FILE, save_maze};
 use crate::output::svg::{Svg, draw_maze, svg_to_png};
 
 /// The most mazes one call generates (about two minutes' work on one core).
@@ -102,6 +102,19 @@ pub fn run(args: &GenerateArgs) -> Exit {
         );
         return Exit::BadInput;
     }
+    // A results folder an experiment is writing is refused (its lock is held while the
+    // mazes are written); a folder with no lock file holds no experiment, and gets none.
+    let _lock = if args.out.join(LOCK_FILE).is_file() {
+        match FolderLock::acquire(&args.out) {
+            Ok(lock) => Some(lock),
+            Err(e) => {
+                eprintln!("error: generate-mazes --out: {e}");
+                return Exit::BadInput;
+            }
+        }
+    } else {
+        None
+    };
     if let Err(e) = std::fs::create_dir_all(&args.out) {
         eprintln!("error: cannot create '{}': {e}", args.out.display());
         return Exit::BadInput;

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::{Notice, OutMode, SessionError, open_logger, prepare_folder};
+use super::{Notice, OutMode, SessionError, check_out_over_inputs, open_logger, prepare_folder};
 use crate::experiment::config::bounds;
 use crate::experiment::mazes::{NamedMaze, check_distinct_stems, expand_maze_refs};
 use crate::experiment::records::{ControllerKey, FrontController, Score};
@@ -324,7 +324,10 @@ impl Evaluation {
             check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
         }
         let _lock: Option<FolderLock> = match out {
-            Some((dir, mode)) => Some(prepare_folder(dir, mode)?),
+            Some((dir, mode)) => {
+                self.check_out(dir)?;
+                Some(prepare_folder(dir, mode)?)
+            }
             None => None,
         };
         let logger = open_logger(rerun, None, &mut notice)?;
@@ -409,9 +412,17 @@ impl Evaluation {
         dir: &Path,
         mode: OutMode,
     ) -> Result<(), SessionError> {
+        self.check_out(dir)?;
         let _lock = prepare_folder(dir, mode)?;
         self.write(dir, &evaluated.results, &evaluated.summary)
             .map_err(|e| SessionError::Failed(e.to_string()))
+    }
+
+    /// Refuses an output folder that is, or holds, one of the sources: its results would
+    /// replace the controllers they are made from.
+    fn check_out(&self, dir: &Path) -> Result<(), SessionError> {
+        let sources: Vec<&str> = unique(self.controllers.iter().map(|(_, s)| s.as_str()));
+        check_out_over_inputs(dir, sources.into_iter().map(Path::new))
     }
 
     fn write(

@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::{OutMode, SessionError, prepare_folder, write_results};
+use super::{OutMode, SessionError, check_out_over_inputs, prepare_folder, write_results};
 use crate::experiment::config::Experiment;
 use crate::experiment::records::{FrontController, HistoryRow, Objectives, RunRecord};
 use crate::experiment::robustness::{Protocol, Trial, summarise};
@@ -200,7 +200,7 @@ fn unfinished_merge(out: &Path, key: &str) -> bool {
 ///
 /// # Errors
 /// Folders of different experiments (not one sweep's), a run missing or in two shards, an
-/// incomplete shard, each named; a failure while
+/// incomplete shard, an `out` that is or holds one of them, each named; a failure while
 /// writing; [`SessionError::Interrupted`] when stopped.
 pub fn merge(
     out: &Path,
@@ -209,6 +209,7 @@ pub fn merge(
     control: &RunControl,
 ) -> Result<Merged, SessionError> {
     let plan = plan(dirs)?;
+    check_out_over_inputs(out, dirs.iter().map(PathBuf::as_path))?;
     let mode = if unfinished_merge(out, &plan.key) {
         OutMode::Force
     } else {

@@ -92,14 +92,9 @@ fn write_results(writer: ResultsWriter, experiment: &Experiment, outcome: &mut O
 /// # Errors
 /// [`SessionError::BadInput`] naming the folder and what is wrong with it.
 pub fn load_initial_population(experiment: &mut Experiment) -> Result<(), SessionError> {
-    let Some(reference) = experiment.config.evolution.init_from.clone() else {
+    let Some(dir) = init_from_dir(experiment) else {
         experiment.initial_genomes.clear();
         return Ok(());
-    };
-    let path = Path::new(&reference);
-    let dir = match experiment.source.base_dir() {
-        Some(base) if path.is_relative() => base.join(path),
-        _ => path.to_owned(),
     };
     let bad = |problem: String| {
         SessionError::BadInput(format!(
@@ -155,6 +150,42 @@ pub fn load_initial_population(experiment: &mut Experiment) -> Result<(), Sessio
         )));
     }
     experiment.initial_genomes = genomes;
+    Ok(())
+}
+
+/// The results folder an experiment's `evolution.init_from` names (relative to its config
+/// file), if any.
+pub fn init_from_dir(experiment: &Experiment) -> Option<PathBuf> {
+    let reference = experiment.config.evolution.init_from.as_ref()?;
+    let path = Path::new(reference);
+    Some(match experiment.source.base_dir() {
+        Some(base) if path.is_relative() => base.join(path),
+        _ => path.to_owned(),
+    })
+}
+
+/// Refuses an output folder that is, or holds, one of a command's inputs: clearing it
+/// (`--force`) or writing into it would replace what the results are made from.
+///
+/// # Errors
+/// [`SessionError::BadInput`] naming both.
+pub fn check_out_over_inputs<'a>(
+    out: &Path,
+    inputs: impl IntoIterator<Item = &'a Path>,
+) -> Result<(), SessionError> {
+    // A folder that is not there yet holds nothing.
+    let Ok(out_path) = out.canonicalize() else {
+        return Ok(());
+    };
+    for input in inputs {
+        if input.canonicalize().is_ok_and(|i| i.starts_with(&out_path)) {
+            return Err(SessionError::BadInput(format!(
+                "--out '{}' is or holds '{}', an input of this command: its results would replace what they are made from; choose another --out",
+                out.display(),
+                input.display()
+            )));
+        }
+    }
     Ok(())
 }
 
@@ -402,6 +433,7 @@ impl Session {
         let (lock, writer, checkpoints) = match &sinks.out_dir {
             None => (None, None, None),
             Some(dir) => {
+                check_out_over_inputs(dir, init_from_dir(&experiment).as_deref())?;
                 let lock = prepare_folder(dir, sinks.mode)?;
                 let all: Vec<usize> = (0..experiment.config.runs).collect();
                 let checkpoints = CheckpointWriter::start(

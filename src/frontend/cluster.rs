@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use crate::experiment::config::{ConfigSource, Experiment};
-use crate::experiment::runner::ShardSpec;
+use crate::experiment::config::{ConfigSource, Experiment, bounds};
+use crate::experiment::runner::{ShardSpec, max_shards};
 use crate::experiment::sweep::Sweep;
-use crate::frontend::console::{Exit, fail, run_session, stop_on_signal};
+use crate::frontend::console::{Exit, bad_input, fail, run_session, stop_on_signal};
 use crate::model::evo::RunControl;
 use crate::output::checkpoint;
 use crate::session::merge::merge;
@@ -68,39 +68,59 @@ struct Job {
     dir: PathBuf,
 }
 
-fn jobs(sweep: &Sweep, args: &SweepArgs) -> Vec<Job> {
-    let shards = args.shards.max(1);
-    (0..sweep.settings() * shards)
-        .map(|j| {
-            let (setting, index) = (j / shards, j % shards);
-            let mut dir = args.out_root.clone();
-            if sweep.is_sweep() {
-                dir.push(format!("setting-{setting}"));
-            }
-            if shards > 1 {
-                dir.push(format!("shard-{index}"));
-            }
-            Job {
-                setting,
-                shard: ShardSpec {
-                    index,
-                    count: shards,
-                },
-                dir,
-            }
-        })
-        .collect()
+/// The sweep's jobs in all: settings × shards.
+fn job_count(sweep: &Sweep, args: &SweepArgs) -> usize {
+    sweep.settings() * args.shards
 }
 
-fn load(args: &SweepArgs) -> Result<Sweep, Exit> {
-    if args.shards == 0 {
-        eprintln!("error: --shards must be at least 1");
-        return Err(Exit::BadInput);
+/// Job `j` of the sweep (setting j / shards, shard j % shards) and its folder.
+fn job(sweep: &Sweep, args: &SweepArgs, j: usize) -> Job {
+    let shards = args.shards.max(1);
+    let (setting, index) = (j / shards, j % shards);
+    let mut dir = args.out_root.clone();
+    if sweep.is_sweep() {
+        dir.push(format!("setting-{setting}"));
     }
-    Sweep::load(&args.config).map_err(|e| {
-        eprintln!("error: {e}");
-        Exit::BadInput
-    })
+    if shards > 1 {
+        dir.push(format!("shard-{index}"));
+    }
+    Job {
+        setting,
+        shard: ShardSpec {
+            index,
+            count: shards,
+        },
+        dir,
+    }
+}
+
+/// Loads the sweep and checks `--shards` against it: from 1 to the runs of every setting
+/// (each shard holds at least one run).
+fn load(args: &SweepArgs) -> Result<Sweep, Exit> {
+    let most = *bounds::RUNS.end();
+    if !(1..=most).contains(&args.shards) {
+        return Err(bad_input(&format!(
+            "--shards must be from 1 to {most} (the most runs an experiment has), got {}",
+            args.shards
+        )));
+    }
+    let sweep = Sweep::load(&args.config).map_err(|e| bad_input(&e))?;
+    for k in 0..sweep.settings() {
+        let runs = sweep.config(k).map_err(|e| bad_input(&e))?.runs;
+        if args.shards > max_shards(runs) {
+            let which = if sweep.is_sweep() {
+                format!("sweep setting {k} of '{}'", args.config.display())
+            } else {
+                format!("the experiment '{}'", args.config.display())
+            };
+            return Err(bad_input(&format!(
+                "--shards {}: {which} has {runs} runs, so at most {} shards (each holds at least one run)",
+                args.shards,
+                max_shards(runs)
+            )));
+        }
+    }
+    Ok(sweep)
 }
 
 /// Runs `rf-homing sweep …`.
@@ -111,9 +131,10 @@ pub fn sweep(command: &SweepCommand) -> Exit {
                 Ok(s) => s,
                 Err(e) => return e,
             };
-            let jobs = jobs(&sweep, args);
+            let count = job_count(&sweep, args);
             println!("| job | setting | shard | values | folder |\n|---|---|---|---|---|");
-            for (j, job) in jobs.iter().enumerate() {
+            for j in 0..count {
+                let job = job(&sweep, args, j);
                 let values = sweep
                     .job(job.setting)
                     .values
@@ -131,8 +152,7 @@ pub fn sweep(command: &SweepCommand) -> Exit {
                 );
             }
             println!(
-                "\n{} jobs ({} settings × {} shards)",
-                jobs.len(),
+                "\n{count} jobs ({} settings × {} shards)",
                 sweep.settings(),
                 args.shards
             );
@@ -148,16 +168,16 @@ pub fn sweep(command: &SweepCommand) -> Exit {
                 Ok(s) => s,
                 Err(e) => return e,
             };
-            let jobs = jobs(&sweep, args);
-            let Some(this) = jobs.get(*job) else {
+            let count = job_count(&sweep, args);
+            if *job >= count {
                 eprintln!(
-                    "error: --job {job}: the sweep has {} jobs (0 to {})",
-                    jobs.len(),
-                    jobs.len().saturating_sub(1)
+                    "error: --job {job}: the sweep has {count} jobs (0 to {})",
+                    count.saturating_sub(1)
                 );
                 return Exit::BadInput;
-            };
-            match open_job(&sweep, this, *threads) {
+            }
+            let this = self::job(&sweep, args, *job);
+            match open_job(&sweep, &this, *threads) {
                 Ok(session) => run_session(session, &this.dir, *quiet),
                 Err(e) => fail(&e),
             }

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use crate::experiment::config::{Experiment, Overrides};
 use crate::experiment::records::GenerationRecord;
 use crate::experiment::runner::{
-    self, Checkpoints, Event, Outcome, Resume, RunOptions, Setup, ShardSpec,
+    self, Checkpoints, Event, Outcome, Resume, RunOptions, Setup, ShardSpec, max_shards,
 };
 use crate::experiment::sweep::SweepJob;
 use crate::model::evo::RunControl;
@@ -185,6 +185,22 @@ pub fn check_out_over_inputs<'a>(
                 input.display()
             )));
         }
+    }
+    Ok(())
+}
+
+/// Refuses a shard of an experiment that has fewer runs than shards (a shard with no run).
+///
+/// # Errors
+/// [`SessionError::BadInput`] naming the flag.
+pub fn check_shard(shard: ShardSpec, runs: usize) -> Result<(), SessionError> {
+    if shard.count > max_shards(runs) {
+        return Err(SessionError::BadInput(format!(
+            "--shard {}/{}: the experiment has {runs} runs, so at most {} shards (each holds at least one run)",
+            shard.index,
+            shard.count,
+            max_shards(runs)
+        )));
     }
     Ok(())
 }
@@ -428,6 +444,9 @@ impl Session {
         // Everything that can be checked is checked before the folder is touched.
         if let Some(Destination::Save(p)) = &sinks.rerun {
             check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        }
+        if let Some(shard) = sinks.shard {
+            check_shard(shard, experiment.config.runs)?;
         }
         let runs = sinks.shard.map(|s| s.runs(experiment.config.runs));
         let (lock, writer, checkpoints) = match &sinks.out_dir {

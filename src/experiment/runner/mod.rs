@@ -16,4 +16,4 @@ pub use scheduler::{
     ROBUSTNESS_BATCH_TRIALS, RunOptions, Setup, front_controllers, global_front, origin,
     panic_message, robustness_seed, run, run_experiment, run_robustness, run_seed, run_with,
 };
-pub use shard::{ShardParseError, ShardProblem, ShardSpec};
+pub use shard::{ShardParseError, ShardProblem, ShardSpec, max_shards};

@@ -44,6 +44,12 @@ impl ShardSpec {
     }
 }
 
+/// The most shards an experiment of `runs` runs splits into: one run each (a shard with no
+/// run would do nothing).
+pub fn max_shards(runs: usize) -> usize {
+    runs.max(1)
+}
+
 /// A `--shard` that is not `I/N` with I below N.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("--shard '{text}': {problem}")]

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::config::{ConfigError, ConfigSource, ExperimentConfig, read_config_text};
+use super::mazes::resolve_maze;
 
 /// The most settings one sweep may have.
 pub const MAX_SETTINGS: usize = 10_000;
@@ -120,10 +121,29 @@ impl Sweep {
             path: path.to_owned(),
             id: format!("{:016x}", fnv1a64(text.as_bytes())),
         };
-        // Every setting must make a valid configuration: a bad key or value is refused now,
-        // not in the middle of a cluster job.
+        // Every setting must make a valid configuration with mazes that load: a bad key,
+        // value or maze is refused now, not in the middle of a cluster job. Each maze
+        // reference is loaded once, however many settings name it.
+        let mut mazes_checked = std::collections::BTreeSet::new();
         for k in 0..sweep.settings() {
-            let problems = sweep.config(k)?.problems();
+            let config = sweep.config(k)?;
+            let mut problems = config.problems();
+            if problems.is_empty() {
+                let references = config.evolution.mazes.iter().chain(
+                    config
+                        .robustness
+                        .mazes
+                        .iter()
+                        .filter(|_| config.robustness.enabled),
+                );
+                for reference in references {
+                    if mazes_checked.insert(reference.clone())
+                        && let Err(e) = resolve_maze(reference, source.base_dir(), None)
+                    {
+                        problems.push(e.to_string());
+                    }
+                }
+            }
             if !problems.is_empty() {
                 return Err(ConfigError::Invalid {
                     source_of: ConfigSource::File(path.to_owned()),

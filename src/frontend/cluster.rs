@@ -10,7 +10,7 @@ use crate::frontend::console::{Exit, bad_input, fail, run_session, stop_on_signa
 use crate::model::evo::RunControl;
 use crate::output::checkpoint;
 use crate::session::merge::merge;
-use crate::session::{OutMode, Session, SessionError, Sinks, load_initial_population};
+use crate::session::{Expected, OutMode, Session, SessionError, Sinks, load_initial_population};
 
 /// `rf-homing merge`.
 #[derive(clap::Args, Debug, Clone)]
@@ -200,12 +200,17 @@ fn open_job(sweep: &Sweep, job: &Job, threads: Option<usize>) -> Result<Session,
             eprintln!("warning: {w}");
         }
     };
+    let shard = (job.shard.count > 1).then_some(job.shard);
     if checkpoint::exists(&job.dir) {
-        return Session::resume(&job.dir, Some(&experiment), threads, None, warn);
+        let expected = Expected {
+            experiment: Some(&experiment),
+            shard: Some(shard),
+        };
+        return Session::resume(&job.dir, expected, threads, None, warn);
     }
     let sinks = Sinks {
         out_dir: Some(job.dir.clone()),
-        shard: (job.shard.count > 1).then_some(job.shard),
+        shard,
         sweep: sweep.is_sweep().then(|| sweep.job(job.setting)),
         ..Sinks::default()
     };

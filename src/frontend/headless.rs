@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use super::cli::Cli;
 use super::console::{Exit, bad_input, run_session, warn};
 use crate::experiment::config::Experiment;
-use crate::session::{OutMode, Session, Sinks};
+use crate::session::{Expected, OutMode, Session, Sinks};
 
 /// The results folder for an experiment.
 pub fn out_dir(cli: &Cli, experiment: &Experiment) -> PathBuf {
@@ -33,7 +33,11 @@ pub fn run(cli: &Cli) -> Exit {
             None
         };
         let threads = launch.overrides.threads;
-        match Session::resume(dir, expected.as_ref(), threads, launch.rerun.as_ref(), warn) {
+        let expected = Expected {
+            experiment: expected.as_ref(),
+            shard: None,
+        };
+        match Session::resume(dir, expected, threads, launch.rerun.as_ref(), warn) {
             Ok(s) => (s, dir.clone()),
             Err(e) => return bad_input(&e),
         }

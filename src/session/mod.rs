@@ -313,6 +313,15 @@ pub struct Finished {
     pub summary: Option<Summary>,
 }
 
+/// What a folder to resume must hold, where the caller knows it.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Expected<'a> {
+    /// This experiment (a `--config` given with `--resume`).
+    pub experiment: Option<&'a Experiment>,
+    /// This shard of it (`Some(None)`: the whole experiment), as a sweep job's folder must.
+    pub shard: Option<Option<ShardSpec>>,
+}
+
 /// One experiment, its sinks open.
 pub struct Session {
     experiment: Experiment,
@@ -483,16 +492,17 @@ impl Session {
     }
 
     /// Reopens an interrupted experiment's results folder to go on from its checkpoints. The
-    /// experiment comes from the checkpoint; `expected`, when given (a `--config` on the
-    /// command line), must be the same experiment. `threads`, if given, is the number of
-    /// evaluation threads to use (the configuration, and the results, stay as they are).
+    /// experiment comes from the checkpoint; what `expected` names (a `--config` on the
+    /// command line, a sweep job's shard) must be what the folder holds. `threads`, if given,
+    /// is the number of evaluation threads to use (the configuration, and the results, stay as
+    /// they are). Temporary files that a killed process left are removed.
     ///
     /// # Errors
-    /// [`SessionError::BadInput`]: no checkpoint, a bad one, another experiment, a folder in
-    /// use.
+    /// [`SessionError::BadInput`]: no checkpoint, a bad one, another experiment or shard, a
+    /// folder in use.
     pub fn resume(
         dir: &Path,
-        expected: Option<&Experiment>,
+        expected: Expected<'_>,
         threads: Option<usize>,
         rerun: Option<&Destination>,
         mut notice: impl FnMut(Notice<'_>),
@@ -510,7 +520,7 @@ impl Session {
         let lock = lock_folder(dir)?;
         let loaded = checkpoint::load(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
         let experiment = loaded.experiment;
-        if let Some(e) = expected
+        if let Some(e) = expected.experiment
             && e.identity() != experiment.identity()
         {
             return Err(SessionError::BadInput(format!(
@@ -518,6 +528,22 @@ impl Session {
                 dir.display(),
                 e.identity(),
                 experiment.identity()
+            )));
+        }
+        if let Some(shard) = expected.shard
+            && shard != loaded.shard
+        {
+            let describe = |s: Option<ShardSpec>| {
+                s.map_or_else(
+                    || "the whole experiment".to_owned(),
+                    |s| format!("shard {} of {}", s.index, s.count),
+                )
+            };
+            return Err(SessionError::BadInput(format!(
+                "'{}' holds {} of this experiment, not {}: go on with the shards it was started with, or choose another folder",
+                dir.display(),
+                describe(loaded.shard),
+                describe(shard)
             )));
         }
         remove_temporaries(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;

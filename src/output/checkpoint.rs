@@ -80,9 +80,19 @@ fn read_bounded(path: &Path) -> Result<String, CheckpointError> {
         .map_err(|e| error(path, format!("cannot read it: {e}")))
 }
 
+/// `checkpoint/run<R>.json`: a run's checkpoint, stamped with the identity of its experiment
+/// (so that a run file of another experiment of the same seed is refused at load).
+#[derive(Serialize)]
+struct RunFile<'a> {
+    identity: &'a str,
+    #[serde(flatten)]
+    run: &'a RunCheckpoint,
+}
+
 /// Writes an experiment's checkpoints into a results folder.
 pub struct CheckpointWriter {
     dir: PathBuf,
+    identity: String,
     trials: Mutex<AppendFile>,
 }
 
@@ -124,14 +134,15 @@ impl CheckpointWriter {
             &dir.join("experiment.json"),
             (serde_json::to_string_pretty(&file)? + "\n").as_bytes(),
         )?;
-        Self::reopen(results_dir)
+        Self::reopen(results_dir, &file.identity)
     }
 
-    /// Goes on writing the checkpoints of a folder being resumed.
+    /// Goes on writing the checkpoints of a folder being resumed, of the experiment of
+    /// `identity`.
     ///
     /// # Errors
     /// What could not be opened, naming the file.
-    pub fn reopen(results_dir: &Path) -> anyhow::Result<Self> {
+    pub fn reopen(results_dir: &Path, identity: &str) -> anyhow::Result<Self> {
         let dir = results_dir.join(CHECKPOINT_DIR);
         let path = dir.join(TRIALS_FILE);
         // A line torn by a crash is cut off before anything is appended after it.
@@ -149,6 +160,7 @@ impl CheckpointWriter {
         let trials = AppendFile::open(&path)?;
         Ok(Self {
             dir,
+            identity: identity.to_owned(),
             trials: Mutex::new(trials),
         })
     }
@@ -166,7 +178,11 @@ impl From<WriteError> for CheckpointWriteError {
 impl Checkpoints for CheckpointWriter {
     fn save_run(&self, checkpoint: &RunCheckpoint) -> Result<(), CheckpointWriteError> {
         let path = self.dir.join(format!("run{}.json", checkpoint.run));
-        let json = serde_json::to_string(checkpoint).map_err(|e| CheckpointWriteError {
+        let file = RunFile {
+            identity: &self.identity,
+            run: checkpoint,
+        };
+        let json = serde_json::to_string(&file).map_err(|e| CheckpointWriteError {
             path: path.clone(),
             source: std::io::Error::other(e),
         })? + "\n";
@@ -274,8 +290,7 @@ pub fn load(results_dir: &Path) -> Result<Loaded, CheckpointError> {
         if !run_path.exists() {
             continue; // not started when the experiment stopped
         }
-        let c: RunCheckpoint = serde_json::from_str(&read_bounded(&run_path)?)
-            .map_err(|e| error(&run_path, e.to_string()))?;
+        let c = read_run(&run_path, &file.identity)?;
         if c.run != run || c.seed != run_seed(experiment.config.seed, run) {
             return Err(error(
                 &run_path,
@@ -307,6 +322,29 @@ pub fn load(results_dir: &Path) -> Result<Loaded, CheckpointError> {
         sweep: file.sweep,
         resume,
     })
+}
+
+/// Reads `checkpoint/run<R>.json`, which must be of the experiment of `identity` (a file
+/// written before run files were stamped has no identity, and is taken as it is).
+fn read_run(path: &Path, identity: &str) -> Result<RunCheckpoint, CheckpointError> {
+    let mut value: serde_json::Value =
+        serde_json::from_str(&read_bounded(path)?).map_err(|e| error(path, e.to_string()))?;
+    let stamp = value
+        .as_object_mut()
+        .and_then(|fields| fields.remove("identity"));
+    match stamp {
+        None => {}
+        Some(serde_json::Value::String(s)) if s == identity => {}
+        Some(other) => {
+            return Err(error(
+                path,
+                format!(
+                    "it is a run of another experiment (identity {other}, this folder's is {identity}): it was copied from another folder"
+                ),
+            ));
+        }
+    }
+    RunCheckpoint::deserialize(value).map_err(|e| error(path, e.to_string()))
 }
 
 /// The finished trials of `trials.jsonl`; the last line may be torn by a crash and is then

@@ -555,8 +555,8 @@ impl Session {
             .collect();
         let writer =
             ResultsWriter::resume(dir, rows).map_err(|e| SessionError::BadInput(e.to_string()))?;
-        let checkpoints =
-            CheckpointWriter::reopen(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        let checkpoints = CheckpointWriter::reopen(dir, &experiment.identity())
+            .map_err(|e| SessionError::BadInput(e.to_string()))?;
         let logger = open_logger(rerun, Some(&experiment.identity()), &mut notice)?;
         Ok(Self {
             experiment,

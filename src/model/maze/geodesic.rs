@@ -46,16 +46,37 @@ impl DistanceField {
     /// The field of distances to the emitter's *range*: 0 in every free cell within it, and
     /// the shortest way there (for a robot of `radius_m`) elsewhere. Finite at the start if and
     /// only if a robot can reach the range at all.
+    ///
+    /// A range can hold no free cell's centre where the robot still fits — one narrower than
+    /// half a cell's diagonal (1.4 cm) falls between the centres, a range against a wall or an
+    /// obstacle may hold only centres too close to it. The range's targets are then the free
+    /// cells round it from which the robot reaches it straight — the point of the range
+    /// nearest the cell's centre is clear of every wall and obstacle by the robot's radius —
+    /// at the length of that last stretch.
     pub fn to_range(maze: &Maze, radius_m: f64) -> Self {
         let grid = Grid::new(maze, radius_m);
         let e = maze.emitter.position_m;
-        let sources: Vec<(usize, f64)> = (0..grid.len())
-            .filter(|&k| {
-                let p = grid.centre(k);
-                grid.free[k] && (p[0] - e[0]).hypot(p[1] - e[1]) <= maze.emitter.range_m
-            })
+        let range_m = maze.emitter.range_m;
+        let to_emitter = |k: usize| {
+            let p = grid.centre(k);
+            (p[0] - e[0]).hypot(p[1] - e[1])
+        };
+        let mut sources: Vec<(usize, f64)> = (0..grid.len())
+            .filter(|&k| grid.free[k] && to_emitter(k) <= range_m)
             .map(|k| (k, 0.0))
             .collect();
+        if sources.is_empty() {
+            let reach_m = range_m + grid.cell_m * std::f64::consts::FRAC_1_SQRT_2;
+            sources = (0..grid.len())
+                .filter(|&k| grid.free[k] && to_emitter(k) <= reach_m)
+                .filter_map(|k| {
+                    let (p, d) = (grid.centre(k), to_emitter(k));
+                    let t = range_m / d;
+                    let nearest = [e[0] + (p[0] - e[0]) * t, e[1] + (p[1] - e[1]) * t];
+                    clear_of_walls(maze, nearest, radius_m).then_some((k, d - range_m))
+                })
+                .collect();
+        }
         grid.dijkstra(&sources)
     }
 
@@ -121,6 +142,20 @@ impl DistanceField {
     }
 }
 
+/// Whether a robot of `radius_m` centred at `p` is clear of the arena's walls and every
+/// obstacle (a grid cell is free when its centre is).
+fn clear_of_walls(maze: &Maze, p: [f64; 2], radius_m: f64) -> bool {
+    let to_wall = p[0]
+        .min(p[1])
+        .min(maze.arena.width_m - p[0])
+        .min(maze.arena.height_m - p[1]);
+    to_wall >= radius_m
+        && maze
+            .obstacles
+            .iter()
+            .all(|o| o.distance_to_m(p) >= radius_m)
+}
+
 /// The maze on a grid of [`GEODESIC_CELL_M`] cells, each free or not for a robot of a radius.
 struct Grid {
     cols: usize,
@@ -143,18 +178,7 @@ impl Grid {
             free: Vec::new(),
         };
         grid.free = (0..rows * cols)
-            .map(|k| {
-                let p = grid.centre(k);
-                let to_wall = p[0]
-                    .min(p[1])
-                    .min(maze.arena.width_m - p[0])
-                    .min(maze.arena.height_m - p[1]);
-                to_wall >= radius_m
-                    && maze
-                        .obstacles
-                        .iter()
-                        .all(|o| o.distance_to_m(p) >= radius_m)
-            })
+            .map(|k| clear_of_walls(maze, grid.centre(k), radius_m))
             .collect();
         grid
     }

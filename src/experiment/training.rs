@@ -93,17 +93,9 @@ impl<'a> TrainingMazes<'a> {
         ))
     }
 
-    /// Episodes per evaluation.
+    /// Episodes per evaluation (the configuration's count, which its bound is checked with).
     pub fn episodes_per_evaluation(&self) -> u64 {
-        let generated = self
-            .experiment
-            .config
-            .evolution
-            .generated
-            .as_ref()
-            .map_or(0, |g| g.count);
-        let repeats = self.experiment.config.evolution.episodes_per_maze.max(1);
-        ((self.experiment.evolution_mazes.len() + generated) * repeats) as u64
+        self.experiment.config.episodes_per_evaluation()
     }
 
     /// The task of the named mazes alone (its robot model and objectives are every epoch's).

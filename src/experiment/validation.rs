@@ -62,6 +62,8 @@ pub struct Validation {
     /// noise), one episode each.
     task: HomingTask,
     mazes: usize,
+    /// The episodes validating one candidate costs (the configuration's count).
+    episodes_per_candidate: u64,
     /// How many of the mazes (the first ones) are generated; the rest are the named
     /// training mazes.
     generated: usize,
@@ -119,6 +121,7 @@ impl Validation {
         Ok(Some(Self {
             task,
             mazes: count,
+            episodes_per_candidate: experiment.config.validation_episodes_per_candidate(),
             generated: v.count,
         }))
     }
@@ -131,7 +134,7 @@ impl Validation {
 
     /// The episodes validating a run's `candidates` costs.
     pub fn episodes_per_run(&self, candidates: usize) -> u64 {
-        (candidates * self.task.mazes.len()) as u64
+        candidates as u64 * self.episodes_per_candidate
     }
 
     /// How each member (id, genes) of a run's population does in the validation mazes, in

@@ -185,28 +185,88 @@ impl ExperimentConfig {
                 self.pde.max_child_attempts
             ));
         }
+        // Each key within its bound, their product may still be centuries of work.
+        if out.is_empty() && self.most_episodes() > bounds::MAX_EPISODES {
+            out.push(format!(
+                "runs × evaluations × episodes per evaluation must be at most {:.0e} episodes{}: lower runs, generations, the population, the mazes, episodes_per_maze or the trials",
+                bounds::MAX_EPISODES,
+                self.cost_note()
+            ));
+        }
         out
+    }
+
+    /// The episodes one evaluation of an individual drives: every training maze, named and
+    /// generated, `evolution.episodes_per_maze` times — the count the runs add up.
+    pub fn episodes_per_evaluation(&self) -> u64 {
+        let generated = self.evolution.generated.as_ref().map_or(0, |g| g.count);
+        ((self.evolution.mazes.len() + generated) * self.evolution.episodes_per_maze.max(1)) as u64
+    }
+
+    /// The episodes validating one candidate costs (`evolution.validation`): its generated
+    /// mazes and, with `with_training_mazes`, the named ones, `episodes_per_maze` times each.
+    pub fn validation_episodes_per_candidate(&self) -> u64 {
+        self.evolution.validation.as_ref().map_or(0, |v| {
+            let named = if v.with_training_mazes {
+                self.evolution.mazes.len()
+            } else {
+                0
+            };
+            ((v.count + named) * v.episodes_per_maze.max(1)) as u64
+        })
+    }
+
+    /// The most episodes the experiment can take, counted as its runs count them: each run's
+    /// evaluations at their most (the initial population; every generation's children, PDE
+    /// trying `max_child_attempts` per slot; the population again at each new sample of
+    /// generated mazes) × [`ExperimentConfig::episodes_per_evaluation`], its validation (the
+    /// last population and every hall-of-fame front, at most a population each), and the
+    /// robustness trials of a front as large as the population. A real number: the product
+    /// of keys within their bounds overflows an integer.
+    pub fn most_episodes(&self) -> f64 {
+        let population = self.algorithm_config().population() as f64;
+        let generations = self.generations as f64;
+        let children = match self.algorithm {
+            AlgorithmName::Pde => population * f64::from(self.pde.max_child_attempts.max(1)),
+            AlgorithmName::Nsga2 => population,
+        };
+        let resamples = self
+            .evolution
+            .generated
+            .as_ref()
+            .map_or(0.0, |g| (self.generations / g.resample_every.max(1)) as f64);
+        let evaluations = population + generations * children + resamples * population;
+        let candidates = self.evolution.validation.as_ref().map_or(0.0, |v| {
+            let fronts = match v.hall_of_fame_every {
+                0 => 0.0,
+                k => (self.generations / k) as f64,
+            };
+            population * (1.0 + fronts)
+        });
+        let trials = if self.robustness.enabled {
+            population * self.robustness.mazes.len() as f64 * self.robustness.trials as f64
+        } else {
+            0.0
+        };
+        self.runs as f64
+            * (evaluations * self.episodes_per_evaluation() as f64
+                + candidates * self.validation_episodes_per_candidate() as f64
+                + trials)
     }
 
     /// What the experiment would cost, as a note for messages about sizes beyond their bounds.
     fn cost_note(&self) -> String {
-        let population = self.algorithm_config().population() as f64;
-        let attempts = match self.algorithm {
-            AlgorithmName::Pde => f64::from(self.pde.max_child_attempts.max(1)),
-            AlgorithmName::Nsga2 => 1.0,
-        };
-        let episodes = self.runs as f64
-            * population
-            * (1.0 + self.generations as f64 * attempts)
-            * self.evolution.mazes.len().max(1) as f64
-            * self.evolution.episodes_per_maze.max(1) as f64;
+        let episodes = self.most_episodes();
         // 60 s episodes cost about 2 ms of one core on this project's machine (BENCHMARKS.md).
-        let core_years = episodes * 2e-3 / (365.25 * 24.0 * 3600.0);
+        let core_years = episodes * SECS_PER_EPISODE / (365.25 * 24.0 * 3600.0);
         format!(
             " (it would simulate about {episodes:.1e} episodes, some {core_years:.1e} core-years)"
         )
     }
 }
+
+/// One core's time for a 60-s episode, seconds (BENCHMARKS.md: about 2 ms).
+const SECS_PER_EPISODE: f64 = 2e-3;
 
 /// What is wrong with an experiment's name, if anything: it names its results folder
 /// (`results/<name>`), so it must be a plain file name — not empty, no folder separator, not

@@ -1063,6 +1063,46 @@ fn a_run_checkpoint_of_another_experiment_is_refused_at_load() {
         "{err}"
     );
     assert_same_tree(&before, &unlocked_tree(&mine), "a refused resume");
+    // One without an identity (as format 1 wrote them) is another folder's too…
+    let mut unstamped = common::json(&other.join("checkpoint/run0.json"));
+    unstamped
+        .as_object_mut()
+        .expect("object")
+        .remove("identity");
+    std::fs::write(mine.join("checkpoint/run0.json"), unstamped.to_string()).expect("write");
+    let err = refused(
+        &rf(&[
+            "--headless".as_ref(),
+            "--quiet".as_ref(),
+            "--resume".as_ref(),
+            mine.as_os_str(),
+        ]),
+        "a run file without an identity",
+    );
+    assert!(
+        err.contains("run0.json") && err.contains("no experiment identity"),
+        "{err}"
+    );
+    // …but a folder of format 1, whose run files carry none, still resumes.
+    let legacy = dir.join("legacy");
+    experiment(&dir, &legacy, &[]);
+    let cp = legacy.join("checkpoint");
+    let text = std::fs::read_to_string(cp.join("experiment.json")).expect("experiment.json");
+    std::fs::write(
+        cp.join("experiment.json"),
+        text.replace("rf-homing-checkpoint/2", "rf-homing-checkpoint/1"),
+    )
+    .expect("format 1");
+    for run in ["run0.json", "run1.json"] {
+        let mut v = common::json(&cp.join(run));
+        v.as_object_mut().expect("object").remove("identity");
+        std::fs::write(cp.join(run), v.to_string()).expect("write");
+    }
+    succeeds(
+        bin()
+            .args(["--headless", "--quiet", "--resume"])
+            .arg(&legacy),
+    );
 }
 
 /// Issue 30, 13: `generate-mazes` wrote into a folder locked by a running experiment, and

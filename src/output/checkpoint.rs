@@ -25,8 +25,11 @@ pub const CHECKPOINT_DIR: &str = "checkpoint";
 
 /// The finished robustness trials, one JSON line each, in the checkpoint folder.
 const TRIALS_FILE: &str = "trials.jsonl";
-/// The `format` tag of `checkpoint/experiment.json`.
-pub const CHECKPOINT_FORMAT: &str = "rf-homing-checkpoint/1";
+/// The `format` tag of `checkpoint/experiment.json`: format 2's run files carry the identity
+/// of their experiment.
+pub const CHECKPOINT_FORMAT: &str = "rf-homing-checkpoint/2";
+/// Format 1, still read: its run files carry no identity, and are taken as they are.
+const CHECKPOINT_FORMAT_V1: &str = "rf-homing-checkpoint/1";
 /// The most bytes a checkpoint file may have (a run of the largest population allowed is
 /// about 60 MB); larger files are refused before they are read.
 pub const MAX_CHECKPOINT_FILE_BYTES: u64 = 512 * 1024 * 1024;
@@ -239,15 +242,18 @@ pub fn load(results_dir: &Path) -> Result<Loaded, CheckpointError> {
     let path = dir.join("experiment.json");
     let file: ExperimentFile =
         serde_json::from_str(&read_bounded(&path)?).map_err(|e| error(&path, e.to_string()))?;
-    if file.format != CHECKPOINT_FORMAT {
-        return Err(error(
-            &path,
-            format!(
-                "format is '{}', expected '{CHECKPOINT_FORMAT}'",
-                file.format
-            ),
-        ));
-    }
+    let stamped = match file.format.as_str() {
+        CHECKPOINT_FORMAT => true,
+        CHECKPOINT_FORMAT_V1 => false,
+        other => {
+            return Err(error(
+                &path,
+                format!(
+                    "format is '{other}', expected '{CHECKPOINT_FORMAT}' (or '{CHECKPOINT_FORMAT_V1}')"
+                ),
+            ));
+        }
+    };
     let named = |list: Vec<MazeEntry>| {
         list.into_iter()
             .map(|e| NamedMaze {
@@ -290,7 +296,7 @@ pub fn load(results_dir: &Path) -> Result<Loaded, CheckpointError> {
         if !run_path.exists() {
             continue; // not started when the experiment stopped
         }
-        let c = read_run(&run_path, &file.identity)?;
+        let c = read_run(&run_path, &file.identity, stamped)?;
         if c.run != run || c.seed != run_seed(experiment.config.seed, run) {
             return Err(error(
                 &run_path,
@@ -324,15 +330,22 @@ pub fn load(results_dir: &Path) -> Result<Loaded, CheckpointError> {
     })
 }
 
-/// Reads `checkpoint/run<R>.json`, which must be of the experiment of `identity` (a file
-/// written before run files were stamped has no identity, and is taken as it is).
-fn read_run(path: &Path, identity: &str) -> Result<RunCheckpoint, CheckpointError> {
+/// Reads `checkpoint/run<R>.json`, which must be of the experiment of `identity`; one without
+/// an identity is refused when the folder's format stamps its run files (`stamped`), and taken
+/// as it is in a folder of format 1.
+fn read_run(path: &Path, identity: &str, stamped: bool) -> Result<RunCheckpoint, CheckpointError> {
     let mut value: serde_json::Value =
         serde_json::from_str(&read_bounded(path)?).map_err(|e| error(path, e.to_string()))?;
     let stamp = value
         .as_object_mut()
         .and_then(|fields| fields.remove("identity"));
     match stamp {
+        None if stamped => {
+            return Err(error(
+                path,
+                "it carries no experiment identity (a run file of format 1, or of another folder): it was copied from another folder".to_owned(),
+            ));
+        }
         None => {}
         Some(serde_json::Value::String(s)) if s == identity => {}
         Some(other) => {

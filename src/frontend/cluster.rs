@@ -1,14 +1,16 @@
 //! The subcommands for running beyond one machine: `merge` (shards into one experiment, a sweep's jobs into one folder per setting and a report) and `sweep plan|run` (the jobs of a `[sweep]` × shards; one job by its number, as a Slurm array task runs it).
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
-use crate::experiment::config::{ConfigSource, Experiment};
-use crate::experiment::runner::ShardSpec;
+use crate::experiment::config::{ConfigSource, Experiment, bounds};
+use crate::experiment::runner::{ShardSpec, max_shards};
 use crate::experiment::sweep::Sweep;
-use crate::frontend::console::{Exit, fail, run_session};
+use crate::frontend::console::{Exit, bad_input, fail, run_session, stop_on_signal};
+use crate::model::evo::RunControl;
 use crate::output::checkpoint;
 use crate::session::merge::merge;
-use crate::session::{OutMode, Session, SessionError, Sinks, load_initial_population};
+use crate::session::{Expected, OutMode, Session, SessionError, Sinks, load_initial_population};
 
 /// `rf-homing merge`.
 #[derive(clap::Args, Debug, Clone)]
@@ -66,39 +68,59 @@ struct Job {
     dir: PathBuf,
 }
 
-fn jobs(sweep: &Sweep, args: &SweepArgs) -> Vec<Job> {
-    let shards = args.shards.max(1);
-    (0..sweep.settings() * shards)
-        .map(|j| {
-            let (setting, index) = (j / shards, j % shards);
-            let mut dir = args.out_root.clone();
-            if sweep.is_sweep() {
-                dir.push(format!("setting-{setting}"));
-            }
-            if shards > 1 {
-                dir.push(format!("shard-{index}"));
-            }
-            Job {
-                setting,
-                shard: ShardSpec {
-                    index,
-                    count: shards,
-                },
-                dir,
-            }
-        })
-        .collect()
+/// The sweep's jobs in all: settings × shards.
+fn job_count(sweep: &Sweep, args: &SweepArgs) -> usize {
+    sweep.settings() * args.shards
 }
 
-fn load(args: &SweepArgs) -> Result<Sweep, Exit> {
-    if args.shards == 0 {
-        eprintln!("error: --shards must be at least 1");
-        return Err(Exit::BadInput);
+/// Job `j` of the sweep (setting j / shards, shard j % shards) and its folder.
+fn job(sweep: &Sweep, args: &SweepArgs, j: usize) -> Job {
+    let shards = args.shards.max(1);
+    let (setting, index) = (j / shards, j % shards);
+    let mut dir = args.out_root.clone();
+    if sweep.is_sweep() {
+        dir.push(format!("setting-{setting}"));
     }
-    Sweep::load(&args.config).map_err(|e| {
-        eprintln!("error: {e}");
-        Exit::BadInput
-    })
+    if shards > 1 {
+        dir.push(format!("shard-{index}"));
+    }
+    Job {
+        setting,
+        shard: ShardSpec {
+            index,
+            count: shards,
+        },
+        dir,
+    }
+}
+
+/// Loads the sweep and checks `--shards` against it: from 1 to the runs of every setting
+/// (each shard holds at least one run).
+fn load(args: &SweepArgs) -> Result<Sweep, Exit> {
+    let most = *bounds::RUNS.end();
+    if !(1..=most).contains(&args.shards) {
+        return Err(bad_input(&format!(
+            "--shards must be from 1 to {most} (the most runs an experiment has), got {}",
+            args.shards
+        )));
+    }
+    let sweep = Sweep::load(&args.config).map_err(|e| bad_input(&e))?;
+    for k in 0..sweep.settings() {
+        let runs = sweep.config(k).map_err(|e| bad_input(&e))?.runs;
+        if args.shards > max_shards(runs) {
+            let which = if sweep.is_sweep() {
+                format!("sweep setting {k} of '{}'", args.config.display())
+            } else {
+                format!("the experiment '{}'", args.config.display())
+            };
+            return Err(bad_input(&format!(
+                "--shards {}: {which} has {runs} runs, so at most {} shards (each holds at least one run)",
+                args.shards,
+                max_shards(runs)
+            )));
+        }
+    }
+    Ok(sweep)
 }
 
 /// Runs `rf-homing sweep …`.
@@ -109,9 +131,10 @@ pub fn sweep(command: &SweepCommand) -> Exit {
                 Ok(s) => s,
                 Err(e) => return e,
             };
-            let jobs = jobs(&sweep, args);
+            let count = job_count(&sweep, args);
             println!("| job | setting | shard | values | folder |\n|---|---|---|---|---|");
-            for (j, job) in jobs.iter().enumerate() {
+            for j in 0..count {
+                let job = job(&sweep, args, j);
                 let values = sweep
                     .job(job.setting)
                     .values
@@ -129,8 +152,7 @@ pub fn sweep(command: &SweepCommand) -> Exit {
                 );
             }
             println!(
-                "\n{} jobs ({} settings × {} shards)",
-                jobs.len(),
+                "\n{count} jobs ({} settings × {} shards)",
                 sweep.settings(),
                 args.shards
             );
@@ -146,16 +168,16 @@ pub fn sweep(command: &SweepCommand) -> Exit {
                 Ok(s) => s,
                 Err(e) => return e,
             };
-            let jobs = jobs(&sweep, args);
-            let Some(this) = jobs.get(*job) else {
+            let count = job_count(&sweep, args);
+            if *job >= count {
                 eprintln!(
-                    "error: --job {job}: the sweep has {} jobs (0 to {})",
-                    jobs.len(),
-                    jobs.len().saturating_sub(1)
+                    "error: --job {job}: the sweep has {count} jobs (0 to {})",
+                    count.saturating_sub(1)
                 );
                 return Exit::BadInput;
-            };
-            match open_job(&sweep, this, *threads) {
+            }
+            let this = self::job(&sweep, args, *job);
+            match open_job(&sweep, &this, *threads) {
                 Ok(session) => run_session(session, &this.dir, *quiet),
                 Err(e) => fail(&e),
             }
@@ -178,12 +200,17 @@ fn open_job(sweep: &Sweep, job: &Job, threads: Option<usize>) -> Result<Session,
             eprintln!("warning: {w}");
         }
     };
+    let shard = (job.shard.count > 1).then_some(job.shard);
     if checkpoint::exists(&job.dir) {
-        return Session::resume(&job.dir, Some(&experiment), threads, None, warn);
+        let expected = Expected {
+            experiment: Some(&experiment),
+            shard: Some(shard),
+        };
+        return Session::resume(&job.dir, expected, threads, None, warn);
     }
     let sinks = Sinks {
         out_dir: Some(job.dir.clone()),
-        shard: (job.shard.count > 1).then_some(job.shard),
+        shard,
         sweep: sweep.is_sweep().then(|| sweep.job(job.setting)),
         ..Sinks::default()
     };
@@ -199,8 +226,20 @@ pub fn merge_command(args: &MergeArgs) -> Exit {
     } else {
         OutMode::Fresh
     };
+    let control = Arc::new(RunControl::default());
+    stop_on_signal(
+        &control,
+        format!(
+            "stopping the merge after the file it writes… (the same merge again finishes '{}')",
+            args.out.display()
+        ),
+        format!(
+            "merge stopped at once; the same merge again finishes '{}'",
+            args.out.display()
+        ),
+    );
     let started = std::time::Instant::now();
-    match merge(&args.out, mode, &args.shards) {
+    match merge(&args.out, mode, &args.shards, &control) {
         Ok(merged) => {
             for (dir, summary) in &merged.experiments {
                 println!(

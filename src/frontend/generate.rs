@@ -2,14 +2,17 @@
 
 use std::path::PathBuf;
 
-use crate::frontend::console::Exit;
+use std::sync::Arc;
+
+use crate::frontend::console::{Exit, stop_on_signal};
+use crate::model::evo::RunControl;
 use crate::model::maze::generate::{
-    GenerateError, GeneratedMaze, GeneratorSpec, MazeKind, generate_set,
+    GenerateError, GeneratedMaze, GeneratorSpec, MazeKind, generate, maze_seed,
 };
 use crate::model::maze::geodesic::{DistanceField, GEODESIC_CELL_M};
 use crate::model::maze::{Maze, PAPER_TIME_LIMIT_SECS};
 use crate::model::robot::KheperaGeometry;
-use crate::output::files::save_maze;
+use crate::output::files::{FolderLock, LOCK_FILE, save_maze};
 use crate::output::svg::{Svg, draw_maze, svg_to_png};
 
 /// The most mazes one call generates (about two minutes' work on one core).
@@ -99,21 +102,46 @@ pub fn run(args: &GenerateArgs) -> Exit {
         );
         return Exit::BadInput;
     }
+    // A results folder an experiment is writing is refused (its lock is held while the
+    // mazes are written); a folder with no lock file holds no experiment, and gets none.
+    let _lock = if args.out.join(LOCK_FILE).is_file() {
+        match FolderLock::acquire(&args.out) {
+            Ok(lock) => Some(lock),
+            Err(e) => {
+                eprintln!("error: generate-mazes --out: {e}");
+                return Exit::BadInput;
+            }
+        }
+    } else {
+        None
+    };
     if let Err(e) = std::fs::create_dir_all(&args.out) {
         eprintln!("error: cannot create '{}': {e}", args.out.display());
         return Exit::BadInput;
     }
+    let control = Arc::new(RunControl::default());
+    stop_on_signal(
+        &control,
+        "stopping: the mazes generated so far are written… (again to stop at once)".to_owned(),
+        "stopped at once; the maze files written are whole".to_owned(),
+    );
     let clock = std::time::Instant::now();
-    let mazes = match generate_set(&spec, args.seed, args.count) {
-        Ok(mazes) => mazes,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return match e {
-                GenerateError::InvalidSpec { .. } => Exit::BadInput,
-                GenerateError::Unsolvable { .. } => Exit::Failed,
-            };
+    let mut mazes = Vec::new();
+    for k in 0..args.count as u64 {
+        if control.is_stopped() {
+            break;
         }
-    };
+        match generate(&spec, maze_seed(args.seed, k)) {
+            Ok(m) => mazes.push(m),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return match e {
+                    GenerateError::InvalidSpec { .. } => Exit::BadInput,
+                    GenerateError::Unsolvable { .. } => Exit::Failed,
+                };
+            }
+        }
+    }
     let secs = clock.elapsed().as_secs_f64();
     let named: Vec<(String, GeneratedMaze)> = mazes
         .into_iter()
@@ -140,9 +168,19 @@ pub fn run(args: &GenerateArgs) -> Exit {
     }
     let sheet = args.out.join(SHEET_FILE);
     let shown = &named[..named.len().min(SHEET_MAZES)];
-    if let Err(e) = svg_to_png(&contact_sheet_svg(args, shown), &sheet) {
+    if !shown.is_empty()
+        && let Err(e) = svg_to_png(&contact_sheet_svg(args, shown), &sheet)
+    {
         eprintln!("error: contact sheet: {e}");
         return Exit::Failed;
+    }
+    if control.is_stopped() {
+        eprintln!(
+            "interrupted: the first {} of {} mazes written",
+            named.len(),
+            args.count
+        );
+        return Exit::Interrupted;
     }
     let draws: u32 = named.iter().map(|(_, g)| g.attempts).sum();
     println!(

@@ -31,10 +31,10 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let name = path
         .file_name()
         .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(
-        ".{name}.{}-{}.tmp",
+    let tmp = path.with_file_name(temporary_name(
+        &name,
         std::process::id(),
-        TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
+        TEMP_COUNTER.fetch_add(1, Ordering::Relaxed),
     ));
     let written = (|| {
         let mut f = std::fs::File::create(&tmp)?;
@@ -47,6 +47,47 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
         return Err(fail(e));
     }
     sync_folder(path.parent()).map_err(fail)
+}
+
+/// The name of a temporary sibling of the file `name`: `.<name>.<pid>-<n>.tmp`.
+fn temporary_name(name: &str, pid: u32, n: u64) -> String {
+    format!(".{name}.{pid}-{n}.tmp")
+}
+
+/// Whether a file name is that of a temporary file of [`write_atomically`].
+fn is_temporary(name: &str) -> bool {
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    name.strip_prefix('.')
+        .and_then(|n| n.strip_suffix(".tmp"))
+        .and_then(|n| n.rsplit_once('.'))
+        .and_then(|(_, tag)| tag.split_once('-'))
+        .is_some_and(|(pid, n)| digits(pid) && digits(n))
+}
+
+/// Removes the temporary files that processes killed in the middle of a write (`kill -9`, a
+/// power cut) left anywhere in a results folder; only the folder's lock holder may call it.
+///
+/// # Errors
+/// The first one that could not be removed, named.
+pub fn remove_temporaries(folder: &Path) -> Result<(), WriteError> {
+    let mut stack = vec![folder.to_owned()];
+    while let Some(dir) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let Ok(kind) = entry.file_type() else {
+                continue;
+            };
+            let path = entry.path();
+            if kind.is_dir() {
+                stack.push(path);
+            } else if kind.is_file() && is_temporary(&entry.file_name().to_string_lossy()) {
+                std::fs::remove_file(&path).map_err(|source| WriteError { path, source })?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Writes a maze file in the bundled mazes' layout ([`crate::model::maze::json`]), atomically.
@@ -181,35 +222,74 @@ impl FolderLock {
     /// # Errors
     /// A [`LockError`].
     pub fn acquire(folder: &Path) -> Result<Self, LockError> {
+        let mut file = Self::try_lock(folder, true)?;
+        let io = |source| LockError::Io {
+            folder: folder.to_owned(),
+            source,
+        };
+        file.set_len(0).map_err(io)?;
+        write!(file, "{}", std::process::id()).map_err(io)?;
+        Ok(Self { _file: file })
+    }
+
+    /// Locks every folder below `folder` that has a lock file (not `folder`'s own) — results
+    /// folders inside it — so that nothing clears a folder while an experiment writes inside
+    /// it; held while the returned locks live. Symbolic links are not followed.
+    ///
+    /// # Errors
+    /// [`LockError::Busy`] naming the first folder in use below, or a lock file that cannot be
+    /// opened.
+    pub fn acquire_below(folder: &Path) -> Result<Vec<Self>, LockError> {
+        let mut held = Vec::new();
+        let mut stack = vec![folder.to_owned()];
+        while let Some(dir) = stack.pop() {
+            let Ok(entries) = std::fs::read_dir(&dir) else {
+                continue;
+            };
+            for entry in entries.flatten() {
+                let Ok(kind) = entry.file_type() else {
+                    continue;
+                };
+                if kind.is_dir() {
+                    stack.push(entry.path());
+                } else if kind.is_file() && dir != folder && entry.file_name() == LOCK_FILE {
+                    held.push(Self {
+                        _file: Self::try_lock(&dir, false)?,
+                    });
+                }
+            }
+        }
+        Ok(held)
+    }
+
+    /// Opens `folder`'s lock file (creating it if `create`) and takes its lock.
+    fn try_lock(folder: &Path, create: bool) -> Result<std::fs::File, LockError> {
         let path = folder.join(LOCK_FILE);
         let io = |source| LockError::Io {
             folder: folder.to_owned(),
             source,
         };
-        let mut file = std::fs::OpenOptions::new()
-            .create(true)
+        let file = std::fs::OpenOptions::new()
+            .create(create)
             .truncate(false)
             .read(true)
             .write(true)
             .open(&path)
             .map_err(io)?;
         match file.try_lock() {
-            Ok(()) => {}
+            Ok(()) => Ok(file),
             Err(std::fs::TryLockError::WouldBlock) => {
-                let holder = std::fs::read_to_string(&path)
+                let holder = crate::model::input::read_text(&path, 64)
                     .ok()
                     .map(|s| s.trim().to_owned())
                     .filter(|s| !s.is_empty());
-                return Err(LockError::Busy {
+                Err(LockError::Busy {
                     folder: folder.to_owned(),
                     holder,
-                });
+                })
             }
-            Err(std::fs::TryLockError::Error(e)) => return Err(io(e)),
+            Err(std::fs::TryLockError::Error(e)) => Err(io(e)),
         }
-        file.set_len(0).map_err(io)?;
-        write!(file, "{}", std::process::id()).map_err(io)?;
-        Ok(Self { _file: file })
     }
 }
 

@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::{OutMode, SessionError, prepare_folder, write_results};
+use super::{OutMode, SessionError, check_out_over_inputs, prepare_folder, write_results};
 use crate::experiment::config::Experiment;
 use crate::experiment::generation::{HistoryRow, RunRecord};
 use crate::experiment::records::{FrontController, Objectives};
@@ -13,11 +13,18 @@ use crate::experiment::runner::{
 };
 use crate::experiment::sweep::SweepJob;
 use crate::experiment::task::robot_model;
+use crate::model::evo::RunControl;
 use crate::model::evo::pareto::hypervolume_2d;
 use crate::output::checkpoint::{self, CheckpointWriter, Loaded};
+use crate::output::files::write_atomically;
 use crate::output::results::{LoadedResults, ResultsWriter, load_results};
 use crate::output::summary::Summary;
 use crate::output::sweep_report::{MazeSuccess, SweepRow};
+
+/// The file a merge writes first into its folder and removes last: a folder that has it holds
+/// a merge that did not finish (stopped by a signal, killed), which the same merge clears and
+/// does again.
+pub const MERGE_MARKER: &str = ".rf-homing-merge";
 
 /// One shard's folder, read back.
 struct ShardFolder {
@@ -87,13 +94,28 @@ pub struct Merged {
     pub sweep_report: Option<PathBuf>,
 }
 
-/// Merges shard folders into `out`: one experiment's shards into one results folder, or a
-/// sweep's jobs into `out/setting-<k>/` each and `out/SWEEP.md`.
-///
-/// # Errors
-/// Folders of different experiments (not one sweep's), a run missing or in two shards, an
-/// incomplete shard, each named; or a failure while writing.
-pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, SessionError> {
+/// One experiment's shards merged in memory and checked: what its folder will hold.
+struct Assembled {
+    experiment: Experiment,
+    outcome: Outcome,
+    checkpoints: Vec<RunCheckpoint>,
+    history: Vec<HistoryRow>,
+    /// Each QD run's archive file in its shard, and its name in the merged folder.
+    archive_copies: Vec<(PathBuf, String)>,
+}
+
+/// Everything a merge will write, read and checked before anything is written.
+struct Plan {
+    /// The experiments: one (no sweep job), or each setting of a sweep with its job.
+    parts: Vec<(Option<SweepJob>, Assembled)>,
+    /// What the marker of an unfinished merge of these folders says.
+    key: String,
+}
+
+/// Reads every folder and checks everything a merge can check — one experiment or one
+/// sweep, every run in exactly one shard, every setting and every trial there — and merges
+/// them in memory.
+fn plan(dirs: &[PathBuf]) -> Result<Plan, SessionError> {
     if dirs.is_empty() {
         return Err(bad("name the shard folders to merge".to_owned()));
     }
@@ -121,13 +143,12 @@ pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, Sess
             .or_default()
             .push(s);
     }
-    let _lock = prepare_folder(out, mode)?;
+    let mut key: String = groups.keys().map(|k| format!("{k}\n")).collect();
     if groups.len() == 1 {
         let group = groups.into_values().next().unwrap_or_default();
-        let summary = merge_one(out, group)?;
-        return Ok(Merged {
-            experiments: vec![(out.to_owned(), summary)],
-            sweep_report: None,
+        return Ok(Plan {
+            parts: vec![(None, assemble(group)?)],
+            key,
         });
     }
     // Several experiments: they must be settings of one sweep.
@@ -160,28 +181,92 @@ pub fn merge(out: &Path, mode: OutMode, dirs: &[PathBuf]) -> Result<Merged, Sess
             "sweep setting {missing} of {expected} is in none of the folders"
         )));
     }
+    if let Some((id, _)) = &sweep_id {
+        key.push_str(&format!("sweep {id}\n"));
+    }
+    let parts = settings
+        .into_values()
+        .map(|(job, group)| Ok((Some(job), assemble(group)?)))
+        .collect::<Result<_, SessionError>>()?;
+    Ok(Plan { parts, key })
+}
+
+/// Whether `out` holds a merge of the same folders that did not finish.
+fn unfinished_merge(out: &Path, key: &str) -> bool {
+    crate::model::input::read_text(&out.join(MERGE_MARKER), 1 << 20).is_ok_and(|k| k == key)
+}
+
+/// Merges shard folders into `out`: one experiment's shards into one results folder, or a
+/// sweep's jobs into `out/setting-<k>/` each and `out/SWEEP.md`. Everything is read and
+/// checked before `out` is touched; `control` stops it between two files (the same merge
+/// again then finishes it, as after a crash).
+///
+/// # Errors
+/// Folders of different experiments (not one sweep's), a run missing or in two shards, an
+/// incomplete shard, an `out` that is or holds one of them, each named; a failure while
+/// writing; [`SessionError::Interrupted`] when stopped.
+pub fn merge(
+    out: &Path,
+    mode: OutMode,
+    dirs: &[PathBuf],
+    control: &RunControl,
+) -> Result<Merged, SessionError> {
+    let plan = plan(dirs)?;
+    check_out_over_inputs(out, dirs.iter().map(PathBuf::as_path))?;
+    let mode = if unfinished_merge(out, &plan.key) {
+        OutMode::Force
+    } else {
+        mode
+    };
+    let _lock = prepare_folder(out, mode)?;
+    let fail = |e: &dyn std::fmt::Display| SessionError::Failed(e.to_string());
+    let marker = out.join(MERGE_MARKER);
+    write_atomically(&marker, plan.key.as_bytes()).map_err(|e| fail(&e))?;
+    let step = || {
+        crate::experiment::faults::merge_step();
+        if control.is_stopped() {
+            Err(SessionError::Interrupted(format!(
+                "merge stopped before its end: the same merge again finishes '{}'",
+                out.display()
+            )))
+        } else {
+            Ok(())
+        }
+    };
+    step()?;
+    let sweep = plan.parts.first().is_some_and(|(job, _)| job.is_some());
     let mut experiments = Vec::new();
     let mut rows = Vec::new();
-    for (k, (job, group)) in settings {
-        let dir = out.join(format!("setting-{k}"));
+    for (job, assembled) in plan.parts {
+        let dir = match &job {
+            Some(job) => out.join(format!("setting-{}", job.setting)),
+            None => out.to_owned(),
+        };
         std::fs::create_dir_all(&dir)
-            .map_err(|e| SessionError::Failed(format!("cannot create '{}': {e}", dir.display())))?;
-        let test_mazes: Vec<String> = group[0]
-            .checkpoint
+            .map_err(|e| fail(&format!("cannot create '{}': {e}", dir.display())))?;
+        let test_mazes: Vec<String> = assembled
             .experiment
             .test_mazes
             .iter()
             .map(|m| m.stem.clone())
             .collect();
-        let summary = merge_one(&dir, group)?;
-        rows.push(sweep_row(&job, &summary, &test_mazes));
+        let summary = write_merged(&dir, assembled, &step)?;
+        if let Some(job) = &job {
+            rows.push(sweep_row(job, &summary, &test_mazes));
+        }
         experiments.push((dir, summary));
     }
-    let report = crate::output::sweep_report::write_sweep_report(out, &rows)
-        .map_err(|e| SessionError::Failed(e.to_string()))?;
+    let sweep_report = if sweep {
+        step()?;
+        Some(crate::output::sweep_report::write_sweep_report(out, &rows).map_err(|e| fail(&e))?)
+    } else {
+        None
+    };
+    std::fs::remove_file(&marker)
+        .map_err(|e| fail(&format!("cannot remove '{}': {e}", marker.display())))?;
     Ok(Merged {
         experiments,
-        sweep_report: Some(report),
+        sweep_report,
     })
 }
 
@@ -220,8 +305,9 @@ fn sweep_row(job: &SweepJob, summary: &Summary, mazes: &[String]) -> SweepRow {
     }
 }
 
-/// Merges one experiment's shards into `out`.
-fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionError> {
+/// Merges one experiment's shards in memory, checking that every run is in exactly one shard
+/// and every robustness trial in one of them.
+fn assemble(shards: Vec<ShardFolder>) -> Result<Assembled, SessionError> {
     let experiment: Experiment = shards[0].checkpoint.experiment.clone();
     let total = experiment.config.runs;
     // Every run in exactly one shard.
@@ -330,7 +416,7 @@ fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionErr
         ))),
         None => None,
     };
-    let mut outcome = Outcome {
+    let outcome = Outcome {
         global_front: global_front(&runs),
         runs,
         robustness,
@@ -340,36 +426,60 @@ fn merge_one(out: &Path, shards: Vec<ShardFolder>) -> Result<Summary, SessionErr
         episodes,
         shard: None,
     };
+    Ok(Assembled {
+        experiment,
+        outcome,
+        checkpoints,
+        history,
+        archive_copies,
+    })
+}
+
+/// Writes one merged experiment into `out`, calling `step` between files (a stop there
+/// ends the merge).
+fn write_merged(
+    out: &Path,
+    assembled: Assembled,
+    step: &dyn Fn() -> Result<(), SessionError>,
+) -> Result<Summary, SessionError> {
+    let Assembled {
+        experiment,
+        mut outcome,
+        checkpoints,
+        history,
+        archive_copies,
+    } = assembled;
     // The merged folder is a whole experiment's: its checkpoints too (for evaluate, resume).
-    let all: Vec<usize> = (0..total).collect();
-    let fail = |e: anyhow::Error| SessionError::Failed(e.to_string());
+    let all: Vec<usize> = (0..experiment.config.runs).collect();
+    let fail = |e: &dyn std::fmt::Display| SessionError::Failed(e.to_string());
     let writer_checkpoints =
-        CheckpointWriter::start(out, &experiment, &all, None, None).map_err(fail)?;
+        CheckpointWriter::start(out, &experiment, &all, None, None).map_err(|e| fail(&e))?;
+    step()?;
     for c in &checkpoints {
-        writer_checkpoints
-            .save_run(c)
-            .map_err(|e| SessionError::Failed(e.to_string()))?;
+        writer_checkpoints.save_run(c).map_err(|e| fail(&e))?;
+        step()?;
     }
     if let Some(r) = &outcome.robustness {
         writer_checkpoints
             .save_trials(&r.trials)
-            .map_err(|e| SessionError::Failed(e.to_string()))?;
+            .map_err(|e| fail(&e))?;
+        step()?;
     }
     // A quality-diversity experiment's archives are each a shard's, copied as they are.
     for (from, file) in &archive_copies {
         let to = out.join(file);
         if let Some(dir) = to.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| {
-                SessionError::Failed(format!("cannot create '{}': {e}", dir.display()))
-            })?;
+            std::fs::create_dir_all(dir)
+                .map_err(|e| fail(&format!("cannot create '{}': {e}", dir.display())))?;
         }
         let bytes = std::fs::read(from)
-            .map_err(|e| SessionError::Failed(format!("cannot read '{}': {e}", from.display())))?;
-        crate::output::files::write_atomically(&to, &bytes)
-            .map_err(|e| SessionError::Failed(e.to_string()))?;
+            .map_err(|e| fail(&format!("cannot read '{}': {e}", from.display())))?;
+        crate::output::files::write_atomically(&to, &bytes).map_err(|e| fail(&e))?;
+        step()?;
     }
-    let writer =
-        ResultsWriter::resume(out, history, experiment.config.algorithm.is_qd()).map_err(fail)?;
+    let writer = ResultsWriter::resume(out, history, experiment.config.algorithm.is_qd())
+        .map_err(|e| fail(&e))?;
+    step()?;
     let summary = write_results(writer, &experiment, &mut outcome);
     if !outcome.failures.is_empty() {
         return Err(SessionError::Failed(outcome.failures.join("; ")));

@@ -13,12 +13,12 @@ use std::path::{Path, PathBuf};
 use crate::experiment::config::{Experiment, Overrides};
 use crate::experiment::generation::GenerationRecord;
 use crate::experiment::runner::{
-    self, Checkpoints, Event, Outcome, Resume, RunOptions, Setup, ShardSpec,
+    self, Checkpoints, Event, Outcome, Resume, RunOptions, Setup, ShardSpec, max_shards,
 };
 use crate::experiment::sweep::SweepJob;
 use crate::model::evo::RunControl;
 use crate::output::checkpoint::{self, CheckpointWriter};
-use crate::output::files::{FolderLock, clear_folder, holds_files};
+use crate::output::files::{FolderLock, clear_folder, holds_files, remove_temporaries};
 use crate::output::report;
 use crate::output::rerun_log::{Destination, RerunLogger, check_save_path};
 use crate::output::results::{ResultsWriter, write_summary};
@@ -92,14 +92,9 @@ fn write_results(writer: ResultsWriter, experiment: &Experiment, outcome: &mut O
 /// # Errors
 /// [`SessionError::BadInput`] naming the folder and what is wrong with it.
 pub fn load_initial_population(experiment: &mut Experiment) -> Result<(), SessionError> {
-    let Some(reference) = experiment.config.evolution.init_from.clone() else {
+    let Some(dir) = init_from_dir(experiment) else {
         experiment.initial_genomes.clear();
         return Ok(());
-    };
-    let path = Path::new(&reference);
-    let dir = match experiment.source.base_dir() {
-        Some(base) if path.is_relative() => base.join(path),
-        _ => path.to_owned(),
     };
     let bad = |problem: String| {
         SessionError::BadInput(format!(
@@ -158,6 +153,58 @@ pub fn load_initial_population(experiment: &mut Experiment) -> Result<(), Sessio
     Ok(())
 }
 
+/// The results folder an experiment's `evolution.init_from` names (relative to its config
+/// file), if any.
+pub fn init_from_dir(experiment: &Experiment) -> Option<PathBuf> {
+    let reference = experiment.config.evolution.init_from.as_ref()?;
+    let path = Path::new(reference);
+    Some(match experiment.source.base_dir() {
+        Some(base) if path.is_relative() => base.join(path),
+        _ => path.to_owned(),
+    })
+}
+
+/// Refuses an output folder that is, or holds, one of a command's inputs: clearing it
+/// (`--force`) or writing into it would replace what the results are made from.
+///
+/// # Errors
+/// [`SessionError::BadInput`] naming both.
+pub fn check_out_over_inputs<'a>(
+    out: &Path,
+    inputs: impl IntoIterator<Item = &'a Path>,
+) -> Result<(), SessionError> {
+    // A folder that is not there yet holds nothing.
+    let Ok(out_path) = out.canonicalize() else {
+        return Ok(());
+    };
+    for input in inputs {
+        if input.canonicalize().is_ok_and(|i| i.starts_with(&out_path)) {
+            return Err(SessionError::BadInput(format!(
+                "--out '{}' is or holds '{}', an input of this command: its results would replace what they are made from; choose another --out",
+                out.display(),
+                input.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a shard of an experiment that has fewer runs than shards (a shard with no run).
+///
+/// # Errors
+/// [`SessionError::BadInput`] naming the flag.
+pub fn check_shard(shard: ShardSpec, runs: usize) -> Result<(), SessionError> {
+    if shard.count > max_shards(runs) {
+        return Err(SessionError::BadInput(format!(
+            "--shard {}/{}: the experiment has {runs} runs, so at most {} shards (each holds at least one run)",
+            shard.index,
+            shard.count,
+            max_shards(runs)
+        )));
+    }
+    Ok(())
+}
+
 /// Where a session's data goes.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Sinks {
@@ -182,6 +229,9 @@ pub enum SessionError {
     /// The experiment failed while running or writing.
     #[error("{0}")]
     Failed(String),
+    /// Stopped by a signal before its end (what it wrote says how to go on).
+    #[error("{0}")]
+    Interrupted(String),
 }
 
 /// What a session tells its front-end while it runs.
@@ -263,6 +313,15 @@ pub struct Finished {
     pub summary: Option<Summary>,
 }
 
+/// What a folder to resume must hold, where the caller knows it.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Expected<'a> {
+    /// This experiment (a `--config` given with `--resume`).
+    pub experiment: Option<&'a Experiment>,
+    /// This shard of it (`Some(None)`: the whole experiment), as a sweep job's folder must.
+    pub shard: Option<Option<ShardSpec>>,
+}
+
 /// One experiment, its sinks open.
 pub struct Session {
     experiment: Experiment,
@@ -308,18 +367,25 @@ fn open_logger(
 }
 
 /// Creates and locks a results folder for a new experiment or evaluation: one that holds
-/// files is refused, or cleared with [`OutMode::Force`].
+/// files is refused before anything is written into it, or cleared with [`OutMode::Force`] —
+/// unless an experiment is running in a folder inside it.
 fn prepare_folder(dir: &Path, mode: OutMode) -> Result<FolderLock, SessionError> {
+    let not_empty = || {
+        SessionError::BadInput(format!(
+            "results folder '{}' is not empty (it holds earlier results): add --resume '{0}' to continue an interrupted experiment there, --force to clear the folder first, or choose another --out",
+            dir.display()
+        ))
+    };
+    if mode == OutMode::Fresh && holds_files(dir) {
+        return Err(not_empty());
+    }
     let lock = lock_folder(dir)?;
     if holds_files(dir) {
         match mode {
-            OutMode::Fresh => {
-                return Err(SessionError::BadInput(format!(
-                    "results folder '{}' is not empty (it holds earlier results): add --resume '{0}' to continue an interrupted experiment there, --force to clear the folder first, or choose another --out",
-                    dir.display()
-                )));
-            }
+            OutMode::Fresh => return Err(not_empty()),
             OutMode::Force => {
+                let _inside = FolderLock::acquire_below(dir)
+                    .map_err(|e| SessionError::BadInput(e.to_string()))?;
                 clear_folder(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
             }
         }
@@ -384,10 +450,18 @@ impl Session {
         sinks: &Sinks,
         mut notice: impl FnMut(Notice<'_>),
     ) -> Result<Self, SessionError> {
+        // Everything that can be checked is checked before the folder is touched.
+        if let Some(Destination::Save(p)) = &sinks.rerun {
+            check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        }
+        if let Some(shard) = sinks.shard {
+            check_shard(shard, experiment.config.runs)?;
+        }
         let runs = sinks.shard.map(|s| s.runs(experiment.config.runs));
         let (lock, writer, checkpoints) = match &sinks.out_dir {
             None => (None, None, None),
             Some(dir) => {
+                check_out_over_inputs(dir, init_from_dir(&experiment).as_deref())?;
                 let lock = prepare_folder(dir, sinks.mode)?;
                 let all: Vec<usize> = (0..experiment.config.runs).collect();
                 let checkpoints = CheckpointWriter::start(
@@ -418,21 +492,24 @@ impl Session {
     }
 
     /// Reopens an interrupted experiment's results folder to go on from its checkpoints. The
-    /// experiment comes from the checkpoint; `expected`, when given (a `--config` on the
-    /// command line), must be the same experiment. `threads`, if given, is the number of
-    /// evaluation threads to use (the configuration, and the results, stay as they are).
+    /// experiment comes from the checkpoint; what `expected` names (a `--config` on the
+    /// command line, a sweep job's shard) must be what the folder holds. `threads`, if given,
+    /// is the number of evaluation threads to use (the configuration, and the results, stay as
+    /// they are). Temporary files that a killed process left are removed.
     ///
     /// # Errors
-    /// [`SessionError::BadInput`]: no checkpoint, a bad one, another experiment, a folder in
-    /// use.
+    /// [`SessionError::BadInput`]: no checkpoint, a bad one, another experiment or shard, a
+    /// folder in use.
     pub fn resume(
         dir: &Path,
-        expected: Option<&Experiment>,
+        expected: Expected<'_>,
         threads: Option<usize>,
         rerun: Option<&Destination>,
         mut notice: impl FnMut(Notice<'_>),
     ) -> Result<Self, SessionError> {
-        let lock = lock_folder(dir)?;
+        if let Some(Destination::Save(p)) = rerun {
+            check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        }
         if !checkpoint::exists(dir) {
             return Err(SessionError::BadInput(format!(
                 "--resume '{}': no checkpoint to resume there ({}/experiment.json is missing)",
@@ -440,9 +517,10 @@ impl Session {
                 checkpoint::CHECKPOINT_DIR
             )));
         }
+        let lock = lock_folder(dir)?;
         let loaded = checkpoint::load(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
         let experiment = loaded.experiment;
-        if let Some(e) = expected
+        if let Some(e) = expected.experiment
             && e.identity() != experiment.identity()
         {
             return Err(SessionError::BadInput(format!(
@@ -452,6 +530,23 @@ impl Session {
                 experiment.identity()
             )));
         }
+        if let Some(shard) = expected.shard
+            && shard != loaded.shard
+        {
+            let describe = |s: Option<ShardSpec>| {
+                s.map_or_else(
+                    || "the whole experiment".to_owned(),
+                    |s| format!("shard {} of {}", s.index, s.count),
+                )
+            };
+            return Err(SessionError::BadInput(format!(
+                "'{}' holds {} of this experiment, not {}: go on with the shards it was started with, or choose another folder",
+                dir.display(),
+                describe(loaded.shard),
+                describe(shard)
+            )));
+        }
+        remove_temporaries(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
         let rows = loaded
             .resume
             .runs
@@ -460,8 +555,8 @@ impl Session {
             .collect();
         let writer = ResultsWriter::resume(dir, rows, experiment.config.algorithm.is_qd())
             .map_err(|e| SessionError::BadInput(e.to_string()))?;
-        let checkpoints =
-            CheckpointWriter::reopen(dir).map_err(|e| SessionError::BadInput(e.to_string()))?;
+        let checkpoints = CheckpointWriter::reopen(dir, &experiment.identity())
+            .map_err(|e| SessionError::BadInput(e.to_string()))?;
         let logger = open_logger(rerun, Some(&experiment.identity()), &mut notice)?;
         Ok(Self {
             experiment,

@@ -116,7 +116,11 @@ fn load_folder(h: &mut Harness<'static, WorkbenchApp>, dir: &std::path::Path) {
     h.step();
     h.get_by_label("Load results / controller").click();
     h.step(); // the click asks for the folder; the app loads it after the frame
-    h.step(); // and replays the trajectories after the next one
+    h.step();
+    // Its trajectories are driven on a thread of their own.
+    run_until(h, "the trajectories", |app| {
+        !app.evolution.is_replaying_trajectories()
+    });
     h.step();
 }
 
@@ -256,9 +260,11 @@ fn live_refresh_rate_is_bounded() {
 fn live_evolution_start_pause_step_stop() {
     let mut h = harness(tiny_launch(100_000));
     h.get_by_label("Start").click();
-    run_until(&mut h, "generations", |app| app.view.generations_seen >= 3);
+    run_until(&mut h, "generations", |app| {
+        app.evolution.view.generations_seen >= 3
+    });
     assert!(
-        h.state().view.point_count() > 0,
+        h.state().evolution.view.point_count() > 0,
         "the Pareto plot has points"
     );
     assert!(h.state().is_running());
@@ -266,30 +272,31 @@ fn live_evolution_start_pause_step_stop() {
     h.get_by_label("Pause").click();
     h.step();
     run_until(&mut h, "the pause", |app| {
-        app.worker
+        app.evolution
+            .worker
             .as_ref()
             .is_some_and(|w| w.control().state() == RunState::Paused { steps: 0 })
     });
     // Let the generation in flight land, then nothing more may come.
     std::thread::sleep(Duration::from_millis(300));
     h.step();
-    let paused_at = h.state().view.generations_seen;
+    let paused_at = h.state().evolution.view.generations_seen;
     std::thread::sleep(Duration::from_millis(300));
     h.step();
     assert_eq!(
-        h.state().view.generations_seen,
+        h.state().evolution.view.generations_seen,
         paused_at,
         "no generation runs while paused"
     );
 
     h.get_by_label("Step").click();
     run_until(&mut h, "one step", |app| {
-        app.view.generations_seen > paused_at
+        app.evolution.view.generations_seen > paused_at
     });
     std::thread::sleep(Duration::from_millis(300));
     h.step();
     assert_eq!(
-        h.state().view.generations_seen,
+        h.state().evolution.view.generations_seen,
         paused_at + 1,
         "Step runs exactly one generation"
     );
@@ -297,9 +304,9 @@ fn live_evolution_start_pause_step_stop() {
     h.get_by_label("Stop").click();
     run_until(&mut h, "the worker to stop", |app| !app.is_running());
     assert!(
-        h.state().status.starts_with("Stopped"),
+        h.state().evolution.status.starts_with("Stopped"),
         "{}",
-        h.state().status
+        h.state().evolution.status
     );
 }
 
@@ -308,10 +315,10 @@ fn finished_run_select_a_controller_and_replay_it() {
     let mut h = harness(tiny_launch(3));
     h.get_by_label("Start").click();
     run_until(&mut h, "the end of the experiment", |app| {
-        app.status.starts_with("Finished")
+        app.evolution.status.starts_with("Finished")
     });
     assert!(
-        h.state().view.robustness.is_some(),
+        h.state().evolution.view.robustness.is_some(),
         "the robustness table arrives"
     );
     // The two runs evolve side by side and their events arrive in either order; the final
@@ -328,9 +335,9 @@ fn finished_run_select_a_controller_and_replay_it() {
         .expect("a front controller in the list");
     first.click();
     h.step();
-    let selected = h.state().selected.clone().expect("selected");
+    let selected = h.state().evolution.selected.clone().expect("selected");
     assert_eq!(selected.key.run, 0);
-    let replay = h.state().replay.as_ref().expect("a replay started");
+    let replay = h.state().replay.shown.as_ref().expect("a replay started");
     assert!(
         replay.playing && replay.records.len() == 188,
         "6 s at 32 ms: {} steps",
@@ -338,22 +345,22 @@ fn finished_run_select_a_controller_and_replay_it() {
     );
 
     h.state_mut().settings.tab = Tab::Replay;
-    if let Some(r) = h.state_mut().replay.as_mut() {
+    if let Some(r) = h.state_mut().replay.shown.as_mut() {
         r.speed = 0.25;
     }
     for _ in 0..20 {
         h.step();
     }
-    let cursor = h.state().replay.as_ref().map_or(0, |r| r.cursor);
+    let cursor = h.state().replay.shown.as_ref().map_or(0, |r| r.cursor);
     assert!(cursor > 0, "the replay advances");
     h.get_by_label("Pause replay").click();
     h.step();
-    if let Some(r) = h.state_mut().replay.as_mut() {
+    if let Some(r) = h.state_mut().replay.shown.as_mut() {
         r.cursor = 120;
     }
     h.step();
     h.step();
-    assert!(!h.state().replay.as_ref().expect("replay").playing);
+    assert!(!h.state().replay.shown.as_ref().expect("replay").playing);
     h.snapshot("replay_tab");
     save_screenshot(&mut h, "replay");
 
@@ -381,7 +388,7 @@ fn finished_run_select_a_controller_and_replay_it() {
     h.get_by_label("left-hand wall follower").click();
     h.step();
     h.step();
-    let replay = h.state().replay.as_ref().expect("a baseline replay");
+    let replay = h.state().replay.shown.as_ref().expect("a baseline replay");
     assert_eq!(replay.driver.label(), "left-hand wall follower");
     assert!(
         replay.network.is_none(),
@@ -396,7 +403,7 @@ fn finished_run_select_a_controller_and_replay_it() {
 
 fn canvas_pos(h: &Harness<'static, WorkbenchApp>, p_m: [f64; 2]) -> Pos2 {
     h.state()
-        .editor
+        .editor_panel
         .last_transform
         .expect("the editor canvas was drawn")
         .apply(p_m)
@@ -536,7 +543,12 @@ fn a_headless_results_folder_loads_as_a_reference_front_and_for_replay() {
     h.step();
     h.get_by_label("Load as reference front").click();
     h.step();
-    let reference = h.state().reference.clone().expect("a reference front");
+    let reference = h
+        .state()
+        .evolution
+        .reference
+        .clone()
+        .expect("a reference front");
     let (label, front) = (reference.label, reference.front);
     assert!(
         label.contains("nsga2") && !front.is_empty(),
@@ -545,10 +557,10 @@ fn a_headless_results_folder_loads_as_a_reference_front_and_for_replay() {
     h.get_by_label("Load results / controller").click();
     h.step();
     assert!(
-        !h.state().view.all_fronts().is_empty(),
+        !h.state().evolution.view.all_fronts().is_empty(),
         "the folder's fronts are explorable: {:?} {}",
         h.state().error,
-        h.state().status
+        h.state().evolution.status
     );
     assert_eq!(
         h.state().settings.config.algorithm,
@@ -568,18 +580,20 @@ fn run_control_rects(h: &Harness<'static, WorkbenchApp>, pause_label: &str) -> V
 fn step_on_a_finished_experiment_asks_before_discarding_it_and_the_buttons_stay_put() {
     let mut h = harness(tiny_launch(3));
     h.get_by_label("Start").click();
-    run_until(&mut h, "a generation", |app| app.view.generations_seen >= 1);
+    run_until(&mut h, "a generation", |app| {
+        app.evolution.view.generations_seen >= 1
+    });
     let while_running = run_control_rects(&h, "Pause");
     run_until(&mut h, "the end of the experiment", |app| {
-        app.status.starts_with("Finished")
+        app.evolution.status.starts_with("Finished")
     });
     assert_eq!(
         run_control_rects(&h, "Pause"),
         while_running,
         "a click aimed at one button lands on it whatever the state"
     );
-    let seen = h.state().view.generations_seen;
-    assert!(h.state().view.robustness.is_some());
+    let seen = h.state().evolution.view.generations_seen;
+    assert!(h.state().evolution.view.robustness.is_some());
 
     // Step on the finished experiment asks first, and Cancel keeps everything.
     h.get_by_label("Step").click();
@@ -589,13 +603,20 @@ fn step_on_a_finished_experiment_asks_before_discarding_it_and_the_buttons_stay_
         "Step asks before discarding"
     );
     assert!(!h.state().is_running(), "nothing started");
-    assert_eq!(h.state().view.generations_seen, seen);
+    assert_eq!(h.state().evolution.view.generations_seen, seen);
     h.get_by_label("Cancel").click();
     h.step();
     h.step();
     assert!(h.state().confirmation.is_none());
-    assert_eq!(h.state().view.generations_seen, seen, "the result is kept");
-    assert!(h.state().view.robustness.is_some(), "the table is kept");
+    assert_eq!(
+        h.state().evolution.view.generations_seen,
+        seen,
+        "the result is kept"
+    );
+    assert!(
+        h.state().evolution.view.robustness.is_some(),
+        "the table is kept"
+    );
 
     // Reset asks too; going ahead with Step starts a new experiment, paused.
     h.get_by_label("Reset").click();
@@ -613,9 +634,12 @@ fn step_on_a_finished_experiment_asks_before_discarding_it_and_the_buttons_stay_
     h.get_by_label("Discard it and start").click();
     h.step();
     run_until(&mut h, "the new experiment's first report", |app| {
-        app.is_running() && app.view.generations_seen >= 1
+        app.is_running() && app.evolution.view.generations_seen >= 1
     });
-    assert!(h.state().view.robustness.is_none(), "a new experiment");
+    assert!(
+        h.state().evolution.view.robustness.is_none(),
+        "a new experiment"
+    );
     h.get_by_label("Stop").click();
     run_until(&mut h, "the worker to stop", |app| !app.is_running());
 }
@@ -625,17 +649,17 @@ fn a_new_experiment_forgets_the_selection_of_the_folder_loaded_before() {
     let dir = results_folder("stale-selection", &[]);
     let mut h = harness(Launch::default());
     load_folder(&mut h, &dir);
-    let key = h.state().view.all_fronts()[0].key;
-    h.state_mut().push(Command::Select(key));
+    let key = h.state().evolution.view.all_fronts()[0].key;
+    h.state_mut().push(Command::select(key));
     h.step();
-    assert!(h.state().selected.is_some());
+    assert!(h.state().evolution.selected.is_some());
 
     h.get_by_label("Start").click();
     run_until(&mut h, "a generation of the new experiment", |app| {
-        app.view.generations_seen >= 1
+        app.evolution.view.generations_seen >= 1
     });
     assert!(
-        h.state().selected.is_none(),
+        h.state().evolution.selected.is_none(),
         "the selection belonged to the loaded front"
     );
     h.state_mut().settings.tab = Tab::Replay;
@@ -650,7 +674,7 @@ fn a_new_experiment_forgets_the_selection_of_the_folder_loaded_before() {
 
 #[test]
 fn a_loaded_results_folder_shows_replayed_trajectories_and_its_history() {
-    use rf_homing::frontend::gui::panels::evolution::{HistoryMetric, history_series};
+    use rf_homing::frontend::gui::panels::history::{HistoryMetric, history_series};
     let dir = results_folder("replayed", &[]);
     let mut h = harness(Launch::default());
     load_folder(&mut h, &dir);
@@ -659,7 +683,7 @@ fn a_loaded_results_folder_shows_replayed_trajectories_and_its_history() {
         h.state().settings.config_path,
         format!("{}.toml", dir.display())
     );
-    let view = &h.state().view;
+    let view = &h.state().evolution.view;
     assert!(!view.all_fronts().is_empty());
     for c in view.all_fronts() {
         assert!(
@@ -697,6 +721,7 @@ fn a_loaded_results_folder_shows_replayed_trajectories_and_its_history() {
     load_folder(&mut h, &dir);
     let again: Vec<_> = h
         .state()
+        .evolution
         .view
         .all_fronts()
         .iter()
@@ -786,7 +811,7 @@ fn fields_have_the_validation_bounds_and_say_when_they_change_what_was_typed() {
     // settings, not a file.
     h.state_mut().settings.config.algorithm = rf_homing::experiment::config::AlgorithmName::Nsga2;
     h.state_mut().settings.config.nsga2.population = 5;
-    h.state_mut().view = Default::default();
+    h.state_mut().evolution.view = Default::default();
     h.step();
     h.get_by_label("Start").click();
     h.step();
@@ -812,14 +837,14 @@ fn while_paused_the_status_says_so_and_progress_counts_generations() {
     h.step();
     h.get_by_label("Step").click();
     run_until(&mut h, "the first report", |app| {
-        app.view.generations_seen >= 1
+        app.evolution.view.generations_seen >= 1
     });
     std::thread::sleep(Duration::from_millis(300));
     h.step();
     assert!(
-        h.state().status_line().starts_with("Paused"),
+        h.state().evolution.status_line().starts_with("Paused"),
         "{}",
-        h.state().status_line()
+        h.state().evolution.status_line()
     );
     assert!(
         h.query_by_label_contains("Paused between generations")
@@ -849,7 +874,7 @@ fn hovering_a_point_of_the_global_front_names_its_controller() {
     let dir = results_folder("hover", &[]);
     let mut h = harness(Launch::default());
     load_folder(&mut h, &dir);
-    let c = h.state().view.global_front()[0].clone();
+    let c = h.state().evolution.view.global_front()[0].clone();
     let t = pareto_transform(&h);
     let p = t.position_from_point(&egui_plot::PlotPoint::new(
         c.score.hidden_neurons as f64,
@@ -902,7 +927,7 @@ fn the_replay_keeps_its_speed_and_driver_when_the_maze_changes() {
         h.query_by_label("Replay left-hand wall follower").is_some(),
         "the button names the driver"
     );
-    h.state_mut().replay.as_mut().expect("a replay").speed = 32.0;
+    h.state_mut().replay.shown.as_mut().expect("a replay").speed = 32.0;
     h.step();
     h.get_by_label("maze").click();
     h.step();
@@ -910,7 +935,7 @@ fn the_replay_keeps_its_speed_and_driver_when_the_maze_changes() {
     h.get_by_label("o-maze").click();
     h.step();
     h.step();
-    let r = h.state().replay.as_ref().expect("a replay");
+    let r = h.state().replay.shown.as_ref().expect("a replay");
     assert_eq!(r.maze_name, "o-maze");
     assert_eq!(r.speed, 32.0, "the speed is kept");
     assert_eq!(r.driver.label(), "left-hand wall follower");
@@ -927,9 +952,11 @@ fn driving_in_an_invalid_editor_maze_stays_in_the_editor_and_says_why() {
     let mut h = harness(Launch::default());
     h.state_mut().settings.tab = Tab::Editor;
     h.step();
-    h.state_mut().push(Command::ReplayBaseline);
+    h.state_mut().push(Command::Replay(
+        rf_homing::frontend::gui::command::ReplayCommand::Baseline,
+    ));
     h.step();
-    let before = h.state().replay.as_ref().map(|r| r.maze_name.clone());
+    let before = h.state().replay.shown.as_ref().map(|r| r.maze_name.clone());
     h.state_mut().editor.maze.robot_start.position_m = [5.0, 5.0];
     h.step();
     h.get_by_label("Drive baseline avoider here").click();
@@ -939,7 +966,7 @@ fn driving_in_an_invalid_editor_maze_stays_in_the_editor_and_says_why() {
     let err = h.state().editor.error.clone().expect("the editor says why");
     assert!(err.contains("not valid"), "{err}");
     assert_eq!(
-        h.state().replay.as_ref().map(|r| r.maze_name.clone()),
+        h.state().replay.shown.as_ref().map(|r| r.maze_name.clone()),
         before,
         "the replay shown is untouched"
     );
@@ -1103,10 +1130,12 @@ fn the_views_keep_their_places_while_generations_arrive() {
     h.step();
     let idle = places(&h);
     h.get_by_label("Start").click();
-    run_until(&mut h, "a generation", |app| app.view.generations_seen >= 2);
+    run_until(&mut h, "a generation", |app| {
+        app.evolution.view.generations_seen >= 2
+    });
     assert_eq!(places(&h), idle);
     run_until(&mut h, "the end of the experiment", |app| {
-        app.status.starts_with("Finished")
+        app.evolution.status.starts_with("Finished")
     });
     h.step();
     assert_eq!(places(&h), idle, "the robustness table took no one's place");
@@ -1196,11 +1225,11 @@ fn every_tab_holds_from_800x600_to_2560x1440() {
             save_screenshot(&mut h, &format!("evolution-{name}"));
         }
 
-        let key = h.state().view.global_front()[0].key;
-        h.state_mut().push(Command::Select(key));
+        let key = h.state().evolution.view.global_front()[0].key;
+        h.state_mut().push(Command::select(key));
         h.state_mut().settings.tab = Tab::Replay;
         h.step();
-        if let Some(r) = h.state_mut().replay.as_mut() {
+        if let Some(r) = h.state_mut().replay.shown.as_mut() {
             r.playing = false;
             r.cursor = 100;
         }
@@ -1288,7 +1317,7 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     let dir = results_folder("evaluate", &[]);
     let mut h = harness(Launch::default());
     load_folder(&mut h, &dir);
-    assert!(!h.state().view.all_fronts().is_empty());
+    assert!(!h.state().evolution.view.all_fronts().is_empty());
     h.state_mut().settings.tab = Tab::Evaluate;
     h.step();
     // Nothing evaluated yet: the tab explains itself; the front is the default target.
@@ -1350,6 +1379,7 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     // The same controllers, mazes, trials and seed through the library give the same numbers.
     let controllers: Vec<_> = h
         .state()
+        .evolution
         .view
         .all_fronts()
         .into_iter()
@@ -1528,8 +1558,8 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
 
     // The selected controller alone.
     h.state_mut().settings.eval_extra_mazes.clear();
-    let key = h.state().view.global_front()[0].key;
-    h.state_mut().push(Command::Select(key));
+    let key = h.state().evolution.view.global_front()[0].key;
+    h.state_mut().push(Command::select(key));
     h.state_mut().settings.tab = Tab::Evaluate;
     h.step();
     h.get_by_label("the selected one").click();
@@ -1613,11 +1643,12 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory_and_
     h.get_by_label("Start").click();
     h.step();
     run_until(&mut h, "the run", |a| {
-        a.status.starts_with("Finished") || a.error.is_some()
+        a.evolution.status.starts_with("Finished") || a.error.is_some()
     });
     assert_eq!(h.state().error, None);
     let sample = h
         .state()
+        .evolution
         .view
         .current_sample()
         .expect("a sample of generated mazes");
@@ -1641,19 +1672,19 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory_and_
         "{strip:?} in the lower part of {place:?}"
     );
 
-    let key = h.state().view.global_front()[0].key;
-    h.state_mut().push(Command::Select(key));
+    let key = h.state().evolution.view.global_front()[0].key;
+    h.state_mut().push(Command::select(key));
     h.state_mut().settings.tab = Tab::Replay;
     h.step();
     h.step();
-    if let Some(r) = h.state_mut().replay.as_mut() {
+    if let Some(r) = h.state_mut().replay.shown.as_mut() {
         r.playing = false;
     }
     h.step();
     h.step();
     // The caption names the kind and counts the memory's links: the non-zero weights between
     // switched-on neurons, counted here from the network itself.
-    let selected = h.state().selected.clone().expect("selected");
+    let selected = h.state().evolution.selected.clone().expect("selected");
     let on = selected.score.hidden_neurons;
     let caption = format!("recurrent network: {on} of 15 hidden neurons switched on");
     assert!(
@@ -1906,12 +1937,15 @@ fn a_validated_front_draws_every_chosen_controllers_path() {
     h.get_by_label("Start").click();
     h.step();
     run_until(&mut h, "the run", |a| {
-        a.status.starts_with("Finished") || a.error.is_some()
+        a.evolution.status.starts_with("Finished") || a.error.is_some()
+    });
+    // The hall-of-fame members' paths are driven on a thread of their own.
+    run_until(&mut h, "the trajectories", |a| {
+        !a.evolution.is_replaying_trajectories()
     });
     h.step();
-    h.step();
     assert_eq!(h.state().error, None);
-    let view = &h.state().view;
+    let view = &h.state().evolution.view;
     let hall_member = view
         .front_of(0)
         .iter()

@@ -1,4 +1,4 @@
-//! Evaluate from the GUI: the robustness protocol of `rf-homing evaluate` on the shown front or the selected controller, in any mazes (the editor's included), on a background thread.
+//! The evaluate tab's job: the robustness protocol of `rf-homing evaluate` on the shown front or the selected controller, in any mazes (the editor's included), on a named background thread, counting its trials.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -10,8 +10,6 @@ use crate::experiment::records::FrontController;
 use crate::experiment::robustness::RobustnessResults;
 use crate::model::evo::RunControl;
 use crate::session::evaluate::{Evaluated, Evaluation, expand_maze_refs};
-
-use super::canvas::CanvasView;
 
 /// Which controllers an evaluation drives.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -167,25 +165,6 @@ impl Drop for EvaluationJob {
             let _ = h.join();
         }
     }
-}
-
-/// The evaluate tab's runtime state (not persisted).
-#[derive(Default)]
-pub struct EvaluateState {
-    /// The evaluation running, if any.
-    pub job: Option<EvaluationJob>,
-    /// The last evaluation that finished.
-    pub shown: Option<EvaluationShown>,
-    /// The maze whose trials the tab draws (index into `shown.mazes`).
-    pub maze_shown: usize,
-    /// That view's pan and zoom.
-    pub canvas: CanvasView,
-    /// That view's maze and paths, drawn again only when they or the view change.
-    pub raster: crate::frontend::gui::raster::RasterLayer,
-    /// The last problem (bad maze, nothing to evaluate, a failure).
-    pub error: Option<String>,
-    /// Where the evaluation shown was last saved.
-    pub saved: Option<String>,
 }
 
 /// The mazes named in the tab's "more mazes" field: bundled names, maze files and folders

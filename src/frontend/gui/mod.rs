@@ -1,8 +1,9 @@
-//! The GUI workbench (eframe on wgpu): live evolution, Pareto front, trajectories, replay, maze editor, evaluation — panels that collect commands, an app that runs them, a worker thread on the shared session.
+//! The GUI workbench (eframe on wgpu): live evolution, Pareto front, trajectories, replay, maze editor, evaluation — panels that collect commands, a controller per tab that runs them, worker threads on the shared session.
 
 pub mod app;
 pub mod canvas;
 pub mod command;
+pub mod controller;
 pub mod evaluate;
 pub mod fields;
 pub mod layout;
@@ -10,6 +11,7 @@ pub mod panels;
 pub mod raster;
 pub mod replay;
 pub mod settings;
+pub mod trajectories;
 pub mod view;
 pub mod worker;
 

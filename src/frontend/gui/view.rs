@@ -9,10 +9,10 @@ use crate::experiment::records::{
 };
 use crate::experiment::robustness::RobustnessResults;
 use crate::experiment::runner::{Event, ValidatedFront};
-use crate::experiment::task::HomingTask;
-use crate::model::evo::Problem;
 use crate::model::rng::derive_seed;
 use crate::output::results::LoadedResults;
+
+use super::trajectories::Driven;
 
 /// The noise seed a loaded controller is replayed with for the trajectory view: derived from
 /// its run's seed and its id, so the same folder always draws the same paths.
@@ -109,6 +109,9 @@ pub struct ExperimentView {
     /// Changes whenever what the view holds changes, and differs between views: what drawings
     /// cached from it are keyed on.
     pub revision: u64,
+    /// Which view this is: set when a view replaces another, so that work started for one
+    /// (its trajectories, driven in the background) is never given to the next.
+    pub epoch: u64,
 }
 
 impl ExperimentView {
@@ -240,50 +243,68 @@ impl ExperimentView {
             .sum()
     }
 
-    /// Gives every front controller without a trajectory one (loaded from a results folder,
-    /// or chosen on validation from an earlier generation's front): an evaluation in `task`
-    /// (one episode per evolution maze) with [`trajectory_replay_seed`], the controllers
-    /// shared out over the cores. Returns how many were replayed and the problems, in words;
-    /// a controller whose replay failed is not tried (nor reported) again.
-    pub fn replay_missing_trajectories(&mut self, task: &HomingTask) -> (usize, Vec<String>) {
-        use rayon::prelude::*;
-        let mut todo: Vec<&mut FrontController> = self
-            .runs
-            .values_mut()
+    /// Every front controller without a trajectory (loaded from a results folder, or chosen
+    /// on validation from an earlier generation's front) whose replay has not failed before:
+    /// what [`crate::frontend::gui::trajectories`] drives, off the UI thread.
+    pub fn missing_trajectories(&self) -> Vec<FrontController> {
+        self.runs
+            .values()
             .flat_map(|r| {
-                let RunView {
-                    loaded_front,
-                    validated,
-                    ..
-                } = r;
                 // A front chosen on validation holds members of earlier generations' fronts
                 // (the hall of fame), which carry no episodes of their own.
-                let chosen = validated
-                    .as_mut()
-                    .filter(|v| v.front.iter().any(|c| c.trajectory().is_empty()))
-                    .map(|v| Arc::make_mut(v).front.iter_mut())
-                    .into_iter()
-                    .flatten();
-                loaded_front.iter_mut().chain(chosen)
+                let chosen = r.validated.iter().flat_map(|v| v.front.iter());
+                r.loaded_front.iter().chain(chosen)
             })
             .filter(|c| c.trajectory().is_empty() && !self.unreplayable.contains(&c.key))
-            .collect();
-        let failed: Vec<(ControllerKey, String)> = todo
-            .par_iter_mut()
-            .filter_map(
-                |c| match task.evaluate(&c.genome, trajectory_replay_seed(c)) {
-                    Ok(e) => {
-                        c.episodes = Arc::new(e.artifact);
-                        None
+            .cloned()
+            .collect()
+    }
+
+    /// Gives the controllers driven off the UI thread their episodes (those still without a
+    /// trajectory: the view may have moved on meanwhile). Returns how many were replayed and
+    /// the problems, in words; a controller whose replay failed is not tried (nor reported)
+    /// again.
+    pub fn apply_trajectories(&mut self, driven: Vec<Driven>) -> (usize, Vec<String>) {
+        let mut replayed = 0;
+        let mut problems = Vec::new();
+        for (key, outcome) in driven {
+            match outcome {
+                Ok(episodes) => {
+                    let mut given = false;
+                    for r in self.runs.values_mut() {
+                        let RunView {
+                            loaded_front,
+                            validated,
+                            ..
+                        } = r;
+                        let chosen = validated
+                            .as_mut()
+                            .filter(|v| {
+                                v.front
+                                    .iter()
+                                    .any(|c| c.key == key && c.trajectory().is_empty())
+                            })
+                            .map(|v| Arc::make_mut(v).front.iter_mut())
+                            .into_iter()
+                            .flatten();
+                        for c in loaded_front.iter_mut().chain(chosen) {
+                            if c.key == key && c.trajectory().is_empty() {
+                                c.episodes = episodes.clone();
+                                given = true;
+                            }
+                        }
                     }
-                    Err(e) => Some((c.key, format!("{}: {e}", c.key))),
-                },
-            )
-            .collect();
-        let replayed = todo.len() - failed.len();
-        // Not tried again: a validated front is replayed after each run's validation.
-        self.unreplayable.extend(failed.iter().map(|(key, _)| *key));
-        let problems = failed.into_iter().map(|(_, p)| p).collect();
+                    replayed += usize::from(given);
+                }
+                Err(problem) => {
+                    // Not tried again: a validated front is replayed after each run's
+                    // validation.
+                    if self.unreplayable.insert(key) {
+                        problems.push(problem);
+                    }
+                }
+            }
+        }
         if replayed > 0 {
             self.trajectories_replayed = true;
             self.touch();
@@ -329,9 +350,8 @@ mod tests {
     #![allow(clippy::expect_used)] // a panic is how a test reports failure
 
     use super::*;
-    use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig, resolve_maze};
+    use crate::experiment::config::ExperimentConfig;
     use crate::experiment::records::{ControllerKey, Origin, Score};
-    use crate::experiment::task::homing_task;
     use crate::model::ann::MAX_HIDDEN;
     use crate::model::brain::NetworkKind;
     use crate::model::evo::Genome;
@@ -358,29 +378,28 @@ mod tests {
 
     #[test]
     fn a_controller_that_cannot_be_replayed_is_reported_once() {
+        use crate::frontend::gui::trajectories::{TrajectorySource, drive};
         let mut config = ExperimentConfig::paper();
         config.episode.time_limit_secs = Some(2.0);
-        let t = config.episode.time_limit_secs;
-        let experiment = Experiment {
-            evolution_mazes: vec![resolve_maze("arena", None, t).expect("arena")],
-            config,
-            source: ConfigSource::Settings,
-            test_mazes: Vec::new(),
-            initial_genomes: Vec::new(),
-        };
-        let task = homing_task(&experiment);
+        let source = TrajectorySource::Config(Box::new(config));
         let mut view = ExperimentView::default();
         // A recurrent genome does not fit the paper's feed-forward task: it cannot be replayed.
         view.runs.entry(0).or_default().loaded_front = vec![
             loaded(1, NetworkKind::FeedForward),
             loaded(2, NetworkKind::Recurrent),
         ];
-        let (replayed, problems) = view.replay_missing_trajectories(&task);
+        let todo = view.missing_trajectories();
+        assert_eq!(todo.len(), 2);
+        let driven = drive(&source, &todo).expect("the paper's arena");
+        let (replayed, problems) = view.apply_trajectories(driven);
         assert_eq!(replayed, 1);
         assert_eq!(problems.len(), 1, "{problems:?}");
         assert!(problems[0].starts_with("run 0 id 2"), "{problems:?}");
+        assert!(view.trajectories_replayed);
         // The next replay (after another run's validation) neither retries nor reports it.
-        let (replayed, problems) = view.replay_missing_trajectories(&task);
+        assert!(view.missing_trajectories().is_empty());
+        let driven = drive(&source, &[loaded(2, NetworkKind::Recurrent)]).expect("the arena");
+        let (replayed, problems) = view.apply_trajectories(driven);
         assert_eq!((replayed, problems.len()), (0, 0), "{problems:?}");
         // A new experiment's view starts afresh.
         assert!(ExperimentView::default().unreplayable.is_empty());

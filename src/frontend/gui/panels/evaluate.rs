@@ -6,15 +6,16 @@ use crate::experiment::config::bounds;
 use crate::frontend::gui::canvas::{
     CanvasView, TrajectoryLayer, maze_canvas_input_ui, maze_shapes, trajectory_shapes,
 };
-use crate::frontend::gui::command::Command;
-use crate::frontend::gui::evaluate::{EvaluateState, EvaluateTarget, EvaluationShown};
+use crate::frontend::gui::command::{Command, EvaluateCommand};
+use crate::frontend::gui::controller::evaluation::EvaluationController;
+use crate::frontend::gui::evaluate::{EvaluateTarget, EvaluationShown};
 use crate::frontend::gui::fields::{FieldNotes, bounded};
 use crate::frontend::gui::raster::{RasterLayer, content_key};
 use crate::frontend::gui::settings::Settings;
 use crate::output::report::paper_name;
 
 use super::editor::EDITOR_MAZE;
-use super::evolution::robustness_table_ui;
+use super::robustness::robustness_table_ui;
 
 /// The label of the button that saves the evaluation shown.
 pub const SAVE_LABEL: &str = "Save report";
@@ -34,7 +35,7 @@ const TRIAL_PATH_WIDTH_PX: f32 = 1.5;
 pub fn evaluate_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
-    state: &mut EvaluateState,
+    state: &mut EvaluationController,
     front: usize,
     has_selection: bool,
     out: &mut Vec<Command>,
@@ -84,7 +85,7 @@ fn asked(s: &Settings) -> impl PartialEq + use<> {
 fn controls_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
-    state: &EvaluateState,
+    state: &EvaluationController,
     front: usize,
     has_selection: bool,
     out: &mut Vec<Command>,
@@ -187,7 +188,7 @@ fn controls_ui(
                 job.total_trials
             ));
             if ui.button("Stop evaluation").clicked() {
-                out.push(Command::StopEvaluation);
+                out.push(Command::Evaluate(EvaluateCommand::Stop));
             }
         }
         None => {
@@ -201,7 +202,7 @@ fn controls_ui(
                 .on_disabled_hover_text(why_not)
                 .clicked()
             {
-                out.push(Command::Evaluate);
+                out.push(Command::Evaluate(EvaluateCommand::Run));
             }
             if state.shown.is_some() {
                 ui.separator();
@@ -213,7 +214,7 @@ fn controls_ui(
                 .labelled_by(label)
                 .on_hover_text("a new or empty folder: summary.json, REPORT.md and the figures, as rf-homing evaluate --out writes them");
                 if ui.button(SAVE_LABEL).clicked() {
-                    out.push(Command::SaveEvaluation);
+                    out.push(Command::Evaluate(EvaluateCommand::Save));
                 }
                 if let Some(s) = &state.saved {
                     ui.weak(s);

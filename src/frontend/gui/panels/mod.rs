@@ -1,7 +1,17 @@
-//! The workbench's panels, one file each: the settings and run controls, the evolution tab, the replay tab, the maze editor and the evaluate tab. Each lays out from the state it is lent and asks for work by pushing commands.
+//! The workbench's panels: the settings and run controls, the evolution tab (with the Pareto plot, the history plots and the robustness table, each a widget of its own), the replay tab, the maze editor and the evaluate tab. Each lays out from the state it is lent and asks for work by pushing commands.
 
 pub mod editor;
 pub mod evaluate;
 pub mod evolution;
+pub mod history;
+pub mod maze_choice;
+pub mod pareto;
+pub mod plot_key;
 pub mod replay;
+pub mod robustness;
 pub mod settings;
+
+/// A heading cut to its space rather than wrapped.
+pub(crate) fn heading_ui(ui: &mut egui::Ui, text: &str) -> egui::Response {
+    ui.add(egui::Label::new(egui::RichText::new(text).heading()).truncate())
+}

@@ -6,14 +6,14 @@ use crate::experiment::records::ControllerKey;
 use crate::frontend::gui::canvas::{
     RobotLayer, TrajectoryLayer, draw_robot, draw_trajectories, maze_canvas_ui,
 };
-use crate::frontend::gui::command::Command;
+use crate::frontend::gui::command::{Command, ReplayCommand};
 use crate::frontend::gui::layout::side_width;
 use crate::frontend::gui::replay::Replay;
 use crate::frontend::gui::settings::Settings;
 use crate::model::sim::BaselineKind;
 
 use super::editor::EDITOR_MAZE;
-use super::settings::maze_choice_ui;
+use super::maze_choice::maze_choice_ui;
 
 /// The label of the button that replays the chosen hand-written controller.
 pub fn replay_baseline_label(kind: BaselineKind) -> String {
@@ -53,7 +53,7 @@ pub fn replay_ui(
                 )
                 .clicked()
             {
-                out.push(Command::ReplaySelected);
+                out.push(Command::Replay(ReplayCommand::Selected));
             }
             ui.separator();
             let before_baseline = settings.baseline;
@@ -72,16 +72,16 @@ pub fn replay_ui(
                 .clicked()
                 || before_baseline != settings.baseline
             {
-                out.push(Command::ReplayBaseline);
+                out.push(Command::Replay(ReplayCommand::Baseline));
             }
         });
         if before != (settings.replay_maze.clone(), settings.replay_seed) {
             out.push(if has_replay {
-                Command::ReplayAgain
+                Command::Replay(ReplayCommand::Again)
             } else if selected.is_some() {
-                Command::ReplaySelected
+                Command::Replay(ReplayCommand::Selected)
             } else {
-                Command::ReplayBaseline
+                Command::Replay(ReplayCommand::Baseline)
             });
         }
         match replay.as_deref_mut() {

@@ -1,0 +1,135 @@
+//! The plots' keys, drawn outside the plots (never over their data): marks and names on wrapped rows, the runs' colours; and the width every plot's y axis keeps.
+
+use egui::Color32;
+
+use crate::frontend::gui::view::ExperimentView;
+use crate::output::rerun_log::run_color;
+
+/// The plots' y axes are at least this wide, points: room for five digits, so that a plot
+/// keeps its place as its values grow.
+pub(super) const Y_AXIS_MIN_W: f32 = 60.0;
+
+/// How many runs' colours a key's dots show at most.
+const KEY_RUN_DOTS: usize = 3;
+
+/// The colours of the first [`KEY_RUN_DOTS`] runs (fewer when the experiment has fewer).
+pub(super) fn key_run_colors(view: &ExperimentView, alpha: u8) -> [Option<Color32>; KEY_RUN_DOTS] {
+    let runs = view
+        .plan
+        .map_or(view.runs.len(), |p| p.runs.max(view.runs.len()));
+    std::array::from_fn(|i| {
+        (i < runs.max(1)).then(|| {
+            let [r, g, b] = run_color(i);
+            Color32::from_rgba_unmultiplied(r, g, b, alpha)
+        })
+    })
+}
+
+/// A mark of the Pareto plot's key.
+#[derive(Clone, Copy)]
+pub(super) enum KeyMark {
+    /// Filled dots of this radius side by side, one in each colour given (the first runs'
+    /// colours: each run's points are drawn in its own).
+    Dots(f32, [Option<Color32>; KEY_RUN_DOTS]),
+    /// A filled square: a run's colour.
+    Swatch,
+    /// A hollow diamond.
+    Diamond,
+    /// A hollow square.
+    Square,
+    /// A hollow circle.
+    Ring,
+}
+
+/// A key of marks and names on wrapped rows; a mark and its name wrap together.
+pub(super) fn key_ui(ui: &mut egui::Ui, entries: &[(KeyMark, Color32, String)]) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 6.0;
+        for (mark, color, name) in entries {
+            let galley = egui::WidgetText::from(egui::RichText::new(name).small()).into_galley(
+                ui,
+                Some(egui::TextWrapMode::Extend),
+                f32::INFINITY,
+                egui::TextStyle::Small,
+            );
+            // Known before it is placed, the entry's size lets the row wrap before it.
+            let mark_w = mark_width(*mark);
+            let size = egui::vec2(mark_w + 3.0 + galley.size().x, MARK.max(galley.size().y));
+            let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
+            response.widget_info(|| {
+                egui::WidgetInfo::labeled(egui::accesskit::Role::Label, true, name)
+            });
+            let c = egui::pos2(rect.left() + mark_w / 2.0, rect.center().y);
+            paint_mark(ui.painter(), *mark, *color, c);
+            ui.painter().galley(
+                egui::pos2(
+                    rect.left() + mark_w + 3.0,
+                    rect.center().y - galley.size().y / 2.0,
+                ),
+                galley,
+                ui.visuals().text_color(),
+            );
+        }
+    });
+}
+
+/// A key mark's height, and the width of every mark but a row of dots.
+const MARK: f32 = 14.0;
+
+/// The distance between the centres of a key's dots, in their radii.
+const DOT_SPACING_RADII: f32 = 2.4;
+
+fn mark_width(mark: KeyMark) -> f32 {
+    match mark {
+        KeyMark::Dots(radius, colors) => {
+            let n = colors.iter().flatten().count().max(1) as f32;
+            MARK.max(2.0 * radius + (n - 1.0) * DOT_SPACING_RADII * radius)
+        }
+        _ => MARK,
+    }
+}
+
+/// Paints `mark` centred on `c`; `color` is the mark's, unless the mark carries its own.
+fn paint_mark(p: &egui::Painter, mark: KeyMark, color: Color32, c: egui::Pos2) {
+    let stroke = egui::Stroke::new(1.5, color);
+    match mark {
+        KeyMark::Dots(radius, colors) => {
+            let shown: Vec<Color32> = colors.iter().flatten().copied().collect();
+            let step = DOT_SPACING_RADII * radius;
+            let first = c.x - step * (shown.len().max(1) - 1) as f32 / 2.0;
+            for (i, dot) in shown.iter().enumerate() {
+                p.circle_filled(egui::pos2(first + step * i as f32, c.y), radius, *dot);
+            }
+        }
+        KeyMark::Swatch => {
+            p.rect_filled(
+                egui::Rect::from_center_size(c, egui::vec2(10.0, 10.0)),
+                2.0,
+                color,
+            );
+        }
+        KeyMark::Diamond => {
+            let d = 5.5;
+            p.add(egui::Shape::closed_line(
+                vec![
+                    c + egui::vec2(0.0, -d),
+                    c + egui::vec2(d, 0.0),
+                    c + egui::vec2(0.0, d),
+                    c + egui::vec2(-d, 0.0),
+                ],
+                stroke,
+            ));
+        }
+        KeyMark::Square => {
+            p.rect_stroke(
+                egui::Rect::from_center_size(c, egui::vec2(9.0, 9.0)),
+                0.0,
+                stroke,
+                egui::StrokeKind::Middle,
+            );
+        }
+        KeyMark::Ring => {
+            p.circle_stroke(c, 5.5, stroke);
+        }
+    }
+}

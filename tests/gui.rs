@@ -2036,3 +2036,771 @@ fn the_plots_axis_titles_are_drawn_whole_f2_is_numbered_and_the_key_shows_each_r
         assert_eq!(fills, want, "the key of {entry:?} shows each run's colour");
     }
 }
+
+// ---- Issue 29: the workbench never loses work -------------------------------------------
+
+/// An eframe storage in memory: what the window writes when it closes and reads when it
+/// opens again.
+#[derive(Default)]
+struct MemoryStorage(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for MemoryStorage {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+/// A fresh folder for one test's files.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rf-homing-gui-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Closes the window and opens it again on what it remembered, as a relaunch does.
+fn relaunch(h: &mut Harness<'static, WorkbenchApp>) -> Harness<'static, WorkbenchApp> {
+    let mut storage = MemoryStorage::default();
+    eframe::App::save(h.state_mut(), &mut storage);
+    let mut h = Harness::builder()
+        .with_size(Vec2::new(1280.0, 800.0))
+        .build_eframe(move |_cc| WorkbenchApp::new(Launch::default(), Some(&storage)));
+    h.step();
+    h
+}
+
+#[test]
+fn issue_29_the_editor_brings_its_maze_back_with_its_file_and_save_never_wipes_the_file() {
+    let dir = scratch("editor-relaunch");
+    let file = dir.join("walls.json");
+    std::fs::copy(repo("mazes/s-maze.json"), &file).unwrap();
+    let on_disk = std::fs::read_to_string(&file).unwrap();
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Editor;
+    h.state_mut().editor.path = file.display().to_string();
+    h.step();
+    h.get_by_label("Open").click();
+    h.run_steps(2);
+    let opened = h.state().editor.maze.clone();
+    assert!(!opened.obstacles.is_empty());
+    let mut h = relaunch(&mut h);
+    // The maze comes back with its file (a file without its maze would be saved blank).
+    assert_eq!(h.state().editor.path, file.display().to_string());
+    assert_eq!(
+        h.state().editor.maze,
+        opened,
+        "the editor shows the file's maze"
+    );
+    assert!(!h.state().editor.is_dirty());
+    // Save now writes what the file holds: nothing is lost.
+    h.state_mut().settings.tab = Tab::Editor;
+    h.step();
+    h.get_by_label("Save").click();
+    h.run_steps(3);
+    let saved = rf_homing::model::maze::Maze::load(&file).expect("still a maze");
+    assert_eq!(saved.obstacles, opened.obstacles, "the obstacles are kept");
+    // An edit is remembered too, still unsaved, and the file is untouched by the relaunch.
+    h.state_mut().editor.maze.arena.width_m = 1.7;
+    h.step();
+    let h = relaunch(&mut h);
+    assert_eq!(h.state().editor.maze.arena.width_m, 1.7);
+    assert!(h.state().editor.is_dirty(), "the edit is still unsaved");
+    assert_eq!(
+        rf_homing::model::maze::Maze::load(&file).unwrap().arena,
+        rf_homing::model::maze::Maze::from_json_str(&on_disk, &file)
+            .unwrap()
+            .arena
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn issue_29_saving_over_a_maze_the_editor_did_not_open_asks_first() {
+    let dir = scratch("editor-overwrite");
+    let other = dir.join("other.json");
+    std::fs::copy(repo("mazes/o-maze.json"), &other).unwrap();
+    let before = std::fs::read_to_string(&other).unwrap();
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Editor;
+    h.state_mut().editor.path = other.display().to_string();
+    h.step();
+    // The blank maze, never loaded from that file: Save asks before replacing the O-maze.
+    h.get_by_label("Save").click();
+    h.run_steps(3);
+    assert_eq!(
+        std::fs::read_to_string(&other).unwrap(),
+        before,
+        "the file is not overwritten unasked"
+    );
+    assert!(
+        h.query_by_label_contains("already holds the maze 'o-maze'")
+            .is_some(),
+        "the editor says what is there"
+    );
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert_eq!(std::fs::read_to_string(&other).unwrap(), before);
+    // Asked again and told to go ahead, it writes.
+    h.get_by_label("Save").click();
+    h.run_steps(3);
+    h.get_by_label("Overwrite").click();
+    h.run_steps(3);
+    let saved = rf_homing::model::maze::Maze::load(&other).unwrap();
+    assert!(
+        saved.obstacles.is_empty(),
+        "the blank maze was written when asked"
+    );
+    // Now the editor's own file: Save again writes without asking.
+    h.state_mut().editor.maze.arena.width_m = 1.2;
+    h.step();
+    h.get_by_label("Save").click();
+    h.run_steps(3);
+    assert_eq!(
+        rf_homing::model::maze::Maze::load(&other)
+            .unwrap()
+            .arena
+            .width_m,
+        1.2
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Puts a file back as it was when dropped (a test that could write over it must not leave
+/// it changed, whatever happens).
+struct Restore(PathBuf, Vec<u8>);
+
+impl Drop for Restore {
+    fn drop(&mut self) {
+        if std::fs::read(&self.0).ok().as_deref() != Some(self.1.as_slice()) {
+            std::fs::write(&self.0, &self.1).unwrap();
+        }
+    }
+}
+
+#[test]
+fn issue_29_save_toml_keeps_the_loaded_files_comments_asks_before_overwriting_and_spares_the_bundled_files()
+ {
+    let dir = scratch("toml");
+    let mine = dir.join("mine.toml");
+    std::fs::copy(repo("tests/data/tiny.toml"), &mine).unwrap();
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.config_path = mine.display().to_string();
+    h.step();
+    h.get_by_label("Load TOML").click();
+    h.run_steps(2);
+    assert_eq!(h.state().settings.config.seed, 7);
+    h.state_mut().settings.config.seed = 8;
+    h.step();
+    scroll_to(&mut h, "Save TOML");
+    h.get_by_label("Save TOML").click_accesskit();
+    h.run_steps(3);
+    let text = std::fs::read_to_string(&mine).unwrap();
+    assert!(
+        text.starts_with("# A tiny experiment for the tests and CI"),
+        "the loaded file's comments are kept: {text}"
+    );
+    assert!(text.contains("seed = 8"), "{text}");
+    let back = rf_homing::experiment::config::ExperimentConfig::load_file(&mine).unwrap();
+    assert_eq!(back, h.state().settings.config);
+    // Another file that exists, never loaded here: asked first, kept on Cancel.
+    let theirs = dir.join("theirs.toml");
+    std::fs::copy(repo("tests/data/tiny.toml"), &theirs).unwrap();
+    let before = std::fs::read_to_string(&theirs).unwrap();
+    h.state_mut().settings.config_path = theirs.display().to_string();
+    h.step();
+    h.get_by_label("Save TOML").click_accesskit();
+    h.run_steps(3);
+    assert_eq!(
+        std::fs::read_to_string(&theirs).unwrap(),
+        before,
+        "not overwritten unasked"
+    );
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert_eq!(std::fs::read_to_string(&theirs).unwrap(), before);
+    // The bundled experiment is never written by default.
+    let bundled = repo("assets/experiments/paper.toml");
+    let _restore = Restore(bundled.clone(), std::fs::read(&bundled).unwrap());
+    let before = std::fs::read_to_string(&bundled).unwrap();
+    let default_path = rf_homing::frontend::gui::settings::Settings::default().config_path;
+    h.state_mut().settings.config_path = default_path.clone();
+    h.step();
+    h.get_by_label("Save TOML").click_accesskit();
+    h.run_steps(3);
+    assert_eq!(
+        std::fs::read_to_string(&bundled).unwrap(),
+        before,
+        "Save TOML with the default path ({default_path}) left the bundled paper.toml alone"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Types `text` into the text field labelled `label` (after what it holds).
+fn type_text(h: &mut Harness<'static, WorkbenchApp>, label: &str, text: &str) {
+    h.get_by_label(label).focus();
+    h.run_steps(2);
+    h.event(egui::Event::Text(text.to_owned()));
+    h.run_steps(2);
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+}
+
+/// A results folder's files that must be the same whoever wrote them: the history, the
+/// controllers, and the summary but for its wall time.
+fn results_files(dir: &std::path::Path) -> Vec<(String, String)> {
+    let mut files = vec![(
+        "history.csv".to_owned(),
+        std::fs::read_to_string(dir.join("history.csv")).expect("history.csv"),
+    )];
+    let mut summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    summary["wall_time_secs"] = serde_json::Value::Null;
+    files.push(("summary.json".to_owned(), summary.to_string()));
+    let mut controllers: Vec<PathBuf> = std::fs::read_dir(dir.join("controllers"))
+        .expect("controllers/")
+        .map(|e| e.unwrap().path())
+        .collect();
+    controllers.sort();
+    for c in controllers {
+        files.push((
+            c.file_name().unwrap().to_string_lossy().into_owned(),
+            std::fs::read_to_string(&c).unwrap(),
+        ));
+    }
+    files
+}
+
+fn headless(args: &[&std::ffi::OsStr]) {
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rf-homing"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .expect("headless run");
+    assert!(status.success(), "{args:?}");
+}
+
+#[test]
+fn issue_29_an_experiment_evolved_in_the_window_is_a_results_folder_that_headless_mode_reads_and_resumes()
+ {
+    let dir = scratch("window-results");
+    let in_window = dir.join("in-window");
+    let mut h = harness(tiny_launch(3));
+    h.step();
+    type_text(&mut h, "results folder", &in_window.display().to_string());
+    h.get_by_label("Start").click();
+    run_until(&mut h, "the end of the experiment", |app| {
+        app.evolution.status.starts_with("Finished") || app.error.is_some()
+    });
+    assert_eq!(h.state().error, None);
+    // What headless mode writes for the same experiment, file for file.
+    let by_headless = dir.join("headless");
+    let tiny = repo("tests/data/tiny.toml");
+    headless(&[
+        "--headless".as_ref(),
+        "--quiet".as_ref(),
+        "--config".as_ref(),
+        tiny.as_os_str(),
+        "--out".as_ref(),
+        by_headless.as_os_str(),
+    ]);
+    assert_eq!(results_files(&in_window), results_files(&by_headless));
+    // Nothing is lost by starting another: it is on disk.
+    assert!(h.state().confirmation.is_none());
+    // Loaded again, it is the same experiment.
+    load_folder(&mut h, &in_window);
+    assert_eq!(h.state().error, None);
+    let files = std::fs::read_dir(in_window.join("controllers"))
+        .unwrap()
+        .count();
+    assert_eq!(h.state().evolution.view.all_fronts().len(), files);
+
+    // Stopped in the window, it resumes headless and ends as an uninterrupted run.
+    let stopped = dir.join("stopped");
+    let mut h = harness(tiny_launch(6));
+    h.step();
+    type_text(&mut h, "results folder", &stopped.display().to_string());
+    h.get_by_label("Start").click();
+    run_until(&mut h, "two generations", |app| {
+        app.evolution.view.generations_seen >= 4
+    });
+    h.get_by_label("Stop").click();
+    run_until(&mut h, "the stop", |app| !app.is_running());
+    assert!(stopped.join("checkpoint").join("experiment.json").is_file());
+    headless(&[
+        "--headless".as_ref(),
+        "--quiet".as_ref(),
+        "--resume".as_ref(),
+        stopped.as_os_str(),
+    ]);
+    let full = dir.join("full");
+    headless(&[
+        "--headless".as_ref(),
+        "--quiet".as_ref(),
+        "--config".as_ref(),
+        tiny.as_os_str(),
+        "--generations".as_ref(),
+        "6".as_ref(),
+        "--out".as_ref(),
+        full.as_os_str(),
+    ]);
+    assert_eq!(results_files(&stopped), results_files(&full));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Asks the window to close, as its close button does.
+fn request_close(h: &mut Harness<'static, WorkbenchApp>) {
+    h.input_mut()
+        .viewports
+        .entry(egui::ViewportId::ROOT)
+        .or_default()
+        .events
+        .push(egui::ViewportEvent::Close);
+    h.step();
+}
+
+/// Whether the last frame told the window to stay open (or to close).
+fn last_frame_sent(h: &Harness<'static, WorkbenchApp>, want: &egui::ViewportCommand) -> bool {
+    h.output()
+        .viewport_output
+        .get(&egui::ViewportId::ROOT)
+        .is_some_and(|v| v.commands.contains(want))
+}
+
+#[test]
+fn issue_29_closing_the_window_asks_and_keeps_the_experiment_resumable_or_saved() {
+    let dir = scratch("close");
+    let folder = dir.join("evolving");
+    let mut h = harness(tiny_launch(100_000));
+    h.step();
+    type_text(&mut h, "results folder", &folder.display().to_string());
+    h.get_by_label("Start").click();
+    run_until(&mut h, "a generation", |app| {
+        app.evolution.view.generations_seen >= 2
+    });
+    request_close(&mut h);
+    assert!(
+        last_frame_sent(&h, &egui::ViewportCommand::CancelClose),
+        "the window stays open while evolution runs"
+    );
+    h.run_steps(2);
+    let resume = format!("rf-homing --headless --resume {}", folder.display());
+    assert!(
+        h.query_by_label_contains(&resume).is_some(),
+        "the question says how to go on"
+    );
+    h.get_by_label("Stop and close").click();
+    run_until(&mut h, "the stop", |app| !app.is_running());
+    h.run_steps(2);
+    assert!(folder.join("checkpoint").join("experiment.json").is_file());
+    assert!(folder.join("summary.json").is_file());
+
+    // An experiment kept only in the window: closing asks, and Save results keeps it.
+    let mut h = harness(tiny_launch(3));
+    h.get_by_label("Start").click();
+    run_until(&mut h, "the end of the experiment", |app| {
+        app.evolution.status.starts_with("Finished")
+    });
+    request_close(&mut h);
+    assert!(last_frame_sent(&h, &egui::ViewportCommand::CancelClose));
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("not saved").is_some());
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    let saved = dir.join("saved");
+    type_text(&mut h, "results folder", &saved.display().to_string());
+    h.get_by_label("Save results").click();
+    h.run_steps(3);
+    assert_eq!(h.state().error, None);
+    assert!(saved.join("summary.json").is_file() && saved.join("history.csv").is_file());
+    request_close(&mut h);
+    assert!(
+        !last_frame_sent(&h, &egui::ViewportCommand::CancelClose),
+        "saved: the window closes at once"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn issue_29_every_history_plot_numbers_its_y_axis_and_an_empty_one_starts_at_generation_0() {
+    use rf_homing::experiment::records::HistoryRow;
+    use rf_homing::frontend::gui::layout::Lower;
+    let mut h = harness(Launch::default());
+    h.run_steps(2);
+    let history_rect = |h: &Harness<'static, WorkbenchApp>| match h
+        .state()
+        .evolution_drawn
+        .expect("drawn")
+        .layout
+        .lower
+    {
+        Lower::AllAtOnce { history, .. } => history,
+        Lower::Tabbed { body, .. } => body,
+    };
+    let numbers = |h: &Harness<'static, WorkbenchApp>| -> Vec<f64> {
+        let rect = history_rect(h);
+        drawn_shapes(h)
+            .into_iter()
+            .filter_map(|(_, s)| match s {
+                egui::Shape::Text(t) if rect.contains(t.pos) => {
+                    t.galley.text().replace('\u{2212}', "-").parse::<f64>().ok()
+                }
+                _ => None,
+            })
+            .collect()
+    };
+    let empty = numbers(&h);
+    assert!(
+        empty.iter().all(|&v| v >= 0.0 && v.fract() == 0.0),
+        "an empty plot starts at generation 0, in whole generations: {empty:?}"
+    );
+    // Two runs of 30 generations: hypervolume from 0 to 9,000, best F1 up to 400,
+    // evaluations from 100,000 to 400,000.
+    let mut view = rf_homing::frontend::gui::view::ExperimentView::default();
+    for run in 0..2 {
+        view.runs.entry(run).or_default().history = (0..=30)
+            .map(|g| HistoryRow {
+                run,
+                generation: g,
+                evaluations: 100_000 + 10_000 * g as u64,
+                evaluations_this_generation: 10_000,
+                children_dominating_parent: 0,
+                best_f1: 50.0 + 11.0 * g as f64,
+                front_size: 3,
+                hypervolume: 300.0 * g as f64,
+                front: Vec::new(),
+            })
+            .collect();
+    }
+    view.touch();
+    h.state_mut().evolution.view = view;
+    h.run_steps(3);
+    let drawn = numbers(&h);
+    let count = |range: std::ops::Range<f64>| drawn.iter().filter(|v| range.contains(*v)).count();
+    assert!(
+        count(1_000.0..10_000.0) >= 2,
+        "the hypervolume axis: {drawn:?}"
+    );
+    assert!(count(31.0..1_000.0) >= 2, "the best F1 axis: {drawn:?}");
+    assert!(
+        count(100_000.0..1e6) >= 2,
+        "the evaluations axis: {drawn:?}"
+    );
+}
+
+#[test]
+fn issue_29_a_maze_that_failed_to_open_is_never_used_and_start_refuses_a_bad_maze_before_asking() {
+    let mut h = harness(tiny_launch(3));
+    h.state_mut().settings.tab = Tab::Editor;
+    h.state_mut().editor.path = "/nonexistent/rf-homing/no-such-maze.json".to_owned();
+    h.step();
+    h.get_by_label("Open").click();
+    h.run_steps(2);
+    assert!(h.state().editor.error.is_some(), "the failed open says so");
+    h.get_by_label("Use for evolution").click();
+    h.get_by_label("Add to robustness tests").click();
+    h.run_steps(2);
+    assert_eq!(h.state().settings.config.evolution.mazes, ["arena"]);
+    assert_eq!(
+        h.state().settings.config.robustness.mazes,
+        ["arena", "o-maze"]
+    );
+    // A finished experiment, then Start with a maze that does not load: refused at once,
+    // without first asking to discard the experiment.
+    h.state_mut().settings.tab = Tab::Evolution;
+    h.get_by_label("Start").click();
+    run_until(&mut h, "the end of the experiment", |app| {
+        app.evolution.status.starts_with("Finished")
+    });
+    h.state_mut().settings.config.evolution.mazes =
+        vec!["/nonexistent/rf-homing/no-such-maze.json".to_owned()];
+    h.step();
+    h.get_by_label("Start").click();
+    h.run_steps(3);
+    assert!(h.state().confirmation.is_none(), "nothing to ask about");
+    let e = h.state().error.clone().expect("refused");
+    assert!(e.contains("no-such-maze"), "{e}");
+    assert!(
+        h.state().evolution.view.generations_seen > 0,
+        "the experiment is kept"
+    );
+}
+
+#[test]
+fn issue_29_the_editors_maze_goes_by_its_own_name_in_replay_and_in_the_evaluate_tables() {
+    let dir = results_folder("editor-name", &[]);
+    let mut h = harness(Launch::default());
+    load_folder(&mut h, &dir);
+    h.state_mut().editor.maze.name = "my-corridor".to_owned();
+    h.state_mut().settings.tab = Tab::Editor;
+    h.step();
+    h.get_by_label("Drive baseline avoider here").click();
+    h.run_steps(2);
+    let replay = h.state().replay.shown.as_ref().expect("a replay");
+    assert_eq!(replay.maze_name, "my-corridor");
+    h.state_mut().settings.tab = Tab::Evaluate;
+    h.state_mut().settings.eval_mazes = vec!["o-maze".to_owned(), "(editor)".to_owned()];
+    h.step();
+    h.get_by_label(rf_homing::frontend::gui::panels::evaluate::EVALUATE_LABEL)
+        .click();
+    h.step();
+    run_until(&mut h, "the evaluation", |a| a.evaluate.job.is_none());
+    let shown = h.state().evaluate.shown.clone().expect("shown");
+    let stems: Vec<&str> = shown.mazes.iter().map(|m| m.stem.as_str()).collect();
+    assert_eq!(stems, ["o-maze", "my-corridor"]);
+    assert!(
+        h.query_all_by_label("my-corridor").next().is_some(),
+        "its table row"
+    );
+}
+
+#[test]
+fn issue_29_the_evaluate_tab_starts_from_the_experiments_own_test_and_forgets_an_old_folders_tables()
+ {
+    let dir = results_folder("evaluate-fresh", &[]);
+    let other = results_folder("evaluate-fresh-other", &["--seed", "9"]);
+    let mut h = harness(Launch::default());
+    load_folder(&mut h, &dir);
+    h.state_mut().settings.tab = Tab::Evaluate;
+    h.state_mut().settings.eval_extra_mazes = repo("mazes/t-maze.json").display().to_string();
+    h.step();
+    h.get_by_label(rf_homing::frontend::gui::panels::evaluate::EVALUATE_LABEL)
+        .click();
+    h.step();
+    run_until(&mut h, "the evaluation", |a| a.evaluate.job.is_none());
+    assert!(h.state().evaluate.shown.is_some());
+    // Save report into a folder that holds files: refused in the window's words, and the
+    // old "saved to" no longer stands beside it.
+    let full = scratch("evaluate-fresh-full");
+    std::fs::write(full.join("something"), "x").unwrap();
+    h.state_mut().settings.eval_save_path = full.display().to_string();
+    h.state_mut().evaluate.saved = Some("saved to somewhere".to_owned());
+    h.step();
+    h.get_by_label(rf_homing::frontend::gui::panels::evaluate::SAVE_LABEL)
+        .click();
+    h.run_steps(2);
+    let e = h.state().evaluate.error.clone().expect("refused");
+    assert!(
+        !e.contains("--"),
+        "no command-line flags in the window: {e}"
+    );
+    assert!(
+        h.state().evaluate.saved.is_none(),
+        "{:?}",
+        h.state().evaluate.saved
+    );
+    // Another folder: its own test, none of the old tables or mazes.
+    load_folder(&mut h, &other);
+    assert!(
+        h.state().evaluate.shown.is_none(),
+        "the old folder's tables are gone"
+    );
+    assert_eq!(h.state().settings.eval_extra_mazes, "");
+    assert_eq!(h.state().settings.eval_seed, 9);
+    // A live experiment's own test too (the tiny experiment: seed 7, one trial, 6 s).
+    h.state_mut().settings.eval_seed = 1;
+    h.state_mut().settings.config.seed = 7;
+    h.state_mut().settings.tab = Tab::Evolution;
+    h.step();
+    h.get_by_label("Start").click();
+    h.run_steps(2);
+    if h.state().confirmation.is_some() {
+        h.get_by_label("Discard it and start").click();
+        h.run_steps(2);
+    }
+    run_until(&mut h, "a generation", |a| {
+        a.evolution.view.generations_seen >= 1
+    });
+    assert_eq!(
+        (
+            h.state().settings.eval_seed,
+            h.state().settings.eval_trials,
+            h.state().settings.eval_time_limit_secs
+        ),
+        (7, 1, Some(6.0))
+    );
+    h.get_by_label("Stop").click();
+    run_until(&mut h, "the stop", |a| !a.is_running());
+    let _ = std::fs::remove_dir_all(&full);
+}
+
+#[test]
+fn issue_29_the_run_controls_stay_in_view_at_every_size() {
+    for size in [
+        Vec2::new(800.0, 600.0),
+        Vec2::new(1280.0, 800.0),
+        Vec2::new(3840.0, 2160.0),
+    ] {
+        let mut h = harness_sized(Launch::default(), size);
+        h.step();
+        h.get_by_label("Beyond the paper (0 on)").click();
+        h.run_steps(2);
+        scroll_to(&mut h, "Save TOML");
+        let panel_right = h.state().evolution_drawn.expect("drawn").layout.maze.left() - 8.0;
+        for l in ["Start", "Step", "Stop", "Reset"] {
+            let r = h.get_by_label(l).rect();
+            assert!(
+                r.top() >= 0.0 && r.bottom() <= size.y && r.right() <= panel_right - 2.0,
+                "{size:?}: {l} at {r:?}, the panel's edge at {panel_right}"
+            );
+        }
+        // Reset keeps clear of the settings' scroll bar, which runs beside the scrolled part.
+        let reset = h.get_by_label("Reset").rect();
+        let seed = h.get_by_label("Save TOML").rect();
+        assert!(
+            reset.bottom() <= seed.top() || reset.right() <= panel_right - 8.0,
+            "{reset:?}"
+        );
+    }
+}
+
+#[test]
+fn issue_29_the_replay_says_what_a_hand_written_driver_is_and_what_the_signal_means() {
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Replay;
+    h.state_mut().settings.baseline = rf_homing::model::sim::BaselineKind::LeftWallFollower;
+    h.step();
+    h.get_by_label("Replay left-hand wall follower").click();
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains("The baseline has no network")
+            .is_none()
+    );
+    assert!(
+        h.query_by_label_contains("left-hand wall follower is hand-written: it has no network")
+            .is_some()
+    );
+    assert!(h.query_by_label_contains("(not heard)").is_none());
+    assert!(
+        h.query_by_label_contains("out of range: the network hears 0")
+            .is_some()
+    );
+}
+
+#[test]
+fn issue_29_a_replay_on_a_hidden_tab_stands_still() {
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Replay;
+    h.step();
+    h.get_by_label("Replay baseline avoider").click();
+    h.run_steps(5);
+    let r = h.state().replay.shown.as_ref().expect("a replay");
+    assert!(r.playing);
+    h.state_mut().settings.tab = Tab::Evolution;
+    h.step();
+    let cursor = h.state().replay.shown.as_ref().unwrap().cursor;
+    h.run_steps(10);
+    assert_eq!(
+        h.state().replay.shown.as_ref().unwrap().cursor,
+        cursor,
+        "paused while hidden"
+    );
+    assert!(
+        !h.ctx.has_requested_repaint(),
+        "no frames asked for while hidden"
+    );
+    h.state_mut().settings.tab = Tab::Replay;
+    h.run_steps(5);
+    assert!(
+        h.state().replay.shown.as_ref().unwrap().cursor > cursor,
+        "it plays on"
+    );
+}
+
+#[test]
+fn issue_29_the_reference_front_and_the_config_file_are_named_after_what_was_loaded() {
+    let dir = results_folder("named-reference", &[]);
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.load_path = dir.display().to_string();
+    h.step();
+    h.get_by_label("Load as reference front").click();
+    h.run_steps(2);
+    let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(
+        h.query_by_label_contains(&format!("reference: {name}"))
+            .is_some(),
+        "the key names the folder"
+    );
+    h.state_mut().settings.config_path = repo("tests/data/tiny.toml").display().to_string();
+    h.step();
+    h.get_by_label("Load TOML").click();
+    h.run_steps(2);
+    load_folder(&mut h, &dir);
+    let note = h.state().evolution.config_note.clone().unwrap_or_default();
+    assert!(!note.contains("tiny.toml"), "{note}");
+    assert!(note.contains(&name), "{note}");
+}
+
+#[test]
+fn issue_29_the_maze_lists_offer_the_editors_maze_and_recent_files() {
+    let dir = scratch("maze-lists");
+    let file = dir.join("corridor.json");
+    std::fs::copy(repo("mazes/t-maze.json"), &file).unwrap();
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Editor;
+    h.state_mut().editor.path = file.display().to_string();
+    h.step();
+    h.get_by_label("Open").click();
+    h.run_steps(2);
+    h.state_mut().settings.tab = Tab::Replay;
+    h.step();
+    h.get_by_label("maze").click();
+    h.run_steps(2);
+    assert!(
+        h.query_all_by_label_contains("corridor.json")
+            .next()
+            .is_some(),
+        "a file opened lately is in the replay's list"
+    );
+    h.key_press(egui::Key::Escape);
+    h.state_mut().settings.tab = Tab::Evolution;
+    h.run_steps(2);
+    h.get_by_label("evolution maze").click();
+    h.run_steps(2);
+    assert!(
+        h.query_all_by_label_contains("corridor.json")
+            .next()
+            .is_some()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn issue_29_an_emitter_inside_an_obstacle_is_not_a_valid_maze() {
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Editor;
+    let e = h.state().editor.maze.emitter.position_m;
+    h.state_mut()
+        .editor
+        .maze
+        .obstacles
+        .push(rf_homing::model::maze::Obstacle {
+            center_m: e,
+            size_m: [0.1, 0.1],
+            rotation_deg: 0.0,
+        });
+    h.run_steps(2);
+    assert!(h.query_by_label("Valid maze").is_none());
+    assert!(h.query_by_label_contains("the emitter").is_some());
+}
+
+#[test]
+fn issue_29_the_validation_settings_say_what_they_are_on_their_labels() {
+    let mut h = harness(tiny_launch(3));
+    h.get_by_label("Beyond the paper (0 on)").click();
+    h.step();
+    click_in_view(&mut h, "validation");
+    for l in [
+        "hall of fame every (generations)",
+        "training mazes as a guard",
+    ] {
+        assert!(h.query_by_label(l).is_some(), "a row labelled '{l}'");
+    }
+    assert!(h.query_by_label("guard").is_none() && h.query_by_label("hall every").is_none());
+}

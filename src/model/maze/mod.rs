@@ -316,11 +316,25 @@ impl Maze {
             }
         }
         let e = self.emitter.position_m;
-        if check_finite2(&mut out, "emitter.position_m", e) && arena_ok && !inside(a, e, 0.0) {
-            out.push(format!(
-                "the emitter at ({:.3}, {:.3}) m is outside the {:.3} × {:.3} m arena",
-                e[0], e[1], a.width_m, a.height_m
-            ));
+        if check_finite2(&mut out, "emitter.position_m", e) && arena_ok {
+            if !inside(a, e, 0.0) {
+                out.push(format!(
+                    "the emitter at ({:.3}, {:.3}) m is outside the {:.3} × {:.3} m arena",
+                    e[0], e[1], a.width_m, a.height_m
+                ));
+            }
+            // The emitter stands on the floor: one inside an obstacle (or on its edge) would
+            // be heard through it, and no robot could reach it.
+            for (i, o) in self.obstacles.iter().enumerate() {
+                if o.center_m.iter().chain(&o.size_m).all(|v| v.is_finite())
+                    && o.distance_to_m(e) <= 0.0
+                {
+                    out.push(format!(
+                        "the emitter at ({:.3}, {:.3}) m is inside obstacles[{i}]",
+                        e[0], e[1]
+                    ));
+                }
+            }
         }
         let r = self.robot_start.position_m;
         let r_ok = check_finite2(&mut out, "robot_start.position_m", r);
@@ -418,4 +432,54 @@ fn check_finite2(out: &mut Vec<String>, field: &str, v: [f64; 2]) -> bool {
 /// Checks maze files; returns one line per file, `Ok` or the error, in the order given.
 pub fn check_files(paths: &[PathBuf]) -> Vec<Result<Maze, MazeError>> {
     paths.iter().map(|p| Maze::load(p)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn arena() -> Maze {
+        let json = crate::experiment::bundled::maze_json("arena").unwrap_or_default();
+        Maze::from_json_str(json, Path::new("mazes/arena.json")).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn an_emitter_inside_an_obstacle_breaks_a_rule() {
+        let mut maze = arena();
+        assert_eq!(maze.problems(), Vec::<String>::new());
+        let e = maze.emitter.position_m;
+        // Around the emitter, with room for the robot's way into its range.
+        maze.obstacles.push(Obstacle {
+            center_m: e,
+            size_m: [0.04, 0.04],
+            rotation_deg: 30.0,
+        });
+        let problems = maze.problems();
+        assert!(
+            problems
+                .iter()
+                .any(|p| p.contains("the emitter at") && p.contains("inside obstacles[0]")),
+            "{problems:?}"
+        );
+        // Just inside its edge is inside too; just clear of it is on the floor.
+        maze.obstacles[0] = Obstacle {
+            center_m: [e[0] + 0.01, e[1]],
+            size_m: [0.04, 0.04],
+            rotation_deg: 0.0,
+        };
+        assert!(
+            maze.problems()
+                .iter()
+                .any(|p| p.contains("inside obstacles[0]"))
+        );
+        maze.obstacles[0].center_m[0] = e[0] + 0.03;
+        assert!(
+            !maze
+                .problems()
+                .iter()
+                .any(|p| p.contains("inside obstacles")),
+            "{:?}",
+            maze.problems()
+        );
+    }
 }

@@ -81,7 +81,10 @@ impl WorkbenchApp {
             }
         }
         let mut app = Self {
-            editor: EditorController::new(settings.editor_path.clone()),
+            editor: EditorController::restore(
+                settings.editor.take(),
+                super::settings::DEFAULT_EDITOR_PATH,
+            ),
             editor_panel: EditorPanel::default(),
             evaluate: EvaluationController::default(),
             evolution: EvolutionController::new(launch.rerun.clone(), &settings.config),
@@ -467,7 +470,7 @@ impl eframe::App for WorkbenchApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        self.settings.editor_path = self.editor.path.clone();
+        self.settings.editor = Some(self.editor.memory());
         eframe::set_value(storage, eframe::APP_KEY, &self.settings);
     }
 }

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::canvas::CanvasView;
+use super::controller::editor::EditorMemory;
 use super::evaluate::EvaluateTarget;
 use crate::experiment::config::ExperimentConfig;
 use crate::model::sim::BaselineKind;
@@ -59,8 +60,9 @@ pub struct Settings {
     pub evolution_canvas: CanvasView,
     /// The replay view's pan and zoom.
     pub replay_canvas: CanvasView,
-    /// The editor's file.
-    pub editor_path: String,
+    /// The maze editor's maze with its file (both or neither: a file name alone would be
+    /// saved blank).
+    pub editor: Option<EditorMemory>,
     /// How often the live views redraw for new generations while evolving, per second. Input
     /// (hover, drag, clicks) always redraws at once; this only paces the data-driven frames,
     /// each of which costs the evaluations CPU time on a software rasteriser.
@@ -92,6 +94,9 @@ pub struct Settings {
     /// Where the evaluate tab saves a report (a folder, as `rf-homing evaluate --out`).
     pub eval_save_path: String,
 }
+
+/// The file a new maze is saved to at first.
+pub const DEFAULT_EDITOR_PATH: &str = "mazes/my-maze.json";
 
 /// The mazes the evaluate tab tests in at first: the arena and the paper's four test mazes.
 pub const DEFAULT_EVAL_MAZES: [&str; 5] = ["arena", "o-maze", "t-maze", "8-maze", "s-maze"];
@@ -153,7 +158,7 @@ impl Default for Settings {
             tab: Tab::Evolution,
             evolution_canvas: CanvasView::default(),
             replay_canvas: CanvasView::default(),
-            editor_path: "mazes/my-maze.json".to_owned(),
+            editor: None,
             live_refresh_hz: DEFAULT_LIVE_REFRESH_HZ,
             line_smoothing: LineSmoothing::Auto,
             baseline: BaselineKind::Avoider,

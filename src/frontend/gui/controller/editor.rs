@@ -30,10 +30,14 @@ pub enum EditorCommand {
         /// The user agreed to lose the unsaved changes.
         discard: bool,
     },
-    /// Save to the file named in the editor; an invalid maze needs `force`.
+    /// Save to the file named in the editor; an invalid maze needs `force`, and a file that
+    /// holds something the editor did not open or save (another maze, or this one changed
+    /// on disk since) needs `overwrite` (without them the editor asks).
     Save {
         /// Save even though the maze breaks a rule.
         force: bool,
+        /// Replace what the file holds.
+        overwrite: bool,
     },
     /// The user declined what the question shown asked.
     Dismiss,
@@ -48,16 +52,24 @@ pub enum EditorQuestion {
     DiscardForOpen,
     /// The maze breaks a rule: save it anyway?
     SaveInvalid,
+    /// The file named holds something the editor did not open or save: replace it?
+    Overwrite {
+        /// What the file holds and whose it is, in words.
+        question: String,
+        /// The maze breaks a rule and the user said to save it anyway.
+        force: bool,
+    },
 }
 
 impl EditorQuestion {
     /// What the dialog says.
-    pub fn text(&self) -> &'static str {
+    pub fn text(&self) -> &str {
         match self {
             Self::DiscardForNew(_) | Self::DiscardForOpen => {
                 "The maze has unsaved changes. Discard them?"
             }
             Self::SaveInvalid => "The maze is not valid. Save it anyway?",
+            Self::Overwrite { question, .. } => question,
         }
     }
 
@@ -72,16 +84,33 @@ impl EditorQuestion {
                 },
             ),
             Self::DiscardForOpen => ("Discard", EditorCommand::Open { discard: true }),
-            Self::SaveInvalid => ("Save anyway", EditorCommand::Save { force: true }),
+            Self::SaveInvalid => (
+                "Save anyway",
+                EditorCommand::Save {
+                    force: true,
+                    overwrite: false,
+                },
+            ),
+            Self::Overwrite { force, .. } => (
+                "Overwrite",
+                EditorCommand::Save {
+                    force: *force,
+                    overwrite: true,
+                },
+            ),
         }
     }
 }
 
 /// Where the maze being edited came from.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Origin {
     /// The file it was opened from or last saved to (`None`: a new maze).
     path: Option<String>,
+    /// What that file held then, as text: a file that holds anything else was changed
+    /// elsewhere, and is not overwritten unasked.
+    #[serde(default)]
+    text: Option<String>,
     /// Its name then.
     name: String,
     /// Its description then.
@@ -90,12 +119,29 @@ struct Origin {
 
 impl Origin {
     fn of(path: Option<String>, maze: &Maze) -> Self {
+        let text = path.as_ref().and_then(|p| std::fs::read_to_string(p).ok());
         Self {
             path,
+            text,
             name: maze.name.clone(),
             description: maze.description.clone(),
         }
     }
+}
+
+/// What the editor remembers between launches: the maze with its file (never the file
+/// without its maze, which Save would then write blank), what the file held, and what was
+/// last opened or saved (the unsaved changes are the difference).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EditorMemory {
+    /// The maze being edited.
+    maze: Maze,
+    /// The file named in the editor.
+    path: String,
+    /// The maze as last opened or saved.
+    saved: Maze,
+    /// Where that came from.
+    origin: Origin,
 }
 
 /// The editor's document: the maze, its file, what it was when last opened or saved, undo
@@ -196,6 +242,43 @@ impl EditorController {
         }
     }
 
+    /// The editor as it was when the window last closed (`memory`), or a blank maze to be
+    /// saved at `default_path`. A file changed elsewhere meanwhile is no longer the one the
+    /// editor opened: Save asks before writing over it.
+    pub fn restore(memory: Option<EditorMemory>, default_path: &str) -> Self {
+        let Some(m) = memory else {
+            return Self::new(default_path.to_owned());
+        };
+        let mut editor = Self::new(m.path);
+        editor.maze = m.maze;
+        editor.saved = m.saved;
+        editor.origin = m.origin;
+        if let Some(p) = editor.origin.path.clone()
+            && std::fs::read_to_string(&p).ok() != editor.origin.text
+        {
+            editor.origin.path = None;
+            editor.origin.text = None;
+            editor.status = format!("{p} was changed since the editor last opened or saved it.");
+        }
+        editor
+    }
+
+    /// What the editor remembers between launches.
+    pub fn memory(&self) -> EditorMemory {
+        EditorMemory {
+            maze: self.maze.clone(),
+            path: self.path.clone(),
+            saved: self.saved.clone(),
+            origin: self.origin.clone(),
+        }
+    }
+
+    /// The file the maze shown is saved in: the one it was opened from or last saved to,
+    /// while it has no unsaved changes; `None` for a new maze or one with changes.
+    pub fn file(&self) -> Option<&str> {
+        self.origin.path.as_deref().filter(|_| !self.is_dirty())
+    }
+
     /// Runs one of the editor's commands.
     pub fn handle(&mut self, command: EditorCommand) {
         match command {
@@ -215,9 +298,9 @@ impl EditorController {
                     self.open();
                 }
             }
-            EditorCommand::Save { force } => {
+            EditorCommand::Save { force, overwrite } => {
                 self.question = None;
-                self.save(force);
+                self.save(force, overwrite);
             }
             EditorCommand::Dismiss => self.question = None,
         }
@@ -334,11 +417,51 @@ impl EditorController {
         Some(what)
     }
 
-    /// Saves to `path` (lengths rounded to [`SAVED_DECIMALS`]); an invalid maze needs `force`
-    /// (without it the editor asks).
-    fn save(&mut self, force: bool) -> bool {
+    /// What the file at `path` holds, when it is not what the editor opened or saved there:
+    /// the question to ask before writing over it.
+    fn overwrite_question(&self, force: bool) -> Option<EditorQuestion> {
+        let path = Path::new(&self.path);
+        let text = match std::fs::read_to_string(path) {
+            Ok(text) => text,
+            // Nothing there (or not a file the editor could read back): nothing to lose.
+            Err(_) if !path.exists() => return None,
+            Err(_) => String::new(),
+        };
+        if self.origin.path.as_deref() == Some(self.path.as_str())
+            && self.origin.text.as_deref() == Some(text.as_str())
+        {
+            return None;
+        }
+        let holds = serde_json::from_str::<serde_json::Value>(&text)
+            .ok()
+            .and_then(|v| v.get("name").and_then(|n| n.as_str()).map(str::to_owned))
+            .map_or_else(
+                || "a file that is not a maze".to_owned(),
+                |name| format!("the maze '{name}'"),
+            );
+        let whose = if self.origin.path.as_deref() == Some(self.path.as_str()) {
+            "changed since the editor opened or saved it"
+        } else {
+            "which the editor did not open"
+        };
+        Some(EditorQuestion::Overwrite {
+            question: format!(
+                "'{}' already holds {holds}, {whose}. Overwrite it with the maze shown?",
+                self.path
+            ),
+            force,
+        })
+    }
+
+    /// Saves to `path` (lengths rounded to [`SAVED_DECIMALS`]); an invalid maze needs `force`,
+    /// a file holding what the editor did not put there `overwrite` (without them it asks).
+    fn save(&mut self, force: bool, overwrite: bool) -> bool {
         if !force && !self.problems().is_empty() {
             self.question = Some(EditorQuestion::SaveInvalid);
+            return false;
+        }
+        if !overwrite && let Some(q) = self.overwrite_question(force) {
+            self.question = Some(q);
             return false;
         }
         let before = self.maze.clone();
@@ -407,13 +530,19 @@ mod tests {
         editor.handle(EditorCommand::Open { discard: false });
         assert_eq!(editor.question, Some(EditorQuestion::DiscardForOpen));
         // Saved, then undone back to the saved maze: nothing unsaved.
-        editor.handle(EditorCommand::Save { force: false });
+        editor.handle(EditorCommand::Save {
+            force: false,
+            overwrite: false,
+        });
         assert!(file.is_file(), "{:?}", editor.error);
         assert!(!editor.is_dirty());
         // An invalid maze: the editor asks, and writes only when told to.
         editor.checkpoint();
         editor.maze.robot_start.position_m = [5.0, 5.0];
-        editor.handle(EditorCommand::Save { force: false });
+        editor.handle(EditorCommand::Save {
+            force: false,
+            overwrite: false,
+        });
         assert_eq!(editor.question, Some(EditorQuestion::SaveInvalid));
         let on_disk = Maze::load(&file).expect("the valid maze is still there");
         assert_eq!(on_disk.arena.width_m, 1.5);

@@ -175,7 +175,10 @@ impl EditorPanel {
                 out.push(Command::Editor(EditorCommand::Open { discard: false }));
             }
             if ui.button("Save").clicked() {
-                out.push(Command::Editor(EditorCommand::Save { force: false }));
+                out.push(Command::Editor(EditorCommand::Save {
+                    force: false,
+                    overwrite: false,
+                }));
             }
             if ui
                 .add_enabled(doc.can_undo(), egui::Button::new("Undo"))

@@ -103,6 +103,11 @@ impl WorkbenchApp {
             show_fps: std::env::var_os("RF_HOMING_SHOW_FPS").is_some(),
             wake: super::controller::no_wake(),
         };
+        if let Some(p) = &launch.config
+            && app.error.is_none()
+        {
+            app.evolution.config_file = super::files::LoadedToml::read(p);
+        }
         if launch.start {
             app.commands
                 .push(Command::Evolution(EvolutionCommand::Start));
@@ -204,6 +209,10 @@ impl WorkbenchApp {
                 Ok(Vec::new())
             }
             Command::Confirmed(c) => self.run_command(*c),
+            Command::Ask(q) => {
+                self.confirmation = Some(*q);
+                Ok(Vec::new())
+            }
             Command::CancelConfirmation => {
                 self.confirmation = None;
                 Ok(Vec::new())
@@ -278,7 +287,7 @@ pub const SIDE_PANEL_MIN_W: f32 = 200.0;
 pub const SIDE_PANEL_MAX_W: f32 = 600.0;
 
 impl WorkbenchApp {
-    /// The dialog of a command that would discard the experiment shown.
+    /// The dialog of a command that would lose or replace something.
     fn confirmation_ui(&mut self, ctx: &egui::Context) {
         let Some(c) = &self.confirmation else {
             return;
@@ -286,7 +295,7 @@ impl WorkbenchApp {
         let mut answer = None;
         let modal = egui::Modal::new(egui::Id::unique("confirm-discard")).show(ctx, |ui| {
             ui.set_max_width(360.0);
-            ui.heading("Discard the experiment?");
+            ui.heading(c.title);
             ui.add(egui::Label::new(c.question.as_str()).wrap());
             ui.horizontal(|ui| {
                 if ui.button(c.verb).clicked() {

@@ -22,7 +22,9 @@ pub enum Command {
         /// Drive with the hand-written controller.
         baseline: bool,
     },
-    /// Run a command the user confirmed would discard the experiment evolved here.
+    /// Ask the user before a command goes on (it runs if they agree).
+    Ask(Box<Confirmation>),
+    /// Run a command the user confirmed.
     Confirmed(Box<Command>),
     /// The user declined the command waiting for confirmation.
     CancelConfirmation,
@@ -41,9 +43,12 @@ impl Command {
     }
 }
 
-/// A command that would discard the experiment evolved here, waiting for the user's answer.
+/// A command that would lose or replace something (the experiment evolved here, a file),
+/// waiting for the user's answer.
 #[derive(Clone, Debug)]
 pub struct Confirmation {
+    /// The dialog's title.
+    pub title: &'static str,
     /// What the dialog asks.
     pub question: String,
     /// The label of the button that goes ahead.

@@ -6,6 +6,7 @@ pub mod command;
 pub mod controller;
 pub mod evaluate;
 pub mod fields;
+pub mod files;
 pub mod layout;
 pub mod panels;
 pub mod raster;

@@ -427,6 +427,16 @@ impl EditorController {
             Err(_) if !path.exists() => return None,
             Err(_) => String::new(),
         };
+        if crate::frontend::gui::files::is_bundled(path) {
+            return Some(EditorQuestion::Overwrite {
+                question: format!(
+                    "'{}' is one of the workbench's bundled mazes. Type another file name to \
+                     keep your maze beside it, or overwrite it?",
+                    self.path
+                ),
+                force,
+            });
+        }
         if self.origin.path.as_deref() == Some(self.path.as_str())
             && self.origin.text.as_deref() == Some(text.as_str())
         {

@@ -6,9 +6,10 @@ use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig};
 use crate::output::controllers::load_controller;
 use crate::output::results::load_results;
 
-use crate::frontend::gui::command::Command;
+use crate::frontend::gui::command::{Command, Confirmation};
 use crate::frontend::gui::controller::evaluation::EvaluateCommand;
 use crate::frontend::gui::controller::replay::ReplayCommand;
+use crate::frontend::gui::files::{LoadedToml, TomlSave, plan_toml_save};
 use crate::frontend::gui::panels::pareto::ReferenceFront;
 use crate::frontend::gui::trajectories::TrajectorySource;
 use crate::frontend::gui::view::{ExperimentView, ViewOrigin};
@@ -24,20 +25,45 @@ impl EvolutionController {
         Experiment::from_config(cfg.clone(), ConfigSource::File(p.clone()))
             .map_err(|e| e.to_string())?;
         cx.settings.config = cfg;
+        self.config_file = LoadedToml::read(&p);
         *cx.error = None;
         self.status = format!("Loaded {}", file_name(&p));
         self.config_note = Some(format!("Loaded {}", p.display()));
         Ok(())
     }
 
-    /// Saves the settings to the TOML file named.
-    pub(super) fn save_config(&mut self, cx: &mut EvolutionContext<'_>) -> Result<(), String> {
+    /// Saves the settings to the TOML file named: the file the window loaded as an edit of
+    /// its own text (comments kept), a new file plain; a bundled file, or one the window did
+    /// not load, only when the user says so (`overwrite`), else it asks.
+    pub(super) fn save_config(
+        &mut self,
+        cx: &mut EvolutionContext<'_>,
+        overwrite: bool,
+    ) -> Result<Vec<Command>, String> {
         let p = PathBuf::from(&cx.settings.config_path);
-        let text = toml::to_string_pretty(&cx.settings.config).map_err(|e| e.to_string())?;
+        let (text, how) = match plan_toml_save(
+            &p,
+            self.config_file.as_ref(),
+            &cx.settings.config,
+            overwrite,
+        )? {
+            TomlSave::Ask(question) => {
+                return Ok(vec![Command::Ask(Box::new(Confirmation {
+                    title: "Overwrite the file?",
+                    question,
+                    verb: "Overwrite",
+                    command: Command::Evolution(EvolutionCommand::SaveConfig { overwrite: true }),
+                }))]);
+            }
+            TomlSave::Edit(text) => (text, " (its comments kept)"),
+            TomlSave::New(text) if p.exists() => (text, " (written anew: its comments dropped)"),
+            TomlSave::New(text) => (text, ""),
+        };
         crate::output::files::write_atomically(&p, text.as_bytes()).map_err(|e| e.to_string())?;
+        self.config_file = LoadedToml::read(&p);
         self.status = format!("Saved {}", file_name(&p));
-        self.config_note = Some(format!("Saved {}", p.display()));
-        Ok(())
+        self.config_note = Some(format!("Saved {}{how}", p.display()));
+        Ok(Vec::new())
     }
 
     /// Loads a results folder's global front as the reference drawn beside the view's.
@@ -71,6 +97,7 @@ impl EvolutionController {
             // the folder, never over another experiment's file.
             let folder: PathBuf = p.components().collect();
             settings.config_path = format!("{}.toml", folder.display());
+            self.config_file = None;
             self.live_config = None;
             self.replace_view(ExperimentView::from_loaded(&loaded, &p));
             self.preview.refresh(&settings.config);

@@ -42,8 +42,11 @@ pub enum EvolutionCommand {
     Reset,
     /// Load the experiment TOML.
     LoadConfig,
-    /// Save the experiment TOML.
-    SaveConfig,
+    /// Save the experiment TOML (`overwrite`: the user said to write over what is there).
+    SaveConfig {
+        /// Write over a file the window did not load, or a bundled one.
+        overwrite: bool,
+    },
     /// Load a results folder or a controller file.
     Load,
     /// Drive every front controller shown that has no path once in its evolution maze, in
@@ -129,6 +132,9 @@ pub struct EvolutionController {
     pub status: String,
     /// What the last Load TOML or Save TOML did (the full path), shown under those buttons.
     pub config_note: Option<String>,
+    /// The TOML file the settings were loaded from (or last saved to), as it was then:
+    /// saved again, it keeps its comments.
+    pub config_file: Option<crate::frontend::gui::files::LoadedToml>,
     /// The running experiment's progress, as headless mode counts it (runs, robustness tests),
     /// and whether robustness tests follow the runs.
     progress: Option<(Progress, bool)>,
@@ -159,6 +165,7 @@ impl EvolutionController {
             worker: None,
             status: "Ready. Press Start to evolve.".to_owned(),
             config_note: None,
+            config_file: None,
             progress: None,
             evolution_maze: None,
             live_config: None,
@@ -277,6 +284,7 @@ impl EvolutionController {
             ""
         };
         Some(Confirmation {
+            title: "Discard the experiment?",
             question: format!(
                 "The experiment evolved here {state} ({} generations, {controllers} front \
                  controllers{tested}) and is kept only in this window. Discard it?",
@@ -347,7 +355,7 @@ impl EvolutionController {
                 return Ok(vec![Command::Replay(ReplayCommand::Clear)]);
             }
             EvolutionCommand::LoadConfig => self.load_config(cx)?,
-            EvolutionCommand::SaveConfig => self.save_config(cx)?,
+            EvolutionCommand::SaveConfig { overwrite } => return self.save_config(cx, overwrite),
             EvolutionCommand::Load => return self.load(cx),
             EvolutionCommand::ReplayTrajectories(source) => {
                 self.replay_trajectories(*source, cx)?

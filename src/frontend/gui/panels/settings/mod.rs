@@ -182,7 +182,9 @@ pub fn settings_ui(
             out.push(Command::Evolution(EvolutionCommand::LoadConfig));
         }
         if ui.button("Save TOML").clicked() {
-            out.push(Command::Evolution(EvolutionCommand::SaveConfig));
+            out.push(Command::Evolution(EvolutionCommand::SaveConfig {
+                overwrite: false,
+            }));
         }
     });
     if let Some(n) = run.config_note {

@@ -144,15 +144,17 @@ impl WorkbenchApp {
                     self.confirmation = None;
                     *c
                 }
-                Command::Evolution(e) => {
-                    match self.evolution.confirmation_for(&e, &self.settings) {
-                        Some(q) => {
-                            self.confirmation = Some(q);
-                            continue;
-                        }
-                        None => Command::Evolution(e),
+                Command::Evolution(e) => match self.evolution.before(&e, &self.settings) {
+                    Ok(Some(q)) => {
+                        self.confirmation = Some(q);
+                        continue;
                     }
-                }
+                    Ok(None) => Command::Evolution(e),
+                    Err(e) => {
+                        self.error = Some(e);
+                        continue;
+                    }
+                },
                 c => c,
             };
             match self.run_command(c) {

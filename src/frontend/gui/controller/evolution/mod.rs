@@ -255,6 +255,28 @@ impl EvolutionController {
         (done as f32 / total.max(1) as f32, text, hover)
     }
 
+    /// What must be settled before `c` runs: a new experiment that cannot start is refused
+    /// at once (before anything is asked), and one that would discard the experiment evolved
+    /// here (kept nowhere else) asks first.
+    ///
+    /// # Errors
+    /// Why the settings cannot start an experiment, naming the setting or the file.
+    pub fn before(
+        &self,
+        c: &EvolutionCommand,
+        settings: &Settings,
+    ) -> Result<Option<Confirmation>, String> {
+        let starts = match c {
+            EvolutionCommand::Start => true,
+            EvolutionCommand::Step => !self.is_running(),
+            _ => false,
+        };
+        if starts {
+            experiment_from(settings)?;
+        }
+        Ok(self.confirmation_for(c, settings))
+    }
+
     /// The question to ask before `c` runs, when it would discard the experiment evolved here
     /// (kept nowhere else).
     pub fn confirmation_for(
@@ -386,10 +408,7 @@ impl EvolutionController {
     }
 
     fn start(&mut self, cx: &mut EvolutionContext<'_>, paused: bool) -> Result<(), String> {
-        let mut experiment =
-            Experiment::from_config(cx.settings.config.clone(), ConfigSource::Settings)
-                .map_err(|e| e.to_string())?;
-        crate::session::load_initial_population(&mut experiment).map_err(|e| e.to_string())?;
+        let experiment = experiment_from(cx.settings)?;
         self.stop_worker();
         self.evolution_maze = experiment.evolution_mazes.first().map(|m| m.maze.clone());
         self.live_config = Some(Box::new(experiment.config.clone()));
@@ -552,4 +571,16 @@ impl Drop for EvolutionController {
     fn drop(&mut self) {
         self.stop_worker();
     }
+}
+
+/// The experiment the settings describe, checked as headless mode checks a config (its
+/// values, its mazes, its initial population).
+///
+/// # Errors
+/// What is wrong, naming the setting or the file.
+fn experiment_from(settings: &Settings) -> Result<Experiment, String> {
+    let mut experiment = Experiment::from_config(settings.config.clone(), ConfigSource::Settings)
+        .map_err(|e| e.to_string())?;
+    crate::session::load_initial_population(&mut experiment).map_err(|e| e.to_string())?;
+    Ok(experiment)
 }

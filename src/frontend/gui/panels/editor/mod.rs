@@ -247,24 +247,39 @@ impl EditorPanel {
             }
         });
         ui.horizontal_wrapped(|ui| {
-            let usable = problems.is_empty() && !doc.is_dirty();
+            // Only a valid maze saved in a file, as it is there (never the name of a file
+            // that failed to open, nor one the maze shown differs from).
+            let file = doc
+                .file()
+                .filter(|_| problems.is_empty())
+                .map(str::to_owned);
+            let why_not = if problems.is_empty() {
+                "save the maze to a file first"
+            } else {
+                "the maze breaks a rule: see above"
+            };
+            let hover = file
+                .as_ref()
+                .map_or_else(String::new, |f| format!("the maze saved in {f}"));
             if ui
-                .add_enabled(usable, egui::Button::new("Use for evolution"))
-                .on_disabled_hover_text("save a valid maze first")
+                .add_enabled(file.is_some(), egui::Button::new("Use for evolution"))
+                .on_hover_text(&hover)
+                .on_disabled_hover_text(why_not)
                 .clicked()
+                && let Some(f) = &file
             {
                 out.push(Command::Evolution(EvolutionCommand::UseForEvolution(
-                    doc.path.clone(),
+                    f.clone(),
                 )));
             }
             if ui
-                .add_enabled(usable, egui::Button::new("Add to robustness tests"))
-                .on_disabled_hover_text("save a valid maze first")
+                .add_enabled(file.is_some(), egui::Button::new("Add to robustness tests"))
+                .on_hover_text(&hover)
+                .on_disabled_hover_text(why_not)
                 .clicked()
+                && let Some(f) = &file
             {
-                out.push(Command::Evolution(EvolutionCommand::UseForTests(
-                    doc.path.clone(),
-                )));
+                out.push(Command::Evolution(EvolutionCommand::UseForTests(f.clone())));
             }
         });
         if let Some(e) = doc.error.clone() {

@@ -16,7 +16,7 @@ fn main() -> ExitCode {
         Some(Command::Sweep(command)) => ExitCode::from(cluster::sweep(command) as u8),
         None if cli.headless => ExitCode::from(headless::run(&cli) as u8),
         None => match cli.launch() {
-            Ok(launch) => gui::run_native(launch),
+            Ok(launch) => gui::run_native(launch, cli.out.clone()),
             Err(e) => {
                 eprintln!("error: {e}");
                 ExitCode::from(headless::Exit::BadInput as u8)

@@ -2252,29 +2252,31 @@ fn type_text(h: &mut Harness<'static, WorkbenchApp>, label: &str, text: &str) {
     h.run_steps(2);
 }
 
-/// A results folder's files that must be the same whoever wrote them: the history, the
-/// controllers, and the summary but for its wall time.
-fn results_files(dir: &std::path::Path) -> Vec<(String, String)> {
-    let mut files = vec![(
-        "history.csv".to_owned(),
-        std::fs::read_to_string(dir.join("history.csv")).expect("history.csv"),
-    )];
-    let mut summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    summary["wall_time_secs"] = serde_json::Value::Null;
-    files.push(("summary.json".to_owned(), summary.to_string()));
-    let mut controllers: Vec<PathBuf> = std::fs::read_dir(dir.join("controllers"))
+/// Asserts that the results folder `dir` holds what `reference` holds, as `tests/faults.rs`
+/// compares them: the history, the summary but for its wall time, and every controller file
+/// the reference has (a folder stopped and resumed keeps the files of the front it was
+/// stopped with beside them).
+fn assert_same_results(dir: &std::path::Path, reference: &std::path::Path) {
+    let read = |d: &std::path::Path, f: &str| {
+        std::fs::read_to_string(d.join(f)).unwrap_or_else(|e| panic!("{}/{f}: {e}", d.display()))
+    };
+    assert_eq!(read(dir, "history.csv"), read(reference, "history.csv"));
+    let summary = |d: &std::path::Path| {
+        let mut s: serde_json::Value = serde_json::from_str(&read(d, "summary.json")).unwrap();
+        s["wall_time_secs"] = serde_json::Value::Null;
+        s
+    };
+    assert_eq!(summary(dir), summary(reference));
+    let mut names: Vec<String> = std::fs::read_dir(reference.join("controllers"))
         .expect("controllers/")
-        .map(|e| e.unwrap().path())
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
-    controllers.sort();
-    for c in controllers {
-        files.push((
-            c.file_name().unwrap().to_string_lossy().into_owned(),
-            std::fs::read_to_string(&c).unwrap(),
-        ));
+    names.sort();
+    assert!(!names.is_empty());
+    for n in names {
+        let c = format!("controllers/{n}");
+        assert_eq!(read(dir, &c), read(reference, &c), "{c}");
     }
-    files
 }
 
 fn headless(args: &[&std::ffi::OsStr]) {
@@ -2310,7 +2312,7 @@ fn issue_29_an_experiment_evolved_in_the_window_is_a_results_folder_that_headles
         "--out".as_ref(),
         by_headless.as_os_str(),
     ]);
-    assert_eq!(results_files(&in_window), results_files(&by_headless));
+    assert_same_results(&in_window, &by_headless);
     // Nothing is lost by starting another: it is on disk.
     assert!(h.state().confirmation.is_none());
     // Loaded again, it is the same experiment.
@@ -2350,7 +2352,7 @@ fn issue_29_an_experiment_evolved_in_the_window_is_a_results_folder_that_headles
         "--out".as_ref(),
         full.as_os_str(),
     ]);
-    assert_eq!(results_files(&stopped), results_files(&full));
+    assert_same_results(&stopped, &full);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -2410,11 +2412,15 @@ fn issue_29_closing_the_window_asks_and_keeps_the_experiment_resumable_or_saved(
     request_close(&mut h);
     assert!(last_frame_sent(&h, &egui::ViewportCommand::CancelClose));
     h.run_steps(2);
-    assert!(h.query_by_label_contains("not saved").is_some());
+    assert!(h.query_by_label_contains("goes when the window closes").is_some());
     h.get_by_label("Cancel").click();
     h.run_steps(2);
+    assert!(h.state().closing.is_none(), "the window stays, the question goes");
+    // The dialog fades out over a few frames, holding the input until it has gone.
+    h.run_steps(5);
     let saved = dir.join("saved");
     type_text(&mut h, "results folder", &saved.display().to_string());
+    assert_eq!(h.state().settings.results_path, saved.display().to_string());
     h.get_by_label("Save results").click();
     h.run_steps(3);
     assert_eq!(h.state().error, None);

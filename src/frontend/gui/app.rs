@@ -10,7 +10,9 @@ use super::command::{Command, Confirmation, EvolutionCommand};
 use super::controller::Wake;
 use super::controller::editor::EditorController;
 use super::controller::evaluation::{EvaluateInputs, EvaluationController};
-use super::controller::evolution::{EvolutionContext, EvolutionController};
+use super::controller::evolution::{
+    CloseChoice, CloseQuestion, EvolutionContext, EvolutionController, resume_command,
+};
 use super::controller::replay::{NO_SELECTION, ReplayController, ReplayInputs};
 use super::panels::editor::{EDITOR_MAZE, EditorPanel};
 use super::panels::evaluate::evaluate_ui;
@@ -59,6 +61,12 @@ pub struct WorkbenchApp {
     software_renderer: Option<bool>,
     /// Asks the window for a frame (set on the first frame, when the context is known).
     wake: Wake,
+    /// What closing the window asks, while the dialog is shown.
+    pub closing: Option<CloseQuestion>,
+    /// The answer to it, carried out once the experiment running has stopped.
+    close_after: Option<CloseChoice>,
+    /// Closing was answered: the next close request goes through.
+    may_close: bool,
 }
 
 impl WorkbenchApp {
@@ -102,6 +110,9 @@ impl WorkbenchApp {
             software_renderer: None,
             show_fps: std::env::var_os("RF_HOMING_SHOW_FPS").is_some(),
             wake: super::controller::no_wake(),
+            closing: None,
+            close_after: None,
+            may_close: false,
         };
         if let Some(p) = &launch.config
             && app.error.is_none()
@@ -113,6 +124,15 @@ impl WorkbenchApp {
                 .push(Command::Evolution(EvolutionCommand::Start));
         }
         app
+    }
+
+    /// Names the results folder the next experiment is written to (`--run --out DIR`).
+    #[must_use]
+    pub fn with_results_folder(mut self, out: Option<std::path::PathBuf>) -> Self {
+        if let Some(dir) = out {
+            self.settings.results_path = dir.display().to_string();
+        }
+        self
     }
 
     /// Queues a command as if a panel had asked for it (tests drive the app this way too).
@@ -231,7 +251,55 @@ impl WorkbenchApp {
                 self.field_note = None;
                 Ok(Vec::new())
             }
+            Command::Close(choice) => {
+                self.closing = None;
+                if choice != CloseChoice::Cancel {
+                    self.evolution.request_stop();
+                    self.close_after = Some(choice);
+                }
+                Ok(Vec::new())
+            }
         }
+    }
+
+    /// Asked to close: the window stays open, with a question, while closing would lose an
+    /// experiment not saved or cut one short.
+    fn close_requested(&mut self, ctx: &egui::Context) {
+        if !ctx.input(|i| i.viewport().close_requested()) || self.may_close {
+            return;
+        }
+        if let Some(q) = self.evolution.close_question() {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.closing = Some(q);
+        }
+    }
+
+    /// Carries out the answer to closing once the experiment has stopped: saves it if asked,
+    /// says where it is, and closes.
+    fn close_when_stopped(&mut self, ctx: &egui::Context) {
+        let Some(choice) = self.close_after else {
+            return;
+        };
+        if self.evolution.is_running() {
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
+            return;
+        }
+        self.close_after = None;
+        if choice == CloseChoice::SaveAndClose
+            && let Err(e) = self.evolution.save_results(&self.settings)
+        {
+            self.error = Some(e);
+            return;
+        }
+        if let Some(h) = self.evolution.home().filter(|h| h.saved) {
+            eprintln!(
+                "rf-homing: the experiment is in {}; {} goes on from its checkpoint if it was stopped",
+                h.dir.display(),
+                resume_command(&h.dir)
+            );
+        }
+        self.may_close = true;
+        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
     }
 
     /// Drives in the editor's maze and shows it in the replay tab; an invalid maze, or no
@@ -316,6 +384,71 @@ impl WorkbenchApp {
         }
     }
 
+    /// The dialog of what closing the window would lose, or of the stop it waits for.
+    fn close_ui(&mut self, ctx: &egui::Context) {
+        if self.close_after.is_some() {
+            egui::Modal::new(egui::Id::unique("closing")).show(ctx, |ui| {
+                ui.horizontal(|ui| {
+                    ui.spinner();
+                    ui.label("Stopping after the current generation, then closing…");
+                });
+            });
+            return;
+        }
+        let Some(q) = self.closing.clone() else {
+            return;
+        };
+        let mut answer = None;
+        let modal = egui::Modal::new(egui::Id::unique("close-question")).show(ctx, |ui| {
+            ui.set_max_width(420.0);
+            ui.heading("Close the window?");
+            ui.add(egui::Label::new(q.text()).wrap());
+            match q {
+                CloseQuestion::StopRunning { .. } => {
+                    ui.horizontal(|ui| {
+                        if ui.button("Stop and close").clicked() {
+                            answer = Some(CloseChoice::StopAndClose);
+                        }
+                        if ui.button("Keep evolving").clicked() {
+                            answer = Some(CloseChoice::Cancel);
+                        }
+                    });
+                }
+                CloseQuestion::NotSaved { .. } => {
+                    let l = ui.label("save to").id;
+                    ui.add(
+                        egui::TextEdit::singleline(&mut self.settings.results_path)
+                            .hint_text("a new or empty folder")
+                            .desired_width(f32::INFINITY),
+                    )
+                    .labelled_by(l);
+                    ui.horizontal(|ui| {
+                        let named = !self.settings.results_path.trim().is_empty();
+                        if ui
+                            .add_enabled(named, egui::Button::new("Save results and close"))
+                            .on_disabled_hover_text("type the folder to save it to first")
+                            .clicked()
+                        {
+                            answer = Some(CloseChoice::SaveAndClose);
+                        }
+                        if ui.button("Close without saving").clicked() {
+                            answer = Some(CloseChoice::CloseWithoutSaving);
+                        }
+                        if ui.button("Cancel").clicked() {
+                            answer = Some(CloseChoice::Cancel);
+                        }
+                    });
+                }
+            }
+        });
+        if answer.is_none() && modal.should_close() {
+            answer = Some(CloseChoice::Cancel);
+        }
+        if let Some(a) = answer {
+            self.commands.push(Command::Close(a));
+        }
+    }
+
     /// Once per frame: the frame rate, the drawing settings, what the background threads sent.
     fn begin_frame(&mut self, ctx: &egui::Context, frame: &eframe::Frame) {
         if self.frames == 0 {
@@ -382,6 +515,7 @@ impl WorkbenchApp {
     /// The settings panel at the left, collapsible and resizable.
     fn side_panel_ui(&mut self, ui: &mut egui::Ui) {
         let status = self.evolution.status_line();
+        let results_note = self.evolution.results_note();
         let run = RunStatus {
             running: self.evolution.is_running(),
             paused: matches!(
@@ -394,6 +528,9 @@ impl WorkbenchApp {
             field_note: self.field_note.as_deref(),
             config_note: self.evolution.config_note.as_deref(),
             has_reference: self.evolution.reference.is_some(),
+            results_note: results_note.as_deref(),
+            can_save_results: !self.evolution.is_running()
+                && self.evolution.home().is_some_and(|h| !h.saved),
             software_renderer: self.software_renderer.unwrap_or(false),
         };
         let commands = &mut self.commands;
@@ -462,6 +599,8 @@ impl eframe::App for WorkbenchApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         self.begin_frame(&ctx, frame);
+        self.close_requested(&ctx);
+        self.close_when_stopped(&ctx);
         self.tabs_ui(ui);
         self.side_panel_ui(ui);
         self.central_ui(ui);
@@ -469,6 +608,7 @@ impl eframe::App for WorkbenchApp {
             self.settings.replay_speed = r.speed;
         }
         self.confirmation_ui(&ctx);
+        self.close_ui(&ctx);
 
         self.run_commands(&ctx);
         if self.evolution.refresh_preview(&self.settings.config) {

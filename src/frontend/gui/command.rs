@@ -34,6 +34,8 @@ pub enum Command {
     FieldNote(String),
     /// Hide the field note.
     DismissNote,
+    /// The user's answer to what closing the window asked.
+    Close(super::controller::evolution::CloseChoice),
 }
 
 impl Command {

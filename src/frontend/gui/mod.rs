@@ -23,8 +23,9 @@ pub use command::Command;
 
 use crate::session::Launch;
 
-/// Opens the window (wgpu renderer) and runs until it is closed.
-pub fn run_native(launch: Launch) -> ExitCode {
+/// Opens the window (wgpu renderer) and runs until it is closed; `out` names the results
+/// folder the next experiment is written to (`--out`).
+pub fn run_native(launch: Launch, out: Option<std::path::PathBuf>) -> ExitCode {
     let options = eframe::NativeOptions {
         renderer: eframe::Renderer::Wgpu,
         viewport: egui::ViewportBuilder::default()
@@ -35,7 +36,11 @@ pub fn run_native(launch: Launch) -> ExitCode {
     let result = eframe::run_native(
         "rf-homing",
         options,
-        Box::new(move |cc| Ok(Box::new(WorkbenchApp::new(launch, cc.storage)))),
+        Box::new(move |cc| {
+            Ok(Box::new(
+                WorkbenchApp::new(launch, cc.storage).with_results_folder(out),
+            ))
+        }),
     );
     match result {
         Ok(()) => ExitCode::SUCCESS,

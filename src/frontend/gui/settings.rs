@@ -50,6 +50,9 @@ pub struct Settings {
     pub config_path: String,
     /// A results folder or controller file to load.
     pub load_path: String,
+    /// Where the next experiment evolved here is written (a new or empty folder, as headless
+    /// mode's `--out`); empty: a temporary folder until *Save results* moves it here.
+    pub results_path: String,
     /// The replay maze (bundled name or path).
     pub replay_maze: String,
     /// The replay's noise seed.
@@ -153,6 +156,7 @@ impl Default for Settings {
             config: ExperimentConfig::paper(),
             config_path: "assets/experiments/paper.toml".to_owned(),
             load_path: "results/paper".to_owned(),
+            results_path: String::new(),
             replay_maze: "arena".to_owned(),
             replay_seed: 1,
             tab: Tab::Evolution,

@@ -91,6 +91,8 @@ impl EvolutionController {
         if p.is_dir() {
             let loaded = load_results(&p).map_err(|e| e.to_string())?;
             self.stop_worker();
+            // The experiment shown before is discarded (asked, when it was not saved).
+            self.discard_home();
             self.progress = None;
             settings.config = loaded.summary.config.clone();
             // Its settings are no longer the file named before: Save TOML writes them beside

@@ -21,9 +21,12 @@ use crate::frontend::gui::worker::{Worker, WorkerMsg};
 use super::Wake;
 
 mod files;
+mod results;
 #[cfg(test)]
 mod tests;
+
 use super::replay::ReplayCommand;
+pub use results::{CloseChoice, CloseQuestion, ResultsHome, resume_command};
 
 /// What the evolution tab and the settings panel ask for.
 #[derive(Clone, Debug)]
@@ -40,6 +43,9 @@ pub enum EvolutionCommand {
     Stop,
     /// Forget the results.
     Reset,
+    /// Move the experiment evolved here from its temporary folder to the results folder
+    /// named.
+    SaveResults,
     /// Load the experiment TOML.
     LoadConfig,
     /// Save the experiment TOML (`overwrite`: the user said to write over what is there).
@@ -151,6 +157,8 @@ pub struct EvolutionController {
     /// The app's frame count when the current experiment started (for the frame rate while
     /// evolving).
     frames_at_start: u64,
+    /// Where the experiment evolved here is written, if one was started.
+    home: Option<ResultsHome>,
 }
 
 impl EvolutionController {
@@ -173,6 +181,7 @@ impl EvolutionController {
             trajectories: None,
             rerun,
             frames_at_start: 0,
+            home: None,
         }
     }
 
@@ -273,6 +282,7 @@ impl EvolutionController {
         };
         if starts {
             experiment_from(settings)?;
+            results::home_for_start(settings)?;
         }
         Ok(self.confirmation_for(c, settings))
     }
@@ -291,7 +301,7 @@ impl EvolutionController {
             EvolutionCommand::Load => PathBuf::from(&settings.load_path).is_dir(),
             _ => true,
         };
-        if !discards || !self.view.holds_unsaved_result() {
+        if !discards || !self.holds_unsaved_result() {
             return None;
         }
         let controllers = self.view.all_fronts().len();
@@ -371,11 +381,13 @@ impl EvolutionController {
             }
             EvolutionCommand::Reset => {
                 self.stop_worker();
+                self.discard_home();
                 self.replace_view(ExperimentView::default());
                 self.progress = None;
                 self.status = "Reset.".to_owned();
                 return Ok(vec![Command::Replay(ReplayCommand::Clear)]);
             }
+            EvolutionCommand::SaveResults => self.save_results(cx.settings)?,
             EvolutionCommand::LoadConfig => self.load_config(cx)?,
             EvolutionCommand::SaveConfig { overwrite } => return self.save_config(cx, overwrite),
             EvolutionCommand::Load => return self.load(cx),
@@ -409,7 +421,10 @@ impl EvolutionController {
 
     fn start(&mut self, cx: &mut EvolutionContext<'_>, paused: bool) -> Result<(), String> {
         let experiment = experiment_from(cx.settings)?;
+        let home = results::home_for_start(cx.settings)?;
         self.stop_worker();
+        // The experiment shown before is discarded (asked, when it was not saved).
+        self.discard_home();
         self.evolution_maze = experiment.evolution_mazes.first().map(|m| m.maze.clone());
         self.live_config = Some(Box::new(experiment.config.clone()));
         self.replace_view(ExperimentView {
@@ -426,7 +441,10 @@ impl EvolutionController {
             experiment.config.robustness.enabled,
         ));
         *cx.error = None;
+        // Written as headless mode writes it: the same summary, controllers, history and
+        // checkpoint, so it loads again and resumes headless.
         let sinks = Sinks {
+            out_dir: Some(home.dir.clone()),
             rerun: self.rerun.clone(),
             ..Sinks::default()
         };
@@ -442,6 +460,7 @@ impl EvolutionController {
         let worker = Worker::start(session, paused, move || wake(interval))
             .map_err(|e| format!("cannot start the evolution thread: {e}"))?;
         self.worker = Some(worker);
+        self.home = Some(home);
         if !warnings.is_empty() {
             *cx.error = Some(warnings.join("; "));
         }
@@ -570,6 +589,8 @@ impl EvolutionController {
 impl Drop for EvolutionController {
     fn drop(&mut self) {
         self.stop_worker();
+        // Closing was asked about: what is not saved by now was let go.
+        self.discard_home();
     }
 }
 

@@ -41,6 +41,11 @@ pub struct RunStatus<'a> {
     pub config_note: Option<&'a str>,
     /// A reference front is drawn.
     pub has_reference: bool,
+    /// Where the experiment evolved here is written, in words.
+    pub results_note: Option<&'a str>,
+    /// The experiment evolved here is in a temporary folder and has ended: Save results can
+    /// move it.
+    pub can_save_results: bool,
     /// wgpu runs on a CPU.
     pub software_renderer: bool,
 }
@@ -141,6 +146,7 @@ pub fn settings_ui(
     if let Some(n) = run.field_note {
         field_note_ui(ui, n, out);
     }
+    results_folder_ui(ui, settings, run, out);
     ui.separator();
     let l = ui.label("results folder or controller file").id;
     ui.add(egui::TextEdit::singleline(&mut settings.load_path).desired_width(f32::INFINITY))
@@ -189,6 +195,51 @@ pub fn settings_ui(
     });
     if let Some(n) = run.config_note {
         ui.add(egui::Label::new(egui::RichText::new(n).weak()).wrap());
+    }
+}
+
+/// Where the next experiment is written (chosen at Start, as `--out`), and Save results for
+/// one kept in a temporary folder.
+fn results_folder_ui(
+    ui: &mut egui::Ui,
+    settings: &mut Settings,
+    run: &RunStatus<'_>,
+    out: &mut Vec<Command>,
+) {
+    let l = ui.label("results folder").id;
+    ui.horizontal(|ui| {
+        let save_w = 90.0;
+        ui.add(
+            egui::TextEdit::singleline(&mut settings.results_path)
+                .hint_text("empty: save later")
+                .desired_width((ui.available_width() - save_w - 8.0).max(60.0)),
+        )
+        .labelled_by(l)
+        .on_hover_text(
+            "where Start writes the experiment, as headless mode's --out: summary.json, \
+             controllers, history.csv, the checkpoint (a new or empty folder); empty, it is \
+             kept in a temporary folder until Save results",
+        );
+        let why_not = if run.running {
+            "the experiment is still running: Stop it (or let it finish) first"
+        } else {
+            "nothing unsaved: the experiment is written to its results folder already"
+        };
+        if ui
+            .add_enabled(
+                run.can_save_results,
+                egui::Button::new("Save results").min_size(vec2(save_w, 0.0)),
+            )
+            .on_hover_text("move the experiment evolved here to the results folder typed")
+            .on_disabled_hover_text(why_not)
+            .clicked()
+        {
+            out.push(Command::Evolution(EvolutionCommand::SaveResults));
+        }
+    });
+    if let Some(n) = run.results_note {
+        ui.add(egui::Label::new(egui::RichText::new(n).weak().small()).truncate())
+            .on_hover_text(n);
     }
 }
 

@@ -2412,10 +2412,16 @@ fn issue_29_closing_the_window_asks_and_keeps_the_experiment_resumable_or_saved(
     request_close(&mut h);
     assert!(last_frame_sent(&h, &egui::ViewportCommand::CancelClose));
     h.run_steps(2);
-    assert!(h.query_by_label_contains("goes when the window closes").is_some());
+    assert!(
+        h.query_by_label_contains("goes when the window closes")
+            .is_some()
+    );
     h.get_by_label("Cancel").click();
     h.run_steps(2);
-    assert!(h.state().closing.is_none(), "the window stays, the question goes");
+    assert!(
+        h.state().closing.is_none(),
+        "the window stays, the question goes"
+    );
     // The dialog fades out over a few frames, holding the input until it has gone.
     h.run_steps(5);
     let saved = dir.join("saved");

@@ -8,7 +8,7 @@ use crate::frontend::gui::layout::room_for_y_title;
 use crate::frontend::gui::view::ExperimentView;
 use crate::output::rerun_log::run_color;
 
-use super::plot_key::{KeyMark, Y_AXIS_MIN_W, key_ui};
+use super::plot_key::{KeyMark, Y_AXIS_MIN_W, key_ui, nice_grid};
 
 /// What a history plot shows of a row.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -28,6 +28,15 @@ impl HistoryMetric {
             Self::BestF1 => "best F1",
             Self::Hypervolume => "hypervolume",
             Self::Evaluations => "evaluations",
+        }
+    }
+
+    /// The finest step its axis is numbered in: whole evaluations, any fraction of F1 or
+    /// hypervolume.
+    fn least_step(self) -> f64 {
+        match self {
+            Self::BestF1 | Self::Hypervolume => 0.0,
+            Self::Evaluations => 1.0,
         }
     }
 
@@ -103,15 +112,35 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
         HistoryMetric::Evaluations,
     ];
     let height = ui.available_height().max(60.0);
+    // From generation 0 to the last planned (or seen): an empty plot starts at 0 too, and
+    // the axis does not move while generations arrive.
+    let last_generation = view
+        .runs
+        .values()
+        .flat_map(|r| r.history.iter().map(|h| h.generation))
+        .chain(view.plan.map(|p| p.generations))
+        .max()
+        .unwrap_or(0)
+        .max(1);
+    let empty = view.runs.values().all(|r| r.history.is_empty());
     ui.columns(metrics.len(), |cols| {
         for (col, metric) in cols.iter_mut().zip(metrics) {
             let title = metric.title();
             // Small plots: tick labels closer together than egui_plot's defaults (60 px on x,
             // 20 px on y), or a plot a few lines high shows no numbers at all.
             room_for_y_title(col, |col| {
-                Plot::new(format!("metric-{title}"))
-                    .show_background(false)
+                let mut plot = Plot::new(format!("metric-{title}"));
+                if empty {
+                    // An empty plot spans 0 to 1; one with data spans its values alone, so
+                    // that a best F1 creeping from 13.6 to 14.8 shows how it creeps.
+                    plot = plot.include_y(0.0).include_y(1.0);
+                }
+                plot.show_background(false)
                     .height(height)
+                    .include_x(0.0)
+                    .include_x(last_generation as f64)
+                    .x_grid_spacer(nice_grid(1.0))
+                    .y_grid_spacer(nice_grid(if empty { 1.0 } else { metric.least_step() }))
                     .custom_x_axes(vec![
                         AxisHints::new_x()
                             .label("generation")

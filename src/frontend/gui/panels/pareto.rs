@@ -10,7 +10,7 @@ use crate::frontend::gui::layout::room_for_y_title;
 use crate::frontend::gui::view::ExperimentView;
 use crate::output::rerun_log::run_color;
 
-use super::plot_key::{KeyMark, Y_AXIS_MIN_W, key_run_colors, key_ui};
+use super::plot_key::{KeyMark, Y_AXIS_MIN_W, key_run_colors, key_ui, nice_grid};
 
 /// A results folder's global front, drawn beside the live one.
 #[derive(Clone, Debug)]
@@ -140,6 +140,7 @@ pub(super) fn pareto_ui(
         // F2 counts neurons: a line at each, numbered at each where there is room, else at
         // each fifth (egui_plot's default numbers only 0 and 10 of the 16).
         .x_grid_spacer(egui_plot::uniform_grid_spacer(|_| F2_GRID_STEPS))
+        .y_grid_spacer(nice_grid(0.0))
         .custom_x_axes(vec![
             AxisHints::new_x()
                 .label("hidden neurons (F2, minimised)")

@@ -1,4 +1,4 @@
-//! The plots' keys, drawn outside the plots (never over their data): marks and names on wrapped rows, the runs' colours; and the width every plot's y axis keeps.
+//! The plots' keys, drawn outside the plots (never over their data): marks and names on wrapped rows, the runs' colours; and their axes' common rules: the width every y axis keeps, and grid steps of 1, 2 and 5 times a power of ten, so that an axis is numbered at least twice whatever its range.
 
 use egui::Color32;
 
@@ -8,6 +8,44 @@ use crate::output::rerun_log::run_color;
 /// The plots' y axes are at least this wide, points: room for five digits, so that a plot
 /// keeps its place as its values grow.
 pub(super) const Y_AXIS_MIN_W: f32 = 60.0;
+
+/// The smallest of 1, 2 and 5 times a power of ten that is at least `v` (> 0).
+fn nice_at_least(v: f64) -> f64 {
+    let power = 10f64.powf(v.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * power)
+        .find(|s| *s >= v * (1.0 - 1e-9))
+        .unwrap_or(10.0 * power)
+}
+
+/// A plot axis's three grid steps, each a multiple of the one before (so that the labels of
+/// two steps never fall between each other): from the finest of 1, 2 or 5 × 10ⁿ at least 12
+/// points apart and no finer than `least` (1 for counts: no
+/// fractional generation), then 1 → 5 → 10, 2 → 10 → 20, 5 → 10 → 50 of it. egui_plot's own
+/// steps go by tens only, so an axis whose range spans slightly more than ten of its finest
+/// labelled steps was numbered once (a hypervolume from 0 to 9,000 showed only "0").
+pub fn nice_steps(input: &egui_plot::GridInput, least: f64) -> [f64; 3] {
+    // Lines at least 12 points apart (egui_plot's finest is 8): as far apart as the smallest
+    // labels are, so that the finest step is numbered where there is any room.
+    let base = (input.base_step_size * 1.5).max(least);
+    if !(base.is_finite() && base > 0.0) {
+        return [1.0, 5.0, 10.0];
+    }
+    let fine = nice_at_least(base);
+    let power = 10f64.powf(fine.log10().floor());
+    let (medium, large) = match (fine / power).round() as u32 {
+        1 => (5.0, 10.0),
+        2 => (10.0, 20.0),
+        _ => (10.0, 50.0),
+    };
+    [fine, medium * power, large * power]
+}
+
+/// A grid spacer of [`nice_steps`].
+pub fn nice_grid(least: f64) -> impl Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
+    egui_plot::uniform_grid_spacer(move |input| nice_steps(&input, least))
+}
 
 /// How many runs' colours a key's dots show at most.
 const KEY_RUN_DOTS: usize = 3;

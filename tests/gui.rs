@@ -1405,7 +1405,8 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
         [
             "o-maze",
             "t-maze",
-            "editor",
+            // The editor's maze goes by its own name.
+            "my-maze",
             "mixed-20261214-0",
             "mixed-20261214-1"
         ]
@@ -1426,7 +1427,7 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     for row in [
         "Maze O",
         "Maze T",
-        "editor",
+        "my-maze",
         "mixed-20261214-1",
         "Per maze",
         "Per controller (every maze)",
@@ -1489,7 +1490,7 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     h.step();
     h.step();
     let e = h.state().evaluate.error.clone().expect("refused");
-    assert!(e.contains("not empty"), "{e}");
+    assert!(e.contains("already holds files"), "{e}");
     let _ = std::fs::remove_dir_all(&saved);
     h.state_mut().evaluate.error = None;
     h.state_mut().evaluate.saved = None;
@@ -1826,7 +1827,7 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     // A terse label explains itself on hover, as its widget does; so does the paper's grid.
     for (label, says) in [
         (
-            "guard",
+            "training mazes as a guard",
             "the arena's guard: a controller's validation success",
         ),
         (
@@ -1860,7 +1861,7 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     );
     type_in_view(&mut h, "validation mazes", "3");
     type_in_view(&mut h, "per evaluation", "2");
-    type_in_view(&mut h, "hall every", "1");
+    type_in_view(&mut h, "hall of fame every (generations)", "1");
     // The tiny experiment's 6-s episodes are too short for any generated maze: Start says
     // so, naming the settings and the remedy; with 30 s it accepts them (its 3 generations,
     // a hall of fame of every one).

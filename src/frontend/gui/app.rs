@@ -485,8 +485,10 @@ impl WorkbenchApp {
         if self.evaluate.poll() && self.settings.tab == Tab::Evaluate {
             ctx.request_repaint_after(EVALUATION_PROGRESS_INTERVAL);
         }
+        // A replay plays only while its tab is shown: hidden, it stands still and asks for
+        // no frames (it goes on where it was when the tab comes back).
         let dt = ctx.input(|i| i.stable_dt).clamp(0.0, 0.25);
-        if self.replay.advance(f64::from(dt)) {
+        if self.settings.tab == Tab::Replay && self.replay.advance(f64::from(dt)) {
             ctx.request_repaint();
         }
     }

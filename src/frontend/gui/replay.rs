@@ -282,17 +282,20 @@ impl Replay {
                 );
                 ui.end_row();
             }
-            ui.label("RF S");
+            ui.label("RF signal S");
             ui.add(
                 egui::ProgressBar::new(r.observation.rf_norm as f32)
                     .desired_width(120.0)
-                    // S is at its floor out of the emitter's range: the network hears 0.
-                    .text(if r.observation.rf_norm > 0.0 {
-                        format!("{:.1}", r.observation.rf_signal)
-                    } else {
-                        format!("{:.1} (not heard)", r.observation.rf_signal)
-                    }),
+                    .text(format!("{:.1}", r.observation.rf_signal)),
             );
+            ui.end_row();
+            // S is at its floor out of the emitter's range, where the network hears 0.
+            ui.label("RF input");
+            ui.label(if r.observation.rf_norm > 0.0 {
+                format!("{:.2}: the emitter is heard", r.observation.rf_norm)
+            } else {
+                "out of range: the network hears 0".to_owned()
+            });
             ui.end_row();
             ui.label("wheels");
             ui.label(format!(
@@ -306,7 +309,10 @@ impl Replay {
     /// The network with its active hidden neurons and this step's activations.
     pub fn network_ui(&self, ui: &mut egui::Ui) {
         let Some(net) = &self.network else {
-            ui.label("The baseline has no network.");
+            ui.label(format!(
+                "The {} is hand-written: it has no network.",
+                self.driver.label()
+            ));
             return;
         };
         // As wide as the column, a little less high: it grows with the window.

@@ -279,6 +279,37 @@ impl EditorController {
         self.origin.path.as_deref().filter(|_| !self.is_dirty())
     }
 
+    /// The name the editor's maze goes by in the replay and the evaluate tables (and the
+    /// reports saved from them): its file's stem while it is saved there, as `rf-homing
+    /// evaluate --mazes FILE` names it, else its own name, made safe as a file name.
+    pub fn stem(&self) -> String {
+        if let Some(stem) = self
+            .file()
+            .and_then(|f| Path::new(f).file_stem())
+            .and_then(|s| s.to_str())
+        {
+            return stem.to_owned();
+        }
+        let safe: String = self
+            .maze
+            .name
+            .trim()
+            .chars()
+            .map(|c| {
+                if c.is_alphanumeric() || "-_.".contains(c) {
+                    c
+                } else {
+                    '-'
+                }
+            })
+            .collect();
+        if safe.trim_matches(['-', '.']).is_empty() {
+            "editor-maze".to_owned()
+        } else {
+            safe
+        }
+    }
+
     /// Runs one of the editor's commands.
     pub fn handle(&mut self, command: EditorCommand) {
         match command {

@@ -84,7 +84,11 @@ impl EvaluationController {
                 }
             }
             EvaluateCommand::Save => self.save(inputs.settings),
-            EvaluateCommand::DefaultsFrom(config) => defaults_from(inputs.settings, &config),
+            EvaluateCommand::DefaultsFrom(config) => {
+                // Another experiment: the tables shown were of the one before.
+                *self = Self::default();
+                defaults_from(inputs.settings, &config);
+            }
         }
     }
 
@@ -135,6 +139,15 @@ impl EvaluationController {
             return;
         };
         let dir = PathBuf::from(&settings.eval_save_path);
+        // What stood beside the button was about the save before.
+        self.saved = None;
+        if crate::output::files::holds_files(&dir) {
+            self.error = Some(format!(
+                "'{}' already holds files: type a new or empty folder for the report",
+                dir.display()
+            ));
+            return;
+        }
         let (evaluation, evaluated) = &*shown.evaluated;
         match evaluation.save(evaluated, &dir, crate::session::OutMode::Fresh) {
             Ok(()) => {
@@ -170,26 +183,24 @@ impl EvaluationController {
     }
 }
 
-/// Sets the tab's trials, seed, time limit and bundled test mazes to `config`'s own test (the
-/// ticked mazes stay as they are when it tests in none of the bundled ones).
+/// Sets the tab's trials, seed, time limit and test mazes to `config`'s own test: its bundled
+/// mazes ticked (the ticks stay as they are when it tests in none of them), its maze files
+/// under *more mazes*.
 pub fn defaults_from(settings: &mut Settings, config: &ExperimentConfig) {
     settings.eval_trials = config.robustness.trials;
     settings.eval_seed = config.seed;
     settings.eval_time_limit_secs = config.episode.time_limit_secs;
-    let bundled: Vec<String> = config
+    let (bundled, files): (Vec<String>, Vec<String>) = config
         .robustness
         .mazes
         .iter()
-        .filter(|m| {
-            crate::experiment::bundled::MAZES
-                .iter()
-                .any(|(s, _)| s == m)
-        })
         .cloned()
-        .collect();
+        .partition(|m| crate::experiment::bundled::maze_json(m).is_some());
     if !bundled.is_empty() {
         settings.eval_mazes = bundled;
     }
+    // Its test's maze files, and none of the list typed for the experiment before.
+    settings.eval_extra_mazes = files.join(", ");
 }
 
 /// The evaluate tab's mazes: the bundled ones ticked, the editor's if ticked, then the files
@@ -212,7 +223,7 @@ pub fn evaluation_mazes(
                 maze.time_limit_secs = t;
             }
             mazes.push(NamedMaze {
-                stem: "editor".to_owned(),
+                stem: editor.stem(),
                 maze: Arc::new(maze),
             });
         } else {

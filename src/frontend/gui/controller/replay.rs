@@ -126,7 +126,7 @@ pub fn replay_maze(inputs: &ReplayInputs<'_>) -> Result<(String, Arc<Maze>), Str
         if let Some(t) = time_limit {
             maze.time_limit_secs = t;
         }
-        return Ok((name, Arc::new(maze)));
+        return Ok((inputs.editor.stem(), Arc::new(maze)));
     }
     resolve_maze(&name, None, time_limit)
         .map(|m| (name, m.maze))

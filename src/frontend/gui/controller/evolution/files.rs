@@ -72,10 +72,8 @@ impl EvolutionController {
         let loaded = load_results(&p).map_err(|e| e.to_string())?;
         let front = ExperimentView::from_loaded(&loaded, &p).global_front();
         self.reference = Some(ReferenceFront {
-            label: format!(
-                "{} ({})",
-                loaded.summary.config.name, loaded.summary.algorithm
-            ),
+            // The folder's name: two experiments of one name (paper beside paper) apart.
+            label: format!("{} ({})", file_name(&p), loaded.summary.algorithm),
             front,
         });
         self.status = format!("Reference front from {}", p.display());
@@ -100,6 +98,11 @@ impl EvolutionController {
             let folder: PathBuf = p.components().collect();
             settings.config_path = format!("{}.toml", folder.display());
             self.config_file = None;
+            self.config_note = Some(format!(
+                "The settings of {}; Save TOML writes them to {}",
+                folder.display(),
+                settings.config_path
+            ));
             self.live_config = None;
             self.replace_view(ExperimentView::from_loaded(&loaded, &p));
             self.preview.refresh(&settings.config);

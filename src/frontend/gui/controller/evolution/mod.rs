@@ -25,6 +25,7 @@ mod results;
 #[cfg(test)]
 mod tests;
 
+use super::evaluation::EvaluateCommand;
 use super::replay::ReplayCommand;
 pub use results::{CloseChoice, CloseQuestion, ResultsHome, resume_command};
 
@@ -354,7 +355,7 @@ impl EvolutionController {
         cx: &mut EvolutionContext<'_>,
     ) -> Result<Vec<Command>, String> {
         match c {
-            EvolutionCommand::Start => self.start(cx, false)?,
+            EvolutionCommand::Start => return self.start(cx, false),
             EvolutionCommand::Pause => {
                 if let Some(w) = &self.worker {
                     w.control().pause();
@@ -368,10 +369,11 @@ impl EvolutionController {
             EvolutionCommand::Step => match &self.worker {
                 Some(w) if !w.is_finished() => w.control().step(),
                 _ => {
-                    self.start(cx, true)?;
+                    let follow = self.start(cx, true)?;
                     if let Some(w) = &self.worker {
                         w.control().step();
                     }
+                    return Ok(follow);
                 }
             },
             EvolutionCommand::Stop => {
@@ -419,8 +421,15 @@ impl EvolutionController {
         Ok(Vec::new())
     }
 
-    fn start(&mut self, cx: &mut EvolutionContext<'_>, paused: bool) -> Result<(), String> {
+    /// Starts a new experiment from the settings (paused: for Step); the evaluate tab then
+    /// starts from its own test, as for a folder loaded.
+    fn start(
+        &mut self,
+        cx: &mut EvolutionContext<'_>,
+        paused: bool,
+    ) -> Result<Vec<Command>, String> {
         let experiment = experiment_from(cx.settings)?;
+        let config = experiment.config.clone();
         let home = results::home_for_start(cx.settings)?;
         self.stop_worker();
         // The experiment shown before is discarded (asked, when it was not saved).
@@ -454,7 +463,12 @@ impl EvolutionController {
                 warnings.push(w);
             }
         })
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| {
+            if !home.saved {
+                let _ = std::fs::remove_dir_all(&home.dir);
+            }
+            e.to_string()
+        })?;
         let wake = cx.wake.clone();
         let interval = cx.settings.live_refresh_interval();
         let worker = Worker::start(session, paused, move || wake(interval))
@@ -464,7 +478,9 @@ impl EvolutionController {
         if !warnings.is_empty() {
             *cx.error = Some(warnings.join("; "));
         }
-        Ok(())
+        Ok(vec![Command::Evaluate(EvaluateCommand::DefaultsFrom(
+            Box::new(config),
+        ))])
     }
 
     /// Starts driving the view's controllers that have no path, in the background; a job

@@ -271,20 +271,25 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                     );
                     bounded_row(
                         ui,
-                        "hall every",
+                        "hall of fame every (generations)",
                         Some(HINT_HALL_EVERY),
                         &mut v.hall_of_fame_every,
                         0..=generations,
                         notes,
                     );
-                    hint_row(ui, "guard", HINT_GUARD, |ui, l, hint| {
-                        ui.add_enabled(
-                            named,
-                            egui::Checkbox::new(&mut v.with_training_mazes, "on"),
-                        )
-                        .labelled_by(l)
-                        .on_hover_text(hint);
-                    });
+                    hint_row(
+                        ui,
+                        "training mazes as a guard",
+                        HINT_GUARD,
+                        |ui, l, hint| {
+                            ui.add_enabled(
+                                named,
+                                egui::Checkbox::new(&mut v.with_training_mazes, "on"),
+                            )
+                            .labelled_by(l)
+                            .on_hover_text(hint);
+                        },
+                    );
                 }
             });
         });

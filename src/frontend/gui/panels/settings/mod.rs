@@ -275,7 +275,7 @@ pub(super) fn row(ui: &mut egui::Ui, label: &str, add: impl FnOnce(&mut egui::Ui
 }
 
 /// A row whose label says on hover what its widget says (`add` gives the widget the same
-/// `hint`): terse labels such as "guard" explain themselves wherever the pointer rests.
+/// `hint`): a label says what its row is, and the hint says more wherever the pointer rests.
 pub(super) fn hint_row(
     ui: &mut egui::Ui,
     label: &str,

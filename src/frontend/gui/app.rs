@@ -18,7 +18,7 @@ use super::panels::editor::{EDITOR_MAZE, EditorPanel};
 use super::panels::evaluate::evaluate_ui;
 use super::panels::evolution::{EvolutionDrawn, EvolutionPanel, evolution_ui};
 use super::panels::replay::replay_ui;
-use super::panels::settings::{RunStatus, settings_ui};
+use super::panels::settings::{RunStatus, run_panel_ui, settings_ui};
 use super::raster::RasterLayer;
 use super::replay::Driver;
 use super::settings::{Settings, Tab};
@@ -543,6 +543,9 @@ impl WorkbenchApp {
             .default_size(SIDE_PANEL_DEFAULT_W)
             .size_range(SIDE_PANEL_MIN_W..=SIDE_PANEL_MAX_W)
             .show_collapsible(ui, &mut open, |ui| {
+                // The run controls stay in view, whatever the settings are scrolled to.
+                run_panel_ui(ui, settings, &run, commands);
+                ui.separator();
                 egui::ScrollArea::vertical()
                     .id_salt("controls-scroll")
                     .show(ui, |ui| settings_ui(ui, settings, &run, commands));

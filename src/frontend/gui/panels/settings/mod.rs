@@ -100,8 +100,9 @@ fn run_controls_ui(ui: &mut egui::Ui, run: &RunStatus<'_>, out: &mut Vec<Command
     });
 }
 
-/// The panel.
-pub fn settings_ui(
+/// The panel's head, which never scrolls away: the run controls, progress and Reset, the
+/// status and error lines, and where the experiment is written.
+pub fn run_panel_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
     run: &RunStatus<'_>,
@@ -147,7 +148,16 @@ pub fn settings_ui(
         field_note_ui(ui, n, out);
     }
     results_folder_ui(ui, settings, run, out);
-    ui.separator();
+}
+
+/// The panel's body, under its head (it scrolls): loading results, the experiment's settings
+/// and their TOML file.
+pub fn settings_ui(
+    ui: &mut egui::Ui,
+    settings: &mut Settings,
+    run: &RunStatus<'_>,
+    out: &mut Vec<Command>,
+) {
     let l = ui.label("results folder or controller file").id;
     ui.add(egui::TextEdit::singleline(&mut settings.load_path).desired_width(f32::INFINITY))
         .labelled_by(l);

@@ -17,6 +17,7 @@ use super::controller::replay::{NO_SELECTION, ReplayController, ReplayInputs};
 use super::panels::editor::{EDITOR_MAZE, EditorPanel};
 use super::panels::evaluate::evaluate_ui;
 use super::panels::evolution::{EvolutionDrawn, EvolutionPanel, evolution_ui};
+use super::panels::maze_choice::{MazeChoice, generated_choices, maze_choices, recent_choices};
 use super::panels::replay::replay_ui;
 use super::panels::settings::{RunStatus, run_panel_ui, settings_ui};
 use super::raster::RasterLayer;
@@ -189,6 +190,10 @@ impl WorkbenchApp {
     fn run_command(&mut self, c: Command) -> Result<Vec<Command>, String> {
         match c {
             Command::Evolution(c) => {
+                if let EvolutionCommand::UseForEvolution(f) | EvolutionCommand::UseForTests(f) = &c
+                {
+                    self.settings.remember_maze(f);
+                }
                 let starts = matches!(c, EvolutionCommand::Start | EvolutionCommand::Step);
                 let follow = self.evolution.handle(
                     c,
@@ -204,10 +209,12 @@ impl WorkbenchApp {
                 follow
             }
             Command::Replay(c) => {
+                let sample = self.evolution.view.current_sample();
                 let inputs = ReplayInputs {
                     settings: &self.settings,
                     selected: self.evolution.selected.as_ref(),
                     editor: &self.editor,
+                    generated: sample.as_ref().map_or(&[], |s| s.mazes.as_slice()),
                 };
                 self.replay.handle(c, &inputs).map(|()| Vec::new())
             }
@@ -224,6 +231,9 @@ impl WorkbenchApp {
             }
             Command::Editor(c) => {
                 self.editor.handle(c);
+                if let Some(f) = self.editor.file() {
+                    self.settings.remember_maze(f);
+                }
                 Ok(Vec::new())
             }
             Command::TryEditorMaze { baseline } => {
@@ -324,6 +334,7 @@ impl WorkbenchApp {
             settings: &self.settings,
             selected: self.evolution.selected.as_ref(),
             editor: &self.editor,
+            generated: &[],
         };
         if let Err(e) = self.replay.start(driver, &inputs) {
             self.settings.replay_maze = previous_maze;
@@ -533,6 +544,16 @@ impl WorkbenchApp {
             results_note: results_note.as_deref(),
             can_save_results: !self.evolution.is_running()
                 && self.evolution.home().is_some_and(|h| !h.saved),
+            evolution_mazes: maze_choices(
+                self.editor
+                    .file()
+                    .map(|f| MazeChoice {
+                        value: f.to_owned(),
+                        label: format!("editor's maze: {f}"),
+                    })
+                    .into_iter()
+                    .chain(recent_choices(&self.settings.recent_mazes)),
+            ),
             software_renderer: self.software_renderer.unwrap_or(false),
         };
         let commands = &mut self.commands;
@@ -575,13 +596,30 @@ impl WorkbenchApp {
                     &mut self.commands,
                 ));
             }
-            Tab::Replay => replay_ui(
-                ui,
-                &mut self.settings,
-                self.replay.shown.as_mut(),
-                selected.map(|s| s.0),
-                &mut self.commands,
-            ),
+            Tab::Replay => {
+                let sample = self.evolution.view.current_sample();
+                let mazes = maze_choices(
+                    std::iter::once(MazeChoice {
+                        value: EDITOR_MAZE.to_owned(),
+                        label: format!("editor's maze ({})", self.editor.stem()),
+                    })
+                    .chain(recent_choices(&self.settings.recent_mazes))
+                    .chain(
+                        sample
+                            .as_ref()
+                            .map(|s| generated_choices(&s.mazes).collect::<Vec<_>>())
+                            .unwrap_or_default(),
+                    ),
+                );
+                replay_ui(
+                    ui,
+                    &mut self.settings,
+                    self.replay.shown.as_mut(),
+                    selected.map(|s| s.0),
+                    &mazes,
+                    &mut self.commands,
+                );
+            }
             Tab::Editor => {
                 let out =
                     self.editor_panel

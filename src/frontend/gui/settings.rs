@@ -96,7 +96,13 @@ pub struct Settings {
     pub eval_time_limit_secs: Option<f64>,
     /// Where the evaluate tab saves a report (a folder, as `rf-homing evaluate --out`).
     pub eval_save_path: String,
+    /// The maze files used lately (opened or saved in the editor, chosen for evolution or the
+    /// tests), the latest first: the maze lists offer them.
+    pub recent_mazes: Vec<String>,
 }
+
+/// How many maze files [`Settings::recent_mazes`] keeps.
+pub const RECENT_MAZES: usize = 8;
 
 /// The file a new maze is saved to at first.
 pub const DEFAULT_EDITOR_PATH: &str = "mazes/my-maze.json";
@@ -138,6 +144,16 @@ pub const DEFAULT_LIVE_REFRESH_HZ: f32 = 1.0;
 pub const LIVE_REFRESH_HZ_RANGE: std::ops::RangeInclusive<f32> = 0.5..=60.0;
 
 impl Settings {
+    /// Puts a maze file first among the recent ones (a bundled name is never recent).
+    pub fn remember_maze(&mut self, path: &str) {
+        if crate::experiment::bundled::maze_json(path).is_some() {
+            return;
+        }
+        self.recent_mazes.retain(|p| p != path);
+        self.recent_mazes.insert(0, path.to_owned());
+        self.recent_mazes.truncate(RECENT_MAZES);
+    }
+
     /// The pause between data-driven frames while evolving.
     pub fn live_refresh_interval(&self) -> std::time::Duration {
         let hz = if self.live_refresh_hz.is_finite() {
@@ -176,6 +192,7 @@ impl Default for Settings {
             eval_seed: crate::session::evaluate::DEFAULT_SEED,
             eval_time_limit_secs: None,
             eval_save_path: "results/evaluation".to_owned(),
+            recent_mazes: Vec::new(),
         }
     }
 }

@@ -2,10 +2,11 @@
 
 use std::sync::Arc;
 
-use crate::experiment::config::resolve_maze;
+use crate::experiment::config::{NamedMaze, resolve_maze};
 use crate::experiment::records::FrontController;
 use crate::experiment::task::robot_model;
 use crate::frontend::gui::panels::editor::EDITOR_MAZE;
+use crate::frontend::gui::panels::maze_choice::GENERATED_PREFIX;
 use crate::frontend::gui::replay::{Driver, Replay};
 use crate::frontend::gui::settings::Settings;
 use crate::model::maze::Maze;
@@ -35,6 +36,8 @@ pub struct ReplayInputs<'a> {
     pub selected: Option<&'a FrontController>,
     /// The maze editor.
     pub editor: &'a EditorController,
+    /// The generated mazes of the latest sample shown (the replay can drive in them).
+    pub generated: &'a [NamedMaze],
 }
 
 /// The replay tab's state.
@@ -128,6 +131,17 @@ pub fn replay_maze(inputs: &ReplayInputs<'_>) -> Result<(String, Arc<Maze>), Str
         }
         return Ok((inputs.editor.stem(), Arc::new(maze)));
     }
+    if let Some(stem) = name.strip_prefix(GENERATED_PREFIX) {
+        // A generated maze keeps its own time limit: it was drawn for the way it asks.
+        return inputs
+            .generated
+            .iter()
+            .find(|m| m.stem == stem)
+            .map(|m| (m.stem.clone(), m.maze.clone()))
+            .ok_or_else(|| {
+                format!("the generated maze '{stem}' is not in the latest sample shown any more")
+            });
+    }
     resolve_maze(&name, None, time_limit)
         .map(|m| (name, m.maze))
         .map_err(|e| e.to_string())
@@ -152,6 +166,7 @@ mod tests {
             settings: &settings,
             selected: None,
             editor: &editor,
+            generated: &[],
         };
         // Nothing selected: refused, said why, nothing shown.
         assert_eq!(
@@ -177,6 +192,7 @@ mod tests {
             settings: &settings,
             selected: None,
             editor: &editor,
+            generated: &[],
         };
         replay
             .handle(ReplayCommand::Again, &inputs)
@@ -192,6 +208,7 @@ mod tests {
             settings: &settings,
             selected: None,
             editor: &editor,
+            generated: &[],
         };
         let err = replay
             .handle(ReplayCommand::Baseline, &inputs)

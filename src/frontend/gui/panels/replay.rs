@@ -13,19 +13,20 @@ use crate::frontend::gui::settings::Settings;
 use crate::model::sim::BaselineKind;
 
 use super::editor::EDITOR_MAZE;
-use super::maze_choice::maze_choice_ui;
+use super::maze_choice::{MazeChoice, maze_choice_ui};
 
 /// The label of the button that replays the chosen hand-written controller.
 pub fn replay_baseline_label(kind: BaselineKind) -> String {
     format!("Replay {}", kind.label())
 }
 
-/// The tab.
+/// The tab; `mazes` is what its maze list offers.
 pub fn replay_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
     replay: Option<&mut Replay>,
     selected: Option<ControllerKey>,
+    mazes: &[MazeChoice],
     out: &mut Vec<Command>,
 ) {
     let mut replay = replay;
@@ -34,7 +35,13 @@ pub fn replay_ui(
         let before = (settings.replay_maze.clone(), settings.replay_seed);
         ui.horizontal_wrapped(|ui| {
             let maze_label = ui.label("maze").id;
-            maze_choice_ui(ui, "replay-maze", &mut settings.replay_maze, maze_label);
+            maze_choice_ui(
+                ui,
+                "replay-maze",
+                &mut settings.replay_maze,
+                maze_label,
+                mazes,
+            );
             if ui
                 .selectable_label(settings.replay_maze == EDITOR_MAZE, "editor's maze")
                 .clicked()

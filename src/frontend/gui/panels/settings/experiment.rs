@@ -2,7 +2,7 @@
 
 use crate::experiment::config::{AlgorithmName, bounds};
 use crate::frontend::gui::fields::{FieldNotes, bounded};
-use crate::frontend::gui::panels::maze_choice::maze_choice_ui;
+use crate::frontend::gui::panels::maze_choice::{MazeChoice, maze_choice_ui};
 use crate::frontend::gui::settings::{LIVE_REFRESH_HZ_RANGE, LineSmoothing, Settings};
 use crate::model::maze::PAPER_TIME_LIMIT_SECS;
 
@@ -30,6 +30,7 @@ pub(super) fn experiment_grid_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
     software_renderer: bool,
+    evolution_mazes: &[MazeChoice],
     notes: &FieldNotes,
 ) {
     let cfg = &mut settings.config;
@@ -128,7 +129,7 @@ pub(super) fn experiment_grid_ui(
         );
         row(ui, "evolution maze", |ui, l| {
             let mut m = cfg.evolution.mazes.first().cloned().unwrap_or_default();
-            maze_choice_ui(ui, "evo-maze", &mut m, l);
+            maze_choice_ui(ui, "evo-maze", &mut m, l, evolution_mazes);
             if cfg.evolution.mazes.first() != Some(&m) {
                 cfg.evolution.mazes = vec![m];
             }

@@ -46,6 +46,8 @@ pub struct RunStatus<'a> {
     /// The experiment evolved here is in a temporary folder and has ended: Save results can
     /// move it.
     pub can_save_results: bool,
+    /// What the evolution maze's list offers.
+    pub evolution_mazes: Vec<crate::frontend::gui::panels::maze_choice::MazeChoice>,
     /// wgpu runs on a CPU.
     pub software_renderer: bool,
 }
@@ -184,7 +186,13 @@ pub fn settings_ui(
     });
     ui.separator();
     let notes = FieldNotes::new();
-    experiment_grid_ui(ui, settings, run.software_renderer, &notes);
+    experiment_grid_ui(
+        ui,
+        settings,
+        run.software_renderer,
+        &run.evolution_mazes,
+        &notes,
+    );
     beyond_paper_ui(ui, &mut settings.config, &notes);
     if let Some(n) = notes.take() {
         out.push(Command::FieldNote(n));

@@ -296,7 +296,7 @@ impl WorkbenchApp {
         }
         self.close_after = None;
         if choice == CloseChoice::SaveAndClose
-            && let Err(e) = self.evolution.save_results(&self.settings)
+            && let Err(e) = self.evolution.save_results(&mut self.settings)
         {
             self.error = Some(e);
             return;

@@ -51,7 +51,10 @@ pub struct Settings {
     /// A results folder or controller file to load.
     pub load_path: String,
     /// Where the next experiment evolved here is written (a new or empty folder, as headless
-    /// mode's `--out`); empty: a temporary folder until *Save results* moves it here.
+    /// mode's `--out`); empty: a temporary folder until *Save results* moves it here. Not
+    /// remembered (a folder once used holds results: the next Start would be refused), and
+    /// emptied once used.
+    #[serde(skip)]
     pub results_path: String,
     /// The replay maze (bundled name or path).
     pub replay_maze: String,

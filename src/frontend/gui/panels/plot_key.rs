@@ -20,15 +20,16 @@ fn nice_at_least(v: f64) -> f64 {
 }
 
 /// A plot axis's three grid steps, each a multiple of the one before (so that the labels of
-/// two steps never fall between each other): from the finest of 1, 2 or 5 × 10ⁿ at least 12
+/// two steps never fall between each other): from the finest of 1, 2 or 5 × 10ⁿ at least 18
 /// points apart and no finer than `least` (1 for counts: no
 /// fractional generation), then 1 → 5 → 10, 2 → 10 → 20, 5 → 10 → 50 of it. egui_plot's own
 /// steps go by tens only, so an axis whose range spans slightly more than ten of its finest
 /// labelled steps was numbered once (a hypervolume from 0 to 9,000 showed only "0").
 pub fn nice_steps(input: &egui_plot::GridInput, least: f64) -> [f64; 3] {
-    // Lines at least 12 points apart (egui_plot's finest is 8): as far apart as the smallest
-    // labels are, so that the finest step is numbered where there is any room.
-    let base = (input.base_step_size * 1.5).max(least);
+    // Lines at least 18 points apart (egui_plot's finest is 8): a line of text apart, so that
+    // egui_plot numbers the finest step (it skips labels closer than their height) and a
+    // plot a few lines high still shows two numbers.
+    let base = (input.base_step_size * 2.25).max(least);
     if !(base.is_finite() && base > 0.0) {
         return [1.0, 5.0, 10.0];
     }

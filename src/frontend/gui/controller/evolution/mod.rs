@@ -474,6 +474,10 @@ impl EvolutionController {
         let worker = Worker::start(session, paused, move || wake(interval))
             .map_err(|e| format!("cannot start the evolution thread: {e}"))?;
         self.worker = Some(worker);
+        if home.saved {
+            // Used: the field names where the next experiment goes.
+            cx.settings.results_path.clear();
+        }
         self.home = Some(home);
         if !warnings.is_empty() {
             *cx.error = Some(warnings.join("; "));

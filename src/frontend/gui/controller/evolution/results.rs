@@ -169,7 +169,7 @@ impl EvolutionController {
     /// # Errors
     /// Nothing to save, an experiment still running, no folder named, a folder that holds
     /// files, or what failed while moving.
-    pub fn save_results(&mut self, settings: &Settings) -> Result<(), String> {
+    pub fn save_results(&mut self, settings: &mut Settings) -> Result<(), String> {
         let Some(home) = self.home.clone() else {
             return Err("no experiment evolved here to save: press Start first".to_owned());
         };
@@ -194,6 +194,7 @@ impl EvolutionController {
             dir: to.clone(),
             saved: true,
         });
+        settings.results_path.clear();
         self.status = format!(
             "Saved the experiment to {} (summary.json, controllers, history, checkpoint).",
             to.display()

@@ -1900,6 +1900,9 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     assert!(h.query_by_label("Beyond the paper (0 on)").is_some());
     click_in_view(&mut h, "Load TOML");
     h.step();
+    // Those settings were saved to no file: asked first.
+    h.get_by_label("Load anyway").click();
+    h.run_steps(3);
     assert_eq!(h.state().error, None);
     assert_eq!(h.state().settings.config, saved);
     // Switched off again: the paper's settings.
@@ -2816,4 +2819,47 @@ fn issue_29_the_validation_settings_say_what_they_are_on_their_labels() {
         assert!(h.query_by_label(l).is_some(), "a row labelled '{l}'");
     }
     assert!(h.query_by_label("guard").is_none() && h.query_by_label("hall every").is_none());
+}
+
+#[test]
+fn issue_29_loading_settings_over_edits_not_saved_to_a_file_asks_first() {
+    let mut h = harness(tiny_launch(3));
+    h.state_mut().settings.config_path = repo("tests/data/tiny.toml").display().to_string();
+    // An edit saved to no file.
+    h.state_mut().settings.config.runs = 5;
+    h.step();
+    h.get_by_label("Load TOML").click();
+    h.run_steps(3);
+    assert_eq!(
+        h.state().settings.config.runs,
+        5,
+        "the edit stays until the user says"
+    );
+    assert!(h.state().confirmation.is_some(), "Load TOML asks first");
+    h.get_by_label("Load anyway").click();
+    h.run_steps(3);
+    assert_eq!(
+        h.state().settings.config.runs,
+        2,
+        "then the file's settings"
+    );
+    // A results folder's settings replace them only when asked, too.
+    let dir = results_folder("settings-edits", &[]);
+    h.state_mut().settings.config.generations = 9;
+    h.state_mut().settings.load_path = dir.display().to_string();
+    h.step();
+    h.get_by_label("Load results / controller").click();
+    h.run_steps(3);
+    assert_eq!(h.state().settings.config.generations, 9);
+    assert!(
+        h.state().confirmation.is_some(),
+        "loading a folder asks first"
+    );
+    h.get_by_label("Load anyway").click();
+    h.run_steps(3);
+    assert_eq!(h.state().settings.config.generations, 3);
+    // Settings as loaded: nothing to ask.
+    h.get_by_label("Load results / controller").click();
+    h.run_steps(3);
+    assert!(h.state().confirmation.is_none());
 }

@@ -120,6 +120,11 @@ impl WorkbenchApp {
         {
             app.evolution.config_file = super::files::LoadedToml::read(p);
         }
+        app.evolution.config_baseline = app.settings.config_baseline.take();
+        if launch.config.is_some() || launch.overrides != Default::default() {
+            // The settings are the command line's: nothing edited yet.
+            app.evolution.config_baseline = Some(app.settings.config.clone());
+        }
         if launch.start {
             app.commands
                 .push(Command::Evolution(EvolutionCommand::Start));
@@ -665,6 +670,7 @@ impl eframe::App for WorkbenchApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         self.settings.editor = Some(self.editor.memory());
+        self.settings.config_baseline = self.evolution.config_baseline.clone();
         eframe::set_value(storage, eframe::APP_KEY, &self.settings);
     }
 }

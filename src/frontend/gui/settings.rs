@@ -48,6 +48,9 @@ pub struct Settings {
     pub config: ExperimentConfig,
     /// The TOML file for Load/Save.
     pub config_path: String,
+    /// The experiment's settings as last loaded or saved to a file (`None`: the paper's):
+    /// what tells settings edited since apart.
+    pub config_baseline: Option<ExperimentConfig>,
     /// A results folder or controller file to load.
     pub load_path: String,
     /// Where the next experiment evolved here is written (a new or empty folder, as headless
@@ -174,6 +177,7 @@ impl Default for Settings {
         Self {
             config: ExperimentConfig::paper(),
             config_path: "assets/experiments/paper.toml".to_owned(),
+            config_baseline: None,
             load_path: "results/paper".to_owned(),
             results_path: String::new(),
             replay_maze: "arena".to_owned(),

@@ -18,18 +18,32 @@ use super::{EvolutionCommand, EvolutionContext, EvolutionController};
 
 impl EvolutionController {
     /// Loads the settings from the TOML file named, checked as headless mode checks it.
-    pub(super) fn load_config(&mut self, cx: &mut EvolutionContext<'_>) -> Result<(), String> {
+    /// Settings edited and saved to no file are replaced only when the user says (`discard`).
+    pub(super) fn load_config(
+        &mut self,
+        cx: &mut EvolutionContext<'_>,
+        discard: bool,
+    ) -> Result<Vec<Command>, String> {
         let p = PathBuf::from(&cx.settings.config_path);
         let cfg = ExperimentConfig::load_file(&p).map_err(|e| e.to_string())?;
         // The same checks as headless mode: values, then the mazes it names.
         Experiment::from_config(cfg.clone(), ConfigSource::File(p.clone()))
             .map_err(|e| e.to_string())?;
-        cx.settings.config = cfg;
+        if !discard && cfg != cx.settings.config && self.settings_unsaved(cx.settings) {
+            return Ok(vec![Command::Ask(Box::new(Confirmation {
+                title: "Replace the settings?",
+                question: super::SETTINGS_EDITED.to_owned(),
+                verb: "Load anyway",
+                command: Command::Evolution(EvolutionCommand::LoadConfig { discard: true }),
+            }))]);
+        }
+        cx.settings.config = cfg.clone();
+        self.config_baseline = Some(cfg);
         self.config_file = LoadedToml::read(&p);
         *cx.error = None;
         self.status = format!("Loaded {}", file_name(&p));
         self.config_note = Some(format!("Loaded {}", p.display()));
-        Ok(())
+        Ok(Vec::new())
     }
 
     /// Saves the settings to the TOML file named: the file the window loaded as an edit of
@@ -61,6 +75,7 @@ impl EvolutionController {
         };
         crate::output::files::write_atomically(&p, text.as_bytes()).map_err(|e| e.to_string())?;
         self.config_file = LoadedToml::read(&p);
+        self.config_baseline = Some(cx.settings.config.clone());
         self.status = format!("Saved {}", file_name(&p));
         self.config_note = Some(format!("Saved {}{how}", p.display()));
         Ok(Vec::new())
@@ -93,6 +108,7 @@ impl EvolutionController {
             self.discard_home();
             self.progress = None;
             settings.config = loaded.summary.config.clone();
+            self.config_baseline = Some(settings.config.clone());
             // Its settings are no longer the file named before: Save TOML writes them beside
             // the folder, never over another experiment's file.
             let folder: PathBuf = p.components().collect();

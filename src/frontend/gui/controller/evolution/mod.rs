@@ -47,8 +47,12 @@ pub enum EvolutionCommand {
     /// Move the experiment evolved here from its temporary folder to the results folder
     /// named.
     SaveResults,
-    /// Load the experiment TOML.
-    LoadConfig,
+    /// Load the experiment TOML (`discard`: the user agreed to lose settings edited since
+    /// they were last loaded or saved).
+    LoadConfig {
+        /// Replace settings that were edited and saved to no file.
+        discard: bool,
+    },
     /// Save the experiment TOML (`overwrite`: the user said to write over what is there).
     SaveConfig {
         /// Write over a file the window did not load, or a bundled one.
@@ -142,6 +146,10 @@ pub struct EvolutionController {
     /// The TOML file the settings were loaded from (or last saved to), as it was then:
     /// saved again, it keeps its comments.
     pub config_file: Option<crate::frontend::gui::files::LoadedToml>,
+    /// The settings as last loaded (a TOML file, a folder, the command line) or saved to a
+    /// file; `None`: the bundled paper's. Settings that differ are edits kept nowhere else,
+    /// which loading others replaces only when asked.
+    pub config_baseline: Option<ExperimentConfig>,
     /// The running experiment's progress, as headless mode counts it (runs, robustness tests),
     /// and whether robustness tests follow the runs.
     progress: Option<(Progress, bool)>,
@@ -175,6 +183,7 @@ impl EvolutionController {
             status: "Ready. Press Start to evolve.".to_owned(),
             config_note: None,
             config_file: None,
+            config_baseline: None,
             progress: None,
             evolution_maze: None,
             live_config: None,
@@ -288,8 +297,16 @@ impl EvolutionController {
         Ok(self.confirmation_for(c, settings))
     }
 
+    /// Whether the settings were edited since they were last loaded or saved to a file.
+    pub fn settings_unsaved(&self, settings: &Settings) -> bool {
+        match &self.config_baseline {
+            Some(c) => *c != settings.config,
+            None => settings.config != ExperimentConfig::paper(),
+        }
+    }
+
     /// The question to ask before `c` runs, when it would discard the experiment evolved here
-    /// (kept nowhere else).
+    /// (kept nowhere else), or (loading a folder) settings edited and saved to no file.
     pub fn confirmation_for(
         &self,
         c: &EvolutionCommand,
@@ -302,8 +319,18 @@ impl EvolutionController {
             EvolutionCommand::Load => PathBuf::from(&settings.load_path).is_dir(),
             _ => true,
         };
-        if !discards || !self.holds_unsaved_result() {
+        if !discards {
             return None;
+        }
+        let folder = matches!(c, EvolutionCommand::Load);
+        let settings_lost = folder && self.settings_unsaved(settings);
+        if !self.holds_unsaved_result() {
+            return settings_lost.then(|| Confirmation {
+                title: "Replace the settings?",
+                question: SETTINGS_EDITED.to_owned(),
+                verb: "Load anyway",
+                command: Command::Evolution(c.clone()),
+            });
         }
         let controllers = self.view.all_fronts().len();
         let state = if self.is_running() {
@@ -320,8 +347,13 @@ impl EvolutionController {
             title: "Discard the experiment?",
             question: format!(
                 "The experiment evolved here {state} ({} generations, {controllers} front \
-                 controllers{tested}) and is kept only in this window. Discard it?",
-                self.view.generations_done()
+                 controllers{tested}) and is kept only in this window. Discard it?{}",
+                self.view.generations_done(),
+                if settings_lost {
+                    format!(" {SETTINGS_EDITED}")
+                } else {
+                    String::new()
+                }
             ),
             verb,
             command: Command::Evolution(c.clone()),
@@ -390,7 +422,7 @@ impl EvolutionController {
                 return Ok(vec![Command::Replay(ReplayCommand::Clear)]);
             }
             EvolutionCommand::SaveResults => self.save_results(cx.settings)?,
-            EvolutionCommand::LoadConfig => self.load_config(cx)?,
+            EvolutionCommand::LoadConfig { discard } => return self.load_config(cx, discard),
             EvolutionCommand::SaveConfig { overwrite } => return self.save_config(cx, overwrite),
             EvolutionCommand::Load => return self.load(cx),
             EvolutionCommand::ReplayTrajectories(source) => {
@@ -613,6 +645,10 @@ impl Drop for EvolutionController {
         self.discard_home();
     }
 }
+
+/// What a question says when loading would replace settings edited and saved nowhere.
+pub const SETTINGS_EDITED: &str = "The settings were edited and are saved to no file: loading \
+     replaces them (Save TOML keeps them first).";
 
 /// The experiment the settings describe, checked as headless mode checks a config (its
 /// values, its mazes, its initial population).

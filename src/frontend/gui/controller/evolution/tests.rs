@@ -50,7 +50,7 @@ fn the_evolution_commands_run_select_guard_and_reset_an_experiment_without_a_win
         wake: &wake,
     };
     let e = c
-        .handle(EvolutionCommand::LoadConfig, &mut cx)
+        .handle(EvolutionCommand::LoadConfig { discard: false }, &mut cx)
         .expect_err("no such file");
     assert!(e.contains("/nonexistent/rf-homing.toml"), "{e}");
     assert_eq!(cx.settings.config, tiny());

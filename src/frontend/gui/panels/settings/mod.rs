@@ -203,7 +203,9 @@ pub fn settings_ui(
         .labelled_by(l);
     ui.horizontal_wrapped(|ui| {
         if ui.button("Load TOML").clicked() {
-            out.push(Command::Evolution(EvolutionCommand::LoadConfig));
+            out.push(Command::Evolution(EvolutionCommand::LoadConfig {
+                discard: false,
+            }));
         }
         if ui.button("Save TOML").clicked() {
             out.push(Command::Evolution(EvolutionCommand::SaveConfig {

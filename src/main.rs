@@ -22,7 +22,7 @@ fn main() -> ExitCode {
         Some(Command::Sweep(command)) => cluster::sweep(command).code(),
         None if cli.headless => headless::run(&cli).code(),
         None => match cli.launch() {
-            Ok(launch) => gui::run_native(launch),
+            Ok(launch) => gui::run_native(launch, cli.out.clone()),
             Err(e) => {
                 eprintln!("error: {e}");
                 Exit::BadInput.code()

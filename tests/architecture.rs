@@ -1,4 +1,4 @@
-//! The source tree's shape as ARCHITECTURE.md promises it: no two modules that import each other (no circle in the import graph, tests aside).
+//! The source tree's shape as ARCHITECTURE.md promises it: no two modules that import each other (no circle in the import graph, tests aside), and small modules (none over 700 lines).
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
@@ -190,6 +190,9 @@ fn circles(graph: &BTreeMap<String, BTreeSet<String>>) -> Vec<Vec<String>> {
     s.out
 }
 
+/// The most lines a module under `src` may hold (ARCHITECTURE.md: small modules).
+const MAX_FILE_LINES: usize = 700;
+
 fn source_modules() -> BTreeMap<String, String> {
     let mut out = BTreeMap::new();
     modules(&common::repo("src"), &[], &mut out);
@@ -245,4 +248,16 @@ fn the_import_scanner_sees_use_groups_and_paths() {
             .map(|(k, v)| (k.to_owned(), v.into_iter().map(str::to_owned).collect()))
             .collect();
     assert_eq!(circles(&graph), vec![vec!["a".to_owned(), "b".to_owned()]]);
+}
+
+#[test]
+fn no_source_file_is_over_700_lines() {
+    let mut long = Vec::new();
+    for (module, source) in source_modules() {
+        let lines = source.lines().count();
+        if lines > MAX_FILE_LINES {
+            long.push(format!("{module}: {lines} lines"));
+        }
+    }
+    assert!(long.is_empty(), "over {MAX_FILE_LINES} lines: {long:?}");
 }

@@ -1,15 +1,18 @@
-//! The GUI workbench (eframe on wgpu): live evolution, Pareto front, trajectories, replay, maze editor, evaluation — panels that collect commands, an app that runs them, a worker thread on the shared session.
+//! The GUI workbench (eframe on wgpu): live evolution, Pareto front, trajectories, replay, maze editor, evaluation — panels that collect commands, a controller per tab that runs them, worker threads on the shared session.
 
 pub mod app;
 pub mod canvas;
 pub mod command;
+pub mod controller;
 pub mod evaluate;
 pub mod fields;
+pub mod files;
 pub mod layout;
 pub mod panels;
 pub mod raster;
 pub mod replay;
 pub mod settings;
+pub mod trajectories;
 pub mod view;
 pub mod worker;
 
@@ -20,8 +23,9 @@ pub use command::Command;
 
 use crate::session::Launch;
 
-/// Opens the window (wgpu renderer) and runs until it is closed.
-pub fn run_native(launch: Launch) -> ExitCode {
+/// Opens the window (wgpu renderer) and runs until it is closed; `out` names the results
+/// folder the next experiment is written to (`--out`).
+pub fn run_native(launch: Launch, out: Option<std::path::PathBuf>) -> ExitCode {
     let options = eframe::NativeOptions {
         renderer: eframe::Renderer::Wgpu,
         viewport: egui::ViewportBuilder::default()
@@ -32,7 +36,11 @@ pub fn run_native(launch: Launch) -> ExitCode {
     let result = eframe::run_native(
         "rf-homing",
         options,
-        Box::new(move |cc| Ok(Box::new(WorkbenchApp::new(launch, cc.storage)))),
+        Box::new(move |cc| {
+            Ok(Box::new(
+                WorkbenchApp::new(launch, cc.storage).with_results_folder(out),
+            ))
+        }),
     );
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,9 +3,16 @@
 use serde::{Deserialize, Serialize};
 
 use super::canvas::CanvasView;
+use super::controller::editor::EditorMemory;
 use super::evaluate::EvaluateTarget;
 use crate::experiment::config::ExperimentConfig;
 use crate::model::sim::BaselineKind;
+
+/// The replay-maze name that means "the maze open in the editor".
+pub const EDITOR_MAZE: &str = "(editor)";
+
+/// The replay-maze value that names a generated maze of the latest sample (by its stem).
+pub const GENERATED_PREFIX: &str = "generated:";
 
 /// The workbench's tabs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -47,8 +54,17 @@ pub struct Settings {
     pub config: ExperimentConfig,
     /// The TOML file for Load/Save.
     pub config_path: String,
+    /// The experiment's settings as last loaded or saved to a file (`None`: the paper's):
+    /// what tells settings edited since apart.
+    pub config_baseline: Option<ExperimentConfig>,
     /// A results folder or controller file to load.
     pub load_path: String,
+    /// Where the next experiment evolved here is written (a new or empty folder, as headless
+    /// mode's `--out`); empty: a temporary folder until *Save results* moves it here. Not
+    /// remembered (a folder once used holds results: the next Start would be refused), and
+    /// emptied once used.
+    #[serde(skip)]
+    pub results_path: String,
     /// The replay maze (bundled name or path).
     pub replay_maze: String,
     /// The replay's noise seed.
@@ -59,8 +75,9 @@ pub struct Settings {
     pub evolution_canvas: CanvasView,
     /// The replay view's pan and zoom.
     pub replay_canvas: CanvasView,
-    /// The editor's file.
-    pub editor_path: String,
+    /// The maze editor's maze with its file (both or neither: a file name alone would be
+    /// saved blank).
+    pub editor: Option<EditorMemory>,
     /// How often the live views redraw for new generations while evolving, per second. Input
     /// (hover, drag, clicks) always redraws at once; this only paces the data-driven frames,
     /// each of which costs the evaluations CPU time on a software rasteriser.
@@ -91,7 +108,16 @@ pub struct Settings {
     pub eval_time_limit_secs: Option<f64>,
     /// Where the evaluate tab saves a report (a folder, as `rf-homing evaluate --out`).
     pub eval_save_path: String,
+    /// The maze files used lately (opened or saved in the editor, chosen for evolution or the
+    /// tests), the latest first: the maze lists offer them.
+    pub recent_mazes: Vec<String>,
 }
+
+/// How many maze files [`Settings::recent_mazes`] keeps.
+pub const RECENT_MAZES: usize = 8;
+
+/// The file a new maze is saved to at first.
+pub const DEFAULT_EDITOR_PATH: &str = "mazes/my-maze.json";
 
 /// The mazes the evaluate tab tests in at first: the arena and the paper's four test mazes.
 pub const DEFAULT_EVAL_MAZES: [&str; 5] = ["arena", "o-maze", "t-maze", "8-maze", "s-maze"];
@@ -130,6 +156,16 @@ pub const DEFAULT_LIVE_REFRESH_HZ: f32 = 1.0;
 pub const LIVE_REFRESH_HZ_RANGE: std::ops::RangeInclusive<f32> = 0.5..=60.0;
 
 impl Settings {
+    /// Puts a maze file first among the recent ones (a bundled name is never recent).
+    pub fn remember_maze(&mut self, path: &str) {
+        if crate::experiment::bundled::maze_json(path).is_some() {
+            return;
+        }
+        self.recent_mazes.retain(|p| p != path);
+        self.recent_mazes.insert(0, path.to_owned());
+        self.recent_mazes.truncate(RECENT_MAZES);
+    }
+
     /// The pause between data-driven frames while evolving.
     pub fn live_refresh_interval(&self) -> std::time::Duration {
         let hz = if self.live_refresh_hz.is_finite() {
@@ -147,13 +183,15 @@ impl Default for Settings {
         Self {
             config: ExperimentConfig::paper(),
             config_path: "assets/experiments/paper.toml".to_owned(),
+            config_baseline: None,
             load_path: "results/paper".to_owned(),
+            results_path: String::new(),
             replay_maze: "arena".to_owned(),
             replay_seed: 1,
             tab: Tab::Evolution,
             evolution_canvas: CanvasView::default(),
             replay_canvas: CanvasView::default(),
-            editor_path: "mazes/my-maze.json".to_owned(),
+            editor: None,
             live_refresh_hz: DEFAULT_LIVE_REFRESH_HZ,
             line_smoothing: LineSmoothing::Auto,
             baseline: BaselineKind::Avoider,
@@ -167,6 +205,7 @@ impl Default for Settings {
             eval_seed: crate::session::evaluate::DEFAULT_SEED,
             eval_time_limit_secs: None,
             eval_save_path: "results/evaluation".to_owned(),
+            recent_mazes: Vec::new(),
         }
     }
 }

@@ -6,26 +6,27 @@ use crate::experiment::records::ControllerKey;
 use crate::frontend::gui::canvas::{
     RobotLayer, TrajectoryLayer, draw_robot, draw_trajectories, maze_canvas_ui,
 };
-use crate::frontend::gui::command::Command;
+use crate::frontend::gui::command::{Command, ReplayCommand};
 use crate::frontend::gui::layout::side_width;
 use crate::frontend::gui::replay::Replay;
 use crate::frontend::gui::settings::Settings;
 use crate::model::sim::BaselineKind;
 
-use super::editor::EDITOR_MAZE;
-use super::settings::maze_choice_ui;
+use super::maze_choice::{MazeChoice, maze_choice_ui};
+use crate::frontend::gui::settings::EDITOR_MAZE;
 
 /// The label of the button that replays the chosen hand-written controller.
 pub fn replay_baseline_label(kind: BaselineKind) -> String {
     format!("Replay {}", kind.label())
 }
 
-/// The tab.
+/// The tab; `mazes` is what its maze list offers.
 pub fn replay_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
     replay: Option<&mut Replay>,
     selected: Option<ControllerKey>,
+    mazes: &[MazeChoice],
     out: &mut Vec<Command>,
 ) {
     let mut replay = replay;
@@ -34,7 +35,13 @@ pub fn replay_ui(
         let before = (settings.replay_maze.clone(), settings.replay_seed);
         ui.horizontal_wrapped(|ui| {
             let maze_label = ui.label("maze").id;
-            maze_choice_ui(ui, "replay-maze", &mut settings.replay_maze, maze_label);
+            maze_choice_ui(
+                ui,
+                "replay-maze",
+                &mut settings.replay_maze,
+                maze_label,
+                mazes,
+            );
             if ui
                 .selectable_label(settings.replay_maze == EDITOR_MAZE, "editor's maze")
                 .clicked()
@@ -53,7 +60,7 @@ pub fn replay_ui(
                 )
                 .clicked()
             {
-                out.push(Command::ReplaySelected);
+                out.push(Command::Replay(ReplayCommand::Selected));
             }
             ui.separator();
             let before_baseline = settings.baseline;
@@ -72,16 +79,16 @@ pub fn replay_ui(
                 .clicked()
                 || before_baseline != settings.baseline
             {
-                out.push(Command::ReplayBaseline);
+                out.push(Command::Replay(ReplayCommand::Baseline));
             }
         });
         if before != (settings.replay_maze.clone(), settings.replay_seed) {
             out.push(if has_replay {
-                Command::ReplayAgain
+                Command::Replay(ReplayCommand::Again)
             } else if selected.is_some() {
-                Command::ReplaySelected
+                Command::Replay(ReplayCommand::Selected)
             } else {
-                Command::ReplayBaseline
+                Command::Replay(ReplayCommand::Baseline)
             });
         }
         match replay.as_deref_mut() {

@@ -5,7 +5,9 @@ use std::process::ExitCode;
 use clap::Parser;
 use rf_homing::frontend::cli::{Cli, Command};
 use rf_homing::frontend::console::Exit;
-use rf_homing::frontend::{cluster, evaluate, generate, gui, headless};
+#[cfg(feature = "gui")]
+use rf_homing::frontend::gui;
+use rf_homing::frontend::{cluster, evaluate, export, generate, headless};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -16,14 +18,30 @@ fn main() -> ExitCode {
         Some(Command::Merge(args)) => cluster::merge_command(args).code(),
         Some(Command::Sweep(command)) => cluster::sweep(command).code(),
         None if cli.headless => headless::run(&cli).code(),
-        None => match cli.launch() {
-            Ok(launch) => gui::run_native(launch),
-            Err(e) => {
-                eprintln!("error: {e}");
-                Exit::BadInput.code()
-            }
-        },
+        Some(Command::Export(args)) => export::run(args).code(),
+        None => open_window(&cli),
     }
+}
+
+/// The workbench's window.
+#[cfg(feature = "gui")]
+fn open_window(cli: &Cli) -> ExitCode {
+    match cli.launch() {
+        Ok(launch) => gui::run_native(launch),
+        Err(e) => {
+            eprintln!("error: {e}");
+            Exit::BadInput.code()
+        }
+    }
+}
+
+/// A build without the `gui` feature has no window: it says so and how to run instead.
+#[cfg(not(feature = "gui"))]
+fn open_window(_: &Cli) -> ExitCode {
+    eprintln!(
+        "error: this build of rf-homing has no GUI (it was built without the `gui` feature): run it with --headless, or use a subcommand (evaluate, export, generate-mazes, check-maze, merge, sweep); build with the default features for the workbench"
+    );
+    Exit::BadInput.code()
 }
 
 fn check_mazes(files: &[std::path::PathBuf]) -> ExitCode {

@@ -765,9 +765,11 @@ fn check_validation(hall_every: usize) {
         setup.checkpoints = Some(&states);
         setup.resume = resume;
         let (mut events, mut training) = (Vec::new(), std::collections::BTreeMap::new());
-        // The GUI's view of the same stream.
+        // The GUI's view of the same stream (in a build with the GUI).
+        #[cfg(feature = "gui")]
         let mut view = rf_homing::frontend::gui::view::ExperimentView::default();
         let outcome = runner::run_experiment(&e, setup, |ev| {
+            #[cfg(feature = "gui")]
             view.apply(ev);
             match ev {
                 Event::Validated(v) => events.push((v.run, v.mazes, v.candidates, ids(&v.front))),
@@ -798,6 +800,7 @@ fn check_validation(hall_every: usize) {
                     .collect()
             })
             .collect();
+        #[cfg(feature = "gui")]
         for (r, front) in fronts.iter().enumerate() {
             assert_eq!(
                 &ids(view.runs[&r].front()),

@@ -115,6 +115,8 @@ pub enum Command {
     /// Plan or run the jobs of a parameter sweep ([sweep] table × shards).
     #[command(subcommand)]
     Sweep(crate::frontend::cluster::SweepCommand),
+    /// Export a controller's network for a robot: C (a .c and a .h, C99, no heap) or ONNX.
+    Export(crate::frontend::export::ExportArgs),
 }
 
 impl Cli {

@@ -1,11 +1,13 @@
-//! What an experiment's event stream becomes: results on disk (`summary.json`, controllers, `history.csv`), the Markdown report and its figures, and the Rerun recording.
+//! What an experiment's event stream becomes: results on disk (`summary.json`, controllers, `history.csv`), the Markdown report and its figures, and the Rerun recording; and controllers exported for a robot (C, ONNX).
 
 pub mod checkpoint;
 pub mod controller_file;
 pub mod controllers;
+pub mod export;
 pub mod figures;
 pub mod files;
 pub mod legacy;
+pub mod render;
 pub mod report;
 pub mod rerun_log;
 pub mod results;

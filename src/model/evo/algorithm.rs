@@ -101,15 +101,18 @@ impl<'a, P: Problem> Evaluator<'a, P> {
         Ok(evaluation)
     }
 
-    /// Evaluates `(genome, seed)` pairs in parallel; the results in the same order.
+    /// Evaluates `(genome, seed)` pairs in parallel; the results in the same order. Every
+    /// pair is evaluated even when one fails (no short cut on the first failure), so the error
+    /// is the first in order whatever the threads, and an ask/tell run (`super::ask_tell`)
+    /// learns every evaluation a generation needs in one pass.
     ///
     /// # Errors
-    /// The first failed evaluation's.
+    /// The first failed evaluation's, in order.
     pub fn evaluate_all(
         &self,
         genomes: Vec<(Genome, u64)>,
     ) -> Result<Vec<Evaluated<P::Artifact>>, EvaluationError> {
-        self.pool.install(|| {
+        let results: Vec<Result<_, _>> = self.pool.install(|| {
             genomes
                 .into_par_iter()
                 .map(|(genome, seed)| {
@@ -120,21 +123,25 @@ impl<'a, P: Problem> Evaluator<'a, P> {
                     })
                 })
                 .collect()
-        })
+        });
+        results.into_iter().collect()
     }
 
     /// Runs `f` for every slot `0..n` in parallel (a slot may evaluate several times, as PDE's
-    /// domination rule does); the results in slot order.
+    /// domination rule does); the results in slot order. Every slot runs to its end, as in
+    /// [`Evaluator::evaluate_all`].
     ///
     /// # Errors
-    /// The first failed slot's.
+    /// The first failed slot's, in slot order.
     pub fn map_slots<T: Send>(
         &self,
         n: usize,
         f: impl Fn(usize) -> Result<T, EvaluationError> + Sync + Send,
     ) -> Result<Vec<T>, EvaluationError> {
-        self.pool
-            .install(|| (0..n).into_par_iter().map(f).collect())
+        let results: Vec<Result<T, _>> = self
+            .pool
+            .install(|| (0..n).into_par_iter().map(f).collect());
+        results.into_iter().collect()
     }
 }
 

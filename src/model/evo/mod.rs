@@ -1,6 +1,7 @@
-//! Multi-objective evolution with no UI in it: the problem trait, individuals, Pareto tools, the algorithm trait with PDE and NSGA-II, and the steppable engine.
+//! Multi-objective evolution with no UI in it: the problem trait, individuals, Pareto tools, the algorithm trait with PDE and NSGA-II, the steppable engine, and ask/tell over it for objectives computed elsewhere.
 
 pub mod algorithm;
+pub mod ask_tell;
 pub mod choice;
 pub mod control;
 pub mod engine;

@@ -66,6 +66,8 @@ pub struct Episode<'a> {
     /// From the robot's centre now to the emitter, metres (computed once per step: the
     /// receiver reads it and the arrival test uses it).
     distance_to_emitter_m: f64,
+    /// A reading [`Episode::observe`] made that no [`Episode::act`] has used yet.
+    sensed: Option<Observation>,
 }
 
 impl<'a> Episode<'a> {
@@ -105,6 +107,7 @@ impl<'a> Episode<'a> {
             steps_in_contact: 0,
             was_in_contact: false,
             distance_to_emitter_m,
+            sensed: None,
         }
     }
 
@@ -154,18 +157,57 @@ impl<'a> Episode<'a> {
 
     /// [`Self::step`] without the record's pose (whose heading costs an `atan2`).
     fn advance(&mut self, controller: &mut dyn Controller) -> (Observation, WheelSpeeds, f64) {
-        let model = self.model;
-        let observation = sense_at(
+        let observation = match self.sensed.take() {
+            Some(o) => o,
+            None => self.sense_now(),
+        };
+        let asked = controller.wheel_speeds(&observation);
+        self.apply(observation, asked)
+    }
+
+    /// The first half of a step, for a controller outside the episode's loop (the Python
+    /// package's Gymnasium environments): what the sensors read now, their noise drawn.
+    /// Asking again before [`Self::act`] gives the same reading.
+    pub fn observe(&mut self) -> Observation {
+        if let Some(o) = self.sensed {
+            return o;
+        }
+        let o = self.sense_now();
+        self.sensed = Some(o);
+        o
+    }
+
+    /// The second half: the wheel speeds asked for the reading [`Self::observe`] gave (read
+    /// now if it was not), scored and driven — the same draws and arithmetic as
+    /// [`Self::step`] with a controller that asks for them. Gives the reading, the command
+    /// (clamped to the motor limit) and this step's term of F1's sum.
+    pub fn act(&mut self, asked: WheelSpeeds) -> (Observation, WheelSpeeds, f64) {
+        let observation = match self.sensed.take() {
+            Some(o) => o,
+            None => self.sense_now(),
+        };
+        self.apply(observation, asked)
+    }
+
+    fn sense_now(&mut self) -> Observation {
+        sense_at(
             &self.world,
             self.maze,
-            model,
+            self.model,
             self.world.robot_position_m(),
             self.world.robot_heading_cos_sin(),
             self.distance_to_emitter_m,
             &mut self.rng,
-        );
+        )
+    }
+
+    fn apply(
+        &mut self,
+        observation: Observation,
+        asked: WheelSpeeds,
+    ) -> (Observation, WheelSpeeds, f64) {
+        let model = self.model;
         let limit = model.geometry.wheel_speed_limit_rad_per_s;
-        let asked = controller.wheel_speeds(&observation);
         let command = WheelSpeeds {
             left_rad_per_s: finite_or_zero(asked.left_rad_per_s).clamp(-limit, limit),
             right_rad_per_s: finite_or_zero(asked.right_rad_per_s).clamp(-limit, limit),
@@ -218,6 +260,16 @@ impl<'a> Episode<'a> {
     /// Collisions so far.
     pub fn collisions(&self) -> u32 {
         self.collisions
+    }
+
+    /// Control steps touching a wall or an obstacle so far.
+    pub fn steps_in_contact(&self) -> u32 {
+        self.steps_in_contact
+    }
+
+    /// The maze.
+    pub fn maze(&self) -> &Maze {
+        self.maze
     }
 
     fn outcome(&self, trajectory: Vec<Pose2>) -> EpisodeOutcome {

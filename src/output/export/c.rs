@@ -213,6 +213,11 @@ fn step_body(p: &NetworkParams) -> String {
     if !p.is_recurrent() || k == 0 {
         b.push_str("    (void)state;\n");
     }
+    if k == 0 && p.w_direct.is_none() {
+        b.push_str(
+            "    (void)inputs; /* no hidden neuron and no direct link: constant outputs */\n",
+        );
+    }
     if !p.is_recurrent() {
         if k > 0 {
             b.push_str(

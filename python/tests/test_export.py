@@ -1,5 +1,5 @@
 """Exported controllers: the ONNX model, run by onnxruntime, gives the Rust network's outputs
-within 1e-6 (doubles: far closer) on 10,000 inputs recorded in real episodes, for every network
+within 1e-6 (doubles: far closer) on 10,000 inputs recorded in real episodes (wall followers in the five mazes), for every network
 kind, its recurrent state an explicit input and output; Python's export is the command's."""
 
 from __future__ import annotations
@@ -32,9 +32,22 @@ def controller(kind, direct, on, seed):
     return rf.Controller.from_genome(reals, bits, kind=kind, run=0, id=seed)
 
 
+def follow_wall(obs, side):
+    """A wall follower (``side`` 0: the wall on its left, 1: on its right) as wheel commands."""
+    o = obs if side == 0 else obs[[5, 4, 3, 2, 1, 0, 7, 6, 8]]
+    front, diagonal, beside = max(o[2], o[3]), o[1], o[0]
+    if front > 0.15 or diagonal > 0.5:
+        a = [0.7, -0.7]
+    elif beside < 0.1 and diagonal < 0.1:
+        a = [0.3, 1.0]
+    else:
+        a = [1.0, 0.8]
+    return a if side == 0 else [a[1], a[0]]
+
+
 def recorded_inputs(steps=10_000):
-    """10,000 inputs of real episodes: an obstacle-avoiding driver (curving left or right by
-    turns) in the bundled mazes, with noise; and where each episode starts."""
+    """10,000 inputs of real episodes: wall followers (left and right in turn) in the bundled
+    mazes, with noise; and where each episode starts."""
     inputs, starts = [], set()
     mazes = rf.bundled_mazes()
     k = 0
@@ -42,13 +55,10 @@ def recorded_inputs(steps=10_000):
         env = HomingEnv(maze=mazes[k % len(mazes)])
         obs, _ = env.reset(seed=500 + k)
         starts.add(len(inputs))
-        curve = 0.3 if k % 2 else -0.3
         truncated = False
         while not truncated and len(inputs) < steps:
             inputs.append(obs)
-            left_ir, right_ir = max(obs[0:3]), max(obs[3:6])
-            action = [1.0 - 2.5 * right_ir + curve, 1.0 - 2.5 * left_ir - curve]
-            obs, _, _, truncated, _ = env.step(np.clip(action, -1, 1))
+            obs, _, _, truncated, _ = env.step(follow_wall(obs, k % 2))
         k += 1
     return np.array(inputs), starts
 

@@ -58,17 +58,19 @@ def main() -> None:
     for r in summary["runs"]:
         front = [c for c in results.controllers if c.key[0] == r["run"]]
         pde.append(max(front, key=lambda c: c.score["f1"]))
-    cma_controllers, cma_secs = [], 0.0
+    cma_controllers, cma_secs, cma_made = [], 0.0, []
     for r, budget in enumerate(budgets):
         t = time.time()
         c, made, _ = evolve(r, budget)
         cma_secs += time.time() - t
+        cma_made.append(made)
         cma_controllers.append(rf.Controller.from_genome(c.reals, c.bits, run=100 + r, id=0))
     rows = {"pde": assess(pde, problem), "cma-es": assess(cma_controllers, problem)}
     report = {
         "runs": args.runs,
         "seed": args.seed,
         "budgets": budgets,
+        "cma_evaluations": cma_made,
         "seconds": {"pde (whole protocol)": pde_secs, "cma-es": cma_secs},
         "controllers": rows,
         "summary": {name: {k: spread([x[k] for x in v]) for k in ["f1", "arena", "test", "hidden"]} for name, v in rows.items()},

@@ -318,9 +318,8 @@ pub fn run_experiment<'py>(
                     Some(f) => {
                         let d = event_dict(py, event)?;
                         let r = f.call1(py, (d,))?;
-                        Ok(!r
-                            .bind(py)
-                            .is(&pyo3::types::PyBool::new(py, false).to_owned()))
+                        // `False` stops; `None` (no return) or anything else goes on.
+                        Ok(!matches!(r.bind(py).extract::<bool>(), Ok(false)))
                     }
                     None => Ok(true),
                 });

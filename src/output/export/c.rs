@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use super::{NetworkParams, RobotNotes, describe, io_notes};
+use super::params::{NetworkParams, RobotNotes, describe, io_notes};
 use crate::model::ann::{NUM_INPUTS, NUM_OUTPUTS};
 use crate::model::brain::NetworkKind;
 

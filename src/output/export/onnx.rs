@@ -1,7 +1,7 @@
 //! The ONNX export: the network as an ONNX graph (IR 8, opset 17, doubles) with inputs `inputs` [batch, 9] and `state` [batch, S] and outputs `outputs` [batch, 2] and `state_out` [batch, S], so a recurrent network's memory is explicit.
 
+use super::params::{NetworkParams, RobotNotes, describe, io_notes};
 use super::protobuf::Message;
-use super::{NetworkParams, RobotNotes, describe, io_notes};
 use crate::model::ann::{NUM_INPUTS, NUM_OUTPUTS};
 use crate::model::brain::NetworkKind;
 

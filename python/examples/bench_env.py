@@ -39,22 +39,23 @@ def main() -> None:
     c = rf.load_controller(str(CONTROLLER))
     problem = rf.HomingProblem()
     rows = []
-
-    def rust_runner():
-        for k in range(8):
-            c.run_episode(arena, seed=k)
-        return 8 * STEPS
-
-    rows.append(("Rust episode runner, one thread (`Controller.run_episode`, the network driving)", timed(rust_runner, args.repeat)))
-
-    def rust_parallel():
-        problem.evaluate_genomes([c.reals] * 64, [c.bits], seed=1)
-        return 64 * STEPS
-
-    rows.append(("Rust episode runner, every core (`HomingProblem.evaluate_genomes`, 64 episodes)", timed(rust_parallel, args.repeat)))
-
-    env = HomingEnv()
     action = np.array([0.5, 0.4])
+
+    def rust_loop(n):
+        sim = rf.VecHomingSim([arena], n)
+        obs = np.zeros((n, 9))
+
+        def f():
+            sim.reset(list(range(n)), list(range(n)), obs)
+            return sim.run_constant(STEPS, float(action[0]), float(action[1]))
+
+        return f
+
+    # The same work for every row below: the wheel commands (0.5, 0.4), the robot circling in
+    # the open arena, 60-s episodes.
+    rows.append(("Rust episode loop, one robot, one thread (`VecHomingSim(1).run_constant`)", timed(rust_loop(1), args.repeat)))
+    rows.append(("Rust episode loop, 256 robots on every core (`VecHomingSim(256).run_constant`)", timed(rust_loop(256), args.repeat)))
+    env = HomingEnv()
 
     def single():
         env.reset(seed=0)
@@ -63,28 +64,36 @@ def main() -> None:
         return STEPS
 
     rows.append(("`RfHoming-v0`, one robot, a Python loop of `env.step`", timed(single, args.repeat)))
-    for n in [1, 16, 256, 1024]:
+    for n in [1, 16, 64, 256, 1024]:
         venv = HomingVectorEnv(n)
         actions = np.tile(action, (n, 1))
-        steps = max(50, 20_000 // n)
+        steps = max(50, 40_000 // n)
 
-        def vector(venv=venv, actions=actions, steps=steps, n=n):
+        def vector(venv=venv, actions=actions, steps=steps):
             venv.reset(seed=0)
             for _ in range(steps):
                 venv.step(actions)
-            return steps * n
+            return steps * len(actions)
 
-        rows.append((f"`HomingVectorEnv({n})`, one `step` call per control step of all {n}", timed(vector, args.repeat)))
-    venv = HomingVectorEnv(256)
+        rows.append((f"`HomingVectorEnv({n})`: one `step` call moves all {n}", timed(vector, args.repeat)))
 
-    def inner():
-        venv.reset(seed=0)
-        return venv._sim.run_constant(STEPS, 0.5, 0.4)
+    # Beside them, evolution's own runner with the network driving (walls met, a network
+    # computed each step: other work than the rows above).
+    def rust_runner():
+        for k in range(8):
+            c.run_episode(arena, seed=k)
+        return 8 * STEPS
 
-    rows.append(("the same 256 robots stepped in Rust alone (`VecHomingSim.run_constant`: no call per step)", timed(inner, args.repeat)))
+    rows.append(("evolution's episode runner, the controller-v2 network driving, one thread (`Controller.run_episode`)", timed(rust_runner, args.repeat)))
+
+    def rust_parallel():
+        problem.evaluate_genomes([c.reals] * 64, [c.bits], seed=1)
+        return 64 * STEPS
+
+    rows.append(("the same on every core (`HomingProblem.evaluate_genomes`, 64 episodes)", timed(rust_parallel, args.repeat)))
     base = rows[0][1]
     print(f"load average before: {os.getloadavg()[0]:.1f}; {os.cpu_count()} cores")
-    print("| what | robot steps per second | ÷ the Rust runner (one thread) |")
+    print("| what | robot steps per second | ÷ the Rust loop, one thread |")
     print("| --- | --- | --- |")
     for what, rate in rows:
         print(f"| {what} | {rate:,.0f} | {rate / base:.2f} |")

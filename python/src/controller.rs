@@ -222,8 +222,28 @@ impl PyController {
         });
         let maze_arc: Arc<_> = maze.maze().clone();
         let network = self.inner.network.clone();
+        let stride = rf_homing::model::sim::episode::DEFAULT_TRAJECTORY_STRIDE_STEPS;
         let (f1, reached, collisions, contact, duration, inputs, outputs) = py.detach(|| {
             let mut driver = ann_controller(&network, &model);
+            if !record {
+                // Evolution's own runner.
+                let o = rf_homing::model::sim::run_episode(
+                    &maze_arc,
+                    &model,
+                    &mut driver,
+                    seed,
+                    stride,
+                );
+                return (
+                    o.fitness_f1,
+                    o.reached_at_secs,
+                    o.collisions,
+                    o.steps_in_contact,
+                    o.duration_secs,
+                    Vec::new(),
+                    Vec::new(),
+                );
+            }
             let mut rec = Recording {
                 inner: &mut driver,
                 limit: model.geometry.wheel_speed_limit_rad_per_s,

@@ -33,7 +33,7 @@ def timed(f, repeat):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
     arena = rf.Maze("arena")
     c = rf.load_controller(str(CONTROLLER))
@@ -46,8 +46,11 @@ def main() -> None:
         obs = np.zeros((n, 9))
 
         def f():
-            sim.reset(list(range(n)), list(range(n)), obs)
-            return sim.run_constant(STEPS, float(action[0]), float(action[1]))
+            made = 0
+            for k in range(max(1, 512 // n)):  # about a million steps a timing
+                sim.reset(list(range(n)), [k * n + i for i in range(n)], obs)
+                made += sim.run_constant(STEPS, float(action[0]), float(action[1]))
+            return made
 
         return f
 
@@ -58,16 +61,17 @@ def main() -> None:
     env = HomingEnv()
 
     def single():
-        env.reset(seed=0)
-        for _ in range(STEPS):
-            env.step(action)
-        return STEPS
+        for k in range(20):
+            env.reset(seed=k)
+            for _ in range(STEPS):
+                env.step(action)
+        return 20 * STEPS
 
     rows.append(("`RfHoming-v0`, one robot, a Python loop of `env.step`", timed(single, args.repeat)))
     for n in [1, 16, 64, 256, 1024]:
         venv = HomingVectorEnv(n)
         actions = np.tile(action, (n, 1))
-        steps = max(50, 40_000 // n)
+        steps = max(STEPS, 1_000_000 // n)
 
         def vector(venv=venv, actions=actions, steps=steps):
             venv.reset(seed=0)
@@ -80,17 +84,17 @@ def main() -> None:
     # Beside them, evolution's own runner with the network driving (walls met, a network
     # computed each step: other work than the rows above).
     def rust_runner():
-        for k in range(8):
+        for k in range(400):
             c.run_episode(arena, seed=k)
-        return 8 * STEPS
+        return 400 * STEPS
 
     rows.append(("evolution's episode runner, the controller-v2 network driving, one thread (`Controller.run_episode`)", timed(rust_runner, args.repeat)))
 
     def rust_parallel():
-        problem.evaluate_genomes([c.reals] * 64, [c.bits], seed=1)
-        return 64 * STEPS
+        problem.evaluate_genomes([c.reals] * 512, [c.bits], seed=1)
+        return 512 * STEPS
 
-    rows.append(("the same on every core (`HomingProblem.evaluate_genomes`, 64 episodes)", timed(rust_parallel, args.repeat)))
+    rows.append(("the same on every core (`HomingProblem.evaluate_genomes`, 512 episodes)", timed(rust_parallel, args.repeat)))
     base = rows[0][1]
     print(f"load average before: {os.getloadavg()[0]:.1f}; {os.cpu_count()} cores")
     print("| what | robot steps per second | ÷ the Rust loop, one thread |")

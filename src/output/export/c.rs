@@ -25,7 +25,11 @@ fn row(values: &[f64]) -> String {
 fn comment_block(lines: &[String]) -> String {
     let mut out = String::from("/*\n");
     for l in lines {
-        let _ = writeln!(out, " * {l}");
+        if l.is_empty() {
+            out.push_str(" *\n");
+        } else {
+            let _ = writeln!(out, " * {l}");
+        }
     }
     out.push_str(" */\n");
     out

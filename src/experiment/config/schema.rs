@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::task::{Descriptor, TaskSettings};
 use crate::model::evo::nsga2::Nsga2Params;
 use crate::model::evo::pde::PdeParams;
-use crate::model::evo::qd::{QdParams, QdSetup, Variation, VariationKind};
+use crate::model::evo::qd::{QdParams, QdSetup};
 use crate::model::evo::{AlgorithmConfig, AlgorithmName};
 use crate::model::maze::MazeError;
 use crate::model::robot::NoiseConfig;
@@ -428,17 +428,7 @@ impl ExperimentConfig {
     /// A QD algorithm's settings with its variation's parameters (PDE's and NSGA-II's from
     /// their own tables).
     fn qd_setup(&self, params: &QdParams) -> QdSetup {
-        QdSetup {
-            params: params.clone(),
-            variation: match params.variation {
-                VariationKind::IsoLine => Variation::IsoLine {
-                    iso_sigma: params.iso_sigma,
-                    line_sigma: params.line_sigma,
-                },
-                VariationKind::Pde => Variation::Pde(self.pde.clone()),
-                VariationKind::Nsga2 => Variation::Nsga2(self.nsga2.clone()),
-            },
-        }
+        QdSetup::resolve(params.clone(), &self.pde, &self.nsga2)
     }
 
     /// The QD parameters of the algorithm chosen, if it is a QD one.

@@ -140,6 +140,26 @@ pub struct QdSetup {
     pub variation: Variation,
 }
 
+impl QdSetup {
+    /// The settings with their variation resolved: iso+line from its own σs, PDE's or
+    /// NSGA-II's operators with the parameters given (the experiment's `[pde]`/`[nsga2]`).
+    pub fn resolve(
+        params: QdParams,
+        pde: &crate::model::evo::pde::PdeParams,
+        nsga2: &crate::model::evo::nsga2::Nsga2Params,
+    ) -> Self {
+        let variation = match params.variation {
+            VariationKind::IsoLine => Variation::IsoLine {
+                iso_sigma: params.iso_sigma,
+                line_sigma: params.line_sigma,
+            },
+            VariationKind::Pde => Variation::Pde(pde.clone()),
+            VariationKind::Nsga2 => Variation::Nsga2(nsga2.clone()),
+        };
+        Self { params, variation }
+    }
+}
+
 /// A genome for an empty archive: the problem's own draw, else reals uniform within the
 /// bounds (or N(0, 1) where they are infinite) and fair bits.
 fn random_genome<P: Problem>(problem: &P, rng: &mut SimRng) -> Genome {

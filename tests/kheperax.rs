@@ -5,8 +5,9 @@
 mod common;
 use common::repo;
 
+use rf_homing::model::kheperax::numerics::xla_sum;
 use rf_homing::model::kheperax::{
-    Contact, KheperaxWorld, LaserCodegen, Mlp, Pose32, Segment, run_episode,
+    Contact, KheperaxWorld, LaserCodegen, Mlp, Pose32, Segment, Stepper, run_episode,
 };
 use serde_json::Value;
 
@@ -198,5 +199,50 @@ fn through_the_bundled_maze_files_at_least_99_percent_of_policies_agree_in_every
             policies.len(),
             "{maze}: the same frame gives the same bits"
         );
+    }
+}
+
+#[test]
+fn a_stepped_episode_is_the_whole_episode_step_by_step_under_both_contacts() {
+    let policies = policies();
+    for maze in MAZES {
+        let w = std::sync::Arc::new(world(&json(&format!("fixture_{maze}"))));
+        for contact in [Contact::KheperaxExact, Contact::Sliding] {
+            let (mut stuck, mut slid) = (0, 0);
+            for policy in policies.iter().take(100) {
+                let whole = run_episode(&w, policy, 250, contact, 1);
+                let mut s = Stepper::new(w.clone(), contact);
+                let mut rewards = Vec::new();
+                let mut blocked = 0;
+                for t in 0..250 {
+                    assert_eq!(
+                        s.pose(),
+                        whole.trajectory[t],
+                        "{maze} {contact:?}: step {t}"
+                    );
+                    if t == 249 {
+                        assert_eq!(s.pose(), whole.before_last);
+                    }
+                    let step = s.step(policy.act(&s.observation()));
+                    rewards.push(step.reward);
+                    blocked += u32::from(step.blocked);
+                }
+                assert_eq!(s.pose(), whole.final_pose, "{maze} {contact:?}");
+                assert_eq!(xla_sum(&rewards).to_bits(), whole.fitness.to_bits());
+                assert_eq!(blocked, whole.blocked_steps);
+                assert_eq!(s.first_contact_step(), whole.first_contact_step);
+                assert_eq!(s.steps(), 250);
+                if whole.first_contact_step.is_some() {
+                    match contact {
+                        Contact::KheperaxExact => stuck += 1,
+                        Contact::Sliding => slid += 1,
+                    }
+                }
+            }
+            assert!(
+                stuck + slid > 0,
+                "{maze} {contact:?}: some policies meet a wall, so both branches are tried"
+            );
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! One Kheperax episode: the policy sees the lasers and bumpers, its actions become wheel moves clipped to the per-step limit, the robot moves by the differential-drive arc, and the reward is minus the squared move — with Kheperax's own contact (the collision tested at the pose before the move, so a robot that enters a wall sticks there) or a sliding one that tests the new pose.
 
 use std::f32::consts::FRAC_PI_2;
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
@@ -233,5 +234,102 @@ pub fn run_episode(
         trajectory,
         first_contact_step,
         blocked_steps,
+    }
+}
+
+/// What one step of a [`Stepper`] did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepOutcome {
+    /// The step's reward (minus the squared wheel moves); an episode's fitness is their sum in
+    /// XLA's order ([`super::numerics::xla_sum`]).
+    pub reward: f32,
+    /// The move was blocked by a wall.
+    pub blocked: bool,
+}
+
+/// One Kheperax episode a step at a time, for a policy outside the loop (the GUI's replay,
+/// Python's environment): the same poses, observations and rewards as [`run_episode`], step
+/// by step.
+#[derive(Clone, Debug)]
+pub struct Stepper {
+    world: Arc<KheperaxWorld>,
+    contact: Contact,
+    pose: Pose32,
+    obs: [f32; NUM_INPUTS],
+    steps: usize,
+    first_contact_step: Option<usize>,
+}
+
+impl Stepper {
+    /// An episode at the world's start.
+    pub fn new(world: Arc<KheperaxWorld>, contact: Contact) -> Self {
+        let pose = world.start;
+        let (_, bumpers) = world.collides_and_bumpers(pose);
+        let obs = observation(&world, pose, bumpers);
+        Self {
+            world,
+            contact,
+            pose,
+            obs,
+            steps: 0,
+            first_contact_step: None,
+        }
+    }
+
+    /// What the policy sees now: the three lasers (left, front, right; the range, or the
+    /// out-of-range value, when they hit nothing) and the two bumpers (±1).
+    pub fn observation(&self) -> [f32; NUM_INPUTS] {
+        self.obs
+    }
+
+    /// The robot's pose now.
+    pub fn pose(&self) -> Pose32 {
+        self.pose
+    }
+
+    /// Steps made.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The first step that began touching a wall.
+    pub fn first_contact_step(&self) -> Option<usize> {
+        self.first_contact_step
+    }
+
+    /// The world it runs in.
+    pub fn world(&self) -> &KheperaxWorld {
+        &self.world
+    }
+
+    /// One step with the policy's `action` (each clipped to `[−1, 1]`, then scaled to a wheel
+    /// move).
+    pub fn step(&mut self, action: [f32; 2]) -> StepOutcome {
+        let (d_l, d_r) = wheel_moves(action);
+        let world = &*self.world;
+        let blocked = match self.contact {
+            Contact::KheperaxExact => {
+                let (touches, bumpers) = world.collides_and_bumpers(self.pose);
+                if !touches {
+                    self.pose = moved(self.pose, d_l, d_r);
+                }
+                self.obs = observation(world, self.pose, bumpers);
+                touches
+            }
+            Contact::Sliding => {
+                let (next, blocked, bumpers) = slide(world, self.pose, moved(self.pose, d_l, d_r));
+                self.pose = next;
+                self.obs = observation(world, self.pose, bumpers);
+                blocked
+            }
+        };
+        if blocked {
+            self.first_contact_step.get_or_insert(self.steps);
+        }
+        self.steps += 1;
+        StepOutcome {
+            reward: reward(d_l, d_r),
+            blocked,
+        }
     }
 }

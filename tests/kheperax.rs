@@ -246,3 +246,62 @@ fn a_stepped_episode_is_the_whole_episode_step_by_step_under_both_contacts() {
         }
     }
 }
+
+/// A run of `config` (kheperax-me or kheperax-mome, small) on `threads` threads under
+/// `contact`: each generation's archive metrics and the final population's genes and
+/// objectives, as bits.
+fn qd_fingerprint(config: &str, contact: Contact, threads: usize) -> Vec<Vec<u64>> {
+    use rf_homing::experiment::config::{Experiment, Overrides, TaskSettings};
+    use rf_homing::model::evo::Engine;
+    let mut e = Experiment::load(
+        Some(&repo(&format!("assets/experiments/{config}.toml"))),
+        &Overrides::default(),
+    )
+    .expect(config);
+    for p in [&mut e.config.map_elites, &mut e.config.mome] {
+        p.batch_size = 96;
+        p.initial_population = 96;
+    }
+    if let TaskSettings::Kheperax(k) = &mut e.config.task {
+        k.contact = contact;
+    }
+    let task = std::sync::Arc::new(rf_homing::experiment::task::homing_task(&e));
+    let mut engine =
+        Engine::new(task, e.config.algorithm_config(), 5, threads).expect("engine");
+    let mut out = Vec::new();
+    for _ in 0..4 {
+        let report = engine.step().expect("generation");
+        let m = report.archive.expect("an archive").metrics.clone();
+        out.push(vec![
+            m.evaluations,
+            m.filled_cells as u64,
+            m.qd_score.to_bits(),
+            m.max_fitness.to_bits(),
+            m.moqd_score.unwrap_or(0.0).to_bits(),
+        ]);
+    }
+    for i in engine.population() {
+        let mut bits: Vec<u64> = i.genome.reals.iter().map(|v| v.to_bits()).collect();
+        bits.extend(i.genome.bits.iter().map(|&b| u64::from(b)));
+        bits.extend(i.objectives.iter().map(|v| v.to_bits()));
+        out.push(bits);
+    }
+    out
+}
+
+#[test]
+fn map_elites_and_mome_on_kheperax_give_the_same_bits_on_1_2_and_3_threads() {
+    for config in ["kheperax-me", "kheperax-mome"] {
+        for contact in [Contact::KheperaxExact, Contact::Sliding] {
+            let one = qd_fingerprint(config, contact, 1);
+            assert!(one.len() > 4 + 20, "{config}: an archive of some elites");
+            for threads in [2, 3] {
+                assert_eq!(
+                    one,
+                    qd_fingerprint(config, contact, threads),
+                    "{config}, {contact:?}: 1 and {threads} threads"
+                );
+            }
+        }
+    }
+}

@@ -2,7 +2,7 @@
 
 use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-use super::numerics::floored_mod;
+use super::numerics::{floored_mod, fma};
 use crate::model::maze::Maze;
 
 /// The robot's radius (`Robot.create_default_robot`).
@@ -22,6 +22,12 @@ pub const LASER_OUT_OF_RANGE: f32 = -1.0;
 pub const BUMPER_ON: f32 = 1.0;
 /// See [`BUMPER_ON`].
 pub const BUMPER_OFF: f32 = -1.0;
+
+/// How far beyond the reach of a test a wall's bounding box must lie for the test to skip
+/// the wall (maze units): a wall whose box is further than a laser's reach, or the robot's
+/// radius, plus this from the robot's centre cannot be hit or touched, and the float32 tests
+/// err by some 10⁻⁷ — so skipping it changes no bit.
+const CULL_MARGIN: f32 = 1e-3;
 
 /// A wall from `(x1, y1)` to `(x2, y2)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,6 +96,16 @@ pub struct KheperaxWorld {
     /// `(x + origin_m[0], y + origin_m[1])` in the maze (zero but for a maze drawn in another
     /// frame, [`Maze::frame_origin_m`]).
     pub origin_m: [f64; 2],
+}
+
+impl Segment {
+    /// Whether this wall's bounding box lies further than `reach` from `(x, y)` along x or y.
+    fn beyond(&self, x: f32, y: f32, reach: f32) -> bool {
+        x + reach < self.x1.min(self.x2)
+            || x - reach > self.x1.max(self.x2)
+            || y + reach < self.y1.min(self.y2)
+            || y - reach > self.y1.max(self.y2)
+    }
 }
 
 impl KheperaxWorld {
@@ -183,11 +199,14 @@ impl KheperaxWorld {
         let mut collides = false;
         let (mut first, mut second) = (false, false);
         for w in &self.walls {
+            if w.beyond(p.x, p.y, ROBOT_RADIUS + CULL_MARGIN) {
+                continue;
+            }
             let (ex, ey) = (w.x2 - w.x1, w.y2 - w.y1);
-            let num = (p.x - w.x1).mul_add(ex, (p.y - w.y1) * ey);
-            let den = ex.mul_add(ex, ey * ey);
+            let num = fma(p.x - w.x1, ex, (p.y - w.y1) * ey);
+            let den = fma(ex, ex, ey * ey);
             let u = (num / den).clamp(0.0, 1.0);
-            let (qx, qy) = (u.mul_add(ex, w.x1), u.mul_add(ey, w.y1));
+            let (qx, qy) = (fma(u, ex, w.x1), fma(u, ey, w.y1));
             let (vx, vy) = (qx - p.x, qy - p.y);
             let dist = (vx * vx + vy * vy).sqrt();
             collides |= dist <= ROBOT_RADIUS;
@@ -202,51 +221,60 @@ impl KheperaxWorld {
     }
 
     /// The three lasers at `p`: the distance from the centre to the nearest wall each ray
-    /// crosses within [`LASER_RANGE`], or [`Self::out_of_range`].
+    /// crosses within [`LASER_RANGE`], or [`Self::out_of_range`]. Walls out of reach are
+    /// skipped, and the side of each wall the centre lies on, the same for the three rays, is
+    /// found once: the same bits as testing every wall with every ray.
     pub fn lasers(&self, p: Pose32) -> [f32; 3] {
-        LASER_ANGLES_RAD.map(|la| self.laser(p, p.angle + la))
-    }
-
-    fn laser(&self, p: Pose32, a: f32) -> f32 {
         let (x1, y1) = (p.x, p.y);
-        let (x2, y2) = match self.laser_codegen {
-            LaserCodegen::Narrow => (x1 + LASER_RANGE * a.cos(), LASER_RANGE.mul_add(a.sin(), y1)),
-            LaserCodegen::Wide => (
-                LASER_RANGE.mul_add(a.cos(), x1),
-                LASER_RANGE.mul_add(a.sin(), y1),
-            ),
-        };
-        // Strictly counter-clockwise: a point on the other segment's line counts as clockwise.
-        let ccw = |ax: f32, ay: f32, bx: f32, by: f32, cx: f32, cy: f32| {
-            (cy - ay) * (bx - ax) > (by - ay) * (cx - ax)
-        };
-        let (dx12, dy12) = (x1 - x2, y1 - y2);
-        let c12 = x1.mul_add(y2, -(y1 * x2));
-        let mut nearest = f32::INFINITY;
+        let rays = LASER_ANGLES_RAD.map(|la| {
+            let a = p.angle + la;
+            let (x2, y2) = match self.laser_codegen {
+                LaserCodegen::Narrow => (x1 + LASER_RANGE * a.cos(), fma(LASER_RANGE, a.sin(), y1)),
+                LaserCodegen::Wide => {
+                    (fma(LASER_RANGE, a.cos(), x1), fma(LASER_RANGE, a.sin(), y1))
+                }
+            };
+            (x2, y2, x1 - x2, y1 - y2, fma(x1, y2, -(y1 * x2)))
+        });
+        let mut nearest = [f32::INFINITY; 3];
         for w in &self.walls {
-            let (x3, y3, x4, y4) = (w.x1, w.y1, w.x2, w.y2);
-            let hit = ccw(x1, y1, x3, y3, x4, y4) != ccw(x2, y2, x3, y3, x4, y4)
-                && ccw(x1, y1, x2, y2, x3, y3) != ccw(x1, y1, x2, y2, x4, y4);
-            if !hit {
+            if w.beyond(x1, y1, LASER_RANGE + CULL_MARGIN) {
                 continue;
             }
-            let (dx34, dy34) = (x3 - x4, y3 - y4);
-            let d = dx12.mul_add(dy34, -(dy12 * dx34));
-            let c34 = x3.mul_add(y4, -(y3 * x4));
-            let ix = c12.mul_add(dx34, -(dx12 * c34)) / d;
-            let iy = c12.mul_add(dy34, -(dy12 * c34)) / d;
-            let (vx, vy) = (x1 - ix, y1 - iy);
-            let squared = match self.laser_codegen {
-                LaserCodegen::Narrow => vx * vx + vy * vy,
-                LaserCodegen::Wide => vx.mul_add(vx, vy * vy),
-            };
-            nearest = nearest.min(squared.sqrt());
+            let (x3, y3, x4, y4) = (w.x1, w.y1, w.x2, w.y2);
+            let start_side = ccw(x1, y1, x3, y3, x4, y4);
+            for (n, &(x2, y2, dx12, dy12, c12)) in nearest.iter_mut().zip(&rays) {
+                let hit = start_side != ccw(x2, y2, x3, y3, x4, y4)
+                    && ccw(x1, y1, x2, y2, x3, y3) != ccw(x1, y1, x2, y2, x4, y4);
+                if !hit {
+                    continue;
+                }
+                let (dx34, dy34) = (x3 - x4, y3 - y4);
+                let d = fma(dx12, dy34, -(dy12 * dx34));
+                let c34 = fma(x3, y4, -(y3 * x4));
+                let ix = fma(c12, dx34, -(dx12 * c34)) / d;
+                let iy = fma(c12, dy34, -(dy12 * c34)) / d;
+                let (vx, vy) = (x1 - ix, y1 - iy);
+                let squared = match self.laser_codegen {
+                    LaserCodegen::Narrow => vx * vx + vy * vy,
+                    LaserCodegen::Wide => fma(vx, vx, vy * vy),
+                };
+                *n = n.min(squared.sqrt());
+            }
         }
-        let m = nearest.max(0.0);
-        if m.is_infinite() || m > LASER_RANGE {
-            self.out_of_range
-        } else {
-            m
-        }
+        nearest.map(|n| {
+            let m = n.max(0.0);
+            if m.is_infinite() || m > LASER_RANGE {
+                self.out_of_range
+            } else {
+                m
+            }
+        })
     }
+}
+
+/// Whether `c` lies strictly counter-clockwise of the line from `a` to `b` (a point on it
+/// counts as clockwise), as Kheperax's segment-intersection test computes it.
+fn ccw(ax: f32, ay: f32, bx: f32, by: f32, cx: f32, cy: f32) -> bool {
+    (cy - ay) * (bx - ax) > (by - ay) * (cx - ax)
 }

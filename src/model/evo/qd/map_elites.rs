@@ -96,29 +96,29 @@ impl<P: Problem> Algorithm<P> for MapElites {
         let params = &self.setup.params;
         let bounds = problem.real_bounds();
         let g = cx.generation as u64;
-        let children: Vec<(Genome, u64)> = (0..params.batch_size)
-            .map(|k| {
-                let (mut rng, seed) = child_streams(cx.run_seed, g, k);
-                let mut child = if cx.population.is_empty() {
-                    // Nothing to vary (no initial genome scored): a fresh draw.
-                    super::random_genome(problem, &mut rng)
-                } else {
-                    let parents: Vec<&Genome> = pick(
-                        cx.population.len(),
-                        self.setup.variation.parents(),
-                        &mut rng,
-                    )
-                    .into_iter()
-                    .map(|i| &cx.population[i].genome)
-                    .collect();
-                    self.setup
-                        .variation
-                        .child(&parents, bounds, params.bit_flip_rate, &mut rng)
-                };
-                problem.repair(&mut child);
-                (child, seed)
-            })
-            .collect();
+        // Each child from its own streams: made on the evaluation threads, the same for any
+        // number of them.
+        let children: Vec<(Genome, u64)> = cx.evaluator.map_slots(params.batch_size, |k| {
+            let (mut rng, seed) = child_streams(cx.run_seed, g, k);
+            let mut child = if cx.population.is_empty() {
+                // Nothing to vary (no initial genome scored): a fresh draw.
+                super::random_genome(problem, &mut rng)
+            } else {
+                let parents: Vec<&Genome> = pick(
+                    cx.population.len(),
+                    self.setup.variation.parents(),
+                    &mut rng,
+                )
+                .into_iter()
+                .map(|i| &cx.population[i].genome)
+                .collect();
+                self.setup
+                    .variation
+                    .child(&parents, bounds, params.bit_flip_rate, &mut rng)
+            };
+            problem.repair(&mut child);
+            Ok((child, seed))
+        })?;
         let offspring = cx.evaluator.evaluate_all(children)?;
         let incumbents: Vec<Candidate> = cx
             .population

@@ -118,26 +118,26 @@ impl<P: Problem> Algorithm<P> for Mome {
         let groups: Vec<&Vec<usize>> = by_cell.values().collect();
         let bounds = problem.real_bounds();
         let g = cx.generation as u64;
-        let children: Vec<(Genome, u64)> = (0..params.batch_size)
-            .map(|n| {
-                let (mut rng, seed) = child_streams(cx.run_seed, g, n);
-                let mut child = if groups.is_empty() {
-                    super::random_genome(problem, &mut rng)
-                } else {
-                    let parents: Vec<&Genome> = (0..self.setup.variation.parents())
-                        .map(|_| {
-                            let group = groups[rng.random_range(0..groups.len())];
-                            &cx.population[group[rng.random_range(0..group.len())]].genome
-                        })
-                        .collect();
-                    self.setup
-                        .variation
-                        .child(&parents, bounds, params.bit_flip_rate, &mut rng)
-                };
-                problem.repair(&mut child);
-                (child, seed)
-            })
-            .collect();
+        // Each child from its own streams: made on the evaluation threads, the same for any
+        // number of them.
+        let children: Vec<(Genome, u64)> = cx.evaluator.map_slots(params.batch_size, |n| {
+            let (mut rng, seed) = child_streams(cx.run_seed, g, n);
+            let mut child = if groups.is_empty() {
+                super::random_genome(problem, &mut rng)
+            } else {
+                let parents: Vec<&Genome> = (0..self.setup.variation.parents())
+                    .map(|_| {
+                        let group = groups[rng.random_range(0..groups.len())];
+                        &cx.population[group[rng.random_range(0..group.len())]].genome
+                    })
+                    .collect();
+                self.setup
+                    .variation
+                    .child(&parents, bounds, params.bit_flip_rate, &mut rng)
+            };
+            problem.repair(&mut child);
+            Ok((child, seed))
+        })?;
         let offspring = cx.evaluator.evaluate_all(children)?;
         let mut fronts: BTreeMap<usize, Vec<Member>> = BTreeMap::new();
         for (i, e) in cx.population.iter().enumerate() {

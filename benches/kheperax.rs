@@ -128,8 +128,13 @@ fn main() {
     let mut engines: Vec<Engine<_>> = [1, 2]
         .iter()
         .map(|&threads| {
-            let mut e = Engine::new(task.clone(), experiment.config.algorithm_config(), 0, threads)
-                .expect("engine");
+            let mut e = Engine::new(
+                task.clone(),
+                experiment.config.algorithm_config(),
+                0,
+                threads,
+            )
+            .expect("engine");
             e.step().expect("initial batch");
             e
         })

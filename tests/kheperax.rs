@@ -266,8 +266,7 @@ fn qd_fingerprint(config: &str, contact: Contact, threads: usize) -> Vec<Vec<u64
         k.contact = contact;
     }
     let task = std::sync::Arc::new(rf_homing::experiment::task::homing_task(&e));
-    let mut engine =
-        Engine::new(task, e.config.algorithm_config(), 5, threads).expect("engine");
+    let mut engine = Engine::new(task, e.config.algorithm_config(), 5, threads).expect("engine");
     let mut out = Vec::new();
     for _ in 0..4 {
         let report = engine.step().expect("generation");

@@ -3,8 +3,8 @@
 
     python3 scripts/kheperax/compare_table.py results/compare-kheperax [--curves DIR]...
 
-Reads DIR/curves/*.csv (and any further --curves folders): kheperax_seed<S>_<tag>.csv (run_me.py's
-per-iteration CSV) and ours_<contact>_<tag>_run<R>.csv (evaluations, coverage_pct, qd_score,
+Reads DIR/curves/*.csv (and any further --curves folders): kheperax_seed<S>_<tag>.csv or me_seed<S>.csv
+(run_me.py's per-iteration CSV) and ours_<contact>_<tag>_run<R>.csv (evaluations, coverage_pct, qd_score,
 max_fitness), and DIR/timings.csv. Prints coverage and QD-score at several evaluation counts
 (each Kheperax seed; ours as the mean and range over runs, each contact), then the timed pairs
 (Kheperax then ours, in the order run) with their ratio.
@@ -58,7 +58,7 @@ def main() -> None:
     for d in curve_dirs:
         for path in sorted(glob.glob(os.path.join(d, "*.csv"))):
             name = os.path.basename(path)
-            m = re.match(r"kheperax_(?:me_)?seed(\d+)", name)
+            m = re.match(r"(?:kheperax_)?(?:me_)?seed(\d+)", name)
             if m:
                 c = read_curve(path)
                 s = int(m.group(1))

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::numerics::{fma, normalize_angle, xla_sum};
+use super::numerics::{normalize_angle, xla_sum};
 use super::policy::{Mlp, NUM_INPUTS};
 use super::world::{KheperaxWorld, Pose32, ROBOT_RADIUS};
 
@@ -78,8 +78,8 @@ pub fn moved(p: Pose32, d_l: f32, d_r: f32) -> Pose32 {
         let phi = p.angle + -FRAC_PI_2;
         let (sp, cp) = (phi.sin(), phi.cos());
         (
-            fma(ddx, cp, -(ddy * sp)),
-            fma(ddx, sp, ddy * cp),
+            ddx.mul_add(cp, -(ddy * sp)),
+            ddx.mul_add(sp, ddy * cp),
             normalize_angle(alpha),
         )
     } else {
@@ -94,7 +94,7 @@ pub fn moved(p: Pose32, d_l: f32, d_r: f32) -> Pose32 {
 
 /// One step's reward: minus the squared norm of the wheel moves, as XLA computes it.
 fn reward(d_l: f32, d_r: f32) -> f32 {
-    let n = fma(d_r, d_r, d_l * d_l).sqrt();
+    let n = d_r.mul_add(d_r, d_l * d_l).sqrt();
     -(n * n)
 }
 
@@ -127,12 +127,12 @@ fn slide(world: &KheperaxWorld, from: Pose32, to: Pose32) -> (Pose32, bool, [f32
         .min_by(|a, b| segment_distance(a, to).total_cmp(&segment_distance(b, to)));
     if let Some(w) = nearest {
         let (ex, ey) = (w.x2 - w.x1, w.y2 - w.y1);
-        let len2 = fma(ex, ex, ey * ey);
+        let len2 = ex.mul_add(ex, ey * ey);
         if len2 > 0.0 {
-            let along = fma(dx, ex, dy * ey) / len2;
+            let along = dx.mul_add(ex, dy * ey) / len2;
             let slid = Pose32 {
-                x: fma(along, ex, from.x),
-                y: fma(along, ey, from.y),
+                x: along.mul_add(ex, from.x),
+                y: along.mul_add(ey, from.y),
                 angle: to.angle,
             };
             if !world.collides_and_bumpers(slid).0 {
@@ -153,9 +153,9 @@ fn slide(world: &KheperaxWorld, from: Pose32, to: Pose32) -> (Pose32, bool, [f32
 /// Distance from a pose's centre to a wall.
 fn segment_distance(w: &super::world::Segment, p: Pose32) -> f32 {
     let (ex, ey) = (w.x2 - w.x1, w.y2 - w.y1);
-    let den = fma(ex, ex, ey * ey);
-    let u = (fma(p.x - w.x1, ex, (p.y - w.y1) * ey) / den).clamp(0.0, 1.0);
-    let (vx, vy) = (fma(u, ex, w.x1) - p.x, fma(u, ey, w.y1) - p.y);
+    let den = ex.mul_add(ex, ey * ey);
+    let u = ((p.x - w.x1).mul_add(ex, (p.y - w.y1) * ey) / den).clamp(0.0, 1.0);
+    let (vx, vy) = (u.mul_add(ex, w.x1) - p.x, u.mul_add(ey, w.y1) - p.y);
     (vx * vx + vy * vy).sqrt()
 }
 

@@ -1,74 +1,13 @@
 //! Float32 arithmetic as Kheperax's XLA:CPU build does it (docs/kheperax.md §9): XLA's own tanh, the floored modulo of angles, and the blocked order in which it sums an episode's rewards.
 //!
-//! [`fma`]`(a, b, c)` is a fused multiply-add (one rounding, `f32::mul_add`'s bits), as XLA
-//! emits on a CPU with FMA; `a * b + c` written out rounds twice. `sin`, `cos` and `atan2` are the C library's, which
+//! `a.mul_add(b, c)` is a fused multiply-add (one rounding), as XLA emits on a CPU with FMA;
+//! `a * b + c` written out rounds twice. `sin`, `cos` and `atan2` are the C library's, which
 //! Rust's `f32` methods call on Linux.
 
 use std::f32::consts::PI;
 
 /// `2π` in float32 (`6.2831855`).
 const TWO_PI: f32 = 2.0 * PI;
-
-/// The low bits of an `f64` that an `f32` of the same value lacks (52 − 23 of the fraction).
-const F32_DROPPED_BITS_MASK: u64 = (1 << 29) - 1;
-
-/// Those low bits of an `f64` that lies exactly half-way between two neighbouring `f32`s.
-const F32_HALFWAY_BITS: u64 = 1 << 28;
-
-/// `a × b + c` rounded once to `f32`: the bits of `a.mul_add(b, c)`, which a build without
-/// FMA instructions (the default x86-64 target) makes a call into the C library — a quarter
-/// of a Kheperax episode's time before. The product of two `f32`s is exact in `f64` and the
-/// sum rounds once there; rounding that to `f32` again gives the fused result unless the
-/// `f64` lies exactly half-way between two `f32`s and is not the exact sum (the exact value
-/// may then lie on either side), or lies below the `f32` normal range (where the half-way
-/// points sit elsewhere); those rare cases take `mul_add`. (`f64` rounding cannot cross a
-/// half-way point: each is an `f64`.)
-#[inline]
-pub fn fma(a: f32, b: f32, c: f32) -> f32 {
-    if cfg!(target_feature = "fma") {
-        return a.mul_add(b, c);
-    }
-    let r = f64_sum(a, b, c);
-    if needs_fused(r, a, b, c) {
-        a.mul_add(b, c)
-    } else {
-        r as f32
-    }
-}
-
-/// [`fma`] of `a` with each of `b` and `c` lane by lane, written so that the compiler can
-/// vectorise the lanes (one test for the rare cases over all of them).
-#[inline]
-pub fn fma_lanes<const N: usize>(a: f32, b: &[f32; N], c: &[f32; N]) -> [f32; N] {
-    if cfg!(target_feature = "fma") {
-        return std::array::from_fn(|j| a.mul_add(b[j], c[j]));
-    }
-    let r: [f64; N] = std::array::from_fn(|j| f64_sum(a, b[j], c[j]));
-    let rare = (0..N).fold(false, |any, j| any | needs_fused(r[j], a, b[j], c[j]));
-    if rare {
-        std::array::from_fn(|j| fma(a, b[j], c[j]))
-    } else {
-        r.map(|v| v as f32)
-    }
-}
-
-/// `a × b + c` in `f64`: the product exact, the sum rounded once.
-#[inline]
-fn f64_sum(a: f32, b: f32, c: f32) -> f64 {
-    f64::from(a) * f64::from(b) + f64::from(c)
-}
-
-/// Whether rounding the `f64` sum `r` of `a × b + c` to `f32` may differ from fusing it.
-#[inline]
-fn needs_fused(r: f64, a: f32, b: f32, c: f32) -> bool {
-    let halfway = r.to_bits() & F32_DROPPED_BITS_MASK == F32_HALFWAY_BITS;
-    let tiny = r != 0.0 && r.abs() < f64::from(f32::MIN_POSITIVE);
-    let inexact = || {
-        let (ab, c) = (f64::from(a) * f64::from(b), f64::from(c));
-        r - ab != c || r - c != ab
-    };
-    tiny || (halfway && inexact())
-}
 
 /// Below this magnitude XLA's tanh returns its argument.
 const TANH_IDENTITY_BELOW: f32 = 0.0004;
@@ -106,12 +45,12 @@ pub fn xla_tanh(x: f32) -> f32 {
     let z = c * c;
     let mut p = TANH_NUMERATOR[0];
     for &a in &TANH_NUMERATOR[1..] {
-        p = fma(z, p, a);
+        p = z.mul_add(p, a);
     }
     let p = c * p;
     let mut q = TANH_DENOMINATOR[0];
     for &b in &TANH_DENOMINATOR[1..] {
-        q = fma(z, q, b);
+        q = z.mul_add(q, b);
     }
     p / q
 }
@@ -188,62 +127,6 @@ mod tests {
         }
         assert_eq!(xla_tanh(0.0001), 0.0001);
         assert_eq!(xla_tanh(-25.0), -1.0);
-    }
-
-    /// `f32::mul_add` computed as the C library does (the reference `fma` must match).
-    fn fused(a: f32, b: f32, c: f32) -> f32 {
-        a.mul_add(b, c)
-    }
-
-    #[test]
-    fn fma_has_the_bits_of_mul_add_on_random_and_half_way_operands() {
-        use rand::{RngExt, SeedableRng};
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        let mut checked = 0;
-        for _ in 0..200_000 {
-            let e = |rng: &mut rand_chacha::ChaCha8Rng| 2f32.powi(rng.random_range(-40..40));
-            let (a, b, c) = (
-                rng.random_range(-1.0f32..1.0) * e(&mut rng),
-                rng.random_range(-1.0f32..1.0) * e(&mut rng),
-                rng.random_range(-1.0f32..1.0) * e(&mut rng),
-            );
-            assert_eq!(
-                fma(a, b, c).to_bits(),
-                fused(a, b, c).to_bits(),
-                "{a} {b} {c}"
-            );
-            checked += 1;
-        }
-        // 1 + 2⁻²³ + 2⁻²⁴ − 2⁻⁷⁰ rounds in f64 to the half-way point 1 + 2⁻²³ + 2⁻²⁴; rounded
-        // once it is 1 + 2⁻²³, rounded twice (to even) 1 + 2⁻²².
-        let (a, b, c) = (
-            2f32.powi(-24) * (1.0 + 2f32.powi(-23)),
-            1.0 - 2f32.powi(-23),
-            1.0 + 2f32.powi(-23),
-        );
-        assert_eq!(fused(a, b, c), 1.0 + 2f32.powi(-23));
-        assert_eq!(fma(a, b, c).to_bits(), fused(a, b, c).to_bits());
-        assert_ne!(
-            (f64::from(a) * f64::from(b) + f64::from(c)) as f32,
-            fused(a, b, c)
-        );
-        // Below the normal range, zeros, infinities.
-        for (a, b, c) in [
-            (1e-20f32, 1e-20, 1e-39),
-            (f32::MIN_POSITIVE, 0.5, 0.0),
-            (0.0, -1.0, -0.0),
-            (-0.0, 1.0, 0.0),
-            (f32::MAX, 2.0, 0.0),
-            (3.0, 0.5, f32::INFINITY),
-        ] {
-            assert_eq!(
-                fma(a, b, c).to_bits(),
-                fused(a, b, c).to_bits(),
-                "{a} {b} {c}"
-            );
-            checked += 1;
-        }
-        assert!(checked > 200_000);
     }
 
     #[test]

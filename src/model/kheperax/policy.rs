@@ -2,7 +2,7 @@
 
 use rand::RngExt;
 
-use super::numerics::{fma, fma_lanes, xla_tanh};
+use super::numerics::xla_tanh;
 use crate::model::rng::SimRng;
 
 /// Inputs: the three lasers, then the two bumpers.
@@ -81,23 +81,21 @@ impl Mlp {
     /// the hidden layer accumulated with fused multiply-adds, the first output with rounded
     /// products and sums, the second with fused multiply-adds.
     pub fn act(&self, obs: &[f32; NUM_INPUTS]) -> [f32; NUM_OUTPUTS] {
-        // The eight neurons side by side (a switched-off one computed, then zeroed).
-        let mut acc: [f32; NUM_HIDDEN] = std::array::from_fn(|j| obs[0] * self.k0[0][j]);
-        for i in 1..NUM_INPUTS {
-            acc = fma_lanes(obs[i], &self.k0[i], &acc);
-        }
         let h: [f32; NUM_HIDDEN] = std::array::from_fn(|j| {
-            if self.hidden_on[j] {
-                (acc[j] + self.b0[j]).max(0.0)
-            } else {
-                0.0
+            if !self.hidden_on[j] {
+                return 0.0;
             }
+            let mut acc = obs[0] * self.k0[0][j];
+            for i in 1..NUM_INPUTS {
+                acc = obs[i].mul_add(self.k0[i][j], acc);
+            }
+            (acc + self.b0[j]).max(0.0)
         });
         let mut left = h[0] * self.k1[0][0];
         let mut right = h[0] * self.k1[0][1];
         for j in 1..NUM_HIDDEN {
             left += h[j] * self.k1[j][0];
-            right = fma(h[j], self.k1[j][1], right);
+            right = h[j].mul_add(self.k1[j][1], right);
         }
         [xla_tanh(left + self.b1[0]), xla_tanh(right + self.b1[1])]
     }

@@ -2,7 +2,7 @@
 
 use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-use super::numerics::{floored_mod, fma};
+use super::numerics::floored_mod;
 use crate::model::maze::Maze;
 
 /// The robot's radius (`Robot.create_default_robot`).
@@ -203,10 +203,10 @@ impl KheperaxWorld {
                 continue;
             }
             let (ex, ey) = (w.x2 - w.x1, w.y2 - w.y1);
-            let num = fma(p.x - w.x1, ex, (p.y - w.y1) * ey);
-            let den = fma(ex, ex, ey * ey);
+            let num = (p.x - w.x1).mul_add(ex, (p.y - w.y1) * ey);
+            let den = ex.mul_add(ex, ey * ey);
             let u = (num / den).clamp(0.0, 1.0);
-            let (qx, qy) = (fma(u, ex, w.x1), fma(u, ey, w.y1));
+            let (qx, qy) = (u.mul_add(ex, w.x1), u.mul_add(ey, w.y1));
             let (vx, vy) = (qx - p.x, qy - p.y);
             let dist = (vx * vx + vy * vy).sqrt();
             collides |= dist <= ROBOT_RADIUS;
@@ -229,12 +229,15 @@ impl KheperaxWorld {
         let rays = LASER_ANGLES_RAD.map(|la| {
             let a = p.angle + la;
             let (x2, y2) = match self.laser_codegen {
-                LaserCodegen::Narrow => (x1 + LASER_RANGE * a.cos(), fma(LASER_RANGE, a.sin(), y1)),
-                LaserCodegen::Wide => {
-                    (fma(LASER_RANGE, a.cos(), x1), fma(LASER_RANGE, a.sin(), y1))
+                LaserCodegen::Narrow => {
+                    (x1 + LASER_RANGE * a.cos(), LASER_RANGE.mul_add(a.sin(), y1))
                 }
+                LaserCodegen::Wide => (
+                    LASER_RANGE.mul_add(a.cos(), x1),
+                    LASER_RANGE.mul_add(a.sin(), y1),
+                ),
             };
-            (x2, y2, x1 - x2, y1 - y2, fma(x1, y2, -(y1 * x2)))
+            (x2, y2, x1 - x2, y1 - y2, x1.mul_add(y2, -(y1 * x2)))
         });
         let mut nearest = [f32::INFINITY; 3];
         for w in &self.walls {
@@ -250,14 +253,14 @@ impl KheperaxWorld {
                     continue;
                 }
                 let (dx34, dy34) = (x3 - x4, y3 - y4);
-                let d = fma(dx12, dy34, -(dy12 * dx34));
-                let c34 = fma(x3, y4, -(y3 * x4));
-                let ix = fma(c12, dx34, -(dx12 * c34)) / d;
-                let iy = fma(c12, dy34, -(dy12 * c34)) / d;
+                let d = dx12.mul_add(dy34, -(dy12 * dx34));
+                let c34 = x3.mul_add(y4, -(y3 * x4));
+                let ix = c12.mul_add(dx34, -(dx12 * c34)) / d;
+                let iy = c12.mul_add(dy34, -(dy12 * c34)) / d;
                 let (vx, vy) = (x1 - ix, y1 - iy);
                 let squared = match self.laser_codegen {
                     LaserCodegen::Narrow => vx * vx + vy * vy,
-                    LaserCodegen::Wide => fma(vx, vx, vy * vy),
+                    LaserCodegen::Wide => vx.mul_add(vx, vy * vy),
                 };
                 *n = n.min(squared.sqrt());
             }

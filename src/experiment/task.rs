@@ -128,13 +128,7 @@ pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingT
         aggregate: experiment.config.evolution.aggregate,
         episodes_per_maze: experiment.config.evolution.episodes_per_maze.max(1),
         progress,
-        objectives: match (&kheperax, novelty) {
-            (Some(k), _) => {
-                Objectives::kheperax(k.settings.episode_steps, k.settings.hidden_neuron_genes)
-            }
-            (None, Some(_)) => Objectives::with_novelty(),
-            (None, None) => Objectives::paper(),
-        },
+        objectives: experiment.config.objectives(),
         kind: experiment.config.controller.kind,
         direct_links: experiment.config.controller.direct_links,
         min_hidden_neurons: experiment.config.controller.min_hidden_neurons,

@@ -154,6 +154,20 @@ pub fn run_session(session: Session, dir: &Path, quiet: bool) -> Exit {
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
+    let fitness_label = experiment
+        .config
+        .objectives()
+        .labels()
+        .first()
+        .cloned()
+        .unwrap_or_default();
+    // The paper's F1 reads well to a tenth; Kheperax's fitness (minus a sum of squared
+    // actions, near zero) needs its decimals.
+    let digits = if experiment.config.task.is_homing() {
+        1
+    } else {
+        4
+    };
     let started = Instant::now();
     let result = session.run(&control, RunOptions::default(), |notice| {
         let Notice::Event(event) = notice else {
@@ -164,8 +178,15 @@ pub fn run_session(session: Session, dir: &Path, quiet: bool) -> Exit {
         match event {
             Event::Generation(g) => {
                 bar.inc(1);
+                let archive = g.archive.as_ref().map_or_else(String::new, |a| {
+                    let m = a.metrics();
+                    format!(
+                        " · coverage {:.1} % · QD-score {:.1}",
+                        m.coverage_pct, m.qd_score
+                    )
+                });
                 bar.set_message(format!(
-                    "run {} gen {} · {} evaluations · best F1 {:.1}",
+                    "run {} gen {} · {} evaluations · best {fitness_label} {:.digits$}{archive}",
                     g.run,
                     g.generation,
                     progress.total_evaluations(),
@@ -173,8 +194,12 @@ pub fn run_session(session: Session, dir: &Path, quiet: bool) -> Exit {
                 ));
                 if quiet && g.generation % 10 == 0 {
                     eprintln!(
-                        "run {} generation {} evaluations {} best F1 {:.2}",
-                        g.run, g.generation, g.evaluations, progress.best_f1
+                        "run {} generation {} evaluations {} best {fitness_label} {:.prec$}{archive}",
+                        g.run,
+                        g.generation,
+                        g.evaluations,
+                        progress.best_f1,
+                        prec = digits + 1
                     );
                 }
             }

@@ -1,14 +1,17 @@
-//! The report's figures, drawn as SVG and rasterised to PNG, from the run's own data: the local and global Pareto fronts (the paper's Figure 5), success and time per controller (Figure 6), and the trials' trajectories in each environment (Figures 7–9).
+//! The report's figures, drawn as SVG and rasterised to PNG, from the run's own data: the local and global Pareto fronts (the paper's Figure 5), a quality-diversity run's archive (`qd_figures`), success and time per controller (Figure 6), and the trials' trajectories in each environment (Figures 7–9).
 
 use std::path::Path;
 
-use crate::experiment::config::Experiment;
+use crate::experiment::config::{Experiment, TaskSettings};
+use crate::experiment::generation::HistoryRow;
 use crate::experiment::mazes::NamedMaze;
 use crate::experiment::paper;
-use crate::experiment::records::Score;
+use crate::experiment::records::{Objective, Score};
 use crate::experiment::robustness::{RobustnessResults, TrialOutcome};
 use crate::experiment::runner::Outcome;
+use crate::model::ann::MAX_HIDDEN;
 use crate::model::maze::Maze;
+use crate::output::qd_figures;
 use crate::output::style::{hex, outcome_color, run_color};
 use crate::output::svg::{Axes, Svg, draw_maze, nice_ticks, svg_to_png};
 
@@ -20,33 +23,62 @@ fn pareto_xy(score: &Score) -> (f64, f64) {
     (score.hidden_neurons as f64, score.f1)
 }
 
-fn fronts_svg(outcome: &Outcome) -> String {
+/// The fronts' plane: the task's fitness over the hidden neurons, with the paper's Table 2
+/// marked when it is the paper's task (`paper`); `most_hidden` the axis' end.
+fn fronts_svg(outcome: &Outcome, fitness_label: &str, most_hidden: usize, paper: bool) -> String {
     let mut svg = Svg::new(760.0, 500.0);
-    let best = outcome
-        .runs
-        .iter()
-        .flat_map(|r| r.front.iter().map(|c| c.score.f1))
-        .fold(PAPER_BEST_F1_AXIS, f64::max);
-    let (top, y_ticks) = nice_ticks(best * 1.05, 8);
+    let fitness = || {
+        outcome
+            .runs
+            .iter()
+            .flat_map(|r| r.front.iter().map(|c| c.score.f1))
+    };
+    let floor = if paper {
+        PAPER_BEST_F1_AXIS
+    } else {
+        f64::NEG_INFINITY
+    };
+    let best = fitness().fold(floor, f64::max);
+    let worst = fitness().fold(0.0, f64::min);
+    // An axis from 0 up for the homing fitness, from the worst value up to 0 for a fitness
+    // that is at most 0 (Kheperax's).
+    let (y_range, y_ticks) = if worst < 0.0 && best <= 0.0 {
+        let (bottom, ticks) = nice_ticks(-worst * 1.05, 8);
+        (
+            (-bottom, 0.0),
+            ticks.into_iter().rev().map(|t| -t).collect::<Vec<_>>(),
+        )
+    } else {
+        let (top, ticks) = nice_ticks(best.max(f64::MIN_POSITIVE) * 1.05, 8);
+        ((0.0, top), ticks)
+    };
     let axes = Axes {
         x0: 80.0,
         y0: 40.0,
         w: 520.0,
         h: 390.0,
-        x_range: (0.0, 15.0),
-        y_range: (0.0, top),
+        x_range: (0.0, most_hidden as f64),
+        y_range,
     };
+    let x_ticks: Vec<f64> = (0..=most_hidden)
+        .step_by(most_hidden.div_ceil(5).max(1))
+        .map(|k| k as f64)
+        .collect();
     axes.draw(
         &mut svg,
         "hidden neurons (F2)",
-        "F1 (homing fitness)",
-        &[0.0, 3.0, 6.0, 9.0, 12.0, 15.0],
+        fitness_label,
+        &x_ticks,
         &y_ticks,
     );
     svg.text(
         380.0,
         24.0,
-        "Local Pareto fronts of every run and the global front (cf. the paper's Figure 5)",
+        if paper {
+            "Local Pareto fronts of every run and the global front (cf. the paper's Figure 5)"
+        } else {
+            "Local Pareto fronts of every run and the global front"
+        },
         14.0,
         "middle",
     );
@@ -71,11 +103,15 @@ fn fronts_svg(outcome: &Outcome) -> String {
     for (x, y) in mapped {
         svg.circle(x, y, 7.0, "none", "black");
     }
-    let paper: Vec<(f64, f64)> = paper::GLOBAL_FRONT
-        .iter()
-        .map(|p| axes.map(p.hidden_neurons as f64, p.f1))
-        .collect();
-    for &(x, y) in &paper {
+    let marks: Vec<(f64, f64)> = if paper {
+        paper::GLOBAL_FRONT
+            .iter()
+            .map(|p| axes.map(p.hidden_neurons as f64, p.f1))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    for &(x, y) in &marks {
         svg.line(
             &[(x - 5.0, y - 5.0), (x + 5.0, y + 5.0)],
             "#d62728",
@@ -103,7 +139,9 @@ fn fronts_svg(outcome: &Outcome) -> String {
         true,
     );
     svg.text(lx + 10.0, y, "global front", 12.0, "start");
-    svg.text(lx + 10.0, y + 18.0, "× paper's Table 2", 12.0, "start");
+    if paper {
+        svg.text(lx + 10.0, y + 18.0, "× paper's Table 2", 12.0, "start");
+    }
     svg.finish()
 }
 
@@ -217,9 +255,10 @@ fn put(
     Ok(())
 }
 
-/// Writes every figure of an experiment into `dir` as PNG (and its SVG source): the fronts,
-/// then the robustness figures if the tests ran; returns `(file, caption)` pairs for the
-/// report.
+/// Writes every figure of an experiment into `dir` as PNG (and its SVG source): the fronts
+/// (when the hidden neurons are an objective), a quality-diversity run's archive metrics over
+/// evaluations (from `history`) and each run's final archive, then the robustness figures if
+/// the tests ran; returns `(file, caption)` pairs for the report.
 ///
 /// # Errors
 /// I/O errors.
@@ -227,9 +266,72 @@ pub fn write_all(
     dir: &Path,
     experiment: &Experiment,
     outcome: &Outcome,
+    history: &[HistoryRow],
 ) -> anyhow::Result<Vec<(String, String)>> {
     let mut out = Vec::new();
-    put(dir, &mut out, "fronts", &fronts_svg(outcome), "Local Pareto fronts of every run, the global front (dashed) and the paper's Table 2 (×) — the paper's Figure 5".into())?;
+    let objectives = experiment.config.objectives();
+    let paper_task = matches!(experiment.config.task, TaskSettings::Homing);
+    if objectives.index_of(Objective::HiddenNeurons).is_some() {
+        let most_hidden = if paper_task {
+            MAX_HIDDEN
+        } else {
+            crate::model::kheperax::NUM_HIDDEN
+        };
+        let fitness_label = objectives.labels().first().cloned().unwrap_or_default();
+        let caption = if paper_task {
+            "Local Pareto fronts of every run, the global front (dashed) and the paper's Table 2 (×) — the paper's Figure 5"
+        } else {
+            "Local Pareto fronts of every run and the global front (dashed)"
+        };
+        put(
+            dir,
+            &mut out,
+            "fronts",
+            &fronts_svg(outcome, &fitness_label, most_hidden, paper_task),
+            caption.into(),
+        )?;
+    }
+    if let Some(svg) = qd_figures::metrics_svg(history) {
+        put(
+            dir,
+            &mut out,
+            "qd-metrics",
+            &svg,
+            "Coverage and QD-score over evaluations, one line per run".into(),
+        )?;
+    }
+    if let Some(maze) = experiment.evolution_mazes.first() {
+        for r in &outcome.runs {
+            if let Some(a) = &r.archive {
+                put(
+                    dir,
+                    &mut out,
+                    &format!("archive-run{}", r.run),
+                    &qd_figures::archive_svg(a, experiment.config.descriptor(), &maze.maze),
+                    format!(
+                        "Run {}'s final archive over the {} descriptor{}, each cell coloured by its {}",
+                        r.run,
+                        experiment.config.descriptor().name(),
+                        if experiment
+                            .config
+                            .descriptor()
+                            .position_m(&[0.0, 0.0], [1.0, 1.0])
+                            .is_some()
+                        {
+                            format!(" in {}", maze.stem)
+                        } else {
+                            String::new()
+                        },
+                        if a.report.metrics.moqd_score.is_some() {
+                            "front's hypervolume"
+                        } else {
+                            "best fitness"
+                        }
+                    ),
+                )?;
+            }
+        }
+    }
     if let Some(r) = &outcome.robustness {
         out.extend(write_robustness(dir, r, &experiment.test_mazes)?);
     }

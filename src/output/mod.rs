@@ -8,6 +8,7 @@ pub mod export;
 pub mod figures;
 pub mod files;
 pub mod legacy;
+pub mod qd_figures;
 pub mod render;
 pub mod report;
 pub mod rerun_log;

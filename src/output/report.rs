@@ -1,10 +1,12 @@
-//! The reproduction report: the paper's tables beside ours as Markdown, and `REPORT.md` with its figures in the results folder.
+//! The reproduction report: the paper's tables beside ours as Markdown (another task's own tables, a quality-diversity run's archive metrics), and `REPORT.md` with its figures in the results folder.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
+use crate::experiment::config::TaskSettings;
 use crate::experiment::paper::{self, display_name as paper_name};
 use crate::experiment::robustness::RobustnessResults;
+use crate::model::evo::archive::QdMetrics;
 use crate::output::summary::Summary;
 
 fn fmt_opt(v: Option<f64>, digits: usize) -> String {
@@ -36,8 +38,43 @@ pub fn robustness_markdown(results: &RobustnessResults) -> String {
     s
 }
 
-/// Table 2 beside the paper's: the global front.
+/// Whether a summary's experiment is on the paper's homing task (so its tables sit beside the
+/// paper's).
+fn is_paper_task(summary: &Summary) -> bool {
+    matches!(summary.config.task, TaskSettings::Homing)
+}
+
+/// The global front of a task other than the paper's: fitness (to the digits its scale needs)
+/// and hidden neurons, with no paper to compare.
+fn other_front_markdown(summary: &Summary) -> String {
+    let mut s =
+        String::from("| no | fitness | hidden neurons | run | id |\n|---|---|---|---|---|\n");
+    let mut front = summary.global_front.clone();
+    front.sort_by(|a, b| {
+        a.score
+            .hidden_neurons
+            .cmp(&b.score.hidden_neurons)
+            .then(b.score.f1.total_cmp(&a.score.f1))
+    });
+    for (k, e) in front.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "| {} | {:.5} | {} | {} | {} |",
+            k + 1,
+            e.score.f1,
+            e.score.hidden_neurons,
+            e.controller.run,
+            e.controller.id
+        );
+    }
+    s
+}
+
+/// The global front: Table 2 beside the paper's for the paper's task, else the task's own.
 pub fn global_front_markdown(summary: &Summary) -> String {
+    if !is_paper_task(summary) {
+        return other_front_markdown(summary);
+    }
     // Validation columns only when the front was merged on validation (every entry has one).
     let validated = !summary.global_front.is_empty()
         && summary.global_front.iter().all(|e| e.validation.is_some());
@@ -88,8 +125,13 @@ pub fn global_front_markdown(summary: &Summary) -> String {
 
 /// Per-run summary: evaluations and final fronts.
 pub fn runs_markdown(summary: &Summary) -> String {
-    let mut s = String::from(
-        "| run | seed | generations | evaluations | final front (hidden: F1) |\n|---|---|---|---|---|\n",
+    let (digits, fitness) = if is_paper_task(summary) {
+        (1, "F1")
+    } else {
+        (5, "fitness")
+    };
+    let mut s = format!(
+        "| run | seed | generations | evaluations | final front (hidden: {fitness}) |\n|---|---|---|---|---|\n",
     );
     for r in &summary.runs {
         let mut f = r.front.clone();
@@ -101,7 +143,7 @@ pub fn runs_markdown(summary: &Summary) -> String {
                     "{}: {:.1} (validation {:.0} %)",
                     e.score.hidden_neurons, e.score.f1, v.success_pct
                 ),
-                None => format!("{}: {:.1}", e.score.hidden_neurons, e.score.f1),
+                None => format!("{}: {:.digits$}", e.score.hidden_neurons, e.score.f1),
             })
             .collect::<Vec<_>>()
             .join(", ");
@@ -109,6 +151,60 @@ pub fn runs_markdown(summary: &Summary) -> String {
             s,
             "| {} | {} | {} | {} | {front} |",
             r.run, r.seed, r.generations, r.evaluations
+        );
+    }
+    s
+}
+
+/// A quality-diversity experiment's archives: each run's final metrics, and their mean.
+pub fn qd_markdown(summary: &Summary) -> String {
+    let moqd = summary
+        .runs
+        .iter()
+        .any(|r| r.qd.is_some_and(|m| m.moqd_score.is_some()));
+    let mut s =
+        String::from("| run | evaluations | filled cells | coverage % | QD-score | max fitness |");
+    s.push_str(if moqd {
+        " MOQD-score | global hypervolume |\n|---|---|---|---|---|---|---|---|\n"
+    } else {
+        "\n|---|---|---|---|---|---|\n"
+    });
+    let row = |s: &mut String, name: &str, m: &QdMetrics| {
+        let _ = write!(
+            s,
+            "| {name} | {} | {} of {} | {:.2} | {:.2} | {:.5} |",
+            m.evaluations, m.filled_cells, m.cells, m.coverage_pct, m.qd_score, m.max_fitness
+        );
+        if moqd {
+            let _ = write!(
+                s,
+                " {} | {} |",
+                fmt_opt(m.moqd_score, 4),
+                fmt_opt(m.global_hypervolume, 4)
+            );
+        }
+        s.push('\n');
+    };
+    for r in &summary.runs {
+        if let Some(m) = &r.qd {
+            row(&mut s, &r.run.to_string(), m);
+        }
+    }
+    if let Some(m) = &summary.qd
+        && summary.runs.len() > 1
+    {
+        row(&mut s, "mean", m);
+    }
+    if let Some(m) = summary.runs.iter().find_map(|r| r.qd) {
+        let _ = writeln!(
+            s,
+            "\nThe QD-score adds {} to each filled cell's best fitness (so that it grows with coverage whatever the fitness' sign){}.",
+            m.qd_offset,
+            if moqd {
+                "; the MOQD-score sums the cells' front hypervolumes"
+            } else {
+                ""
+            }
         );
     }
     s
@@ -161,10 +257,23 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
     }
     let _ = writeln!(
         s,
-        "## Global Pareto front (the paper's Table 2)\n\n{}",
+        "## {}\n\n{}",
+        if is_paper_task(summary) {
+            "Global Pareto front (the paper's Table 2)"
+        } else {
+            "Global front"
+        },
         global_front_markdown(summary)
     );
     let _ = writeln!(s, "## Runs\n\n{}", runs_markdown(summary));
+    if summary.runs.iter().any(|r| r.qd.is_some()) {
+        let _ = writeln!(
+            s,
+            "## Quality-diversity archive\n\nEach run's archive after its last generation ({} descriptor).\n\n{}",
+            summary.config.descriptor().name(),
+            qd_markdown(summary)
+        );
+    }
     if !summary.robustness_summary.is_empty() {
         let r = RobustnessResults {
             trials: Vec::new(),

@@ -1,4 +1,4 @@
-//! The Rerun logger: turns the experiment's events into one recording (maze geometry, Pareto fronts, trajectories, metrics, robustness), saved to `.rrd` or streamed to a viewer.
+//! The Rerun logger: turns the experiment's events into one recording (maze geometry, Pareto fronts, trajectories, metrics, quality-diversity archives, robustness), saved to `.rrd` or streamed to a viewer.
 //!
 //! Frames: Rerun's 2-D views draw y downwards, so every 2-D position is logged in the *view
 //! frame* `(x_view, y_view) = (x, −y)` of the maze frame (metres) or of the Pareto plane
@@ -13,8 +13,10 @@ use crate::experiment::mazes::NamedMaze;
 use crate::experiment::records::{FrontController, Score};
 use crate::experiment::robustness::{RobustnessResults, TrialOutcome};
 use crate::experiment::runner::{Event, Outcome, ValidatedFront};
+use crate::model::evo::archive::ArchiveReport;
 use crate::model::maze::Maze;
 use crate::model::sim::Pose2;
+use crate::output::qd_figures::archive_pixels;
 use crate::output::style::{outcome_color, run_color};
 
 /// The recording's application id.
@@ -286,6 +288,37 @@ impl RerunLogger {
             rec.log(
                 format!("metrics/{name}/run_{run}"),
                 &rerun::Scalars::single(v),
+            )?;
+        }
+        if let Some(archive) = &record.archive {
+            self.log_archive(run, &archive.report)?;
+        }
+        Ok(())
+    }
+
+    /// A quality-diversity archive at this generation: its metrics as scalars and, for a 2-D
+    /// grid, the grid as an image (a pixel per cell, coloured by its value as in the report).
+    fn log_archive(&self, run: usize, report: &ArchiveReport) -> anyhow::Result<()> {
+        let m = &report.metrics;
+        let scalars = [
+            ("coverage_pct", Some(m.coverage_pct)),
+            ("qd_score", Some(m.qd_score)),
+            ("max_fitness", Some(m.max_fitness)),
+            ("moqd_score", m.moqd_score),
+            ("global_hypervolume", m.global_hypervolume),
+        ];
+        for (name, v) in scalars {
+            if let Some(v) = v {
+                self.rec.log(
+                    format!("metrics/{name}/run_{run}"),
+                    &rerun::Scalars::single(v),
+                )?;
+            }
+        }
+        if let Some((resolution, rgba)) = archive_pixels(report) {
+            self.rec.log(
+                format!("archive/run_{run}"),
+                &rerun::Image::from_rgba32(rgba, resolution),
             )?;
         }
         Ok(())

@@ -86,6 +86,11 @@ impl ResultsWriter {
         &self.dir
     }
 
+    /// The history so far (the rows of `history.csv`, in the order they came).
+    pub fn history(&self) -> &[HistoryRow] {
+        &self.rows
+    }
+
     /// Records one event (generations go to `history.csv` at once).
     ///
     /// # Errors

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use super::{OutMode, SessionError, check_out_over_inputs, prepare_folder, write_results};
 use crate::experiment::config::Experiment;
 use crate::experiment::generation::{HistoryRow, RunRecord};
-use crate::experiment::records::{FrontController, Objectives};
+use crate::experiment::records::FrontController;
 use crate::experiment::robustness::{Protocol, Trial, summarise};
 use crate::experiment::runner::{
     Checkpoints, Outcome, RunCheckpoint, front_controllers, global_front, robustness_seed,
@@ -14,7 +14,7 @@ use crate::experiment::runner::{
 use crate::experiment::sweep::SweepJob;
 use crate::experiment::task::robot_model;
 use crate::model::evo::RunControl;
-use crate::model::evo::pareto::hypervolume_2d;
+use crate::model::evo::pareto::hypervolume;
 use crate::output::checkpoint::{self, CheckpointWriter, Loaded};
 use crate::output::files::write_atomically;
 use crate::output::results::{LoadedResults, ResultsWriter, load_results};
@@ -273,19 +273,22 @@ pub fn merge(
 /// A setting's row of the sweep report.
 fn sweep_row(job: &SweepJob, summary: &Summary, mazes: &[String]) -> SweepRow {
     {
-        let objectives = Objectives::paper();
+        // The task's fitness and, where they are an objective, the hidden neurons (not
+        // novelty, which is measured against a population).
+        let objectives = summary.config.objectives();
+        let k = objectives.as_slice().len().min(2);
         let points: Vec<Vec<f64>> = summary
             .global_front
             .iter()
-            .map(|e| objectives.values(&e.score))
+            .map(|e| objectives.values(&e.score)[..k].to_vec())
             .collect();
         SweepRow {
             setting: job.setting,
             values: job.values.clone(),
-            hypervolume: hypervolume_2d(
+            hypervolume: hypervolume(
                 &points,
-                &objectives.reference_point(),
-                &objectives.senses(),
+                &objectives.reference_point()[..k],
+                &objectives.senses()[..k],
             ),
             success: mazes
                 .iter()

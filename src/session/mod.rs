@@ -65,11 +65,12 @@ pub enum OutMode {
 /// not be written goes into the outcome's failures (and so into the summary).
 fn write_results(writer: ResultsWriter, experiment: &Experiment, outcome: &mut Outcome) -> Summary {
     let dir = writer.dir().to_owned();
+    let history = writer.history().to_vec();
     if let Err(e) = writer.finish(outcome) {
         outcome.failures.push(e.to_string());
     }
     if let Err(e) =
-        crate::output::figures::write_all(&dir, experiment, outcome).and_then(|figures| {
+        crate::output::figures::write_all(&dir, experiment, outcome, &history).and_then(|figures| {
             let refs: Vec<(&str, &str)> = figures
                 .iter()
                 .map(|(a, b)| (a.as_str(), b.as_str()))

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::task::{Descriptor, TaskSettings};
+use crate::experiment::records::Objectives;
 use crate::model::evo::nsga2::Nsga2Params;
 use crate::model::evo::pde::PdeParams;
 use crate::model::evo::qd::{QdParams, QdSetup};
@@ -449,6 +450,18 @@ impl ExperimentConfig {
             },
             None => Descriptor::FinalPosition,
         })
+    }
+
+    /// The objectives its runs optimise: Kheperax's fitness (and hidden neurons with on/off
+    /// genes) for the Kheperax task; else the paper's two, with novelty third when it is on.
+    pub fn objectives(&self) -> Objectives {
+        match (&self.task, &self.novelty) {
+            (TaskSettings::Kheperax(k), _) => {
+                Objectives::kheperax(k.episode_steps, k.hidden_neuron_genes)
+            }
+            (TaskSettings::Homing, Some(_)) => Objectives::with_novelty(),
+            (TaskSettings::Homing, None) => Objectives::paper(),
+        }
     }
 }
 

@@ -94,4 +94,26 @@ impl Descriptor {
             Self::Positions { samples } => 2 * samples * mazes,
         }
     }
+
+    /// Where in the first maze (of `size_m`, metres in its frame) a descriptor places the
+    /// robot, when it is a position there (the final position: each coordinate a fraction of
+    /// the maze's size, as `experiment::task::behaviour` computes it); `None` for the others.
+    pub fn position_m(self, descriptor: &[f64], size_m: [f64; 2]) -> Option<[f64; 2]> {
+        match (self, descriptor) {
+            (Self::FinalPosition, [x, y, ..]) => Some([x * size_m[0], y * size_m[1]]),
+            _ => None,
+        }
+    }
+
+    /// The names of its first two dimensions, for a plot's axes.
+    pub fn axis_labels(self) -> [&'static str; 2] {
+        match self {
+            Self::FinalPosition => ["final x (fraction of the maze)", "final y"],
+            Self::Positions { .. } => ["x at the first sample time", "y at the first sample time"],
+            Self::WallsAndSignal => [
+                "share of steps with a wall near",
+                "share of steps with the emitter heard",
+            ],
+        }
+    }
 }

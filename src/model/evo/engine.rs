@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::algorithm::{Algorithm, Breeding, Evaluated, Evaluator, Generation, Slot};
 use super::archive::ArchiveReport;
 use super::choice::AlgorithmConfig;
-use super::pareto::{hypervolume_2d, non_dominated};
+use super::pareto::{hypervolume, non_dominated};
 use super::{EvaluationError, Genome, Individual, Problem, Sense};
 use crate::model::rng::derive_seed;
 
@@ -573,17 +573,7 @@ impl<P: Problem> Engine<P> {
         let front_objectives: Vec<Vec<f64>> =
             front.iter().map(|m| reported(&m.objectives)).collect();
         let reference = self.problem.reference_point();
-        let hypervolume = match k {
-            2 => hypervolume_2d(&front_objectives, &reference[..2], &self.senses[..2]),
-            // One objective: the best value's distance beyond the reference.
-            1 => front_objectives
-                .iter()
-                .map(|o| {
-                    (self.senses[0].to_min(reference[0]) - self.senses[0].to_min(o[0])).max(0.0)
-                })
-                .fold(0.0, f64::max),
-            _ => f64::NAN,
-        };
+        let hypervolume = hypervolume(&front_objectives, &reference[..k], &self.senses[..k]);
         let archive = self
             .algorithm
             .archive(&self.problem, &self.population)

@@ -163,6 +163,20 @@ pub fn hypervolume_2d(points: &[Vec<f64>], reference: &[f64], senses: &[Sense]) 
     volume
 }
 
+/// The hypervolume of a front of one or two objectives (in their own senses) against a
+/// reference point: for one objective the best value's distance beyond the reference, for two
+/// [`hypervolume_2d`]; NaN for more (no exact measure is computed here).
+pub fn hypervolume(points: &[Vec<f64>], reference: &[f64], senses: &[Sense]) -> f64 {
+    match senses.len() {
+        2 => hypervolume_2d(points, reference, senses),
+        1 => points
+            .iter()
+            .map(|o| (senses[0].to_min(reference[0]) - senses[0].to_min(o[0])).max(0.0))
+            .fold(0.0, f64::max),
+        _ => f64::NAN,
+    }
+}
+
 /// Merges several local fronts into the global front: the non-dominated union, with exact
 /// duplicates of objectives kept once (the first met). Returns `(which front, index in it)`.
 pub fn merge_fronts(fronts: &[Vec<Vec<f64>>], senses: &[Sense]) -> Vec<(usize, usize)> {

@@ -12,8 +12,12 @@ use crate::session::{Notice, OutMode};
 /// `rf-homing evaluate`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct EvaluateArgs {
-    /// Results folders (every run's final front is evaluated) and controller files.
-    #[arg(required = true, value_name = "RESULTS_DIR | CONTROLLER.json")]
+    /// Results folders (every run's final front is evaluated), controller files and a
+    /// quality-diversity run's archive files (`archive/run<R>.json`: every elite).
+    #[arg(
+        required = true,
+        value_name = "RESULTS_DIR | CONTROLLER.json | ARCHIVE.json"
+    )]
     pub sources: Vec<PathBuf>,
     /// Mazes: bundled names (arena, o-maze, t-maze, 8-maze, s-maze), maze files, or folders of
     /// them (every *.json, in natural order) (default: the results folder's own test mazes);

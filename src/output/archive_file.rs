@@ -8,12 +8,23 @@ use super::controllers::ControllerFileError;
 use super::files::{WriteError, write_atomically};
 use crate::experiment::archive::ArchiveSnapshot;
 use crate::experiment::records::{ControllerKey, FrontController, Origin, Score};
-use crate::model::brain::NetworkKind;
+use crate::model::brain::{BrainShapeError, NetworkKind};
 use crate::model::evo::Genome;
 use crate::model::evo::archive::QdMetrics;
 
 /// The `format` tag of archive files.
 pub const ARCHIVE_FORMAT: &str = "rf-homing-archive/1";
+
+/// An elite whose genes do not make its network.
+#[derive(Debug, thiserror::Error)]
+#[error("elite {elite}: {source}")]
+pub struct EliteError {
+    /// The elite.
+    pub elite: ControllerKey,
+    /// Why its network cannot be built.
+    #[source]
+    pub source: BrainShapeError,
+}
 
 /// One elite.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -88,7 +99,7 @@ impl ArchiveFile {
     ///
     /// # Errors
     /// A genome that does not decode, naming the elite.
-    pub fn controllers(&self) -> Result<Vec<FrontController>, String> {
+    pub fn controllers(&self) -> Result<Vec<FrontController>, EliteError> {
         self.elites
             .iter()
             .map(|e| {
@@ -101,7 +112,10 @@ impl ArchiveFile {
                     self.network,
                     self.origin.clone(),
                 )
-                .map_err(|err| format!("elite {}: {err}", e.controller))
+                .map_err(|source| EliteError {
+                    elite: e.controller,
+                    source,
+                })
             })
             .collect()
     }
@@ -123,6 +137,19 @@ pub fn save_archive(path: &Path, a: &ArchiveSnapshot) -> Result<(), WriteError> 
         source: std::io::Error::other(e),
     })? + "\n";
     write_atomically(path, text.as_bytes())
+}
+
+/// Whether a file is an archive file (its `format` tag is an archive's, of any version), as
+/// opposed to a controller file: what `evaluate` reads it as. Unreadable files are not.
+pub fn is_archive_file(path: &Path) -> bool {
+    #[derive(Deserialize)]
+    struct Tag {
+        format: String,
+    }
+    crate::model::input::read_text(path, crate::model::input::MAX_INPUT_FILE_BYTES * 8)
+        .ok()
+        .and_then(|text| serde_json::from_str::<Tag>(&text).ok())
+        .is_some_and(|t| t.format.starts_with("rf-homing-archive/"))
 }
 
 /// Reads an archive file and its elites as controllers.
@@ -157,6 +184,6 @@ pub fn load_archive(
             "an elite's weight or score is not a finite number".to_owned(),
         ));
     }
-    let controllers = file.controllers().map_err(invalid)?;
+    let controllers = file.controllers().map_err(|e| invalid(e.to_string()))?;
     Ok((file, controllers))
 }

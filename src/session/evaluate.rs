@@ -21,6 +21,7 @@ use crate::experiment::task::robot_model;
 use crate::model::evo::RunControl;
 use crate::model::robot::NoiseConfig;
 use crate::model::sim::episode::DEFAULT_TRAJECTORY_STRIDE_STEPS;
+use crate::output::archive_file::{is_archive_file, load_archive};
 use crate::output::checkpoint;
 use crate::output::controllers::load_controller;
 use crate::output::files::FolderLock;
@@ -42,7 +43,8 @@ pub const DEFAULT_SEED: u64 = 1;
 /// What to evaluate, as the command line or the GUI says it.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct EvaluateRequest {
-    /// Results folders (every run's final front) and controller files, in order.
+    /// Results folders (every run's final front), controller files and archive files (every
+    /// elite), in order.
     pub sources: Vec<PathBuf>,
     /// Mazes: bundled names or paths (empty: the first results folder's test mazes).
     pub mazes: Vec<String>,
@@ -197,6 +199,10 @@ impl EvaluateRequest {
                 for (_, front) in loaded.fronts {
                     controllers.extend(front.into_iter().map(|c| (c, name.clone())));
                 }
+            } else if is_archive_file(source) {
+                // A quality-diversity run's archive: every elite of every cell.
+                let (_, elites) = load_archive(source).map_err(|e| bad(e.to_string()))?;
+                controllers.extend(elites.into_iter().map(|c| (c, name.clone())));
             } else {
                 let c = load_controller(source).map_err(|e| bad(e.to_string()))?;
                 controllers.push((c, name));

@@ -1,0 +1,269 @@
+//! Quality-diversity runs hold the project's guarantees: MAP-Elites and MOME give the same bits for any thread count, run as shards and merged they equal one machine's run, and killed with SIGKILL then resumed they equal the uninterrupted run — on Kheperax's task and on the paper's.
+
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
+
+mod common;
+use common::{bin, repo, scratch, summary_without_wall_time as summary};
+
+use std::path::{Path, PathBuf};
+use std::process::Stdio;
+use std::time::{Duration, Instant};
+
+/// The tiny MOME experiment on Kheperax's task, with `edit` applied to its text.
+fn mome(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(repo("tests/data/tiny-mome.toml")).expect("tiny-mome");
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, edit(text)).expect("config");
+    path
+}
+
+/// MAP-Elites on the paper's homing task: the tiny PDE experiment's robot and arena, a 5 × 5
+/// grid over the share of steps near a wall and the share the emitter is heard.
+fn map_elites_homing(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(repo("tests/data/tiny.toml"))
+        .expect("tiny")
+        .replace("algorithm = \"pde\"", "algorithm = \"map-elites\"")
+        .replace(
+            "[nsga2]\npopulation = 8\n",
+            "[map_elites]\nbatch_size = 8\ninitial_population = 8\n\n[map_elites.archive]\n\
+             kind = \"grid\"\nbins = [5, 5]\n\n[descriptor]\nkind = \"walls_and_signal\"\n",
+        );
+    assert!(
+        text.contains("[map_elites]"),
+        "the tiny config changed shape"
+    );
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, edit(text)).expect("config");
+    path
+}
+
+fn headless(args: &[&std::ffi::OsStr]) -> std::process::Output {
+    bin()
+        .args(["--headless", "--quiet"])
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn run_ok(cfg: &Path, out: &Path, extra: &[&std::ffi::OsStr]) {
+    let mut args: Vec<&std::ffi::OsStr> = vec![
+        "--config".as_ref(),
+        cfg.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ];
+    args.extend_from_slice(extra);
+    let o = headless(&args);
+    assert!(
+        o.status.success(),
+        "{}: {}",
+        cfg.display(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Everything that must be identical between two complete results folders.
+fn assert_same(reference: &Path, other: &Path, what: &str) {
+    // The thread count is the one setting allowed to differ: it must change nothing else.
+    let comparable = |dir: &Path| {
+        let mut v = summary(dir);
+        if let Some(c) = v["config"].as_object_mut() {
+            c.remove("threads");
+        }
+        v
+    };
+    let (a, b) = (comparable(reference), comparable(other));
+    assert!(a["qd"].is_object(), "{what}: the summary has its qd object");
+    assert_eq!(a, b, "{what}: summary.json");
+    assert_eq!(
+        std::fs::read(reference.join("history.csv")).expect("history"),
+        std::fs::read(other.join("history.csv")).expect("history"),
+        "{what}: history.csv"
+    );
+    let mut names: Vec<_> = std::fs::read_dir(reference.join("controllers"))
+        .expect("controllers")
+        .map(|e| e.expect("entry").file_name())
+        .collect();
+    names.sort();
+    assert!(!names.is_empty(), "{what}: controllers written");
+    for n in names {
+        assert_eq!(
+            std::fs::read(reference.join("controllers").join(&n)).expect("reference"),
+            std::fs::read(other.join("controllers").join(&n)).expect("other"),
+            "{what}: controllers/{}",
+            n.to_string_lossy()
+        );
+    }
+}
+
+#[test]
+fn map_elites_and_mome_give_the_same_bits_for_any_thread_count() {
+    let dir = scratch("qd-threads");
+    let configs = [
+        ("mome", mome(&dir, "mome", |t| t)),
+        (
+            "map-elites",
+            mome(&dir, "me", |t| {
+                t.replace("algorithm = \"mome\"", "algorithm = \"map-elites\"")
+                    .replace("[mome]", "[map_elites]")
+                    .replace("[mome.archive]", "[map_elites.archive]")
+                    .replace("max_front = 4\n", "")
+                    .replace("hidden_neuron_genes = true", "hidden_neuron_genes = false")
+            }),
+        ),
+        (
+            "map-elites on homing",
+            map_elites_homing(&dir, "homing", |t| t),
+        ),
+    ];
+    for (what, cfg) in configs {
+        let one = dir.join(format!("{what}-1"));
+        let three = dir.join(format!("{what}-3"));
+        run_ok(&cfg, &one, &["--threads".as_ref(), "1".as_ref()]);
+        run_ok(&cfg, &three, &["--threads".as_ref(), "3".as_ref()]);
+        assert_same(&one, &three, what);
+        let s = summary(&one);
+        assert!(
+            s["qd"]["coverage_pct"].as_f64().expect("coverage") > 0.0,
+            "{what}: the archive holds elites"
+        );
+    }
+}
+
+#[test]
+fn mome_shards_merged_equal_one_machine() {
+    let dir = scratch("qd-shards");
+    let cfg = mome(&dir, "three", |t| t.replace("runs = 2", "runs = 3"));
+    let whole = dir.join("whole");
+    run_ok(&cfg, &whole, &[]);
+    let mut shards = Vec::new();
+    for i in 0..3 {
+        let out = dir.join(format!("shard-{i}"));
+        run_ok(&cfg, &out, &["--shard".as_ref(), format!("{i}/3").as_ref()]);
+        shards.push(out);
+    }
+    let merged = dir.join("merged");
+    let o = bin()
+        .args(["merge", "--out"])
+        .arg(&merged)
+        .args([&shards[1], &shards[2], &shards[0]])
+        .output()
+        .expect("merge");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_same(&whole, &merged, "merged");
+    let s = summary(&merged);
+    assert!(
+        s["qd"]["moqd_score"].as_f64().expect("moqd") > 0.0,
+        "the merged summary keeps MOME's score"
+    );
+}
+
+#[test]
+fn killed_qd_runs_resume_to_the_uninterrupted_bits() {
+    let dir = scratch("qd-kill");
+    let configs = [
+        (
+            "mome",
+            mome(&dir, "mome", |t| {
+                t.replace("generations = 4", "generations = 40")
+                    .replace("batch_size = 64", "batch_size = 256")
+            }),
+        ),
+        (
+            "map-elites on homing",
+            map_elites_homing(&dir, "homing", |t| {
+                t.replace("generations = 3", "generations = 60")
+                    .replace("batch_size = 8", "batch_size = 16")
+            }),
+        ),
+    ];
+    for (what, cfg) in configs {
+        let reference = dir.join(format!("{what}-reference"));
+        run_ok(&cfg, &reference, &[]);
+        let killed = dir.join(format!("{what}-killed"));
+        let mut child = bin()
+            .args(["--headless", "--quiet", "--config"])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(&killed)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("starts");
+        // Kill it in evolution, once a checkpoint and a few generations are on disk.
+        let start = Instant::now();
+        let mut landed = false;
+        while start.elapsed() < Duration::from_secs(120) {
+            if child.try_wait().expect("try_wait").is_some() {
+                break;
+            }
+            let generations = std::fs::read_to_string(killed.join("history.csv"))
+                .map_or(0, |h| h.lines().count());
+            if killed.join("checkpoint/run0.json").exists() && generations > 3 {
+                landed = true;
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        // SIGKILL: no handler runs, nothing is flushed (a no-op once it has ended).
+        let _ = child.kill();
+        let _ = child.wait();
+        let o = headless(&["--resume".as_ref(), killed.as_os_str()]);
+        assert!(
+            o.status.success(),
+            "{what}: resume: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert_same(&reference, &killed, what);
+        assert!(landed, "{what}: the kill landed in evolution");
+    }
+}
+
+#[test]
+fn evaluate_tests_every_elite_of_an_archive_file_and_refuses_a_bad_one_naming_it() {
+    let dir = scratch("qd-evaluate");
+    let cfg = map_elites_homing(&dir, "homing", |t| t);
+    let results = dir.join("results");
+    run_ok(&cfg, &results, &[]);
+    let archive = results.join("archive/run0.json");
+    let file: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&archive).expect("archive")).expect("json");
+    let elites = file["elites"].as_array().expect("elites").len();
+    assert!(elites > 1, "an archive of several elites");
+    let out = dir.join("evaluation");
+    let o = bin()
+        .args(["evaluate", "--quiet"])
+        .arg(&archive)
+        .args(["--mazes", "o-maze", "--trials", "2", "--out"])
+        .arg(&out)
+        .output()
+        .expect("evaluate");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert_eq!(
+        s["robustness"].as_array().expect("trials").len(),
+        elites * 2,
+        "two trials of every elite"
+    );
+    // An archive of a format this version does not read is refused, naming the file.
+    let bad = dir.join("future.json");
+    let text = std::fs::read_to_string(&archive)
+        .expect("archive")
+        .replace("rf-homing-archive/1", "rf-homing-archive/9");
+    std::fs::write(&bad, text).expect("write");
+    let o = bin()
+        .args(["evaluate", "--quiet"])
+        .arg(&bad)
+        .args(["--mazes", "o-maze", "--out"])
+        .arg(dir.join("refused"))
+        .output()
+        .expect("evaluate");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "refused: {err}");
+    assert!(
+        err.contains("future.json") && err.contains("rf-homing-archive/9"),
+        "{err}"
+    );
+}

@@ -1,4 +1,4 @@
-//! The mazes and experiments shipped with the workbench — the paper's five environments, Kheperax's six mazes, the paper's and the generalising experiments — compiled in so that they work from any directory.
+//! The mazes and experiments shipped with the workbench — the paper's five environments, Kheperax's six mazes, the paper's, the generalising and Kheperax's MAP-Elites experiments — compiled in so that they work from any directory.
 
 use super::paper::ENVIRONMENTS;
 
@@ -63,6 +63,10 @@ pub const PAPER_TOML: &str = include_str!("../../assets/experiments/paper.toml")
 /// The configuration of controllers that generalise (issue 14): the settings the GUI switches
 /// on beyond the paper come from it.
 pub const GENERALISE_TOML: &str = include_str!("../../assets/experiments/generalise.toml");
+
+/// Kheperax's MAP-Elites example, setting for setting (issue 26): the GUI takes Kheperax's
+/// task, policy, mazes and episode from it when the task is switched to Kheperax's.
+pub const KHEPERAX_ME_TOML: &str = include_str!("../../assets/experiments/kheperax-me.toml");
 
 /// A bundled maze, by stem.
 pub fn maze(stem: &str) -> Option<&'static BundledMaze> {

@@ -349,18 +349,34 @@ impl HomingTask {
     }
 }
 
+/// A position's descriptor coordinates: the point of the maze frame as fractions of the
+/// arena's size (`arena_m`), so that `[0, 1]²` is the arena. Both tasks' positions are in the
+/// maze frame (Kheperax's episodes are brought there by [`KheperaxWorld::to_maze_m`], which
+/// undoes a maze's `frame_origin_m`), so this is the one mapping of both.
+pub fn position_descriptor(p_m: [f64; 2], arena_m: [f64; 2]) -> [f64; 2] {
+    [
+        p_m[0] / arena_m[0].max(f64::MIN_POSITIVE),
+        p_m[1] / arena_m[1].max(f64::MIN_POSITIVE),
+    ]
+}
+
+/// The point of the maze frame, metres, that a position's descriptor coordinates `d` stand
+/// for in an arena of `arena_m`: the inverse of [`position_descriptor`] (what draws an
+/// archive over the maze it was evolved in).
+pub fn descriptor_position_m(d: [f64; 2], arena_m: [f64; 2]) -> [f64; 2] {
+    [
+        d[0] * arena_m[0].max(f64::MIN_POSITIVE),
+        d[1] * arena_m[1].max(f64::MIN_POSITIVE),
+    ]
+}
+
 /// A behaviour by `descriptor` from an evaluation's episodes in mazes of `arena_m` sizes.
 pub fn behaviour(
     descriptor: Descriptor,
     artifact: &HomingArtifact,
     arena_m: &[[f64; 2]],
 ) -> Vec<f64> {
-    let at = |p: &Pose2, size: &[f64; 2]| {
-        [
-            p.x_m / size[0].max(f64::MIN_POSITIVE),
-            p.y_m / size[1].max(f64::MIN_POSITIVE),
-        ]
-    };
+    let at = |p: &Pose2, size: &[f64; 2]| position_descriptor([p.x_m, p.y_m], *size);
     match descriptor {
         Descriptor::FinalPosition => {
             let first = artifact.episodes.first().zip(arena_m.first());

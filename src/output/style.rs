@@ -34,3 +34,30 @@ pub fn outcome_color(outcome: crate::experiment::robustness::TrialOutcome) -> [u
         TrialOutcome::Failure => [214, 39, 40],
     }
 }
+
+/// Viridis (matplotlib's perceptually uniform colour map), sampled at nine evenly spaced
+/// points: [`value_color`] interpolates between them.
+const VIRIDIS: [[u8; 3]; 9] = [
+    [68, 1, 84],
+    [71, 44, 122],
+    [59, 81, 139],
+    [44, 113, 142],
+    [33, 144, 141],
+    [39, 173, 129],
+    [92, 200, 99],
+    [170, 220, 50],
+    [253, 231, 37],
+];
+
+/// The colour of a value at `t` of its range (0: the lowest, 1: the highest; clamped, NaN as
+/// 0), on viridis: what colours an archive's cells by their value, in every view of it.
+pub fn value_color(t: f64) -> [u8; 3] {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    let x = t * (VIRIDIS.len() - 1) as f64;
+    let k = (x.floor() as usize).min(VIRIDIS.len() - 2);
+    let f = x - k as f64;
+    let (a, b) = (VIRIDIS[k], VIRIDIS[k + 1]);
+    std::array::from_fn(|i| {
+        (f64::from(a[i]) + (f64::from(b[i]) - f64::from(a[i])) * f).round() as u8
+    })
+}

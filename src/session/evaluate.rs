@@ -202,6 +202,9 @@ impl EvaluateRequest {
                 controllers.push((c, name));
             }
         }
+        if let Some(why) = controllers.iter().find_map(|(c, _)| protocol_refusal(c)) {
+            return Err(bad(format!("evaluate: {why}")));
+        }
         for (k, (c, source)) in controllers.iter().enumerate() {
             if let Some((_, other)) = controllers[..k].iter().find(|(o, _)| o.key == c.key) {
                 return Err(bad(format!(
@@ -274,6 +277,22 @@ impl EvaluateRequest {
     }
 }
 
+/// Why `controller` cannot take the robustness protocol, if it cannot: a Kheperax policy
+/// drives Kheperax's robot (three lasers, two bumpers, no receiver), so the protocol — the
+/// Khepera homing in on the emitter, its success whether it gets there — has nothing to ask
+/// of it.
+pub fn protocol_refusal(controller: &FrontController) -> Option<String> {
+    controller.network.kind().is_kheperax().then(|| {
+        format!(
+            "{} is a {} controller: it drives Kheperax's robot, which hears no emitter, so the \
+             homing robustness protocol (does the Khepera reach the emitter?) does not apply to \
+             it; replay it in its maze instead",
+            controller.key,
+            crate::model::brain::NetworkKind::KheperaxMlp.name()
+        )
+    })
+}
+
 /// How an evaluation ended.
 #[derive(Clone, Debug)]
 pub struct Evaluated {
@@ -320,6 +339,13 @@ impl Evaluation {
     ) -> Result<Evaluated, SessionError> {
         let started = Instant::now();
         // Everything that can be checked is checked before the folder is touched.
+        if let Some(why) = self
+            .controllers
+            .iter()
+            .find_map(|(c, _)| protocol_refusal(c))
+        {
+            return Err(SessionError::BadInput(format!("evaluate: {why}")));
+        }
         if let Some(Destination::Save(p)) = rerun {
             check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
         }

@@ -19,4 +19,6 @@ pub use schema::{
     ExperimentConfig, GeneratedTraining, ProgressMeasure, RobustnessSettings, ValidationSettings,
     read_config_text,
 };
-pub use task::{Descriptor, KheperaxSettings, TaskSettings, bounds as task_bounds};
+pub use task::{
+    Descriptor, DescriptorPlane, KheperaxSettings, TaskSettings, bounds as task_bounds,
+};

@@ -415,6 +415,20 @@ impl ExperimentConfig {
         .expect("bundled generalise.toml parses")
     }
 
+    /// The bundled `kheperax-me.toml` (Kheperax's MAP-Elites example): where the GUI takes
+    /// Kheperax's task, policy, mazes and episode from when the task is switched to it.
+    ///
+    /// # Panics
+    /// Never: the bundled file is checked by the tests.
+    pub fn kheperax_me() -> Self {
+        #[allow(clippy::expect_used)] // compiled-in asset, covered by tests
+        Self::from_toml_str(
+            crate::experiment::bundled::KHEPERAX_ME_TOML,
+            &ConfigSource::Bundled,
+        )
+        .expect("bundled kheperax-me.toml parses")
+    }
+
     /// The selected algorithm with its parameters.
     pub fn algorithm_config(&self) -> AlgorithmConfig {
         match self.algorithm {

@@ -95,3 +95,35 @@ impl Descriptor {
         }
     }
 }
+
+/// What a descriptor's first two coordinates are: the plane an archive over it is drawn on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DescriptorPlane {
+    /// A position in the first evolution maze, as fractions of its arena
+    /// ([`crate::experiment::task::descriptor_position_m`] gives the point in metres): the
+    /// archive lies on the maze's picture.
+    MazePosition,
+    /// Two shares of the episode's control steps, each in `[0, 1]`.
+    Shares {
+        /// What the first coordinate counts.
+        x: &'static str,
+        /// What the second counts.
+        y: &'static str,
+    },
+}
+
+impl Descriptor {
+    /// What its first two coordinates are: the final position; the first maze's position at
+    /// the first sampled time (`positions`, the final position when it samples once); the
+    /// shares of steps near a wall and heard. A descriptor of more than two dimensions
+    /// ([`Self::dims`]) shows on this plane only as a projection.
+    pub fn plane(self) -> DescriptorPlane {
+        match self {
+            Self::FinalPosition | Self::Positions { .. } => DescriptorPlane::MazePosition,
+            Self::WallsAndSignal => DescriptorPlane::Shares {
+                x: "share of steps near a wall",
+                y: "share of steps the emitter is heard",
+            },
+        }
+    }
+}

@@ -2,6 +2,7 @@
 
 use crate::experiment::config::ExperimentConfig;
 use crate::experiment::records::ControllerKey;
+use crate::output::export::ExportFormat;
 
 use super::trajectories::TrajectorySource;
 
@@ -157,6 +158,14 @@ pub enum EvolutionCommand {
     ClearReference,
     /// Select a controller (and replay it).
     Select(ControllerKey),
+    /// Export the selected controller into the export folder (`overwrite`: the user said to
+    /// write over the files of that name there).
+    Export {
+        /// C or ONNX.
+        format: ExportFormat,
+        /// Write over files that are there.
+        overwrite: bool,
+    },
     /// Use a maze file for evolution.
     UseForEvolution(String),
     /// Add a maze file to the robustness tests.

@@ -1,6 +1,7 @@
-//! The GUI workbench (eframe on wgpu): live evolution, Pareto front, trajectories, replay, maze editor, evaluation — panels that collect commands, a controller per tab that runs them, worker threads on the shared session.
+//! The GUI workbench (eframe on wgpu): live evolution, Pareto front, the QD archive, trajectories, replay, maze editor, evaluation — panels that collect commands, a controller per tab that runs them, worker threads on the shared session.
 
 pub mod app;
+pub mod archive;
 pub mod canvas;
 pub mod command;
 pub mod controller;

@@ -40,6 +40,16 @@ pub enum LowerView {
     Robustness,
 }
 
+/// What the evolution tab's maze view shows for an experiment that keeps an archive.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MazeView {
+    /// The quality-diversity archive over the descriptor.
+    #[default]
+    Archive,
+    /// The front's trajectories.
+    Trajectories,
+}
+
 /// The replay's speed when none was chosen yet: simulated seconds per wall-clock second.
 pub const DEFAULT_REPLAY_SPEED: f32 = 4.0;
 
@@ -111,6 +121,10 @@ pub struct Settings {
     /// The maze files used lately (opened or saved in the editor, chosen for evolution or the
     /// tests), the latest first: the maze lists offer them.
     pub recent_mazes: Vec<String>,
+    /// What the evolution tab's maze view shows when the experiment keeps an archive.
+    pub maze_view: MazeView,
+    /// The folder the selected controller is exported to (C or ONNX).
+    pub export_path: String,
 }
 
 /// How many maze files [`Settings::recent_mazes`] keeps.
@@ -206,6 +220,8 @@ impl Default for Settings {
             eval_time_limit_secs: None,
             eval_save_path: "results/evaluation".to_owned(),
             recent_mazes: Vec::new(),
+            maze_view: MazeView::Archive,
+            export_path: "exported".to_owned(),
         }
     }
 }

@@ -3,6 +3,7 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+use crate::experiment::archive::ArchiveSnapshot;
 use crate::experiment::generation::{GenerationRecord, HistoryRow, PopulationMember};
 use crate::experiment::mazes::NamedMaze;
 use crate::experiment::records::{ControllerKey, FrontController};
@@ -234,6 +235,41 @@ impl ExperimentView {
     /// Finds a controller by run and id.
     pub fn find(&self, key: ControllerKey) -> Option<&FrontController> {
         self.front_of(key.run).iter().find(|c| c.key == key)
+    }
+
+    /// A controller by run and id: a front's, else an elite of its run's archive (decoded
+    /// from the archive's genes); `Err` for an elite whose genome does not decode.
+    ///
+    /// # Errors
+    /// The elite's genome does not decode, in words.
+    pub fn controller(&self, key: ControllerKey) -> Option<Result<FrontController, String>> {
+        if let Some(c) = self.find(key) {
+            return Some(Ok(c.clone()));
+        }
+        let archive = self.archive_of(key.run)?;
+        let k = archive.ids.iter().position(|&id| id == key.id)?;
+        archive.controller(k).map(|r| r.map_err(|e| e.to_string()))
+    }
+
+    /// The latest archive of a run, when its algorithm keeps one (MAP-Elites, MOME).
+    pub fn archive_of(&self, run: usize) -> Option<&Arc<ArchiveSnapshot>> {
+        self.runs.get(&run)?.latest.as_ref()?.archive.as_ref()
+    }
+
+    /// The runs that have an archive, in run order.
+    pub fn archive_runs(&self) -> Vec<usize> {
+        self.runs
+            .keys()
+            .copied()
+            .filter(|&r| self.archive_of(r).is_some())
+            .collect()
+    }
+
+    /// Whether any row of the history carries QD metrics (then the history plots show them).
+    pub fn has_qd_history(&self) -> bool {
+        self.runs
+            .values()
+            .any(|r| r.history.iter().any(|h| h.qd.is_some()))
     }
 
     /// Points plotted so far (population and fronts).

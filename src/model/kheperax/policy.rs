@@ -81,7 +81,13 @@ impl Mlp {
     /// the hidden layer accumulated with fused multiply-adds, the first output with rounded
     /// products and sums, the second with fused multiply-adds.
     pub fn act(&self, obs: &[f32; NUM_INPUTS]) -> [f32; NUM_OUTPUTS] {
-        let h: [f32; NUM_HIDDEN] = std::array::from_fn(|j| {
+        self.act_from_hidden(&self.hidden(obs))
+    }
+
+    /// The hidden layer's outputs for an observation (ReLU, so each at least 0; a switched-off
+    /// neuron's 0), as [`Self::act`] computes them on its way to the actions.
+    pub fn hidden(&self, obs: &[f32; NUM_INPUTS]) -> [f32; NUM_HIDDEN] {
+        std::array::from_fn(|j| {
             if !self.hidden_on[j] {
                 return 0.0;
             }
@@ -90,7 +96,11 @@ impl Mlp {
                 acc = o.mul_add(k[j], acc);
             }
             (acc + self.b0[j]).max(0.0)
-        });
+        })
+    }
+
+    /// The actions from the hidden layer's outputs ([`Self::hidden`]).
+    pub fn act_from_hidden(&self, h: &[f32; NUM_HIDDEN]) -> [f32; NUM_OUTPUTS] {
         let mut left = h[0] * self.k1[0][0];
         let mut right = h[0] * self.k1[0][1];
         for (hj, k) in h.iter().zip(&self.k1).skip(1) {

@@ -80,6 +80,30 @@ fn is_identifier(s: &str) -> bool {
         && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
+/// The files exporting as `name` into `dir` writes, in the order written: `name.h` and
+/// `name.c`, or `name.onnx` (what a front-end checks before it writes over a user's files).
+pub fn export_paths(format: ExportFormat, dir: &Path, name: &str) -> Vec<PathBuf> {
+    match format {
+        ExportFormat::C => vec![dir.join(format!("{name}.h")), dir.join(format!("{name}.c"))],
+        ExportFormat::Onnx => vec![dir.join(format!("{name}.onnx"))],
+    }
+}
+
+/// The parameters `controller` is exported with as `name`, or why it cannot be: a name that
+/// is not a C identifier, a Kheperax policy, a genome that does not fit. Nothing is written.
+///
+/// # Errors
+/// As [`export_controller`], but for the files.
+pub fn exportable(controller: &FrontController, name: &str) -> Result<NetworkParams, ExportError> {
+    if !is_identifier(name) {
+        return Err(ExportError::Name(name.to_owned()));
+    }
+    if controller.network.kind().is_kheperax() {
+        return Err(ExportError::KheperaxPolicy);
+    }
+    Ok(NetworkParams::of(controller)?)
+}
+
 /// Exports `controller` as `name` into `dir` (created if needed): `name.c` and `name.h`, or
 /// `name.onnx`. `source` names where it came from in the files' comments.
 ///
@@ -93,32 +117,24 @@ pub fn export_controller(
     name: &str,
     source: &str,
 ) -> Result<Exported, ExportError> {
-    if !is_identifier(name) {
-        return Err(ExportError::Name(name.to_owned()));
-    }
-    if controller.network.kind().is_kheperax() {
-        return Err(ExportError::KheperaxPolicy);
-    }
-    let params = NetworkParams::of(controller)?;
+    let params = exportable(controller, name)?;
     let notes = RobotNotes::default();
     std::fs::create_dir_all(dir).map_err(|source| crate::output::files::WriteError {
         path: dir.to_owned(),
         source,
     })?;
     let about = format!("{} ({}), from {source}", controller.key, describe(&params));
-    let files: Vec<(PathBuf, Vec<u8>)> = match format {
+    let contents: Vec<Vec<u8>> = match format {
         ExportFormat::C => {
             let (h, c) = c::c_sources(&params, name, &about, &notes);
-            vec![
-                (dir.join(format!("{name}.h")), h.into_bytes()),
-                (dir.join(format!("{name}.c")), c.into_bytes()),
-            ]
+            vec![h.into_bytes(), c.into_bytes()]
         }
-        ExportFormat::Onnx => vec![(
-            dir.join(format!("{name}.onnx")),
-            onnx::onnx_model(&params, name, &about, &notes),
-        )],
+        ExportFormat::Onnx => vec![onnx::onnx_model(&params, name, &about, &notes)],
     };
+    let files: Vec<(PathBuf, Vec<u8>)> = export_paths(format, dir, name)
+        .into_iter()
+        .zip(contents)
+        .collect();
     for (path, bytes) in &files {
         crate::output::files::write_atomically(path, bytes)?;
     }

@@ -90,6 +90,12 @@ impl EvaluationController {
         if controllers.is_empty() {
             return Err(settings.eval_target.missing().to_owned());
         }
+        if let Some(why) = controllers
+            .iter()
+            .find_map(crate::session::evaluate::protocol_refusal)
+        {
+            return Err(why);
+        }
         let mazes = evaluation_mazes(settings, inputs.editor)?;
         let config = &settings.config;
         let trials = settings

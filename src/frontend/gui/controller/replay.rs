@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use crate::experiment::config::{KheperaxSettings, TaskSettings};
 use crate::experiment::mazes::{NamedMaze, resolve_maze};
 use crate::experiment::records::FrontController;
 use crate::experiment::task::robot_model;
@@ -77,13 +78,17 @@ impl ReplayController {
             .shown
             .as_ref()
             .map_or(settings.replay_speed, |r| r.speed);
+        let kheperax = match &settings.config.task {
+            TaskSettings::Kheperax(k) => *k,
+            TaskSettings::Homing => KheperaxSettings::default(),
+        };
         self.shown = Some(Replay::new(
             driver,
             name,
             maze,
             &model,
-            settings.replay_seed,
-            speed,
+            (settings.replay_seed, speed),
+            kheperax,
         ));
         Ok(())
     }
@@ -98,6 +103,20 @@ impl ReplayController {
             }
             None => false,
         }
+    }
+}
+
+/// The maze a controller is replayed in when the replay maze is not one for its robot: a
+/// Kheperax policy goes to its own first evolution maze when the replay maze is one of the
+/// paper's five (the Khepera's arena and test mazes); `None`: the replay maze as it is.
+pub fn maze_for(controller: &FrontController, replay_maze: &str) -> Option<String> {
+    let paper = crate::experiment::bundled::PAPER_MAZES
+        .iter()
+        .any(|m| m.stem == replay_maze);
+    if controller.network.kind().is_kheperax() && paper {
+        controller.origin.mazes.first().cloned()
+    } else {
+        None
     }
 }
 

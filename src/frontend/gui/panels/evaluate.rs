@@ -36,13 +36,13 @@ pub fn evaluate_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
     state: &mut EvaluationController,
-    front: usize,
-    has_selection: bool,
+    (front, has_selection): (usize, bool),
+    refusal: Option<&str>,
     out: &mut Vec<Command>,
 ) {
     let before = asked(settings);
     egui::Panel::top("evaluate-controls").show(ui, |ui| {
-        controls_ui(ui, settings, state, front, has_selection, out);
+        controls_ui(ui, settings, state, (front, has_selection), refusal, out);
     });
     if asked(settings) != before {
         // The problem shown was with what was asked before.
@@ -86,8 +86,8 @@ fn controls_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
     state: &EvaluationController,
-    front: usize,
-    has_selection: bool,
+    (front, has_selection): (usize, bool),
+    refusal: Option<&str>,
     out: &mut Vec<Command>,
 ) {
     ui.horizontal_wrapped(|ui| {
@@ -124,6 +124,20 @@ fn controls_ui(
                     settings.eval_mazes.push(name.to_owned());
                 } else {
                     settings.eval_mazes.retain(|m| m != name);
+                }
+            }
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Kheperax's mazes");
+        for m in &crate::experiment::bundled::KHEPERAX_MAZES {
+            let mut on = settings.eval_mazes.iter().any(|s| s == m.stem);
+            let label = m.stem.strip_prefix("kheperax-").unwrap_or(m.stem);
+            if ui.checkbox(&mut on, label).changed() {
+                if on {
+                    settings.eval_mazes.push(m.stem.to_owned());
+                } else {
+                    settings.eval_mazes.retain(|s| s != m.stem);
                 }
             }
         }
@@ -192,11 +206,12 @@ fn controls_ui(
             }
         }
         None => {
-            let ready = match settings.eval_target {
-                EvaluateTarget::Front => front > 0,
-                EvaluateTarget::Selected => has_selection,
-            };
-            let why_not = settings.eval_target.missing();
+            let ready = refusal.is_none()
+                && match settings.eval_target {
+                    EvaluateTarget::Front => front > 0,
+                    EvaluateTarget::Selected => has_selection,
+                };
+            let why_not = refusal.unwrap_or(settings.eval_target.missing());
             if ui
                 .add_enabled(ready, egui::Button::new(EVALUATE_LABEL))
                 .on_disabled_hover_text(why_not)
@@ -222,6 +237,8 @@ fn controls_ui(
             }
             if let Some(e) = &state.error {
                 ui.colored_label(ui.visuals().error_fg_color, e);
+            } else if let Some(r) = refusal {
+                ui.add(egui::Label::new(egui::RichText::new(r).weak()).wrap());
             }
         }
     });

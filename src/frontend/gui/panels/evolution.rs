@@ -7,13 +7,15 @@ use crate::frontend::gui::canvas::{
     CANVAS_HINT, CanvasView, ScreenFromMaze, TrajectoryLayer, maze_canvas_input_ui, maze_shapes,
     maze_thumbnail_ui, palette, trajectory_shapes,
 };
-use crate::frontend::gui::command::Command;
+use crate::frontend::gui::command::{Command, EvolutionCommand};
 use crate::frontend::gui::layout::{EvolutionLayout, Lower, in_rect};
 use crate::frontend::gui::raster::{RasterLayer, content_key};
-use crate::frontend::gui::settings::LowerView;
+use crate::frontend::gui::settings::{LowerView, MazeView};
 use crate::frontend::gui::view::{CurrentSample, ExperimentView};
 use crate::model::maze::Maze;
+use crate::output::export::ExportFormat;
 
+use super::archive::{ArchiveDrawn, ArchivePanel, ArchiveShown, archive_ui};
 use super::heading_ui;
 use super::history::metrics_ui;
 use super::pareto::pareto_ui;
@@ -40,6 +42,18 @@ pub struct EvolutionPanel<'a> {
     pub lower_view: &'a mut LowerView,
     /// The maze and its trajectories as last drawn.
     pub raster: &'a mut RasterLayer,
+    /// The archive view, with what the descriptor's plane is, when the experiment keeps an
+    /// archive (MAP-Elites, MOME): it shares the maze's place with the trajectories.
+    pub archive: Option<(
+        &'a mut ArchivePanel,
+        crate::experiment::config::DescriptorPlane,
+    )>,
+    /// Which of the two that place shows.
+    pub maze_view: &'a mut MazeView,
+    /// The folder the selected controller is exported to.
+    pub export_path: &'a mut String,
+    /// What the last export wrote.
+    pub export_note: Option<&'a str>,
 }
 
 /// Where the evolution tab drew its views this frame (tests aim the pointer with it).
@@ -51,6 +65,8 @@ pub struct EvolutionDrawn {
     pub maze: Option<ScreenFromMaze>,
     /// The Pareto plot's transform.
     pub pareto: Option<egui_plot::PlotTransform>,
+    /// Where the archive view drew, if it did.
+    pub archive: Option<ArchiveDrawn>,
 }
 
 /// The tab: the maze and the Pareto plot side by side above the history plots, the front's
@@ -71,12 +87,49 @@ pub fn evolution_ui(
         fps,
         lower_view,
         raster,
+        archive,
+        maze_view,
+        export_path,
+        export_note,
     } = panel;
+    let export = Export {
+        path: export_path,
+        note: export_note,
+    };
     let rect = ui.available_rect_before_wrap();
     ui.allocate_rect(rect, egui::Sense::hover());
     let layout = EvolutionLayout::new(rect);
-    let maze_t = in_rect(ui, layout.maze, |ui| {
-        trajectories_ui(ui, view, maze, canvas, raster, selected.map(|s| s.0))
+    let selected_key = selected.map(|s| s.0);
+    let (maze_t, archive_drawn) = in_rect(ui, layout.maze, |ui| {
+        let Some((archive_panel, plane)) = archive else {
+            let t = trajectories_ui(ui, view, maze, canvas, raster, selected_key, true);
+            return (t, None);
+        };
+        ui.horizontal(|ui| {
+            ui.selectable_value(maze_view, MazeView::Archive, heading_text("Archive"))
+                .on_hover_text("the quality-diversity archive: its cells over the descriptor");
+            ui.selectable_value(
+                maze_view,
+                MazeView::Trajectories,
+                heading_text("Front trajectories"),
+            )
+            .on_hover_text(CANVAS_HINT);
+        });
+        match maze_view {
+            MazeView::Archive => {
+                let shown = ArchiveShown {
+                    view,
+                    maze,
+                    plane,
+                    selected: selected_key,
+                };
+                (None, archive_ui(ui, archive_panel, &shown, out))
+            }
+            MazeView::Trajectories => (
+                trajectories_ui(ui, view, maze, canvas, raster, selected_key, false),
+                None,
+            ),
+        }
     });
     let pareto_t = in_rect(ui, layout.pareto, |ui| {
         heading_ui(ui, "Pareto front");
@@ -90,7 +143,7 @@ pub fn evolution_ui(
         } => {
             in_rect(ui, history, |ui| metrics_ui(ui, view, show_fps, fps));
             in_rect(ui, controllers, |ui| {
-                front_list_ui(ui, view, selected.map(|s| s.0), out);
+                front_list_ui(ui, view, selected.map(|s| s.0), export, out);
             });
             in_rect(ui, robustness, |ui| robustness_ui(ui, view));
         }
@@ -108,7 +161,9 @@ pub fn evolution_ui(
             });
             in_rect(ui, body, |ui| match lower_view {
                 LowerView::History => metrics_ui(ui, view, show_fps, fps),
-                LowerView::Controllers => front_list_ui(ui, view, selected.map(|s| s.0), out),
+                LowerView::Controllers => {
+                    front_list_ui(ui, view, selected.map(|s| s.0), export, out);
+                }
                 LowerView::Robustness => robustness_ui(ui, view),
             });
         }
@@ -117,7 +172,13 @@ pub fn evolution_ui(
         layout,
         maze: maze_t,
         pareto: Some(pareto_t),
+        archive: archive_drawn,
     }
+}
+
+/// A heading's text, for a switch that stands as the view's heading.
+fn heading_text(text: &str) -> egui::RichText {
+    egui::RichText::new(text).heading()
 }
 
 /// What the trajectory view says when its paths were replayed rather than recorded.
@@ -133,12 +194,15 @@ fn trajectories_ui(
     canvas: &mut CanvasView,
     raster: &mut RasterLayer,
     selected: Option<ControllerKey>,
+    heading: bool,
 ) -> Option<ScreenFromMaze> {
-    if view.trajectories_replayed {
-        heading_ui(ui, "Front trajectories (replayed)")
-            .on_hover_text(format!("{REPLAYED_NOTE}. {CANVAS_HINT}"));
-    } else {
-        heading_ui(ui, "Front trajectories").on_hover_text(CANVAS_HINT);
+    if heading {
+        if view.trajectories_replayed {
+            heading_ui(ui, "Front trajectories (replayed)")
+                .on_hover_text(format!("{REPLAYED_NOTE}. {CANVAS_HINT}"));
+        } else {
+            heading_ui(ui, "Front trajectories").on_hover_text(CANVAS_HINT);
+        }
     }
     let Some(maze) = maze else {
         ui.label("No evolution maze.");
@@ -263,13 +327,78 @@ fn sample_strip_ui(ui: &mut egui::Ui, sample: &CurrentSample) {
         });
 }
 
+/// The export row's folder and the note of what it last wrote.
+struct Export<'a> {
+    path: &'a mut String,
+    note: Option<&'a str>,
+}
+
+/// The labels of the export buttons, by format.
+pub const EXPORT_C_LABEL: &str = "Export C";
+/// See [`EXPORT_C_LABEL`].
+pub const EXPORT_ONNX_LABEL: &str = "Export ONNX";
+
+/// The selected controller's export to C or ONNX, into the folder typed.
+fn export_ui(
+    ui: &mut egui::Ui,
+    selected: Option<ControllerKey>,
+    export: Export<'_>,
+    out: &mut Vec<Command>,
+) {
+    ui.horizontal(|ui| {
+        let l = ui.label("export to").id;
+        ui.add(
+            egui::TextEdit::singleline(export.path)
+                .hint_text("a folder")
+                .desired_width((ui.available_width() - 190.0).clamp(60.0, 260.0)),
+        )
+        .labelled_by(l)
+        .on_hover_text(
+            "the folder the selected controller's network is written to, as rf-homing export \
+             --out writes it (created if needed; files already there are not written over \
+             unasked)",
+        );
+        let why_not =
+            "select a controller first: click it in the Pareto plot, this list or the archive";
+        for (label, format) in [
+            (EXPORT_C_LABEL, ExportFormat::C),
+            (EXPORT_ONNX_LABEL, ExportFormat::Onnx),
+        ] {
+            if ui
+                .add_enabled(selected.is_some(), egui::Button::new(label))
+                .on_hover_text(match format {
+                    ExportFormat::C => {
+                        "a C99 .c and .h with a step(inputs, state, outputs) function"
+                    }
+                    ExportFormat::Onnx => {
+                        "an ONNX model, the recurrent state an explicit input and output"
+                    }
+                })
+                .on_disabled_hover_text(why_not)
+                .clicked()
+            {
+                out.push(Command::Evolution(EvolutionCommand::Export {
+                    format,
+                    overwrite: false,
+                }));
+            }
+        }
+    });
+    if let Some(n) = export.note {
+        ui.add(egui::Label::new(egui::RichText::new(n).weak().small()).truncate())
+            .on_hover_text(n);
+    }
+}
+
 fn front_list_ui(
     ui: &mut egui::Ui,
     view: &ExperimentView,
     selected: Option<ControllerKey>,
+    export: Export<'_>,
     out: &mut Vec<Command>,
 ) {
     heading_ui(ui, "Front controllers");
+    export_ui(ui, selected, export, out);
     let mut fronts = view.all_fronts();
     fronts.sort_by(|a, b| {
         a.key

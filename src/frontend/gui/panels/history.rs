@@ -1,4 +1,4 @@
-//! The history plots: best F1, hypervolume and evaluations per generation, one line per run, under one key of the runs' colours.
+//! The history plots: best F1, hypervolume and evaluations per generation — or, for a quality-diversity run, the archive's coverage, QD-score and MOQD-score or best fitness over evaluations — one line per run, under one key of the runs' colours.
 
 use egui::Color32;
 use egui_plot::{AxisHints, Line, Plot, PlotPoints};
@@ -19,33 +19,90 @@ pub enum HistoryMetric {
     Hypervolume,
     /// Evaluations so far.
     Evaluations,
+    /// A QD archive's share of cells filled, per cent.
+    Coverage,
+    /// A QD archive's QD-score (the filled cells' best fitness plus the offset, summed).
+    QdScore,
+    /// A MOME archive's MOQD-score (the cells' fronts' hypervolumes, summed).
+    MoqdScore,
+    /// A QD archive's best fitness.
+    MaxFitness,
 }
 
 impl HistoryMetric {
+    /// The plots of a history: the archive's coverage, QD-score and MOQD-score (MOME) or best
+    /// fitness (MAP-Elites) over evaluations when the rows carry QD metrics, else the best
+    /// F1, the hypervolume and the evaluations over generations.
+    pub fn shown(view: &ExperimentView) -> [Self; 3] {
+        if !view.has_qd_history() {
+            return [Self::BestF1, Self::Hypervolume, Self::Evaluations];
+        }
+        let mome = view.runs.values().any(|r| {
+            r.history
+                .iter()
+                .any(|h| h.qd.is_some_and(|q| q.moqd_score.is_some()))
+        });
+        [
+            Self::Coverage,
+            Self::QdScore,
+            if mome {
+                Self::MoqdScore
+            } else {
+                Self::MaxFitness
+            },
+        ]
+    }
+
     /// The plot's axis label.
     pub fn title(self) -> &'static str {
         match self {
             Self::BestF1 => "best F1",
             Self::Hypervolume => "hypervolume",
             Self::Evaluations => "evaluations",
+            Self::Coverage => "coverage %",
+            Self::QdScore => "QD-score",
+            Self::MoqdScore => "MOQD-score",
+            Self::MaxFitness => "best fitness",
         }
     }
 
-    /// The finest step its axis is numbered in: whole evaluations, any fraction of F1 or
-    /// hypervolume.
+    /// Whether its x axis counts evaluations (the QD metrics, as the field plots them), not
+    /// generations.
+    pub fn over_evaluations(self) -> bool {
+        matches!(
+            self,
+            Self::Coverage | Self::QdScore | Self::MoqdScore | Self::MaxFitness
+        )
+    }
+
+    /// The finest step its axis is numbered in: whole evaluations, any fraction of the rest.
     fn least_step(self) -> f64 {
         match self {
-            Self::BestF1 | Self::Hypervolume => 0.0,
             Self::Evaluations => 1.0,
+            _ => 0.0,
         }
     }
 
-    /// The value of a row.
-    pub fn of(self, row: &HistoryRow) -> f64 {
+    /// The value of a row (`None`: a row without the archive's metrics).
+    pub fn of(self, row: &HistoryRow) -> Option<f64> {
+        let qd = row.qd;
         match self {
-            Self::BestF1 => row.best_f1,
-            Self::Hypervolume => row.hypervolume,
-            Self::Evaluations => row.evaluations as f64,
+            Self::BestF1 => Some(row.best_f1),
+            Self::Hypervolume => Some(row.hypervolume),
+            Self::Evaluations => Some(row.evaluations as f64),
+            Self::Coverage => qd.map(|q| q.coverage_pct),
+            Self::QdScore => qd.map(|q| q.qd_score),
+            Self::MoqdScore => qd.and_then(|q| q.moqd_score),
+            Self::MaxFitness => qd.map(|q| q.max_fitness),
+        }
+    }
+
+    /// The x of a row: its evaluations, or its generation.
+    pub fn x_of(self, row: &HistoryRow) -> f64 {
+        if self.over_evaluations() {
+            row.evaluations as f64
+        } else {
+            row.generation as f64
         }
     }
 }
@@ -59,7 +116,7 @@ pub fn history_series(view: &ExperimentView, metric: HistoryMetric) -> Vec<(usiz
                 run,
                 r.history
                     .iter()
-                    .map(|h| [h.generation as f64, metric.of(h)])
+                    .filter_map(|h| Some([metric.x_of(h), metric.of(h).filter(|v| v.is_finite())?]))
                     .collect(),
             )
         })
@@ -106,11 +163,7 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
         );
     });
     run_key_ui(ui, view);
-    let metrics = [
-        HistoryMetric::BestF1,
-        HistoryMetric::Hypervolume,
-        HistoryMetric::Evaluations,
-    ];
+    let metrics = HistoryMetric::shown(view);
     let height = ui.available_height().max(60.0);
     // From generation 0 to the last planned (or seen): an empty plot starts at 0 too, and
     // the axis does not move while generations arrive.
@@ -123,9 +176,23 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
         .unwrap_or(0)
         .max(1);
     let empty = view.runs.values().all(|r| r.history.is_empty());
+    // The QD plots run over evaluations, to the most seen (an archive's evaluations per
+    // generation are its batch).
+    let last_evaluations = view
+        .runs
+        .values()
+        .flat_map(|r| r.history.iter().map(|h| h.evaluations))
+        .max()
+        .unwrap_or(0)
+        .max(1);
     ui.columns(metrics.len(), |cols| {
         for (col, metric) in cols.iter_mut().zip(metrics) {
             let title = metric.title();
+            let (x_title, x_last) = if metric.over_evaluations() {
+                ("evaluations", last_evaluations as f64)
+            } else {
+                ("generation", last_generation as f64)
+            };
             // Small plots: tick labels closer together than egui_plot's defaults (60 px on x,
             // 20 px on y), or a plot a few lines high shows no numbers at all.
             room_for_y_title(col, |col| {
@@ -138,13 +205,11 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
                 plot.show_background(false)
                     .height(height)
                     .include_x(0.0)
-                    .include_x(last_generation as f64)
+                    .include_x(x_last)
                     .x_grid_spacer(nice_grid(1.0))
                     .y_grid_spacer(nice_grid(if empty { 1.0 } else { metric.least_step() }))
                     .custom_x_axes(vec![
-                        AxisHints::new_x()
-                            .label("generation")
-                            .label_spacing(20.0..=36.0),
+                        AxisHints::new_x().label(x_title).label_spacing(20.0..=36.0),
                     ])
                     .custom_y_axes(vec![
                         AxisHints::new_y()

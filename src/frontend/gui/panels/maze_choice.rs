@@ -21,11 +21,10 @@ impl MazeChoice {
     }
 }
 
-/// A maze list: the bundled mazes, then `more` (the editor's, recent files, generated ones),
+/// A maze list: the bundled mazes (the paper's, then Kheperax's), then `more` (the editor's, recent files, generated ones),
 /// each value once.
 pub fn maze_choices(more: impl IntoIterator<Item = MazeChoice>) -> Vec<MazeChoice> {
-    let mut out: Vec<MazeChoice> = crate::experiment::bundled::PAPER_MAZES
-        .iter()
+    let mut out: Vec<MazeChoice> = crate::experiment::bundled::mazes()
         .map(|m| MazeChoice::same(m.stem))
         .collect();
     for c in more {

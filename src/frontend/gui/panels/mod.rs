@@ -1,5 +1,6 @@
-//! The workbench's panels: the settings and run controls, the evolution tab (with the Pareto plot, the history plots and the robustness table, each a widget of its own), the replay tab, the maze editor and the evaluate tab. Each lays out from the state it is lent and asks for work by pushing commands.
+//! The workbench's panels: the settings and run controls, the evolution tab (with the archive view, the Pareto plot, the history plots and the robustness table, each a widget of its own), the replay tab, the maze editor and the evaluate tab. Each lays out from the state it is lent and asks for work by pushing commands.
 
+pub mod archive;
 pub mod editor;
 pub mod evaluate;
 pub mod evolution;

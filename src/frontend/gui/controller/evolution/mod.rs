@@ -23,6 +23,7 @@ use crate::frontend::gui::worker::{Worker, WorkerMsg};
 
 use super::Wake;
 
+mod export;
 mod files;
 mod results;
 #[cfg(test)]
@@ -98,6 +99,8 @@ pub struct EvolutionController {
     pub status: String,
     /// What the last Load TOML or Save TOML did (the full path), shown under those buttons.
     pub config_note: Option<String>,
+    /// What the last export wrote, shown beside the export buttons.
+    pub export_note: Option<String>,
     /// The TOML file the settings were loaded from (or last saved to), as it was then:
     /// saved again, it keeps its comments.
     pub config_file: Option<crate::frontend::gui::files::LoadedToml>,
@@ -137,6 +140,7 @@ impl EvolutionController {
             worker: None,
             status: "Ready. Press Start to evolve.".to_owned(),
             config_note: None,
+            export_note: None,
             config_file: None,
             config_baseline: None,
             progress: None,
@@ -166,6 +170,12 @@ impl EvolutionController {
             .as_ref()
             .filter(|w| !w.is_finished())
             .map(|w| w.control().state())
+    }
+
+    /// The configuration of the experiment shown: the one evolving here, else `settings`
+    /// (which a results folder loaded sets to its own).
+    pub fn shown_config<'a>(&'a self, settings: &'a ExperimentConfig) -> &'a ExperimentConfig {
+        self.live_config.as_deref().unwrap_or(settings)
     }
 
     /// The maze the trajectories are drawn in: the running or loaded experiment's, else the
@@ -388,11 +398,13 @@ impl EvolutionController {
             EvolutionCommand::Select(key) => {
                 let entry = self
                     .view
-                    .find(key)
-                    .cloned()
-                    .ok_or_else(|| format!("no controller {key}"))?;
+                    .controller(key)
+                    .ok_or_else(|| format!("no controller {key}"))??;
                 self.selected = Some(entry);
                 return Ok(vec![Command::Replay(ReplayCommand::Selected)]);
+            }
+            EvolutionCommand::Export { format, overwrite } => {
+                return self.export(cx.settings, format, overwrite);
             }
             EvolutionCommand::UseForEvolution(path) => {
                 cx.settings.config.evolution.mazes = vec![path.clone()];

@@ -43,7 +43,7 @@ const HINT_GUARD: &str = "the arena's guard: a controller's validation success i
 fn extras_on(cfg: &ExperimentConfig) -> usize {
     let e = &cfg.evolution;
     [
-        !cfg.controller.kind.is_feed_forward(),
+        !cfg.controller.kind.is_feed_forward() && !cfg.controller.kind.is_kheperax(),
         cfg.controller.min_hidden_neurons > 0,
         cfg.controller.direct_links,
         cfg.novelty.is_some(),
@@ -99,6 +99,13 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
         .show(ui, |ui| {
             egui::Grid::new("beyond").num_columns(2).show(ui, |ui| {
                 hint_row(ui, "network", HINT_NETWORK, |ui, l, hint| {
+                    if cfg.controller.kind.is_kheperax() {
+                        // Kheperax's task drives with its own policy only.
+                        ui.label("Kheperax MLP (the task's)")
+                            .labelled_by(l)
+                            .on_hover_text(hint);
+                        return;
+                    }
                     let before = cfg.controller.kind;
                     let kind = &mut cfg.controller.kind;
                     egui::ComboBox::from_id_salt("network")

@@ -1,4 +1,4 @@
-//! The paper's settings grid: seed, runs, generations, the algorithm and its parameters, threads, the evolution maze, the time limit, noise, robustness tests, and the two drawing settings.
+//! The paper's settings grid: seed, runs, generations, the task, the algorithm and its parameters (with the descriptor and the archive of the QD ones), threads, the evolution maze, the time limit, noise, robustness tests, and the two drawing settings.
 
 use crate::experiment::config::{AlgorithmName, bounds};
 use crate::frontend::gui::fields::{FieldNotes, bounded};
@@ -6,7 +6,7 @@ use crate::frontend::gui::panels::maze_choice::{MazeChoice, maze_choice_ui};
 use crate::frontend::gui::settings::{LIVE_REFRESH_HZ_RANGE, LineSmoothing, Settings};
 use crate::model::maze::PAPER_TIME_LIMIT_SECS;
 
-use super::{RATE, bounded_row, hint_row, row};
+use super::{RATE, bounded_row, hint_row, qd, row};
 
 /// What the experiment grid's rows say on hover (their labels and their widgets).
 const HINT_SEED: &str = "the experiment's seed: every run's seed, noise and generated maze derive from it (the \
@@ -15,7 +15,8 @@ const HINT_RUNS: &str = "independent runs of evolution (the paper: 10); each kee
      global front";
 const HINT_GENERATIONS: &str = "generations per run after the initial population (the paper: 100)";
 const HINT_ALGORITHM: &str = "PDE: the paper's Pareto-frontier Differential Evolution; NSGA-II: the usual baseline, on \
-     the same objectives";
+     the same objectives; MAP-Elites: an archive of the best controller of each cell of \
+     behaviour; MOME: a front of (F1, hidden neurons) in each cell";
 const HINT_CROSSOVER: &str = "the probability that a child's gene comes from the differential step rather than its \
      parent (the paper: 0.7)";
 const HINT_MUTATION: &str = "the probability of a Gaussian mutation per gene, and its standard deviation (the paper: \
@@ -56,16 +57,22 @@ pub(super) fn experiment_grid_ui(
             bounds::GENERATIONS,
             notes,
         );
+        qd::task_rows_ui(ui, cfg, notes);
         hint_row(ui, "algorithm", HINT_ALGORITHM, |ui, l, hint| {
+            let before = cfg.algorithm;
             egui::ComboBox::from_id_salt("algorithm")
                 .selected_text(cfg.algorithm.label())
                 .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut cfg.algorithm, AlgorithmName::Pde, "PDE");
-                    ui.selectable_value(&mut cfg.algorithm, AlgorithmName::Nsga2, "NSGA-II");
+                    for a in AlgorithmName::ALL {
+                        ui.selectable_value(&mut cfg.algorithm, a, a.label());
+                    }
                 })
                 .response
                 .labelled_by(l)
                 .on_hover_text(hint);
+            if cfg.algorithm != before {
+                qd::after_algorithm_change(cfg);
+            }
         });
         match cfg.algorithm {
             AlgorithmName::Pde => {
@@ -115,21 +122,10 @@ pub(super) fn experiment_grid_ui(
                     .on_hover_text("NSGA-II needs an even number");
                 });
             }
-            AlgorithmName::MapElites | AlgorithmName::Mome => {
-                let qd = if cfg.algorithm == AlgorithmName::Mome {
-                    &mut cfg.mome
-                } else {
-                    &mut cfg.map_elites
-                };
-                bounded_row(
-                    ui,
-                    "batch",
-                    None,
-                    &mut qd.batch_size,
-                    crate::model::evo::qd::bounds::BATCH_SIZE,
-                    notes,
-                );
-            }
+            AlgorithmName::MapElites | AlgorithmName::Mome => qd::qd_rows_ui(ui, cfg, notes),
+        }
+        if cfg.algorithm.is_qd() || cfg.novelty.is_some() {
+            qd::descriptor_rows_ui(ui, cfg, notes);
         }
         bounded_row(
             ui,

@@ -2,6 +2,7 @@
 
 mod beyond;
 mod experiment;
+pub mod qd;
 
 use egui::{Color32, vec2};
 

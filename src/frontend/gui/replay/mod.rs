@@ -1,12 +1,14 @@
-//! Replay: a selected controller (or the built-in baseline) drives the robot in any maze, animated with play, pause, scrub and speed, with its sensor values and its network.
+//! Replay: a selected controller (or the built-in baseline) drives the robot in any maze, animated with play, pause, scrub and speed, with its sensor values and its network — the Khepera by the simulation, a Kheperax policy by Kheperax's own episode (`kheperax`); `network` draws a Khepera controller's network.
+
+pub mod kheperax;
+pub mod network;
 
 use std::sync::Arc;
 
-use egui::{Color32, Pos2, Stroke, pos2, vec2};
-
+use crate::experiment::config::KheperaxSettings;
 use crate::experiment::records::FrontController;
 use crate::experiment::task::ann_controller;
-use crate::model::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS};
+use crate::model::ann::{NUM_INPUTS, NUM_OUTPUTS};
 use crate::model::brain::{Brain, BrainController};
 use crate::model::maze::Maze;
 use crate::model::recurrent::HiddenState;
@@ -14,6 +16,7 @@ use crate::model::robot::{RadioModel, RobotModel};
 use crate::model::sim::{BaselineKind, Controller, Episode, Pose2, StepRecord, WheelSpeeds};
 
 use super::settings::{DEFAULT_REPLAY_SPEED, REPLAY_SPEED_RANGE};
+use kheperax::KheperaxTrace;
 
 /// What the replay's two F1s are, on hover: the paper's formula (REFERENCE.md) with this
 /// model's signal range.
@@ -33,6 +36,13 @@ pub fn f1_hover(radio: &RadioModel, range_m: f64) -> String {
     )
 }
 
+/// What a Kheperax replay's fitness is, on hover.
+pub const KHEPERAX_FITNESS_HOVER: &str = "Kheperax's fitness: minus the sum over the \
+     episode's steps of the squared wheel moves (each wheel moves at most 0.025 a step), so \
+     at most 0, the nearer the less the robot moved. Its descriptor is where the robot was \
+     before the last step. The policy drives Kheperax's robot (three lasers, two bumpers), \
+     never the Khepera.";
+
 /// Who drives.
 #[derive(Clone, Debug)]
 pub enum Driver {
@@ -46,6 +56,10 @@ impl Driver {
     /// A short label.
     pub fn label(&self) -> String {
         match self {
+            Self::Ann(c) if c.network.kind().is_kheperax() => format!(
+                "{} ({} hidden, evolved fitness {:.4})",
+                c.key, c.score.hidden_neurons, c.score.f1
+            ),
             Self::Ann(c) => format!(
                 "{} ({} hidden, evolved F1 {:.1})",
                 c.key, c.score.hidden_neurons, c.score.f1
@@ -98,6 +112,9 @@ pub struct Replay {
     /// Its hidden and output activations at every step (a recurrent network's depend on the
     /// steps before, so they are kept as the episode ran).
     pub activations: Vec<(HiddenState, [f64; NUM_OUTPUTS])>,
+    /// A Kheperax policy's episode, driven by Kheperax's own robot (then `records` is empty:
+    /// the Khepera never drove).
+    pub kheperax: Option<KheperaxTrace>,
     /// The step shown.
     pub cursor: usize,
     /// Animating.
@@ -108,17 +125,53 @@ pub struct Replay {
     step_secs: f64,
 }
 
+/// The replay speed asked for, within the speeds offered.
+fn clamped_speed(speed: f32) -> f32 {
+    if speed.is_finite() {
+        speed.clamp(*REPLAY_SPEED_RANGE.start(), *REPLAY_SPEED_RANGE.end())
+    } else {
+        DEFAULT_REPLAY_SPEED
+    }
+}
+
 impl Replay {
     /// Runs the whole episode up front (a few milliseconds) so scrubbing is free; plays at
-    /// `speed` simulated seconds per wall-clock second.
+    /// `speed` simulated seconds per wall-clock second. A Kheperax policy drives Kheperax's
+    /// robot in the maze, for `kheperax`'s steps with its contact (never the Khepera, which
+    /// it cannot drive); any other driver, the Khepera of `model` with the noise seed `seed`.
     pub fn new(
         driver: Driver,
         maze_name: String,
         maze: Arc<Maze>,
         model: &RobotModel,
-        seed: u64,
-        speed: f32,
+        (seed, speed): (u64, f32),
+        kheperax: KheperaxSettings,
     ) -> Self {
+        if let Driver::Ann(c) = &driver
+            && let Some(policy) = c.network.kheperax()
+        {
+            let trace = KheperaxTrace::drive(&maze, policy, kheperax);
+            let final_pose = kheperax::pose_in_maze(&trace.world, trace.final_pose);
+            return Self {
+                fitness_f1: f64::from(trace.fitness),
+                fitness_f1_heard: 0.0,
+                f1_hover: KHEPERAX_FITNESS_HOVER.to_owned(),
+                network: Some(c.network.clone()),
+                driver,
+                maze_name,
+                records: Vec::new(),
+                final_pose,
+                reached_at_secs: None,
+                activations: Vec::new(),
+                kheperax: Some(trace),
+                cursor: 0,
+                playing: true,
+                speed: clamped_speed(speed),
+                carry_secs: 0.0,
+                step_secs: 1.0 / kheperax::REPLAY_STEPS_PER_SEC,
+                maze,
+            };
+        }
         let limit = model.geometry.wheel_speed_limit_rad_per_s;
         let network = match &driver {
             Driver::Ann(c) => Some(c.network.clone()),
@@ -167,13 +220,10 @@ impl Replay {
             f1_hover,
             network,
             activations,
+            kheperax: None,
             cursor: 0,
             playing: true,
-            speed: if speed.is_finite() {
-                speed.clamp(*REPLAY_SPEED_RANGE.start(), *REPLAY_SPEED_RANGE.end())
-            } else {
-                DEFAULT_REPLAY_SPEED
-            },
+            speed: clamped_speed(speed),
             carry_secs: 0.0,
             step_secs: model.control_step_secs,
             maze,
@@ -182,25 +232,52 @@ impl Replay {
 
     /// Advances the animation by a frame's wall time.
     pub fn advance(&mut self, dt_secs: f64) {
-        if !self.playing || self.records.is_empty() {
+        let len = self.len();
+        if !self.playing || len == 0 {
             return;
         }
         self.carry_secs += dt_secs * f64::from(self.speed);
         let steps = (self.carry_secs / self.step_secs).floor();
         self.carry_secs -= steps * self.step_secs;
-        self.cursor = (self.cursor + steps as usize).min(self.records.len() - 1);
-        if self.cursor + 1 >= self.records.len() {
+        self.cursor = (self.cursor + steps as usize).min(len - 1);
+        if self.cursor + 1 >= len {
             self.playing = false;
         }
     }
 
-    /// The path up to the cursor.
+    /// The steps of the episode (the Khepera's control steps, or Kheperax's).
+    pub fn len(&self) -> usize {
+        self.kheperax
+            .as_ref()
+            .map_or(self.records.len(), |k| k.steps.len())
+    }
+
+    /// Whether the episode has no step.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The path up to the cursor (the poses before each step), in the maze frame.
     pub fn path_so_far(&self) -> Vec<Pose2> {
-        self.records
-            .iter()
-            .take(self.cursor + 1)
-            .map(|r| r.pose)
-            .collect()
+        match &self.kheperax {
+            Some(k) => k
+                .steps
+                .iter()
+                .take(self.cursor + 1)
+                .map(|s| s.pose_m)
+                .collect(),
+            None => self
+                .records
+                .iter()
+                .take(self.cursor + 1)
+                .map(|r| r.pose)
+                .collect(),
+        }
+    }
+
+    /// Kheperax's step under the cursor, for a Kheperax policy's replay.
+    pub fn kheperax_step(&self) -> Option<&kheperax::KheperaxStep> {
+        self.kheperax.as_ref()?.steps.get(self.cursor)
     }
 
     /// The step under the cursor.
@@ -219,27 +296,32 @@ impl Replay {
                 })
                 .clicked()
             {
-                if !self.playing && self.cursor + 1 >= self.records.len() {
+                if !self.playing && self.cursor + 1 >= self.len() {
                     self.cursor = 0;
                 }
                 self.playing = !self.playing;
             }
-            let last = self.records.len().saturating_sub(1);
+            let last = self.len().saturating_sub(1);
             let mut c = self.cursor;
             let t = self.step_secs;
-            ui.add(
-                egui::Slider::new(&mut c, 0..=last)
-                    .text("time")
-                    .custom_formatter(move |v, _| format!("{:.1} s", v * t))
-                    .custom_parser(move |s| {
-                        s.trim()
-                            .trim_end_matches('s')
-                            .trim()
-                            .parse::<f64>()
-                            .ok()
-                            .map(|secs| (secs / t).round())
-                    }),
-            );
+            if self.kheperax.is_some() {
+                // Kheperax's steps have no duration: the slider counts them.
+                ui.add(egui::Slider::new(&mut c, 0..=last).text("step"));
+            } else {
+                ui.add(
+                    egui::Slider::new(&mut c, 0..=last)
+                        .text("time")
+                        .custom_formatter(move |v, _| format!("{:.1} s", v * t))
+                        .custom_parser(move |s| {
+                            s.trim()
+                                .trim_end_matches('s')
+                                .trim()
+                                .parse::<f64>()
+                                .ok()
+                                .map(|secs| (secs / t).round())
+                        }),
+                );
+            }
             if c != self.cursor {
                 self.cursor = c;
                 self.playing = false;
@@ -251,6 +333,19 @@ impl Replay {
                     .text("speed"),
             );
         });
+        if let Some(k) = &self.kheperax {
+            ui.add(
+                egui::Label::new(format!(
+                    "{} in {}: {}",
+                    self.driver.label(),
+                    self.maze_name,
+                    k.summary()
+                ))
+                .wrap(),
+            )
+            .on_hover_text(&self.f1_hover);
+            return;
+        }
         ui.add(
             egui::Label::new(format!(
                 "{} in {}: this episode's F1 {:.1} ({:.1} of it while the emitter was heard), {}",
@@ -270,6 +365,10 @@ impl Replay {
 
     /// Sensor values as bars.
     pub fn sensors_ui(&self, ui: &mut egui::Ui) {
+        if let Some(step) = self.kheperax_step() {
+            kheperax::sensors_ui(ui, step, self.cursor);
+            return;
+        }
         let Some(r) = self.current() else { return };
         ui.label(format!("t = {:.2} s", r.time_secs));
         egui::Grid::new("sensors").num_columns(2).show(ui, |ui| {
@@ -315,13 +414,10 @@ impl Replay {
             ));
             return;
         };
-        // As wide as the column, a little less high: it grows with the window.
-        let w = ui.available_width().max(160.0);
-        let (rect, _) = ui.allocate_exact_size(
-            vec2(w, (w * 0.75).clamp(230.0, 480.0)),
-            egui::Sense::hover(),
-        );
-        let painter = ui.painter_at(rect);
+        if let Some(policy) = net.kheperax() {
+            kheperax::network_ui(ui, policy, self.kheperax_step());
+            return;
+        }
         let inputs = self
             .current()
             .map(|r| r.observation.network_inputs())
@@ -331,201 +427,8 @@ impl Replay {
             .get(self.cursor)
             .copied()
             .unwrap_or((HiddenState::zeros(), [0.5; NUM_OUTPUTS]));
-        // Room for the input and output names outside their nodes.
-        let inner = rect.shrink2(vec2(34.0, 0.0));
-        let col = |k: f32| inner.left() + inner.width() * k;
-        // Direct links pass in a band of their own under the columns.
-        let band = if net.has_direct_links() {
-            DIRECT_LOWEST_INSET_PX + DIRECT_NEST_PX * NUM_INPUTS as f32
-        } else {
-            0.0
-        };
-        let node = |x: f32, i: usize, n: usize| -> Pos2 {
-            pos2(
-                x,
-                rect.top() + 12.0 + (rect.height() - 24.0 - band) * (i as f32 + 0.5) / n as f32,
-            )
-        };
-        let (xi, xh, xo) = (col(0.0), col(0.5), col(1.0));
-        for h in (0..MAX_HIDDEN).filter(|&h| net.is_active(h)) {
-            for i in 0..NUM_INPUTS {
-                painter.line_segment(
-                    [node(xi, i, NUM_INPUTS), node(xh, h, MAX_HIDDEN)],
-                    weight_stroke(net.weight_in(h, i)),
-                );
-            }
-            for o in 0..NUM_OUTPUTS {
-                painter.line_segment(
-                    [node(xh, h, MAX_HIDDEN), node(xo, o, NUM_OUTPUTS)],
-                    weight_stroke(net.weight_out(o, h)),
-                );
-            }
-        }
-        let recurrent_links = self.recurrent_links_ui(&painter, net, |h| node(xh, h, MAX_HIDDEN));
-        // Direct input → output links: curves sagging under the hidden column.
-        let mut direct_links = 0;
-        for i in 0..NUM_INPUTS {
-            for o in 0..NUM_OUTPUTS {
-                let Some(w) = net.weight_direct(o, i).filter(|&w| w != 0.0) else {
-                    continue;
-                };
-                let (a, b) = (node(xi, i, NUM_INPUTS), node(xo, o, NUM_OUTPUTS));
-                // Each input's curves pass at their own depth (the lowest input's lowest),
-                // inside the bottom edge where the painter clips. A quadratic curve from a to
-                // b with control c has its extreme at (ab − c²)/(a + b − 2c): for a lowest
-                // point L, c = L + √((L − a)(L − b)).
-                let lowest = rect.bottom()
-                    - DIRECT_LOWEST_INSET_PX
-                    - DIRECT_NEST_PX * (NUM_INPUTS - 1 - i) as f32;
-                let reach = ((lowest - a.y).max(0.0) * (lowest - b.y).max(0.0)).sqrt();
-                let control = pos2(xh, lowest + reach);
-                painter.add(egui::epaint::QuadraticBezierShape::from_points_stroke(
-                    [a, control, b],
-                    false,
-                    Color32::TRANSPARENT,
-                    weight_stroke(w),
-                ));
-                direct_links += 1;
-            }
-        }
-        let shade = |v: f64| Color32::from_gray((40.0 + 200.0 * v.clamp(0.0, 1.0)) as u8);
-        let names = ["ds0", "ds1", "ds2", "ds3", "ds4", "ds5", "ds6", "ds7", "RF"];
-        for (i, name) in names.iter().enumerate() {
-            let p = node(xi, i, NUM_INPUTS);
-            painter.circle(p, 6.0, shade(inputs[i]), Stroke::new(1.0, Color32::BLACK));
-            painter.text(
-                p - vec2(10.0, 0.0),
-                egui::Align2::RIGHT_CENTER,
-                *name,
-                egui::FontId::proportional(10.0),
-                ui.visuals().text_color(),
-            );
-        }
-        for h in 0..MAX_HIDDEN {
-            let p = node(xh, h, MAX_HIDDEN);
-            if net.is_active(h) {
-                painter.circle(p, 5.0, shade(hidden[h]), Stroke::new(1.0, Color32::BLACK));
-            } else {
-                painter.circle_stroke(p, 4.0, Stroke::new(1.0, Color32::from_gray(170)));
-            }
-        }
-        for (o, name) in ["left", "right"].iter().enumerate() {
-            let p = node(xo, o, NUM_OUTPUTS);
-            painter.circle(p, 7.0, shade(outputs[o]), Stroke::new(1.0, Color32::BLACK));
-            painter.text(
-                p + vec2(10.0, 0.0),
-                egui::Align2::LEFT_CENTER,
-                *name,
-                egui::FontId::proportional(10.0),
-                ui.visuals().text_color(),
-            );
-        }
-        let memory = match recurrent_links {
-            Some(n) => format!(
-                "; {} recurrent links (last step's hidden state), drawn as arcs right of the hidden column",
-                n
-            ),
-            None => String::new(),
-        };
-        let memory = if net.has_direct_links() {
-            format!(
-                "{memory}; {direct_links} direct input-to-output links, drawn as curves under the hidden column"
-            )
-        } else {
-            memory
-        };
-        // A CTRNN's time constants, top to bottom.
-        let times: Vec<String> = (0..MAX_HIDDEN)
-            .filter(|&h| net.is_active(h))
-            .filter_map(|h| net.time_constant_steps(h))
-            .map(|t| format!("{t:.1}"))
-            .collect();
-        let memory = if times.is_empty() {
-            memory
-        } else {
-            format!(
-                "{memory}; time constants, top to bottom: {} control steps",
-                times.join(", ")
-            )
-        };
-        ui.add(
-            egui::Label::new(format!(
-                "{} network: {} of {MAX_HIDDEN} hidden neurons switched on (hollow: off); blue +, red − weights{memory}",
-                net.kind().name(),
-                net.active_hidden(),
-            ))
-            .wrap(),
-        );
+        network::network_ui(ui, net, inputs, hidden, outputs);
     }
-
-    /// A recurrent network's links between its switched-on hidden neurons (the non-zero
-    /// weights): a loop for a neuron's own, an arc bulging right (wider the further apart) for
-    /// a lateral one. Returns how many it drew, or `None` for a feed-forward network.
-    fn recurrent_links_ui(
-        &self,
-        painter: &egui::Painter,
-        net: &Brain,
-        hidden_node: impl Fn(usize) -> Pos2,
-    ) -> Option<usize> {
-        if net.kind().is_feed_forward() {
-            return None;
-        }
-        let active: Vec<usize> = (0..MAX_HIDDEN).filter(|&h| net.is_active(h)).collect();
-        let mut drawn = 0;
-        for &to in &active {
-            for &from in &active {
-                // A zero weight is no link (a feed-forward genome lifted into a recurrent one
-                // has only those).
-                let Some(w) = net.weight_recurrent(to, from).filter(|&w| w != 0.0) else {
-                    continue;
-                };
-                let stroke = weight_stroke(w);
-                let (a, b) = (hidden_node(from), hidden_node(to));
-                if to == from {
-                    painter.circle_stroke(
-                        a + vec2(SELF_LOOP_OFFSET_PX, 0.0),
-                        SELF_LOOP_RADIUS_PX,
-                        stroke,
-                    );
-                } else {
-                    let bulge = ARC_BULGE_PX + ARC_BULGE_PER_PX * (b.y - a.y).abs();
-                    let control = pos2(a.x + bulge, (a.y + b.y) / 2.0);
-                    painter.add(egui::epaint::QuadraticBezierShape::from_points_stroke(
-                        [a, control, b],
-                        false,
-                        Color32::TRANSPARENT,
-                        stroke,
-                    ));
-                }
-                drawn += 1;
-            }
-        }
-        Some(drawn)
-    }
-}
-
-/// How far above the network's bottom edge the lowest input's direct links pass at their
-/// lowest, and how much higher each input above it passes, points.
-const DIRECT_LOWEST_INSET_PX: f32 = 4.0;
-const DIRECT_NEST_PX: f32 = 5.0;
-
-/// A self-connection's loop: its centre right of the neuron, and its radius, points.
-const SELF_LOOP_OFFSET_PX: f32 = 9.0;
-const SELF_LOOP_RADIUS_PX: f32 = 4.5;
-/// A lateral link's arc bulges right of the hidden column by this much, plus a share of the
-/// distance between its two neurons (so nested arcs do not overlap), points.
-const ARC_BULGE_PX: f32 = 12.0;
-const ARC_BULGE_PER_PX: f32 = 0.35;
-
-/// A link's stroke: blue for a positive weight, red for a negative one, bolder the larger.
-fn weight_stroke(w: f64) -> Stroke {
-    let a = (w.abs() / 3.0).min(1.0) as f32;
-    let c = if w >= 0.0 {
-        Color32::from_rgba_unmultiplied(30, 120, 220, (a * 200.0) as u8)
-    } else {
-        Color32::from_rgba_unmultiplied(220, 60, 40, (a * 200.0) as u8)
-    };
-    Stroke::new(0.5 + a * 1.5, c)
 }
 
 #[cfg(test)]
@@ -546,7 +449,14 @@ mod tests {
 
     fn replay(maze: Arc<Maze>) -> Replay {
         let driver = Driver::Baseline(BaselineKind::Avoider);
-        Replay::new(driver, "arena".into(), maze, &RobotModel::default(), 3, 1.0)
+        Replay::new(
+            driver,
+            "arena".into(),
+            maze,
+            &RobotModel::default(),
+            (3, 1.0),
+            KheperaxSettings::default(),
+        )
     }
 
     #[test]

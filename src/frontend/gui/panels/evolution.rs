@@ -416,12 +416,17 @@ fn front_list_ui(
                 ui.weak("None yet: start an experiment or load a results folder.");
             }
             for c in &fronts {
+                // Kheperax's fitness (minus the squared wheel moves) lies near 0.
+                let fitness = if c.network.kind().is_kheperax() {
+                    format!("fitness {:.4}", c.score.f1)
+                } else {
+                    format!("F1 {:.1}", c.score.f1)
+                };
                 let text = format!(
-                    "run {} · id {} · {} hidden · F1 {:.1}{}",
+                    "run {} · id {} · {} hidden · {fitness}{}",
                     c.key.run,
                     c.key.id,
                     c.score.hidden_neurons,
-                    c.score.f1,
                     c.validation.map_or_else(String::new, |v| format!(
                         " · validation {:.0} %",
                         v.success_pct

@@ -144,6 +144,21 @@ fn run_key_ui(ui: &mut egui::Ui, view: &ExperimentView) {
     key_ui(ui, &entries);
 }
 
+/// The span a plot of `series` shows when all its values are (nearly) one: that value plus
+/// and minus half its size (at least [`FLAT_SPAN_MIN`]); `None` when the values vary.
+pub fn flat_span(series: &[(usize, Vec<[f64; 2]>)]) -> Option<(f64, f64)> {
+    let ys = series.iter().flat_map(|(_, pts)| pts.iter().map(|p| p[1]));
+    let (lo, hi) = ys.fold(None, |r: Option<(f64, f64)>, y| match r {
+        None => Some((y, y)),
+        Some((lo, hi)) => Some((lo.min(y), hi.max(y))),
+    })?;
+    let half = (0.5 * lo.abs().max(hi.abs())).max(FLAT_SPAN_MIN);
+    (hi - lo < 1e-3 * half).then_some((lo - half, hi + half))
+}
+
+/// The least half-span of a flat line's plot ([`flat_span`]).
+pub const FLAT_SPAN_MIN: f64 = 1e-6;
+
 pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mut bool, fps: f32) {
     let evals: u64 = view
         .runs
@@ -155,12 +170,13 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
         if *show_fps {
             ui.label(format!("{fps:.0} frames/s"));
         }
-        ui.add(
-            egui::Label::new(format!(
-                "{evals} evaluations so far (PDE's rejected children included)"
-            ))
-            .truncate(),
-        );
+        // PDE evaluates children it then rejects; an archive's batch is each generation's.
+        let text = if view.has_qd_history() {
+            format!("{evals} evaluations so far")
+        } else {
+            format!("{evals} evaluations so far (PDE's rejected children included)")
+        };
+        ui.add(egui::Label::new(text).truncate());
     });
     run_key_ui(ui, view);
     let metrics = HistoryMetric::shown(view);
@@ -197,10 +213,15 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
             // 20 px on y), or a plot a few lines high shows no numbers at all.
             room_for_y_title(col, |col| {
                 let mut plot = Plot::new(format!("metric-{title}"));
+                let series = history_series(view, metric);
                 if empty {
                     // An empty plot spans 0 to 1; one with data spans its values alone, so
                     // that a best F1 creeping from 13.6 to 14.8 shows how it creeps.
                     plot = plot.include_y(0.0).include_y(1.0);
+                } else if let Some((lo, hi)) = flat_span(&series) {
+                    // A flat line (a best fitness that stays put) gets a span of its own:
+                    // egui_plot's for a single value is far too wide for Kheperax's.
+                    plot = plot.include_y(lo).include_y(hi);
                 }
                 plot.show_background(false)
                     .height(height)
@@ -218,7 +239,7 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
                             .label_spacing(12.0..=20.0),
                     ])
                     .show(col, |plot_ui| {
-                        for (run, pts) in history_series(view, metric) {
+                        for (run, pts) in series {
                             let [cr, cg, cb] = run_color(run);
                             plot_ui.line(
                                 Line::new(format!("run {run}"), PlotPoints::from(pts))
@@ -229,4 +250,24 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
             });
         }
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flat_line_gets_a_span_of_its_size_and_a_varying_one_none() {
+        let flat = vec![(0, vec![[0.0, -1.3e-4], [1.0, -1.3e-4]])];
+        let (lo, hi) = flat_span(&flat).expect("flat");
+        assert!(
+            (lo - -1.95e-4).abs() < 1e-12 && (hi - -0.65e-4).abs() < 1e-12,
+            "{lo} {hi}"
+        );
+        let zero = vec![(0, vec![[0.0, 0.0]])];
+        assert_eq!(flat_span(&zero), Some((-FLAT_SPAN_MIN, FLAT_SPAN_MIN)));
+        let varying = vec![(0, vec![[0.0, 13.6]]), (1, vec![[0.0, 14.8]])];
+        assert_eq!(flat_span(&varying), None);
+        assert_eq!(flat_span(&[]), None);
+    }
 }

@@ -10,6 +10,20 @@ use super::heading_ui;
 pub(super) fn robustness_ui(ui: &mut egui::Ui, view: &ExperimentView) {
     heading_ui(ui, "Robustness (the paper's Table 3)");
     let Some(r) = &view.robustness else {
+        if view
+            .all_fronts()
+            .iter()
+            .any(|c| c.network.kind().is_kheperax())
+        {
+            ui.add(
+                egui::Label::new(
+                    "Kheperax's policies take no robustness test: Kheperax's robot hears no \
+                     emitter to home in on. Click a cell of the archive to replay one.",
+                )
+                .wrap(),
+            );
+            return;
+        }
         ui.add(
             egui::Label::new(
                 "After the last run, every front controller is tested in each test maze.",

@@ -26,6 +26,7 @@ const HINT_DESCRIPTOR: &str = "what describes a behaviour, for the archive's cel
      the positions at fixed times, or the shares of steps near a wall and hearing the emitter \
      (homing only)";
 const HINT_BATCH: &str = "children made and evaluated each generation (Kheperax's example: 2048)";
+const HINT_INITIAL: &str = "random controllers evaluated before the first batch (0: as many as the batch; Kheperax's example: 2048)";
 const HINT_ARCHIVE: &str = "how the descriptor space is cut into cells: a regular grid, or the centroids of a \
      centroidal Voronoi tessellation (CVT)";
 const HINT_BINS: &str = "cells along each descriptor coordinate (Kheperax's example: 50 × 50)";
@@ -232,6 +233,14 @@ pub(super) fn qd_rows_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &
         Some(HINT_BATCH),
         &mut qd.batch_size,
         qd_bounds::BATCH_SIZE,
+        notes,
+    );
+    bounded_row(
+        ui,
+        "initial population",
+        Some(HINT_INITIAL),
+        &mut qd.initial_population,
+        qd_bounds::INITIAL_POPULATION,
         notes,
     );
     hint_row(ui, "archive", HINT_ARCHIVE, |ui, l, hint| {

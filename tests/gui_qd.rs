@@ -1,0 +1,485 @@
+//! The quality-diversity workbench driven through egui_kittest (issue 26, 27): the archive of MAP-Elites and MOME on Kheperax's task drawn live over the maze under a colour key, a cell hovered for its elites and clicked to select and replay its best in the Replay tab, the QD metrics plotted over evaluations, the QD settings bounded as validation bounds them, and the export of a selected controller to C and ONNX (a Kheperax policy refused with the library's reason).
+
+#![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use egui::{Pos2, Vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT, Queryable};
+use rf_homing::experiment::archive::ArchiveSnapshot;
+use rf_homing::experiment::config::Overrides;
+use rf_homing::frontend::gui::WorkbenchApp;
+use rf_homing::frontend::gui::panels::archive::{ArchiveDrawn, cell_elites, elite_text};
+use rf_homing::frontend::gui::panels::evolution::{EXPORT_C_LABEL, EXPORT_ONNX_LABEL};
+use rf_homing::frontend::gui::settings::Tab;
+use rf_homing::session::Launch;
+
+fn repo(p: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+fn launch(config: &str, generations: Option<usize>) -> Launch {
+    Launch {
+        config: Some(repo(config)),
+        overrides: Overrides {
+            generations,
+            ..Overrides::default()
+        },
+        ..Launch::default()
+    }
+}
+
+/// kittest's wgpu renderer with each frame laid on the window's clear colour (as in
+/// `tests/gui.rs`: the panels are transparent and the window's clear colour shows through).
+struct OnClearColour(egui_kittest::wgpu::WgpuTestRenderer);
+
+impl egui_kittest::TestRenderer for OnClearColour {
+    fn setup_eframe(&self, cc: &mut eframe::CreationContext<'_>, frame: &mut eframe::Frame) {
+        self.0.setup_eframe(cc, frame);
+    }
+
+    fn handle_delta(&mut self, delta: &mut egui::TexturesDelta) {
+        self.0.handle_delta(delta);
+    }
+
+    fn render(
+        &mut self,
+        ctx: &egui::Context,
+        output: &egui::FullOutput,
+    ) -> Result<image::RgbaImage, String> {
+        let mut image = self.0.render(ctx, output)?;
+        let bg = rf_homing::frontend::gui::app::panel_fill(ctx.global_style().visuals.dark_mode);
+        for p in image.pixels_mut() {
+            let a = f32::from(p.0[3]) / 255.0;
+            for (c, b) in p.0.iter_mut().zip([bg.r(), bg.g(), bg.b()]) {
+                *c = (f32::from(*c) + f32::from(b) * (1.0 - a))
+                    .round()
+                    .min(255.0) as u8;
+            }
+            p.0[3] = 255;
+        }
+        Ok(image)
+    }
+}
+
+fn harness(launch: Launch) -> Harness<'static, WorkbenchApp> {
+    Harness::builder()
+        .with_size(Vec2::new(1280.0, 800.0))
+        .renderer(OnClearColour(
+            egui_kittest::wgpu::WgpuTestRenderer::with_render_options(
+                eframe::egui_wgpu::RendererOptions::PREDICTABLE,
+            ),
+        ))
+        .build_eframe(move |_cc| WorkbenchApp::new(launch, None))
+}
+
+/// Steps the UI until `done` holds (the worker runs on its own thread meanwhile).
+fn run_until(
+    h: &mut Harness<'static, WorkbenchApp>,
+    what: &str,
+    done: impl Fn(&WorkbenchApp) -> bool,
+) {
+    let start = Instant::now();
+    while !done(h.state()) {
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "timed out waiting for {what}"
+        );
+        h.step();
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    h.step();
+}
+
+fn save_screenshot(h: &mut Harness<'static, WorkbenchApp>, name: &str) {
+    if std::env::var_os("RF_HOMING_SCREENSHOTS").is_some() {
+        h.render()
+            .expect("render")
+            .save(repo(&format!("screenshots/{name}.png")))
+            .expect("save screenshot");
+    }
+}
+
+/// Whether some widget's label contains `s` (a tooltip shows twice in the tree).
+fn shows(h: &Harness<'static, WorkbenchApp>, s: &str) -> bool {
+    h.query_all_by_label_contains(s).next().is_some()
+}
+
+/// Runs the experiment of the harness to its end.
+fn evolve(h: &mut Harness<'static, WorkbenchApp>) {
+    h.get_by_label("Start").click();
+    run_until(h, "the end of the experiment", |app| {
+        app.evolution.status.starts_with("Finished")
+    });
+    h.step();
+}
+
+fn drawn(h: &Harness<'static, WorkbenchApp>) -> ArchiveDrawn {
+    h.state()
+        .evolution_drawn
+        .and_then(|d| d.archive)
+        .expect("the archive view was drawn")
+}
+
+fn archive(h: &Harness<'static, WorkbenchApp>) -> std::sync::Arc<ArchiveSnapshot> {
+    h.state()
+        .evolution
+        .view
+        .archive_of(0)
+        .expect("run 0 keeps an archive")
+        .clone()
+}
+
+/// The screen point of an elite: where its descriptor lies (over the maze, through its
+/// arena), and the cell it is in.
+fn elite_point(h: &Harness<'static, WorkbenchApp>, k: usize) -> (Pos2, usize) {
+    let a = archive(h);
+    let d = &a.report.descriptors[k];
+    (drawn(h).to_screen([d[0], d[1]]), a.report.member_cells[k])
+}
+
+/// An elite away from the picture's edges (so that a pointer on it is inside the view).
+fn inner_elite(a: &ArchiveSnapshot) -> usize {
+    (0..a.len())
+        .find(|&k| {
+            let d = &a.report.descriptors[k];
+            (0.15..0.85).contains(&d[0]) && (0.15..0.85).contains(&d[1])
+        })
+        .expect("an elite inside the arena")
+}
+
+/// A click at `p`, the pointer staying there.
+fn click_at(h: &mut Harness<'static, WorkbenchApp>, p: Pos2) {
+    h.hover_at(p);
+    h.step();
+    h.drag_at(p);
+    h.step();
+    h.event(egui::Event::PointerButton {
+        pos: p,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.run_steps(3);
+}
+
+/// Hovers a cell, checks its tooltip lists its elites, clicks it and checks the best of them
+/// is selected and replayed: a Kheperax policy in Kheperax's robot, ending in that cell.
+fn hover_click_replay(h: &mut Harness<'static, WorkbenchApp>) {
+    let a = archive(h);
+    let k = inner_elite(&a);
+    let (p, cell) = elite_point(h, k);
+    h.hover_at(p);
+    // egui waits a moment before it shows a tooltip.
+    h.run_steps(60);
+    let elites = cell_elites(&a, cell);
+    assert!(!elites.is_empty());
+    assert!(
+        shows(h, &format!("cell {cell}: ")),
+        "hovering cell {cell} names it"
+    );
+    for &e in &elites {
+        let text = elite_text(&a, e);
+        assert!(shows(h, &text), "the tooltip lists {text}");
+    }
+    click_at(h, p);
+    let best = a.ids[elites[0]];
+    let selected = h.state().evolution.selected.clone().expect("selected");
+    assert_eq!((selected.key.run, selected.key.id), (0, best));
+    assert!(selected.network.kind().is_kheperax());
+    let replay = h.state().replay.shown.as_ref().expect("a replay started");
+    let trace = replay
+        .kheperax
+        .as_ref()
+        .expect("replayed as Kheperax's robot");
+    assert_eq!(trace.steps.len(), 250, "Kheperax's 250-step episode");
+    // Replayed, the elite ends where evolution saw it end: in the cell clicked.
+    let end = replay.final_pose;
+    let size = [replay.maze.arena.width_m, replay.maze.arena.height_m];
+    let d = [end.x_m / size[0], end.y_m / size[1]];
+    let t = rf_homing::frontend::gui::archive::tessellation_of(&a);
+    assert_eq!(
+        rf_homing::frontend::gui::archive::cell_at(&t, a.report.cell_values.len(), d),
+        Some(cell),
+        "the replay ends at {d:?}, in the cell clicked"
+    );
+    // The clicked cell stays listed under the picture, each elite a button.
+    assert!(shows(h, &format!("cell {cell}:")));
+    h.state_mut().settings.tab = Tab::Replay;
+    for _ in 0..10 {
+        h.step();
+    }
+    let cursor = h.state().replay.shown.as_ref().map_or(0, |r| r.cursor);
+    assert!(cursor > 0, "the replay advances in the Replay tab");
+    h.state_mut().settings.tab = Tab::Evolution;
+    h.run_steps(2);
+}
+
+#[test]
+fn map_elites_on_kheperax_draws_its_archive_over_the_maze_and_a_clicked_cell_replays() {
+    let mut h = harness(launch("tests/data/tiny-kheperax-me.toml", None));
+    h.get_by_label("Start").click();
+    // Live: the archive is drawn while the experiment evolves, generation after generation.
+    run_until(&mut h, "the first archive", |app| {
+        app.evolution.view.archive_of(0).is_some()
+    });
+    h.run_steps(2);
+    let first = archive(&h).generation;
+    let live = drawn(&h);
+    assert!(
+        live.maze.is_some(),
+        "a positional descriptor lies on the maze"
+    );
+    assert!(!live.projected);
+    run_until(&mut h, "the end of the experiment", |app| {
+        app.evolution.status.starts_with("Finished")
+    });
+    h.run_steps(2);
+    let a = archive(&h);
+    assert!(a.generation > first, "the archive grows while it is shown");
+    assert_eq!(a.report.grid_bins.as_deref(), Some(&[20, 20][..]));
+    let m = a.metrics();
+    assert!(m.coverage_pct > 0.0 && m.moqd_score.is_none());
+    // The colour key says what colours the cells, from the lowest value to the highest.
+    assert!(drew(&h, "best fitness:"), "the colour key");
+    // Coverage and QD-score over evaluations.
+    for title in ["coverage %", "QD-score", "best fitness", "evaluations"] {
+        assert!(
+            drawn_texts(&h).iter().any(|t| t == title),
+            "the axis title {title:?}: {:?}",
+            drawn_texts(&h)
+        );
+    }
+    let layer = h.state().archive_panel.layer.rasterised;
+    h.run_steps(5);
+    assert_eq!(
+        h.state().archive_panel.layer.rasterised,
+        layer,
+        "the picture is made again only for another archive"
+    );
+    save_screenshot(&mut h, "archive-map-elites-kheperax");
+    hover_click_replay(&mut h);
+    // A Kheperax policy is not exported: the library's reason is shown, and nothing panics.
+    let dir = std::env::temp_dir().join(format!("rf-homing-gui-qd-export-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    h.state_mut().settings.export_path = dir.display().to_string();
+    h.state_mut().settings.lower_view = rf_homing::frontend::gui::settings::LowerView::Controllers;
+    h.run_steps(2);
+    h.get_by_label(EXPORT_C_LABEL).click();
+    h.run_steps(2);
+    let error = h.state().error.clone().expect("the export is refused");
+    assert!(error.to_lowercase().contains("kheperax"), "{error}");
+    assert!(!dir.exists(), "nothing written");
+    save_screenshot(&mut h, "archive-export-refused");
+}
+
+/// Every text the last frame drew (a painter's, a plot's axis titles and a widget's alike).
+fn drawn_texts(h: &Harness<'static, WorkbenchApp>) -> Vec<String> {
+    fn flatten(shape: &egui::Shape, out: &mut Vec<String>) {
+        match shape {
+            egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| flatten(s, out)),
+            egui::Shape::Text(t) => out.push(t.galley.text().to_owned()),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for c in &h.output().shapes {
+        flatten(&c.shape, &mut out);
+    }
+    out
+}
+
+/// Whether the last frame drew a text that contains `s`.
+fn drew(h: &Harness<'static, WorkbenchApp>, s: &str) -> bool {
+    drawn_texts(h).iter().any(|t| t.contains(s))
+}
+
+#[test]
+fn mome_on_kheperax_colours_its_cells_by_their_fronts_hypervolume() {
+    let mut h = harness(launch("tests/data/tiny-kheperax-mome.toml", None));
+    evolve(&mut h);
+    let a = archive(&h);
+    let m = a.metrics();
+    assert!(m.moqd_score.is_some(), "MOME reports its MOQD-score");
+    assert!(
+        (0..a.report.cell_values.len()).any(|c| a.in_cell(c).len() > 1),
+        "some cell keeps a front of more than one elite"
+    );
+    assert!(drew(&h, "front hypervolume:"), "the colour key");
+    assert!(
+        drawn_texts(&h).iter().any(|t| t == "MOQD-score"),
+        "the MOQD-score plot"
+    );
+    save_screenshot(&mut h, "archive-mome-kheperax");
+    hover_click_replay(&mut h);
+}
+
+#[test]
+fn a_selected_homing_controller_exports_to_c_and_onnx_and_asks_before_overwriting() {
+    let mut h = harness(launch("tests/data/tiny.toml", Some(2)));
+    evolve(&mut h);
+    let dir = std::env::temp_dir().join(format!("rf-homing-gui-export-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    h.state_mut().settings.export_path = dir.display().to_string();
+    h.state_mut().settings.lower_view = rf_homing::frontend::gui::settings::LowerView::Controllers;
+    h.run_steps(2);
+    h.get_all_by_label_contains("run 0 · id")
+        .next()
+        .expect("a front controller")
+        .click();
+    h.run_steps(2);
+    let key = h.state().evolution.selected.as_ref().expect("selected").key;
+    let stem = format!("run{}_id{}", key.run, key.id);
+    h.get_by_label(EXPORT_C_LABEL).click();
+    h.run_steps(2);
+    assert!(h.state().error.is_none(), "{:?}", h.state().error);
+    for ext in ["c", "h"] {
+        assert!(dir.join(format!("{stem}.{ext}")).is_file(), "{stem}.{ext}");
+    }
+    h.get_by_label(EXPORT_ONNX_LABEL).click();
+    h.run_steps(2);
+    assert!(dir.join(format!("{stem}.onnx")).is_file());
+    assert!(
+        shows(&h, &format!("{stem}.onnx")),
+        "the note says what was written"
+    );
+    // Again: the files are there, so it asks first.
+    let before = std::fs::metadata(dir.join(format!("{stem}.c")))
+        .unwrap()
+        .modified()
+        .unwrap();
+    h.get_by_label(EXPORT_C_LABEL).click();
+    h.run_steps(4);
+    assert!(
+        shows(&h, "already exist"),
+        "asks before overwriting: {:?} {:?} {}",
+        h.state().confirmation.as_ref().map(|c| c.question.clone()),
+        h.state().error,
+        h.state().evolution.status
+    );
+    let after = std::fs::metadata(dir.join(format!("{stem}.c")))
+        .unwrap()
+        .modified()
+        .unwrap();
+    assert_eq!(before, after, "not written over unasked");
+    h.get_by_label("Overwrite").click();
+    h.run_steps(2);
+    assert!(h.state().error.is_none(), "{:?}", h.state().error);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The numeric bounds a field labelled `label` takes.
+fn field_bounds(h: &Harness<'static, WorkbenchApp>, label: &str) -> (Option<f64>, Option<f64>) {
+    let node = h.get_by_label(label);
+    let n = node.accesskit_node();
+    (n.min_numeric_value(), n.max_numeric_value())
+}
+
+/// Types `text` into the numeric field labelled `label` and ends the edit with Enter.
+fn type_into(h: &mut Harness<'static, WorkbenchApp>, label: &str, text: &str) {
+    h.get_by_label(label).click();
+    h.run_steps(2);
+    h.event(egui::Event::Text(text.to_owned()));
+    h.step();
+    h.key_press(egui::Key::Enter);
+    h.run_steps(2);
+}
+
+#[test]
+fn the_qd_settings_are_bounded_as_validation_bounds_them() {
+    use rf_homing::frontend::gui::panels::settings::qd::most_bins;
+    use rf_homing::model::evo::qd::bounds;
+    let mut h = harness(launch("tests/data/tiny-kheperax-mome.toml", None));
+    h.run_steps(2);
+    let count =
+        |r: &std::ops::RangeInclusive<usize>| (Some(*r.start() as f64), Some(*r.end() as f64));
+    for (label, want) in [
+        ("batch", count(&bounds::BATCH_SIZE)),
+        ("initial population", count(&bounds::INITIAL_POPULATION)),
+        ("bins x", count(&(1..=most_bins(2)))),
+        ("bins y", count(&(1..=most_bins(2)))),
+        ("max front", count(&bounds::MAX_FRONT)),
+        (
+            "iso σ",
+            (Some(*bounds::SIGMA.start()), Some(*bounds::SIGMA.end())),
+        ),
+        (
+            "line σ",
+            (Some(*bounds::SIGMA.start()), Some(*bounds::SIGMA.end())),
+        ),
+        (
+            "episode steps",
+            count(&rf_homing::experiment::config::task_bounds::KHEPERAX_EPISODE_STEPS),
+        ),
+    ] {
+        assert_eq!(field_bounds(&h, label), want, "{label}");
+    }
+    // Out of range: set to the bound, and said so; the config then validates.
+    type_into(&mut h, "batch", "0");
+    assert_eq!(h.state().settings.config.mome.batch_size, 1);
+    let note = h.state().field_note.clone().expect("a note");
+    assert!(
+        note.starts_with("batch: 0 is below the least allowed, 1"),
+        "{note}"
+    );
+    type_into(&mut h, "bins x", "100000");
+    let most = most_bins(2);
+    let rf_homing::model::evo::qd::TessellationSpec::Grid { bins } =
+        &h.state().settings.config.mome.archive
+    else {
+        panic!("a grid");
+    };
+    assert_eq!(bins, &vec![most, 20]);
+    let problems = h.state().settings.config.problems();
+    assert!(problems.is_empty(), "{problems:?}");
+}
+
+#[test]
+fn kheperax_mazes_open_in_the_editor_and_the_evaluate_tab_offers_them() {
+    let mut h = harness(Launch::default());
+    h.state_mut().settings.tab = Tab::Editor;
+    h.state_mut().editor.path = repo("mazes/kheperax/standard.json").display().to_string();
+    h.step();
+    h.get_by_label("Open").click();
+    h.run_steps(3);
+    assert!(
+        h.state().editor.error.is_none(),
+        "{:?}",
+        h.state().editor.error
+    );
+    let maze = &h.state().editor.maze;
+    assert!(
+        !maze.walls.is_empty() || !maze.obstacles.is_empty(),
+        "its walls"
+    );
+    assert!(
+        h.state().editor.status.starts_with("Opened"),
+        "{}",
+        h.state().editor.status
+    );
+    h.state_mut().settings.tab = Tab::Evaluate;
+    h.run_steps(2);
+    for name in [
+        "standard",
+        "pointmaze",
+        "snake",
+        "quad-standard",
+        "quad-pointmaze",
+        "quad-snake",
+    ] {
+        assert!(shows(&h, name), "the Evaluate tab offers Kheperax's {name}");
+    }
+    h.get_by_label("snake").click();
+    h.run_steps(2);
+    assert!(
+        h.state()
+            .settings
+            .eval_mazes
+            .iter()
+            .any(|m| m == "kheperax-snake"),
+        "{:?}",
+        h.state().settings.eval_mazes
+    );
+}

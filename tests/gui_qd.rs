@@ -140,12 +140,17 @@ fn elite_point(h: &Harness<'static, WorkbenchApp>, k: usize) -> (Pos2, usize) {
     (drawn(h).to_screen([d[0], d[1]]), a.report.member_cells[k])
 }
 
-/// An elite away from the picture's edges (so that a pointer on it is inside the view).
+/// An elite away from the picture's edges (so that a pointer on it is inside the view): of
+/// those, the one that ended farthest up and right (far from Kheperax's start, low left).
 fn inner_elite(a: &ArchiveSnapshot) -> usize {
     (0..a.len())
-        .find(|&k| {
+        .filter(|&k| {
             let d = &a.report.descriptors[k];
             (0.15..0.85).contains(&d[0]) && (0.15..0.85).contains(&d[1])
+        })
+        .max_by(|&i, &j| {
+            let far = |k: usize| a.report.descriptors[k][0] + a.report.descriptors[k][1];
+            far(i).total_cmp(&far(j))
         })
         .expect("an elite inside the arena")
 }
@@ -167,7 +172,7 @@ fn click_at(h: &mut Harness<'static, WorkbenchApp>, p: Pos2) {
 
 /// Hovers a cell, checks its tooltip lists its elites, clicks it and checks the best of them
 /// is selected and replayed: a Kheperax policy in Kheperax's robot, ending in that cell.
-fn hover_click_replay(h: &mut Harness<'static, WorkbenchApp>) {
+fn hover_click_replay(h: &mut Harness<'static, WorkbenchApp>, replay_screenshot: Option<&str>) {
     let a = archive(h);
     let k = inner_elite(&a);
     let (p, cell) = elite_point(h, k);
@@ -180,6 +185,9 @@ fn hover_click_replay(h: &mut Harness<'static, WorkbenchApp>) {
         shows(h, &format!("cell {cell}: ")),
         "hovering cell {cell} names it"
     );
+    if replay_screenshot.is_some() {
+        save_screenshot(h, "archive-hover-kheperax");
+    }
     for &e in &elites {
         let text = elite_text(&a, e);
         assert!(shows(h, &text), "the tooltip lists {text}");
@@ -213,6 +221,21 @@ fn hover_click_replay(h: &mut Harness<'static, WorkbenchApp>) {
     }
     let cursor = h.state().replay.shown.as_ref().map_or(0, |r| r.cursor);
     assert!(cursor > 0, "the replay advances in the Replay tab");
+    assert!(
+        drawn_shapes(h)
+            .iter()
+            .any(|s| matches!(s, egui::Shape::Circle(c)
+            if c.fill == rf_homing::frontend::gui::canvas::palette::ROBOT)),
+        "Kheperax's robot is drawn where it is"
+    );
+    if let Some(name) = replay_screenshot {
+        if let Some(r) = h.state_mut().replay.shown.as_mut() {
+            r.playing = false;
+            r.cursor = 150;
+        }
+        h.run_steps(2);
+        save_screenshot(h, name);
+    }
     h.state_mut().settings.tab = Tab::Evolution;
     h.run_steps(2);
 }
@@ -260,7 +283,7 @@ fn map_elites_on_kheperax_draws_its_archive_over_the_maze_and_a_clicked_cell_rep
         "the picture is made again only for another archive"
     );
     save_screenshot(&mut h, "archive-map-elites-kheperax");
-    hover_click_replay(&mut h);
+    hover_click_replay(&mut h, Some("replay-kheperax"));
     // A Kheperax policy is not exported: the library's reason is shown, and nothing panics.
     let dir = std::env::temp_dir().join(format!("rf-homing-gui-qd-export-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -275,13 +298,12 @@ fn map_elites_on_kheperax_draws_its_archive_over_the_maze_and_a_clicked_cell_rep
     save_screenshot(&mut h, "archive-export-refused");
 }
 
-/// Every text the last frame drew (a painter's, a plot's axis titles and a widget's alike).
-fn drawn_texts(h: &Harness<'static, WorkbenchApp>) -> Vec<String> {
-    fn flatten(shape: &egui::Shape, out: &mut Vec<String>) {
+/// Every shape the last frame drew.
+fn drawn_shapes(h: &Harness<'static, WorkbenchApp>) -> Vec<egui::Shape> {
+    fn flatten(shape: &egui::Shape, out: &mut Vec<egui::Shape>) {
         match shape {
             egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| flatten(s, out)),
-            egui::Shape::Text(t) => out.push(t.galley.text().to_owned()),
-            _ => {}
+            s => out.push(s.clone()),
         }
     }
     let mut out = Vec::new();
@@ -289,6 +311,17 @@ fn drawn_texts(h: &Harness<'static, WorkbenchApp>) -> Vec<String> {
         flatten(&c.shape, &mut out);
     }
     out
+}
+
+/// Every text the last frame drew (a painter's, a plot's axis titles and a widget's alike).
+fn drawn_texts(h: &Harness<'static, WorkbenchApp>) -> Vec<String> {
+    drawn_shapes(h)
+        .into_iter()
+        .filter_map(|s| match s {
+            egui::Shape::Text(t) => Some(t.galley.text().to_owned()),
+            _ => None,
+        })
+        .collect()
 }
 
 /// Whether the last frame drew a text that contains `s`.
@@ -313,7 +346,7 @@ fn mome_on_kheperax_colours_its_cells_by_their_fronts_hypervolume() {
         "the MOQD-score plot"
     );
     save_screenshot(&mut h, "archive-mome-kheperax");
-    hover_click_replay(&mut h);
+    hover_click_replay(&mut h, None);
 }
 
 #[test]

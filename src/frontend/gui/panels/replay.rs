@@ -130,7 +130,12 @@ pub fn replay_ui(
                 width: 2.0,
             }],
         );
-        if let Some(rec) = replay.current() {
+        if let Some(step) = replay.kheperax_step() {
+            // Kheperax's robot: its disc, its three lasers and its bumpers.
+            painter.extend(crate::frontend::gui::replay::kheperax::robot_shapes(
+                &t, step,
+            ));
+        } else if let Some(rec) = replay.current() {
             draw_robot(
                 &painter,
                 &t,

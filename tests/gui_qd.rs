@@ -65,8 +65,12 @@ impl egui_kittest::TestRenderer for OnClearColour {
 }
 
 fn harness(launch: Launch) -> Harness<'static, WorkbenchApp> {
+    harness_sized(launch, Vec2::new(1280.0, 800.0))
+}
+
+fn harness_sized(launch: Launch, size: Vec2) -> Harness<'static, WorkbenchApp> {
     Harness::builder()
-        .with_size(Vec2::new(1280.0, 800.0))
+        .with_size(size)
         .renderer(OnClearColour(
             egui_kittest::wgpu::WgpuTestRenderer::with_render_options(
                 eframe::egui_wgpu::RendererOptions::PREDICTABLE,
@@ -267,6 +271,13 @@ fn map_elites_on_kheperax_draws_its_archive_over_the_maze_and_a_clicked_cell_rep
     assert!(m.coverage_pct > 0.0 && m.moqd_score.is_none());
     // The colour key says what colours the cells, from the lowest value to the highest.
     assert!(drew(&h, "best fitness:"), "the colour key");
+    assert!(
+        drew(
+            &h,
+            "Kheperax fitness (maximised)"
+        ),
+        "the Pareto plot names Kheperax's fitness"
+    );
     // Coverage and QD-score over evaluations.
     for title in ["coverage %", "QD-score", "best fitness", "evaluations"] {
         assert!(
@@ -515,4 +526,26 @@ fn kheperax_mazes_open_in_the_editor_and_the_evaluate_tab_offers_them() {
         "{:?}",
         h.state().settings.eval_mazes
     );
+}
+
+#[test]
+fn the_archive_view_holds_from_800x600_to_2560x1440() {
+    for (name, size) in [
+        ("800x600", Vec2::new(800.0, 600.0)),
+        ("2560x1440", Vec2::new(2560.0, 1440.0)),
+    ] {
+        let mut h = harness_sized(launch("tests/data/tiny-kheperax-me.toml", Some(2)), size);
+        evolve(&mut h);
+        let d = drawn(&h);
+        let layout = h.state().evolution_drawn.expect("drawn").layout;
+        assert!(
+            layout.maze.expand(1.0).contains_rect(d.plane_rect),
+            "{name}: the archive {:?} inside its place {:?}",
+            d.plane_rect,
+            layout.maze
+        );
+        assert!(d.plane_rect.width() >= 100.0, "{name}: {:?}", d.plane_rect);
+        assert!(drew(&h, "best fitness:"), "{name}: the colour key");
+        save_screenshot(&mut h, &format!("archive-{name}"));
+    }
 }

@@ -56,6 +56,26 @@ const RUN_FRONTS: &str = "runs' fronts";
 const GLOBAL_FRONT: &str = "global front";
 const SELECTED: &str = "selected";
 
+/// The Pareto plot's y and x axis titles: the homing task's F1 and F2, or, for Kheperax's
+/// policies, Kheperax's fitness and the hidden neurons switched on.
+pub fn axis_titles(view: &ExperimentView) -> (&'static str, &'static str) {
+    let kheperax = view
+        .all_fronts()
+        .iter()
+        .any(|c| c.network.kind().is_kheperax());
+    if kheperax {
+        (
+            "Kheperax fitness (maximised)",
+            "hidden neurons switched on (minimised)",
+        )
+    } else {
+        (
+            "F1 (homing fitness, maximised)",
+            "hidden neurons (F2, minimised)",
+        )
+    }
+}
+
 pub(super) fn pareto_ui(
     ui: &mut egui::Ui,
     view: &ExperimentView,
@@ -124,6 +144,7 @@ pub(super) fn pareto_ui(
         key.push((KeyMark::Ring, palette::SELECTED, SELECTED.to_owned()));
     }
     key_ui(ui, &key);
+    let (y_title, x_title) = axis_titles(view);
     let plot = Plot::new("pareto")
         .show_background(false)
         // Wide enough for every F1's digits: the plot does not move when they grow.
@@ -134,10 +155,10 @@ pub(super) fn pareto_ui(
         .y_grid_spacer(nice_grid(0.0))
         .custom_x_axes(vec![
             AxisHints::new_x()
-                .label("hidden neurons (F2, minimised)")
+                .label(x_title)
                 .label_spacing(F2_LABEL_SPACING_PX),
         ])
-        .y_axis_label("F1 (homing fitness, maximised)")
+        .y_axis_label(y_title)
         .include_x(0.0)
         .include_x(15.0)
         .include_y(0.0)

@@ -272,10 +272,7 @@ fn map_elites_on_kheperax_draws_its_archive_over_the_maze_and_a_clicked_cell_rep
     // The colour key says what colours the cells, from the lowest value to the highest.
     assert!(drew(&h, "best fitness:"), "the colour key");
     assert!(
-        drew(
-            &h,
-            "Kheperax fitness (maximised)"
-        ),
+        drew(&h, "Kheperax fitness (maximised)"),
         "the Pareto plot names Kheperax's fitness"
     );
     // Coverage and QD-score over evaluations.
@@ -548,4 +545,45 @@ fn the_archive_view_holds_from_800x600_to_2560x1440() {
         assert!(drew(&h, "best fitness:"), "{name}: the colour key");
         save_screenshot(&mut h, &format!("archive-{name}"));
     }
+}
+
+#[test]
+fn a_homing_archive_of_shares_lies_on_its_own_plane_and_a_clicked_cell_replays_in_the_homing_robot()
+{
+    let mut h = harness(launch("tests/data/tiny-homing-me.toml", None));
+    evolve(&mut h);
+    let d = drawn(&h);
+    assert!(d.maze.is_none(), "shares are not a position in the maze");
+    assert!(!d.projected);
+    assert!(drew(&h, "best F1:"), "the colour key");
+    assert!(
+        drew(&h, "share of steps near a wall"),
+        "the x axis is named"
+    );
+    let a = archive(&h);
+    assert!(a.report.grid_bins.is_none(), "a CVT");
+    // A cell of the CVT under an elite's mark: hover lists it, click selects the best.
+    // (Shares often lie on the square's edge: the point is nudged a pixel inwards.)
+    let k = 0;
+    let (p, cell) = elite_point(&h, k);
+    let p = p + (d.plane_rect.center() - p).normalized();
+    h.hover_at(p);
+    h.run_steps(60);
+    assert!(
+        shows(&h, "click to select and replay the best"),
+        "hovering lists the cell"
+    );
+    click_at(&mut h, p);
+    let selected = h.state().evolution.selected.clone().expect("selected");
+    let under = rf_homing::frontend::gui::archive::cell_at(
+        &rf_homing::frontend::gui::archive::tessellation_of(&a),
+        a.report.cell_values.len(),
+        d.to_plane(p),
+    )
+    .expect("a cell under the pointer");
+    assert_eq!(under, cell, "the pointer is over the elite's cell");
+    assert_eq!(selected.key.id, a.ids[cell_elites(&a, cell)[0]]);
+    let replay = h.state().replay.shown.as_ref().expect("a replay");
+    assert!(replay.kheperax.is_none() && !replay.records.is_empty());
+    save_screenshot(&mut h, "archive-homing-walls-and-signal");
 }

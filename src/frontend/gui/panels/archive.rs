@@ -242,24 +242,19 @@ fn plane_ui(
             };
             let font = egui::FontId::proportional(11.0);
             let text = ui.visuals().text_color();
+            // (The default fonts have no arrows: the axes are named in words, x under the
+            // square from 0 on the left to 1 on the right, y inside its top left corner.)
             painter.text(
                 pos2(square.center().x, square.bottom() + 2.0),
                 egui::Align2::CENTER_TOP,
-                format!("{x} →"),
-                font.clone(),
-                text,
-            );
-            painter.text(
-                pos2(square.left() - 3.0, square.top()),
-                egui::Align2::RIGHT_TOP,
-                "↑",
+                format!("x: {x}, 0 to 1"),
                 font.clone(),
                 text,
             );
             painter.text(
                 pos2(square.left() + 3.0, square.top() + 2.0),
                 egui::Align2::LEFT_TOP,
-                y,
+                format!("y: {y}, 0 to 1 upwards"),
                 font,
                 Color32::from_gray(90),
             );

@@ -336,3 +336,50 @@ pub(super) fn qd_rows_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn switching_the_task_and_the_algorithm_leaves_a_config_that_validates() {
+        let mut cfg = ExperimentConfig::paper();
+        cfg.algorithm = AlgorithmName::Mome;
+        after_algorithm_change(&mut cfg);
+        switch_task(&mut cfg, true);
+        assert!(matches!(
+            cfg.task,
+            TaskSettings::Kheperax(KheperaxSettings {
+                hidden_neuron_genes: true,
+                ..
+            })
+        ));
+        assert!(cfg.controller.kind.is_kheperax());
+        assert_eq!(cfg.evolution.mazes, ["kheperax-standard"]);
+        assert!(cfg.problems().is_empty(), "{:?}", cfg.problems());
+        cfg.descriptor = Some(Descriptor::WallsAndSignal);
+        switch_task(&mut cfg, false);
+        assert!(cfg.task.is_homing() && !cfg.controller.kind.is_kheperax());
+        assert!(cfg.problems().is_empty(), "{:?}", cfg.problems());
+        switch_task(&mut cfg, true);
+        assert_ne!(
+            cfg.descriptor,
+            Some(Descriptor::WallsAndSignal),
+            "Kheperax's robot hears no emitter"
+        );
+        assert!(cfg.problems().is_empty(), "{:?}", cfg.problems());
+    }
+
+    #[test]
+    fn a_grid_keeps_as_many_bins_as_the_descriptor_has_dimensions_within_the_cells_bound() {
+        let mut cfg = ExperimentConfig::kheperax_me();
+        cfg.descriptor = Some(Descriptor::Positions { samples: 3 });
+        fit_bins(&mut cfg);
+        let TessellationSpec::Grid { bins } = &cfg.map_elites.archive else {
+            panic!("a grid");
+        };
+        assert_eq!(bins.len(), 6);
+        assert!(bins.iter().all(|&b| b <= most_bins(6)));
+        assert!(cfg.problems().is_empty(), "{:?}", cfg.problems());
+    }
+}

@@ -3,7 +3,7 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
 mod common;
-use common::{bin, repo, scratch, summary_without_wall_time as summary};
+use common::{assert_same_results, bin, repo, scratch, summary_without_wall_time as summary};
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -38,30 +38,6 @@ fn run(args: &[&std::ffi::OsStr]) -> std::process::Output {
         .args(args)
         .output()
         .expect("runs")
-}
-
-/// Everything that must be identical between two complete results folders.
-fn assert_same_results(reference: &Path, other: &Path, what: &str) {
-    assert_eq!(summary(reference), summary(other), "{what}: summary.json");
-    assert_eq!(
-        std::fs::read(reference.join("history.csv")).expect("reference"),
-        std::fs::read(other.join("history.csv")).expect("history.csv"),
-        "{what}: history.csv"
-    );
-    let mut names: Vec<_> = std::fs::read_dir(reference.join("controllers"))
-        .expect("controllers")
-        .map(|e| e.expect("entry").file_name())
-        .collect();
-    names.sort();
-    assert!(!names.is_empty());
-    for n in names {
-        assert_eq!(
-            std::fs::read(reference.join("controllers").join(&n)).expect("reference"),
-            std::fs::read(other.join("controllers").join(&n)).expect("controller"),
-            "{what}: controllers/{}",
-            n.to_string_lossy()
-        );
-    }
 }
 
 /// Lines in the robustness checkpoint so far.

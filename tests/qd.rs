@@ -3,7 +3,7 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
 mod common;
-use common::{bin, repo, scratch, summary_without_wall_time as summary};
+use common::{assert_same_results, bin, repo, scratch, summary_without_wall_time as summary};
 
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
@@ -62,38 +62,13 @@ fn run_ok(cfg: &Path, out: &Path, extra: &[&std::ffi::OsStr]) {
     );
 }
 
-/// Everything that must be identical between two complete results folders.
+/// The two folders hold the same results, and a QD run's: its summary's `qd` object.
 fn assert_same(reference: &Path, other: &Path, what: &str) {
-    // The thread count is the one setting allowed to differ: it must change nothing else.
-    let comparable = |dir: &Path| {
-        let mut v = summary(dir);
-        if let Some(c) = v["config"].as_object_mut() {
-            c.remove("threads");
-        }
-        v
-    };
-    let (a, b) = (comparable(reference), comparable(other));
-    assert!(a["qd"].is_object(), "{what}: the summary has its qd object");
-    assert_eq!(a, b, "{what}: summary.json");
-    assert_eq!(
-        std::fs::read(reference.join("history.csv")).expect("history"),
-        std::fs::read(other.join("history.csv")).expect("history"),
-        "{what}: history.csv"
+    assert!(
+        summary(reference)["qd"].is_object(),
+        "{what}: the summary has its qd object"
     );
-    let mut names: Vec<_> = std::fs::read_dir(reference.join("controllers"))
-        .expect("controllers")
-        .map(|e| e.expect("entry").file_name())
-        .collect();
-    names.sort();
-    assert!(!names.is_empty(), "{what}: controllers written");
-    for n in names {
-        assert_eq!(
-            std::fs::read(reference.join("controllers").join(&n)).expect("reference"),
-            std::fs::read(other.join("controllers").join(&n)).expect("other"),
-            "{what}: controllers/{}",
-            n.to_string_lossy()
-        );
-    }
+    assert_same_results(reference, other, what);
 }
 
 #[test]

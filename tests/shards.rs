@@ -3,7 +3,7 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
 mod common;
-use common::{bin, repo, scratch, summary_without_wall_time as summary};
+use common::{assert_same_results, bin, repo, scratch, summary_without_wall_time as summary};
 
 use std::path::{Path, PathBuf};
 
@@ -21,24 +21,6 @@ fn refused(args: &[&std::ffi::OsStr]) -> String {
     let out = bin().args(args).output().expect("runs");
     assert_eq!(out.status.code(), Some(2), "{args:?} is refused");
     String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn assert_same(reference: &Path, other: &Path) {
-    assert_eq!(summary(reference), summary(other), "summary.json");
-    assert_eq!(
-        std::fs::read(reference.join("history.csv")).expect("history"),
-        std::fs::read(other.join("history.csv")).expect("history"),
-        "history.csv"
-    );
-    for e in std::fs::read_dir(reference.join("controllers")).expect("controllers") {
-        let name = e.expect("entry").file_name();
-        assert_eq!(
-            std::fs::read(reference.join("controllers").join(&name)).expect("reference"),
-            std::fs::read(other.join("controllers").join(&name)).expect("merged"),
-            "{}",
-            name.to_string_lossy()
-        );
-    }
 }
 
 /// The recording id of an `.rrd`, read back with Rerun's own decoder.
@@ -113,7 +95,7 @@ fn shards_merged_are_bit_identical_to_one_machine() {
         shards[1].as_os_str(),
     ]);
     run_ok(&args);
-    assert_same(&whole, &merged);
+    assert_same_results(&whole, &merged, "merged");
     // The merged folder is a whole experiment's: evaluate reads its test mazes from it.
     let evaluation = dir.join("evaluation");
     run_ok(&[

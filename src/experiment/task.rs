@@ -4,6 +4,7 @@ use std::sync::Arc;
 
 use super::config::{
     Aggregate, Descriptor, Experiment, KheperaxSettings, ProgressMeasure, TaskSettings,
+    position_descriptor,
 };
 use super::mazes::NamedMaze;
 use super::records::{HomingArtifact, Objective, Objectives, Score};
@@ -349,12 +350,7 @@ pub fn behaviour(
     artifact: &HomingArtifact,
     arena_m: &[[f64; 2]],
 ) -> Vec<f64> {
-    let at = |p: &Pose2, size: &[f64; 2]| {
-        [
-            p.x_m / size[0].max(f64::MIN_POSITIVE),
-            p.y_m / size[1].max(f64::MIN_POSITIVE),
-        ]
-    };
+    let at = |p: &Pose2, size: &[f64; 2]| position_descriptor([p.x_m, p.y_m], *size);
     match descriptor {
         Descriptor::FinalPosition => {
             let first = artifact.episodes.first().zip(arena_m.first());

@@ -301,7 +301,7 @@ mod tests {
             assert!(svg.contains(&hex(value_color(t))), "the {v} value's colour");
         }
         assert!(
-            svg.contains("share of steps with a wall near"),
+            svg.contains("share of steps near a wall"),
             "the axes name the descriptor"
         );
         let on_maze = archive_svg(

@@ -159,33 +159,44 @@ pub fn write_summary(dir: &Path, summary: &Summary) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// A fitness in `history.csv`: `decimals` after the point, or four significant digits in
+/// exponent form below 0.1 in magnitude (Kheperax's fitness, minus a sum of squared actions,
+/// lives near zero and would read 0.000).
+fn fitness_text(v: f64, decimals: usize) -> String {
+    if v != 0.0 && v.abs() < 0.1 {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.decimals$}")
+    }
+}
+
 /// One line of `history.csv` (with the archive's columns when the row has them).
 pub fn history_line(row: &HistoryRow) -> String {
     let front = row
         .front
         .iter()
-        .map(|p| format!("{}:{:.3}", p.hidden_neurons, p.f1))
+        .map(|p| format!("{}:{}", p.hidden_neurons, fitness_text(p.f1, 3)))
         .collect::<Vec<_>>()
         .join(";");
     let qd = row.qd.map_or_else(String::new, |q| {
         let opt = |v: Option<f64>| v.map_or_else(String::new, |v| format!("{v:.6}"));
         format!(
-            "{:.4},{:.6},{:.6},{},{},",
+            "{:.4},{:.6},{},{},{},",
             q.coverage_pct,
             q.qd_score,
-            q.max_fitness,
+            fitness_text(q.max_fitness, 6),
             opt(q.moqd_score),
             opt(q.global_hypervolume)
         )
     });
     format!(
-        "{},{},{},{},{},{:.4},{},{:.4},{qd}{front}",
+        "{},{},{},{},{},{},{},{:.4},{qd}{front}",
         row.run,
         row.generation,
         row.evaluations,
         row.evaluations_this_generation,
         row.children_dominating_parent,
-        row.best_f1,
+        fitness_text(row.best_f1, 4),
         row.front_size,
         row.hypervolume
     )
@@ -476,4 +487,49 @@ fn load_listed_controller(dir: &Path, e: &FrontEntry) -> Result<FrontController,
         });
     }
     Ok(c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::generation::FrontPoint;
+
+    #[test]
+    fn a_history_line_keeps_a_fitness_near_zero_and_reads_back() {
+        let row = HistoryRow {
+            run: 1,
+            generation: 7,
+            evaluations: 640,
+            evaluations_this_generation: 64,
+            children_dominating_parent: 0,
+            best_f1: -2.593_2e-5,
+            front_size: 2,
+            hypervolume: 0.125,
+            front: vec![
+                FrontPoint {
+                    hidden_neurons: 3,
+                    f1: -0.011_83,
+                },
+                FrontPoint {
+                    hidden_neurons: 8,
+                    f1: -2.593_2e-5,
+                },
+            ],
+            qd: None,
+        };
+        let line = history_line(&row);
+        assert!(line.contains("-2.593e-5"), "{line}");
+        assert!(!line.contains("-0.000"), "no fitness rounded to zero: {line}");
+        let back = parse_history_line(&line).expect("parses");
+        assert_eq!((back.run, back.generation), (1, 7));
+        let rel = |a: f64, b: f64| ((a - b) / b).abs();
+        assert!(rel(back.best_f1, row.best_f1) < 1e-3);
+        assert!(rel(back.front[0].f1, row.front[0].f1) < 1e-3);
+        // The paper's F1 keeps its fixed decimals.
+        let homing = HistoryRow {
+            best_f1: 230.041_23,
+            ..row
+        };
+        assert!(history_line(&homing).contains(",230.0412,"));
+    }
 }

@@ -96,24 +96,82 @@ impl Descriptor {
     }
 
     /// Where in the first maze (of `size_m`, metres in its frame) a descriptor places the
-    /// robot, when it is a position there (the final position: each coordinate a fraction of
-    /// the maze's size, as `experiment::task::behaviour` computes it); `None` for the others.
+    /// robot, when its first two coordinates are a position there ([`Self::plane`]); `None`
+    /// for the others.
     pub fn position_m(self, descriptor: &[f64], size_m: [f64; 2]) -> Option<[f64; 2]> {
-        match (self, descriptor) {
-            (Self::FinalPosition, [x, y, ..]) => Some([x * size_m[0], y * size_m[1]]),
+        match (self.plane(), descriptor) {
+            (DescriptorPlane::MazePosition, [x, y, ..]) => {
+                Some(descriptor_position_m([*x, *y], size_m))
+            }
             _ => None,
         }
     }
 
     /// The names of its first two dimensions, for a plot's axes.
     pub fn axis_labels(self) -> [&'static str; 2] {
-        match self {
-            Self::FinalPosition => ["final x (fraction of the maze)", "final y"],
-            Self::Positions { .. } => ["x at the first sample time", "y at the first sample time"],
-            Self::WallsAndSignal => [
-                "share of steps with a wall near",
-                "share of steps with the emitter heard",
+        match (self, self.plane()) {
+            (_, DescriptorPlane::Shares { x, y }) => [x, y],
+            (Self::Positions { .. }, _) => {
+                ["x at the first sample time", "y at the first sample time"]
+            }
+            _ => [
+                "final x (share of the arena)",
+                "final y (share of the arena)",
             ],
         }
     }
+}
+
+/// What a descriptor's first two coordinates are: the plane an archive over it is drawn on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DescriptorPlane {
+    /// A position in the first evolution maze, as fractions of its arena
+    /// ([`descriptor_position_m`] gives the point in metres): the
+    /// archive lies on the maze's picture.
+    MazePosition,
+    /// Two shares of the episode's control steps, each in `[0, 1]`.
+    Shares {
+        /// What the first coordinate counts.
+        x: &'static str,
+        /// What the second counts.
+        y: &'static str,
+    },
+}
+
+impl Descriptor {
+    /// What its first two coordinates are: the final position; the first maze's position at
+    /// the first sampled time (`positions`, the final position when it samples once); the
+    /// shares of steps near a wall and heard. A descriptor of more than two dimensions
+    /// ([`Self::dims`]) shows on this plane only as a projection.
+    pub fn plane(self) -> DescriptorPlane {
+        match self {
+            Self::FinalPosition | Self::Positions { .. } => DescriptorPlane::MazePosition,
+            Self::WallsAndSignal => DescriptorPlane::Shares {
+                x: "share of steps near a wall",
+                y: "share of steps the emitter is heard",
+            },
+        }
+    }
+}
+
+/// A position's descriptor coordinates: the point of the maze frame as fractions of the
+/// arena's size (`arena_m`), so that `[0, 1]²` is the arena. Both tasks' positions are in the
+/// maze frame (Kheperax's episodes are brought there by
+/// [`crate::model::kheperax::KheperaxWorld::to_maze_m`], which
+/// undoes a maze's `frame_origin_m`), so this is the one mapping of both.
+pub fn position_descriptor(p_m: [f64; 2], arena_m: [f64; 2]) -> [f64; 2] {
+    [
+        p_m[0] / arena_m[0].max(f64::MIN_POSITIVE),
+        p_m[1] / arena_m[1].max(f64::MIN_POSITIVE),
+    ]
+}
+
+/// The point of the maze frame, metres, that a position's descriptor coordinates `d` stand
+/// for in an arena of `arena_m`: the inverse of [`position_descriptor`] (what draws an
+/// archive over the maze it was evolved in).
+pub fn descriptor_position_m(d: [f64; 2], arena_m: [f64; 2]) -> [f64; 2] {
+    [
+        d[0] * arena_m[0].max(f64::MIN_POSITIVE),
+        d[1] * arena_m[1].max(f64::MIN_POSITIVE),
+    ]
 }

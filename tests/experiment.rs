@@ -183,7 +183,7 @@ fn pde_counts_every_evaluation_including_rejected_children() {
 
 #[test]
 fn bundled_experiments_are_valid() {
-    for name in ["paper", "robust", "generalise"] {
+    for name in ["paper", "robust", "generalise", "generalise-mome"] {
         let path = repo(&format!("assets/experiments/{name}.toml"));
         let e = Experiment::load(Some(&path), &Overrides::default())
             .unwrap_or_else(|err| panic!("{err}"));

@@ -519,7 +519,10 @@ mod tests {
         };
         let line = history_line(&row);
         assert!(line.contains("-2.593e-5"), "{line}");
-        assert!(!line.contains("-0.000"), "no fitness rounded to zero: {line}");
+        assert!(
+            !line.contains("-0.000"),
+            "no fitness rounded to zero: {line}"
+        );
         let back = parse_history_line(&line).expect("parses");
         assert_eq!((back.run, back.generation), (1, 7));
         let rel = |a: f64, b: f64| ((a - b) / b).abs();

@@ -2,7 +2,6 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use egui::{Pos2, Vec2};

@@ -19,7 +19,7 @@ pub struct ResultsWriter {
     history: AppendFile,
     rows: Vec<HistoryRow>,
     /// The experiment is a quality-diversity one (its history has the archive's columns).
-    qd: bool,
+    format: HistoryFormat,
 }
 
 /// The header of `history.csv`.
@@ -29,8 +29,29 @@ pub const HISTORY_HEADER: &str = "run,generation,evaluations,evaluations_this_ge
 /// the front.
 pub const HISTORY_QD_HEADER: &str = "run,generation,evaluations,evaluations_this_generation,children_dominating_parent,best_f1,front_size,hypervolume,coverage_pct,qd_score,max_fitness,moqd_score,global_hypervolume,front";
 
+/// How an experiment's `history.csv` is written: its columns and its fitness' digits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct HistoryFormat {
+    /// The archive's columns (a quality-diversity experiment).
+    pub qd: bool,
+    /// A fitness below 0.1 in magnitude in exponent form (Kheperax's, minus a sum of squared
+    /// actions, lives near zero); the paper's task keeps its fixed decimals.
+    pub small_fitness_in_exponent_form: bool,
+}
+
+impl HistoryFormat {
+    /// The format of an experiment's history.
+    pub fn of(config: &crate::experiment::config::ExperimentConfig) -> Self {
+        Self {
+            qd: config.algorithm.is_qd(),
+            small_fitness_in_exponent_form: !config.task.is_homing(),
+        }
+    }
+}
+
 /// `history.csv`'s whole text: the header and the rows by run, then generation.
-fn history_text(rows: &[HistoryRow], qd: bool) -> String {
+fn history_text(rows: &[HistoryRow], format: HistoryFormat) -> String {
+    let qd = format.qd;
     let mut rows: Vec<&HistoryRow> = rows.iter().collect();
     rows.sort_by_key(|r| (r.run, r.generation));
     let mut text = format!(
@@ -42,20 +63,19 @@ fn history_text(rows: &[HistoryRow], qd: bool) -> String {
         }
     );
     for r in rows {
-        text.push_str(&history_line(r));
+        text.push_str(&history_line(r, format));
         text.push('\n');
     }
     text
 }
 
 impl ResultsWriter {
-    /// Creates the folder and starts `history.csv` (with the archive's columns for a
-    /// quality-diversity experiment, `qd`).
+    /// Creates the folder and starts `history.csv` in `format`.
     ///
     /// # Errors
     /// I/O errors, naming the path.
-    pub fn create(dir: &Path, qd: bool) -> anyhow::Result<Self> {
-        Self::with_history(dir, Vec::new(), qd)
+    pub fn create(dir: &Path, format: HistoryFormat) -> anyhow::Result<Self> {
+        Self::with_history(dir, Vec::new(), format)
     }
 
     /// Goes on writing a folder being resumed: `history.csv` is written again from `rows`
@@ -63,21 +83,29 @@ impl ResultsWriter {
     ///
     /// # Errors
     /// I/O errors, naming the path.
-    pub fn resume(dir: &Path, rows: Vec<HistoryRow>, qd: bool) -> anyhow::Result<Self> {
-        Self::with_history(dir, rows, qd)
+    pub fn resume(
+        dir: &Path,
+        rows: Vec<HistoryRow>,
+        format: HistoryFormat,
+    ) -> anyhow::Result<Self> {
+        Self::with_history(dir, rows, format)
     }
 
-    fn with_history(dir: &Path, rows: Vec<HistoryRow>, qd: bool) -> anyhow::Result<Self> {
+    fn with_history(
+        dir: &Path,
+        rows: Vec<HistoryRow>,
+        format: HistoryFormat,
+    ) -> anyhow::Result<Self> {
         std::fs::create_dir_all(dir.join("controllers")).map_err(|e| {
             anyhow::anyhow!("cannot create the results folder '{}': {e}", dir.display())
         })?;
         let path = dir.join("history.csv");
-        write_atomically(&path, history_text(&rows, qd).as_bytes())?;
+        write_atomically(&path, history_text(&rows, format).as_bytes())?;
         Ok(Self {
             dir: dir.to_owned(),
             history: AppendFile::open(&path)?,
             rows,
-            qd,
+            format,
         })
     }
 
@@ -98,8 +126,10 @@ impl ResultsWriter {
     pub fn on_event(&mut self, event: &Event) -> anyhow::Result<()> {
         if let Event::Generation(g) = event {
             let row = g.history_row();
-            self.history
-                .append(format!("{}\n", history_line(&row)).as_bytes(), false)?;
+            self.history.append(
+                format!("{}\n", history_line(&row, self.format)).as_bytes(),
+                false,
+            )?;
             self.rows.push(row);
         }
         Ok(())
@@ -141,7 +171,7 @@ impl ResultsWriter {
         }
         write_atomically(
             &self.dir.join("history.csv"),
-            history_text(&self.rows, self.qd).as_bytes(),
+            history_text(&self.rows, self.format).as_bytes(),
         )?;
         Ok(())
     }
@@ -159,23 +189,24 @@ pub fn write_summary(dir: &Path, summary: &Summary) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// A fitness in `history.csv`: `decimals` after the point, or four significant digits in
-/// exponent form below 0.1 in magnitude (Kheperax's fitness, minus a sum of squared actions,
-/// lives near zero and would read 0.000).
-fn fitness_text(v: f64, decimals: usize) -> String {
-    if v != 0.0 && v.abs() < 0.1 {
+/// A fitness in `history.csv`: `decimals` after the point, or with `exponent` four
+/// significant digits in exponent form below 0.1 in magnitude (where Kheperax's fitness lives
+/// and would read 0.000).
+fn fitness_text(v: f64, decimals: usize, exponent: bool) -> String {
+    if exponent && v != 0.0 && v.abs() < 0.1 {
         format!("{v:.3e}")
     } else {
         format!("{v:.decimals$}")
     }
 }
 
-/// One line of `history.csv` (with the archive's columns when the row has them).
-pub fn history_line(row: &HistoryRow) -> String {
+/// One line of `history.csv` in `format` (with the archive's columns when the row has them).
+pub fn history_line(row: &HistoryRow, format: HistoryFormat) -> String {
+    let e = format.small_fitness_in_exponent_form;
     let front = row
         .front
         .iter()
-        .map(|p| format!("{}:{}", p.hidden_neurons, fitness_text(p.f1, 3)))
+        .map(|p| format!("{}:{}", p.hidden_neurons, fitness_text(p.f1, 3, e)))
         .collect::<Vec<_>>()
         .join(";");
     let qd = row.qd.map_or_else(String::new, |q| {
@@ -184,7 +215,7 @@ pub fn history_line(row: &HistoryRow) -> String {
             "{:.4},{:.6},{},{},{},",
             q.coverage_pct,
             q.qd_score,
-            fitness_text(q.max_fitness, 6),
+            fitness_text(q.max_fitness, 6, e),
             opt(q.moqd_score),
             opt(q.global_hypervolume)
         )
@@ -196,7 +227,7 @@ pub fn history_line(row: &HistoryRow) -> String {
         row.evaluations,
         row.evaluations_this_generation,
         row.children_dominating_parent,
-        fitness_text(row.best_f1, 4),
+        fitness_text(row.best_f1, 4, e),
         row.front_size,
         row.hypervolume
     )
@@ -517,7 +548,11 @@ mod tests {
             ],
             qd: None,
         };
-        let line = history_line(&row);
+        let kheperax = HistoryFormat {
+            qd: false,
+            small_fitness_in_exponent_form: true,
+        };
+        let line = history_line(&row, kheperax);
         assert!(line.contains("-2.593e-5"), "{line}");
         assert!(
             !line.contains("-0.000"),
@@ -528,11 +563,15 @@ mod tests {
         let rel = |a: f64, b: f64| ((a - b) / b).abs();
         assert!(rel(back.best_f1, row.best_f1) < 1e-3);
         assert!(rel(back.front[0].f1, row.front[0].f1) < 1e-3);
-        // The paper's F1 keeps its fixed decimals.
+        // The paper's F1 keeps its fixed decimals, small or not.
         let homing = HistoryRow {
             best_f1: 230.041_23,
             ..row
         };
-        assert!(history_line(&homing).contains(",230.0412,"));
+        let line = history_line(&homing, HistoryFormat::default());
+        assert!(
+            line.contains(",230.0412,") && line.contains("3:-0.012;"),
+            "{line}"
+        );
     }
 }

@@ -17,7 +17,7 @@ use crate::model::evo::RunControl;
 use crate::model::evo::pareto::hypervolume;
 use crate::output::checkpoint::{self, CheckpointWriter, Loaded};
 use crate::output::files::write_atomically;
-use crate::output::results::{LoadedResults, ResultsWriter, load_results};
+use crate::output::results::{HistoryFormat, LoadedResults, ResultsWriter, load_results};
 use crate::output::summary::Summary;
 use crate::output::sweep_report::{MazeSuccess, SweepRow};
 
@@ -480,7 +480,7 @@ fn write_merged(
         crate::output::files::write_atomically(&to, &bytes).map_err(|e| fail(&e))?;
         step()?;
     }
-    let writer = ResultsWriter::resume(out, history, experiment.config.algorithm.is_qd())
+    let writer = ResultsWriter::resume(out, history, HistoryFormat::of(&experiment.config))
         .map_err(|e| fail(&e))?;
     step()?;
     let summary = write_results(writer, &experiment, &mut outcome);

@@ -21,7 +21,7 @@ use crate::output::checkpoint::{self, CheckpointWriter};
 use crate::output::files::{FolderLock, clear_folder, holds_files, remove_temporaries};
 use crate::output::report;
 use crate::output::rerun_log::{Destination, RerunLogger, check_save_path};
-use crate::output::results::{ResultsWriter, write_summary};
+use crate::output::results::{HistoryFormat, ResultsWriter, write_summary};
 use crate::output::summary::Summary;
 
 /// What a front-end asks for: which experiment, with which overrides, and where its data goes.
@@ -473,7 +473,7 @@ impl Session {
                     sinks.sweep.clone(),
                 )
                 .map_err(|e| SessionError::BadInput(e.to_string()))?;
-                let writer = ResultsWriter::create(dir, experiment.config.algorithm.is_qd())
+                let writer = ResultsWriter::create(dir, HistoryFormat::of(&experiment.config))
                     .map_err(|e| SessionError::BadInput(e.to_string()))?;
                 (Some(lock), Some(writer), Some(checkpoints))
             }
@@ -554,7 +554,7 @@ impl Session {
             .values()
             .flat_map(|c| c.history.iter().cloned())
             .collect();
-        let writer = ResultsWriter::resume(dir, rows, experiment.config.algorithm.is_qd())
+        let writer = ResultsWriter::resume(dir, rows, HistoryFormat::of(&experiment.config))
             .map_err(|e| SessionError::BadInput(e.to_string()))?;
         let checkpoints = CheckpointWriter::reopen(dir, &experiment.identity())
             .map_err(|e| SessionError::BadInput(e.to_string()))?;

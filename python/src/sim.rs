@@ -185,8 +185,10 @@ impl HomingSim {
             .unwrap_or_else(PoisonError::into_inner)
             .borrow_dependent()
             .pose();
-        let f = rf_homing::output::render::episode_frame(&self.maze, pose, &self.path, width)
-            .map_err(failed)?;
+        let radius = self.model.geometry.body_radius_m;
+        let f =
+            rf_homing::output::render::episode_frame(&self.maze, pose, &self.path, width, radius)
+                .map_err(failed)?;
         Ok((f.height, f.width, PyBytes::new(py, &f.rgb)))
     }
 }
@@ -201,25 +203,55 @@ pub struct VecHomingSim {
     cells: Vec<EpisodeCell>,
 }
 
-fn read(py: Python<'_>, obj: &Bound<'_, PyAny>, n: usize, what: &str) -> PyResult<Vec<f64>> {
-    let buf = PyBuffer::<f64>::get(obj)?;
+/// A buffer's element type as NumPy names it, for the error messages.
+pub(crate) trait Named: pyo3::buffer::Element + Copy + Default {
+    /// `float64`, `float32`.
+    const NAME: &'static str;
+}
+
+impl Named for f64 {
+    const NAME: &'static str = "float64";
+}
+
+impl Named for f32 {
+    const NAME: &'static str = "float32";
+}
+
+/// `n` values read from a buffer (a C-ordered NumPy array of `T`).
+pub(crate) fn read<T: Named>(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    n: usize,
+    what: &str,
+) -> PyResult<Vec<T>> {
+    let buf = PyBuffer::<T>::get(obj)
+        .map_err(|e| bad(format!("{what} must be a buffer of {}: {e}", T::NAME)))?;
     if buf.item_count() != n {
         return Err(bad(format!(
-            "{what} needs {n} float64 values, got {}",
+            "{what} needs {n} {} values, got {}",
+            T::NAME,
             buf.item_count()
         )));
     }
-    let mut v = vec![0.0; n];
+    let mut v = vec![T::default(); n];
     buf.copy_to_slice(py, &mut v)?;
     Ok(v)
 }
 
-fn write(py: Python<'_>, obj: &Bound<'_, PyAny>, values: &[f64], what: &str) -> PyResult<()> {
-    let buf = PyBuffer::<f64>::get(obj)?;
+/// `values` written into a writable buffer of as many `T`.
+pub(crate) fn write<T: Named>(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    values: &[T],
+    what: &str,
+) -> PyResult<()> {
+    let buf = PyBuffer::<T>::get(obj)
+        .map_err(|e| bad(format!("{what} must be a buffer of {}: {e}", T::NAME)))?;
     if buf.item_count() != values.len() || buf.readonly() {
         return Err(bad(format!(
-            "{what} must be a writable buffer of {} float64 values",
-            values.len()
+            "{what} must be a writable buffer of {} {} values",
+            values.len(),
+            T::NAME
         )));
     }
     buf.copy_from_slice(py, values)
@@ -272,7 +304,7 @@ impl VecHomingSim {
                 "reset needs as many seeds as indices, each below {n}"
             )));
         }
-        let mut all = read(py, observations, 9 * n, "observations")?;
+        let mut all = read::<f64>(py, observations, 9 * n, "observations")?;
         for (&k, &seed) in indices.iter().zip(&seeds) {
             let mut cell = new_cell(&self.mazes[k], &self.model, seed);
             let o = cell.with_dependent_mut(|_, ep| inputs(&ep.observe()));
@@ -295,7 +327,7 @@ impl VecHomingSim {
         truncated: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
         let n = self.cells.len();
-        let a = read(py, actions, 2 * n, "actions")?;
+        let a = read::<f64>(py, actions, 2 * n, "actions")?;
         let cells = &mut self.cells;
         let results: Vec<Stepped> = py.detach(|| {
             cells

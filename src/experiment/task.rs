@@ -349,18 +349,45 @@ impl HomingTask {
     }
 }
 
+/// A position as the descriptors take it: a fraction of the maze's size `size` (metres) on
+/// each axis.
+fn fraction_of_arena(p: &Pose2, size: &[f64; 2]) -> [f64; 2] {
+    [
+        p.x_m / size[0].max(f64::MIN_POSITIVE),
+        p.y_m / size[1].max(f64::MIN_POSITIVE),
+    ]
+}
+
+/// A pose of Kheperax's robot in `world` as the workbench keeps it: in the maze's frame,
+/// metres.
+pub fn kheperax_pose_m(world: &KheperaxWorld, p: &Pose32) -> Pose2 {
+    let [x_m, y_m] = world.to_maze_m(p.x, p.y);
+    Pose2 {
+        x_m,
+        y_m,
+        heading_rad: f64::from(p.angle),
+    }
+}
+
+/// The final-position descriptor of a Kheperax episode in `world` (drawn from a maze of
+/// `arena_m` metres) whose last step began at `before_last` — Kheperax's descriptor, the pose
+/// before the last step — as [`behaviour`] gives it and the quality-diversity archive takes
+/// it: a fraction of the maze's size on each axis, not clipped.
+pub fn kheperax_final_position(
+    world: &KheperaxWorld,
+    arena_m: [f64; 2],
+    before_last: &Pose32,
+) -> [f64; 2] {
+    fraction_of_arena(&kheperax_pose_m(world, before_last), &arena_m)
+}
+
 /// A behaviour by `descriptor` from an evaluation's episodes in mazes of `arena_m` sizes.
 pub fn behaviour(
     descriptor: Descriptor,
     artifact: &HomingArtifact,
     arena_m: &[[f64; 2]],
 ) -> Vec<f64> {
-    let at = |p: &Pose2, size: &[f64; 2]| {
-        [
-            p.x_m / size[0].max(f64::MIN_POSITIVE),
-            p.y_m / size[1].max(f64::MIN_POSITIVE),
-        ]
-    };
+    let at = fraction_of_arena;
     match descriptor {
         Descriptor::FinalPosition => {
             let first = artifact.episodes.first().zip(arena_m.first());
@@ -418,14 +445,7 @@ fn kheperax_score(
         .map(|w| {
             let out =
                 crate::model::kheperax::run_episode(w, policy, s.episode_steps, s.contact, stride);
-            let pose = |p: &Pose32| {
-                let [x_m, y_m] = w.to_maze_m(p.x, p.y);
-                Pose2 {
-                    x_m,
-                    y_m,
-                    heading_rad: f64::from(p.angle),
-                }
-            };
+            let pose = |p: &Pose32| kheperax_pose_m(w, p);
             let mut trajectory: Vec<Pose2> = out.trajectory
                 [..out.trajectory.len().saturating_sub(1)]
                 .iter()

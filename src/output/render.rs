@@ -1,9 +1,8 @@
-//! One frame of an episode as RGB pixels — the maze as the figures draw it, the path so far, the robot and its heading — for the Python package's Gymnasium environments (`render_mode="rgb_array"`).
+//! One frame of an episode as RGB pixels — the maze as the figures draw it, the path so far, the robot (the Khepera, or Kheperax's smaller one) and its heading — for the Python package's Gymnasium environments (`render_mode="rgb_array"`).
 
 use crate::model::maze::Maze;
-use crate::model::robot::KheperaGeometry;
 use crate::model::sim::Pose2;
-use crate::output::svg::{Svg, draw_maze};
+use crate::output::svg::{Svg, draw_maze_for};
 
 /// An RGB image, row-major from the top-left, 3 bytes a pixel.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -17,7 +16,9 @@ pub struct RgbFrame {
 }
 
 /// Draws `maze` `width_px` pixels wide (the height follows the arena's shape), the path's
-/// poses as a line, and the robot at `pose`.
+/// poses as a line, and a robot of `body_radius_m` at `pose` (and at the maze's start):
+/// [`crate::model::robot::KheperaGeometry`]'s radius for the homing task,
+/// [`crate::model::kheperax::world::ROBOT_RADIUS`] for Kheperax's.
 ///
 /// # Errors
 /// An image of no pixels or one that cannot be drawn.
@@ -26,17 +27,18 @@ pub fn episode_frame(
     pose: Pose2,
     path: &[Pose2],
     width_px: u32,
+    body_radius_m: f64,
 ) -> anyhow::Result<RgbFrame> {
     let (w_m, h_m) = (maze.arena.width_m, maze.arena.height_m);
     let px_per_m = f64::from(width_px.max(16)) / w_m;
     let (w, h) = (w_m * px_per_m, (h_m * px_per_m).round().max(1.0));
     let map = move |p: [f64; 2]| (p[0] * px_per_m, (h_m - p[1]) * px_per_m);
     let mut svg = Svg::new(w, h);
-    draw_maze(&mut svg, maze, &map, px_per_m, "arena");
+    draw_maze_for(&mut svg, maze, &map, px_per_m, "arena", body_radius_m);
     let points: Vec<(f64, f64)> = path.iter().map(|p| map([p.x_m, p.y_m])).collect();
     svg.line(&points, "#d04020", 1.5, false);
     let (cx, cy) = map([pose.x_m, pose.y_m]);
-    let r = KheperaGeometry::default().body_radius_m * px_per_m;
+    let r = body_radius_m * px_per_m;
     let (sin, cos) = pose.heading_rad.sin_cos();
     svg.circle(cx, cy, r, "#f0a020", "black");
     svg.line(

@@ -231,6 +231,20 @@ pub(crate) fn draw_maze(
     px_per_m: f64,
     clip_id: &str,
 ) {
+    let radius_m = KheperaGeometry::default().body_radius_m;
+    draw_maze_for(svg, maze, screen_from_maze, px_per_m, clip_id, radius_m);
+}
+
+/// [`draw_maze`] with the robot at its start drawn `body_radius_m` in radius (Kheperax's
+/// robot is not the Khepera's size).
+pub(crate) fn draw_maze_for(
+    svg: &mut Svg,
+    maze: &Maze,
+    screen_from_maze: &dyn Fn([f64; 2]) -> (f64, f64),
+    px_per_m: f64,
+    clip_id: &str,
+    body_radius_m: f64,
+) {
     use maze_palette::{EMITTER, FLOOR, OBSTACLE, ROBOT, WALL};
     let (w_m, h_m) = (maze.arena.width_m, maze.arena.height_m);
     let (x0, y0) = screen_from_maze([0.0, h_m]);
@@ -270,7 +284,7 @@ pub(crate) fn draw_maze(
     );
     svg.circle(ex, ey, 3.0, EMITTER, "none");
     let start = maze.robot_start;
-    let body_px = KheperaGeometry::default().body_radius_m * px_per_m;
+    let body_px = body_radius_m * px_per_m;
     let (cx, cy) = screen_from_maze(start.position_m);
     let (sin, cos) = start.heading_deg.to_radians().sin_cos();
     // The heading drawn as a line of two body radii from the centre.

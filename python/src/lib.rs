@@ -1,6 +1,7 @@
-//! `rf_homing._core`: the rf-homing workbench's Rust core for Python — mazes, controllers, evaluation, results, experiments, the episode behind the Gymnasium environments, ask/tell, and export; every call is the command line's own code.
+//! `rf_homing._core`: the rf-homing workbench's Rust core for Python — mazes, controllers, evaluation, results, experiments, the episodes behind the Gymnasium environments (the homing task's and Kheperax's), ask/tell, and export; every call is the command line's own code.
 
 mod controller;
+mod kheperax;
 mod maze;
 mod optimise;
 mod runs;
@@ -120,5 +121,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     runs::register(m)?;
     sim::register(m)?;
     optimise::register(m)?;
+    kheperax::register(m)?;
     Ok(())
 }

@@ -249,18 +249,19 @@ impl AskTell {
     }
 }
 
-/// The homing task of an experiment (its mazes, noise, network kind, aggregation), for an
-/// optimiser written in Python: `evaluate_genomes` scores a batch of genomes in parallel with
+/// The task of an experiment (the homing task or Kheperax's; its mazes, noise, network kind,
+/// aggregation), for an optimiser written in Python: `evaluate_genomes` scores a batch of genomes in parallel with
 /// the GIL released, each exactly as evolution's evaluation scores it (`HomingTask::score`).
 #[pyclass(module = "rf_homing._core", name = "HomingProblem", frozen)]
 pub struct HomingProblem {
     task: Arc<HomingTask>,
+    task_kind: String,
     pool: rayon::ThreadPool,
 }
 
 #[pymethods]
 impl HomingProblem {
-    /// The homing task of `config` (a TOML file; default: the paper's), evaluated on
+    /// The task of `config` (a TOML file; default: the paper's homing task), evaluated on
     /// `threads` threads (0: every core; results do not depend on it).
     #[new]
     #[pyo3(signature = (config = None, threads = 0))]
@@ -276,10 +277,29 @@ impl HomingProblem {
             .thread_name(|i| format!("rf-homing-eval-{i}"))
             .build()
             .map_err(failed)?;
+        // The task's name as the config's `[task] kind` spells it.
+        let task_kind = serde_json::to_value(&experiment.config.task)
+            .ok()
+            .and_then(|v| v.get("kind").and_then(|k| k.as_str().map(str::to_owned)))
+            .unwrap_or_default();
         Ok(Self {
             task: Arc::new(homing_task(&experiment)),
+            task_kind,
             pool,
         })
+    }
+
+    /// The task its genomes are scored on, as the config's `[task] kind` names it (`homing`,
+    /// `kheperax`).
+    #[getter]
+    fn task(&self) -> String {
+        self.task_kind.clone()
+    }
+
+    /// The size of the behaviour descriptor `evaluate_genomes` gives.
+    #[getter]
+    fn descriptor_dims(&self) -> usize {
+        self.task.behaviour_dims()
     }
 
     /// Real genes of a genome.
@@ -315,7 +335,10 @@ impl HomingProblem {
     /// Scores genomes: `reals` one sequence per genome (real genes outside the bounds are
     /// clamped, as the project's algorithms clamp theirs), `bits` one per genome or one for
     /// all; evaluation k gets `seeds[k]`, or `derive_seed(seed, [k])` from `seed`. Gives one
-    /// `{"f1", "hidden_neurons"}` per genome.
+    /// `{"f1", "hidden_neurons", "descriptor"}` per genome: `f1` the task's fitness (Kheperax's
+    /// task: its fitness, float32 widened exactly), `descriptor` the behaviour the task's
+    /// descriptor gives it, as novelty and the quality-diversity archive take it (Kheperax's:
+    /// the final position as fractions of the maze's size).
     #[pyo3(signature = (reals, bits, seed = 0, seeds = None))]
     fn evaluate_genomes<'py>(
         &self,
@@ -356,16 +379,20 @@ impl HomingProblem {
                 genomes
                     .par_iter()
                     .zip(seeds.par_iter())
-                    .map(|(g, &s)| task.score(g, s).map(|(score, _)| score))
+                    .map(|(g, &s)| {
+                        task.score(g, s)
+                            .map(|(score, artifact)| (score, task.behaviour(&artifact)))
+                    })
                     .collect::<Vec<_>>()
             })
         });
         let out = PyList::empty(py);
         for s in scores {
-            let s = s.map_err(bad)?;
+            let (s, descriptor) = s.map_err(bad)?;
             let d = PyDict::new(py);
             d.set_item("f1", s.f1)?;
             d.set_item("hidden_neurons", s.hidden_neurons)?;
+            d.set_item("descriptor", descriptor)?;
             out.append(d)?;
         }
         Ok(out)

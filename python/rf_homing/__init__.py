@@ -1,6 +1,7 @@
 """rf-homing from Python: the workbench's Rust core — mazes, controllers, evaluation,
-results, experiments — Gymnasium environments (``RfHoming-v0``), ask/tell over the
-project's optimisers, and controllers exported to C and ONNX.
+results, experiments — Gymnasium environments of its two
+tasks (``RfHoming-v0``, ``Kheperax-v0``), Kheperax's policy, ask/tell over the project's
+optimisers, and controllers exported to C and ONNX.
 
 Every function calls the same Rust code as the ``rf-homing`` command line and gives the
 same numbers for the same seed.
@@ -12,9 +13,12 @@ from ._core import (
     Controller,
     HomingProblem,
     HomingSim,
+    KheperaxPolicy,
+    KheperaxSim,
     Maze,
     Results,
     VecHomingSim,
+    VecKheperaxSim,
     __version__,
     bundled_mazes,
     check_mazes,
@@ -33,9 +37,12 @@ __all__ = [
     "Controller",
     "HomingProblem",
     "HomingSim",
+    "KheperaxPolicy",
+    "KheperaxSim",
     "Maze",
     "Results",
     "VecHomingSim",
+    "VecKheperaxSim",
     "__version__",
     "bundled_mazes",
     "check_mazes",

@@ -49,7 +49,8 @@ def check_mazes(paths: Sequence[_Path]) -> list[tuple[str, Optional[str]]]:
     """``check-maze``: one (path, error or None) per file."""
 
 def bundled_mazes() -> list[str]:
-    """The bundled mazes' names: the paper's five environments in its order."""
+    """The bundled mazes' names: the paper's five environments in its order, then Kheperax's
+    six (``kheperax-standard``, ...)."""
 
 def generate_mazes(
     count: int = 12,
@@ -202,6 +203,91 @@ class VecHomingSim:
     def run_constant(self, steps: int, left: float, right: float) -> int:
         """Steps every robot with fixed commands, in Rust alone; the steps made."""
 
+class KheperaxSim:
+    """One Kheperax robot's episode, stepped from Python (the backend of ``Kheperax-v0``)."""
+
+    LASER_RANGE: float
+    """A laser's reach from the robot's centre, maze units (float32 0.2)."""
+    LASER_OUT_OF_RANGE: float
+    """What a laser reads with nothing within reach (-1)."""
+    BUMPER_ON: float
+    """A bumper touching a wall (1)."""
+    BUMPER_OFF: float
+    """A bumper touching none (-1)."""
+    ROBOT_RADIUS: float
+    """The robot's radius, maze units."""
+    MAX_WHEEL_STEP: float
+    """The farthest a wheel moves in a step (an action of ±1)."""
+    DEFAULT_EPISODE_STEPS: int
+    """Kheperax's MAP-Elites example's episode length (250)."""
+    OBSERVATION_SIZE: int
+    """Three lasers, two bumpers."""
+    DEFAULT_CONTACT: str
+    """The project's default contact (``sliding``)."""
+    CONTACTS: list[str]
+    """Every contact's name (``sliding``, ``kheperax-exact``)."""
+
+    def __init__(self, maze: Maze, contact: Optional[str] = None, episode_steps: Optional[int] = None) -> None:
+        """``contact``: ``"sliding"`` (None: the default) or ``"kheperax-exact"``;
+        ``episode_steps``: 1 to 100000 (None: 250). ``ValueError`` naming a bad one."""
+    def reset(self) -> list[float]:
+        """The episode again from the maze's start; its first observation."""
+    def step(self, left: float, right: float) -> tuple[list[float], float, bool]:
+        """Wheel commands (float32, clipped to [-1, 1]; NaN refused) → (observation, reward,
+        truncated); ``RuntimeError`` after the last step."""
+    def info(self) -> dict[str, Any]:
+        """``steps``, ``pose``, ``kheperax_pose``, ``blocked``, ``first_contact_step``; at the end
+        ``fitness`` and ``descriptor``."""
+    @property
+    def episode_steps(self) -> int:
+        """Steps in the episode."""
+    @property
+    def contact(self) -> str:
+        """How the robot meets walls."""
+    @property
+    def out_of_range(self) -> float:
+        """What a laser reads beyond its reach in this world."""
+    def frame(self, width: int = 400) -> tuple[int, int, bytes]:
+        """(height, width, RGB bytes) of the episode drawn."""
+    @staticmethod
+    def sum_rewards(rewards: Sequence[float]) -> float:
+        """An episode's fitness from its (float32) rewards, summed in Kheperax's order."""
+
+class VecKheperaxSim:
+    """Many Kheperax robots stepped in Rust in one call, the GIL released (float32 observations
+    and actions, float64 rewards and flags)."""
+
+    def __init__(self, mazes: Sequence[Maze], n: int, contact: Optional[str] = None, episode_steps: Optional[int] = None) -> None: ...
+    @property
+    def num_envs(self) -> int:
+        """The number of robots."""
+    def reset(self, indices: Sequence[int], observations: Any) -> None:
+        """Restarts those robots; writes their observations into ``observations`` [n, 5]."""
+    def step(self, actions: Any, observations: Any, rewards: Any, truncated: Any) -> None:
+        """``actions`` [n, 2] in; ``observations`` [n, 5], ``rewards`` [n], ``truncated`` [n] out."""
+    def fitness(self, k: int) -> Optional[float]:
+        """Robot k's fitness once its episode has ended."""
+    def descriptor(self, k: int) -> Optional[tuple[float, float]]:
+        """Robot k's descriptor once its episode has ended."""
+    def run_constant(self, steps: int, left: float, right: float) -> int:
+        """Steps every robot with fixed commands, in Rust alone; the steps made."""
+
+class KheperaxPolicy:
+    """Kheperax's policy (an MLP of 5 inputs, 8 ReLU hidden neurons, 2 tanh outputs) computed in
+    float32 as Kheperax computes it."""
+
+    NUM_PARAMS: int
+    """Parameters a policy takes (66)."""
+
+    def __init__(self, params: Sequence[float], hidden_on: Sequence[bool] = ()) -> None:
+        """66 parameters in ``ravel_pytree`` order (a Kheperax controller's ``reals``); hidden
+        neurons switched off where ``hidden_on`` is False (empty: all on)."""
+    def act(self, observation: Sequence[float]) -> tuple[float, float]:
+        """5 inputs (3 lasers, 2 bumpers) → (left, right) actions in [-1, 1]."""
+    @property
+    def active_hidden(self) -> int:
+        """Hidden neurons switched on."""
+
 class Candidate:
     """A genome to evaluate, and the seed its evaluation gets."""
 
@@ -251,7 +337,8 @@ class AskTell:
         """The front's hypervolume (two objectives)."""
 
 class HomingProblem:
-    """The homing task of an experiment, for optimisers written in Python."""
+    """The task of an experiment (the homing task or Kheperax's), for optimisers written in
+    Python."""
 
     def __init__(self, config: Optional[_Path] = None, threads: int = 0) -> None: ...
     @property
@@ -269,6 +356,12 @@ class HomingProblem:
     @property
     def mazes(self) -> list[str]:
         """The evolution mazes."""
+    @property
+    def task(self) -> str:
+        """``homing`` or ``kheperax``, as the config's ``[task] kind``."""
+    @property
+    def descriptor_dims(self) -> int:
+        """The size of each genome's ``descriptor``."""
     def evaluate_genomes(
         self,
         reals: Sequence[Sequence[float]],
@@ -277,6 +370,7 @@ class HomingProblem:
         seeds: Optional[Sequence[int]] = None,
     ) -> list[dict[str, Any]]:
         """Scores genomes in parallel, the GIL released, as evolution does: ``{"f1",
-        "hidden_neurons"}`` each."""
+        "hidden_neurons", "descriptor"}`` each (Kheperax's task: its fitness, and the final
+        position as the QD archive takes it)."""
     def controller(self, reals: Sequence[float], bits: Sequence[bool], run: int = 0, id: int = 0) -> Controller:
         """A genome as a Controller."""

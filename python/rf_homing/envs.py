@@ -1,4 +1,4 @@
-"""Gymnasium environments of the project's tasks, stepped by the Rust simulation.
+"""Gymnasium environments of the project's tasks, stepped by the Rust simulation: the homing task's here, Kheperax's in :mod:`rf_homing.kheperax_envs`, every one registered from :data:`TASKS`.
 
 ``RfHoming-v0`` — the paper's homing task: the robot starts at the maze's start pose (the
 arena by default) and should reach and stay near the RF emitter.
@@ -25,7 +25,9 @@ arena by default) and should reach and stay near the RF emitter.
   the environment's generator.
 - ``render_mode="rgb_array"``: the maze, the path so far and the robot, as an RGB array.
 
-Another task is one entry of :data:`TASKS`.
+``Kheperax-v0`` — Kheperax's maze task (QDax's benchmark, re-implemented bit for bit):
+:mod:`rf_homing.kheperax_envs` says what it observes, does and earns. Another task is one
+entry of :data:`TASKS`.
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ except ImportError as e:  # pragma: no cover
     raise ImportError("rf_homing.envs needs gymnasium: pip install gymnasium") from e
 
 from ._core import HomingSim, Maze, VecHomingSim
+from .kheperax_envs import DEFAULT_MAZE as KHEPERAX_DEFAULT_MAZE
 
 CONTROL_STEP_SECS = 0.032
 """The control period, seconds."""
@@ -181,9 +184,15 @@ TASKS: dict[str, dict[str, Any]] = {
         "vector_entry_point": "rf_homing.envs:HomingVectorEnv",
         "kwargs": {"maze": "arena"},
     },
+    "Kheperax-v0": {
+        "entry_point": "rf_homing.kheperax_envs:KheperaxEnv",
+        "vector_entry_point": "rf_homing.kheperax_envs:KheperaxVectorEnv",
+        "kwargs": {"maze": KHEPERAX_DEFAULT_MAZE},
+    },
 }
-"""Every task's environment: its id, entry points and default arguments. A new task (the
-quality-diversity mazes being added, say) is one more entry."""
+"""Every task's environment: its id, entry points and default arguments (one per kind of
+task the project has: ``[task] kind = "homing"`` and ``"kheperax"``). A new task is one
+more entry."""
 
 
 def register_envs() -> None:

@@ -1,5 +1,5 @@
 """rf-homing from Python: the workbench's Rust core — mazes, controllers, evaluation,
-results, experiments — Gymnasium environments of its two
+results and quality-diversity archives, experiments — Gymnasium environments of its two
 tasks (``RfHoming-v0``, ``Kheperax-v0``), Kheperax's policy, ask/tell over the project's
 optimisers, and controllers exported to C and ONNX.
 
@@ -8,6 +8,7 @@ same numbers for the same seed.
 """
 
 from ._core import (
+    Archive,
     AskTell,
     Candidate,
     Controller,
@@ -24,6 +25,7 @@ from ._core import (
     check_mazes,
     evaluate,
     generate_mazes,
+    load_archive,
     load_controller_file,
     load_mazes,
     load_results,
@@ -32,6 +34,7 @@ from ._core import (
 from . import genome
 
 __all__ = [
+    "Archive",
     "AskTell",
     "Candidate",
     "Controller",
@@ -49,6 +52,7 @@ __all__ = [
     "evaluate",
     "generate_mazes",
     "genome",
+    "load_archive",
     "load_controller",
     "load_mazes",
     "load_results",

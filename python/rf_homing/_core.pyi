@@ -145,11 +145,45 @@ class Results:
     def controllers(self) -> list[Controller]:
         """Every run's final front."""
     @property
+    def archives(self) -> dict[int, "Archive"]:
+        """A quality-diversity experiment's final archive of each run (``archive/run<R>.json``)."""
+    @property
     def problems(self) -> list[str]:
         """What did not load, naming each file."""
 
 def load_results(dir: _Path) -> Results:
-    """Reads a results folder as the workbench does."""
+    """Reads a results folder as the workbench does. A quality-diversity experiment's
+    ``history`` rows carry ``history.csv``'s archive columns (``coverage_pct``, ``qd_score``,
+    ``max_fitness``, ``moqd_score``, ``global_hypervolume``; None where empty)."""
+
+class Archive:
+    """A quality-diversity run's archive file read back."""
+
+    run: int
+    """The run."""
+    run_seed: int
+    """Its seed."""
+    generation: int
+    """The generation it is the archive of."""
+    network: str
+    """The network kind of its genomes (``kheperax-mlp``, ``feedforward``, ...)."""
+    grid_bins: Optional[list[int]]
+    """Bins per dimension of its grid (None for a CVT)."""
+    metrics: dict[str, Any]
+    """``coverage_pct``, ``qd_score``, ``max_fitness``, ``cells``, ``filled_cells``, ``qd_offset``
+    (MOME: ``moqd_score``, ``global_hypervolume``)."""
+    elites: list[dict[str, Any]]
+    """One flat record per elite: ``cell``, ``descriptor``, ``controller_run``, ``controller_id``,
+    ``score_f1``, ``score_hidden_neurons``, ``genome_reals``, ``genome_bits``."""
+    controllers: list[Controller]
+    """Each elite as a Controller, in ``elites``' order."""
+    path: str
+    """The file it was read from."""
+    def __len__(self) -> int: ...
+
+def load_archive(path: _Path) -> Archive:
+    """Reads an archive file (``archive/run<R>.json``): ``OSError`` if it cannot be read,
+    ``ValueError`` if it is not an archive."""
 
 def run_experiment(
     config: Optional[_Path] = None,

@@ -1,5 +1,6 @@
-//! `rf_homing._core`: the rf-homing workbench's Rust core for Python — mazes, controllers, evaluation, results, experiments, the episodes behind the Gymnasium environments (the homing task's and Kheperax's), ask/tell, and export; every call is the command line's own code.
+//! `rf_homing._core`: the rf-homing workbench's Rust core for Python — mazes, controllers, evaluation, results and archives, experiments, the episodes behind the Gymnasium environments (the homing task's and Kheperax's), ask/tell, and export; every call is the command line's own code.
 
+mod archive;
 mod controller;
 mod kheperax;
 mod maze;
@@ -122,5 +123,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     optimise::register(m)?;
     kheperax::register(m)?;
+    archive::register(m)?;
     Ok(())
 }

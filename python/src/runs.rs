@@ -7,19 +7,21 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rf_homing::experiment::config::bounds;
 use rf_homing::experiment::config::{AlgorithmName, Overrides};
+use rf_homing::experiment::generation::HistoryRow;
 use rf_homing::experiment::mazes::check_distinct_stems;
 use rf_homing::experiment::runner::{Event, RunOptions};
 use rf_homing::model::evo::RunControl;
 use rf_homing::model::robot::NoiseConfig;
 use rf_homing::model::sim::episode::DEFAULT_TRAJECTORY_STRIDE_STEPS;
 use rf_homing::output::results::load_results as load_results_dir;
+use rf_homing::output::results::{HISTORY_HEADER, HISTORY_QD_HEADER};
 use rf_homing::output::summary::Summary;
 use rf_homing::session::evaluate::{DEFAULT_SEED, DEFAULT_TRIALS, EvaluateRequest, Evaluation};
 use rf_homing::session::{Launch, Notice, OutMode, Session, Sinks};
 
 use crate::controller::PyController;
 use crate::maze::mazes_from;
-use crate::{bad, flat_record, record_to_py, session_error};
+use crate::{bad, failed, flat_record, record_to_py, session_error, to_py};
 
 /// Runs the robustness protocol as `rf-homing evaluate` does — every controller, `trials`
 /// fresh-noise trials in each maze — and gives every trial as a flat record (a dict:
@@ -174,12 +176,14 @@ fn check(request: &EvaluateRequest, mazes: usize) -> PyResult<()> {
 
 /// A results folder read back: `summary` (the `summary.json` record as dicts), `history`
 /// (one flat record per run and generation, as `history.csv`), `controllers` (each run's
-/// final front) and `problems` (every file that did not load, in words).
+/// final front), `archives` (a quality-diversity run's archive file by run) and `problems`
+/// (every file that did not load, in words).
 #[pyclass(module = "rf_homing._core", name = "Results", frozen)]
 pub struct PyResults {
     summary: Py<PyAny>,
     history: Py<PyList>,
     controllers: Py<PyList>,
+    archives: Py<PyDict>,
     problems: Vec<String>,
 }
 
@@ -191,7 +195,9 @@ impl PyResults {
         self.summary.clone_ref(py)
     }
     /// `history.csv` as flat records (`run`, `generation`, `evaluations`, …, `front` as a
-    /// list of `{hidden_neurons, f1}`).
+    /// list of `{hidden_neurons, f1}`; a quality-diversity run's rows also its archive's
+    /// columns, `coverage_pct`, `qd_score`, `max_fitness`, `moqd_score`,
+    /// `global_hypervolume`, `None` where the file leaves one empty).
     #[getter]
     fn history(&self, py: Python<'_>) -> Py<PyList> {
         self.history.clone_ref(py)
@@ -200,6 +206,11 @@ impl PyResults {
     #[getter]
     fn controllers(&self, py: Python<'_>) -> Py<PyList> {
         self.controllers.clone_ref(py)
+    }
+    /// Each quality-diversity run's final archive (`archive/run<R>.json`), by run.
+    #[getter]
+    fn archives(&self, py: Python<'_>) -> Py<PyDict> {
+        self.archives.clone_ref(py)
     }
     /// What did not load, naming each file.
     #[getter]
@@ -214,7 +225,17 @@ pub fn load_results(py: Python<'_>, dir: PathBuf) -> PyResult<PyResults> {
     let loaded = load_results_dir(&dir).map_err(bad)?;
     let history = PyList::empty(py);
     for row in &loaded.history {
-        history.append(record_to_py(py, row)?)?;
+        history.append(history_record(py, row)?)?;
+    }
+    let mut problems: Vec<String> = loaded.problems.iter().map(ToString::to_string).collect();
+    let archives = PyDict::new(py);
+    for r in &loaded.summary.runs {
+        if let Some(file) = &r.archive {
+            match crate::archive::load(py, &dir.join(file)) {
+                Ok(a) => archives.set_item(r.run, Py::new(py, a)?)?,
+                Err(e) => problems.push(e.value(py).to_string()),
+            }
+        }
     }
     let controllers = PyList::empty(py);
     for (_, front) in loaded.fronts {
@@ -231,8 +252,25 @@ pub fn load_results(py: Python<'_>, dir: PathBuf) -> PyResult<PyResults> {
         summary: record_to_py(py, &loaded.summary)?.unbind(),
         history: history.unbind(),
         controllers: controllers.unbind(),
-        problems: loaded.problems.iter().map(ToString::to_string).collect(),
+        archives: archives.unbind(),
+        problems,
     })
+}
+
+/// A history row as `history.csv` has it: a quality-diversity row's archive metrics as the
+/// columns the file's header names (`None` where the row has none), not one nested record.
+fn history_record<'py>(py: Python<'py>, row: &HistoryRow) -> PyResult<Bound<'py, PyAny>> {
+    let mut v = serde_json::to_value(row).map_err(failed)?;
+    if let Some(o) = v.as_object_mut()
+        && let Some(qd) = o.remove("qd")
+    {
+        let plain: Vec<&str> = HISTORY_HEADER.split(',').collect();
+        for column in HISTORY_QD_HEADER.split(',').filter(|c| !plain.contains(c)) {
+            let value = qd.get(column).cloned().unwrap_or(serde_json::Value::Null);
+            o.insert(column.to_owned(), value);
+        }
+    }
+    to_py(py, &v)
 }
 
 /// Runs an experiment as `rf-homing --headless` does — `config` a TOML file (default: the

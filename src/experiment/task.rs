@@ -4,6 +4,7 @@ use std::sync::Arc;
 
 use super::config::{
     Aggregate, Descriptor, Experiment, KheperaxSettings, ProgressMeasure, TaskSettings,
+    position_descriptor,
 };
 use super::mazes::NamedMaze;
 use super::records::{HomingArtifact, Objective, Objectives, Score};
@@ -128,13 +129,7 @@ pub fn homing_task_in(experiment: &Experiment, mazes: Vec<NamedMaze>) -> HomingT
         aggregate: experiment.config.evolution.aggregate,
         episodes_per_maze: experiment.config.evolution.episodes_per_maze.max(1),
         progress,
-        objectives: match (&kheperax, novelty) {
-            (Some(k), _) => {
-                Objectives::kheperax(k.settings.episode_steps, k.settings.hidden_neuron_genes)
-            }
-            (None, Some(_)) => Objectives::with_novelty(),
-            (None, None) => Objectives::paper(),
-        },
+        objectives: experiment.config.objectives(),
         kind: experiment.config.controller.kind,
         direct_links: experiment.config.controller.direct_links,
         min_hidden_neurons: experiment.config.controller.min_hidden_neurons,
@@ -349,15 +344,6 @@ impl HomingTask {
     }
 }
 
-/// A position as the descriptors take it: a fraction of the maze's size `size` (metres) on
-/// each axis.
-fn fraction_of_arena(p: &Pose2, size: &[f64; 2]) -> [f64; 2] {
-    [
-        p.x_m / size[0].max(f64::MIN_POSITIVE),
-        p.y_m / size[1].max(f64::MIN_POSITIVE),
-    ]
-}
-
 /// A pose of Kheperax's robot in `world` as the workbench keeps it: in the maze's frame,
 /// metres.
 pub fn kheperax_pose_m(world: &KheperaxWorld, p: &Pose32) -> Pose2 {
@@ -378,7 +364,8 @@ pub fn kheperax_final_position(
     arena_m: [f64; 2],
     before_last: &Pose32,
 ) -> [f64; 2] {
-    fraction_of_arena(&kheperax_pose_m(world, before_last), &arena_m)
+    let p = kheperax_pose_m(world, before_last);
+    position_descriptor([p.x_m, p.y_m], arena_m)
 }
 
 /// A behaviour by `descriptor` from an evaluation's episodes in mazes of `arena_m` sizes.
@@ -387,7 +374,7 @@ pub fn behaviour(
     artifact: &HomingArtifact,
     arena_m: &[[f64; 2]],
 ) -> Vec<f64> {
-    let at = fraction_of_arena;
+    let at = |p: &Pose2, size: &[f64; 2]| position_descriptor([p.x_m, p.y_m], *size);
     match descriptor {
         Descriptor::FinalPosition => {
             let first = artifact.episodes.first().zip(arena_m.first());

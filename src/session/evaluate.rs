@@ -21,6 +21,7 @@ use crate::experiment::task::robot_model;
 use crate::model::evo::RunControl;
 use crate::model::robot::NoiseConfig;
 use crate::model::sim::episode::DEFAULT_TRAJECTORY_STRIDE_STEPS;
+use crate::output::archive_file::{is_archive_file, load_archive};
 use crate::output::checkpoint;
 use crate::output::controllers::load_controller;
 use crate::output::files::FolderLock;
@@ -42,7 +43,8 @@ pub const DEFAULT_SEED: u64 = 1;
 /// What to evaluate, as the command line or the GUI says it.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct EvaluateRequest {
-    /// Results folders (every run's final front) and controller files, in order.
+    /// Results folders (every run's final front), controller files and archive files (every
+    /// elite), in order.
     pub sources: Vec<PathBuf>,
     /// Mazes: bundled names or paths (empty: the first results folder's test mazes).
     pub mazes: Vec<String>,
@@ -197,10 +199,17 @@ impl EvaluateRequest {
                 for (_, front) in loaded.fronts {
                     controllers.extend(front.into_iter().map(|c| (c, name.clone())));
                 }
+            } else if is_archive_file(source) {
+                // A quality-diversity run's archive: every elite of every cell.
+                let (_, elites) = load_archive(source).map_err(|e| bad(e.to_string()))?;
+                controllers.extend(elites.into_iter().map(|c| (c, name.clone())));
             } else {
                 let c = load_controller(source).map_err(|e| bad(e.to_string()))?;
                 controllers.push((c, name));
             }
+        }
+        if let Some(why) = controllers.iter().find_map(|(c, _)| protocol_refusal(c)) {
+            return Err(bad(format!("evaluate: {why}")));
         }
         for (k, (c, source)) in controllers.iter().enumerate() {
             if let Some((_, other)) = controllers[..k].iter().find(|(o, _)| o.key == c.key) {
@@ -274,6 +283,22 @@ impl EvaluateRequest {
     }
 }
 
+/// Why `controller` cannot take the robustness protocol, if it cannot: a Kheperax policy
+/// drives Kheperax's robot (three lasers, two bumpers, no receiver), so the protocol — the
+/// Khepera homing in on the emitter, its success whether it gets there — has nothing to ask
+/// of it.
+pub fn protocol_refusal(controller: &FrontController) -> Option<String> {
+    controller.network.kind().is_kheperax().then(|| {
+        format!(
+            "{} is a {} controller: it drives Kheperax's robot, which hears no emitter, so the \
+             homing robustness protocol (does the Khepera reach the emitter?) does not apply to \
+             it; replay it in its maze instead",
+            controller.key,
+            crate::model::brain::NetworkKind::KheperaxMlp.name()
+        )
+    })
+}
+
 /// How an evaluation ended.
 #[derive(Clone, Debug)]
 pub struct Evaluated {
@@ -320,6 +345,13 @@ impl Evaluation {
     ) -> Result<Evaluated, SessionError> {
         let started = Instant::now();
         // Everything that can be checked is checked before the folder is touched.
+        if let Some(why) = self
+            .controllers
+            .iter()
+            .find_map(|(c, _)| protocol_refusal(c))
+        {
+            return Err(SessionError::BadInput(format!("evaluate: {why}")));
+        }
         if let Some(Destination::Save(p)) = rerun {
             check_save_path(p).map_err(|e| SessionError::BadInput(e.to_string()))?;
         }

@@ -7,6 +7,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+#[cfg(feature = "gui")]
+pub mod gui;
+
 /// A path in the repository.
 pub fn repo(p: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)
@@ -70,4 +73,41 @@ pub fn tiny_config(dir: &Path, name: &str, edits: &[(&str, &str)]) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, text).expect("config");
     path
+}
+
+/// Asserts that two complete results folders hold the same results: `summary.json` (the
+/// wall time and the thread count aside: the one may differ, the other must change nothing),
+/// `history.csv` and every controller file, byte for byte. `what` names the comparison.
+pub fn assert_same_results(reference: &Path, other: &Path, what: &str) {
+    let comparable = |dir: &Path| {
+        let mut v = summary_without_wall_time(dir);
+        if let Some(c) = v["config"].as_object_mut() {
+            c.remove("threads");
+        }
+        v
+    };
+    assert_eq!(
+        comparable(reference),
+        comparable(other),
+        "{what}: summary.json"
+    );
+    assert_eq!(
+        std::fs::read(reference.join("history.csv")).expect("reference history.csv"),
+        std::fs::read(other.join("history.csv")).expect("history.csv"),
+        "{what}: history.csv"
+    );
+    let mut names: Vec<_> = std::fs::read_dir(reference.join("controllers"))
+        .expect("controllers")
+        .map(|e| e.expect("entry").file_name())
+        .collect();
+    names.sort();
+    assert!(!names.is_empty(), "{what}: controllers written");
+    for n in names {
+        assert_eq!(
+            std::fs::read(reference.join("controllers").join(&n)).expect("reference"),
+            std::fs::read(other.join("controllers").join(&n)).expect("controller"),
+            "{what}: controllers/{}",
+            n.to_string_lossy()
+        );
+    }
 }

@@ -19,4 +19,7 @@ pub use schema::{
     ExperimentConfig, GeneratedTraining, ProgressMeasure, RobustnessSettings, ValidationSettings,
     read_config_text,
 };
-pub use task::{Descriptor, KheperaxSettings, TaskSettings, bounds as task_bounds};
+pub use task::{
+    Descriptor, DescriptorPlane, KheperaxSettings, TaskSettings, bounds as task_bounds,
+    descriptor_position_m, position_descriptor,
+};

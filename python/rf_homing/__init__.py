@@ -1,25 +1,31 @@
 """rf-homing from Python: the workbench's Rust core — mazes, controllers, evaluation,
-results, experiments — Gymnasium environments (``RfHoming-v0``), ask/tell over the
-project's optimisers, and controllers exported to C and ONNX.
+results and quality-diversity archives, experiments — Gymnasium environments of its two
+tasks (``RfHoming-v0``, ``Kheperax-v0``), Kheperax's policy, ask/tell over the project's
+optimisers, and controllers exported to C and ONNX.
 
 Every function calls the same Rust code as the ``rf-homing`` command line and gives the
 same numbers for the same seed.
 """
 
 from ._core import (
+    Archive,
     AskTell,
     Candidate,
     Controller,
     HomingProblem,
     HomingSim,
+    KheperaxPolicy,
+    KheperaxSim,
     Maze,
     Results,
     VecHomingSim,
+    VecKheperaxSim,
     __version__,
     bundled_mazes,
     check_mazes,
     evaluate,
     generate_mazes,
+    load_archive,
     load_controller_file,
     load_mazes,
     load_results,
@@ -28,20 +34,25 @@ from ._core import (
 from . import genome
 
 __all__ = [
+    "Archive",
     "AskTell",
     "Candidate",
     "Controller",
     "HomingProblem",
     "HomingSim",
+    "KheperaxPolicy",
+    "KheperaxSim",
     "Maze",
     "Results",
     "VecHomingSim",
+    "VecKheperaxSim",
     "__version__",
     "bundled_mazes",
     "check_mazes",
     "evaluate",
     "generate_mazes",
     "genome",
+    "load_archive",
     "load_controller",
     "load_mazes",
     "load_results",

@@ -19,7 +19,7 @@ pub struct ResultsWriter {
     history: AppendFile,
     rows: Vec<HistoryRow>,
     /// The experiment is a quality-diversity one (its history has the archive's columns).
-    qd: bool,
+    format: HistoryFormat,
 }
 
 /// The header of `history.csv`.
@@ -29,8 +29,29 @@ pub const HISTORY_HEADER: &str = "run,generation,evaluations,evaluations_this_ge
 /// the front.
 pub const HISTORY_QD_HEADER: &str = "run,generation,evaluations,evaluations_this_generation,children_dominating_parent,best_f1,front_size,hypervolume,coverage_pct,qd_score,max_fitness,moqd_score,global_hypervolume,front";
 
+/// How an experiment's `history.csv` is written: its columns and its fitness' digits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct HistoryFormat {
+    /// The archive's columns (a quality-diversity experiment).
+    pub qd: bool,
+    /// A fitness below 0.1 in magnitude in exponent form (Kheperax's, minus a sum of squared
+    /// actions, lives near zero); the paper's task keeps its fixed decimals.
+    pub small_fitness_in_exponent_form: bool,
+}
+
+impl HistoryFormat {
+    /// The format of an experiment's history.
+    pub fn of(config: &crate::experiment::config::ExperimentConfig) -> Self {
+        Self {
+            qd: config.algorithm.is_qd(),
+            small_fitness_in_exponent_form: !config.task.is_homing(),
+        }
+    }
+}
+
 /// `history.csv`'s whole text: the header and the rows by run, then generation.
-fn history_text(rows: &[HistoryRow], qd: bool) -> String {
+fn history_text(rows: &[HistoryRow], format: HistoryFormat) -> String {
+    let qd = format.qd;
     let mut rows: Vec<&HistoryRow> = rows.iter().collect();
     rows.sort_by_key(|r| (r.run, r.generation));
     let mut text = format!(
@@ -42,20 +63,19 @@ fn history_text(rows: &[HistoryRow], qd: bool) -> String {
         }
     );
     for r in rows {
-        text.push_str(&history_line(r));
+        text.push_str(&history_line(r, format));
         text.push('\n');
     }
     text
 }
 
 impl ResultsWriter {
-    /// Creates the folder and starts `history.csv` (with the archive's columns for a
-    /// quality-diversity experiment, `qd`).
+    /// Creates the folder and starts `history.csv` in `format`.
     ///
     /// # Errors
     /// I/O errors, naming the path.
-    pub fn create(dir: &Path, qd: bool) -> anyhow::Result<Self> {
-        Self::with_history(dir, Vec::new(), qd)
+    pub fn create(dir: &Path, format: HistoryFormat) -> anyhow::Result<Self> {
+        Self::with_history(dir, Vec::new(), format)
     }
 
     /// Goes on writing a folder being resumed: `history.csv` is written again from `rows`
@@ -63,27 +83,40 @@ impl ResultsWriter {
     ///
     /// # Errors
     /// I/O errors, naming the path.
-    pub fn resume(dir: &Path, rows: Vec<HistoryRow>, qd: bool) -> anyhow::Result<Self> {
-        Self::with_history(dir, rows, qd)
+    pub fn resume(
+        dir: &Path,
+        rows: Vec<HistoryRow>,
+        format: HistoryFormat,
+    ) -> anyhow::Result<Self> {
+        Self::with_history(dir, rows, format)
     }
 
-    fn with_history(dir: &Path, rows: Vec<HistoryRow>, qd: bool) -> anyhow::Result<Self> {
+    fn with_history(
+        dir: &Path,
+        rows: Vec<HistoryRow>,
+        format: HistoryFormat,
+    ) -> anyhow::Result<Self> {
         std::fs::create_dir_all(dir.join("controllers")).map_err(|e| {
             anyhow::anyhow!("cannot create the results folder '{}': {e}", dir.display())
         })?;
         let path = dir.join("history.csv");
-        write_atomically(&path, history_text(&rows, qd).as_bytes())?;
+        write_atomically(&path, history_text(&rows, format).as_bytes())?;
         Ok(Self {
             dir: dir.to_owned(),
             history: AppendFile::open(&path)?,
             rows,
-            qd,
+            format,
         })
     }
 
     /// The results folder.
     pub fn dir(&self) -> &Path {
         &self.dir
+    }
+
+    /// The history so far (the rows of `history.csv`, in the order they came).
+    pub fn history(&self) -> &[HistoryRow] {
+        &self.rows
     }
 
     /// Records one event (generations go to `history.csv` at once).
@@ -93,8 +126,10 @@ impl ResultsWriter {
     pub fn on_event(&mut self, event: &Event) -> anyhow::Result<()> {
         if let Event::Generation(g) = event {
             let row = g.history_row();
-            self.history
-                .append(format!("{}\n", history_line(&row)).as_bytes(), false)?;
+            self.history.append(
+                format!("{}\n", history_line(&row, self.format)).as_bytes(),
+                false,
+            )?;
             self.rows.push(row);
         }
         Ok(())
@@ -136,7 +171,7 @@ impl ResultsWriter {
         }
         write_atomically(
             &self.dir.join("history.csv"),
-            history_text(&self.rows, self.qd).as_bytes(),
+            history_text(&self.rows, self.format).as_bytes(),
         )?;
         Ok(())
     }
@@ -154,33 +189,45 @@ pub fn write_summary(dir: &Path, summary: &Summary) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// One line of `history.csv` (with the archive's columns when the row has them).
-pub fn history_line(row: &HistoryRow) -> String {
+/// A fitness in `history.csv`: `decimals` after the point, or with `exponent` four
+/// significant digits in exponent form below 0.1 in magnitude (where Kheperax's fitness lives
+/// and would read 0.000).
+fn fitness_text(v: f64, decimals: usize, exponent: bool) -> String {
+    if exponent && v != 0.0 && v.abs() < 0.1 {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.decimals$}")
+    }
+}
+
+/// One line of `history.csv` in `format` (with the archive's columns when the row has them).
+pub fn history_line(row: &HistoryRow, format: HistoryFormat) -> String {
+    let e = format.small_fitness_in_exponent_form;
     let front = row
         .front
         .iter()
-        .map(|p| format!("{}:{:.3}", p.hidden_neurons, p.f1))
+        .map(|p| format!("{}:{}", p.hidden_neurons, fitness_text(p.f1, 3, e)))
         .collect::<Vec<_>>()
         .join(";");
     let qd = row.qd.map_or_else(String::new, |q| {
         let opt = |v: Option<f64>| v.map_or_else(String::new, |v| format!("{v:.6}"));
         format!(
-            "{:.4},{:.6},{:.6},{},{},",
+            "{:.4},{:.6},{},{},{},",
             q.coverage_pct,
             q.qd_score,
-            q.max_fitness,
+            fitness_text(q.max_fitness, 6, e),
             opt(q.moqd_score),
             opt(q.global_hypervolume)
         )
     });
     format!(
-        "{},{},{},{},{},{:.4},{},{:.4},{qd}{front}",
+        "{},{},{},{},{},{},{},{:.4},{qd}{front}",
         row.run,
         row.generation,
         row.evaluations,
         row.evaluations_this_generation,
         row.children_dominating_parent,
-        row.best_f1,
+        fitness_text(row.best_f1, 4, e),
         row.front_size,
         row.hypervolume
     )
@@ -471,4 +518,60 @@ fn load_listed_controller(dir: &Path, e: &FrontEntry) -> Result<FrontController,
         });
     }
     Ok(c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::generation::FrontPoint;
+
+    #[test]
+    fn a_history_line_keeps_a_fitness_near_zero_and_reads_back() {
+        let row = HistoryRow {
+            run: 1,
+            generation: 7,
+            evaluations: 640,
+            evaluations_this_generation: 64,
+            children_dominating_parent: 0,
+            best_f1: -2.593_2e-5,
+            front_size: 2,
+            hypervolume: 0.125,
+            front: vec![
+                FrontPoint {
+                    hidden_neurons: 3,
+                    f1: -0.011_83,
+                },
+                FrontPoint {
+                    hidden_neurons: 8,
+                    f1: -2.593_2e-5,
+                },
+            ],
+            qd: None,
+        };
+        let kheperax = HistoryFormat {
+            qd: false,
+            small_fitness_in_exponent_form: true,
+        };
+        let line = history_line(&row, kheperax);
+        assert!(line.contains("-2.593e-5"), "{line}");
+        assert!(
+            !line.contains("-0.000"),
+            "no fitness rounded to zero: {line}"
+        );
+        let back = parse_history_line(&line).expect("parses");
+        assert_eq!((back.run, back.generation), (1, 7));
+        let rel = |a: f64, b: f64| ((a - b) / b).abs();
+        assert!(rel(back.best_f1, row.best_f1) < 1e-3);
+        assert!(rel(back.front[0].f1, row.front[0].f1) < 1e-3);
+        // The paper's F1 keeps its fixed decimals, small or not.
+        let homing = HistoryRow {
+            best_f1: 230.041_23,
+            ..row
+        };
+        let line = history_line(&homing, HistoryFormat::default());
+        assert!(
+            line.contains(",230.0412,") && line.contains("3:-0.012;"),
+            "{line}"
+        );
+    }
 }

@@ -21,7 +21,7 @@ use crate::output::checkpoint::{self, CheckpointWriter};
 use crate::output::files::{FolderLock, clear_folder, holds_files, remove_temporaries};
 use crate::output::report;
 use crate::output::rerun_log::{Destination, RerunLogger, check_save_path};
-use crate::output::results::{ResultsWriter, write_summary};
+use crate::output::results::{HistoryFormat, ResultsWriter, write_summary};
 use crate::output::summary::Summary;
 
 /// What a front-end asks for: which experiment, with which overrides, and where its data goes.
@@ -65,11 +65,12 @@ pub enum OutMode {
 /// not be written goes into the outcome's failures (and so into the summary).
 fn write_results(writer: ResultsWriter, experiment: &Experiment, outcome: &mut Outcome) -> Summary {
     let dir = writer.dir().to_owned();
+    let history = writer.history().to_vec();
     if let Err(e) = writer.finish(outcome) {
         outcome.failures.push(e.to_string());
     }
     if let Err(e) =
-        crate::output::figures::write_all(&dir, experiment, outcome).and_then(|figures| {
+        crate::output::figures::write_all(&dir, experiment, outcome, &history).and_then(|figures| {
             let refs: Vec<(&str, &str)> = figures
                 .iter()
                 .map(|(a, b)| (a.as_str(), b.as_str()))
@@ -472,7 +473,7 @@ impl Session {
                     sinks.sweep.clone(),
                 )
                 .map_err(|e| SessionError::BadInput(e.to_string()))?;
-                let writer = ResultsWriter::create(dir, experiment.config.algorithm.is_qd())
+                let writer = ResultsWriter::create(dir, HistoryFormat::of(&experiment.config))
                     .map_err(|e| SessionError::BadInput(e.to_string()))?;
                 (Some(lock), Some(writer), Some(checkpoints))
             }
@@ -553,7 +554,7 @@ impl Session {
             .values()
             .flat_map(|c| c.history.iter().cloned())
             .collect();
-        let writer = ResultsWriter::resume(dir, rows, experiment.config.algorithm.is_qd())
+        let writer = ResultsWriter::resume(dir, rows, HistoryFormat::of(&experiment.config))
             .map_err(|e| SessionError::BadInput(e.to_string()))?;
         let checkpoints = CheckpointWriter::reopen(dir, &experiment.identity())
             .map_err(|e| SessionError::BadInput(e.to_string()))?;

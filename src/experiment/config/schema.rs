@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::task::{Descriptor, TaskSettings};
+use crate::experiment::records::Objectives;
 use crate::model::evo::nsga2::Nsga2Params;
 use crate::model::evo::pde::PdeParams;
 use crate::model::evo::qd::{QdParams, QdSetup};
@@ -415,6 +416,20 @@ impl ExperimentConfig {
         .expect("bundled generalise.toml parses")
     }
 
+    /// The bundled `kheperax-me.toml` (Kheperax's MAP-Elites example): where the GUI takes
+    /// Kheperax's task, policy, mazes and episode from when the task is switched to it.
+    ///
+    /// # Panics
+    /// Never: the bundled file is checked by the tests.
+    pub fn kheperax_me() -> Self {
+        #[allow(clippy::expect_used)] // compiled-in asset, covered by tests
+        Self::from_toml_str(
+            crate::experiment::bundled::KHEPERAX_ME_TOML,
+            &ConfigSource::Bundled,
+        )
+        .expect("bundled kheperax-me.toml parses")
+    }
+
     /// The selected algorithm with its parameters.
     pub fn algorithm_config(&self) -> AlgorithmConfig {
         match self.algorithm {
@@ -449,6 +464,18 @@ impl ExperimentConfig {
             },
             None => Descriptor::FinalPosition,
         })
+    }
+
+    /// The objectives its runs optimise: Kheperax's fitness (and hidden neurons with on/off
+    /// genes) for the Kheperax task; else the paper's two, with novelty third when it is on.
+    pub fn objectives(&self) -> Objectives {
+        match (&self.task, &self.novelty) {
+            (TaskSettings::Kheperax(k), _) => {
+                Objectives::kheperax(k.episode_steps, k.hidden_neuron_genes)
+            }
+            (TaskSettings::Homing, Some(_)) => Objectives::with_novelty(),
+            (TaskSettings::Homing, None) => Objectives::paper(),
+        }
     }
 }
 

@@ -87,7 +87,7 @@ fn main() {
         .map(|_| Pose32 {
             x: rng.random_range(0.0..1.0),
             y: rng.random_range(0.0..1.0),
-            angle: rng.random_range(-3.14..3.14),
+            angle: rng.random_range(-std::f32::consts::PI..std::f32::consts::PI),
         })
         .collect();
     let per_pose = |secs: f64| secs / poses.len() as f64 * 1e9;

@@ -112,7 +112,7 @@ kheperax() {
     read -r wall user sys < "$csv.time"
     rm -f "$csv.time"
     local run_s
-    run_s=$(tail -1 "$csv" | cut -d, -f7)
+    run_s=$(tail -1 "$csv" | cut -d, -f7 | tr -d '\r')
     echo "kheperax,kheperax-exact,$seed,$((BATCH * (GENERATIONS + 1))),$wall,$user,$sys,$run_s,$l" >> "$TIMINGS"
     echo "kheperax (seed $seed, $tag): $wall s wall ($run_s s after compiling), $user s user"
 }

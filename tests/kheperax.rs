@@ -270,7 +270,7 @@ fn qd_fingerprint(config: &str, contact: Contact, threads: usize) -> Vec<Vec<u64
     let mut out = Vec::new();
     for _ in 0..4 {
         let report = engine.step().expect("generation");
-        let m = report.archive.expect("an archive").metrics.clone();
+        let m = report.archive.expect("an archive").metrics;
         out.push(vec![
             m.evaluations,
             m.filled_cells as u64,

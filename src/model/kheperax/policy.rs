@@ -92,8 +92,8 @@ impl Mlp {
                 return 0.0;
             }
             let mut acc = obs[0] * self.k0[0][j];
-            for i in 1..NUM_INPUTS {
-                acc = obs[i].mul_add(self.k0[i][j], acc);
+            for (o, k) in obs.iter().zip(&self.k0).skip(1) {
+                acc = o.mul_add(k[j], acc);
             }
             (acc + self.b0[j]).max(0.0)
         })
@@ -103,9 +103,9 @@ impl Mlp {
     pub fn act_from_hidden(&self, h: &[f32; NUM_HIDDEN]) -> [f32; NUM_OUTPUTS] {
         let mut left = h[0] * self.k1[0][0];
         let mut right = h[0] * self.k1[0][1];
-        for j in 1..NUM_HIDDEN {
-            left += h[j] * self.k1[j][0];
-            right = h[j].mul_add(self.k1[j][1], right);
+        for (hj, k) in h.iter().zip(&self.k1).skip(1) {
+            left += hj * k[0];
+            right = hj.mul_add(k[1], right);
         }
         [xla_tanh(left + self.b1[0]), xla_tanh(right + self.b1[1])]
     }

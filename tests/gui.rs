@@ -3,7 +3,7 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
 
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use egui::{Pos2, Rect, Vec2};
 use egui_kittest::Harness;
@@ -91,33 +91,16 @@ fn type_into(h: &mut Harness<'static, WorkbenchApp>, label: &str, text: &str) {
     h.step();
 }
 
-/// Steps the UI until `done` holds (the worker runs on its own thread meanwhile).
+/// Steps the UI until `done` holds, for at most 120 s.
 fn run_until(
     h: &mut Harness<'static, WorkbenchApp>,
     what: &str,
     done: impl Fn(&WorkbenchApp) -> bool,
 ) {
-    let start = Instant::now();
-    while !done(h.state()) {
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "timed out waiting for {what}"
-        );
-        h.step();
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    h.step();
+    common::gui::run_until_within(h, what, Duration::from_secs(120), done);
 }
 
-fn save_screenshot(h: &mut Harness<'static, WorkbenchApp>, name: &str) {
-    if std::env::var_os("RF_HOMING_SCREENSHOTS").is_some() {
-        // Laid on the window's clear colour by the harness's renderer (`OnClearColour`).
-        h.render()
-            .expect("render")
-            .save(repo(&format!("screenshots/{name}.png")))
-            .expect("save screenshot");
-    }
-}
+use common::gui::save_screenshot;
 
 #[test]
 fn trajectories_drop_only_invisible_segments() {

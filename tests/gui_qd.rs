@@ -2,7 +2,7 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use egui::{Pos2, Vec2};
 use egui_kittest::Harness;
@@ -37,32 +37,16 @@ fn harness_sized(launch: Launch, size: Vec2) -> Harness<'static, WorkbenchApp> {
     common::gui::app_harness(launch, size)
 }
 
-/// Steps the UI until `done` holds (the worker runs on its own thread meanwhile).
+/// Steps the UI until `done` holds, for at most 300 s.
 fn run_until(
     h: &mut Harness<'static, WorkbenchApp>,
     what: &str,
     done: impl Fn(&WorkbenchApp) -> bool,
 ) {
-    let start = Instant::now();
-    while !done(h.state()) {
-        assert!(
-            start.elapsed() < Duration::from_secs(300),
-            "timed out waiting for {what}"
-        );
-        h.step();
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    h.step();
+    common::gui::run_until_within(h, what, Duration::from_secs(300), done);
 }
 
-fn save_screenshot(h: &mut Harness<'static, WorkbenchApp>, name: &str) {
-    if std::env::var_os("RF_HOMING_SCREENSHOTS").is_some() {
-        h.render()
-            .expect("render")
-            .save(repo(&format!("screenshots/{name}.png")))
-            .expect("save screenshot");
-    }
-}
+use common::gui::save_screenshot;
 
 /// Whether some widget's label contains `s` (a tooltip shows twice in the tree).
 fn shows(h: &Harness<'static, WorkbenchApp>, s: &str) -> bool {

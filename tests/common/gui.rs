@@ -53,3 +53,31 @@ pub fn app_harness(launch: Launch, size: Vec2) -> Harness<'static, WorkbenchApp>
         ))
         .build_eframe(move |_cc| WorkbenchApp::new(launch, None))
 }
+
+/// Steps the UI until `done` holds (the worker runs on its own thread meanwhile), failing
+/// after `limit`; then one more frame.
+pub fn run_until_within(
+    h: &mut Harness<'static, WorkbenchApp>,
+    what: &str,
+    limit: std::time::Duration,
+    done: impl Fn(&WorkbenchApp) -> bool,
+) {
+    let start = std::time::Instant::now();
+    while !done(h.state()) {
+        assert!(start.elapsed() < limit, "timed out waiting for {what}");
+        h.step();
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    h.step();
+}
+
+/// Saves the last frame as `screenshots/<name>.png` when `RF_HOMING_SCREENSHOTS` is set
+/// (laid on the window's clear colour by [`OnClearColour`]).
+pub fn save_screenshot(h: &mut Harness<'static, WorkbenchApp>, name: &str) {
+    if std::env::var_os("RF_HOMING_SCREENSHOTS").is_some() {
+        h.render()
+            .expect("render")
+            .save(super::repo(&format!("screenshots/{name}.png")))
+            .expect("save screenshot");
+    }
+}

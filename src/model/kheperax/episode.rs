@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
+use super::fused::with_fused_multiply_add;
 use super::numerics::{normalize_angle, xla_sum};
 use super::policy::{Mlp, NUM_INPUTS};
 use super::world::{KheperaxWorld, Pose32, ROBOT_RADIUS};
@@ -69,6 +70,7 @@ pub struct KheperaxOutcome {
 
 /// The pose after moving the left wheel `d_l` and the right `d_r` along their arcs, as XLA
 /// computes Kheperax's `Posture.move` (`d_l / α` rewritten as `d_l·L / (d_r − d_l)`).
+#[inline(always)]
 pub fn moved(p: Pose32, d_l: f32, d_r: f32) -> Pose32 {
     let alpha = (d_r - d_l) / WHEELS_DISTANCE;
     let (dx, dy, turn) = if alpha.abs() > STRAIGHT_BELOW_RAD {
@@ -93,19 +95,22 @@ pub fn moved(p: Pose32, d_l: f32, d_r: f32) -> Pose32 {
 }
 
 /// One step's reward: minus the squared norm of the wheel moves, as XLA computes it.
+#[inline(always)]
 fn reward(d_l: f32, d_r: f32) -> f32 {
     let n = d_r.mul_add(d_r, d_l * d_l).sqrt();
     -(n * n)
 }
 
 /// A policy's actions clipped to `[−1, 1]` and scaled to wheel moves clipped to the limit.
+#[inline(always)]
 fn wheel_moves(action: [f32; 2]) -> (f32, f32) {
-    let w = action
-        .map(|a| (a.clamp(-1.0, 1.0) * MAX_WHEEL_STEP).clamp(-MAX_WHEEL_STEP, MAX_WHEEL_STEP));
-    (w[0], w[1])
+    let wheel =
+        |a: f32| (a.clamp(-1.0, 1.0) * MAX_WHEEL_STEP).clamp(-MAX_WHEEL_STEP, MAX_WHEEL_STEP);
+    (wheel(action[0]), wheel(action[1]))
 }
 
 /// The observation: the lasers at `lasers_at`, the bumpers given.
+#[inline(always)]
 fn observation(world: &KheperaxWorld, lasers_at: Pose32, bumpers: [f32; 2]) -> [f32; NUM_INPUTS] {
     let l = world.lasers(lasers_at);
     [l[0], l[1], l[2], bumpers[0], bumpers[1]]
@@ -114,6 +119,7 @@ fn observation(world: &KheperaxWorld, lasers_at: Pose32, bumpers: [f32; 2]) -> [
 /// The sliding contact's move from `from` towards `to`: `to` if it is clear, else the
 /// displacement along the wall it would touch, else no displacement; the heading is `to`'s.
 /// Returns the pose, whether the move was blocked, and the bumpers of the pose tried.
+#[inline(always)]
 fn slide(world: &KheperaxWorld, from: Pose32, to: Pose32) -> (Pose32, bool, [f32; 2]) {
     let (touches, bumpers) = world.collides_and_bumpers(to);
     if !touches {
@@ -151,6 +157,7 @@ fn slide(world: &KheperaxWorld, from: Pose32, to: Pose32) -> (Pose32, bool, [f32
 }
 
 /// Distance from a pose's centre to a wall.
+#[inline(always)]
 fn segment_distance(w: &super::world::Segment, p: Pose32) -> f32 {
     let (ex, ey) = (w.x2 - w.x1, w.y2 - w.y1);
     let den = ex.mul_add(ex, ey * ey);
@@ -162,6 +169,21 @@ fn segment_distance(w: &super::world::Segment, p: Pose32) -> f32 {
 /// Runs one episode of `steps` steps (at least one), keeping the pose before every
 /// `stride`-th step.
 pub fn run_episode(
+    world: &KheperaxWorld,
+    policy: &Mlp,
+    steps: usize,
+    contact: Contact,
+    stride: usize,
+) -> KheperaxOutcome {
+    with_fused_multiply_add(
+        #[inline(always)]
+        || episode(world, policy, steps, contact, stride),
+    )
+}
+
+/// [`run_episode`]'s loop, inlined into both of its builds.
+#[inline(always)]
+fn episode(
     world: &KheperaxWorld,
     policy: &Mlp,
     steps: usize,
@@ -305,6 +327,15 @@ impl Stepper {
     /// One step with the policy's `action` (each clipped to `[−1, 1]`, then scaled to a wheel
     /// move).
     pub fn step(&mut self, action: [f32; 2]) -> StepOutcome {
+        with_fused_multiply_add(
+            #[inline(always)]
+            || self.step_inlined(action),
+        )
+    }
+
+    /// [`Self::step`], inlined into both of its builds.
+    #[inline(always)]
+    fn step_inlined(&mut self, action: [f32; 2]) -> StepOutcome {
         let (d_l, d_r) = wheel_moves(action);
         let world = &*self.world;
         let blocked = match self.contact {

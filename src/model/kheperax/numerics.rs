@@ -34,6 +34,7 @@ const TANH_NUMERATOR: [f32; 7] = [
 const TANH_DENOMINATOR: [f32; 4] = [1.198_258_4e-6, 1.185_347_1e-4, 2.268_434_7e-3, 4.893_525e-3];
 
 /// XLA:CPU's float32 tanh: a rational approximation evaluated with fused multiply-adds.
+#[inline(always)]
 pub fn xla_tanh(x: f32) -> f32 {
     if x.abs() >= TANH_SATURATES_AT {
         return 1.0_f32.copysign(x);
@@ -56,12 +57,14 @@ pub fn xla_tanh(x: f32) -> f32 {
 }
 
 /// `jnp.mod(a, m)` for `m > 0`: the floored remainder, in `[0, m)`.
+#[inline(always)]
 pub fn floored_mod(a: f32, m: f32) -> f32 {
     let r = a % m;
     if r != 0.0 && r < 0.0 { r + m } else { r }
 }
 
 /// An angle brought into `[−π, π)` as Kheperax's `normalize` does: `mod(a + π, 2π) − π`.
+#[inline(always)]
 pub fn normalize_angle(a: f32) -> f32 {
     floored_mod(a + PI, TWO_PI) - PI
 }
@@ -73,6 +76,7 @@ const SUM_WINDOW: usize = 32;
 const SUM_LANES: usize = 8;
 
 /// A pairwise tree sum of 2ⁿ values: `(v0 + v_h, v1 + v_{h+1}, …)` halving until one is left.
+#[inline(always)]
 fn tree_sum(v: &mut [f32]) -> f32 {
     let mut n = v.len();
     while n > 1 {
@@ -89,6 +93,7 @@ fn tree_sum(v: &mut [f32]) -> f32 {
 /// 32 (half the padding in front), each window summed in 8 lanes (value `i` into lane
 /// `i mod 8`) and the lanes by a pairwise tree, the windows then by the same tree (padded to a
 /// power of two with zeros).
+#[inline(always)]
 pub fn xla_sum(values: &[f32]) -> f32 {
     let windows = values.len().div_ceil(SUM_WINDOW).max(1);
     let pad = windows * SUM_WINDOW - values.len();

@@ -80,32 +80,44 @@ impl Mlp {
     /// The actions for an observation, in `[−1, 1]`, as XLA's `col_major_gemv` computes them:
     /// the hidden layer accumulated with fused multiply-adds, the first output with rounded
     /// products and sums, the second with fused multiply-adds.
+    #[inline(always)]
     pub fn act(&self, obs: &[f32; NUM_INPUTS]) -> [f32; NUM_OUTPUTS] {
         self.act_from_hidden(&self.hidden(obs))
     }
 
     /// The hidden layer's outputs for an observation (ReLU, so each at least 0; a switched-off
     /// neuron's 0), as [`Self::act`] computes them on its way to the actions.
+    #[inline(always)]
     pub fn hidden(&self, obs: &[f32; NUM_INPUTS]) -> [f32; NUM_HIDDEN] {
-        std::array::from_fn(|j| {
-            if !self.hidden_on[j] {
-                return 0.0;
+        // Plain indexed loops, not iterator adapters: they inline into the episode's FMA
+        // build (`fused`), where an outlined adapter would call `fmaf` again.
+        let mut h = [0.0; NUM_HIDDEN];
+        let mut j = 0;
+        while j < NUM_HIDDEN {
+            if self.hidden_on[j] {
+                let mut acc = obs[0] * self.k0[0][j];
+                let mut i = 1;
+                while i < NUM_INPUTS {
+                    acc = obs[i].mul_add(self.k0[i][j], acc);
+                    i += 1;
+                }
+                h[j] = (acc + self.b0[j]).max(0.0);
             }
-            let mut acc = obs[0] * self.k0[0][j];
-            for (o, k) in obs.iter().zip(&self.k0).skip(1) {
-                acc = o.mul_add(k[j], acc);
-            }
-            (acc + self.b0[j]).max(0.0)
-        })
+            j += 1;
+        }
+        h
     }
 
     /// The actions from the hidden layer's outputs ([`Self::hidden`]).
+    #[inline(always)]
     pub fn act_from_hidden(&self, h: &[f32; NUM_HIDDEN]) -> [f32; NUM_OUTPUTS] {
         let mut left = h[0] * self.k1[0][0];
         let mut right = h[0] * self.k1[0][1];
-        for (hj, k) in h.iter().zip(&self.k1).skip(1) {
-            left += hj * k[0];
-            right = hj.mul_add(k[1], right);
+        let mut j = 1;
+        while j < NUM_HIDDEN {
+            left += h[j] * self.k1[j][0];
+            right = h[j].mul_add(self.k1[j][1], right);
+            j += 1;
         }
         [xla_tanh(left + self.b1[0]), xla_tanh(right + self.b1[1])]
     }

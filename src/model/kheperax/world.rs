@@ -100,6 +100,7 @@ pub struct KheperaxWorld {
 
 impl Segment {
     /// Whether this wall's bounding box lies further than `reach` from `(x, y)` along x or y.
+    #[inline(always)]
     fn beyond(&self, x: f32, y: f32, reach: f32) -> bool {
         x + reach < self.x1.min(self.x2)
             || x - reach > self.x1.max(self.x2)
@@ -195,6 +196,7 @@ impl KheperaxWorld {
     /// Whether the disc at `p` touches a wall (`distance ≤ radius`, Kheperax's
     /// `Disk.collides`), and the two bumpers there (`distance < radius`, at a relative angle in
     /// `(−π/2, 0]` for the first, `[0, π/2)` for the second).
+    #[inline(always)]
     pub fn collides_and_bumpers(&self, p: Pose32) -> (bool, [f32; 2]) {
         let mut collides = false;
         let (mut first, mut second) = (false, false);
@@ -224,10 +226,15 @@ impl KheperaxWorld {
     /// crosses within [`LASER_RANGE`], or [`Self::out_of_range`]. Walls out of reach are
     /// skipped, and the side of each wall the centre lies on, the same for the three rays, is
     /// found once: the same bits as testing every wall with every ray.
+    #[inline(always)]
     pub fn lasers(&self, p: Pose32) -> [f32; 3] {
         let (x1, y1) = (p.x, p.y);
-        let rays = LASER_ANGLES_RAD.map(|la| {
-            let a = p.angle + la;
+        // Indexed loops, not array maps or iterator adapters: they inline into the episode's
+        // FMA build (`super::fused`), where an outlined closure would call `fmaf` again.
+        let mut rays = [(0.0, 0.0, 0.0, 0.0, 0.0); 3];
+        let mut r = 0;
+        while r < rays.len() {
+            let a = p.angle + LASER_ANGLES_RAD[r];
             let (x2, y2) = match self.laser_codegen {
                 LaserCodegen::Narrow => {
                     (x1 + LASER_RANGE * a.cos(), LASER_RANGE.mul_add(a.sin(), y1))
@@ -237,8 +244,9 @@ impl KheperaxWorld {
                     LASER_RANGE.mul_add(a.sin(), y1),
                 ),
             };
-            (x2, y2, x1 - x2, y1 - y2, x1.mul_add(y2, -(y1 * x2)))
-        });
+            rays[r] = (x2, y2, x1 - x2, y1 - y2, x1.mul_add(y2, -(y1 * x2)));
+            r += 1;
+        }
         let mut nearest = [f32::INFINITY; 3];
         for w in &self.walls {
             if w.beyond(x1, y1, LASER_RANGE + CULL_MARGIN) {
@@ -246,7 +254,10 @@ impl KheperaxWorld {
             }
             let (x3, y3, x4, y4) = (w.x1, w.y1, w.x2, w.y2);
             let start_side = ccw(x1, y1, x3, y3, x4, y4);
-            for (n, &(x2, y2, dx12, dy12, c12)) in nearest.iter_mut().zip(&rays) {
+            let mut r = 0;
+            while r < rays.len() {
+                let (x2, y2, dx12, dy12, c12) = rays[r];
+                r += 1;
                 let hit = start_side != ccw(x2, y2, x3, y3, x4, y4)
                     && ccw(x1, y1, x2, y2, x3, y3) != ccw(x1, y1, x2, y2, x4, y4);
                 if !hit {
@@ -262,22 +273,25 @@ impl KheperaxWorld {
                     LaserCodegen::Narrow => vx * vx + vy * vy,
                     LaserCodegen::Wide => vx.mul_add(vx, vy * vy),
                 };
-                *n = n.min(squared.sqrt());
+                nearest[r - 1] = nearest[r - 1].min(squared.sqrt());
             }
         }
-        nearest.map(|n| {
-            let m = n.max(0.0);
-            if m.is_infinite() || m > LASER_RANGE {
-                self.out_of_range
-            } else {
-                m
+        let mut out = [self.out_of_range; 3];
+        let mut r = 0;
+        while r < out.len() {
+            let m = nearest[r].max(0.0);
+            if !(m.is_infinite() || m > LASER_RANGE) {
+                out[r] = m;
             }
-        })
+            r += 1;
+        }
+        out
     }
 }
 
 /// Whether `c` lies strictly counter-clockwise of the line from `a` to `b` (a point on it
 /// counts as clockwise), as Kheperax's segment-intersection test computes it.
+#[inline(always)]
 fn ccw(ax: f32, ay: f32, bx: f32, by: f32, cx: f32, cy: f32) -> bool {
     (cy - ay) * (bx - ax) > (by - ay) * (cx - ax)
 }

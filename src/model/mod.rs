@@ -1,6 +1,7 @@
 //! The model cores, plain libraries with no I/O beyond parsing and no UI: mazes, the robot, random streams, the simulation, the controller network and the evolution.
 
 pub mod ann;
+pub mod bounds;
 pub mod brain;
 pub mod evo;
 pub mod input;

@@ -159,14 +159,7 @@ fn per_controller_svg(r: &RobustnessResults, time_limit_secs: f64) -> String {
     };
     top.draw(&mut svg, "", "success %", &[], &[0.0, 50.0, 100.0]);
     let (limit, time_ticks) = nice_ticks(time_limit_secs.max(1.0), 3);
-    let bottom = Axes {
-        x0: 70.0,
-        y0: 290.0,
-        w: bar * n as f64,
-        h: 180.0,
-        x_range: (0.0, n as f64),
-        y_range: (0.0, limit),
-    };
+    let bottom = top.below(250.0, (0.0, limit));
     bottom.draw(
         &mut svg,
         "controller (run:hidden neurons)",

@@ -70,6 +70,24 @@ fn is_temporary(name: &str) -> bool {
 /// # Errors
 /// The first one that could not be removed, named.
 pub fn remove_temporaries(folder: &Path) -> Result<(), WriteError> {
+    visit_files(folder, |_, entry| {
+        if is_temporary(&entry.file_name().to_string_lossy()) {
+            let path = entry.path();
+            std::fs::remove_file(&path).map_err(|source| WriteError { path, source })?;
+        }
+        Ok(())
+    })
+}
+
+/// Calls `visit(dir, entry)` for every plain file below `folder`, depth first, without
+/// following symbolic links; folders that cannot be read are passed over.
+///
+/// # Errors
+/// The first error of `visit`, which ends the walk.
+fn visit_files<E>(
+    folder: &Path,
+    mut visit: impl FnMut(&Path, &std::fs::DirEntry) -> Result<(), E>,
+) -> Result<(), E> {
     let mut stack = vec![folder.to_owned()];
     while let Some(dir) = stack.pop() {
         let Ok(entries) = std::fs::read_dir(&dir) else {
@@ -79,11 +97,10 @@ pub fn remove_temporaries(folder: &Path) -> Result<(), WriteError> {
             let Ok(kind) = entry.file_type() else {
                 continue;
             };
-            let path = entry.path();
             if kind.is_dir() {
-                stack.push(path);
-            } else if kind.is_file() && is_temporary(&entry.file_name().to_string_lossy()) {
-                std::fs::remove_file(&path).map_err(|source| WriteError { path, source })?;
+                stack.push(entry.path());
+            } else if kind.is_file() {
+                visit(&dir, &entry)?;
             }
         }
     }
@@ -241,24 +258,14 @@ impl FolderLock {
     /// opened.
     pub fn acquire_below(folder: &Path) -> Result<Vec<Self>, LockError> {
         let mut held = Vec::new();
-        let mut stack = vec![folder.to_owned()];
-        while let Some(dir) = stack.pop() {
-            let Ok(entries) = std::fs::read_dir(&dir) else {
-                continue;
-            };
-            for entry in entries.flatten() {
-                let Ok(kind) = entry.file_type() else {
-                    continue;
-                };
-                if kind.is_dir() {
-                    stack.push(entry.path());
-                } else if kind.is_file() && dir != folder && entry.file_name() == LOCK_FILE {
-                    held.push(Self {
-                        _file: Self::try_lock(&dir, false)?,
-                    });
-                }
+        visit_files(folder, |dir, entry| {
+            if dir != folder && entry.file_name() == LOCK_FILE {
+                held.push(Self {
+                    _file: Self::try_lock(dir, false)?,
+                });
             }
-        }
+            Ok(())
+        })?;
         Ok(held)
     }
 

@@ -7,7 +7,7 @@ use crate::experiment::config::TaskSettings;
 use crate::experiment::paper::{self, display_name as paper_name};
 use crate::experiment::robustness::RobustnessResults;
 use crate::model::evo::archive::QdMetrics;
-use crate::output::summary::Summary;
+use crate::output::summary::{FrontEntry, Summary};
 
 fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "–".to_owned(), |x| format!("{x:.digits$}"))
@@ -44,19 +44,31 @@ fn is_paper_task(summary: &Summary) -> bool {
     matches!(summary.config.task, TaskSettings::Homing)
 }
 
+/// The global front by increasing size (hidden neurons), equal sizes by F1 (the higher
+/// first if `higher_f1_first`).
+fn front_by_size(summary: &Summary, higher_f1_first: bool) -> Vec<FrontEntry> {
+    let mut front = summary.global_front.clone();
+    front.sort_by(|a, b| {
+        let by_f1 = a.score.f1.total_cmp(&b.score.f1);
+        let by_f1 = if higher_f1_first {
+            by_f1.reverse()
+        } else {
+            by_f1
+        };
+        a.score
+            .hidden_neurons
+            .cmp(&b.score.hidden_neurons)
+            .then(by_f1)
+    });
+    front
+}
+
 /// The global front of a task other than the paper's: fitness (to the digits its scale needs)
 /// and hidden neurons, with no paper to compare.
 fn other_front_markdown(summary: &Summary) -> String {
     let mut s =
         String::from("| no | fitness | hidden neurons | run | id |\n|---|---|---|---|---|\n");
-    let mut front = summary.global_front.clone();
-    front.sort_by(|a, b| {
-        a.score
-            .hidden_neurons
-            .cmp(&b.score.hidden_neurons)
-            .then(b.score.f1.total_cmp(&a.score.f1))
-    });
-    for (k, e) in front.iter().enumerate() {
+    for (k, e) in front_by_size(summary, true).iter().enumerate() {
         let _ = writeln!(
             s,
             "| {} | {:.5} | {} | {} | {} |",
@@ -87,14 +99,7 @@ pub fn global_front_markdown(summary: &Summary) -> String {
             "| no | hidden neurons | F1 (ours) | run | id | paper F1 at that size |\n|---|---|---|---|---|---|\n",
         )
     };
-    let mut front = summary.global_front.clone();
-    front.sort_by(|a, b| {
-        a.score
-            .hidden_neurons
-            .cmp(&b.score.hidden_neurons)
-            .then(a.score.f1.total_cmp(&b.score.f1))
-    });
-    for (k, e) in front.iter().enumerate() {
+    for (k, e) in front_by_size(summary, false).iter().enumerate() {
         let paper = paper::front_f1(e.score.hidden_neurons);
         let validation = match e.validation {
             Some(v) if validated => format!(" {:.1} | {:.2} |", v.success_pct, v.f1),

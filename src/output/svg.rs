@@ -87,6 +87,7 @@ impl Svg {
 }
 
 /// A plot area with linear axes.
+#[derive(Clone, Copy)]
 pub(crate) struct Axes {
     pub(crate) x0: f64,
     pub(crate) y0: f64,
@@ -97,6 +98,16 @@ pub(crate) struct Axes {
 }
 
 impl Axes {
+    /// Axes of the same width and height and the same x range, `dy` lower on the page, over
+    /// `y_range` (the lower plot of a stacked pair).
+    pub(crate) fn below(&self, dy: f64, y_range: (f64, f64)) -> Self {
+        Self {
+            y0: self.y0 + dy,
+            y_range,
+            ..*self
+        }
+    }
+
     pub(crate) fn map(&self, x: f64, y: f64) -> (f64, f64) {
         (
             self.x0 + (x - self.x_range.0) / (self.x_range.1 - self.x_range.0) * self.w,

@@ -153,14 +153,7 @@ fn write_sweep_figures(dir: &Path, rows: &[SweepRow]) -> anyhow::Result<Vec<(Str
             y_range: (0.0, hv_top),
         };
         top.draw(&mut svg, "", "hypervolume", &[], &hv_ticks);
-        let bottom = Axes {
-            x0: 90.0,
-            y0: 300.0,
-            w: 520.0,
-            h: 180.0,
-            x_range: (0.0, n),
-            y_range: (0.0, 100.0),
-        };
+        let bottom = top.below(250.0, (0.0, 100.0));
         bottom.draw(&mut svg, key, "success %", &[], &[0.0, 50.0, 100.0]);
         svg.text(
             380.0,

@@ -2,6 +2,7 @@
 
 use super::bounds;
 use super::schema::ExperimentConfig;
+use crate::model::bounds::{check_count, check_real};
 use crate::model::evo::AlgorithmName;
 
 impl ExperimentConfig {
@@ -300,36 +301,4 @@ fn name_problem(name: &str) -> Option<String> {
     Some(format!(
         "name must be a plain file name (it names the results folder results/<name>), got {name:?}: {problem}"
     ))
-}
-
-/// Checks a count against its bounds.
-pub(super) fn check_count<T: PartialOrd + std::fmt::Display>(
-    out: &mut Vec<String>,
-    key: &str,
-    v: T,
-    range: std::ops::RangeInclusive<T>,
-) {
-    if !range.contains(&v) {
-        out.push(format!(
-            "{key} must be from {} to {}, got {v}",
-            range.start(),
-            range.end()
-        ));
-    }
-}
-
-/// Checks a real value against its bounds (NaN and infinities are out of every bound).
-pub(super) fn check_real(
-    out: &mut Vec<String>,
-    key: &str,
-    v: f64,
-    range: std::ops::RangeInclusive<f64>,
-) {
-    if !(v.is_finite() && range.contains(&v)) {
-        out.push(format!(
-            "{key} must be from {} to {}, got {v}",
-            range.start(),
-            range.end()
-        ));
-    }
 }

@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use super::bounds;
-use super::checks::check_count;
 use super::schema::ExperimentConfig;
+use crate::model::bounds::check_count;
 use crate::model::evo::AlgorithmName;
 
 /// Command-line overrides of a configuration.

@@ -2,6 +2,7 @@
 
 use super::schema::ExperimentConfig;
 use super::task::{Descriptor, TaskSettings, bounds};
+use crate::model::bounds::check_count;
 use crate::model::evo::AlgorithmName;
 
 impl ExperimentConfig {
@@ -20,14 +21,12 @@ impl ExperimentConfig {
             });
         }
         if let TaskSettings::Kheperax(k) = &self.task {
-            if !bounds::KHEPERAX_EPISODE_STEPS.contains(&k.episode_steps) {
-                out.push(format!(
-                    "task.episode_steps must be from {} to {}, got {}",
-                    bounds::KHEPERAX_EPISODE_STEPS.start(),
-                    bounds::KHEPERAX_EPISODE_STEPS.end(),
-                    k.episode_steps
-                ));
-            }
+            check_count(
+                &mut out,
+                "task.episode_steps",
+                k.episode_steps,
+                bounds::KHEPERAX_EPISODE_STEPS,
+            );
             if self.controller.min_hidden_neurons > 0 && !k.hidden_neuron_genes {
                 out.push("controller.min_hidden_neurons needs task.hidden_neuron_genes = true (without genes every neuron is on)".to_owned());
             }
@@ -38,14 +37,13 @@ impl ExperimentConfig {
                 out.push("descriptor kind = \"walls_and_signal\" needs the homing task's sensors (Kheperax's robot hears no emitter)".to_owned());
             }
         }
-        if let Some(Descriptor::Positions { samples }) = self.descriptor
-            && !bounds::DESCRIPTOR_SAMPLES.contains(&samples)
-        {
-            out.push(format!(
-                "descriptor.samples must be from {} to {}, got {samples}",
-                bounds::DESCRIPTOR_SAMPLES.start(),
-                bounds::DESCRIPTOR_SAMPLES.end()
-            ));
+        if let Some(Descriptor::Positions { samples }) = self.descriptor {
+            check_count(
+                &mut out,
+                "descriptor.samples",
+                samples,
+                bounds::DESCRIPTOR_SAMPLES,
+            );
         }
         if let Some(q) = self.qd_params() {
             let key = if self.algorithm == AlgorithmName::Mome {

@@ -7,6 +7,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::bounds::check_count;
+
 /// How novelty is measured and remembered.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -63,13 +65,7 @@ impl NoveltySettings {
                 bounds::SAMPLES_PER_EPISODE,
             ),
         ] {
-            if !range.contains(&v) {
-                out.push(format!(
-                    "{key} must be from {} to {}, got {v}",
-                    range.start(),
-                    range.end()
-                ));
-            }
+            check_count(&mut out, key, v, range);
         }
         out
     }

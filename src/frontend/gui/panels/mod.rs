@@ -16,3 +16,22 @@ pub mod settings;
 pub(crate) fn heading_ui(ui: &mut egui::Ui, text: &str) -> egui::Response {
     ui.add(egui::Label::new(egui::RichText::new(text).heading()).truncate())
 }
+
+/// `combo` (its id and width set) choosing `value` among `choices`, each shown by `name`;
+/// the combo's response, to label and give a hint.
+pub(crate) fn choice_combo<T: PartialEq + Copy>(
+    ui: &mut egui::Ui,
+    combo: egui::ComboBox,
+    value: &mut T,
+    choices: impl IntoIterator<Item = T>,
+    name: impl Fn(T) -> &'static str,
+) -> egui::Response {
+    combo
+        .selected_text(name(*value))
+        .show_ui(ui, |ui| {
+            for c in choices {
+                ui.selectable_value(value, c, name(c));
+            }
+        })
+        .response
+}

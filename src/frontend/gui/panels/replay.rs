@@ -8,6 +8,7 @@ use crate::frontend::gui::canvas::{
 };
 use crate::frontend::gui::command::{Command, ReplayCommand};
 use crate::frontend::gui::layout::side_width;
+use crate::frontend::gui::panels::choice_combo;
 use crate::frontend::gui::replay::Replay;
 use crate::frontend::gui::settings::Settings;
 use crate::model::sim::BaselineKind;
@@ -65,15 +66,11 @@ pub fn replay_ui(
             ui.separator();
             let before_baseline = settings.baseline;
             let baseline_label = ui.label("hand-written").id;
-            egui::ComboBox::from_id_salt("baseline-kind")
-                .selected_text(settings.baseline.label())
-                .show_ui(ui, |ui| {
-                    for kind in BaselineKind::ALL {
-                        ui.selectable_value(&mut settings.baseline, kind, kind.label());
-                    }
-                })
-                .response
-                .labelled_by(baseline_label);
+            let combo = egui::ComboBox::from_id_salt("baseline-kind");
+            choice_combo(ui, combo, &mut settings.baseline, BaselineKind::ALL, |k| {
+                k.label()
+            })
+            .labelled_by(baseline_label);
             if ui
                 .button(replay_baseline_label(settings.baseline))
                 .clicked()

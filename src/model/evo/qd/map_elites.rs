@@ -7,7 +7,7 @@ use super::super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot};
 use super::super::archive::ArchiveReport;
 use super::super::{EvaluationError, Genome, Individual, Problem, Sense};
 use super::metrics::{archive_metrics, ascending};
-use super::{QdSetup, Tessellation, child_streams, initial_genomes, pick};
+use super::{QdSetup, Tessellation, children, initial_genomes, pick};
 
 /// MAP-Elites.
 #[derive(Debug)]
@@ -65,6 +65,24 @@ fn insert(incumbents: Vec<Candidate>, batch: &[Candidate]) -> (Vec<Slot>, u64) {
     (cells.into_values().map(|c| c.slot).collect(), entered)
 }
 
+/// The offspring as candidates for their cells, in batch order.
+fn offspring_candidates<P: Problem>(
+    t: &Tessellation,
+    problem: &P,
+    offspring: &[Evaluated<P::Artifact>],
+) -> Vec<Candidate> {
+    let sense = sense0(problem);
+    offspring
+        .iter()
+        .enumerate()
+        .map(|(k, o)| Candidate {
+            cell: t.cell(&problem.behaviour(&o.evaluation.artifact)),
+            fitness: ascending(o.evaluation.objectives[0], sense),
+            slot: Slot::Offspring(k),
+        })
+        .collect()
+}
+
 fn sense0<P: Problem>(problem: &P) -> Sense {
     problem.senses().first().copied().unwrap_or(Sense::Maximize)
 }
@@ -76,49 +94,15 @@ impl<P: Problem> Algorithm<P> for MapElites {
 
     fn initial_survivors(&self, problem: &P, offspring: &[Evaluated<P::Artifact>]) -> Vec<Slot> {
         let t = self.tessellation(problem.behaviour_dims());
-        let sense = sense0(problem);
-        let batch: Vec<Candidate> = offspring
-            .iter()
-            .enumerate()
-            .map(|(k, o)| Candidate {
-                cell: t.cell(&problem.behaviour(&o.evaluation.artifact)),
-                fitness: ascending(o.evaluation.objectives[0], sense),
-                slot: Slot::Offspring(k),
-            })
-            .collect();
-        insert(Vec::new(), &batch).0
+        insert(Vec::new(), &offspring_candidates(t, problem, offspring)).0
     }
 
     fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError> {
         let problem = cx.evaluator.problem();
         let t = self.tessellation(problem.behaviour_dims());
         let sense = sense0(problem);
-        let params = &self.setup.params;
-        let bounds = problem.real_bounds();
-        let g = cx.generation as u64;
-        // Each child from its own streams: made on the evaluation threads, the same for any
-        // number of them.
-        let children: Vec<(Genome, u64)> = cx.evaluator.map_slots(params.batch_size, |k| {
-            let (mut rng, seed) = child_streams(cx.run_seed, g, k);
-            let mut child = if cx.population.is_empty() {
-                // Nothing to vary (no initial genome scored): a fresh draw.
-                super::random_genome(problem, &mut rng)
-            } else {
-                let parents: Vec<&Genome> = pick(
-                    cx.population.len(),
-                    self.setup.variation.parents(),
-                    &mut rng,
-                )
-                .into_iter()
-                .map(|i| &cx.population[i].genome)
-                .collect();
-                self.setup
-                    .variation
-                    .child(&parents, bounds, params.bit_flip_rate, &mut rng)
-            };
-            problem.repair(&mut child);
-            Ok((child, seed))
-        })?;
+        let elites = cx.population.len();
+        let children = children(&self.setup, cx, |n, rng| pick(elites, n, rng))?;
         let offspring = cx.evaluator.evaluate_all(children)?;
         let incumbents: Vec<Candidate> = cx
             .population
@@ -130,16 +114,7 @@ impl<P: Problem> Algorithm<P> for MapElites {
                 slot: Slot::Kept(i),
             })
             .collect();
-        let batch: Vec<Candidate> = offspring
-            .iter()
-            .enumerate()
-            .map(|(k, o)| Candidate {
-                cell: t.cell(&problem.behaviour(&o.evaluation.artifact)),
-                fitness: ascending(o.evaluation.objectives[0], sense),
-                slot: Slot::Offspring(k),
-            })
-            .collect();
-        let (next, entered) = insert(incumbents, &batch);
+        let (next, entered) = insert(incumbents, &offspring_candidates(t, problem, &offspring));
         Ok(Breeding {
             offspring,
             next,

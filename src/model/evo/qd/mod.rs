@@ -19,7 +19,9 @@ use serde::{Deserialize, Serialize};
 pub use tessellation::{Tessellation, TessellationSpec};
 pub use variation::{Variation, VariationKind};
 
-use super::{Genome, Problem};
+use super::algorithm::Generation;
+use super::{EvaluationError, Genome, Problem};
+use crate::model::bounds::{check_count, check_real};
 use crate::model::rng::{SimRng, derive_seed, rng_from_seed};
 
 /// The bounds of the QD settings.
@@ -98,25 +100,13 @@ impl QdParams {
             ),
             ("max_front", self.max_front, bounds::MAX_FRONT),
         ] {
-            if !range.contains(&v) {
-                out.push(format!(
-                    "{key}.{name} must be from {} to {}, got {v}",
-                    range.start(),
-                    range.end()
-                ));
-            }
+            check_count(&mut out, &format!("{key}.{name}"), v, range);
         }
         for (name, v) in [
             ("iso_sigma", self.iso_sigma),
             ("line_sigma", self.line_sigma),
         ] {
-            if !(v.is_finite() && bounds::SIGMA.contains(&v)) {
-                out.push(format!(
-                    "{key}.{name} must be from {} to {}, got {v}",
-                    bounds::SIGMA.start(),
-                    bounds::SIGMA.end()
-                ));
-            }
+            check_real(&mut out, &format!("{key}.{name}"), v, bounds::SIGMA);
         }
         if !(0.0..=1.0).contains(&self.bit_flip_rate) {
             out.push(format!(
@@ -200,6 +190,36 @@ fn child_streams(run_seed: u64, g: u64, k: usize) -> (SimRng, u64) {
         rng_from_seed(derive_seed(run_seed, &[g, k as u64, u64::MAX])),
         derive_seed(run_seed, &[g, k as u64, 0]),
     )
+}
+
+/// A generation's batch of children ([`QdParams::batch_size`]), each from its own streams,
+/// made on the evaluation threads (the same for any number of them): the variation of the
+/// elites at the population indices `parents(n, rng)` draws (`n` the variation's number of
+/// parents), or a fresh draw while the archive is empty; each repaired by the problem.
+fn children<P: Problem>(
+    setup: &QdSetup,
+    cx: &Generation<'_, P>,
+    parents: impl Fn(usize, &mut SimRng) -> Vec<usize> + Sync + Send,
+) -> Result<Vec<(Genome, u64)>, EvaluationError> {
+    let problem = cx.evaluator.problem();
+    let bounds = problem.real_bounds();
+    let g = cx.generation as u64;
+    cx.evaluator.map_slots(setup.params.batch_size, |k| {
+        let (mut rng, seed) = child_streams(cx.run_seed, g, k);
+        let mut child = if cx.population.is_empty() {
+            random_genome(problem, &mut rng)
+        } else {
+            let chosen: Vec<&Genome> = parents(setup.variation.parents(), &mut rng)
+                .into_iter()
+                .map(|i| &cx.population[i].genome)
+                .collect();
+            setup
+                .variation
+                .child(&chosen, bounds, setup.params.bit_flip_rate, &mut rng)
+        };
+        problem.repair(&mut child);
+        Ok((child, seed))
+    })
 }
 
 /// Draws `n` indices below `len` uniformly, with replacement.

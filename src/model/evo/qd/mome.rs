@@ -8,7 +8,7 @@ use super::super::archive::ArchiveReport;
 use super::super::pareto::non_dominated;
 use super::super::{EvaluationError, Genome, Individual, Problem};
 use super::map_elites::report;
-use super::{QdSetup, Tessellation, child_streams, initial_genomes};
+use super::{QdSetup, Tessellation, children, initial_genomes};
 use rand::RngExt;
 
 /// MOME.
@@ -68,6 +68,29 @@ fn insert(
     (slots, entered)
 }
 
+/// The offspring as members for their cells' fronts (their reported objectives), in batch
+/// order.
+fn offspring_members<P: Problem>(
+    t: &Tessellation,
+    problem: &P,
+    offspring: &[Evaluated<P::Artifact>],
+) -> Vec<(usize, Member)> {
+    let k = problem.reported_objectives();
+    offspring
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            (
+                t.cell(&problem.behaviour(&o.evaluation.artifact)),
+                Member {
+                    objectives: o.evaluation.objectives[..k].to_vec(),
+                    slot: Slot::Offspring(i),
+                },
+            )
+        })
+        .collect()
+}
+
 impl<P: Problem> Algorithm<P> for Mome {
     fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)> {
         initial_genomes(&self.setup.params, problem, run_seed)
@@ -76,19 +99,7 @@ impl<P: Problem> Algorithm<P> for Mome {
     fn initial_survivors(&self, problem: &P, offspring: &[Evaluated<P::Artifact>]) -> Vec<Slot> {
         let t = self.tessellation(problem.behaviour_dims());
         let k = problem.reported_objectives();
-        let batch = offspring
-            .iter()
-            .enumerate()
-            .map(|(i, o)| {
-                (
-                    t.cell(&problem.behaviour(&o.evaluation.artifact)),
-                    Member {
-                        objectives: o.evaluation.objectives[..k].to_vec(),
-                        slot: Slot::Offspring(i),
-                    },
-                )
-            })
-            .collect();
+        let batch = offspring_members(t, problem, offspring);
         let senses = problem.senses();
         insert(
             BTreeMap::new(),
@@ -103,7 +114,6 @@ impl<P: Problem> Algorithm<P> for Mome {
         let problem = cx.evaluator.problem();
         let t = self.tessellation(problem.behaviour_dims());
         let k = problem.reported_objectives();
-        let params = &self.setup.params;
         let cells: Vec<usize> = cx
             .population
             .iter()
@@ -116,27 +126,14 @@ impl<P: Problem> Algorithm<P> for Mome {
             by_cell.entry(c).or_default().push(i);
         }
         let groups: Vec<&Vec<usize>> = by_cell.values().collect();
-        let bounds = problem.real_bounds();
-        let g = cx.generation as u64;
-        // Each child from its own streams: made on the evaluation threads, the same for any
-        // number of them.
-        let children: Vec<(Genome, u64)> = cx.evaluator.map_slots(params.batch_size, |n| {
-            let (mut rng, seed) = child_streams(cx.run_seed, g, n);
-            let mut child = if groups.is_empty() {
-                super::random_genome(problem, &mut rng)
-            } else {
-                let parents: Vec<&Genome> = (0..self.setup.variation.parents())
-                    .map(|_| {
-                        let group = groups[rng.random_range(0..groups.len())];
-                        &cx.population[group[rng.random_range(0..group.len())]].genome
-                    })
-                    .collect();
-                self.setup
-                    .variation
-                    .child(&parents, bounds, params.bit_flip_rate, &mut rng)
-            };
-            problem.repair(&mut child);
-            Ok((child, seed))
+        // Each parent from a uniform cell, then a uniform member of its front.
+        let children = children(&self.setup, cx, |n, rng| {
+            (0..n)
+                .map(|_| {
+                    let group = groups[rng.random_range(0..groups.len())];
+                    group[rng.random_range(0..group.len())]
+                })
+                .collect()
         })?;
         let offspring = cx.evaluator.evaluate_all(children)?;
         let mut fronts: BTreeMap<usize, Vec<Member>> = BTreeMap::new();
@@ -146,21 +143,9 @@ impl<P: Problem> Algorithm<P> for Mome {
                 slot: Slot::Kept(i),
             });
         }
-        let batch = offspring
-            .iter()
-            .enumerate()
-            .map(|(i, o)| {
-                (
-                    t.cell(&problem.behaviour(&o.evaluation.artifact)),
-                    Member {
-                        objectives: o.evaluation.objectives[..k].to_vec(),
-                        slot: Slot::Offspring(i),
-                    },
-                )
-            })
-            .collect();
+        let batch = offspring_members(t, problem, &offspring);
         let senses = problem.senses();
-        let (next, entered) = insert(fronts, batch, &senses[..k], params.max_front);
+        let (next, entered) = insert(fronts, batch, &senses[..k], self.setup.params.max_front);
         Ok(Breeding {
             offspring,
             next,

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::bounds::check_count;
 use crate::model::rng::{derive_seed, rng_from_seed};
 use rand::RngExt;
 
@@ -84,13 +85,12 @@ impl TessellationSpec {
             Self::Cvt {
                 centroids, samples, ..
             } => {
-                if !bounds::CVT_CENTROIDS.contains(centroids) {
-                    out.push(format!(
-                        "{key}.centroids must be from {} to {}, got {centroids}",
-                        bounds::CVT_CENTROIDS.start(),
-                        bounds::CVT_CENTROIDS.end()
-                    ));
-                }
+                check_count(
+                    &mut out,
+                    &format!("{key}.centroids"),
+                    *centroids,
+                    bounds::CVT_CENTROIDS,
+                );
                 if !bounds::CVT_SAMPLES.contains(samples) || samples < centroids {
                     out.push(format!(
                         "{key}.samples must be from the centroids ({centroids}) to {}, got {samples}",

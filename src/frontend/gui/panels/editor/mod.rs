@@ -362,14 +362,7 @@ impl EditorPanel {
             ))
             .labelled_by(row_label);
             ui.end_row();
-            let row_label = ui.label("emitter m").id;
-            ui.horizontal(|ui| {
-                ui.add(egui::DragValue::new(&mut m.emitter.position_m[0]).speed(0.005))
-                    .labelled_by(row_label);
-                ui.add(egui::DragValue::new(&mut m.emitter.position_m[1]).speed(0.005))
-                    .labelled_by(row_label);
-            });
-            ui.end_row();
+            point_row(ui, "emitter m", &mut m.emitter.position_m);
             let row_label = ui.label("emitter range m").id;
             ui.add(
                 bounded(
@@ -382,14 +375,7 @@ impl EditorPanel {
             )
             .labelled_by(row_label);
             ui.end_row();
-            let row_label = ui.label("start m").id;
-            ui.horizontal(|ui| {
-                ui.add(egui::DragValue::new(&mut m.robot_start.position_m[0]).speed(0.005))
-                    .labelled_by(row_label);
-                ui.add(egui::DragValue::new(&mut m.robot_start.position_m[1]).speed(0.005))
-                    .labelled_by(row_label);
-            });
-            ui.end_row();
+            point_row(ui, "start m", &mut m.robot_start.position_m);
             let row_label = ui.label("heading °").id;
             ui.add(egui::DragValue::new(&mut m.robot_start.heading_deg).speed(1.0))
                 .labelled_by(row_label);
@@ -399,14 +385,7 @@ impl EditorPanel {
             {
                 ui.strong(format!("obstacle {i}"));
                 ui.end_row();
-                let row_label = ui.label("centre m").id;
-                ui.horizontal(|ui| {
-                    ui.add(egui::DragValue::new(&mut o.center_m[0]).speed(0.005))
-                        .labelled_by(row_label);
-                    ui.add(egui::DragValue::new(&mut o.center_m[1]).speed(0.005))
-                        .labelled_by(row_label);
-                });
-                ui.end_row();
+                point_row(ui, "centre m", &mut o.center_m);
                 let row_label = ui.label("size m").id;
                 ui.horizontal(|ui| {
                     ui.add(
@@ -442,6 +421,18 @@ impl EditorPanel {
             doc.maze = m;
         }
     }
+}
+
+/// A grid row of a point's two coordinates in metres, dragged in 5 mm steps.
+fn point_row(ui: &mut egui::Ui, label: &str, point_m: &mut [f64; 2]) {
+    let row_label = ui.label(label).id;
+    ui.horizontal(|ui| {
+        for v in point_m.iter_mut() {
+            ui.add(egui::DragValue::new(v).speed(0.005))
+                .labelled_by(row_label);
+        }
+    });
+    ui.end_row();
 }
 
 /// The dialog of a question the editor asks (unsaved changes, an invalid maze).

@@ -3,6 +3,7 @@
 use crate::experiment::config::ProgressMeasure;
 use crate::experiment::config::{ExperimentConfig, bounds};
 use crate::frontend::gui::fields::{FieldNotes, bounded};
+use crate::frontend::gui::panels::choice_combo;
 use crate::model::brain::NetworkKind;
 use crate::model::maze::generate::MazeKind;
 
@@ -75,16 +76,10 @@ fn progress_measure_name(m: ProgressMeasure) -> &'static str {
 }
 
 fn maze_kind_combo(ui: &mut egui::Ui, id: &str, kind: &mut MazeKind, label: egui::Id) {
-    egui::ComboBox::from_id_salt(id)
-        .selected_text(kind.name())
-        .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W))
-        .show_ui(ui, |ui| {
-            for k in MazeKind::LAYOUTS.into_iter().chain([MazeKind::Mixed]) {
-                ui.selectable_value(kind, k, k.name());
-            }
-        })
-        .response
-        .labelled_by(label);
+    let combo = egui::ComboBox::from_id_salt(id)
+        .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W));
+    let kinds = MazeKind::LAYOUTS.into_iter().chain([MazeKind::Mixed]);
+    choice_combo(ui, combo, kind, kinds, MazeKind::name).labelled_by(label);
 }
 
 /// The settings beyond the paper (`generalise.toml`'s ingredients, REPRODUCTION.md): the
@@ -108,19 +103,14 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                     }
                     let before = cfg.controller.kind;
                     let kind = &mut cfg.controller.kind;
-                    egui::ComboBox::from_id_salt("network")
-                        .selected_text(network_name(*kind))
-                        .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W))
-                        .show_ui(ui, |ui| {
-                            for k in [
-                                NetworkKind::FeedForward,
-                                NetworkKind::Recurrent,
-                                NetworkKind::Ctrnn,
-                            ] {
-                                ui.selectable_value(kind, k, network_name(k));
-                            }
-                        })
-                        .response
+                    let combo = egui::ComboBox::from_id_salt("network")
+                        .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W));
+                    let kinds = [
+                        NetworkKind::FeedForward,
+                        NetworkKind::Recurrent,
+                        NetworkKind::Ctrnn,
+                    ];
+                    choice_combo(ui, combo, kind, kinds, network_name)
                         .labelled_by(l)
                         .on_hover_text(hint);
                     // The paper's network has no direct links.
@@ -177,16 +167,10 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                         HINT_PROGRESS_MEASURE,
                         |ui, l, hint| {
                             let m = &mut cfg.evolution.progress_measure;
-                            egui::ComboBox::from_id_salt("progress-measure")
-                                .selected_text(progress_measure_name(*m))
-                                .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W))
-                                .show_ui(ui, |ui| {
-                                    for k in [ProgressMeasure::Furthest, ProgressMeasure::OverTime]
-                                    {
-                                        ui.selectable_value(m, k, progress_measure_name(k));
-                                    }
-                                })
-                                .response
+                            let combo = egui::ComboBox::from_id_salt("progress-measure")
+                                .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W));
+                            let measures = [ProgressMeasure::Furthest, ProgressMeasure::OverTime];
+                            choice_combo(ui, combo, m, measures, progress_measure_name)
                                 .labelled_by(l)
                                 .on_hover_text(hint);
                         },

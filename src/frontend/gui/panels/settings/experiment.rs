@@ -2,6 +2,7 @@
 
 use crate::experiment::config::{AlgorithmName, bounds};
 use crate::frontend::gui::fields::{FieldNotes, bounded};
+use crate::frontend::gui::panels::choice_combo;
 use crate::frontend::gui::panels::maze_choice::{MazeChoice, maze_choice_ui};
 use crate::frontend::gui::settings::{LIVE_REFRESH_HZ_RANGE, LineSmoothing, Settings};
 use crate::model::maze::PAPER_TIME_LIMIT_SECS;
@@ -60,16 +61,12 @@ pub(super) fn experiment_grid_ui(
         qd::task_rows_ui(ui, cfg, notes);
         hint_row(ui, "algorithm", HINT_ALGORITHM, |ui, l, hint| {
             let before = cfg.algorithm;
-            egui::ComboBox::from_id_salt("algorithm")
-                .selected_text(cfg.algorithm.label())
-                .show_ui(ui, |ui| {
-                    for a in AlgorithmName::ALL {
-                        ui.selectable_value(&mut cfg.algorithm, a, a.label());
-                    }
-                })
-                .response
-                .labelled_by(l)
-                .on_hover_text(hint);
+            let combo = egui::ComboBox::from_id_salt("algorithm");
+            choice_combo(ui, combo, &mut cfg.algorithm, AlgorithmName::ALL, |a| {
+                a.label()
+            })
+            .labelled_by(l)
+            .on_hover_text(hint);
             if cfg.algorithm != before {
                 qd::after_algorithm_change(cfg);
             }

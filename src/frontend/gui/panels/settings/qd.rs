@@ -4,6 +4,7 @@ use crate::experiment::config::{
     Descriptor, ExperimentConfig, KheperaxSettings, TaskSettings, task_bounds,
 };
 use crate::frontend::gui::fields::{FieldNotes, bounded};
+use crate::frontend::gui::panels::choice_combo;
 use crate::model::evo::AlgorithmName;
 use crate::model::evo::qd::bounds as qd_bounds;
 use crate::model::evo::qd::tessellation::{CVT_ITERATIONS, bounds as cells};
@@ -121,13 +122,9 @@ pub(super) fn task_rows_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes:
     hint_row(ui, "task", HINT_TASK, |ui, l, hint| {
         let was = matches!(cfg.task, TaskSettings::Kheperax(_));
         let mut kheperax = was;
-        egui::ComboBox::from_id_salt("task-kind")
-            .selected_text(if kheperax { "Kheperax" } else { "homing" })
-            .show_ui(ui, |ui| {
-                ui.selectable_value(&mut kheperax, false, "homing");
-                ui.selectable_value(&mut kheperax, true, "Kheperax");
-            })
-            .response
+        let name = |k| if k { "Kheperax" } else { "homing" };
+        let combo = egui::ComboBox::from_id_salt("task-kind");
+        choice_combo(ui, combo, &mut kheperax, [false, true], name)
             .labelled_by(l)
             .on_hover_text(hint);
         if kheperax != was {
@@ -146,14 +143,9 @@ pub(super) fn task_rows_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes:
         notes,
     );
     hint_row(ui, "contact", HINT_CONTACT, |ui, l, hint| {
-        egui::ComboBox::from_id_salt("kheperax-contact")
-            .selected_text(contact_label(k.contact))
-            .show_ui(ui, |ui| {
-                for c in [Contact::KheperaxExact, Contact::Sliding] {
-                    ui.selectable_value(&mut k.contact, c, contact_label(c));
-                }
-            })
-            .response
+        let contacts = [Contact::KheperaxExact, Contact::Sliding];
+        let combo = egui::ComboBox::from_id_salt("kheperax-contact");
+        choice_combo(ui, combo, &mut k.contact, contacts, contact_label)
             .labelled_by(l)
             .on_hover_text(hint);
     });
@@ -185,18 +177,12 @@ pub(super) fn descriptor_rows_ui(
             Descriptor::Positions { samples } => samples,
             _ => cfg.novelty.map_or(4, |n| n.samples_per_episode),
         };
-        egui::ComboBox::from_id_salt("descriptor")
-            .selected_text(descriptor_label(d))
-            .show_ui(ui, |ui| {
-                let mut kinds = vec![Descriptor::FinalPosition, Descriptor::Positions { samples }];
-                if homing {
-                    kinds.push(Descriptor::WallsAndSignal);
-                }
-                for k in kinds {
-                    ui.selectable_value(&mut d, k, descriptor_label(k));
-                }
-            })
-            .response
+        let mut kinds = vec![Descriptor::FinalPosition, Descriptor::Positions { samples }];
+        if homing {
+            kinds.push(Descriptor::WallsAndSignal);
+        }
+        let combo = egui::ComboBox::from_id_salt("descriptor");
+        choice_combo(ui, combo, &mut d, kinds, descriptor_label)
             .labelled_by(l)
             .on_hover_text(hint);
         if d != before {
@@ -246,13 +232,9 @@ pub(super) fn qd_rows_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &
     hint_row(ui, "archive", HINT_ARCHIVE, |ui, l, hint| {
         let grid = matches!(qd.archive, TessellationSpec::Grid { .. });
         let mut want_grid = grid;
-        egui::ComboBox::from_id_salt("archive-kind")
-            .selected_text(if grid { "grid" } else { "CVT" })
-            .show_ui(ui, |ui| {
-                ui.selectable_value(&mut want_grid, true, "grid");
-                ui.selectable_value(&mut want_grid, false, "CVT");
-            })
-            .response
+        let name = |g| if g { "grid" } else { "CVT" };
+        let combo = egui::ComboBox::from_id_salt("archive-kind");
+        choice_combo(ui, combo, &mut want_grid, [true, false], name)
             .labelled_by(l)
             .on_hover_text(hint);
         if want_grid != grid {

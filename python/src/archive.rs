@@ -89,9 +89,3 @@ pub(crate) fn load(py: Python<'_>, path: &Path) -> PyResult<PyArchive> {
 pub fn load_archive(py: Python<'_>, path: PathBuf) -> PyResult<PyArchive> {
     load(py, &path)
 }
-
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyArchive>()?;
-    m.add_function(wrap_pyfunction!(load_archive, m)?)?;
-    Ok(())
-}

@@ -341,12 +341,6 @@ impl PyController {
 
 /// Loads a controller file (the same as `Controller(path)`).
 #[pyfunction]
-fn load_controller_file(path: PathBuf) -> PyResult<PyController> {
+pub(crate) fn load_controller_file(path: PathBuf) -> PyResult<PyController> {
     PyController::new(path)
-}
-
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyController>()?;
-    m.add_function(wrap_pyfunction!(load_controller_file, m)?)?;
-    Ok(())
 }

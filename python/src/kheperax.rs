@@ -4,11 +4,10 @@ use std::sync::Arc;
 
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use rayon::prelude::*;
 use rf_homing::experiment::config::task_bounds::KHEPERAX_EPISODE_STEPS;
 use rf_homing::experiment::task::{kheperax_final_position, kheperax_pose_m};
 use rf_homing::model::kheperax::numerics::xla_sum;
-use rf_homing::model::kheperax::policy::{NUM_INPUTS, NUM_OUTPUTS};
+use rf_homing::model::kheperax::policy::NUM_INPUTS;
 use rf_homing::model::kheperax::world::{
     BUMPER_OFF, BUMPER_ON, LASER_OUT_OF_RANGE, LASER_RANGE, ROBOT_RADIUS,
 };
@@ -20,7 +19,7 @@ use rf_homing::model::maze::Maze;
 use rf_homing::model::sim::Pose2;
 
 use crate::maze::PyMaze;
-use crate::sim::{read, write};
+use crate::vector::{Outputs, Robot, Stepped, WHEELS, reset_rows, run_constant_all, step_all};
 use crate::{bad, failed};
 
 /// Every contact, the default first.
@@ -70,7 +69,7 @@ fn steps_from(steps: Option<i64>) -> PyResult<usize> {
 
 /// A wheel command pair as the policy's float32 actions; NaN refused (Kheperax would carry it
 /// into the pose), anything else as Kheperax takes it (clipped to [−1, 1] by the step).
-fn action_of(left: f64, right: f64, robot: Option<usize>) -> PyResult<[f32; NUM_OUTPUTS]> {
+fn action_of(left: f64, right: f64, robot: Option<usize>) -> PyResult<[f32; WHEELS]> {
     if left.is_nan() || right.is_nan() {
         let whose = robot.map_or(String::new(), |k| format!(" of robot {k}"));
         return Err(bad(format!(
@@ -109,13 +108,6 @@ struct Run {
     path: Option<Vec<Pose2>>,
 }
 
-/// What one step gave.
-struct Stepped {
-    observation: [f32; NUM_INPUTS],
-    reward: f32,
-    truncated: bool,
-}
-
 impl Run {
     fn new(place: Place, contact: Contact, steps: usize, keep_path: bool) -> Self {
         let stepper = Stepper::new(place.world.clone(), contact);
@@ -141,11 +133,32 @@ impl Run {
         );
     }
 
+    /// The episode's fitness, once it has ended.
+    fn fitness(&self) -> Option<f32> {
+        self.done().then(|| xla_sum(&self.rewards))
+    }
+
+    /// The episode's descriptor, once it has ended.
+    fn descriptor(&self) -> Option<[f64; 2]> {
+        let arena = [
+            self.place.maze.arena.width_m,
+            self.place.maze.arena.height_m,
+        ];
+        self.before_last
+            .map(|p| kheperax_final_position(&self.place.world, arena, &p))
+    }
+}
+
+impl Robot<f32, NUM_INPUTS> for Run {
     fn done(&self) -> bool {
         self.stepper.steps() >= self.steps
     }
 
-    fn step(&mut self, action: [f32; NUM_OUTPUTS]) -> Stepped {
+    fn observe(&mut self) -> [f32; NUM_INPUTS] {
+        self.stepper.observation()
+    }
+
+    fn step(&mut self, action: [f32; WHEELS]) -> Stepped<f32, NUM_INPUTS> {
         let before = self.stepper.pose();
         let s = self.stepper.step(action);
         self.rewards.push(s.reward);
@@ -162,21 +175,6 @@ impl Run {
             reward: s.reward,
             truncated,
         }
-    }
-
-    /// The episode's fitness, once it has ended.
-    fn fitness(&self) -> Option<f32> {
-        self.done().then(|| xla_sum(&self.rewards))
-    }
-
-    /// The episode's descriptor, once it has ended.
-    fn descriptor(&self) -> Option<[f64; 2]> {
-        let arena = [
-            self.place.maze.arena.width_m,
-            self.place.maze.arena.height_m,
-        ];
-        self.before_last
-            .map(|p| kheperax_final_position(&self.place.world, arena, &p))
     }
 }
 
@@ -208,7 +206,7 @@ impl KheperaxSim {
     /// of the same actions is the same); gives the first observation.
     fn reset(&mut self) -> [f32; NUM_INPUTS] {
         self.run.restart();
-        self.run.stepper.observation()
+        self.run.observe()
     }
 
     /// One step with the wheel commands `left`, `right` (rounded to float32, clipped to
@@ -387,13 +385,10 @@ impl VecKheperaxSim {
         if let Some(k) = indices.iter().find(|&&k| k >= n) {
             return Err(bad(format!("no robot {k} (there are {n})")));
         }
-        let mut all = read::<f32>(py, observations, NUM_INPUTS * n, "observations")?;
-        for &k in &indices {
+        reset_rows(py, observations, n, &indices, |_, k| {
             self.runs[k].restart();
-            all[NUM_INPUTS * k..NUM_INPUTS * (k + 1)]
-                .copy_from_slice(&self.runs[k].stepper.observation());
-        }
-        write(py, observations, &all, "observations")
+            self.runs[k].observe()
+        })
     }
 
     /// One step of every robot: `actions` [n, 2] float32 in (NaN refused, before any robot
@@ -408,36 +403,15 @@ impl VecKheperaxSim {
         rewards: &Bound<'_, PyAny>,
         truncated: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
-        let n = self.runs.len();
-        let a = read::<f32>(py, actions, NUM_OUTPUTS * n, "actions")?;
-        for (k, pair) in a.chunks_exact(NUM_OUTPUTS).enumerate() {
-            action_of(f64::from(pair[0]), f64::from(pair[1]), Some(k))?;
-        }
-        let runs = &mut self.runs;
-        let results: Vec<Stepped> = py.detach(|| {
-            runs.par_iter_mut()
-                .zip(a.par_chunks_exact(NUM_OUTPUTS))
-                .map(|(run, a)| {
-                    if run.done() {
-                        return Stepped {
-                            observation: run.stepper.observation(),
-                            reward: 0.0,
-                            truncated: true,
-                        };
-                    }
-                    run.step([a[0], a[1]])
-                })
-                .collect()
-        });
-        let obs: Vec<f32> = results.iter().flat_map(|s| s.observation).collect();
-        let rew: Vec<f64> = results.iter().map(|s| f64::from(s.reward)).collect();
-        let trunc: Vec<f64> = results
-            .iter()
-            .map(|s| if s.truncated { 1.0 } else { 0.0 })
-            .collect();
-        write(py, observations, &obs, "observations")?;
-        write(py, rewards, &rew, "rewards")?;
-        write(py, truncated, &trunc, "truncated")
+        let check = |k, [left, right]: [f32; WHEELS]| {
+            action_of(f64::from(left), f64::from(right), Some(k)).map(drop)
+        };
+        let out = Outputs {
+            observations,
+            rewards,
+            truncated,
+        };
+        step_all(py, &mut self.runs, actions, check, out)
     }
 
     /// Robot `k`'s fitness (exactly as `KheperaxSim`'s), `None` before its episode has ended.
@@ -460,19 +434,7 @@ impl VecKheperaxSim {
         right: f64,
     ) -> PyResult<usize> {
         let action = action_of(left, right, None)?;
-        let runs = &mut self.runs;
-        Ok(py.detach(|| {
-            runs.par_iter_mut()
-                .map(|run| {
-                    let mut made = 0;
-                    while made < steps && !run.done() {
-                        run.step(action);
-                        made += 1;
-                    }
-                    made
-                })
-                .sum()
-        }))
+        Ok(run_constant_all(py, &mut self.runs, steps, action))
     }
 }
 
@@ -529,11 +491,4 @@ impl KheperaxPolicy {
     /// Parameters a policy takes.
     #[classattr]
     const NUM_PARAMS: usize = NUM_PARAMS;
-}
-
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<KheperaxSim>()?;
-    m.add_class::<VecKheperaxSim>()?;
-    m.add_class::<KheperaxPolicy>()?;
-    Ok(())
 }

@@ -7,6 +7,7 @@ mod maze;
 mod optimise;
 mod runs;
 mod sim;
+mod vector;
 
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -113,16 +114,28 @@ pub(crate) fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<serde_json::Value> {
     serde_json::from_str(&text).map_err(bad)
 }
 
-/// The module.
+/// The module: every class and function of the core, as `rf_homing` imports them.
 #[pymodule]
-fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    maze::register(m)?;
-    controller::register(m)?;
-    runs::register(m)?;
-    sim::register(m)?;
-    optimise::register(m)?;
-    kheperax::register(m)?;
-    archive::register(m)?;
-    Ok(())
+mod _core {
+    #[pymodule_export]
+    use crate::archive::{PyArchive, load_archive};
+    #[pymodule_export]
+    use crate::controller::{PyController, load_controller_file};
+    #[pymodule_export]
+    use crate::kheperax::{KheperaxPolicy, KheperaxSim, VecKheperaxSim};
+    #[pymodule_export]
+    use crate::maze::{PyMaze, bundled_mazes, check_mazes, generate_mazes, load_mazes};
+    #[pymodule_export]
+    use crate::optimise::{AskTell, Candidate, HomingProblem};
+    #[pymodule_export]
+    use crate::runs::{PyResults, evaluate, load_results, run_experiment};
+    #[pymodule_export]
+    use crate::sim::{HomingSim, VecHomingSim};
+    use pyo3::prelude::*;
+
+    /// The package's version.
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add("__version__", env!("CARGO_PKG_VERSION"))
+    }
 }

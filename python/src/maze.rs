@@ -124,7 +124,7 @@ impl PyMaze {
 /// Loads mazes: bundled names, files, or folders of maze files (every `*.json`, in natural
 /// order), as `--mazes` takes them; refused with `ValueError` naming the bad one.
 #[pyfunction]
-fn load_mazes(references: Vec<String>) -> PyResult<Vec<PyMaze>> {
+pub(crate) fn load_mazes(references: Vec<String>) -> PyResult<Vec<PyMaze>> {
     let found = expand_maze_refs(&references, None).map_err(bad)?;
     Ok(found.into_iter().map(|named| PyMaze { named }).collect())
 }
@@ -132,7 +132,7 @@ fn load_mazes(references: Vec<String>) -> PyResult<Vec<PyMaze>> {
 /// Checks maze files as `rf-homing check-maze` does: one `(path, error)` per file, `error`
 /// `None` for a good one.
 #[pyfunction]
-fn check_mazes(paths: Vec<PathBuf>) -> Vec<(String, Option<String>)> {
+pub(crate) fn check_mazes(paths: Vec<PathBuf>) -> Vec<(String, Option<String>)> {
     paths
         .iter()
         .zip(rf_homing::model::maze::check_files(&paths))
@@ -143,7 +143,7 @@ fn check_mazes(paths: Vec<PathBuf>) -> Vec<(String, Option<String>)> {
 /// The bundled mazes' names: the paper's five environments in its order, then Kheperax's
 /// mazes (`kheperax-standard`, ...).
 #[pyfunction]
-fn bundled_mazes() -> Vec<String> {
+pub(crate) fn bundled_mazes() -> Vec<String> {
     rf_homing::experiment::bundled::mazes()
         .map(|m| m.stem.to_owned())
         .collect()
@@ -154,7 +154,7 @@ fn bundled_mazes() -> Vec<String> {
 /// `mixed`.
 #[pyfunction]
 #[pyo3(signature = (count = 12, seed = 0, kind = "mixed", size_m = (1.0, 1.0), time_limit_secs = 60.0, min_way_m = None))]
-fn generate_mazes(
+pub(crate) fn generate_mazes(
     py: Python<'_>,
     count: usize,
     seed: u64,
@@ -225,13 +225,4 @@ pub(crate) fn mazes_from(obj: &Bound<'_, PyAny>) -> PyResult<Vec<NamedMaze>> {
         out.extend(mazes_from(&item?)?);
     }
     Ok(out)
-}
-
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyMaze>()?;
-    m.add_function(wrap_pyfunction!(load_mazes, m)?)?;
-    m.add_function(wrap_pyfunction!(check_mazes, m)?)?;
-    m.add_function(wrap_pyfunction!(bundled_mazes, m)?)?;
-    m.add_function(wrap_pyfunction!(generate_mazes, m)?)?;
-    Ok(())
 }

@@ -413,10 +413,3 @@ impl HomingProblem {
         Ok(c)
     }
 }
-
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<Candidate>()?;
-    m.add_class::<AskTell>()?;
-    m.add_class::<HomingProblem>()?;
-    Ok(())
-}

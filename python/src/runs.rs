@@ -178,45 +178,21 @@ fn check(request: &EvaluateRequest, mazes: usize) -> PyResult<()> {
 /// (one flat record per run and generation, as `history.csv`), `controllers` (each run's
 /// final front), `archives` (a quality-diversity run's archive file by run) and `problems`
 /// (every file that did not load, in words).
-#[pyclass(module = "rf_homing._core", name = "Results", frozen)]
+#[pyclass(module = "rf_homing._core", name = "Results", frozen, get_all)]
 pub struct PyResults {
-    summary: Py<PyAny>,
-    history: Py<PyList>,
-    controllers: Py<PyList>,
-    archives: Py<PyDict>,
-    problems: Vec<String>,
-}
-
-#[pymethods]
-impl PyResults {
     /// `summary.json` as dicts and lists.
-    #[getter]
-    fn summary(&self, py: Python<'_>) -> Py<PyAny> {
-        self.summary.clone_ref(py)
-    }
+    summary: Py<PyAny>,
     /// `history.csv` as flat records (`run`, `generation`, `evaluations`, …, `front` as a
     /// list of `{hidden_neurons, f1}`; a quality-diversity run's rows also its archive's
     /// columns, `coverage_pct`, `qd_score`, `max_fitness`, `moqd_score`,
     /// `global_hypervolume`, `None` where the file leaves one empty).
-    #[getter]
-    fn history(&self, py: Python<'_>) -> Py<PyList> {
-        self.history.clone_ref(py)
-    }
+    history: Py<PyList>,
     /// Every run's final front, as `Controller`s.
-    #[getter]
-    fn controllers(&self, py: Python<'_>) -> Py<PyList> {
-        self.controllers.clone_ref(py)
-    }
+    controllers: Py<PyList>,
     /// Each quality-diversity run's final archive (`archive/run<R>.json`), by run.
-    #[getter]
-    fn archives(&self, py: Python<'_>) -> Py<PyDict> {
-        self.archives.clone_ref(py)
-    }
+    archives: Py<PyDict>,
     /// What did not load, naming each file.
-    #[getter]
-    fn problems(&self) -> Vec<String> {
-        self.problems.clone()
-    }
+    problems: Vec<String>,
 }
 
 /// Reads a results folder (`--out` of an experiment) as the workbench does.
@@ -422,12 +398,4 @@ fn event_dict<'py>(py: Python<'py>, event: &Event) -> PyResult<Bound<'py, PyDict
         }
     }
     Ok(d)
-}
-
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyResults>()?;
-    m.add_function(wrap_pyfunction!(evaluate, m)?)?;
-    m.add_function(wrap_pyfunction!(load_results, m)?)?;
-    m.add_function(wrap_pyfunction!(run_experiment, m)?)?;
-    Ok(())
 }

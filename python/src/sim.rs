@@ -2,16 +2,15 @@
 
 use std::sync::{Arc, Mutex, PoisonError};
 
-use pyo3::buffer::PyBuffer;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use rayon::prelude::*;
 use rf_homing::experiment::task::robot_model;
 use rf_homing::model::maze::Maze;
 use rf_homing::model::robot::{NoiseConfig, RobotModel};
 use rf_homing::model::sim::{Episode, Observation, Pose2, WheelSpeeds};
 
 use crate::maze::PyMaze;
+use crate::vector::{Outputs, Robot, Stepped, WHEELS, reset_rows, run_constant_all, step_all};
 use crate::{bad, failed};
 
 /// The maze and robot an episode borrows.
@@ -39,34 +38,41 @@ fn new_cell(maze: &Arc<Maze>, model: &RobotModel, seed: u64) -> EpisodeCell {
     )
 }
 
+/// The observation's size: 8 IR readings and the RF receiver.
+const OBSERVATION_SIZE: usize = 9;
+
 /// Observation as the network's inputs: 8 IR readings / 1023, then (S − 1) / 49.
-fn inputs(o: &Observation) -> [f64; 9] {
+fn inputs(o: &Observation) -> [f64; OBSERVATION_SIZE] {
     o.network_inputs()
 }
 
-/// What one step gave.
-struct Stepped {
-    observation: [f64; 9],
-    reward: f64,
-    truncated: bool,
-}
+impl Robot<f64, OBSERVATION_SIZE> for EpisodeCell {
+    fn done(&self) -> bool {
+        self.borrow_dependent().is_done()
+    }
 
-fn step_cell(cell: &mut EpisodeCell, action: [f64; 2]) -> Stepped {
-    cell.with_dependent_mut(|owned, ep| {
-        let limit = owned.model.geometry.wheel_speed_limit_rad_per_s;
-        // A fraction of the motor limit: a network output o is 2·o − 1.
-        let (_, _, term) = ep.act(WheelSpeeds {
-            left_rad_per_s: action[0] * limit,
-            right_rad_per_s: action[1] * limit,
-        });
-        let truncated = ep.is_done();
-        let observation = inputs(&ep.observe());
-        Stepped {
-            observation,
-            reward: term / owned.maze.time_limit_secs,
-            truncated,
-        }
-    })
+    fn observe(&mut self) -> [f64; OBSERVATION_SIZE] {
+        self.with_dependent_mut(|_, ep| inputs(&ep.observe()))
+    }
+
+    /// A step's reward is its term of F1 over the time limit.
+    fn step(&mut self, action: [f64; WHEELS]) -> Stepped<f64, OBSERVATION_SIZE> {
+        self.with_dependent_mut(|owned, ep| {
+            let limit = owned.model.geometry.wheel_speed_limit_rad_per_s;
+            // A fraction of the motor limit: a network output o is 2·o − 1.
+            let (_, _, term) = ep.act(WheelSpeeds {
+                left_rad_per_s: action[0] * limit,
+                right_rad_per_s: action[1] * limit,
+            });
+            let truncated = ep.is_done();
+            let observation = inputs(&ep.observe());
+            Stepped {
+                observation,
+                reward: term / owned.maze.time_limit_secs,
+                truncated,
+            }
+        })
+    }
 }
 
 fn model_of(noise: bool) -> RobotModel {
@@ -118,9 +124,9 @@ impl HomingSim {
     }
 
     /// Starts a fresh episode whose noise comes from `seed`; gives the first observation.
-    fn reset(&mut self, seed: u64) -> [f64; 9] {
+    fn reset(&mut self, seed: u64) -> [f64; OBSERVATION_SIZE] {
         let mut cell = new_cell(&self.maze, &self.model, seed);
-        let o = cell.with_dependent_mut(|_, ep| inputs(&ep.observe()));
+        let o = cell.observe();
         self.path = vec![cell.borrow_dependent().pose()];
         *self.cell.get_mut().unwrap_or_else(PoisonError::into_inner) = cell;
         o
@@ -130,9 +136,9 @@ impl HomingSim {
     /// [−1, 1]; beyond it is clamped, a non-finite one is 0): (next observation, reward,
     /// truncated). The reward is this step's term of F1 divided by the time limit, so an
     /// episode's rewards sum to its F1.
-    fn step(&mut self, left: f64, right: f64) -> ([f64; 9], f64, bool) {
+    fn step(&mut self, left: f64, right: f64) -> ([f64; OBSERVATION_SIZE], f64, bool) {
         let cell = self.cell.get_mut().unwrap_or_else(PoisonError::into_inner);
-        let s = step_cell(cell, [left, right]);
+        let s = cell.step([left, right]);
         self.path.push(cell.borrow_dependent().pose());
         (s.observation, s.reward, s.truncated)
     }
@@ -203,60 +209,6 @@ pub struct VecHomingSim {
     cells: Vec<EpisodeCell>,
 }
 
-/// A buffer's element type as NumPy names it, for the error messages.
-pub(crate) trait Named: pyo3::buffer::Element + Copy + Default {
-    /// `float64`, `float32`.
-    const NAME: &'static str;
-}
-
-impl Named for f64 {
-    const NAME: &'static str = "float64";
-}
-
-impl Named for f32 {
-    const NAME: &'static str = "float32";
-}
-
-/// `n` values read from a buffer (a C-ordered NumPy array of `T`).
-pub(crate) fn read<T: Named>(
-    py: Python<'_>,
-    obj: &Bound<'_, PyAny>,
-    n: usize,
-    what: &str,
-) -> PyResult<Vec<T>> {
-    let buf = PyBuffer::<T>::get(obj)
-        .map_err(|e| bad(format!("{what} must be a buffer of {}: {e}", T::NAME)))?;
-    if buf.item_count() != n {
-        return Err(bad(format!(
-            "{what} needs {n} {} values, got {}",
-            T::NAME,
-            buf.item_count()
-        )));
-    }
-    let mut v = vec![T::default(); n];
-    buf.copy_to_slice(py, &mut v)?;
-    Ok(v)
-}
-
-/// `values` written into a writable buffer of as many `T`.
-pub(crate) fn write<T: Named>(
-    py: Python<'_>,
-    obj: &Bound<'_, PyAny>,
-    values: &[T],
-    what: &str,
-) -> PyResult<()> {
-    let buf = PyBuffer::<T>::get(obj)
-        .map_err(|e| bad(format!("{what} must be a buffer of {}: {e}", T::NAME)))?;
-    if buf.item_count() != values.len() || buf.readonly() {
-        return Err(bad(format!(
-            "{what} must be a writable buffer of {} {} values",
-            values.len(),
-            T::NAME
-        )));
-    }
-    buf.copy_from_slice(py, values)
-}
-
 #[pymethods]
 impl VecHomingSim {
     /// `n` episodes in `mazes` (one `Maze` for all, or a list of `n`), noise as `HomingSim`.
@@ -304,14 +256,12 @@ impl VecHomingSim {
                 "reset needs as many seeds as indices, each below {n}"
             )));
         }
-        let mut all = read::<f64>(py, observations, 9 * n, "observations")?;
-        for (&k, &seed) in indices.iter().zip(&seeds) {
-            let mut cell = new_cell(&self.mazes[k], &self.model, seed);
-            let o = cell.with_dependent_mut(|_, ep| inputs(&ep.observe()));
-            all[9 * k..9 * k + 9].copy_from_slice(&o);
+        reset_rows(py, observations, n, &indices, |j, k| {
+            let mut cell = new_cell(&self.mazes[k], &self.model, seeds[j]);
+            let o = cell.observe();
             self.cells[k] = cell;
-        }
-        write(py, observations, &all, "observations")
+            o
+        })
     }
 
     /// One control step of every robot: `actions` [n, 2] (fractions of the motor limit) in;
@@ -326,35 +276,12 @@ impl VecHomingSim {
         rewards: &Bound<'_, PyAny>,
         truncated: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
-        let n = self.cells.len();
-        let a = read::<f64>(py, actions, 2 * n, "actions")?;
-        let cells = &mut self.cells;
-        let results: Vec<Stepped> = py.detach(|| {
-            cells
-                .par_iter_mut()
-                .zip(a.par_chunks_exact(2))
-                .map(|(cell, a)| {
-                    if cell.borrow_dependent().is_done() {
-                        let observation = cell.with_dependent_mut(|_, ep| inputs(&ep.observe()));
-                        return Stepped {
-                            observation,
-                            reward: 0.0,
-                            truncated: true,
-                        };
-                    }
-                    step_cell(cell, [a[0], a[1]])
-                })
-                .collect()
-        });
-        let obs: Vec<f64> = results.iter().flat_map(|s| s.observation).collect();
-        let rew: Vec<f64> = results.iter().map(|s| s.reward).collect();
-        let trunc: Vec<f64> = results
-            .iter()
-            .map(|s| if s.truncated { 1.0 } else { 0.0 })
-            .collect();
-        write(py, observations, &obs, "observations")?;
-        write(py, rewards, &rew, "rewards")?;
-        write(py, truncated, &trunc, "truncated")
+        let out = Outputs {
+            observations,
+            rewards,
+            truncated,
+        };
+        step_all(py, &mut self.cells, actions, |_, _| Ok(()), out)
     }
 
     /// Robot `k`'s F1 so far (exactly as the project scores its episode).
@@ -368,28 +295,6 @@ impl VecHomingSim {
     /// Runs `steps` control steps of every robot with all wheels at the same `action`, in
     /// Rust alone (for timing the per-call overhead away); gives the steps made.
     fn run_constant(&mut self, py: Python<'_>, steps: usize, left: f64, right: f64) -> usize {
-        let cells = &mut self.cells;
-        py.detach(|| {
-            cells
-                .par_iter_mut()
-                .map(|cell| {
-                    let mut made = 0;
-                    for _ in 0..steps {
-                        if cell.borrow_dependent().is_done() {
-                            break;
-                        }
-                        step_cell(cell, [left, right]);
-                        made += 1;
-                    }
-                    made
-                })
-                .sum()
-        })
+        run_constant_all(py, &mut self.cells, steps, [left, right])
     }
-}
-
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<HomingSim>()?;
-    m.add_class::<VecHomingSim>()?;
-    Ok(())
 }

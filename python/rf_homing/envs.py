@@ -39,31 +39,18 @@ import numpy as np
 try:
     import gymnasium as gym
     from gymnasium import spaces
-    from gymnasium.vector import AutoresetMode, VectorEnv
-    from gymnasium.vector.utils import batch_space
 except ImportError as e:  # pragma: no cover
     raise ImportError("rf_homing.envs needs gymnasium: pip install gymnasium") from e
 
-from ._core import HomingSim, Maze, VecHomingSim
+from ._core import HomingSim, VecHomingSim
+from ._sim_envs import SimEnv, SimVectorEnv
 from .kheperax_envs import DEFAULT_MAZE as KHEPERAX_DEFAULT_MAZE
 
 CONTROL_STEP_SECS = 0.032
 """The control period, seconds."""
 
 
-def _maze(maze: Any) -> Maze:
-    return maze if isinstance(maze, Maze) else Maze(str(maze))
-
-
-def _observation_space() -> spaces.Box:
-    return spaces.Box(0.0, 1.0, shape=(9,), dtype=np.float64)
-
-
-def _action_space() -> spaces.Box:
-    return spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float64)
-
-
-class HomingEnv(gym.Env):
+class HomingEnv(SimEnv):
     """The homing task as a Gymnasium environment (the module's doc says what it observes,
     does and earns). ``maze``: a bundled name, a maze file or a ``Maze``; ``noise``: the
     simulation's sensor and wheel noise (on, as in evolution); ``time_limit_secs``: the
@@ -79,43 +66,29 @@ class HomingEnv(gym.Env):
         render_mode: Optional[str] = None,
         render_width: int = 400,
     ):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.maze = _maze(maze)
-        self.render_mode = render_mode
-        self.render_width = int(render_width)
-        self._sim = HomingSim(self.maze, noise, time_limit_secs)
-        self.observation_space = _observation_space()
-        self.action_space = _action_space()
-        self._done = True
+        super().__init__(maze, render_mode, render_width, lambda m: HomingSim(m, noise, time_limit_secs))
+
+    @staticmethod
+    def _observation_space() -> spaces.Box:
+        return spaces.Box(0.0, 1.0, shape=(9,), dtype=np.float64)
+
+    @staticmethod
+    def _action_space() -> spaces.Box:
+        return spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float64)
+
+    @staticmethod
+    def _actions(action, shape: tuple[int, ...]) -> np.ndarray:
+        return np.ascontiguousarray(action, dtype=np.float64).reshape(shape)
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         """Starts an episode; ``seed`` is its noise seed (a non-negative int)."""
         super().reset(seed=seed)
         if seed is None:
             seed = int(self.np_random.integers(0, 2**63 - 1))
-        obs = np.asarray(self._sim.reset(int(seed)), dtype=np.float64)
-        self._done = False
-        return obs, self._sim.info()
-
-    def step(self, action):
-        """One control step of 32 ms with the wheel commands ``action`` (left, right)."""
-        if self._done:
-            raise RuntimeError("the episode has ended: call reset()")
-        a = np.asarray(action, dtype=np.float64).reshape(2)
-        obs, reward, truncated = self._sim.step(float(a[0]), float(a[1]))
-        self._done = truncated
-        return np.asarray(obs, dtype=np.float64), float(reward), False, bool(truncated), self._sim.info()
-
-    def render(self):
-        """The maze, the path so far and the robot, as an (H, W, 3) uint8 array."""
-        if self.render_mode != "rgb_array":
-            return None
-        h, w, rgb = self._sim.frame(self.render_width)
-        return np.frombuffer(rgb, dtype=np.uint8).reshape(h, w, 3).copy()
+        return self._started(self._sim.reset(int(seed)))
 
 
-class HomingVectorEnv(VectorEnv):
+class HomingVectorEnv(SimVectorEnv):
     """``num_envs`` robots of the homing task stepped together in Rust, in parallel on every
     core with the GIL released, one call a step. Each robot is an episode of
     :class:`HomingEnv` (the same observation, action, reward); ended episodes are reset on the
@@ -123,21 +96,11 @@ class HomingVectorEnv(VectorEnv):
     0). ``reset(seed=s)`` gives robot k the episode seed ``s + k``. ``info["f1"]`` holds each
     episode's F1 on the step it ends (``info["_f1"]`` marks which)."""
 
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}
+    _single = HomingEnv
 
     def __init__(self, num_envs: int = 8, maze: Any = "arena", noise: bool = True, time_limit_secs: Optional[float] = None):
-        self.num_envs = int(num_envs)
-        mazes = maze if isinstance(maze, (list, tuple)) else [maze]
-        self.mazes = [_maze(m) for m in mazes]
-        self._sim = VecHomingSim(self.mazes, self.num_envs, noise, time_limit_secs)
-        self.single_observation_space = _observation_space()
-        self.single_action_space = _action_space()
-        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self._obs = np.zeros((self.num_envs, 9), dtype=np.float64)
-        self._rewards = np.zeros(self.num_envs, dtype=np.float64)
-        self._truncated = np.zeros(self.num_envs, dtype=np.float64)
-        self._needs_reset = np.zeros(self.num_envs, dtype=bool)
+        sim = lambda mazes, n: VecHomingSim(mazes, n, noise, time_limit_secs)
+        super().__init__(num_envs, maze, sim)
 
     def _seeds(self, n: int) -> list[int]:
         return [int(s) for s in self.np_random.integers(0, 2**63 - 1, size=n)]
@@ -145,37 +108,24 @@ class HomingVectorEnv(VectorEnv):
     def reset(self, *, seed=None, options: Optional[dict] = None):
         """Starts every robot's episode: ``seed`` an int (robot k gets ``seed + k``), a list of
         one seed per robot, or None (drawn from the environment's generator)."""
+        self._check_seeds(seed)
         if isinstance(seed, (list, tuple)):
-            if len(seed) != self.num_envs:
-                raise ValueError(f"{self.num_envs} seeds needed, got {len(seed)}")
             super().reset(seed=None if seed[0] is None else int(seed[0]))
             seeds = [int(s) if s is not None else self._seeds(1)[0] for s in seed]
         else:
             super().reset(seed=seed)
             seeds = [int(seed) + k for k in range(self.num_envs)] if seed is not None else self._seeds(self.num_envs)
         self._sim.reset(list(range(self.num_envs)), seeds, self._obs)
-        self._needs_reset[:] = False
-        return self._obs.copy(), {}
+        return self._started()
 
-    def step(self, actions):
-        """One control step of every robot with ``actions`` [num_envs, 2]."""
-        a = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
-        self._sim.step(a, self._obs, self._rewards, self._truncated)
-        truncated = self._truncated.astype(bool)
-        info: dict[str, Any] = {}
-        restarted = np.flatnonzero(self._needs_reset)
-        if restarted.size:
-            self._sim.reset(restarted.tolist(), self._seeds(restarted.size), self._obs)
-            self._rewards[restarted] = 0.0
-            truncated[restarted] = False
-        ended = np.flatnonzero(truncated)
-        if ended.size:
-            f1 = np.full(self.num_envs, np.nan)
-            for k in ended:
-                f1[k] = self._sim.f1(int(k))
-            info = {"f1": f1, "_f1": truncated.copy()}
-        self._needs_reset = truncated.copy()
-        return self._obs.copy(), self._rewards.copy(), np.zeros(self.num_envs, dtype=bool), truncated, info
+    def _restart(self, robots: list[int]) -> None:
+        self._sim.reset(robots, self._seeds(len(robots)), self._obs)
+
+    def _ended(self, ended: np.ndarray, truncated: np.ndarray) -> dict[str, Any]:
+        f1 = np.full(self.num_envs, np.nan)
+        for k in ended:
+            f1[k] = self._sim.f1(int(k))
+        return {"f1": f1, "_f1": truncated.copy()}
 
 
 TASKS: dict[str, dict[str, Any]] = {

@@ -55,14 +55,12 @@ from typing import Any, Optional
 import numpy as np
 
 try:
-    import gymnasium as gym
     from gymnasium import spaces
-    from gymnasium.vector import AutoresetMode, VectorEnv
-    from gymnasium.vector.utils import batch_space
 except ImportError as e:  # pragma: no cover
     raise ImportError("rf_homing.kheperax_envs needs gymnasium: pip install gymnasium") from e
 
-from ._core import KheperaxSim, Maze, VecKheperaxSim
+from ._core import KheperaxSim, VecKheperaxSim
+from ._sim_envs import SimEnv, SimVectorEnv
 
 DEFAULT_MAZE = "kheperax-standard"
 """Kheperax's MAP-Elites example's maze."""
@@ -78,29 +76,7 @@ RENDER_FPS = 50
 a 250-step episode plays in 5 s)."""
 
 
-def _maze(maze: Any) -> Maze:
-    return maze if isinstance(maze, Maze) else Maze(str(maze))
-
-
-def _observation_space() -> spaces.Box:
-    s = KheperaxSim
-    low = [min(s.LASER_OUT_OF_RANGE, 0.0)] * 3 + [s.BUMPER_OFF] * 2
-    high = [max(s.LASER_RANGE, s.LASER_OUT_OF_RANGE)] * 3 + [s.BUMPER_ON] * 2
-    return spaces.Box(np.array(low, dtype=np.float32), np.array(high, dtype=np.float32), dtype=np.float32)
-
-
-def _action_space() -> spaces.Box:
-    return spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
-
-
-def _actions(action, shape: tuple[int, ...]) -> np.ndarray:
-    a = np.asarray(action, dtype=np.float32)
-    if a.size != int(np.prod(shape)):
-        raise ValueError(f"Kheperax takes {shape} wheel commands (left, right), got an array of shape {a.shape}")
-    return np.ascontiguousarray(a.reshape(shape))
-
-
-class KheperaxEnv(gym.Env):
+class KheperaxEnv(SimEnv):
     """Kheperax's maze task as a Gymnasium environment (the module's doc says what it
     observes, does and earns). ``maze``: a bundled name (``kheperax-standard``,
     ``kheperax-pointmaze``, ``kheperax-snake``, ``kheperax-quad-*``), a maze file or a
@@ -117,15 +93,25 @@ class KheperaxEnv(gym.Env):
         render_mode: Optional[str] = None,
         render_width: int = 400,
     ):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.maze = _maze(maze)
-        self.render_mode = render_mode
-        self.render_width = int(render_width)
-        self._sim = KheperaxSim(self.maze, contact, int(episode_steps))
-        self.observation_space = _observation_space()
-        self.action_space = _action_space()
-        self._done = True
+        super().__init__(maze, render_mode, render_width, lambda m: KheperaxSim(m, contact, int(episode_steps)))
+
+    @staticmethod
+    def _observation_space() -> spaces.Box:
+        s = KheperaxSim
+        low = [min(s.LASER_OUT_OF_RANGE, 0.0)] * 3 + [s.BUMPER_OFF] * 2
+        high = [max(s.LASER_RANGE, s.LASER_OUT_OF_RANGE)] * 3 + [s.BUMPER_ON] * 2
+        return spaces.Box(np.array(low, dtype=np.float32), np.array(high, dtype=np.float32), dtype=np.float32)
+
+    @staticmethod
+    def _action_space() -> spaces.Box:
+        return spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+
+    @staticmethod
+    def _actions(action, shape: tuple[int, ...]) -> np.ndarray:
+        a = np.asarray(action, dtype=np.float32)
+        if a.size != int(np.prod(shape)):
+            raise ValueError(f"Kheperax takes {shape} wheel commands (left, right), got an array of shape {a.shape}")
+        return np.ascontiguousarray(a.reshape(shape))
 
     @property
     def episode_steps(self) -> int:
@@ -141,28 +127,10 @@ class KheperaxEnv(gym.Env):
         """Starts an episode at the maze's start (deterministic: ``seed`` only seeds the
         environment's generator)."""
         super().reset(seed=seed)
-        obs = np.asarray(self._sim.reset(), dtype=np.float32)
-        self._done = False
-        return obs, self._sim.info()
-
-    def step(self, action):
-        """One step with the wheel commands ``action`` (left, right)."""
-        if self._done:
-            raise RuntimeError("the episode has ended: call reset()")
-        a = _actions(action, (2,))
-        obs, reward, truncated = self._sim.step(float(a[0]), float(a[1]))
-        self._done = truncated
-        return np.asarray(obs, dtype=np.float32), float(reward), False, bool(truncated), self._sim.info()
-
-    def render(self):
-        """The maze, the path so far and the robot, as an (H, W, 3) uint8 array."""
-        if self.render_mode != "rgb_array":
-            return None
-        h, w, rgb = self._sim.frame(self.render_width)
-        return np.frombuffer(rgb, dtype=np.uint8).reshape(h, w, 3).copy()
+        return self._started(self._sim.reset())
 
 
-class KheperaxVectorEnv(VectorEnv):
+class KheperaxVectorEnv(SimVectorEnv):
     """``num_envs`` Kheperax robots stepped together in Rust, in parallel on every core with
     the GIL released, one call a step. Each robot is an episode of :class:`KheperaxEnv` (the
     same observation, action, reward, bit for bit); ended episodes restart on the next step
@@ -172,7 +140,7 @@ class KheperaxVectorEnv(VectorEnv):
     and ``info["_descriptor"]`` mark which). ``maze``: one for all or a list of
     ``num_envs``."""
 
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}
+    _single = KheperaxEnv
 
     def __init__(
         self,
@@ -181,50 +149,23 @@ class KheperaxVectorEnv(VectorEnv):
         contact: str = DEFAULT_CONTACT,
         episode_steps: int = DEFAULT_EPISODE_STEPS,
     ):
-        self.num_envs = int(num_envs)
-        mazes = maze if isinstance(maze, (list, tuple)) else [maze]
-        self.mazes = [_maze(m) for m in mazes]
-        self._sim = VecKheperaxSim(self.mazes, self.num_envs, contact, int(episode_steps))
-        self.single_observation_space = _observation_space()
-        self.single_action_space = _action_space()
-        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self.action_space = batch_space(self.single_action_space, self.num_envs)
-        n = self.num_envs
-        self._obs = np.zeros((n, KheperaxSim.OBSERVATION_SIZE), dtype=np.float32)
-        self._rewards = np.zeros(n, dtype=np.float64)
-        self._truncated = np.zeros(n, dtype=np.float64)
-        self._needs_reset = np.zeros(n, dtype=bool)
+        super().__init__(num_envs, maze, lambda mazes, n: VecKheperaxSim(mazes, n, contact, int(episode_steps)))
 
     def reset(self, *, seed=None, options: Optional[dict] = None):
         """Starts every robot's episode (deterministic: ``seed``, an int or one per robot,
         only seeds the environment's generator)."""
-        if isinstance(seed, (list, tuple)):
-            if len(seed) != self.num_envs:
-                raise ValueError(f"{self.num_envs} seeds needed, got {len(seed)}")
-            seed = seed[0]
-        super().reset(seed=seed)
-        self._sim.reset(list(range(self.num_envs)), self._obs)
-        self._needs_reset[:] = False
-        return self._obs.copy(), {}
+        self._check_seeds(seed)
+        super().reset(seed=seed[0] if isinstance(seed, (list, tuple)) else seed)
+        self._restart(list(range(self.num_envs)))
+        return self._started()
 
-    def step(self, actions):
-        """One step of every robot with ``actions`` [num_envs, 2]."""
-        a = _actions(actions, (self.num_envs, 2))
-        self._sim.step(a, self._obs, self._rewards, self._truncated)
-        truncated = self._truncated.astype(bool)
-        restarted = np.flatnonzero(self._needs_reset)
-        if restarted.size:
-            self._sim.reset(restarted.tolist(), self._obs)
-            self._rewards[restarted] = 0.0
-            truncated[restarted] = False
-        info: dict[str, Any] = {}
-        ended = np.flatnonzero(truncated)
-        if ended.size:
-            fitness = np.full(self.num_envs, np.nan)
-            descriptor = np.full((self.num_envs, 2), np.nan)
-            for k in ended:
-                fitness[k] = self._sim.fitness(int(k))
-                descriptor[k] = self._sim.descriptor(int(k))
-            info = {"fitness": fitness, "_fitness": truncated.copy(), "descriptor": descriptor, "_descriptor": truncated.copy()}
-        self._needs_reset = truncated.copy()
-        return self._obs.copy(), self._rewards.copy(), np.zeros(self.num_envs, dtype=bool), truncated, info
+    def _restart(self, robots: list[int]) -> None:
+        self._sim.reset(robots, self._obs)
+
+    def _ended(self, ended: np.ndarray, truncated: np.ndarray) -> dict[str, Any]:
+        fitness = np.full(self.num_envs, np.nan)
+        descriptor = np.full((self.num_envs, 2), np.nan)
+        for k in ended:
+            fitness[k] = self._sim.fitness(int(k))
+            descriptor[k] = self._sim.descriptor(int(k))
+        return {"fitness": fitness, "_fitness": truncated.copy(), "descriptor": descriptor, "_descriptor": truncated.copy()}

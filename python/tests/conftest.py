@@ -6,6 +6,8 @@ from __future__ import annotations
 import os
 import pathlib
 import subprocess
+import threading
+import time
 
 import pytest
 
@@ -51,3 +53,28 @@ def run(*args, **kwargs) -> subprocess.CompletedProcess:
     p = subprocess.run([str(a) for a in args], capture_output=True, text=True, **kwargs)
     assert p.returncode == 0, f"{args}: {p.stderr}"
     return p
+
+
+def run_releasing_the_gil(call):
+    """Runs ``call()`` while another Python thread ticks every millisecond, failing the test
+    unless that thread ran while the call did (the call released the GIL); gives its result."""
+    ticks = []
+    stop = threading.Event()
+
+    def ticker():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=ticker)
+    t.start()
+    try:
+        start = time.perf_counter()
+        result = call()
+        elapsed = time.perf_counter() - start
+    finally:
+        stop.set()
+        t.join()
+    during = [x for x in ticks if start <= x <= start + elapsed]
+    assert elapsed > 0.05 and len(during) > 5, "another Python thread ran while Rust stepped"
+    return result

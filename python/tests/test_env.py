@@ -3,8 +3,6 @@ seeding, truncation, rendering, and the vector environment steps the same episod
 
 from __future__ import annotations
 
-import threading
-import time
 
 import gymnasium as gym
 import numpy as np
@@ -12,6 +10,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import rf_homing as rf
+from conftest import run_releasing_the_gil
 from rf_homing.envs import HomingEnv, HomingVectorEnv, TASKS
 
 CONTROLLER = str(__import__("pathlib").Path(__file__).resolve().parents[2] / "tests/data/fuzz/seeds/controller-v2.json")
@@ -104,22 +103,4 @@ def test_the_vector_env_steps_the_single_envs_episodes():
 def test_the_vector_env_releases_the_gil_while_it_steps():
     venv = HomingVectorEnv(256)
     venv.reset(seed=0)
-    ticks = []
-    stop = threading.Event()
-
-    def ticker():
-        while not stop.is_set():
-            ticks.append(time.perf_counter())
-            time.sleep(0.001)
-
-    t = threading.Thread(target=ticker)
-    t.start()
-    try:
-        start = time.perf_counter()
-        venv._sim.run_constant(1875, 0.5, 0.4)
-        elapsed = time.perf_counter() - start
-    finally:
-        stop.set()
-        t.join()
-    during = [x for x in ticks if start <= x <= start + elapsed]
-    assert elapsed > 0.05 and len(during) > 5, "another Python thread ran while Rust stepped"
+    run_releasing_the_gil(lambda: venv._sim.run_constant(1875, 0.5, 0.4))

@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import json
 import math
-import threading
-import time
 
 import gymnasium as gym
 import numpy as np
@@ -15,7 +13,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import rf_homing as rf
-from conftest import REPO
+from conftest import REPO, run_releasing_the_gil
 from rf_homing.kheperax_envs import KheperaxEnv, KheperaxVectorEnv
 
 FIXTURE = REPO / "tests" / "data" / "kheperax"
@@ -274,26 +272,8 @@ def test_the_vector_env_steps_the_single_envs_episodes_bit_for_bit():
 def test_the_vector_env_releases_the_gil_while_it_steps():
     venv = KheperaxVectorEnv(1024, episode_steps=1000)
     venv.reset()
-    ticks = []
-    stop = threading.Event()
-
-    def ticker():
-        while not stop.is_set():
-            ticks.append(time.perf_counter())
-            time.sleep(0.001)
-
-    t = threading.Thread(target=ticker)
-    t.start()
-    try:
-        start = time.perf_counter()
-        made = venv._sim.run_constant(1000, 0.5, 0.4)
-        elapsed = time.perf_counter() - start
-    finally:
-        stop.set()
-        t.join()
+    made = run_releasing_the_gil(lambda: venv._sim.run_constant(1000, 0.5, 0.4))
     assert made == 1024 * 1000
-    during = [x for x in ticks if start <= x <= start + elapsed]
-    assert elapsed > 0.05 and len(during) > 5, "another Python thread ran while Rust stepped"
 
 
 def test_the_homing_task_gives_its_descriptor_too():

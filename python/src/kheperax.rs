@@ -19,7 +19,7 @@ use rf_homing::model::maze::Maze;
 use rf_homing::model::sim::Pose2;
 
 use crate::maze::PyMaze;
-use crate::vector::{Outputs, Robot, Stepped, WHEELS, reset_rows, run_constant_all, step_all};
+use crate::vector::{Robot, Stepped, WHEELS, reset_rows, run_constant_all, step_all};
 use crate::{bad, failed};
 
 /// Every contact, the default first.
@@ -406,12 +406,15 @@ impl VecKheperaxSim {
         let check = |k, [left, right]: [f32; WHEELS]| {
             action_of(f64::from(left), f64::from(right), Some(k)).map(drop)
         };
-        let out = Outputs {
+        step_all(
+            py,
+            &mut self.runs,
+            actions,
+            check,
             observations,
             rewards,
             truncated,
-        };
-        step_all(py, &mut self.runs, actions, check, out)
+        )
     }
 
     /// Robot `k`'s fitness (exactly as `KheperaxSim`'s), `None` before its episode has ended.

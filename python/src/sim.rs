@@ -10,7 +10,7 @@ use rf_homing::model::robot::{NoiseConfig, RobotModel};
 use rf_homing::model::sim::{Episode, Observation, Pose2, WheelSpeeds};
 
 use crate::maze::PyMaze;
-use crate::vector::{Outputs, Robot, Stepped, WHEELS, reset_rows, run_constant_all, step_all};
+use crate::vector::{Robot, Stepped, WHEELS, reset_rows, run_constant_all, step_all};
 use crate::{bad, failed};
 
 /// The maze and robot an episode borrows.
@@ -276,12 +276,15 @@ impl VecHomingSim {
         rewards: &Bound<'_, PyAny>,
         truncated: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
-        let out = Outputs {
+        step_all(
+            py,
+            &mut self.cells,
+            actions,
+            |_, _| Ok(()),
             observations,
             rewards,
             truncated,
-        };
-        step_all(py, &mut self.cells, actions, |_, _| Ok(()), out)
+        )
     }
 
     /// Robot `k`'s F1 so far (exactly as the project scores its episode).

@@ -82,14 +82,6 @@ pub(crate) trait Robot<T, const N: usize>: Send {
     fn step(&mut self, action: [T; WHEELS]) -> Stepped<T, N>;
 }
 
-/// The buffers a vector step writes: `observations` [n, N] of `T`, `rewards` [n] and
-/// `truncated` [n] (1.0 where the episode just ended) of float64.
-pub(crate) struct Outputs<'a, 'py> {
-    pub(crate) observations: &'a Bound<'py, PyAny>,
-    pub(crate) rewards: &'a Bound<'py, PyAny>,
-    pub(crate) truncated: &'a Bound<'py, PyAny>,
-}
-
 /// The observations [n, N] of `T` in `observations` with the rows `indices` replaced, row `k`
 /// by `reset(j, k)` for the `j`th index `k` (each already checked below n).
 pub(crate) fn reset_rows<T: Named, const N: usize>(
@@ -109,13 +101,16 @@ pub(crate) fn reset_rows<T: Named, const N: usize>(
 /// One step of every robot in `robots` with its row of `actions` ([n, 2] of `T`, each pair
 /// first passed to `check` with its robot's index, before any robot moves), in parallel with
 /// the GIL released; a robot whose episode has ended stays where it is (reward 0, truncated
-/// 1.0). The results are written into `out`.
+/// 1.0). Written: `observations` [n, N] of `T`, `rewards` [n] and `truncated` [n] (1.0 where
+/// the episode just ended) of float64.
 pub(crate) fn step_all<T, const N: usize, R>(
     py: Python<'_>,
     robots: &mut [R],
     actions: &Bound<'_, PyAny>,
     check: impl Fn(usize, [T; WHEELS]) -> PyResult<()>,
-    out: Outputs<'_, '_>,
+    observations: &Bound<'_, PyAny>,
+    rewards: &Bound<'_, PyAny>,
+    truncated: &Bound<'_, PyAny>,
 ) -> PyResult<()>
 where
     T: Named + Send + Sync + Into<f64>,
@@ -147,9 +142,9 @@ where
         .iter()
         .map(|s| if s.truncated { 1.0 } else { 0.0 })
         .collect();
-    write(py, out.observations, &obs, "observations")?;
-    write(py, out.rewards, &rew, "rewards")?;
-    write(py, out.truncated, &trunc, "truncated")
+    write(py, observations, &obs, "observations")?;
+    write(py, rewards, &rew, "rewards")?;
+    write(py, truncated, &trunc, "truncated")
 }
 
 /// Up to `steps` steps of every robot with all wheels at `action`, in parallel with the GIL

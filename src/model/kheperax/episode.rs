@@ -175,88 +175,79 @@ pub fn run_episode(
     contact: Contact,
     stride: usize,
 ) -> KheperaxOutcome {
+    // The loop in a closure inlined into both builds of `with_fused_multiply_add`.
     with_fused_multiply_add(
         #[inline(always)]
-        || episode(world, policy, steps, contact, stride),
-    )
-}
-
-/// [`run_episode`]'s loop, inlined into both of its builds.
-#[inline(always)]
-fn episode(
-    world: &KheperaxWorld,
-    policy: &Mlp,
-    steps: usize,
-    contact: Contact,
-    stride: usize,
-) -> KheperaxOutcome {
-    let steps = steps.max(1);
-    let stride = stride.max(1);
-    let mut pose = world.start;
-    let mut obs = {
-        let (_, bumpers) = world.collides_and_bumpers(pose);
-        observation(world, pose, bumpers)
-    };
-    let mut rewards = Vec::with_capacity(steps);
-    let mut trajectory = Vec::with_capacity(steps / stride + 2);
-    let mut before_last = pose;
-    let mut first_contact_step = None;
-    let mut blocked_steps = 0;
-    let mut t = 0;
-    while t < steps {
-        if t + 1 == steps {
-            before_last = pose;
-        }
-        if t % stride == 0 {
-            trajectory.push(pose);
-        }
-        let (d_l, d_r) = wheel_moves(policy.act(&obs));
-        match contact {
-            Contact::KheperaxExact => {
-                let (touches, bumpers) = world.collides_and_bumpers(pose);
-                if touches {
-                    // Stuck for good: the pose never changes again, so from the next step on
-                    // the observation, the action and the reward are the same every step.
-                    first_contact_step.get_or_insert(t);
-                    rewards.push(reward(d_l, d_r));
-                    obs = observation(world, pose, bumpers);
-                    let (d_l, d_r) = wheel_moves(policy.act(&obs));
-                    let r = reward(d_l, d_r);
-                    for k in t + 1..steps {
-                        if k % stride == 0 {
-                            trajectory.push(pose);
-                        }
-                        rewards.push(r);
-                    }
-                    blocked_steps += (steps - t) as u32;
+        || {
+            let steps = steps.max(1);
+            let stride = stride.max(1);
+            let mut pose = world.start;
+            let mut obs = {
+                let (_, bumpers) = world.collides_and_bumpers(pose);
+                observation(world, pose, bumpers)
+            };
+            let mut rewards = Vec::with_capacity(steps);
+            let mut trajectory = Vec::with_capacity(steps / stride + 2);
+            let mut before_last = pose;
+            let mut first_contact_step = None;
+            let mut blocked_steps = 0;
+            let mut t = 0;
+            while t < steps {
+                if t + 1 == steps {
                     before_last = pose;
-                    break;
                 }
-                pose = moved(pose, d_l, d_r);
-                obs = observation(world, pose, bumpers);
-            }
-            Contact::Sliding => {
-                let (next, blocked, bumpers) = slide(world, pose, moved(pose, d_l, d_r));
-                if blocked {
-                    first_contact_step.get_or_insert(t);
-                    blocked_steps += 1;
+                if t % stride == 0 {
+                    trajectory.push(pose);
                 }
-                pose = next;
-                obs = observation(world, pose, bumpers);
+                let (d_l, d_r) = wheel_moves(policy.act(&obs));
+                match contact {
+                    Contact::KheperaxExact => {
+                        let (touches, bumpers) = world.collides_and_bumpers(pose);
+                        if touches {
+                            // Stuck for good: the pose never changes again, so from the next step on
+                            // the observation, the action and the reward are the same every step.
+                            first_contact_step.get_or_insert(t);
+                            rewards.push(reward(d_l, d_r));
+                            obs = observation(world, pose, bumpers);
+                            let (d_l, d_r) = wheel_moves(policy.act(&obs));
+                            let r = reward(d_l, d_r);
+                            for k in t + 1..steps {
+                                if k % stride == 0 {
+                                    trajectory.push(pose);
+                                }
+                                rewards.push(r);
+                            }
+                            blocked_steps += (steps - t) as u32;
+                            before_last = pose;
+                            break;
+                        }
+                        pose = moved(pose, d_l, d_r);
+                        obs = observation(world, pose, bumpers);
+                    }
+                    Contact::Sliding => {
+                        let (next, blocked, bumpers) = slide(world, pose, moved(pose, d_l, d_r));
+                        if blocked {
+                            first_contact_step.get_or_insert(t);
+                            blocked_steps += 1;
+                        }
+                        pose = next;
+                        obs = observation(world, pose, bumpers);
+                    }
+                }
+                rewards.push(reward(d_l, d_r));
+                t += 1;
             }
-        }
-        rewards.push(reward(d_l, d_r));
-        t += 1;
-    }
-    trajectory.push(pose);
-    KheperaxOutcome {
-        before_last,
-        fitness: xla_sum(&rewards),
-        final_pose: pose,
-        trajectory,
-        first_contact_step,
-        blocked_steps,
-    }
+            trajectory.push(pose);
+            KheperaxOutcome {
+                before_last,
+                fitness: xla_sum(&rewards),
+                final_pose: pose,
+                trajectory,
+                first_contact_step,
+                blocked_steps,
+            }
+        },
+    )
 }
 
 /// What one step of a [`Stepper`] did.

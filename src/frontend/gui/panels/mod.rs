@@ -35,3 +35,20 @@ pub(crate) fn choice_combo<T: PartialEq + Copy>(
         })
         .response
 }
+
+/// A tab's side column on the right (the replay's sensors and network, the editor's
+/// properties), [`crate::frontend::gui::layout::side_width`] wide, scrolling when its contents
+/// do not fit; its panel's id is `id`, its scroll area's `id-scroll`.
+pub(crate) fn side_column_ui(ui: &mut egui::Ui, id: &str, add: impl FnOnce(&mut egui::Ui)) {
+    egui::Panel::right(id)
+        .resizable(false)
+        .exact_size(crate::frontend::gui::layout::side_width(
+            ui.available_width(),
+        ))
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical()
+                .id_salt(format!("{id}-scroll"))
+                .auto_shrink(false)
+                .show(ui, add);
+        });
+}

@@ -7,8 +7,7 @@ use crate::frontend::gui::canvas::{
     RobotLayer, TrajectoryLayer, draw_robot, draw_trajectories, maze_canvas_ui,
 };
 use crate::frontend::gui::command::{Command, ReplayCommand};
-use crate::frontend::gui::layout::side_width;
-use crate::frontend::gui::panels::choice_combo;
+use crate::frontend::gui::panels::{choice_combo, side_column_ui};
 use crate::frontend::gui::replay::Replay;
 use crate::frontend::gui::settings::Settings;
 use crate::model::sim::BaselineKind;
@@ -98,21 +97,13 @@ pub fn replay_ui(
     let Some(replay) = replay else {
         return;
     };
-    egui::Panel::right("replay-side")
-        .resizable(false)
-        .exact_size(side_width(ui.available_width()))
-        .show(ui, |ui| {
-            egui::ScrollArea::vertical()
-                .id_salt("replay-side-scroll")
-                .auto_shrink(false)
-                .show(ui, |ui| {
-                    ui.heading("Sensors");
-                    replay.sensors_ui(ui);
-                    ui.separator();
-                    ui.heading("Network");
-                    replay.network_ui(ui);
-                });
-        });
+    side_column_ui(ui, "replay-side", |ui| {
+        ui.heading("Sensors");
+        replay.sensors_ui(ui);
+        ui.separator();
+        ui.heading("Network");
+        replay.network_ui(ui);
+    });
     egui::CentralPanel::default().show(ui, |ui| {
         let maze = replay.maze.clone();
         let (response, t) = maze_canvas_ui(ui, &maze, &mut settings.replay_canvas, true);

@@ -10,7 +10,7 @@ use crate::frontend::gui::command::Command;
 use crate::frontend::gui::command::{EditorCommand, EvolutionCommand};
 use crate::frontend::gui::controller::editor::EditorController;
 use crate::frontend::gui::fields::{FieldNotes, bounded};
-use crate::frontend::gui::layout::side_width;
+use crate::frontend::gui::panels::side_column_ui;
 use crate::model::maze::{Obstacle, bounds};
 
 use geometry::{Drag, Selection, Tool};
@@ -109,15 +109,9 @@ impl EditorPanel {
         if delete {
             self.delete_selected(doc);
         }
-        egui::Panel::right("editor-side")
-            .resizable(false)
-            .exact_size(side_width(ui.available_width()))
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical()
-                    .id_salt("editor-side-scroll")
-                    .auto_shrink(false)
-                    .show(ui, |ui| self.side_ui(doc, ui, driver, &mut out));
-            });
+        side_column_ui(ui, "editor-side", |ui| {
+            self.side_ui(doc, ui, driver, &mut out);
+        });
         egui::CentralPanel::default().show(ui, |ui| self.canvas_ui(doc, ui));
         question_ui(doc, ui, &mut out);
         out

@@ -264,8 +264,14 @@ fn crowding_distance_and_tournament_on_hand_made_cases() {
     );
 }
 
+/// An engine of `algorithm` on the ZDT problem `kind`, seeded with `seed`, on `threads` threads
+/// (0: all).
+fn zdt_engine(kind: ZdtKind, algorithm: AlgorithmConfig, seed: u64, threads: usize) -> Engine<Zdt> {
+    Engine::new(Arc::new(Zdt::new(kind)), algorithm, seed, threads).expect("engine")
+}
+
 fn zdt_hypervolume(kind: ZdtKind, algorithm: AlgorithmConfig, seed: u64, budget: u64) -> f64 {
-    let mut engine = Engine::new(Arc::new(Zdt::new(kind)), algorithm, seed, 0).expect("engine");
+    let mut engine = zdt_engine(kind, algorithm, seed, 0);
     let mut last = engine.step().expect("a generation");
     loop {
         let next = engine.step().expect("a generation");
@@ -278,28 +284,16 @@ fn zdt_hypervolume(kind: ZdtKind, algorithm: AlgorithmConfig, seed: u64, budget:
 
 #[test]
 fn pde_converges_on_zdt1_and_zdt2() {
-    let hv1 = zdt_hypervolume(
-        ZdtKind::Zdt1,
-        AlgorithmConfig::Pde(PdeParams::zdt()),
-        1,
-        25_000,
-    );
-    assert!(hv1 >= 0.65, "ZDT1 hypervolume {hv1} (true front 2/3)");
-    let hv2 = zdt_hypervolume(
-        ZdtKind::Zdt2,
-        AlgorithmConfig::Pde(PdeParams::zdt()),
-        1,
-        25_000,
-    );
-    assert!(hv2 >= 0.32, "ZDT2 hypervolume {hv2} (true front 1/3)");
+    for (kind, at_least, true_front) in [(ZdtKind::Zdt1, 0.65, "2/3"), (ZdtKind::Zdt2, 0.32, "1/3")]
+    {
+        let hv = zdt_hypervolume(kind, AlgorithmConfig::Pde(PdeParams::zdt()), 1, 25_000);
+        assert!(
+            hv >= at_least,
+            "{kind:?} hypervolume {hv} (true front {true_front})"
+        );
+    }
     // And every point of the final ZDT1 front lies near the true front.
-    let mut engine = Engine::new(
-        Arc::new(Zdt::new(ZdtKind::Zdt1)),
-        AlgorithmConfig::Pde(PdeParams::zdt()),
-        1,
-        0,
-    )
-    .expect("engine");
+    let mut engine = zdt_engine(ZdtKind::Zdt1, AlgorithmConfig::Pde(PdeParams::zdt()), 1, 0);
     let mut report = engine.step().expect("a generation");
     while report.evaluations < 20_000 {
         report = engine.step().expect("a generation");
@@ -330,16 +324,15 @@ fn nsga2_converges_on_zdt1() {
 #[test]
 fn seeded_runs_repeat_exactly_and_threads_do_not_matter() {
     let run = |threads: usize, seed: u64| {
-        let mut engine = Engine::new(
-            Arc::new(Zdt::new(ZdtKind::Zdt3)),
+        let mut engine = zdt_engine(
+            ZdtKind::Zdt3,
             AlgorithmConfig::Pde(PdeParams {
                 population: 40,
                 ..PdeParams::default()
             }),
             seed,
             threads,
-        )
-        .expect("engine");
+        );
         (0..15)
             .map(|_| engine.step().expect("a generation"))
             .map(|r| {

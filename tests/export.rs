@@ -151,27 +151,23 @@ int main(int argc, char **argv)
     );
     std::fs::write(dir.join("harness.c"), harness).unwrap();
     let exe = dir.join("harness");
-    let built = Command::new(cc())
-        .args([
-            "-std=c99",
-            "-pedantic",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            "-O2",
-            "-ffp-contract=off",
-            "-o",
-        ])
-        .arg(&exe)
-        .arg(dir.join("harness.c"))
-        .arg(dir.join(format!("{name}.c")))
-        .arg("-lm")
-        .output()
-        .expect("the system's C compiler (cc)");
-    assert!(
-        built.status.success(),
-        "cc: {}",
-        String::from_utf8_lossy(&built.stderr)
+    // The system's C compiler (cc), which must build it.
+    common::succeeds(
+        Command::new(cc())
+            .args([
+                "-std=c99",
+                "-pedantic",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-O2",
+                "-ffp-contract=off",
+                "-o",
+            ])
+            .arg(&exe)
+            .arg(dir.join("harness.c"))
+            .arg(dir.join(format!("{name}.c")))
+            .arg("-lm"),
     );
     let input: Vec<u8> = steps
         .iter()

@@ -3,7 +3,10 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
 mod common;
-use common::{assert_same_results, bin, repo, scratch, summary_without_wall_time as summary};
+use common::{
+    assert_same_results, headless, repo, resume, scratch, succeeds,
+    summary_without_wall_time as summary,
+};
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -22,22 +25,44 @@ fn config(dir: &Path) -> PathBuf {
     path
 }
 
-fn start(args: &[&std::ffi::OsStr]) -> Child {
-    bin()
-        .args(["--headless", "--quiet"])
-        .args(args)
+/// A scratch folder `name` holding the experiment of [`config`] and its results run
+/// uninterrupted, in `reference`: the folder, the experiment file and the results.
+fn with_reference(name: &str) -> (PathBuf, PathBuf, PathBuf) {
+    let base = scratch(name);
+    let cfg = config(&base);
+    let reference = base.join("reference");
+    succeeds(&mut headless(&cfg, &reference));
+    (base, cfg, reference)
+}
+
+/// Starts `command` (of the binary), its stdout to nowhere.
+fn start(command: &mut Command) -> Child {
+    command
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .expect("starts")
 }
 
-fn run(args: &[&std::ffi::OsStr]) -> std::process::Output {
-    bin()
-        .args(["--headless", "--quiet"])
-        .args(args)
-        .output()
-        .expect("runs")
+/// Resumes the results folder `dir`, which must succeed (`what`: after what).
+fn resumes(dir: &Path, what: &str) {
+    let out = resume(dir).output().expect("runs");
+    assert!(
+        out.status.success(),
+        "resume {what}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Runs `command` (of the binary), which must be refused as bad input (exit 2) with an error
+/// that says each of `parts`.
+fn refused_with(command: &mut Command, parts: &[&str]) {
+    let out = command.output().expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{command:?}: {err}");
+    for part in parts {
+        assert!(err.contains(part), "{part:?} in {err}");
+    }
 }
 
 /// Lines in the robustness checkpoint so far.
@@ -68,20 +93,7 @@ fn kill9(child: &mut Child) {
 
 #[test]
 fn kill_9_at_any_point_then_resume_gives_the_uninterrupted_results_bit_for_bit() {
-    let base = scratch("kill");
-    let cfg = config(&base);
-    let reference = base.join("reference");
-    let out = run(&[
-        "--config".as_ref(),
-        cfg.as_os_str(),
-        "--out".as_ref(),
-        reference.as_os_str(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let (base, cfg, reference) = with_reference("kill");
     // Kill points by phase: early and late in evolution, in the robustness tests, while the
     // results are written; each killed run is resumed (and killed again once) until done.
     type Trigger = Box<dyn Fn(&Path) -> bool>;
@@ -112,26 +124,16 @@ fn kill_9_at_any_point_then_resume_gives_the_uninterrupted_results_bit_for_bit()
     let mut interrupted_phases = Vec::new();
     for (k, (phase, trigger)) in triggers.iter().enumerate() {
         let dir = base.join(format!("killed-{k}"));
-        let mut child = start(&[
-            "--config".as_ref(),
-            cfg.as_os_str(),
-            "--out".as_ref(),
-            dir.as_os_str(),
-        ]);
+        let mut child = start(&mut headless(&cfg, &dir));
         if wait_for(&mut child, || trigger(&dir)) {
             kill9(&mut child);
             interrupted_phases.push(*phase);
             // Resume, kill the resume itself as soon as it has done something, resume again.
-            let mut again = start(&["--resume".as_ref(), dir.as_os_str()]);
+            let mut again = start(&mut resume(&dir));
             std::thread::sleep(Duration::from_millis(30));
             kill9(&mut again);
         }
-        let out = run(&["--resume".as_ref(), dir.as_os_str()]);
-        assert!(
-            out.status.success(),
-            "resume after a kill in {phase}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        resumes(&dir, &format!("after a kill in {phase}"));
         assert_same_results(&reference, &dir, phase);
     }
     assert!(
@@ -143,26 +145,9 @@ fn kill_9_at_any_point_then_resume_gives_the_uninterrupted_results_bit_for_bit()
 
 #[test]
 fn ctrl_c_during_the_robustness_tests_stops_them_and_resume_finishes_them() {
-    let base = scratch("sigint");
-    let cfg = config(&base);
-    let reference = base.join("reference");
-    assert!(
-        run(&[
-            "--config".as_ref(),
-            cfg.as_os_str(),
-            "--out".as_ref(),
-            reference.as_os_str()
-        ])
-        .status
-        .success()
-    );
+    let (base, cfg, reference) = with_reference("sigint");
     let dir = base.join("stopped");
-    let mut child = start(&[
-        "--config".as_ref(),
-        cfg.as_os_str(),
-        "--out".as_ref(),
-        dir.as_os_str(),
-    ]);
+    let mut child = start(&mut headless(&cfg, &dir));
     assert!(
         wait_for(&mut child, || trials_done(&dir) >= 1),
         "reached the tests"
@@ -195,26 +180,16 @@ fn ctrl_c_during_the_robustness_tests_stops_them_and_resume_finishes_them() {
         partial < total,
         "stopped before the end: {partial} of {total} trials"
     );
-    let out = run(&["--resume".as_ref(), dir.as_os_str()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    resumes(&dir, "after Ctrl-C");
     assert_same_results(&reference, &dir, "resumed after Ctrl-C");
 }
 
 #[test]
 fn a_panicking_run_ends_the_experiment_with_an_error_and_resume_recovers() {
-    let base = scratch("panic");
-    let cfg = config(&base);
+    let (base, cfg, reference) = with_reference("panic");
     let dir = base.join("out");
     let started = Instant::now();
-    let out = bin()
-        .args(["--headless", "--quiet", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&dir)
+    let out = headless(&cfg, &dir)
         .env(rf_homing::experiment::faults::FAULT_ENV, "panic:1:2")
         .output()
         .expect("runs");
@@ -232,23 +207,7 @@ fn a_panicking_run_ends_the_experiment_with_an_error_and_resume_recovers() {
         "{s}"
     );
     // Without the fault, the experiment goes on from its checkpoints to the usual results.
-    let reference = base.join("reference");
-    assert!(
-        run(&[
-            "--config".as_ref(),
-            cfg.as_os_str(),
-            "--out".as_ref(),
-            reference.as_os_str()
-        ])
-        .status
-        .success()
-    );
-    let out = run(&["--resume".as_ref(), dir.as_os_str()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    resumes(&dir, "after a panic");
     assert_same_results(&reference, &dir, "resumed after a panic");
 }
 
@@ -323,75 +282,32 @@ fn a_results_folder_holds_one_experiment_at_a_time() {
     let base = scratch("folder");
     let cfg = config(&base);
     let dir = base.join("out");
-    let mut first = start(&[
-        "--config".as_ref(),
-        cfg.as_os_str(),
-        "--out".as_ref(),
-        dir.as_os_str(),
-    ]);
+    let mut first = start(&mut headless(&cfg, &dir));
     assert!(wait_for(&mut first, || dir
         .join("checkpoint/run0.json")
         .exists()));
     // A second experiment into the same folder at the same time is refused.
-    let out = run(&[
-        "--config".as_ref(),
-        cfg.as_os_str(),
-        "--out".as_ref(),
-        dir.as_os_str(),
-        "--force".as_ref(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("is in use by another rf-homing process")
+    refused_with(
+        headless(&cfg, &dir).arg("--force"),
+        &["is in use by another rf-homing process"],
     );
     assert!(first.wait().expect("first ends").success());
     // Afterwards, the folder is not silently reused…
-    let out = run(&[
-        "--config".as_ref(),
-        cfg.as_os_str(),
-        "--out".as_ref(),
-        dir.as_os_str(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("is not empty") && err.contains("--force"),
-        "{err}"
-    );
+    refused_with(&mut headless(&cfg, &dir), &["is not empty", "--force"]);
     // …but --force clears it: nothing stale stays beside the new results.
     std::fs::write(dir.join("controllers/run9-id999.json"), "stale").expect("stale file");
-    let out = run(&[
-        "--config".as_ref(),
-        repo("tests/data/tiny.toml").as_os_str(),
-        "--out".as_ref(),
-        dir.as_os_str(),
-        "--force".as_ref(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeds(headless(&repo("tests/data/tiny.toml"), &dir).arg("--force"));
     assert!(
         !dir.join("controllers/run9-id999.json").exists(),
         "the stale file is gone"
     );
     // And a resume with another configuration is refused, naming the difference.
-    let out = run(&[
-        "--resume".as_ref(),
-        dir.as_os_str(),
-        "--config".as_ref(),
-        cfg.as_os_str(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        String::from_utf8_lossy(&out.stderr)
-            .contains("is not the one this folder's experiment was started with")
+    refused_with(
+        resume(&dir).arg("--config").arg(&cfg),
+        &["is not the one this folder's experiment was started with"],
     );
     // A folder without checkpoints cannot be resumed.
     let empty = base.join("empty");
     std::fs::create_dir_all(&empty).expect("dir");
-    let out = run(&["--resume".as_ref(), empty.as_os_str()]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("no checkpoint to resume"));
+    refused_with(&mut resume(&empty), &["no checkpoint to resume"]);
 }

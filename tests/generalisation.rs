@@ -16,21 +16,18 @@ use rf_homing::experiment::runner::{
 use rf_homing::model::evo::RunControl;
 
 /// Runs `rf-homing --headless` on `config` into `out`, which must succeed.
-fn headless(config: impl AsRef<std::ffi::OsStr>, out: &Path) {
-    succeeds(
-        bin()
-            .args(["--headless", "--quiet", "--config"])
-            .arg(config)
-            .arg("--out")
-            .arg(out),
-    );
+fn headless(config: &Path, out: &Path) {
+    succeeds(&mut common::headless(config, out));
 }
 
-/// The error loading the experiment file `cfg` must give (`why`: what is wrong in it).
-fn refused(cfg: &Path, why: &str) -> String {
-    Experiment::load(Some(cfg), &Overrides::default())
-        .expect_err(why)
-        .to_string()
+/// Loading the experiment file `cfg` must fail with an error that says each of `parts`.
+fn assert_refused(cfg: &Path, parts: &[&str]) {
+    let e = Experiment::load(Some(cfg), &Overrides::default())
+        .expect_err(&format!("refused with {parts:?}"))
+        .to_string();
+    for part in parts {
+        assert!(e.contains(part), "{part:?} in {e}");
+    }
 }
 
 /// The tiny experiment with 30-s episodes (long enough for some trials to reach the emitter).
@@ -111,7 +108,7 @@ fn evaluate_reproduces_an_experiments_robustness_numbers_bit_for_bit() {
 fn evaluate_tests_controller_files_in_any_maze_and_refuses_ambiguous_sources() {
     let dir = scratch("files");
     let results = dir.join("results");
-    headless(repo("tests/data/tiny.toml"), &results);
+    headless(&repo("tests/data/tiny.toml"), &results);
     let mazes = dir.join("mazes");
     assert!(
         bin()
@@ -203,16 +200,44 @@ fn evaluate_tests_controller_files_in_any_maze_and_refuses_ambiguous_sources() {
 struct AllStates(Mutex<Vec<RunCheckpoint>>);
 
 impl AllStates {
+    /// Every state saved, in the order saved.
+    fn all(self) -> Vec<RunCheckpoint> {
+        self.0.into_inner().unwrap()
+    }
+
     /// The first state each run saved, in the order saved.
     fn first_of_each_run(self) -> Vec<RunCheckpoint> {
         let mut first: Vec<RunCheckpoint> = Vec::new();
-        for c in self.0.into_inner().unwrap() {
+        for c in self.all() {
             if !first.iter().any(|k| k.run == c.run) {
                 first.push(c);
             }
         }
         first
     }
+}
+
+/// Runs `e` from `resume` under `control`, each event to `on_event`; its outcome and every
+/// run checkpoint saved meanwhile.
+fn run_saving_states(
+    e: &Experiment,
+    control: &RunControl,
+    resume: runner::Resume,
+    on_event: impl FnMut(&Event),
+) -> (runner::Outcome, AllStates) {
+    let states = AllStates::default();
+    let mut setup = Setup::new(control);
+    setup.checkpoints = Some(&states);
+    setup.resume = resume;
+    let outcome = runner::run_experiment(e, setup, on_event).expect("runs");
+    (outcome, states)
+}
+
+/// Runs `e` to its end: every run must end with a front.
+fn assert_every_run_ends_with_a_front(e: &Experiment) {
+    let control = RunControl::default();
+    let outcome = runner::run_experiment(e, Setup::new(&control), |_| {}).expect("runs");
+    assert!(outcome.runs.iter().all(|r| !r.front.is_empty()));
 }
 
 impl Checkpoints for AllStates {
@@ -229,7 +254,7 @@ impl Checkpoints for AllStates {
 fn init_from_starts_every_run_with_the_earlier_global_front() {
     let dir = scratch("init");
     let earlier = dir.join("earlier");
-    headless(repo("tests/data/tiny.toml"), &earlier);
+    headless(&repo("tests/data/tiny.toml"), &earlier);
     let launch = rf_homing::session::Launch {
         config: Some(repo("tests/data/tiny.toml")),
         overrides: Overrides {
@@ -257,13 +282,8 @@ fn init_from_starts_every_run_with_the_earlier_global_front() {
         .map(|g| g.reals.clone())
         .collect();
     assert_eq!(seeds, front, "the earlier global front, in order");
-    let states = AllStates::default();
     let control = RunControl::default();
-    let setup = Setup {
-        checkpoints: Some(&states),
-        ..Setup::new(&control)
-    };
-    let outcome = runner::run_experiment(&experiment, setup, |_| {}).expect("runs");
+    let (outcome, states) = run_saving_states(&experiment, &control, Default::default(), |_| {});
     let states = states.first_of_each_run();
     assert_eq!(states.len(), experiment.config.runs);
     for s in &states {
@@ -454,7 +474,7 @@ fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped
     use rf_homing::model::brain::NetworkKind;
     let dir = scratch("lift");
     let earlier = dir.join("earlier");
-    headless(repo("tests/data/tiny.toml"), &earlier);
+    headless(&repo("tests/data/tiny.toml"), &earlier);
     // A recurrent experiment starting from the feed-forward front.
     let cfg = config(&dir, "\n[controller]\nkind = \"recurrent\"\n");
     let mut experiment = Experiment::load(
@@ -480,9 +500,7 @@ fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped
             "no memory yet"
         );
     }
-    let control = RunControl::default();
-    let outcome = runner::run_experiment(&experiment, Setup::new(&control), |_| {}).expect("runs");
-    assert!(outcome.runs.iter().all(|r| !r.front.is_empty()));
+    assert_every_run_ends_with_a_front(&experiment);
 
     // Back the other way: a recurrent front has memory, so it cannot seed a feed-forward run.
     let recurrent = dir.join("recurrent");
@@ -510,7 +528,7 @@ fn a_feed_forward_front_seeds_direct_links_as_zeros_and_links_are_never_dropped(
     use rf_homing::model::recurrent::NUM_DIRECT_REAL_GENES;
     let dir = scratch("lift-direct");
     let earlier = dir.join("earlier");
-    headless(repo("tests/data/tiny.toml"), &earlier);
+    headless(&repo("tests/data/tiny.toml"), &earlier);
     let linked = config(
         &dir,
         "\n[controller]\nkind = \"recurrent\"\ndirect_links = true\n",
@@ -538,9 +556,7 @@ fn a_feed_forward_front_seeds_direct_links_as_zeros_and_links_are_never_dropped(
             "no direct links yet"
         );
     }
-    let control = RunControl::default();
-    let outcome = runner::run_experiment(&experiment, Setup::new(&control), |_| {}).expect("runs");
-    assert!(outcome.runs.iter().all(|r| !r.front.is_empty()));
+    assert_every_run_ends_with_a_front(&experiment);
     // An evolved front with direct links cannot seed a recurrent run without them.
     let with_links = dir.join("with-links");
     headless(&linked, &with_links);
@@ -570,14 +586,10 @@ fn a_minimum_of_hidden_neurons_holds_for_every_individual_of_both_algorithms() {
         )
         .expect("experiment");
         experiment.config.robustness.enabled = false;
-        let states = AllStates::default();
         let control = RunControl::default();
-        let setup = Setup {
-            checkpoints: Some(&states),
-            ..Setup::new(&control)
-        };
-        let outcome = runner::run_experiment(&experiment, setup, |_| {}).expect("runs");
-        let states = states.0.into_inner().unwrap();
+        let (outcome, states) =
+            run_saving_states(&experiment, &control, Default::default(), |_| {});
+        let states = states.all();
         assert!(states.len() >= experiment.config.runs * 2, "{algorithm:?}");
         for s in &states {
             for i in &s.engine.population {
@@ -595,10 +607,9 @@ fn a_minimum_of_hidden_neurons_holds_for_every_individual_of_both_algorithms() {
     }
     // More than the network has is refused, naming the key.
     let cfg = config(&dir, "\n[controller]\nmin_hidden_neurons = 16\n");
-    let e = refused(&cfg, "16 of 15");
-    assert!(
-        e.contains("controller.min_hidden_neurons must be from 0 to 15"),
-        "{e}"
+    assert_refused(
+        &cfg,
+        &["controller.min_hidden_neurons must be from 0 to 15"],
     );
 }
 
@@ -653,11 +664,12 @@ fn direct_links_are_saved_as_such_replay_as_evolved_and_need_a_recurrent_network
     );
     // The paper's network has no direct links: refused, naming the key.
     let cfg = config(&dir, "\n[controller]\ndirect_links = true\n");
-    let e = refused(&cfg, "feed-forward with direct links");
-    assert!(
-        e.contains("controller.direct_links needs a recurrent network")
-            && e.contains("kind = \"feedforward\""),
-        "{e}"
+    assert_refused(
+        &cfg,
+        &[
+            "controller.direct_links needs a recurrent network",
+            "kind = \"feedforward\"",
+        ],
     );
 }
 
@@ -677,7 +689,7 @@ fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
     // A front controller of the tiny experiment: it hears the emitter, so its F1 varies with
     // the noise.
     let earlier = dir.join("earlier");
-    headless(repo("tests/data/tiny.toml"), &earlier);
+    headless(&repo("tests/data/tiny.toml"), &earlier);
     let summary = json(&earlier.join("summary.json"));
     let file = summary["global_front"][0]["file"].as_str().expect("file");
     let genome = rf_homing::output::controllers::load_controller(&earlier.join(file))
@@ -705,11 +717,7 @@ fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
         .replace("[evolution]\n", "[evolution]\nepisodes_per_maze = 0\n");
     let cfg = dir.join("zero.toml");
     std::fs::write(&cfg, text).expect("write");
-    let e = refused(&cfg, "zero");
-    assert!(
-        e.contains("evolution.episodes_per_maze must be from 1 to 100"),
-        "{e}"
-    );
+    assert_refused(&cfg, &["evolution.episodes_per_maze must be from 1 to 100"]);
 }
 
 #[test]
@@ -759,16 +767,12 @@ fn check_validation(hall_every: usize) {
     };
     let run = |threads: usize, resume: runner::Resume| {
         let e = experiment(threads);
-        let states = AllStates::default();
         let control = RunControl::default();
-        let mut setup = Setup::new(&control);
-        setup.checkpoints = Some(&states);
-        setup.resume = resume;
         let (mut events, mut training) = (Vec::new(), std::collections::BTreeMap::new());
         // The GUI's view of the same stream (in a build with the GUI).
         #[cfg(feature = "gui")]
         let mut view = rf_homing::frontend::gui::view::ExperimentView::default();
-        let outcome = runner::run_experiment(&e, setup, |ev| {
+        let (outcome, states) = run_saving_states(&e, &control, resume, |ev| {
             #[cfg(feature = "gui")]
             view.apply(ev);
             match ev {
@@ -778,8 +782,7 @@ fn check_validation(hall_every: usize) {
                 }
                 _ => {}
             }
-        })
-        .expect("runs");
+        });
         let fronts: Vec<Front> = outcome.runs.iter().map(|r| ids(&r.front)).collect();
         // Each chosen controller's generation: the last, or the one it was kept at.
         let generations: Vec<Vec<(u64, usize)>> = outcome
@@ -809,7 +812,7 @@ fn check_validation(hall_every: usize) {
             );
         }
         // Each run's checkpoint after generation 2 and its last one.
-        let all = states.0.into_inner().unwrap();
+        let all = states.all();
         let at = |generation: usize| -> Vec<RunCheckpoint> {
             let mut out: Vec<RunCheckpoint> = all
                 .iter()
@@ -979,10 +982,8 @@ fn validation_settings_are_checked_and_named() {
             "evolution.validation.spec",
         ),
     ] {
-        let cfg = config(&dir, extra);
-        let err = refused(&cfg, extra);
-        assert!(err.contains(expected), "{extra}: {err}");
-        assert!(err.contains("experiment.toml"), "names the file: {err}");
+        // The error says what is wrong and names the file.
+        assert_refused(&config(&dir, extra), &[expected, "experiment.toml"]);
     }
     // The arena's guard needs named training mazes.
     let cfg = config(
@@ -993,11 +994,7 @@ fn validation_settings_are_checked_and_named() {
         .expect("config")
         .replace("mazes = [\"arena\"]\n", "mazes = []\n");
     std::fs::write(&cfg, text).expect("config");
-    let err = refused(&cfg, "no named mazes");
-    assert!(
-        err.contains("evolution.validation.with_training_mazes"),
-        "{err}"
-    );
+    assert_refused(&cfg, &["evolution.validation.with_training_mazes"]);
 }
 
 #[test]
@@ -1106,16 +1103,12 @@ fn a_stop_during_validation_ends_the_run_interrupted_and_a_resume_validates_it()
     let last = e.config.generations;
     // Stopped as the runs' last generation is reported: validation starts stopped.
     let control = RunControl::default();
-    let states = AllStates::default();
-    let mut setup = Setup::new(&control);
-    setup.checkpoints = Some(&states);
     let mut validated = 0;
-    let outcome = runner::run_experiment(&e, setup, |ev| match ev {
+    let (outcome, states) = run_saving_states(&e, &control, Default::default(), |ev| match ev {
         Event::Generation(g) if g.generation == last => control.stop(),
         Event::Validated(_) => validated += 1,
         _ => {}
-    })
-    .expect("runs");
+    });
     assert!(
         outcome.interrupted,
         "a stopped validation is an interrupted run"
@@ -1130,7 +1123,7 @@ fn a_stop_during_validation_ends_the_run_interrupted_and_a_resume_validates_it()
         "the training fronts are kept"
     );
     // Resumed from the last checkpoints, validation runs and the experiment completes.
-    let mut all = states.0.into_inner().unwrap();
+    let mut all = states.all();
     all.retain(|c| c.engine.generation == Some(last));
     let control = RunControl::default();
     let mut setup = Setup::new(&control);

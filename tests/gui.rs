@@ -15,6 +15,7 @@ use rf_homing::model::evo::RunState;
 use rf_homing::session::Launch;
 
 mod common;
+use common::gui::click;
 use common::repo;
 
 fn tiny_launch(generations: usize) -> Launch {
@@ -52,12 +53,8 @@ fn harness(launch: Launch) -> Harness<'static, WorkbenchApp> {
 fn results_folder(name: &str, args: &[&str]) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("rf-homing-gui-{name}"));
     let _ = std::fs::remove_dir_all(&dir);
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rf-homing"))
-        .args(["--headless", "--quiet", "--config"])
-        .arg(repo("tests/data/tiny.toml"))
+    let status = common::headless(&repo("tests/data/tiny.toml"), &dir)
         .args(args)
-        .arg("--out")
-        .arg(&dir)
         .stdout(std::process::Stdio::null())
         .status()
         .expect("headless run");
@@ -81,14 +78,28 @@ fn load_folder(h: &mut Harness<'static, WorkbenchApp>, dir: &std::path::Path) {
 
 /// Types `text` into the numeric field labelled `label` and ends the edit with Enter.
 fn type_into(h: &mut Harness<'static, WorkbenchApp>, label: &str, text: &str) {
-    h.get_by_label(label).click();
-    h.step();
-    h.step();
+    click(h, label, 2);
     h.event(egui::Event::Text(text.to_owned()));
     h.step();
     h.key_press(egui::Key::Enter);
     h.step();
     h.step();
+}
+
+/// Clicks Start, then steps the UI until `done` holds (for at most 120 s).
+fn start_until(
+    h: &mut Harness<'static, WorkbenchApp>,
+    what: &str,
+    done: impl Fn(&WorkbenchApp) -> bool,
+) {
+    h.get_by_label("Start").click();
+    run_until(h, what, done);
+}
+
+/// Clicks Stop and waits for the worker to stop.
+fn stop(h: &mut Harness<'static, WorkbenchApp>) {
+    h.get_by_label("Stop").click();
+    run_until(h, "the worker to stop", |app| !app.is_running());
 }
 
 /// Steps the UI until `done` holds, for at most 120 s.
@@ -140,25 +151,15 @@ fn the_emitters_range_is_drawn_inside_the_arena_only() {
             })
             .collect()
     };
+    // The range of 30 around `emitter`, drawn in the arena.
+    let range = |emitter: Pos2| points(&range_shapes(emitter, 30.0, arena, Color32::RED, stroke));
     // Wholly inside: the whole circle, stroked round.
-    let whole = points(&range_shapes(
-        Pos2::new(50.0, 50.0),
-        30.0,
-        arena,
-        Color32::RED,
-        stroke,
-    ));
+    let whole = range(Pos2::new(50.0, 50.0));
     assert_eq!(whole.len(), 2);
     assert!(whole[1].0, "one closed circle");
     // Near a corner (the paper's arena: the emitter 0.3 m from two walls is heard past them
     // in the model, but drawn only where there is floor).
-    let corner = points(&range_shapes(
-        Pos2::new(20.0, 20.0),
-        30.0,
-        arena,
-        Color32::RED,
-        stroke,
-    ));
+    let corner = range(Pos2::new(20.0, 20.0));
     let inside = |p: &Pos2| arena.expand(1e-3).contains(*p);
     for (_, pts) in &corner {
         assert!(pts.iter().all(inside), "every point drawn is on the floor");
@@ -197,8 +198,7 @@ fn live_refresh_rate_is_bounded() {
 #[test]
 fn live_evolution_start_pause_step_stop() {
     let mut h = harness(tiny_launch(100_000));
-    h.get_by_label("Start").click();
-    run_until(&mut h, "generations", |app| {
+    start_until(&mut h, "generations", |app| {
         app.evolution.view.generations_seen >= 3
     });
     assert!(
@@ -207,8 +207,7 @@ fn live_evolution_start_pause_step_stop() {
     );
     assert!(h.state().is_running());
 
-    h.get_by_label("Pause").click();
-    h.step();
+    click(&mut h, "Pause", 1);
     run_until(&mut h, "the pause", |app| {
         app.evolution
             .worker
@@ -239,8 +238,7 @@ fn live_evolution_start_pause_step_stop() {
         "Step runs exactly one generation"
     );
 
-    h.get_by_label("Stop").click();
-    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+    stop(&mut h);
     assert!(
         h.state().evolution.status.starts_with("Stopped"),
         "{}",
@@ -251,8 +249,7 @@ fn live_evolution_start_pause_step_stop() {
 #[test]
 fn finished_run_select_a_controller_and_replay_it() {
     let mut h = harness(tiny_launch(3));
-    h.get_by_label("Start").click();
-    run_until(&mut h, "the end of the experiment", |app| {
+    start_until(&mut h, "the end of the experiment", |app| {
         app.evolution.status.starts_with("Finished")
     });
     assert!(
@@ -291,8 +288,7 @@ fn finished_run_select_a_controller_and_replay_it() {
     }
     let cursor = h.state().replay.shown.as_ref().map_or(0, |r| r.cursor);
     assert!(cursor > 0, "the replay advances");
-    h.get_by_label("Pause replay").click();
-    h.step();
+    click(&mut h, "Pause replay", 1);
     if let Some(r) = h.state_mut().replay.shown.as_mut() {
         r.cursor = 120;
     }
@@ -320,12 +316,8 @@ fn finished_run_select_a_controller_and_replay_it() {
     );
 
     // A hand-written driver chosen from the menu replays at once in the same maze.
-    h.get_by_label("hand-written").click();
-    h.step();
-    h.step();
-    h.get_by_label("left-hand wall follower").click();
-    h.step();
-    h.step();
+    click(&mut h, "hand-written", 2);
+    click(&mut h, "left-hand wall follower", 2);
     let replay = h.state().replay.shown.as_ref().expect("a baseline replay");
     assert_eq!(replay.driver.label(), "left-hand wall follower");
     assert!(
@@ -337,6 +329,15 @@ fn finished_run_select_a_controller_and_replay_it() {
         "a fresh replay, not the paused one: {}",
         replay.cursor
     );
+}
+
+/// The editor's tab with `path` in its file field; then `button` (`New`, `Open`, …) clicked
+/// and `frames` frames run.
+fn in_editor(h: &mut Harness<'static, WorkbenchApp>, path: &str, button: &str, frames: usize) {
+    h.state_mut().settings.tab = Tab::Editor;
+    h.state_mut().editor.path = path.to_owned();
+    h.step();
+    click(h, button, frames);
 }
 
 fn canvas_pos(h: &Harness<'static, WorkbenchApp>, p_m: [f64; 2]) -> Pos2 {
@@ -369,16 +370,11 @@ fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
     std::fs::create_dir_all(&dir).expect("dir");
     let file = dir.join("made.json");
     let mut h = harness(Launch::default());
-    h.state_mut().settings.tab = Tab::Editor;
-    h.state_mut().editor.path = file.display().to_string();
-    h.step();
-    h.get_by_label("New").click();
-    h.step();
+    in_editor(&mut h, &file.display().to_string(), "New", 1);
     assert!(h.state().editor.maze.obstacles.is_empty());
 
     // Add an obstacle by dragging out a rectangle.
-    h.get_by_label("Add obstacle").click();
-    h.step();
+    click(&mut h, "Add obstacle", 1);
     let (a, b) = (canvas_pos(&h, [0.3, 0.3]), canvas_pos(&h, [0.6, 0.5]));
     drag(&mut h, a, b);
     let o = h
@@ -399,8 +395,7 @@ fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
     );
 
     // Move the emitter.
-    h.get_by_label("Select / move").click();
-    h.step();
+    click(&mut h, "Select / move", 1);
     let e0 = h.state().editor.maze.emitter.position_m;
     let (from, to) = (canvas_pos(&h, e0), canvas_pos(&h, [0.2, 0.7]));
     drag(&mut h, from, to);
@@ -432,8 +427,7 @@ fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
     save_screenshot(&mut h, "editor");
 
     // Save, load back, compare.
-    h.get_by_label("Save").click();
-    h.step();
+    click(&mut h, "Save", 1);
     assert!(
         !h.state().editor.is_dirty(),
         "saved: {:?}",
@@ -442,10 +436,8 @@ fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
     let saved = h.state().editor.maze.clone();
     let reloaded = rf_homing::model::maze::Maze::load(&file).expect("the saved maze validates");
     assert_eq!(reloaded, saved);
-    h.get_by_label("New").click();
-    h.step();
-    h.get_by_label("Open").click();
-    h.step();
+    click(&mut h, "New", 1);
+    click(&mut h, "Open", 1);
     assert_eq!(h.state().editor.maze, saved, "opened what was saved");
 
     // A malformed file: an error naming it, and the open maze kept.
@@ -466,21 +458,14 @@ fn maze_editor_create_drag_undo_redo_save_load_and_refuse_bad_files() {
 
 #[test]
 fn a_headless_results_folder_loads_as_a_reference_front_and_for_replay() {
-    let dir = std::env::temp_dir().join(format!("rf-homing-gui-reference-{}", std::process::id()));
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rf-homing"))
-        .args(["--headless", "--quiet", "--algorithm", "nsga2", "--config"])
-        .arg(repo("tests/data/tiny.toml"))
-        .arg("--out")
-        .arg(&dir)
-        .stdout(std::process::Stdio::null())
-        .status()
-        .expect("headless run");
-    assert!(status.success());
+    let dir = results_folder(
+        &format!("reference-{}", std::process::id()),
+        &["--algorithm", "nsga2"],
+    );
     let mut h = harness(Launch::default());
     h.state_mut().settings.load_path = dir.display().to_string();
     h.step();
-    h.get_by_label("Load as reference front").click();
-    h.step();
+    click(&mut h, "Load as reference front", 1);
     let reference = h
         .state()
         .evolution
@@ -492,8 +477,7 @@ fn a_headless_results_folder_loads_as_a_reference_front_and_for_replay() {
         label.contains("nsga2") && !front.is_empty(),
         "{label}: {front:?}"
     );
-    h.get_by_label("Load results / controller").click();
-    h.step();
+    click(&mut h, "Load results / controller", 1);
     assert!(
         !h.state().evolution.view.all_fronts().is_empty(),
         "the folder's fronts are explorable: {:?} {}",
@@ -517,8 +501,7 @@ fn run_control_rects(h: &Harness<'static, WorkbenchApp>, pause_label: &str) -> V
 #[test]
 fn step_on_a_finished_experiment_asks_before_discarding_it_and_the_buttons_stay_put() {
     let mut h = harness(tiny_launch(3));
-    h.get_by_label("Start").click();
-    run_until(&mut h, "a generation", |app| {
+    start_until(&mut h, "a generation", |app| {
         app.evolution.view.generations_seen >= 1
     });
     let while_running = run_control_rects(&h, "Pause");
@@ -542,9 +525,7 @@ fn step_on_a_finished_experiment_asks_before_discarding_it_and_the_buttons_stay_
     );
     assert!(!h.state().is_running(), "nothing started");
     assert_eq!(h.state().evolution.view.generations_seen, seen);
-    h.get_by_label("Cancel").click();
-    h.step();
-    h.step();
+    click(&mut h, "Cancel", 2);
     assert!(h.state().confirmation.is_none());
     assert_eq!(
         h.state().evolution.view.generations_seen,
@@ -557,20 +538,14 @@ fn step_on_a_finished_experiment_asks_before_discarding_it_and_the_buttons_stay_
     );
 
     // Reset asks too; going ahead with Step starts a new experiment, paused.
-    h.get_by_label("Reset").click();
-    h.step();
-    h.step();
+    click(&mut h, "Reset", 2);
     assert!(
         h.state().confirmation.is_some(),
         "Reset asks before discarding"
     );
-    h.get_by_label("Cancel").click();
-    h.step();
-    h.get_by_label("Step").click();
-    h.step();
-    h.step();
-    h.get_by_label("Discard it and start").click();
-    h.step();
+    click(&mut h, "Cancel", 1);
+    click(&mut h, "Step", 2);
+    click(&mut h, "Discard it and start", 1);
     run_until(&mut h, "the new experiment's first report", |app| {
         app.is_running() && app.evolution.view.generations_seen >= 1
     });
@@ -578,8 +553,7 @@ fn step_on_a_finished_experiment_asks_before_discarding_it_and_the_buttons_stay_
         h.state().evolution.view.robustness.is_none(),
         "a new experiment"
     );
-    h.get_by_label("Stop").click();
-    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+    stop(&mut h);
 }
 
 #[test]
@@ -592,22 +566,17 @@ fn a_new_experiment_forgets_the_selection_of_the_folder_loaded_before() {
     h.step();
     assert!(h.state().evolution.selected.is_some());
 
-    h.get_by_label("Start").click();
-    run_until(&mut h, "a generation of the new experiment", |app| {
+    start_until(&mut h, "a generation of the new experiment", |app| {
         app.evolution.view.generations_seen >= 1
     });
     assert!(
         h.state().evolution.selected.is_none(),
         "the selection belonged to the loaded front"
     );
-    h.state_mut().settings.tab = Tab::Replay;
-    h.step();
-    h.get_by_label("Replay selected").click();
-    h.step();
-    h.step();
+    show(&mut h, Tab::Replay);
+    click(&mut h, "Replay selected", 2);
     assert_eq!(h.state().error, None, "no stale controller to look for");
-    h.get_by_label("Stop").click();
-    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+    stop(&mut h);
 }
 
 #[test]
@@ -739,20 +708,17 @@ fn fields_have_the_validation_bounds_and_say_when_they_change_what_was_typed() {
         Some("runs: 'abc' is not a number; it stays 2")
     );
     // What the fields hold, Start accepts.
-    h.get_by_label("Start").click();
-    h.step();
+    click(&mut h, "Start", 1);
     assert_eq!(h.state().error, None);
     assert!(h.state().is_running());
-    h.get_by_label("Stop").click();
-    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+    stop(&mut h);
     // A rule no field can hold (NSGA-II's even population) is refused at Start, naming the
     // settings, not a file.
     h.state_mut().settings.config.algorithm = rf_homing::experiment::config::AlgorithmName::Nsga2;
     h.state_mut().settings.config.nsga2.population = 5;
     h.state_mut().evolution.view = Default::default();
     h.step();
-    h.get_by_label("Start").click();
-    h.step();
+    click(&mut h, "Start", 1);
     let err = h.state().error.clone().expect("refused");
     assert!(
         err.starts_with("the experiment settings: nsga2.population must be even"),
@@ -789,8 +755,7 @@ fn while_paused_the_status_says_so_and_progress_counts_generations() {
             .is_some()
     );
     assert!(h.query_by_label_contains("/20 generations").is_some());
-    h.get_by_label("Stop").click();
-    run_until(&mut h, "the worker to stop", |app| !app.is_running());
+    stop(&mut h);
 }
 
 #[test]
@@ -853,26 +818,17 @@ fn the_plots_draw_no_legend_over_their_data() {
 #[test]
 fn the_replay_keeps_its_speed_and_driver_when_the_maze_changes() {
     let mut h = harness(Launch::default());
-    h.state_mut().settings.tab = Tab::Replay;
-    h.step();
-    h.get_by_label("hand-written").click();
-    h.step();
-    h.step();
-    h.get_by_label("left-hand wall follower").click();
-    h.step();
-    h.step();
+    show(&mut h, Tab::Replay);
+    click(&mut h, "hand-written", 2);
+    click(&mut h, "left-hand wall follower", 2);
     assert!(
         h.query_by_label("Replay left-hand wall follower").is_some(),
         "the button names the driver"
     );
     h.state_mut().replay.shown.as_mut().expect("a replay").speed = 32.0;
     h.step();
-    h.get_by_label("maze").click();
-    h.step();
-    h.step();
-    h.get_by_label("o-maze").click();
-    h.step();
-    h.step();
+    click(&mut h, "maze", 2);
+    click(&mut h, "o-maze", 2);
     let r = h.state().replay.shown.as_ref().expect("a replay");
     assert_eq!(r.maze_name, "o-maze");
     assert_eq!(r.speed, 32.0, "the speed is kept");
@@ -888,8 +844,7 @@ fn the_replay_keeps_its_speed_and_driver_when_the_maze_changes() {
 #[test]
 fn driving_in_an_invalid_editor_maze_stays_in_the_editor_and_says_why() {
     let mut h = harness(Launch::default());
-    h.state_mut().settings.tab = Tab::Editor;
-    h.step();
+    show(&mut h, Tab::Editor);
     h.state_mut().push(Command::Replay(
         rf_homing::frontend::gui::command::ReplayCommand::Baseline,
     ));
@@ -897,9 +852,7 @@ fn driving_in_an_invalid_editor_maze_stays_in_the_editor_and_says_why() {
     let before = h.state().replay.shown.as_ref().map(|r| r.maze_name.clone());
     h.state_mut().editor.maze.robot_start.position_m = [5.0, 5.0];
     h.step();
-    h.get_by_label("Drive baseline avoider here").click();
-    h.step();
-    h.step();
+    click(&mut h, "Drive baseline avoider here", 2);
     assert_eq!(h.state().settings.tab, Tab::Editor, "stays in the editor");
     let err = h.state().editor.error.clone().expect("the editor says why");
     assert!(err.contains("not valid"), "{err}");
@@ -933,23 +886,16 @@ fn a_saved_maze_has_no_float_noise_and_undo_back_to_it_leaves_nothing_unsaved() 
     std::fs::create_dir_all(&dir).expect("dir");
     let file = dir.join("tidy.json");
     let mut h = harness(Launch::default());
-    h.state_mut().settings.tab = Tab::Editor;
-    h.state_mut().editor.path = file.display().to_string();
-    h.step();
-    h.get_by_label("Add obstacle").click();
-    h.step();
+    in_editor(&mut h, &file.display().to_string(), "Add obstacle", 1);
     let (a, b) = (canvas_pos(&h, [0.3, 0.3]), canvas_pos(&h, [0.6, 0.5]));
     drag(&mut h, a, b);
-    h.get_by_label("Save").click();
-    h.step();
-    h.step();
+    click(&mut h, "Save", 2);
     let text = std::fs::read_to_string(&file).expect("saved");
     assert!(most_decimals(&text) <= 6, "{text}");
     assert!(!h.state().editor.is_dirty());
 
     // An edit, then undo back to the saved maze: nothing unsaved.
-    h.get_by_label("Select / move").click();
-    h.step();
+    click(&mut h, "Select / move", 1);
     let e0 = h.state().editor.maze.emitter.position_m;
     let (from, to) = (canvas_pos(&h, e0), canvas_pos(&h, [0.2, 0.7]));
     drag(&mut h, from, to);
@@ -968,20 +914,18 @@ fn a_maze_saved_under_another_file_takes_its_name_unless_renamed() {
     let dir = std::env::temp_dir().join(format!("rf-homing-editor-rename-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let mut h = harness(Launch::default());
-    h.state_mut().settings.tab = Tab::Editor;
-    h.state_mut().editor.path = repo("mazes/s-maze.json").display().to_string();
-    h.step();
-    h.get_by_label("Open").click();
-    h.step();
-    h.step();
+    in_editor(
+        &mut h,
+        &repo("mazes/s-maze.json").display().to_string(),
+        "Open",
+        2,
+    );
     assert_eq!(h.state().editor.maze.name, "s-maze");
     let wide = dir.join("s-maze-wide.json");
     h.state_mut().editor.path = wide.display().to_string();
     h.state_mut().editor.maze.arena.width_m = 2.5;
     h.step();
-    h.get_by_label("Save").click();
-    h.step();
-    h.step();
+    click(&mut h, "Save", 2);
     let saved = rf_homing::model::maze::Maze::load(&wide).expect("saved");
     assert_eq!(saved.name, "s-maze-wide");
     assert!(
@@ -997,9 +941,7 @@ fn a_maze_saved_under_another_file_takes_its_name_unless_renamed() {
     h.state_mut().editor.maze.name = "my own name".to_owned();
     h.state_mut().editor.path = named.display().to_string();
     h.step();
-    h.get_by_label("Save").click();
-    h.step();
-    h.step();
+    click(&mut h, "Save", 2);
     let saved = rf_homing::model::maze::Maze::load(&named).expect("saved");
     assert_eq!(saved.name, "my own name");
     let _ = std::fs::remove_dir_all(&dir);
@@ -1067,8 +1009,7 @@ fn the_views_keep_their_places_while_generations_arrive() {
     };
     h.step();
     let idle = places(&h);
-    h.get_by_label("Start").click();
-    run_until(&mut h, "a generation", |app| {
+    start_until(&mut h, "a generation", |app| {
         app.evolution.view.generations_seen >= 2
     });
     assert_eq!(places(&h), idle);
@@ -1139,6 +1080,14 @@ fn every_tab_holds_from_800x600_to_2560x1440() {
         let screen = Rect::from_min_size(Pos2::ZERO, size);
         let mut h = harness_sized(Launch::default(), size);
         load_folder(&mut h, &dir);
+        // The tab's snapshot, and a screenshot at the sizes the other tests' screenshots
+        // (1280 × 800) are not.
+        let shoot = |h: &mut Harness<'static, WorkbenchApp>, tab: &str| {
+            h.snapshot(format!("layout_{name}_{tab}"));
+            if size.x != 1280.0 {
+                save_screenshot(h, &format!("{tab}-{name}"));
+            }
+        };
         let visible = |h: &Harness<'static, WorkbenchApp>, labels: &[&str]| {
             for l in labels {
                 let r = h.get_by_label(l).rect();
@@ -1157,16 +1106,11 @@ fn every_tab_holds_from_800x600_to_2560x1440() {
                 "Pareto front",
             ],
         );
-        h.snapshot(format!("layout_{name}_evolution"));
-        if size.x != 1280.0 {
-            // 1280 × 800 is the other tests' screenshots.
-            save_screenshot(&mut h, &format!("evolution-{name}"));
-        }
+        shoot(&mut h, "evolution");
 
         let key = h.state().evolution.view.global_front()[0].key;
         h.state_mut().push(Command::select(key));
-        h.state_mut().settings.tab = Tab::Replay;
-        h.step();
+        show(&mut h, Tab::Replay);
         if let Some(r) = h.state_mut().replay.shown.as_mut() {
             r.playing = false;
             r.cursor = 100;
@@ -1183,18 +1127,14 @@ fn every_tab_holds_from_800x600_to_2560x1440() {
                 "Sensors",
             ],
         );
-        h.snapshot(format!("layout_{name}_replay"));
-        if size.x != 1280.0 {
-            // 1280 × 800 is the other tests' screenshots.
-            save_screenshot(&mut h, &format!("replay-{name}"));
-        }
+        shoot(&mut h, "replay");
 
-        h.state_mut().settings.tab = Tab::Editor;
-        h.state_mut().editor.path = repo("mazes/s-maze.json").display().to_string();
-        h.step();
-        h.get_by_label("Open").click();
-        h.step();
-        h.step();
+        in_editor(
+            &mut h,
+            &repo("mazes/s-maze.json").display().to_string(),
+            "Open",
+            2,
+        );
         // The status names the file opened: say it as the repository-relative
         // path so that the snapshot does not depend on where the checkout is.
         h.state_mut().editor.path = "mazes/s-maze.json".to_owned();
@@ -1204,14 +1144,9 @@ fn every_tab_holds_from_800x600_to_2560x1440() {
         h.step();
         h.step();
         visible(&h, &["New", "Open", "Save", "Undo", "name"]);
-        h.snapshot(format!("layout_{name}_editor"));
-        if size.x != 1280.0 {
-            // 1280 × 800 is the other tests' screenshots.
-            save_screenshot(&mut h, &format!("editor-{name}"));
-        }
+        shoot(&mut h, "editor");
 
-        h.state_mut().settings.tab = Tab::Evaluate;
-        h.step();
+        show(&mut h, Tab::Evaluate);
         h.get_by_label(rf_homing::frontend::gui::panels::evaluate::EVALUATE_LABEL)
             .click();
         h.step();
@@ -1256,8 +1191,7 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     let mut h = harness(Launch::default());
     load_folder(&mut h, &dir);
     assert!(!h.state().evolution.view.all_fronts().is_empty());
-    h.state_mut().settings.tab = Tab::Evaluate;
-    h.step();
+    show(&mut h, Tab::Evaluate);
     // Nothing evaluated yet: the tab explains itself; the front is the default target.
     assert!(
         h.query_by_label_contains("robustness protocol on controllers you already have")
@@ -1436,9 +1370,7 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
 
     // Scrolling an open maze list that lies over the trials' view scrolls the list, not the
     // view; with the list closed, the same scroll there zooms the view.
-    h.get_by_label("trials in").click();
-    h.step();
-    h.step();
+    click(&mut h, "trials in", 2);
     let item = h
         .query_all_by_label("mixed-20261214-1")
         .last()
@@ -1499,13 +1431,10 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     h.state_mut().settings.eval_extra_mazes.clear();
     let key = h.state().evolution.view.global_front()[0].key;
     h.state_mut().push(Command::select(key));
-    h.state_mut().settings.tab = Tab::Evaluate;
-    h.step();
-    h.get_by_label("the selected one").click();
-    h.step();
+    show(&mut h, Tab::Evaluate);
+    click(&mut h, "the selected one", 1);
     // One time limit for every maze, as --time-limit.
-    h.get_by_label("one time limit").click();
-    h.step();
+    click(&mut h, "one time limit", 1);
     h.state_mut().settings.eval_time_limit_secs = Some(20.0);
     h.get_by_label(EVALUATE_LABEL).click();
     h.step();
@@ -1542,8 +1471,7 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
             .is_some(),
         "the count is shown"
     );
-    h.get_by_label("Stop evaluation").click();
-    h.step();
+    click(&mut h, "Stop evaluation", 1);
     run_until(&mut h, "the stop", |a| a.evaluate.job.is_none());
     let shown = h.state().evaluate.shown.clone().expect("shown");
     assert!(shown.interrupted, "stopped before the end");
@@ -1579,8 +1507,7 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory_and_
         });
     }
     h.step();
-    h.get_by_label("Start").click();
-    h.step();
+    click(&mut h, "Start", 1);
     run_until(&mut h, "the run", |a| {
         a.evolution.status.starts_with("Finished") || a.error.is_some()
     });
@@ -1613,8 +1540,7 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory_and_
 
     let key = h.state().evolution.view.global_front()[0].key;
     h.state_mut().push(Command::select(key));
-    h.state_mut().settings.tab = Tab::Replay;
-    h.step();
+    show(&mut h, Tab::Replay);
     h.step();
     if let Some(r) = h.state_mut().replay.shown.as_mut() {
         r.playing = false;
@@ -1637,23 +1563,32 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory_and_
         .flat_map(|&to| active.iter().map(move |&from| (to, from)))
         .filter(|&(to, from)| net.weight_recurrent(to, from).is_some_and(|w| w != 0.0))
         .count();
-    assert!(nonzero > 0, "an evolved recurrent network has memory");
-    let links = format!("{nonzero} recurrent links");
-    assert!(
-        h.query_by_label_contains(&links).is_some(),
-        "every link between switched-on neurons is drawn: '{links}'"
-    );
     // And its direct input → output links, counted the same way.
     let direct = (0..rf_homing::model::ann::NUM_OUTPUTS)
         .flat_map(|o| (0..rf_homing::model::ann::NUM_INPUTS).map(move |i| (o, i)))
         .filter(|&(o, i)| net.weight_direct(o, i).is_some_and(|w| w != 0.0))
         .count();
-    assert!(direct > 0, "evolved direct links");
-    let links = format!("{direct} direct input-to-output links");
-    assert!(
-        h.query_by_label_contains(&links).is_some(),
-        "every direct link is drawn: '{links}'"
-    );
+    for (count, links, evolved, drawn) in [
+        (
+            nonzero,
+            "recurrent links",
+            "an evolved recurrent network has memory",
+            "every link between switched-on neurons is drawn",
+        ),
+        (
+            direct,
+            "direct input-to-output links",
+            "evolved direct links",
+            "every direct link is drawn",
+        ),
+    ] {
+        assert!(count > 0, "{evolved}");
+        let links = format!("{count} {links}");
+        assert!(
+            h.query_by_label_contains(&links).is_some(),
+            "{drawn}: '{links}'"
+        );
+    }
     save_screenshot(&mut h, "replay-recurrent-direct-links");
 }
 
@@ -1711,11 +1646,9 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     h.state_mut().settings.config_path = path.display().to_string();
     h.step();
     assert!(h.query_by_label("network").is_none(), "closed by default");
-    h.get_by_label("Beyond the paper (0 on)").click();
-    h.step();
+    click(&mut h, "Beyond the paper (0 on)", 1);
     click_in_view(&mut h, "network");
-    h.get_by_label("recurrent").click();
-    h.step();
+    click(&mut h, "recurrent", 1);
     for l in ["novelty", "generated mazes", "validation"] {
         click_in_view(&mut h, l);
         h.step();
@@ -1753,9 +1686,7 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     type_in_view(&mut h, "progress bonus", "300");
     assert_eq!(h.state().settings.config.evolution.progress_bonus, 300.0);
     click_in_view(&mut h, "progress measure");
-    h.get_by_label("over time").click();
-    h.step();
-    h.step();
+    click(&mut h, "over time", 2);
     assert_eq!(
         h.state().settings.config.evolution.progress_measure,
         rf_homing::experiment::config::ProgressMeasure::OverTime
@@ -1839,14 +1770,12 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     click_in_view(&mut h, "Load TOML");
     h.step();
     // Those settings were saved to no file: asked first.
-    h.get_by_label("Load anyway").click();
-    h.run_steps(3);
+    click(&mut h, "Load anyway", 3);
     assert_eq!(h.state().error, None);
     assert_eq!(h.state().settings.config, saved);
     // Switched off again: the paper's settings.
     click_in_view(&mut h, "network");
-    h.get_by_label("feed-forward").click();
-    h.step();
+    click(&mut h, "feed-forward", 1);
     for l in ["novelty", "generated mazes", "validation"] {
         click_in_view(&mut h, l);
         h.step();
@@ -1876,8 +1805,7 @@ fn a_validated_front_draws_every_chosen_controllers_path() {
     };
     let mut h = harness(launch);
     h.step();
-    h.get_by_label("Start").click();
-    h.step();
+    click(&mut h, "Start", 1);
     run_until(&mut h, "the run", |a| {
         a.evolution.status.starts_with("Finished") || a.error.is_some()
     });
@@ -2025,11 +1953,7 @@ fn issue_29_the_editor_brings_its_maze_back_with_its_file_and_save_never_wipes_t
     std::fs::copy(repo("mazes/s-maze.json"), &file).unwrap();
     let on_disk = std::fs::read_to_string(&file).unwrap();
     let mut h = harness(Launch::default());
-    h.state_mut().settings.tab = Tab::Editor;
-    h.state_mut().editor.path = file.display().to_string();
-    h.step();
-    h.get_by_label("Open").click();
-    h.run_steps(2);
+    in_editor(&mut h, &file.display().to_string(), "Open", 2);
     let opened = h.state().editor.maze.clone();
     assert!(!opened.obstacles.is_empty());
     let mut h = relaunch(&mut h);
@@ -2042,10 +1966,8 @@ fn issue_29_the_editor_brings_its_maze_back_with_its_file_and_save_never_wipes_t
     );
     assert!(!h.state().editor.is_dirty());
     // Save now writes what the file holds: nothing is lost.
-    h.state_mut().settings.tab = Tab::Editor;
-    h.step();
-    h.get_by_label("Save").click();
-    h.run_steps(3);
+    show(&mut h, Tab::Editor);
+    click(&mut h, "Save", 3);
     let saved = rf_homing::model::maze::Maze::load(&file).expect("still a maze");
     assert_eq!(saved.obstacles, opened.obstacles, "the obstacles are kept");
     // An edit is remembered too, still unsaved, and the file is untouched by the relaunch.
@@ -2070,12 +1992,8 @@ fn issue_29_saving_over_a_maze_the_editor_did_not_open_asks_first() {
     std::fs::copy(repo("mazes/o-maze.json"), &other).unwrap();
     let before = std::fs::read_to_string(&other).unwrap();
     let mut h = harness(Launch::default());
-    h.state_mut().settings.tab = Tab::Editor;
-    h.state_mut().editor.path = other.display().to_string();
-    h.step();
     // The blank maze, never loaded from that file: Save asks before replacing the O-maze.
-    h.get_by_label("Save").click();
-    h.run_steps(3);
+    in_editor(&mut h, &other.display().to_string(), "Save", 3);
     assert_eq!(
         std::fs::read_to_string(&other).unwrap(),
         before,
@@ -2086,14 +2004,11 @@ fn issue_29_saving_over_a_maze_the_editor_did_not_open_asks_first() {
             .is_some(),
         "the editor says what is there"
     );
-    h.get_by_label("Cancel").click();
-    h.run_steps(2);
+    click(&mut h, "Cancel", 2);
     assert_eq!(std::fs::read_to_string(&other).unwrap(), before);
     // Asked again and told to go ahead, it writes.
-    h.get_by_label("Save").click();
-    h.run_steps(3);
-    h.get_by_label("Overwrite").click();
-    h.run_steps(3);
+    click(&mut h, "Save", 3);
+    click(&mut h, "Overwrite", 3);
     let saved = rf_homing::model::maze::Maze::load(&other).unwrap();
     assert!(
         saved.obstacles.is_empty(),
@@ -2102,8 +2017,7 @@ fn issue_29_saving_over_a_maze_the_editor_did_not_open_asks_first() {
     // Now the editor's own file: Save again writes without asking.
     h.state_mut().editor.maze.arena.width_m = 1.2;
     h.step();
-    h.get_by_label("Save").click();
-    h.run_steps(3);
+    click(&mut h, "Save", 3);
     assert_eq!(
         rf_homing::model::maze::Maze::load(&other)
             .unwrap()
@@ -2135,8 +2049,7 @@ fn issue_29_save_toml_keeps_the_loaded_files_comments_asks_before_overwriting_an
     let mut h = harness(Launch::default());
     h.state_mut().settings.config_path = mine.display().to_string();
     h.step();
-    h.get_by_label("Load TOML").click();
-    h.run_steps(2);
+    click(&mut h, "Load TOML", 2);
     assert_eq!(h.state().settings.config.seed, 7);
     h.state_mut().settings.config.seed = 8;
     h.step();
@@ -2155,27 +2068,20 @@ fn issue_29_save_toml_keeps_the_loaded_files_comments_asks_before_overwriting_an
     let theirs = dir.join("theirs.toml");
     std::fs::copy(repo("tests/data/tiny.toml"), &theirs).unwrap();
     let before = std::fs::read_to_string(&theirs).unwrap();
-    h.state_mut().settings.config_path = theirs.display().to_string();
-    h.step();
-    h.get_by_label("Save TOML").click_accesskit();
-    h.run_steps(3);
+    save_toml_as(&mut h, theirs.display().to_string());
     assert_eq!(
         std::fs::read_to_string(&theirs).unwrap(),
         before,
         "not overwritten unasked"
     );
-    h.get_by_label("Cancel").click();
-    h.run_steps(2);
+    click(&mut h, "Cancel", 2);
     assert_eq!(std::fs::read_to_string(&theirs).unwrap(), before);
     // The bundled experiment is never written by default.
     let bundled = repo("assets/experiments/paper.toml");
     let _restore = Restore(bundled.clone(), std::fs::read(&bundled).unwrap());
     let before = std::fs::read_to_string(&bundled).unwrap();
     let default_path = rf_homing::frontend::gui::settings::Settings::default().config_path;
-    h.state_mut().settings.config_path = default_path.clone();
-    h.step();
-    h.get_by_label("Save TOML").click_accesskit();
-    h.run_steps(3);
+    save_toml_as(&mut h, default_path.clone());
     assert_eq!(
         std::fs::read_to_string(&bundled).unwrap(),
         before,
@@ -2221,13 +2127,30 @@ fn assert_same_results(dir: &std::path::Path, reference: &std::path::Path) {
     }
 }
 
-fn headless(args: &[&std::ffi::OsStr]) {
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rf-homing"))
-        .args(args)
-        .stdout(std::process::Stdio::null())
-        .status()
-        .expect("headless run");
-    assert!(status.success(), "{args:?}");
+/// Shows the tab `tab` (one frame drawn).
+fn show(h: &mut Harness<'static, WorkbenchApp>, tab: Tab) {
+    h.state_mut().settings.tab = tab;
+    h.step();
+}
+
+/// Saves the settings with Save TOML as `path` (typed into the settings' file field).
+fn save_toml_as(h: &mut Harness<'static, WorkbenchApp>, path: String) {
+    h.state_mut().settings.config_path = path;
+    h.step();
+    h.get_by_label("Save TOML").click_accesskit();
+    h.run_steps(3);
+}
+
+/// The tiny experiment of `generations` generations in the window, its results folder typed
+/// in as `folder`, not started yet.
+fn window_evolving_into(
+    generations: usize,
+    folder: &std::path::Path,
+) -> Harness<'static, WorkbenchApp> {
+    let mut h = harness(tiny_launch(generations));
+    h.step();
+    type_text(&mut h, "results folder", &folder.display().to_string());
+    h
 }
 
 #[test]
@@ -2235,25 +2158,15 @@ fn issue_29_an_experiment_evolved_in_the_window_is_a_results_folder_that_headles
  {
     let dir = scratch("window-results");
     let in_window = dir.join("in-window");
-    let mut h = harness(tiny_launch(3));
-    h.step();
-    type_text(&mut h, "results folder", &in_window.display().to_string());
-    h.get_by_label("Start").click();
-    run_until(&mut h, "the end of the experiment", |app| {
+    let mut h = window_evolving_into(3, &in_window);
+    start_until(&mut h, "the end of the experiment", |app| {
         app.evolution.status.starts_with("Finished") || app.error.is_some()
     });
     assert_eq!(h.state().error, None);
     // What headless mode writes for the same experiment, file for file.
     let by_headless = dir.join("headless");
     let tiny = repo("tests/data/tiny.toml");
-    headless(&[
-        "--headless".as_ref(),
-        "--quiet".as_ref(),
-        "--config".as_ref(),
-        tiny.as_os_str(),
-        "--out".as_ref(),
-        by_headless.as_os_str(),
-    ]);
+    common::succeeds(&mut common::headless(&tiny, &by_headless));
     assert_same_results(&in_window, &by_headless);
     // Nothing is lost by starting another: it is on disk.
     assert!(h.state().confirmation.is_none());
@@ -2267,33 +2180,16 @@ fn issue_29_an_experiment_evolved_in_the_window_is_a_results_folder_that_headles
 
     // Stopped in the window, it resumes headless and ends as an uninterrupted run.
     let stopped = dir.join("stopped");
-    let mut h = harness(tiny_launch(6));
-    h.step();
-    type_text(&mut h, "results folder", &stopped.display().to_string());
-    h.get_by_label("Start").click();
-    run_until(&mut h, "two generations", |app| {
+    let mut h = window_evolving_into(6, &stopped);
+    start_until(&mut h, "two generations", |app| {
         app.evolution.view.generations_seen >= 4
     });
     h.get_by_label("Stop").click();
     run_until(&mut h, "the stop", |app| !app.is_running());
     assert!(stopped.join("checkpoint").join("experiment.json").is_file());
-    headless(&[
-        "--headless".as_ref(),
-        "--quiet".as_ref(),
-        "--resume".as_ref(),
-        stopped.as_os_str(),
-    ]);
+    common::succeeds(&mut common::resume(&stopped));
     let full = dir.join("full");
-    headless(&[
-        "--headless".as_ref(),
-        "--quiet".as_ref(),
-        "--config".as_ref(),
-        tiny.as_os_str(),
-        "--generations".as_ref(),
-        "6".as_ref(),
-        "--out".as_ref(),
-        full.as_os_str(),
-    ]);
+    common::succeeds(common::headless(&tiny, &full).args(["--generations", "6"]));
     assert_same_results(&stopped, &full);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -2321,11 +2217,8 @@ fn last_frame_sent(h: &Harness<'static, WorkbenchApp>, want: &egui::ViewportComm
 fn issue_29_closing_the_window_asks_and_keeps_the_experiment_resumable_or_saved() {
     let dir = scratch("close");
     let folder = dir.join("evolving");
-    let mut h = harness(tiny_launch(100_000));
-    h.step();
-    type_text(&mut h, "results folder", &folder.display().to_string());
-    h.get_by_label("Start").click();
-    run_until(&mut h, "a generation", |app| {
+    let mut h = window_evolving_into(100_000, &folder);
+    start_until(&mut h, "a generation", |app| {
         app.evolution.view.generations_seen >= 2
     });
     request_close(&mut h);
@@ -2347,8 +2240,7 @@ fn issue_29_closing_the_window_asks_and_keeps_the_experiment_resumable_or_saved(
 
     // An experiment kept only in the window: closing asks, and Save results keeps it.
     let mut h = harness(tiny_launch(3));
-    h.get_by_label("Start").click();
-    run_until(&mut h, "the end of the experiment", |app| {
+    start_until(&mut h, "the end of the experiment", |app| {
         app.evolution.status.starts_with("Finished")
     });
     request_close(&mut h);
@@ -2358,8 +2250,7 @@ fn issue_29_closing_the_window_asks_and_keeps_the_experiment_resumable_or_saved(
         h.query_by_label_contains("goes when the window closes")
             .is_some()
     );
-    h.get_by_label("Cancel").click();
-    h.run_steps(2);
+    click(&mut h, "Cancel", 2);
     assert!(
         h.state().closing.is_none(),
         "the window stays, the question goes"
@@ -2369,8 +2260,7 @@ fn issue_29_closing_the_window_asks_and_keeps_the_experiment_resumable_or_saved(
     let saved = dir.join("saved");
     type_text(&mut h, "results folder", &saved.display().to_string());
     assert_eq!(h.state().settings.results_path, saved.display().to_string());
-    h.get_by_label("Save results").click();
-    h.run_steps(3);
+    click(&mut h, "Save results", 3);
     assert_eq!(h.state().error, None);
     assert!(saved.join("summary.json").is_file() && saved.join("history.csv").is_file());
     request_close(&mut h);
@@ -2452,15 +2342,15 @@ fn issue_29_every_history_plot_numbers_its_y_axis_and_an_empty_one_starts_at_gen
 #[test]
 fn issue_29_a_maze_that_failed_to_open_is_never_used_and_start_refuses_a_bad_maze_before_asking() {
     let mut h = harness(tiny_launch(3));
-    h.state_mut().settings.tab = Tab::Editor;
-    h.state_mut().editor.path = "/nonexistent/rf-homing/no-such-maze.json".to_owned();
-    h.step();
-    h.get_by_label("Open").click();
-    h.run_steps(2);
+    in_editor(
+        &mut h,
+        "/nonexistent/rf-homing/no-such-maze.json",
+        "Open",
+        2,
+    );
     assert!(h.state().editor.error.is_some(), "the failed open says so");
     h.get_by_label("Use for evolution").click();
-    h.get_by_label("Add to robustness tests").click();
-    h.run_steps(2);
+    click(&mut h, "Add to robustness tests", 2);
     assert_eq!(h.state().settings.config.evolution.mazes, ["arena"]);
     assert_eq!(
         h.state().settings.config.robustness.mazes,
@@ -2469,15 +2359,13 @@ fn issue_29_a_maze_that_failed_to_open_is_never_used_and_start_refuses_a_bad_maz
     // A finished experiment, then Start with a maze that does not load: refused at once,
     // without first asking to discard the experiment.
     h.state_mut().settings.tab = Tab::Evolution;
-    h.get_by_label("Start").click();
-    run_until(&mut h, "the end of the experiment", |app| {
+    start_until(&mut h, "the end of the experiment", |app| {
         app.evolution.status.starts_with("Finished")
     });
     h.state_mut().settings.config.evolution.mazes =
         vec!["/nonexistent/rf-homing/no-such-maze.json".to_owned()];
     h.step();
-    h.get_by_label("Start").click();
-    h.run_steps(3);
+    click(&mut h, "Start", 3);
     assert!(h.state().confirmation.is_none(), "nothing to ask about");
     let e = h.state().error.clone().expect("refused");
     assert!(e.contains("no-such-maze"), "{e}");
@@ -2493,10 +2381,8 @@ fn issue_29_the_editors_maze_goes_by_its_own_name_in_replay_and_in_the_evaluate_
     let mut h = harness(Launch::default());
     load_folder(&mut h, &dir);
     h.state_mut().editor.maze.name = "my-corridor".to_owned();
-    h.state_mut().settings.tab = Tab::Editor;
-    h.step();
-    h.get_by_label("Drive baseline avoider here").click();
-    h.run_steps(2);
+    show(&mut h, Tab::Editor);
+    click(&mut h, "Drive baseline avoider here", 2);
     let replay = h.state().replay.shown.as_ref().expect("a replay");
     assert_eq!(replay.maze_name, "my-corridor");
     h.state_mut().settings.tab = Tab::Evaluate;
@@ -2561,13 +2447,10 @@ fn issue_29_the_evaluate_tab_starts_from_the_experiments_own_test_and_forgets_an
     // A live experiment's own test too (the tiny experiment: seed 7, one trial, 6 s).
     h.state_mut().settings.eval_seed = 1;
     h.state_mut().settings.config.seed = 7;
-    h.state_mut().settings.tab = Tab::Evolution;
-    h.step();
-    h.get_by_label("Start").click();
-    h.run_steps(2);
+    show(&mut h, Tab::Evolution);
+    click(&mut h, "Start", 2);
     if h.state().confirmation.is_some() {
-        h.get_by_label("Discard it and start").click();
-        h.run_steps(2);
+        click(&mut h, "Discard it and start", 2);
     }
     run_until(&mut h, "a generation", |a| {
         a.evolution.view.generations_seen >= 1
@@ -2594,8 +2477,7 @@ fn issue_29_the_run_controls_stay_in_view_at_every_size() {
     ] {
         let mut h = harness_sized(Launch::default(), size);
         h.step();
-        h.get_by_label("Beyond the paper (0 on)").click();
-        h.run_steps(2);
+        click(&mut h, "Beyond the paper (0 on)", 2);
         scroll_to(&mut h, "Save TOML");
         let panel_right = h.state().evolution_drawn.expect("drawn").layout.maze.left() - 8.0;
         for l in ["Start", "Step", "Stop", "Reset"] {
@@ -2621,8 +2503,7 @@ fn issue_29_the_replay_says_what_a_hand_written_driver_is_and_what_the_signal_me
     h.state_mut().settings.tab = Tab::Replay;
     h.state_mut().settings.baseline = rf_homing::model::sim::BaselineKind::LeftWallFollower;
     h.step();
-    h.get_by_label("Replay left-hand wall follower").click();
-    h.run_steps(3);
+    click(&mut h, "Replay left-hand wall follower", 3);
     assert!(
         h.query_by_label_contains("The baseline has no network")
             .is_none()
@@ -2641,14 +2522,11 @@ fn issue_29_the_replay_says_what_a_hand_written_driver_is_and_what_the_signal_me
 #[test]
 fn issue_29_a_replay_on_a_hidden_tab_stands_still() {
     let mut h = harness(Launch::default());
-    h.state_mut().settings.tab = Tab::Replay;
-    h.step();
-    h.get_by_label("Replay baseline avoider").click();
-    h.run_steps(5);
+    show(&mut h, Tab::Replay);
+    click(&mut h, "Replay baseline avoider", 5);
     let r = h.state().replay.shown.as_ref().expect("a replay");
     assert!(r.playing);
-    h.state_mut().settings.tab = Tab::Evolution;
-    h.step();
+    show(&mut h, Tab::Evolution);
     let cursor = h.state().replay.shown.as_ref().unwrap().cursor;
     h.run_steps(10);
     assert_eq!(
@@ -2674,8 +2552,7 @@ fn issue_29_the_reference_front_and_the_config_file_are_named_after_what_was_loa
     let mut h = harness(Launch::default());
     h.state_mut().settings.load_path = dir.display().to_string();
     h.step();
-    h.get_by_label("Load as reference front").click();
-    h.run_steps(2);
+    click(&mut h, "Load as reference front", 2);
     let name = dir.file_name().unwrap().to_string_lossy().into_owned();
     assert!(
         h.query_by_label_contains(&format!("reference: {name}"))
@@ -2684,8 +2561,7 @@ fn issue_29_the_reference_front_and_the_config_file_are_named_after_what_was_loa
     );
     h.state_mut().settings.config_path = repo("tests/data/tiny.toml").display().to_string();
     h.step();
-    h.get_by_label("Load TOML").click();
-    h.run_steps(2);
+    click(&mut h, "Load TOML", 2);
     load_folder(&mut h, &dir);
     let note = h.state().evolution.config_note.clone().unwrap_or_default();
     assert!(!note.contains("tiny.toml"), "{note}");
@@ -2698,15 +2574,9 @@ fn issue_29_the_maze_lists_offer_the_editors_maze_and_recent_files() {
     let file = dir.join("corridor.json");
     std::fs::copy(repo("mazes/t-maze.json"), &file).unwrap();
     let mut h = harness(Launch::default());
-    h.state_mut().settings.tab = Tab::Editor;
-    h.state_mut().editor.path = file.display().to_string();
-    h.step();
-    h.get_by_label("Open").click();
-    h.run_steps(2);
-    h.state_mut().settings.tab = Tab::Replay;
-    h.step();
-    h.get_by_label("maze").click();
-    h.run_steps(2);
+    in_editor(&mut h, &file.display().to_string(), "Open", 2);
+    show(&mut h, Tab::Replay);
+    click(&mut h, "maze", 2);
     assert!(
         h.query_all_by_label_contains("corridor.json")
             .next()
@@ -2716,8 +2586,7 @@ fn issue_29_the_maze_lists_offer_the_editors_maze_and_recent_files() {
     h.key_press(egui::Key::Escape);
     h.state_mut().settings.tab = Tab::Evolution;
     h.run_steps(2);
-    h.get_by_label("evolution maze").click();
-    h.run_steps(2);
+    click(&mut h, "evolution maze", 2);
     assert!(
         h.query_all_by_label_contains("corridor.json")
             .next()
@@ -2748,8 +2617,7 @@ fn issue_29_an_emitter_inside_an_obstacle_is_not_a_valid_maze() {
 #[test]
 fn issue_29_the_validation_settings_say_what_they_are_on_their_labels() {
     let mut h = harness(tiny_launch(3));
-    h.get_by_label("Beyond the paper (0 on)").click();
-    h.step();
+    click(&mut h, "Beyond the paper (0 on)", 1);
     click_in_view(&mut h, "validation");
     for l in [
         "hall of fame every (generations)",
@@ -2767,16 +2635,14 @@ fn issue_29_loading_settings_over_edits_not_saved_to_a_file_asks_first() {
     // An edit saved to no file.
     h.state_mut().settings.config.runs = 5;
     h.step();
-    h.get_by_label("Load TOML").click();
-    h.run_steps(3);
+    click(&mut h, "Load TOML", 3);
     assert_eq!(
         h.state().settings.config.runs,
         5,
         "the edit stays until the user says"
     );
     assert!(h.state().confirmation.is_some(), "Load TOML asks first");
-    h.get_by_label("Load anyway").click();
-    h.run_steps(3);
+    click(&mut h, "Load anyway", 3);
     assert_eq!(
         h.state().settings.config.runs,
         2,
@@ -2787,18 +2653,15 @@ fn issue_29_loading_settings_over_edits_not_saved_to_a_file_asks_first() {
     h.state_mut().settings.config.generations = 9;
     h.state_mut().settings.load_path = dir.display().to_string();
     h.step();
-    h.get_by_label("Load results / controller").click();
-    h.run_steps(3);
+    click(&mut h, "Load results / controller", 3);
     assert_eq!(h.state().settings.config.generations, 9);
     assert!(
         h.state().confirmation.is_some(),
         "loading a folder asks first"
     );
-    h.get_by_label("Load anyway").click();
-    h.run_steps(3);
+    click(&mut h, "Load anyway", 3);
     assert_eq!(h.state().settings.config.generations, 3);
     // Settings as loaded: nothing to ask.
-    h.get_by_label("Load results / controller").click();
-    h.run_steps(3);
+    click(&mut h, "Load results / controller", 3);
     assert!(h.state().confirmation.is_none());
 }

@@ -16,6 +16,7 @@ use rf_homing::frontend::gui::settings::Tab;
 use rf_homing::session::Launch;
 
 mod common;
+use common::gui::click;
 use common::repo;
 
 fn launch(config: &str, generations: Option<usize>) -> Launch {
@@ -347,8 +348,7 @@ fn a_selected_homing_controller_exports_to_c_and_onnx_and_asks_before_overwritin
         .modified()
         .unwrap();
     assert_eq!(before, after, "not written over unasked");
-    h.get_by_label("Overwrite").click();
-    h.run_steps(2);
+    click(&mut h, "Overwrite", 2);
     assert!(h.state().error.is_none(), "{:?}", h.state().error);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -362,8 +362,7 @@ fn field_bounds(h: &Harness<'static, WorkbenchApp>, label: &str) -> (Option<f64>
 
 /// Types `text` into the numeric field labelled `label` and ends the edit with Enter.
 fn type_into(h: &mut Harness<'static, WorkbenchApp>, label: &str, text: &str) {
-    h.get_by_label(label).click();
-    h.run_steps(2);
+    click(h, label, 2);
     h.event(egui::Event::Text(text.to_owned()));
     h.step();
     h.key_press(egui::Key::Enter);
@@ -425,8 +424,7 @@ fn kheperax_mazes_open_in_the_editor_and_the_evaluate_tab_offers_them() {
     h.state_mut().settings.tab = Tab::Editor;
     h.state_mut().editor.path = repo("mazes/kheperax/standard.json").display().to_string();
     h.step();
-    h.get_by_label("Open").click();
-    h.run_steps(3);
+    click(&mut h, "Open", 3);
     assert!(
         h.state().editor.error.is_none(),
         "{:?}",
@@ -454,8 +452,7 @@ fn kheperax_mazes_open_in_the_editor_and_the_evaluate_tab_offers_them() {
     ] {
         assert!(shows(&h, name), "the Evaluate tab offers Kheperax's {name}");
     }
-    h.get_by_label("snake").click();
-    h.run_steps(2);
+    click(&mut h, "snake", 2);
     assert!(
         h.state()
             .settings

@@ -3,7 +3,7 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
 
 mod common;
-use common::{bin, repo, scratch, summary};
+use common::{bin, headless, repo, scratch, succeeds, summary};
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -30,19 +30,10 @@ fn rrd_rows(path: &Path) -> BTreeMap<String, usize> {
 fn tiny_headless_experiment_writes_a_complete_recording_and_summary() {
     let dir = scratch("tiny");
     let rrd = dir.join("run.rrd");
-    let out = bin()
-        .args(["--headless", "--quiet", "--config"])
-        .arg(repo("tests/data/tiny.toml"))
-        .arg("--out")
-        .arg(dir.join("results"))
-        .arg("--rerun-save")
-        .arg(&rrd)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeeds(
+        headless(&repo("tests/data/tiny.toml"), &dir.join("results"))
+            .arg("--rerun-save")
+            .arg(&rrd),
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
@@ -149,20 +140,8 @@ fn sigint_stops_after_a_generation_and_leaves_complete_files() {
     let dir = scratch("sigint");
     let rrd = dir.join("run.rrd");
     let results = dir.join("results");
-    let mut child = bin()
-        .args([
-            "--headless",
-            "--quiet",
-            "--generations",
-            "100000",
-            "--runs",
-            "1",
-            "--config",
-        ])
-        .arg(repo("tests/data/tiny.toml"))
-        .arg("--out")
-        .arg(&results)
-        .arg("--rerun-save")
+    let mut child = headless(&repo("tests/data/tiny.toml"), &results)
+        .args(["--generations", "100000", "--runs", "1", "--rerun-save"])
         .arg(&rrd)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
@@ -202,13 +181,7 @@ fn refused_config(name: &str, text: &str) -> String {
     let dir = scratch(name);
     let cfg = dir.join("bad.toml");
     std::fs::write(&cfg, text).expect("write");
-    let out = bin()
-        .args(["--headless", "--quiet", "--config"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(dir.join("out"))
-        .output()
-        .expect("runs");
+    let out = headless(&cfg, &dir.join("out")).output().expect("runs");
     assert_eq!(out.status.code(), Some(2), "bad configs exit 2");
     assert!(
         !dir.join("out").exists(),
@@ -360,18 +333,7 @@ fn without_wall_time(mut v: serde_json::Value) -> serde_json::Value {
 #[test]
 fn the_tiny_experiment_reproduces_its_golden_summary_bit_for_bit() {
     let dir = scratch("golden");
-    let out = bin()
-        .args(["--headless", "--quiet", "--config"])
-        .arg(repo("tests/data/tiny.toml"))
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeds(&mut headless(&repo("tests/data/tiny.toml"), &dir));
     let golden_path = repo("tests/data/golden/tiny-summary.json");
     if std::env::var_os("RF_HOMING_BLESS").is_some() {
         std::fs::copy(dir.join("summary.json"), &golden_path).expect("bless");

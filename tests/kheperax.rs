@@ -11,15 +11,18 @@ use rf_homing::model::kheperax::{
 };
 use serde_json::Value;
 
-/// The fixture's six mazes (and their file names).
-const MAZES: [&str; 6] = [
-    "standard",
-    "pointmaze",
-    "snake",
-    "quad_standard",
-    "quad_pointmaze",
-    "quad_snake",
-];
+/// The fixture's six mazes, as its `fixture.json` lists them (each one's results are in
+/// `fixture_<maze>.json`).
+fn mazes() -> Vec<String> {
+    let names: Vec<String> = json("fixture")["mazes"]
+        .as_array()
+        .expect("mazes")
+        .iter()
+        .map(|m| m.as_str().expect("a maze's name").to_owned())
+        .collect();
+    assert_eq!(names.len(), 6, "the fixture's mazes: {names:?}");
+    names
+}
 
 fn json(name: &str) -> Value {
     let text = std::fs::read_to_string(repo(&format!("tests/data/kheperax/{name}.json")))
@@ -104,7 +107,7 @@ fn world(doc: &Value) -> KheperaxWorld {
 #[test]
 fn every_fixture_policy_ends_where_kheperax_puts_it_bit_for_bit() {
     let policies = policies();
-    for maze in MAZES {
+    for maze in mazes() {
         let doc = json(&format!("fixture_{maze}"));
         let w = world(&doc);
         let results = &doc["results"];
@@ -159,7 +162,7 @@ const FILE_PARITY_TOLERANCE: f32 = 4e-4;
 #[test]
 fn through_the_bundled_maze_files_at_least_99_percent_of_policies_agree_in_every_maze() {
     let policies = policies();
-    for maze in MAZES {
+    for maze in mazes() {
         let doc = json(&format!("fixture_{maze}"));
         let path = repo(&format!("mazes/kheperax/{}.json", maze.replace('_', "-")));
         let file = rf_homing::model::maze::Maze::load(&path).expect("the maze file loads");
@@ -205,7 +208,7 @@ fn through_the_bundled_maze_files_at_least_99_percent_of_policies_agree_in_every
 #[test]
 fn a_stepped_episode_is_the_whole_episode_step_by_step_under_both_contacts() {
     let policies = policies();
-    for maze in MAZES {
+    for maze in mazes() {
         let w = std::sync::Arc::new(world(&json(&format!("fixture_{maze}"))));
         for contact in [Contact::KheperaxExact, Contact::Sliding] {
             let (mut stuck, mut slid) = (0, 0);

@@ -3,7 +3,10 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
 mod common;
-use common::{bin, repo, scratch, succeeds, summary_without_wall_time, tiny_config};
+use common::{
+    bin, evaluate, headless, repo, resume, scratch, succeeds, summary_without_wall_time, sweep,
+    tiny_config,
+};
 
 use std::collections::BTreeMap;
 use std::ffi::OsStr;
@@ -107,6 +110,19 @@ fn assert_same_tree(
     }
 }
 
+/// Makes a FIFO at `path`.
+fn mkfifo(path: &Path) {
+    assert!(
+        Command::new("mkfifo")
+            .arg(path)
+            .status()
+            .expect("mkfifo")
+            .success(),
+        "mkfifo {}",
+        path.display()
+    );
+}
+
 /// Runs `command` to its end, failing the test if it is still running after `secs`.
 fn within(secs: u64, command: &mut Command) -> Output {
     let mut child = command
@@ -146,9 +162,9 @@ fn within(secs: u64, command: &mut Command) -> Output {
     }
 }
 
-/// The binary with `args`, run to its end within 60 s.
-fn rf(args: &[&OsStr]) -> Output {
-    within(60, bin().args(args))
+/// Runs `command` (of the binary) to its end within 60 s.
+fn rf(command: &mut Command) -> Output {
+    within(60, command)
 }
 
 /// Asserts the command was refused as bad input (exit 2); its stderr.
@@ -172,17 +188,7 @@ fn ok(out: &Output, what: &str) -> String {
 fn experiment(dir: &Path, out: &Path, edits: &[(&str, &str)]) {
     let name = format!("{}.toml", out.file_name().expect("name").to_string_lossy());
     let cfg = tiny_config(dir, &name, edits);
-    ok(
-        &rf(&[
-            "--headless".as_ref(),
-            "--quiet".as_ref(),
-            "--config".as_ref(),
-            cfg.as_os_str(),
-            "--out".as_ref(),
-            out.as_os_str(),
-        ]),
-        "the tiny experiment",
-    );
+    ok(&rf(&mut headless(&cfg, out)), "the tiny experiment");
 }
 
 /// The tiny experiment with three runs, as three shards `a`, `b`, `c` under `dir`.
@@ -191,17 +197,9 @@ fn three_shards(dir: &Path) -> Vec<PathBuf> {
     (0..3)
         .map(|i| {
             let out = dir.join(["a", "b", "c"][i]);
+            let shard = format!("{i}/3");
             ok(
-                &rf(&[
-                    "--headless".as_ref(),
-                    "--quiet".as_ref(),
-                    "--config".as_ref(),
-                    cfg.as_os_str(),
-                    "--shard".as_ref(),
-                    format!("{i}/3").as_ref(),
-                    "--out".as_ref(),
-                    out.as_os_str(),
-                ]),
+                &rf(headless(&cfg, &out).args(["--shard", &shard])),
                 "a shard",
             );
             out
@@ -216,6 +214,13 @@ fn merge_args<'a>(out: &'a Path, force: bool, shards: &'a [&'a Path]) -> Vec<&'a
     }
     args.extend(shards.iter().map(|s| s.as_os_str()));
     args
+}
+
+/// `rf-homing merge` of `shards` into `out` (with `force`, over what is there).
+fn merge(out: &Path, force: bool, shards: &[&Path]) -> Command {
+    let mut command = bin();
+    command.args(merge_args(out, force, shards));
+    command
 }
 
 /// A process of this test, killed (SIGKILL) when dropped, so that a failing assertion leaves
@@ -238,11 +243,7 @@ fn long_experiment(dir: &Path, out: &Path) -> Running {
         &[("generations = 3", "generations = 100000")],
     );
     let mut child = Running(
-        bin()
-            .args(["--headless", "--quiet", "--config"])
-            .arg(&cfg)
-            .arg("--out")
-            .arg(out)
+        headless(&cfg, out)
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
@@ -313,11 +314,11 @@ fn merge_checks_every_shard_before_it_touches_the_merged_folder() {
     let (a, b, c) = (&shards[0], &shards[1], &shards[2]);
     let merged = dir.join("merged");
     ok(
-        &rf(&merge_args(&merged, false, &[a, b, c])),
+        &rf(&mut merge(&merged, false, &[a, b, c])),
         "the whole merge",
     );
     let before = tree(&merged);
-    let err = refused(&rf(&merge_args(&merged, true, &[a, b])), "a missing shard");
+    let err = refused(&rf(&mut merge(&merged, true, &[a, b])), "a missing shard");
     assert!(
         err.contains("run 2 of 3 is in none of the folders"),
         "{err}"
@@ -328,7 +329,7 @@ fn merge_checks_every_shard_before_it_touches_the_merged_folder() {
         "after a refused merge (shard missing)",
     );
     let err = refused(
-        &rf(&merge_args(&merged, true, &[a, b, c, a])),
+        &rf(&mut merge(&merged, true, &[a, b, c, a])),
         "a shard given twice",
     );
     assert!(err.contains("run 0 is in both"), "{err}");
@@ -406,67 +407,54 @@ fn an_experiment_name_must_be_a_plain_file_name() {
 fn a_fifo_or_a_folder_as_an_input_file_is_refused_without_hanging() {
     let dir = scratch("fifo");
     let fifo = dir.join("input.fifo");
-    assert!(
-        Command::new("mkfifo")
-            .arg(&fifo)
-            .status()
-            .expect("mkfifo")
-            .success()
-    );
+    mkfifo(&fifo);
     let out = dir.join("out");
     let tiny = repo("tests/data/tiny.toml");
-    let cases: Vec<(&str, Vec<&OsStr>, i32)> = vec![
+    let with = |mut command: Command, args: &[&OsStr]| {
+        command.args(args);
+        command
+    };
+    let cases = [
         (
             "check-maze",
-            vec!["check-maze".as_ref(), fifo.as_os_str()],
+            with(bin(), &["check-maze".as_ref(), fifo.as_os_str()]),
             1,
         ),
         (
             "--maze",
-            vec![
-                "--headless".as_ref(),
-                "--quiet".as_ref(),
-                "--config".as_ref(),
-                tiny.as_os_str(),
-                "--maze".as_ref(),
-                fifo.as_os_str(),
-                "--out".as_ref(),
-                out.as_os_str(),
-            ],
+            with(
+                headless(&tiny, &out),
+                &["--maze".as_ref(), fifo.as_os_str()],
+            ),
             2,
         ),
-        (
-            "--config",
-            vec![
-                "--headless".as_ref(),
-                "--quiet".as_ref(),
-                "--config".as_ref(),
-                fifo.as_os_str(),
-                "--out".as_ref(),
-                out.as_os_str(),
-            ],
-            2,
-        ),
+        ("--config", headless(&fifo, &out), 2),
         (
             "evaluate",
-            vec![
-                "evaluate".as_ref(),
-                fifo.as_os_str(),
-                "--mazes".as_ref(),
-                "arena".as_ref(),
-                "--out".as_ref(),
-                out.as_os_str(),
-            ],
+            with(
+                bin(),
+                &[
+                    "evaluate".as_ref(),
+                    fifo.as_os_str(),
+                    "--mazes".as_ref(),
+                    "arena".as_ref(),
+                    "--out".as_ref(),
+                    out.as_os_str(),
+                ],
+            ),
             2,
         ),
         (
             "sweep plan",
-            vec!["sweep".as_ref(), "plan".as_ref(), fifo.as_os_str()],
+            with(
+                bin(),
+                &["sweep".as_ref(), "plan".as_ref(), fifo.as_os_str()],
+            ),
             2,
         ),
     ];
-    for (what, args, code) in cases {
-        let run = within(20, bin().args(&args));
+    for (what, mut command, code) in cases {
+        let run = within(20, &mut command);
         let err = String::from_utf8_lossy(&run.stderr);
         assert_eq!(run.status.code(), Some(code), "{what}: {err}");
         assert!(
@@ -477,7 +465,7 @@ fn a_fifo_or_a_folder_as_an_input_file_is_refused_without_hanging() {
     }
     let folder = dir.join("a-folder.json");
     std::fs::create_dir_all(&folder).expect("folder");
-    let run = within(20, bin().args(["check-maze".as_ref(), folder.as_os_str()]));
+    let run = within(20, bin().arg("check-maze").arg(&folder));
     assert!(
         String::from_utf8_lossy(&run.stderr).contains("not a regular file"),
         "a folder is no maze file"
@@ -487,23 +475,9 @@ fn a_fifo_or_a_folder_as_an_input_file_is_refused_without_hanging() {
         let results = dir.join(format!("results-{}", file.replace('/', "-")));
         experiment(&dir, &results, &[]);
         std::fs::remove_file(results.join(file)).expect("remove");
-        assert!(
-            Command::new("mkfifo")
-                .arg(results.join(file))
-                .status()
-                .expect("mkfifo")
-                .success()
-        );
+        mkfifo(&results.join(file));
         let before = unlocked_tree(&results);
-        let err = refused(
-            &within(
-                20,
-                bin()
-                    .args(["--headless", "--quiet", "--resume"])
-                    .arg(&results),
-            ),
-            file,
-        );
+        let err = refused(&within(20, &mut resume(&results)), file);
         assert!(
             err.contains(file) && err.contains("not a regular file"),
             "{file}: {err}"
@@ -520,60 +494,27 @@ fn a_bad_rerun_save_is_refused_before_the_results_folder_is_touched() {
     let results = dir.join("results");
     experiment(&dir, &results, &[]);
     let evaluation = dir.join("evaluation");
-    ok(
-        &rf(&[
-            "evaluate".as_ref(),
-            "--quiet".as_ref(),
-            results.as_os_str(),
-            "--out".as_ref(),
-            evaluation.as_os_str(),
-        ]),
-        "an evaluation",
-    );
+    ok(&rf(&mut evaluate(&results, &evaluation)), "an evaluation");
     let missing_folder = dir.join("no-such-folder/run.rrd");
     let a_folder = dir.join("a-folder.rrd");
     std::fs::create_dir_all(&a_folder).expect("folder");
     let fifo = dir.join("a-fifo.rrd");
-    assert!(
-        Command::new("mkfifo")
-            .arg(&fifo)
-            .status()
-            .expect("mkfifo")
-            .success()
-    );
+    mkfifo(&fifo);
     let tiny = repo("tests/data/tiny.toml");
     for rrd in [&missing_folder, &a_folder, &fifo] {
         let before = tree(&dir);
-        let err = refused(
-            &within(
-                20,
-                bin()
-                    .args(["--headless", "--quiet", "--force", "--config"])
-                    .arg(&tiny)
-                    .arg("--out")
-                    .arg(&results)
-                    .arg("--rerun-save")
-                    .arg(rrd),
-            ),
-            "a bad --rerun-save",
-        );
-        assert!(err.contains("--rerun-save"), "{err}");
-        assert_same_tree(&before, &tree(&dir), "headless with a bad --rerun-save");
-        let err = refused(
-            &within(
-                20,
-                bin()
-                    .args(["evaluate", "--quiet", "--force"])
-                    .arg(&results)
-                    .arg("--out")
-                    .arg(&evaluation)
-                    .arg("--rerun-save")
-                    .arg(rrd),
-            ),
-            "evaluate with a bad --rerun-save",
-        );
-        assert!(err.contains("--rerun-save"), "{err}");
-        assert_same_tree(&before, &tree(&dir), "evaluate with a bad --rerun-save");
+        for (command, mut run) in [
+            ("headless", headless(&tiny, &results)),
+            ("evaluate", evaluate(&results, &evaluation)),
+        ] {
+            let what = format!("{command} with a bad --rerun-save");
+            let err = refused(
+                &within(20, run.args(["--force", "--rerun-save"]).arg(rrd)),
+                &what,
+            );
+            assert!(err.contains("--rerun-save"), "{what}: {err}");
+            assert_same_tree(&before, &tree(&dir), &what);
+        }
     }
 }
 
@@ -587,17 +528,14 @@ fn shard_counts_are_bounded_by_the_runs() {
     let root = dir.join("jobs");
     for shards in ["18446744073709551615", "100000000", "3", "0"] {
         for command in [&["plan"][..], &["run", "--job", "0"][..]] {
-            let mut args: Vec<&OsStr> = vec!["sweep".as_ref()];
-            args.extend(command.iter().map(|a| a.as_ref() as &OsStr));
-            args.extend([
-                tiny.as_os_str(),
-                "--shards".as_ref(),
-                shards.as_ref(),
-                "--out-root".as_ref(),
-                root.as_os_str(),
-            ]);
+            let (verb, rest) = command.split_first().expect("a verb");
             let err = refused(
-                &within(20, bin().current_dir(&dir).args(&args)),
+                &within(
+                    20,
+                    sweep(verb, &tiny, shards, &root)
+                        .current_dir(&dir)
+                        .args(rest),
+                ),
                 &format!("--shards {shards}"),
             );
             assert!(err.contains("--shards"), "{err}");
@@ -607,29 +545,17 @@ fn shard_counts_are_bounded_by_the_runs() {
     for shard in ["2/3", "0/18446744073709551615"] {
         let out = dir.join("out");
         let err = refused(
-            &rf(&[
-                "--headless".as_ref(),
-                "--quiet".as_ref(),
-                "--config".as_ref(),
-                tiny.as_os_str(),
-                "--shard".as_ref(),
-                shard.as_ref(),
-                "--out".as_ref(),
-                out.as_os_str(),
-            ]),
+            &rf(headless(&tiny, &out).args(["--shard", shard])),
             &format!("--shard {shard} of a 2-run experiment"),
         );
         assert!(err.contains("--shard") && err.contains("2 runs"), "{err}");
         assert!(!out.exists(), "nothing written");
     }
     let plan = ok(
-        &rf(&[
-            "sweep".as_ref(),
-            "plan".as_ref(),
-            tiny.as_os_str(),
-            "--shards".as_ref(),
-            "2".as_ref(),
-        ]),
+        &rf(bin()
+            .args(["sweep", "plan"])
+            .arg(&tiny)
+            .args(["--shards", "2"])),
         "two shards of two runs",
     );
     assert!(plan.contains("2 jobs (1 settings × 2 shards)"), "{plan}");
@@ -644,15 +570,7 @@ fn force_refuses_a_folder_with_an_experiment_running_inside_it() {
     let mut running = long_experiment(&dir, &parent.join("exp"));
     let tiny = repo("tests/data/tiny.toml");
     let err = refused(
-        &rf(&[
-            "--headless".as_ref(),
-            "--quiet".as_ref(),
-            "--config".as_ref(),
-            tiny.as_os_str(),
-            "--out".as_ref(),
-            parent.as_os_str(),
-            "--force".as_ref(),
-        ]),
+        &rf(headless(&tiny, &parent).arg("--force")),
         "--force over a running experiment",
     );
     assert!(err.contains("in use by another rf-homing process"), "{err}");
@@ -708,7 +626,7 @@ fn every_subcommand_stops_on_the_first_signal_and_merge_finishes_on_a_second_try
     let shards = three_shards(&dir);
     let refs: Vec<&Path> = shards.iter().map(PathBuf::as_path).collect();
     let reference = dir.join("reference");
-    ok(&rf(&merge_args(&reference, false, &refs)), "a whole merge");
+    ok(&rf(&mut merge(&reference, false, &refs)), "a whole merge");
     let expected = results_tree(&reference);
     for sig in ["INT", "TERM", "HUP", "KILL"] {
         let out = dir.join(format!("merged-{sig}"));
@@ -740,7 +658,7 @@ fn every_subcommand_stops_on_the_first_signal_and_merge_finishes_on_a_second_try
             !out.join("summary.json").exists(),
             "SIG{sig}: the merge stopped before its end"
         );
-        ok(&rf(&merge_args(&out, false, &refs)), "the same merge again");
+        ok(&rf(&mut merge(&out, false, &refs)), "the same merge again");
         assert_same_tree(
             &expected,
             &results_tree(&out),
@@ -764,14 +682,7 @@ fn a_resumed_folder_equals_an_uninterrupted_one_file_for_file() {
         ],
     );
     let reference = dir.join("reference");
-    let run = |out: &Path| {
-        let mut c = bin();
-        c.args(["--headless", "--quiet", "--config"])
-            .arg(&cfg)
-            .arg("--out")
-            .arg(out);
-        c
-    };
+    let run = |out: &Path| headless(&cfg, out);
     succeeds(&mut run(&reference));
     let expected = results_tree(&reference);
     for sig in ["INT", "KILL"] {
@@ -806,7 +717,7 @@ fn a_resumed_folder_equals_an_uninterrupted_one_file_for_file() {
                 std::fs::write(out.join(tmp), "half a file").expect("tmp");
             }
         }
-        succeeds(bin().args(["--headless", "--quiet", "--resume"]).arg(&out));
+        succeeds(&mut resume(&out));
         assert_same_tree(
             &expected,
             &results_tree(&out),
@@ -828,27 +739,14 @@ fn a_refused_command_writes_nothing() {
     std::fs::write(user.join("notes.txt"), "mine").expect("file");
     let before = tree(&user);
     refused(
-        &rf(&[
-            "--headless".as_ref(),
-            "--quiet".as_ref(),
-            "--config".as_ref(),
-            tiny.as_os_str(),
-            "--out".as_ref(),
-            user.as_os_str(),
-        ]),
+        &rf(&mut headless(&tiny, &user)),
         "a run into a user's folder",
     );
     assert_same_tree(&before, &tree(&user), "a refused run");
     let results = dir.join("results");
     experiment(&dir, &results, &[]);
     let err = refused(
-        &rf(&[
-            "evaluate".as_ref(),
-            "--quiet".as_ref(),
-            results.as_os_str(),
-            "--out".as_ref(),
-            user.as_os_str(),
-        ]),
+        &rf(&mut evaluate(&results, &user)),
         "an evaluation into a user's folder",
     );
     assert!(err.contains("is not empty"), "{err}");
@@ -856,11 +754,7 @@ fn a_refused_command_writes_nothing() {
     // A refused --resume of a folder that does not exist.
     let missing = dir.join("missing");
     refused(
-        &rf(&[
-            "--headless".as_ref(),
-            "--resume".as_ref(),
-            missing.as_os_str(),
-        ]),
+        &rf(bin().arg("--headless").arg("--resume").arg(&missing)),
         "--resume of nothing",
     );
     assert!(!missing.exists(), "a refused --resume creates nothing");
@@ -868,7 +762,7 @@ fn a_refused_command_writes_nothing() {
     let shards = three_shards(&dir);
     let merged = dir.join("merged");
     refused(
-        &rf(&merge_args(&merged, false, &[&shards[0], &shards[1]])),
+        &rf(&mut merge(&merged, false, &[&shards[0], &shards[1]])),
         "a merge with a shard missing",
     );
     assert!(!merged.exists(), "a refused merge creates nothing");
@@ -879,18 +773,9 @@ fn a_refused_command_writes_nothing() {
     let root = dir.join("jobs");
     for job in 0..3 {
         ok(
-            &rf(&[
-                "sweep".as_ref(),
-                "run".as_ref(),
-                cfg.as_os_str(),
-                "--shards".as_ref(),
-                "2".as_ref(),
-                "--out-root".as_ref(),
-                root.as_os_str(),
-                "--job".as_ref(),
-                job.to_string().as_ref(),
-                "--quiet".as_ref(),
-            ]),
+            &rf(sweep("run", &cfg, "2", &root)
+                .args(["--job", &job.to_string()])
+                .arg("--quiet")),
             "a sweep job",
         );
     }
@@ -904,7 +789,7 @@ fn a_refused_command_writes_nothing() {
     .collect();
     let refs: Vec<&Path> = jobs.iter().map(PathBuf::as_path).collect();
     let err = refused(
-        &rf(&merge_args(&merged, false, &refs)),
+        &rf(&mut merge(&merged, false, &refs)),
         "a sweep merge with a job missing",
     );
     assert!(
@@ -930,7 +815,7 @@ fn the_reachability_check_agrees_with_the_geometry_at_every_allowed_range() {
         )
         .expect("maze");
         ok(
-            &rf(&["check-maze".as_ref(), path.as_os_str()]),
+            &rf(bin().arg("check-maze").arg(&path)),
             &format!("an empty arena with range {range} m"),
         );
     }
@@ -995,7 +880,7 @@ fn sweep_plan_checks_every_setting_and_a_job_resumes_only_its_own_shard() {
     )
     .expect("config");
     let err = refused(
-        &rf(&["sweep".as_ref(), "plan".as_ref(), cfg.as_os_str()]),
+        &rf(bin().args(["sweep", "plan"]).arg(&cfg)),
         "a setting with a missing maze",
     );
     assert!(
@@ -1005,20 +890,7 @@ fn sweep_plan_checks_every_setting_and_a_job_resumes_only_its_own_shard() {
     let cfg = dir.join("four.toml");
     std::fs::write(&cfg, tiny.replace("runs = 2", "runs = 4")).expect("config");
     let root = dir.join("jobs");
-    let job = |shards: &str| {
-        rf(&[
-            "sweep".as_ref(),
-            "run".as_ref(),
-            cfg.as_os_str(),
-            "--shards".as_ref(),
-            shards.as_ref(),
-            "--out-root".as_ref(),
-            root.as_os_str(),
-            "--job".as_ref(),
-            "1".as_ref(),
-            "--quiet".as_ref(),
-        ])
-    };
+    let job = |shards: &str| rf(sweep("run", &cfg, shards, &root).args(["--job", "1", "--quiet"]));
     ok(&job("2"), "job 1 of 2 shards");
     let before = unlocked_tree(&root);
     let err = refused(&job("4"), "job 1 of 4 shards in the folder of job 1 of 2");
@@ -1049,15 +921,7 @@ fn a_run_checkpoint_of_another_experiment_is_refused_at_load() {
     )
     .expect("swap");
     let before = unlocked_tree(&mine);
-    let err = refused(
-        &rf(&[
-            "--headless".as_ref(),
-            "--quiet".as_ref(),
-            "--resume".as_ref(),
-            mine.as_os_str(),
-        ]),
-        "a swapped checkpoint",
-    );
+    let err = refused(&rf(&mut resume(&mine)), "a swapped checkpoint");
     assert!(
         err.contains("run0.json") && err.contains("another experiment"),
         "{err}"
@@ -1070,15 +934,7 @@ fn a_run_checkpoint_of_another_experiment_is_refused_at_load() {
         .expect("object")
         .remove("identity");
     std::fs::write(mine.join("checkpoint/run0.json"), unstamped.to_string()).expect("write");
-    let err = refused(
-        &rf(&[
-            "--headless".as_ref(),
-            "--quiet".as_ref(),
-            "--resume".as_ref(),
-            mine.as_os_str(),
-        ]),
-        "a run file without an identity",
-    );
+    let err = refused(&rf(&mut resume(&mine)), "a run file without an identity");
     assert!(
         err.contains("run0.json") && err.contains("no experiment identity"),
         "{err}"
@@ -1098,11 +954,7 @@ fn a_run_checkpoint_of_another_experiment_is_refused_at_load() {
         v.as_object_mut().expect("object").remove("identity");
         std::fs::write(cp.join(run), v.to_string()).expect("write");
     }
-    succeeds(
-        bin()
-            .args(["--headless", "--quiet", "--resume"])
-            .arg(&legacy),
-    );
+    succeeds(&mut resume(&legacy));
 }
 
 /// Issue 30, 13: `generate-mazes` wrote into a folder locked by a running experiment, and
@@ -1114,13 +966,9 @@ fn no_command_writes_over_a_running_experiment_or_its_own_inputs() {
     let busy = dir.join("busy");
     let running = long_experiment(&dir, &busy);
     let err = refused(
-        &rf(&[
-            "generate-mazes".as_ref(),
-            "--count".as_ref(),
-            "2".as_ref(),
-            "--out".as_ref(),
-            busy.as_os_str(),
-        ]),
+        &rf(bin()
+            .args(["generate-mazes", "--count", "2", "--out"])
+            .arg(&busy)),
         "generate-mazes into a running experiment's folder",
     );
     assert!(err.contains("in use by another rf-homing process"), "{err}");
@@ -1139,29 +987,13 @@ fn no_command_writes_over_a_running_experiment_or_its_own_inputs() {
         .expect("entry")
         .path();
     let err = refused(
-        &rf(&[
-            "evaluate".as_ref(),
-            "--quiet".as_ref(),
-            results.as_os_str(),
-            "--out".as_ref(),
-            results.as_os_str(),
-            "--force".as_ref(),
-        ]),
+        &rf(evaluate(&results, &results).arg("--force")),
         "evaluate R --out R --force",
     );
     assert!(err.contains("--out"), "{err}");
     assert_same_tree(&before, &tree(&results), "evaluate over its own source");
     let err = refused(
-        &rf(&[
-            "evaluate".as_ref(),
-            "--quiet".as_ref(),
-            controller.as_os_str(),
-            "--mazes".as_ref(),
-            "arena".as_ref(),
-            "--out".as_ref(),
-            results.as_os_str(),
-            "--force".as_ref(),
-        ]),
+        &rf(evaluate(&controller, &results).args(["--mazes", "arena", "--force"])),
         "evaluate R/controllers/C --out R --force",
     );
     assert!(err.contains("--out"), "{err}");
@@ -1174,7 +1006,7 @@ fn no_command_writes_over_a_running_experiment_or_its_own_inputs() {
     let refs: Vec<&Path> = shards.iter().map(PathBuf::as_path).collect();
     let before = tree(&dir);
     let err = refused(
-        &rf(&merge_args(&shards[0], true, &refs)),
+        &rf(&mut merge(&shards[0], true, &refs)),
         "merge over a shard",
     );
     assert!(err.contains("--out"), "{err}");
@@ -1198,14 +1030,7 @@ fn the_episodes_of_an_experiment_are_bounded_and_a_refusal_says_the_cost() {
     );
     let out = dir.join("out");
     let err = refused(
-        &rf(&[
-            "--headless".as_ref(),
-            "--quiet".as_ref(),
-            "--config".as_ref(),
-            cfg.as_os_str(),
-            "--out".as_ref(),
-            out.as_os_str(),
-        ]),
+        &rf(&mut headless(&cfg, &out)),
         "an experiment of 10^13 evaluations",
     );
     assert!(

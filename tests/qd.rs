@@ -3,7 +3,10 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
 mod common;
-use common::{assert_same_results, bin, repo, scratch, summary_without_wall_time as summary};
+use common::{
+    assert_same_results, evaluate, headless, merge, repo, resume, scratch, succeeds,
+    summary_without_wall_time as summary,
+};
 
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
@@ -12,8 +15,13 @@ use std::time::{Duration, Instant};
 /// The tiny MOME experiment on Kheperax's task, with `edit` applied to its text.
 fn mome(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
     let text = std::fs::read_to_string(repo("tests/data/tiny-mome.toml")).expect("tiny-mome");
+    write_config(dir, name, &edit(text))
+}
+
+/// `text` written into `dir` as `<name>.toml`; its path.
+fn write_config(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(format!("{name}.toml"));
-    std::fs::write(&path, edit(text)).expect("config");
+    std::fs::write(&path, text).expect("config");
     path
 }
 
@@ -32,34 +40,20 @@ fn map_elites_homing(dir: &Path, name: &str, edit: impl Fn(String) -> String) ->
         text.contains("[map_elites]"),
         "the tiny config changed shape"
     );
-    let path = dir.join(format!("{name}.toml"));
-    std::fs::write(&path, edit(text)).expect("config");
-    path
+    write_config(dir, name, &edit(text))
 }
 
-fn headless(args: &[&std::ffi::OsStr]) -> std::process::Output {
-    bin()
-        .args(["--headless", "--quiet"])
-        .args(args)
-        .output()
-        .expect("runs")
+/// Runs the experiment file `cfg` headless into `out` (with `extra` arguments), which must
+/// succeed.
+fn run_ok(cfg: &Path, out: &Path, extra: &[&str]) {
+    succeeds(headless(cfg, out).args(extra));
 }
 
-fn run_ok(cfg: &Path, out: &Path, extra: &[&std::ffi::OsStr]) {
-    let mut args: Vec<&std::ffi::OsStr> = vec![
-        "--config".as_ref(),
-        cfg.as_os_str(),
-        "--out".as_ref(),
-        out.as_os_str(),
-    ];
-    args.extend_from_slice(extra);
-    let o = headless(&args);
-    assert!(
-        o.status.success(),
-        "{}: {}",
-        cfg.display(),
-        String::from_utf8_lossy(&o.stderr)
-    );
+/// The number `key` of the `qd` object of the results folder `dir`'s summary.
+fn qd_score(dir: &Path, key: &str) -> f64 {
+    summary(dir)["qd"][key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("qd.{key} in {}", dir.display()))
 }
 
 /// The two folders hold the same results, and a QD run's: its summary's `qd` object.
@@ -94,12 +88,11 @@ fn map_elites_and_mome_give_the_same_bits_for_any_thread_count() {
     for (what, cfg) in configs {
         let one = dir.join(format!("{what}-1"));
         let three = dir.join(format!("{what}-3"));
-        run_ok(&cfg, &one, &["--threads".as_ref(), "1".as_ref()]);
-        run_ok(&cfg, &three, &["--threads".as_ref(), "3".as_ref()]);
+        run_ok(&cfg, &one, &["--threads", "1"]);
+        run_ok(&cfg, &three, &["--threads", "3"]);
         assert_same(&one, &three, what);
-        let s = summary(&one);
         assert!(
-            s["qd"]["coverage_pct"].as_f64().expect("coverage") > 0.0,
+            qd_score(&one, "coverage_pct") > 0.0,
             "{what}: the archive holds elites"
         );
     }
@@ -114,21 +107,14 @@ fn mome_shards_merged_equal_one_machine() {
     let mut shards = Vec::new();
     for i in 0..3 {
         let out = dir.join(format!("shard-{i}"));
-        run_ok(&cfg, &out, &["--shard".as_ref(), format!("{i}/3").as_ref()]);
+        run_ok(&cfg, &out, &["--shard", &format!("{i}/3")]);
         shards.push(out);
     }
     let merged = dir.join("merged");
-    let o = bin()
-        .args(["merge", "--out"])
-        .arg(&merged)
-        .args([&shards[1], &shards[2], &shards[0]])
-        .output()
-        .expect("merge");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    succeeds(&mut merge(&merged, &[&shards[1], &shards[2], &shards[0]]));
     assert_same(&whole, &merged, "merged");
-    let s = summary(&merged);
     assert!(
-        s["qd"]["moqd_score"].as_f64().expect("moqd") > 0.0,
+        qd_score(&merged, "moqd_score") > 0.0,
         "the merged summary keeps MOME's score"
     );
 }
@@ -156,11 +142,7 @@ fn killed_qd_runs_resume_to_the_uninterrupted_bits() {
         let reference = dir.join(format!("{what}-reference"));
         run_ok(&cfg, &reference, &[]);
         let killed = dir.join(format!("{what}-killed"));
-        let mut child = bin()
-            .args(["--headless", "--quiet", "--config"])
-            .arg(&cfg)
-            .arg("--out")
-            .arg(&killed)
+        let mut child = headless(&cfg, &killed)
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
@@ -183,7 +165,7 @@ fn killed_qd_runs_resume_to_the_uninterrupted_bits() {
         // SIGKILL: no handler runs, nothing is flushed (a no-op once it has ended).
         let _ = child.kill();
         let _ = child.wait();
-        let o = headless(&["--resume".as_ref(), killed.as_os_str()]);
+        let o = resume(&killed).output().expect("runs");
         assert!(
             o.status.success(),
             "{what}: resume: {}",
@@ -206,17 +188,8 @@ fn evaluate_tests_every_elite_of_an_archive_file_and_refuses_a_bad_one_naming_it
     let elites = file["elites"].as_array().expect("elites").len();
     assert!(elites > 1, "an archive of several elites");
     let out = dir.join("evaluation");
-    let o = bin()
-        .args(["evaluate", "--quiet"])
-        .arg(&archive)
-        .args(["--mazes", "o-maze", "--trials", "2", "--out"])
-        .arg(&out)
-        .output()
-        .expect("evaluate");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let s: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary"))
-            .expect("json");
+    succeeds(evaluate(&archive, &out).args(["--mazes", "o-maze", "--trials", "2"]));
+    let s = common::summary(&out);
     assert_eq!(
         s["robustness"].as_array().expect("trials").len(),
         elites * 2,
@@ -228,11 +201,8 @@ fn evaluate_tests_every_elite_of_an_archive_file_and_refuses_a_bad_one_naming_it
         .expect("archive")
         .replace("rf-homing-archive/1", "rf-homing-archive/9");
     std::fs::write(&bad, text).expect("write");
-    let o = bin()
-        .args(["evaluate", "--quiet"])
-        .arg(&bad)
-        .args(["--mazes", "o-maze", "--out"])
-        .arg(dir.join("refused"))
+    let o = evaluate(&bad, &dir.join("refused"))
+        .args(["--mazes", "o-maze"])
         .output()
         .expect("evaluate");
     let err = String::from_utf8_lossy(&o.stderr);

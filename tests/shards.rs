@@ -3,23 +3,23 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
 mod common;
-use common::{assert_same_results, bin, repo, scratch, summary_without_wall_time as summary};
+use common::{
+    assert_same_results, evaluate, headless, merge, repo, scratch, succeeds,
+    summary_without_wall_time as summary, sweep, tiny_config,
+};
 
 use std::path::{Path, PathBuf};
+use std::process::Command;
 
-fn run_ok(args: &[&std::ffi::OsStr]) -> String {
-    let out = bin().args(args).output().expect("runs");
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
+/// Runs `command`, which must succeed; its stdout.
+fn run_ok(command: &mut Command) -> String {
+    String::from_utf8_lossy(&succeeds(command).stdout).into_owned()
 }
 
-fn refused(args: &[&std::ffi::OsStr]) -> String {
-    let out = bin().args(args).output().expect("runs");
-    assert_eq!(out.status.code(), Some(2), "{args:?} is refused");
+/// Runs `command`, which must be refused as bad input (exit 2); its stderr.
+fn refused(command: &mut Command) -> String {
+    let out = command.output().expect("runs");
+    assert_eq!(out.status.code(), Some(2), "{command:?} is refused");
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
@@ -38,12 +38,7 @@ fn recording_id(path: &Path) -> String {
 
 /// The tiny experiment with three runs, so that three shards each hold one.
 fn three_runs(dir: &Path) -> PathBuf {
-    let text = std::fs::read_to_string(repo("tests/data/tiny.toml"))
-        .expect("tiny")
-        .replace("runs = 2", "runs = 3");
-    let path = dir.join("three.toml");
-    std::fs::write(&path, text).expect("config");
-    path
+    tiny_config(dir, "three.toml", &[("runs = 2", "runs = 3")])
 }
 
 #[test]
@@ -51,30 +46,16 @@ fn shards_merged_are_bit_identical_to_one_machine() {
     let dir = scratch("merge");
     let cfg = three_runs(&dir);
     let whole = dir.join("whole");
-    run_ok(&[
-        "--headless".as_ref(),
-        "--quiet".as_ref(),
-        "--config".as_ref(),
-        cfg.as_os_str(),
-        "--out".as_ref(),
-        whole.as_os_str(),
-    ]);
+    run_ok(&mut headless(&cfg, &whole));
     let mut shards = Vec::new();
     for i in 0..3 {
         let out = dir.join(format!("shard-{i}"));
         let rrd = dir.join(format!("shard-{i}.rrd"));
-        run_ok(&[
-            "--headless".as_ref(),
-            "--quiet".as_ref(),
-            "--config".as_ref(),
-            cfg.as_os_str(),
-            "--shard".as_ref(),
-            format!("{i}/3").as_ref(),
-            "--out".as_ref(),
-            out.as_os_str(),
-            "--rerun-save".as_ref(),
-            rrd.as_os_str(),
-        ]);
+        run_ok(
+            headless(&cfg, &out)
+                .args(["--shard", &format!("{i}/3"), "--rerun-save"])
+                .arg(&rrd),
+        );
         let s = summary(&out);
         assert_eq!(s["shard"]["index"], i, "the shard says which it is");
         assert_eq!(s["runs"].as_array().expect("runs").len(), 1, "one run each");
@@ -87,24 +68,11 @@ fn shards_merged_are_bit_identical_to_one_machine() {
     assert!(ids.windows(2).all(|w| w[0] == w[1]), "{ids:?}");
     // In any order.
     let merged = dir.join("merged");
-    let mut args: Vec<&std::ffi::OsStr> =
-        vec!["merge".as_ref(), "--out".as_ref(), merged.as_os_str()];
-    args.extend([
-        shards[2].as_os_str(),
-        shards[0].as_os_str(),
-        shards[1].as_os_str(),
-    ]);
-    run_ok(&args);
+    run_ok(&mut merge(&merged, &[&shards[2], &shards[0], &shards[1]]));
     assert_same_results(&whole, &merged, "merged");
     // The merged folder is a whole experiment's: evaluate reads its test mazes from it.
     let evaluation = dir.join("evaluation");
-    run_ok(&[
-        "evaluate".as_ref(),
-        "--quiet".as_ref(),
-        merged.as_os_str(),
-        "--out".as_ref(),
-        evaluation.as_os_str(),
-    ]);
+    run_ok(&mut evaluate(&merged, &evaluation));
     assert_eq!(
         summary(&evaluation)["robustness"],
         summary(&whole)["robustness"]
@@ -117,33 +85,17 @@ fn merge_refuses_mixed_missing_duplicated_and_incomplete_shards_naming_the_folde
     let cfg = three_runs(&dir);
     let shard = |name: &str, i: usize, extra: &[&str]| {
         let out = dir.join(name);
-        let mut args: Vec<&std::ffi::OsStr> = vec![
-            "--headless".as_ref(),
-            "--quiet".as_ref(),
-            "--config".as_ref(),
-            cfg.as_os_str(),
-            "--out".as_ref(),
-            out.as_os_str(),
-        ];
-        let spec = format!("{i}/3");
-        args.extend(["--shard".as_ref(), spec.as_ref() as &std::ffi::OsStr]);
-        args.extend(extra.iter().map(|e| e.as_ref() as &std::ffi::OsStr));
-        run_ok(&args);
+        run_ok(
+            headless(&cfg, &out)
+                .args(["--shard", &format!("{i}/3")])
+                .args(extra),
+        );
         out
     };
     let (a, b, c) = (shard("a", 0, &[]), shard("b", 1, &[]), shard("c", 2, &[]));
     let other = shard("other", 2, &["--seed", "99"]);
     let out = dir.join("out");
-    let merge = |parts: &[&Path]| {
-        let mut args: Vec<&std::ffi::OsStr> = vec![
-            "merge".as_ref(),
-            "--out".as_ref(),
-            out.as_os_str(),
-            "--force".as_ref(),
-        ];
-        args.extend(parts.iter().map(|p| p.as_os_str()));
-        refused(&args)
-    };
+    let merge = |parts: &[&Path]| refused(merge(&out, parts).arg("--force"));
     let err = merge(&[&a, &b, &other]);
     assert!(
         err.contains("holds another experiment") && err.contains("/other"),
@@ -174,60 +126,25 @@ fn a_sweep_runs_job_by_job_and_merges_into_settings_and_a_report() {
     let cfg = dir.join("sweep.toml");
     std::fs::write(&cfg, text).expect("config");
     let root = dir.join("jobs");
-    let plan = run_ok(&[
-        "sweep".as_ref(),
-        "plan".as_ref(),
-        cfg.as_os_str(),
-        "--shards".as_ref(),
-        "2".as_ref(),
-        "--out-root".as_ref(),
-        root.as_os_str(),
-    ]);
+    let plan = run_ok(&mut sweep("plan", &cfg, "2", &root));
     assert!(plan.contains("8 jobs (4 settings × 2 shards)"), "{plan}");
     assert!(
         plan.contains("pde.crossover_rate = 0.9, seed = 2"),
         "{plan}"
     );
     for job in 0..8 {
-        run_ok(&[
-            "sweep".as_ref(),
-            "run".as_ref(),
-            cfg.as_os_str(),
-            "--shards".as_ref(),
-            "2".as_ref(),
-            "--out-root".as_ref(),
-            root.as_os_str(),
-            "--job".as_ref(),
-            job.to_string().as_ref(),
-            "--quiet".as_ref(),
-        ]);
+        run_ok(
+            sweep("run", &cfg, "2", &root)
+                .args(["--job", &job.to_string()])
+                .arg("--quiet"),
+        );
     }
-    let err = refused(&[
-        "sweep".as_ref(),
-        "run".as_ref(),
-        cfg.as_os_str(),
-        "--shards".as_ref(),
-        "2".as_ref(),
-        "--out-root".as_ref(),
-        root.as_os_str(),
-        "--job".as_ref(),
-        "8".as_ref(),
-    ]);
+    let err = refused(sweep("run", &cfg, "2", &root).args(["--job", "8"]));
     assert!(err.contains("the sweep has 8 jobs"), "{err}");
     let merged = dir.join("merged");
-    let mut args: Vec<std::ffi::OsString> =
-        vec!["merge".into(), "--out".into(), merged.clone().into()];
-    for s in 0..4 {
-        for i in 0..2 {
-            args.push(root.join(format!("setting-{s}/shard-{i}")).into());
-        }
-    }
-    let out = bin().args(&args).output().expect("merges");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let shards = (0..4).flat_map(|s| (0..2).map(move |i| format!("setting-{s}/shard-{i}")));
+    let shards = shards.map(|job| root.join(job));
+    run_ok(&mut merge(&merged, &shards.collect::<Vec<_>>()));
     let report = std::fs::read_to_string(merged.join("SWEEP.md")).expect("report");
     assert_eq!(
         report.matches("\n| ").count(),
@@ -243,20 +160,15 @@ fn a_sweep_runs_job_by_job_and_merges_into_settings_and_a_report() {
     }
     // Setting 3 (crossover 0.9, seed 2) merged is that experiment run on one machine.
     let single = dir.join("single");
-    let one = std::fs::read_to_string(repo("tests/data/tiny.toml"))
-        .expect("tiny")
-        .replace("seed = 7", "seed = 2")
-        .replace("[pde]\n", "[pde]\ncrossover_rate = 0.9\n");
-    let one_cfg = dir.join("one.toml");
-    std::fs::write(&one_cfg, one).expect("config");
-    run_ok(&[
-        "--headless".as_ref(),
-        "--quiet".as_ref(),
-        "--config".as_ref(),
-        one_cfg.as_os_str(),
-        "--out".as_ref(),
-        single.as_os_str(),
-    ]);
+    let one_cfg = tiny_config(
+        &dir,
+        "one.toml",
+        &[
+            ("seed = 7", "seed = 2"),
+            ("[pde]\n", "[pde]\ncrossover_rate = 0.9\n"),
+        ],
+    );
+    run_ok(&mut headless(&one_cfg, &single));
     let (a, b) = (summary(&single), summary(&merged.join("setting-3")));
     assert_eq!(a["runs"], b["runs"], "the same runs");
     assert_eq!(a["robustness"], b["robustness"], "the same trials");

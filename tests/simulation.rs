@@ -190,20 +190,20 @@ fn random_driving_never_leaves_the_arena_nor_sinks_into_obstacles() {
 
 #[test]
 fn same_seed_same_trajectory_other_seed_differs_with_noise() {
-    let model = RobotModel::default();
     let maze = bundled("o-maze");
-    let run = |seed| {
+    let run = |model: &RobotModel, seed| {
         run_episode(
             &maze,
-            &model,
+            model,
             &mut rf_homing::model::sim::BraitenbergAvoider::new(10.0),
             seed,
             4,
         )
     };
-    let a = run(11);
-    let b = run(11);
-    let c = run(12);
+    let noisy = RobotModel::default();
+    let a = run(&noisy, 11);
+    let b = run(&noisy, 11);
+    let c = run(&noisy, 12);
     assert_eq!(a, b, "same seed, same episode");
     assert_ne!(
         a.trajectory, c.trajectory,
@@ -211,16 +211,7 @@ fn same_seed_same_trajectory_other_seed_differs_with_noise() {
     );
     // Without noise the seed does not matter.
     let quiet = quiet_model();
-    let q = |seed| {
-        run_episode(
-            &maze,
-            &quiet,
-            &mut rf_homing::model::sim::BraitenbergAvoider::new(10.0),
-            seed,
-            4,
-        )
-    };
-    assert_eq!(q(1).trajectory, q(2).trajectory);
+    assert_eq!(run(&quiet, 1).trajectory, run(&quiet, 2).trajectory);
 }
 
 #[test]

@@ -2,6 +2,7 @@
 
 use egui::Vec2;
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
 use rf_homing::frontend::gui::WorkbenchApp;
 use rf_homing::session::Launch;
 
@@ -80,4 +81,11 @@ pub fn save_screenshot(h: &mut Harness<'static, WorkbenchApp>, name: &str) {
             .save(super::repo(&format!("screenshots/{name}.png")))
             .expect("save screenshot");
     }
+}
+
+/// Clicks the widget labelled `label`, then runs `frames` frames (what the click sets off is
+/// drawn by then).
+pub fn click(h: &mut Harness<'static, WorkbenchApp>, label: &str, frames: usize) {
+    h.get_by_label(label).click();
+    h.run_steps(frames);
 }

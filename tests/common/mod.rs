@@ -20,6 +20,61 @@ pub fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rf-homing"))
 }
 
+/// The binary, headless and quiet, running the experiment file `config` into `out` (more
+/// arguments may follow).
+pub fn headless(config: &Path, out: &Path) -> Command {
+    let mut command = bin();
+    command
+        .args(["--headless", "--quiet", "--config"])
+        .arg(config)
+        .arg("--out")
+        .arg(out);
+    command
+}
+
+/// The binary, headless and quiet, resuming the results folder `folder`.
+pub fn resume(folder: &Path) -> Command {
+    let mut command = bin();
+    command
+        .args(["--headless", "--quiet", "--resume"])
+        .arg(folder);
+    command
+}
+
+/// `rf-homing evaluate --quiet` of `source` (a results folder or a controller file) into `out`
+/// (more arguments may follow).
+pub fn evaluate(source: &Path, out: &Path) -> Command {
+    let mut command = bin();
+    command
+        .args(["evaluate", "--quiet"])
+        .arg(source)
+        .arg("--out")
+        .arg(out);
+    command
+}
+
+/// `rf-homing merge` of the results folders `shards` into `out` (more arguments may follow).
+pub fn merge<P: AsRef<Path>>(out: &Path, shards: &[P]) -> Command {
+    let mut command = bin();
+    command
+        .args(["merge", "--out"])
+        .arg(out)
+        .args(shards.iter().map(AsRef::as_ref));
+    command
+}
+
+/// `rf-homing sweep <verb>` (`plan`, `run`) of the sweep file `cfg` in `shards` shards a
+/// setting, under `root` (more arguments may follow).
+pub fn sweep(verb: &str, cfg: &Path, shards: &str, root: &Path) -> Command {
+    let mut command = bin();
+    command
+        .args(["sweep", verb])
+        .arg(cfg)
+        .args(["--shards", shards, "--out-root"])
+        .arg(root);
+    command
+}
+
 /// A fresh, empty scratch folder of this test process: `<tmp>/rf-homing-<name>-<pid>`.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!(

@@ -71,24 +71,44 @@ fn bundled(stem: &str) -> Maze {
         .expect("maze")
 }
 
+/// The arena made 2 m × 2 m, the robot starting at `start_m` heading `heading_deg`, the
+/// emitter at `emitter_m`.
+fn two_metre_arena(start_m: [f64; 2], heading_deg: f64, emitter_m: [f64; 2]) -> Maze {
+    let mut maze = bundled("arena");
+    maze.arena.width_m = 2.0;
+    maze.arena.height_m = 2.0;
+    maze.robot_start.position_m = start_m;
+    maze.robot_start.heading_deg = heading_deg;
+    maze.emitter.position_m = emitter_m;
+    maze
+}
+
+/// A box drawn from `rng`: its centre's coordinates in `centre_m`, its sides in `size_m`,
+/// turned by 0–90°.
+fn random_box(
+    rng: &mut rand_chacha::ChaCha8Rng,
+    centre_m: std::ops::Range<f64>,
+    size_m: std::ops::Range<f64>,
+) -> Obstacle {
+    Obstacle {
+        center_m: [
+            rng.random_range(centre_m.clone()),
+            rng.random_range(centre_m),
+        ],
+        size_m: [rng.random_range(size_m.clone()), rng.random_range(size_m)],
+        rotation_deg: rng.random_range(0.0..90.0),
+    }
+}
+
 /// A 2 m × 2 m arena with `n` random boxes of 1–2 cm (fixed seed), at least
 /// [`FREE_GAP_M`] apart and from the walls, so that the robot passes between any two and the
 /// emitter stays reachable whatever `n`.
 fn cluttered_arena(n: usize) -> Maze {
-    let mut maze = bundled("arena");
-    maze.arena.width_m = 2.0;
-    maze.arena.height_m = 2.0;
-    maze.robot_start.position_m = [0.3, 0.3];
-    maze.robot_start.heading_deg = 45.0;
-    maze.emitter.position_m = [1.7, 1.7];
+    let mut maze = two_metre_arena([0.3, 0.3], 45.0, [1.7, 1.7]);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2026);
     let (start, emitter) = (maze.robot_start.position_m, maze.emitter.position_m);
     while maze.obstacles.len() < n {
-        let o = Obstacle {
-            center_m: [rng.random_range(0.1..1.9), rng.random_range(0.1..1.9)],
-            size_m: [rng.random_range(0.01..0.02), rng.random_range(0.01..0.02)],
-            rotation_deg: rng.random_range(0.0..90.0),
-        };
+        let o = random_box(&mut rng, 0.1..1.9, 0.01..0.02);
         // Half diagonals bound each box, so centre distance − both bounds ≤ the true gap.
         let bound = |o: &Obstacle| o.size_m[0].hypot(o.size_m[1]) / 2.0;
         let apart = maze.obstacles.iter().all(|q| {
@@ -110,19 +130,10 @@ fn cluttered_arena(n: usize) -> Maze {
 /// and the robot circling there (0.1 m radius): it never meets a box, so its cost per step is
 /// what the number of boxes alone costs.
 fn boxes_around_a_clearing(n: usize) -> Maze {
-    let mut maze = bundled("arena");
-    maze.arena.width_m = 2.0;
-    maze.arena.height_m = 2.0;
-    maze.robot_start.position_m = [1.0, 0.9];
-    maze.robot_start.heading_deg = 0.0;
-    maze.emitter.position_m = [1.9, 1.9];
+    let mut maze = two_metre_arena([1.0, 0.9], 0.0, [1.9, 1.9]);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(18);
     while maze.obstacles.len() < n {
-        let o = Obstacle {
-            center_m: [rng.random_range(0.05..1.95), rng.random_range(0.05..1.95)],
-            size_m: [rng.random_range(0.01..0.03), rng.random_range(0.01..0.03)],
-            rotation_deg: rng.random_range(0.0..90.0),
-        };
+        let o = random_box(&mut rng, 0.05..1.95, 0.01..0.03);
         if o.distance_to_m([1.0, 1.0]) > 0.35 {
             maze.obstacles.push(o);
         }
@@ -202,6 +213,48 @@ struct Curve {
     fit: String,
 }
 
+/// The short protocol with one override set to each `x` by `set`.
+fn varying(set: fn(&mut Overrides, usize)) -> impl Fn(usize) -> Experiment {
+    move |x| {
+        let mut o = Overrides::default();
+        set(&mut o, x);
+        experiment(o, None)
+    }
+}
+
+/// The wall time of the experiment `experiment_at(x)` at each `x`, printed as measured
+/// (`label x: … s`): the (x, seconds) points.
+fn wall_time_points(
+    label: &str,
+    xs: &[usize],
+    experiment_at: impl Fn(usize) -> Experiment,
+) -> Vec<(f64, f64)> {
+    xs.iter()
+        .map(|&x| {
+            let (secs, episodes) = wall_secs(&experiment_at(x));
+            println!("{label} {x}: {secs:.2} s ({episodes} episodes)");
+            (x as f64, secs)
+        })
+        .collect()
+}
+
+/// A curve of wall time against `x_label`, its fit (printed) in words.
+fn wall_time_curve(
+    name: &'static str,
+    x_label: &'static str,
+    points: Vec<(f64, f64)>,
+    fit: String,
+) -> Curve {
+    println!("  {fit}");
+    Curve {
+        name,
+        x_label,
+        y_label: "wall time, s",
+        series: vec![("wall time", points)],
+        fit,
+    }
+}
+
 fn linear_fit_text(points: &[(f64, f64)], unit: &str) -> String {
     let (a, b, r2) = fit(points, |x| x);
     format!("linear: {a:.3} s + {b:.4} s per {unit} (R² {r2:.3})")
@@ -234,49 +287,26 @@ fn main() {
     );
     let mut curves = Vec::new();
 
-    let mut points = Vec::new();
-    for population in [10, 30, 100, 300] {
-        let (secs, episodes) = wall_secs(&experiment(
-            Overrides {
-                population: Some(population),
-                ..Overrides::default()
-            },
-            None,
-        ));
-        println!("population {population}: {secs:.2} s ({episodes} episodes)");
-        points.push((population as f64, secs));
-    }
+    let points = wall_time_points(
+        "population",
+        &[10, 30, 100, 300],
+        varying(|o, x| o.population = Some(x)),
+    );
     let fit_text = linear_fit_text(&points, "individual");
-    println!("  {fit_text}");
-    curves.push(Curve {
-        name: "population",
-        x_label: "population",
-        y_label: "wall time, s",
-        series: vec![("wall time", points)],
-        fit: fit_text,
-    });
+    curves.push(wall_time_curve(
+        "population",
+        "population",
+        points,
+        fit_text,
+    ));
 
-    let mut points = Vec::new();
-    for runs in [1, 2, 5, 10, 20, 40] {
-        let (secs, episodes) = wall_secs(&experiment(
-            Overrides {
-                runs: Some(runs),
-                ..Overrides::default()
-            },
-            None,
-        ));
-        println!("runs {runs}: {secs:.2} s ({episodes} episodes)");
-        points.push((runs as f64, secs));
-    }
+    let points = wall_time_points(
+        "runs",
+        &[1, 2, 5, 10, 20, 40],
+        varying(|o, x| o.runs = Some(x)),
+    );
     let fit_text = linear_fit_text(&points, "run");
-    println!("  {fit_text}");
-    curves.push(Curve {
-        name: "runs",
-        x_label: "runs",
-        y_label: "wall time, s",
-        series: vec![("wall time", points)],
-        fit: fit_text,
-    });
+    curves.push(wall_time_curve("runs", "runs", points, fit_text));
 
     let (mut points, mut parry, mut rapier) = (Vec::new(), Vec::new(), Vec::new());
     let (mut ours_geometry, mut bare_geometry) = (Vec::new(), Vec::new());
@@ -346,59 +376,32 @@ fn main() {
     });
 
     let training = [
-        bundled("arena"),
-        Maze::load(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("mazes/training/corner.json"))
-            .expect("maze"),
-        Maze::load(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("mazes/training/pillars.json"))
-            .expect("maze"),
-        Maze::load(
-            &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("mazes/training/partition.json"),
-        )
-        .expect("maze"),
-    ];
-    let mut points = Vec::new();
-    for k in [1, 2, 4, 8, 16] {
+        "arena",
+        "training/corner",
+        "training/pillars",
+        "training/partition",
+    ]
+    .map(bundled);
+    let points = wall_time_points("evaluation mazes", &[1, 2, 4, 8, 16], |k| {
         let mazes = (0..k)
             .map(|i| NamedMaze {
                 stem: format!("m{i}"),
                 maze: Arc::new(training[i % training.len()].clone()),
             })
             .collect();
-        let (secs, episodes) = wall_secs(&experiment(Overrides::default(), Some(mazes)));
-        println!("evaluation mazes {k}: {secs:.2} s ({episodes} episodes)");
-        points.push((k as f64, secs));
-    }
+        experiment(Overrides::default(), Some(mazes))
+    });
     let fit_text = linear_fit_text(&points, "maze");
-    println!("  {fit_text}");
-    curves.push(Curve {
-        name: "mazes",
-        x_label: "evaluation mazes per individual",
-        y_label: "wall time, s",
-        series: vec![("wall time", points)],
-        fit: fit_text,
-    });
+    curves.push(wall_time_curve(
+        "mazes",
+        "evaluation mazes per individual",
+        points,
+        fit_text,
+    ));
 
-    let mut points = Vec::new();
-    for threads in [1, 2] {
-        let (secs, episodes) = wall_secs(&experiment(
-            Overrides {
-                threads: Some(threads),
-                ..Overrides::default()
-            },
-            None,
-        ));
-        println!("threads {threads}: {secs:.2} s ({episodes} episodes)");
-        points.push((threads as f64, secs));
-    }
+    let points = wall_time_points("threads", &[1, 2], varying(|o, x| o.threads = Some(x)));
     let fit_text = format!("speed-up 1 → 2 threads: {:.2}×", points[0].1 / points[1].1);
-    println!("  {fit_text}");
-    curves.push(Curve {
-        name: "threads",
-        x_label: "threads",
-        y_label: "wall time, s",
-        series: vec![("wall time", points)],
-        fit: fit_text,
-    });
+    curves.push(wall_time_curve("threads", "threads", points, fit_text));
 
     if let Some(dir) = write_dir {
         write_outputs(&dir, &curves);

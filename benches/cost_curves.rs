@@ -28,7 +28,6 @@ use rf_homing::model::sim::{ContactModel, Episode};
 mod common;
 
 use common::Scenario;
-use rf_homing::output::controllers::load_controller;
 
 /// Timed repetitions per point; the fastest is reported (on this shared machine the others
 /// measure other programs' load as much as ours).
@@ -147,17 +146,7 @@ const FREE_GAP_M: f64 = 0.065;
 
 /// µs per control step of the paper protocol's evolved front in a maze, one thread.
 fn front_us_per_step(maze: &Maze, contact: ContactModel) -> f64 {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/data/paper-front");
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("front")
-        .map(|e| e.expect("entry").path())
-        .collect();
-    paths.sort();
-    let front: Vec<_> = paths
-        .iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .map(|p| load_controller(p).expect("controller"))
-        .collect();
+    let front = common::paper_front();
     let model = rf_homing::experiment::task::robot_model(Default::default());
     let t = (0..PROTOCOL_REPS)
         .map(|_| {

@@ -17,28 +17,13 @@ use rf_homing::model::evo::Engine;
 use rf_homing::model::kheperax::{
     Contact, DEFAULT_EPISODE_STEPS, KheperaxWorld, Mlp, Pose32, initial_params, run_episode,
 };
-use rf_homing::model::maze::Maze;
 use rf_homing::model::rng::rng_from_seed;
+
+mod common;
+use common::{maze, paired_medians, time};
 
 /// Policies timed per repetition.
 const POLICIES: usize = 256;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-fn time<F: FnMut()>(reps: usize, mut f: F) -> f64 {
-    median(
-        (0..reps)
-            .map(|_| {
-                let t = Instant::now();
-                f();
-                t.elapsed().as_secs_f64()
-            })
-            .collect(),
-    )
-}
 
 /// Kheperax's initial policies, their parameters spread a little further (as evolved ones
 /// are), so that some drive into walls.
@@ -56,11 +41,7 @@ fn policies() -> Vec<Mlp> {
 }
 
 fn main() {
-    let maze = Maze::load(Path::new(&format!(
-        "{}/mazes/kheperax/standard.json",
-        env!("CARGO_MANIFEST_DIR")
-    )))
-    .expect("bundled maze");
+    let maze = maze("kheperax/standard");
     let world = KheperaxWorld::from_maze(&maze);
     let policies = policies();
     println!("Kheperax benchmarks (median of repetitions, one core unless said)");
@@ -150,11 +131,7 @@ fn main() {
             (one(0), one(1))
         })
         .collect();
-    let (one, two) = (
-        median(pairs.iter().map(|p| p.0).collect()),
-        median(pairs.iter().map(|p| p.1).collect()),
-    );
-    let ratio = median(pairs.iter().map(|p| p.0 / p.1).collect());
+    let (one, two, ratio) = paired_medians(&pairs);
     println!(
         "one MAP-Elites generation (kheperax-me: 2048 episodes of 250 steps): {:.0} ms on 1 thread ({:.0} episodes/s), {:.0} ms on 2 ({:.0} episodes/s): speed-up {ratio:.2}x (median of 5 paired ratios)",
         one * 1e3,

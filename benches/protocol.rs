@@ -11,7 +11,6 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
 
-use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
@@ -29,30 +28,12 @@ use rf_homing::model::maze::Maze;
 use rf_homing::model::rng::derive_seed;
 use rf_homing::model::robot::RobotModel;
 use rf_homing::model::sim::{ContactModel, Episode, run_episode};
-use rf_homing::output::controllers::load_controller;
+
+mod common;
+use common::{median, paper_front};
 
 /// The paper's episode length in control steps (60 s of 32 ms).
 const STEPS_PER_EPISODE: usize = 1875;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-/// The paper protocol's fronts, sorted by file name.
-fn paper_front() -> Vec<FrontController> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/data/paper-front");
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("benches/data/paper-front")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .collect();
-    paths.sort();
-    paths
-        .iter()
-        .map(|p| load_controller(p).expect("controller"))
-        .collect()
-}
 
 /// The genomes of one random initial population of the paper's PDE.
 fn random_population(experiment: &Experiment, task: &HomingTask, seed: u64) -> Vec<Genome> {

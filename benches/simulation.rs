@@ -5,40 +5,16 @@
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test or a benchmark reports failure
 
-use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
 use rf_homing::experiment::config::Experiment;
 use rf_homing::model::evo::{AlgorithmConfig, Engine};
-use rf_homing::model::maze::Maze;
 use rf_homing::model::robot::RobotModel;
 use rf_homing::model::sim::{BraitenbergAvoider, Episode, run_episode};
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-fn time<F: FnMut()>(reps: usize, mut f: F) -> f64 {
-    median(
-        (0..reps)
-            .map(|_| {
-                let t = Instant::now();
-                f();
-                t.elapsed().as_secs_f64()
-            })
-            .collect(),
-    )
-}
-
-fn maze(stem: &str) -> Maze {
-    Maze::load(Path::new(&format!(
-        "{}/mazes/{stem}.json",
-        env!("CARGO_MANIFEST_DIR")
-    )))
-    .expect("bundled maze")
-}
+mod common;
+use common::{maze, paired_medians, time};
 
 fn main() {
     let model = RobotModel::default();
@@ -81,9 +57,7 @@ fn main() {
     };
     // Alternate 1 and 2 threads so that the machine's drifting load hits both alike.
     let pairs: Vec<(f64, f64)> = (0..9).map(|_| (generation(1), generation(2))).collect();
-    let one = median(pairs.iter().map(|p| p.0).collect());
-    let two = median(pairs.iter().map(|p| p.1).collect());
-    let ratio = median(pairs.iter().map(|p| p.0 / p.1).collect());
+    let (one, two, ratio) = paired_medians(&pairs);
     println!(
         "one generation of the robot task (30 evaluations of 60 s): {:.1} ms on 1 thread, {:.1} ms on 2 threads: speed-up {ratio:.2}x (median of 9 paired ratios)",
         one * 1e3,

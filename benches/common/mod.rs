@@ -1,12 +1,13 @@
-//! What the floor and cost-curve benchmarks share: timing, the scenarios' commands, the IR rays from a pose, and the two simulation loops timed against each other (ours and a bare rapier2d loop).
+//! What the benchmarks share: the bundled mazes and the paper protocol's front, timing (medians, paired 1- and 2-thread figures), the scenarios' commands, the IR rays from a pose, and the two simulation loops timed against each other (ours and a bare rapier2d loop).
 
 #![allow(dead_code)] // each benchmark uses the part it needs
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a benchmark reports failure
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use rapier2d::prelude::*;
+use rf_homing::experiment::records::FrontController;
 use rf_homing::model::maze::Maze;
 use rf_homing::model::robot::{KheperaGeometry, NUM_IR_SENSORS, RobotModel, khepera_ir_mounts};
 use rf_homing::model::sim::world::WALL_THICKNESS_M;
@@ -30,6 +31,44 @@ pub fn maze(stem: &str) -> Maze {
 pub fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
+}
+
+/// Seconds `f` takes, the median of `reps` runs.
+pub fn time<F: FnMut()>(reps: usize, mut f: F) -> f64 {
+    median(
+        (0..reps)
+            .map(|_| {
+                let t = Instant::now();
+                f();
+                t.elapsed().as_secs_f64()
+            })
+            .collect(),
+    )
+}
+
+/// Of (1-thread, 2-thread) timings taken in alternation: the median of each and the median
+/// of their paired ratios (the speed-up).
+pub fn paired_medians(pairs: &[(f64, f64)]) -> (f64, f64, f64) {
+    (
+        median(pairs.iter().map(|p| p.0).collect()),
+        median(pairs.iter().map(|p| p.1).collect()),
+        median(pairs.iter().map(|p| p.0 / p.1).collect()),
+    )
+}
+
+/// The paper protocol's front (`benches/data/paper-front`), sorted by file name.
+pub fn paper_front() -> Vec<FrontController> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/data/paper-front");
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("benches/data/paper-front")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    paths.sort();
+    paths
+        .iter()
+        .map(|p| rf_homing::output::controllers::load_controller(p).expect("controller"))
+        .collect()
 }
 
 /// Nanoseconds per step, median over repetitions of `STEPS` steps.

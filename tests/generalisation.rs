@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use rf_homing::experiment::config::{AlgorithmName, Experiment, Overrides};
+use rf_homing::experiment::generation::GenerationRecord;
 use rf_homing::experiment::robustness::Trial;
 use rf_homing::experiment::runner::{
     self, CheckpointWriteError, Checkpoints, Event, RunCheckpoint, Setup,
@@ -28,6 +29,23 @@ fn assert_refused(cfg: &Path, parts: &[&str]) {
     for part in parts {
         assert!(e.contains(part), "{part:?} in {e}");
     }
+}
+
+/// The experiment file `cfg` with `overrides`.
+fn load(cfg: &Path, overrides: Overrides) -> Experiment {
+    Experiment::load(Some(cfg), &overrides).expect("experiment")
+}
+
+/// The experiment of [`config`] with `extra` (written into `dir`).
+fn experiment_with(dir: &Path, extra: &str) -> Experiment {
+    load(&config(dir, extra), Overrides::default())
+}
+
+/// The experiment file `cfg` with `overrides`, its robustness tests off.
+fn load_without_robustness(cfg: &Path, overrides: Overrides) -> Experiment {
+    let mut e = load(cfg, overrides);
+    e.config.robustness.enabled = false;
+    e
 }
 
 /// The tiny experiment with 30-s episodes (long enough for some trials to reach the emitter).
@@ -233,6 +251,31 @@ fn run_saving_states(
     (outcome, states)
 }
 
+/// Overrides for `threads` threads (and `generations` generations where given).
+fn on_threads(threads: usize, generations: Option<usize>) -> Overrides {
+    Overrides {
+        threads: Some(threads),
+        generations,
+        ..Overrides::default()
+    }
+}
+
+/// Runs `e` to its end, each generation report of its run 0 to `on_generation`; its outcome.
+fn run_watching_run_0(
+    e: &Experiment,
+    mut on_generation: impl FnMut(&GenerationRecord),
+) -> runner::Outcome {
+    let control = RunControl::default();
+    runner::run_experiment(e, Setup::new(&control), |ev| {
+        if let Event::Generation(g) = ev
+            && g.run == 0
+        {
+            on_generation(g);
+        }
+    })
+    .expect("runs")
+}
+
 /// Runs `e` to its end: every run must end with a front.
 fn assert_every_run_ends_with_a_front(e: &Experiment) {
     let control = RunControl::default();
@@ -311,30 +354,15 @@ fn generated_training_mazes_are_redrawn_every_k_generations_the_same_for_any_thr
         "\n[evolution.generated]\ncount = 2\nresample_every = 2\n\n[evolution.generated.spec]\nkind = \"mixed\"\n",
     );
     let sample_run = |threads: usize| {
-        let mut e = Experiment::load(
-            Some(&cfg),
-            &Overrides {
-                threads: Some(threads),
-                generations: Some(5),
-                ..Overrides::default()
-            },
-        )
-        .expect("experiment");
-        e.config.robustness.enabled = false;
+        let e = load_without_robustness(&cfg, on_threads(threads, Some(5)));
         let mut samples = Vec::new();
-        let control = RunControl::default();
-        let outcome = runner::run_experiment(&e, Setup::new(&control), |ev| {
-            if let Event::Generation(g) = ev
-                && g.run == 0
-            {
-                let sample = g.sample.as_ref().expect("a generated sample");
-                samples.push((
-                    g.generation,
-                    sample.iter().map(|m| (*m.maze).clone()).collect::<Vec<_>>(),
-                ));
-            }
-        })
-        .expect("runs");
+        let outcome = run_watching_run_0(&e, |g| {
+            let sample = g.sample.as_ref().expect("a generated sample");
+            samples.push((
+                g.generation,
+                sample.iter().map(|m| (*m.maze).clone()).collect::<Vec<_>>(),
+            ));
+        });
         let fronts: Vec<Vec<(u64, f64, usize)>> = outcome
             .runs
             .iter()
@@ -411,25 +439,11 @@ fn novelty_is_a_third_objective_the_same_for_any_threads_and_the_front_stays_on_
     let dir = scratch("novelty");
     let cfg = memory_and_novelty(&dir);
     let run = |threads: usize| {
-        let e = Experiment::load(
-            Some(&cfg),
-            &Overrides {
-                threads: Some(threads),
-                generations: Some(4),
-                ..Overrides::default()
-            },
-        )
-        .expect("experiment");
+        let e = load(&cfg, on_threads(threads, Some(4)));
         let mut last = Vec::new();
-        let control = RunControl::default();
-        let outcome = runner::run_experiment(&e, Setup::new(&control), |ev| {
-            if let Event::Generation(g) = ev
-                && g.run == 0
-            {
-                last = g.population.iter().map(|m| m.score).collect();
-            }
-        })
-        .expect("runs");
+        let outcome = run_watching_run_0(&e, |g| {
+            last = g.population.iter().map(|m| m.score).collect();
+        });
         (last, outcome)
     };
     let (scores, outcome) = run(1);
@@ -477,15 +491,14 @@ fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped
     headless(&repo("tests/data/tiny.toml"), &earlier);
     // A recurrent experiment starting from the feed-forward front.
     let cfg = config(&dir, "\n[controller]\nkind = \"recurrent\"\n");
-    let mut experiment = Experiment::load(
-        Some(&cfg),
-        &Overrides {
+    let mut experiment = load(
+        &cfg,
+        Overrides {
             init_from: Some(earlier.clone()),
             generations: Some(1),
             ..Overrides::default()
         },
-    )
-    .expect("experiment");
+    );
     rf_homing::session::load_initial_population(&mut experiment).expect("lifted");
     let summary = json(&earlier.join("summary.json"));
     let front = summary["global_front"].as_array().expect("front");
@@ -505,14 +518,13 @@ fn a_feed_forward_front_seeds_a_recurrent_curriculum_and_memory_is_never_dropped
     // Back the other way: a recurrent front has memory, so it cannot seed a feed-forward run.
     let recurrent = dir.join("recurrent");
     headless(&cfg, &recurrent);
-    let mut experiment = Experiment::load(
-        Some(&repo("tests/data/tiny.toml")),
-        &Overrides {
+    let mut experiment = load(
+        &repo("tests/data/tiny.toml"),
+        Overrides {
             init_from: Some(recurrent.clone()),
             ..Overrides::default()
         },
-    )
-    .expect("experiment");
+    );
     let e = rf_homing::session::load_initial_population(&mut experiment)
         .expect_err("memory would be dropped")
         .to_string();
@@ -533,18 +545,17 @@ fn a_feed_forward_front_seeds_direct_links_as_zeros_and_links_are_never_dropped(
         &dir,
         "\n[controller]\nkind = \"recurrent\"\ndirect_links = true\n",
     );
-    let load = |cfg: &Path, from: &Path| {
-        Experiment::load(
-            Some(cfg),
-            &Overrides {
+    let seeded = |cfg: &Path, from: &Path| {
+        load(
+            cfg,
+            Overrides {
                 init_from: Some(from.to_owned()),
                 generations: Some(1),
                 ..Overrides::default()
             },
         )
-        .expect("experiment")
     };
-    let mut experiment = load(&linked, &earlier);
+    let mut experiment = seeded(&linked, &earlier);
     rf_homing::session::load_initial_population(&mut experiment).expect("lifted");
     assert!(!experiment.initial_genomes.is_empty());
     for g in &experiment.initial_genomes {
@@ -561,7 +572,7 @@ fn a_feed_forward_front_seeds_direct_links_as_zeros_and_links_are_never_dropped(
     let with_links = dir.join("with-links");
     headless(&linked, &with_links);
     let without = config(&dir, "\n[controller]\nkind = \"recurrent\"\n");
-    let mut experiment = load(&without, &with_links);
+    let mut experiment = seeded(&without, &with_links);
     let e = rf_homing::session::load_initial_population(&mut experiment)
         .expect_err("links would be dropped")
         .to_string();
@@ -576,16 +587,14 @@ fn a_minimum_of_hidden_neurons_holds_for_every_individual_of_both_algorithms() {
     let dir = scratch("min-hidden");
     for algorithm in [AlgorithmName::Pde, AlgorithmName::Nsga2] {
         let cfg = config(&dir, "\n[controller]\nmin_hidden_neurons = 2\n");
-        let mut experiment = Experiment::load(
-            Some(&cfg),
-            &Overrides {
+        let experiment = load_without_robustness(
+            &cfg,
+            Overrides {
                 algorithm: Some(algorithm),
                 generations: Some(2),
                 ..Overrides::default()
             },
-        )
-        .expect("experiment");
-        experiment.config.robustness.enabled = false;
+        );
         let control = RunControl::default();
         let (outcome, states) =
             run_saving_states(&experiment, &control, Default::default(), |_| {});
@@ -678,12 +687,8 @@ fn several_episodes_per_maze_average_f1_and_one_is_the_papers_evaluation() {
     use rf_homing::experiment::task::homing_task;
     use rf_homing::model::evo::Problem;
     let dir = scratch("repeats");
-    let load = |extra: &str| {
-        let cfg = config(&dir, extra);
-        Experiment::load(Some(&cfg), &Overrides::default()).expect("experiment")
-    };
-    let one = homing_task(&load(""));
-    let mut e = load("");
+    let one = homing_task(&experiment_with(&dir, ""));
+    let mut e = experiment_with(&dir, "");
     e.config.evolution.episodes_per_maze = 3;
     let three = homing_task(&e);
     // A front controller of the tiny experiment: it hears the emitter, so its F1 varies with
@@ -744,18 +749,7 @@ fn check_validation(hall_every: usize) {
             "\n[evolution.validation]\ncount = 3\nhall_of_fame_every = {hall_every}\n\n[evolution.validation.spec]\nkind = \"mixed\"\n"
         ),
     );
-    let experiment = |threads: usize| {
-        let mut e = Experiment::load(
-            Some(&cfg),
-            &Overrides {
-                threads: Some(threads),
-                ..Overrides::default()
-            },
-        )
-        .expect("experiment");
-        e.config.robustness.enabled = false;
-        e
-    };
+    let experiment = |threads: usize| load_without_robustness(&cfg, on_threads(threads, None));
     // Every run's front as validated, the fronts the Validated events carried and each run's
     // last training front (ids and F1).
     type Front = Vec<(u64, f64, usize)>;
@@ -1049,12 +1043,11 @@ fn validated_fronts_are_saved_reported_and_reloaded_with_their_validation() {
 fn validation_can_include_the_named_training_mazes() {
     use rf_homing::experiment::validation::Validation;
     let dir = scratch("validation-named");
-    let load = |extra: &str| {
-        let cfg = config(&dir, extra);
-        Experiment::load(Some(&cfg), &Overrides::default()).expect("experiment")
-    };
-    let generated = load("\n[evolution.validation]\ncount = 2\n");
-    let both = load("\n[evolution.validation]\ncount = 2\nwith_training_mazes = true\n");
+    let generated = experiment_with(&dir, "\n[evolution.validation]\ncount = 2\n");
+    let both = experiment_with(
+        &dir,
+        "\n[evolution.validation]\ncount = 2\nwith_training_mazes = true\n",
+    );
     assert_eq!(both.evolution_mazes.len(), 1, "the tiny experiment's arena");
     let v = |e: &Experiment| Validation::new(e).expect("mazes").expect("asked for");
     assert_eq!(v(&generated).mazes(), 2);
@@ -1098,8 +1091,7 @@ fn validation_can_include_the_named_training_mazes() {
 fn a_stop_during_validation_ends_the_run_interrupted_and_a_resume_validates_it() {
     let dir = scratch("validation-stop");
     let cfg = config(&dir, "\n[evolution.validation]\ncount = 3\n");
-    let mut e = Experiment::load(Some(&cfg), &Overrides::default()).expect("experiment");
-    e.config.robustness.enabled = false;
+    let e = load_without_robustness(&cfg, Overrides::default());
     let last = e.config.generations;
     // Stopped as the runs' last generation is reported: validation starts stopped.
     let control = RunControl::default();

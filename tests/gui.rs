@@ -62,6 +62,15 @@ fn results_folder(name: &str, args: &[&str]) -> PathBuf {
     dir
 }
 
+/// The app with a fresh results folder of headless mode (see [`results_folder`]) loaded: the
+/// folder and the app.
+fn with_results_folder(name: &str, args: &[&str]) -> (PathBuf, Harness<'static, WorkbenchApp>) {
+    let dir = results_folder(name, args);
+    let mut h = harness(Launch::default());
+    load_folder(&mut h, &dir);
+    (dir, h)
+}
+
 /// Loads a results folder as a user would, and lets its trajectories be replayed.
 fn load_folder(h: &mut Harness<'static, WorkbenchApp>, dir: &std::path::Path) {
     h.state_mut().settings.load_path = dir.display().to_string();
@@ -558,9 +567,7 @@ fn step_on_a_finished_experiment_asks_before_discarding_it_and_the_buttons_stay_
 
 #[test]
 fn a_new_experiment_forgets_the_selection_of_the_folder_loaded_before() {
-    let dir = results_folder("stale-selection", &[]);
-    let mut h = harness(Launch::default());
-    load_folder(&mut h, &dir);
+    let (_, mut h) = with_results_folder("stale-selection", &[]);
     let key = h.state().evolution.view.all_fronts()[0].key;
     h.state_mut().push(Command::select(key));
     h.step();
@@ -582,9 +589,7 @@ fn a_new_experiment_forgets_the_selection_of_the_folder_loaded_before() {
 #[test]
 fn a_loaded_results_folder_shows_replayed_trajectories_and_its_history() {
     use rf_homing::frontend::gui::panels::history::{HistoryMetric, history_series};
-    let dir = results_folder("replayed", &[]);
-    let mut h = harness(Launch::default());
-    load_folder(&mut h, &dir);
+    let (dir, mut h) = with_results_folder("replayed", &[]);
     // Save TOML would write the folder's settings beside it, not over the file named before.
     assert_eq!(
         h.state().settings.config_path,
@@ -774,9 +779,7 @@ fn a_successful_load_clears_the_error_of_a_failed_one() {
 
 #[test]
 fn hovering_a_point_of_the_global_front_names_its_controller() {
-    let dir = results_folder("hover", &[]);
-    let mut h = harness(Launch::default());
-    load_folder(&mut h, &dir);
+    let (_, mut h) = with_results_folder("hover", &[]);
     let c = h.state().evolution.view.global_front()[0].clone();
     let t = pareto_transform(&h);
     let p = t.position_from_point(&egui_plot::PlotPoint::new(
@@ -796,9 +799,7 @@ fn hovering_a_point_of_the_global_front_names_its_controller() {
 
 #[test]
 fn the_plots_draw_no_legend_over_their_data() {
-    let dir = results_folder("legends", &["--runs", "10"]);
-    let mut h = harness(Launch::default());
-    load_folder(&mut h, &dir);
+    let (_, h) = with_results_folder("legends", &["--runs", "10"]);
     let frame = *pareto_transform(&h).frame();
     // egui_plot's legend entries are check boxes inside the plot; the keys are labels outside.
     let in_plot_legends: Vec<String> = h
@@ -1187,9 +1188,7 @@ fn the_evaluate_tab_tests_a_loaded_front_in_chosen_mazes_as_the_evaluate_command
     use rf_homing::model::evo::RunControl;
     use rf_homing::session::evaluate::Evaluation;
 
-    let dir = results_folder("evaluate", &[]);
-    let mut h = harness(Launch::default());
-    load_folder(&mut h, &dir);
+    let (_, mut h) = with_results_folder("evaluate", &[]);
     assert!(!h.state().evolution.view.all_fronts().is_empty());
     show(&mut h, Tab::Evaluate);
     // Nothing evaluated yet: the tab explains itself; the front is the default target.
@@ -1935,6 +1934,16 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// A scratch folder `name` with a copy of the bundled maze `stem` as `file_name`: the folder,
+/// the copy and its text.
+fn copied_maze(name: &str, stem: &str, file_name: &str) -> (PathBuf, PathBuf, String) {
+    let dir = scratch(name);
+    let file = dir.join(file_name);
+    std::fs::copy(repo(&format!("mazes/{stem}.json")), &file).unwrap();
+    let text = std::fs::read_to_string(&file).unwrap();
+    (dir, file, text)
+}
+
 /// Closes the window and opens it again on what it remembered, as a relaunch does.
 fn relaunch(h: &mut Harness<'static, WorkbenchApp>) -> Harness<'static, WorkbenchApp> {
     let mut storage = MemoryStorage::default();
@@ -1948,10 +1957,7 @@ fn relaunch(h: &mut Harness<'static, WorkbenchApp>) -> Harness<'static, Workbenc
 
 #[test]
 fn issue_29_the_editor_brings_its_maze_back_with_its_file_and_save_never_wipes_the_file() {
-    let dir = scratch("editor-relaunch");
-    let file = dir.join("walls.json");
-    std::fs::copy(repo("mazes/s-maze.json"), &file).unwrap();
-    let on_disk = std::fs::read_to_string(&file).unwrap();
+    let (dir, file, on_disk) = copied_maze("editor-relaunch", "s-maze", "walls.json");
     let mut h = harness(Launch::default());
     in_editor(&mut h, &file.display().to_string(), "Open", 2);
     let opened = h.state().editor.maze.clone();
@@ -1987,10 +1993,7 @@ fn issue_29_the_editor_brings_its_maze_back_with_its_file_and_save_never_wipes_t
 
 #[test]
 fn issue_29_saving_over_a_maze_the_editor_did_not_open_asks_first() {
-    let dir = scratch("editor-overwrite");
-    let other = dir.join("other.json");
-    std::fs::copy(repo("mazes/o-maze.json"), &other).unwrap();
-    let before = std::fs::read_to_string(&other).unwrap();
+    let (dir, other, before) = copied_maze("editor-overwrite", "o-maze", "other.json");
     let mut h = harness(Launch::default());
     // The blank maze, never loaded from that file: Save asks before replacing the O-maze.
     in_editor(&mut h, &other.display().to_string(), "Save", 3);
@@ -2377,9 +2380,7 @@ fn issue_29_a_maze_that_failed_to_open_is_never_used_and_start_refuses_a_bad_maz
 
 #[test]
 fn issue_29_the_editors_maze_goes_by_its_own_name_in_replay_and_in_the_evaluate_tables() {
-    let dir = results_folder("editor-name", &[]);
-    let mut h = harness(Launch::default());
-    load_folder(&mut h, &dir);
+    let (_, mut h) = with_results_folder("editor-name", &[]);
     h.state_mut().editor.maze.name = "my-corridor".to_owned();
     show(&mut h, Tab::Editor);
     click(&mut h, "Drive baseline avoider here", 2);

@@ -184,11 +184,12 @@ fn ok(out: &Output, what: &str) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// Runs the tiny experiment (with `edits`) headless into `out`.
-fn experiment(dir: &Path, out: &Path, edits: &[(&str, &str)]) {
-    let name = format!("{}.toml", out.file_name().expect("name").to_string_lossy());
-    let cfg = tiny_config(dir, &name, edits);
-    ok(&rf(&mut headless(&cfg, out)), "the tiny experiment");
+/// Runs the tiny experiment (with `edits`) headless into `dir/<name>`; that folder.
+fn experiment(dir: &Path, name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let out = dir.join(name);
+    let cfg = tiny_config(dir, &format!("{name}.toml"), edits);
+    ok(&rf(&mut headless(&cfg, &out)), "the tiny experiment");
+    out
 }
 
 /// The tiny experiment with three runs, as three shards `a`, `b`, `c` under `dir`.
@@ -472,8 +473,7 @@ fn a_fifo_or_a_folder_as_an_input_file_is_refused_without_hanging() {
     );
     // On --resume, a FIFO in place of a run's checkpoint or of the trials' file.
     for file in ["checkpoint/run0.json", "checkpoint/trials.jsonl"] {
-        let results = dir.join(format!("results-{}", file.replace('/', "-")));
-        experiment(&dir, &results, &[]);
+        let results = experiment(&dir, &format!("results-{}", file.replace('/', "-")), &[]);
         std::fs::remove_file(results.join(file)).expect("remove");
         mkfifo(&results.join(file));
         let before = unlocked_tree(&results);
@@ -491,8 +491,7 @@ fn a_fifo_or_a_folder_as_an_input_file_is_refused_without_hanging() {
 #[test]
 fn a_bad_rerun_save_is_refused_before_the_results_folder_is_touched() {
     let dir = scratch("rerun-save");
-    let results = dir.join("results");
-    experiment(&dir, &results, &[]);
+    let results = experiment(&dir, "results", &[]);
     let evaluation = dir.join("evaluation");
     ok(&rf(&mut evaluate(&results, &evaluation)), "an evaluation");
     let missing_folder = dir.join("no-such-folder/run.rrd");
@@ -743,8 +742,7 @@ fn a_refused_command_writes_nothing() {
         "a run into a user's folder",
     );
     assert_same_tree(&before, &tree(&user), "a refused run");
-    let results = dir.join("results");
-    experiment(&dir, &results, &[]);
+    let results = experiment(&dir, "results", &[]);
     let err = refused(
         &rf(&mut evaluate(&results, &user)),
         "an evaluation into a user's folder",
@@ -907,12 +905,10 @@ fn sweep_plan_checks_every_setting_and_a_job_resumes_only_its_own_shard() {
 #[test]
 fn a_run_checkpoint_of_another_experiment_is_refused_at_load() {
     let dir = scratch("swapped");
-    let mine = dir.join("mine");
-    experiment(&dir, &mine, &[]);
-    let other = dir.join("other");
-    experiment(
+    let mine = experiment(&dir, "mine", &[]);
+    let other = experiment(
         &dir,
-        &other,
+        "other",
         &[("population = 8\n", "population = 8\ncrossover_rate = 0.9\n")],
     );
     std::fs::copy(
@@ -940,8 +936,7 @@ fn a_run_checkpoint_of_another_experiment_is_refused_at_load() {
         "{err}"
     );
     // …but a folder of format 1, whose run files carry none, still resumes.
-    let legacy = dir.join("legacy");
-    experiment(&dir, &legacy, &[]);
+    let legacy = experiment(&dir, "legacy", &[]);
     let cp = legacy.join("checkpoint");
     let text = std::fs::read_to_string(cp.join("experiment.json")).expect("experiment.json");
     std::fs::write(
@@ -977,8 +972,7 @@ fn no_command_writes_over_a_running_experiment_or_its_own_inputs() {
         "no maze written there"
     );
     drop(running);
-    let results = dir.join("results");
-    experiment(&dir, &results, &[]);
+    let results = experiment(&dir, "results", &[]);
     let before = tree(&results);
     let controller = std::fs::read_dir(results.join("controllers"))
         .expect("controllers")

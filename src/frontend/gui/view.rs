@@ -221,6 +221,14 @@ impl ExperimentView {
         })
     }
 
+    /// Whether the controllers shown drive Kheperax's robot (their fitness is Kheperax's,
+    /// not F1).
+    pub fn is_kheperax(&self) -> bool {
+        self.all_fronts()
+            .iter()
+            .any(|c| c.network.kind().is_kheperax())
+    }
+
     /// Every run's current front, run after run.
     pub fn all_fronts(&self) -> Vec<&FrontController> {
         self.runs.values().flat_map(RunView::front).collect()

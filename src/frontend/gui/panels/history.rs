@@ -8,7 +8,7 @@ use crate::frontend::gui::layout::room_for_y_title;
 use crate::frontend::gui::view::ExperimentView;
 use crate::output::style::run_color;
 
-use super::plot_key::{KeyMark, Y_AXIS_MIN_W, key_ui, nice_grid};
+use super::plot_key::{KeyMark, Y_AXIS_MIN_W, key_ui, nice_grid, tick_label};
 
 /// What a history plot shows of a row.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,8 +53,8 @@ impl HistoryMetric {
         ]
     }
 
-    /// The plot's axis label.
-    pub fn title(self) -> &'static str {
+    /// The plot's axis label (a Kheperax task's fitness is not F1).
+    pub fn title(self, kheperax: bool) -> &'static str {
         match self {
             Self::BestF1 => "best F1",
             Self::Hypervolume => "hypervolume",
@@ -62,7 +62,8 @@ impl HistoryMetric {
             Self::Coverage => "coverage %",
             Self::QdScore => "QD-score",
             Self::MoqdScore => "MOQD-score",
-            Self::MaxFitness => "best fitness",
+            Self::MaxFitness if kheperax => "best fitness",
+            Self::MaxFitness => "best F1",
         }
     }
 
@@ -180,6 +181,7 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
     });
     run_key_ui(ui, view);
     let metrics = HistoryMetric::shown(view);
+    let kheperax = view.is_kheperax();
     let height = ui.available_height().max(60.0);
     // From generation 0 to the last planned (or seen): an empty plot starts at 0 too, and
     // the axis does not move while generations arrive.
@@ -203,7 +205,7 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
         .max(1);
     ui.columns(metrics.len(), |cols| {
         for (col, metric) in cols.iter_mut().zip(metrics) {
-            let title = metric.title();
+            let title = metric.title(kheperax);
             let (x_title, x_last) = if metric.over_evaluations() {
                 ("evaluations", last_evaluations as f64)
             } else {
@@ -230,11 +232,15 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
                     .x_grid_spacer(nice_grid(1.0))
                     .y_grid_spacer(nice_grid(if empty { 1.0 } else { metric.least_step() }))
                     .custom_x_axes(vec![
-                        AxisHints::new_x().label(x_title).label_spacing(20.0..=36.0),
+                        AxisHints::new_x()
+                            .label(x_title)
+                            .label_spacing(20.0..=36.0)
+                            .formatter(tick_label),
                     ])
                     .custom_y_axes(vec![
                         AxisHints::new_y()
                             .label(title)
+                            .formatter(tick_label)
                             .min_thickness(Y_AXIS_MIN_W)
                             .label_spacing(12.0..=20.0),
                     ])

@@ -10,7 +10,7 @@ use crate::frontend::gui::layout::room_for_y_title;
 use crate::frontend::gui::view::{ExperimentView, ReferenceFront};
 use crate::output::style::run_color;
 
-use super::plot_key::{KeyMark, Y_AXIS_MIN_W, key_run_colors, key_ui, nice_grid};
+use super::plot_key::{KeyMark, Y_AXIS_MIN_W, key_run_colors, key_ui, nice_grid, tick_label};
 
 /// A click selects the nearest front point within this many pixels.
 const SELECT_RADIUS_PX: f32 = 14.0;
@@ -59,11 +59,7 @@ const SELECTED: &str = "selected";
 /// The Pareto plot's y and x axis titles: the homing task's F1 and F2, or, for Kheperax's
 /// policies, Kheperax's fitness and the hidden neurons switched on.
 pub fn axis_titles(view: &ExperimentView) -> (&'static str, &'static str) {
-    let kheperax = view
-        .all_fronts()
-        .iter()
-        .any(|c| c.network.kind().is_kheperax());
-    if kheperax {
+    if view.is_kheperax() {
         (
             "Kheperax fitness (maximised)",
             "hidden neurons switched on (minimised)",
@@ -153,6 +149,7 @@ pub(super) fn pareto_ui(
         // each fifth (egui_plot's default numbers only 0 and 10 of the 16).
         .x_grid_spacer(egui_plot::uniform_grid_spacer(|_| F2_GRID_STEPS))
         .y_grid_spacer(nice_grid(0.0))
+        .y_axis_formatter(tick_label)
         .custom_x_axes(vec![
             AxisHints::new_x()
                 .label(x_title)

@@ -43,6 +43,14 @@ pub fn nice_steps(input: &egui_plot::GridInput, least: f64) -> [f64; 3] {
     [fine, medium * power, large * power]
 }
 
+/// An axis number with as many decimals as its grid step needs: egui_plot's own rounds
+/// `−log₁₀ step`, so a step of 0.05 got one decimal and −0.05 and −0.10 both read "−0.1" (a
+/// Kheperax fitness axis repeated its labels).
+pub fn tick_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+    let decimals = (-mark.step_size.log10() - 1e-9).ceil().max(0.0) as usize;
+    egui::emath::format_with_decimals_in_range(mark.value, decimals..=decimals)
+}
+
 /// A grid spacer of [`nice_steps`].
 pub fn nice_grid(least: f64) -> impl Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
     egui_plot::uniform_grid_spacer(move |input| nice_steps(&input, least))
@@ -170,5 +178,24 @@ fn paint_mark(p: &egui::Painter, mark: KeyMark, color: Color32, c: egui::Pos2) {
         KeyMark::Ring => {
             p.circle_stroke(c, 5.5, stroke);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_have_the_decimals_their_step_needs_and_never_repeat() {
+        let label =
+            |value, step_size| tick_label(egui_plot::GridMark { value, step_size }, &(0.0..=1.0));
+        // egui_plot's own gave "-0.1" for both.
+        assert_eq!(label(-0.05, 0.05), "-0.05");
+        assert_eq!(label(-0.1, 0.05), "-0.10");
+        assert_eq!(label(1.5, 0.5), "1.5");
+        assert_eq!(label(0.02, 0.02), "0.02");
+        assert_eq!(label(0.3, 0.1), "0.3");
+        assert_eq!(label(25.0, 5.0), "25");
+        assert_eq!(label(2000.0, 1000.0), "2000");
     }
 }

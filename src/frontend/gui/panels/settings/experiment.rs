@@ -139,22 +139,25 @@ pub(super) fn experiment_grid_ui(
                 cfg.evolution.mazes = vec![m];
             }
         });
-        hint_row(ui, "time limit s", HINT_TIME_LIMIT, |ui, l, hint| {
-            let mut t = cfg.episode.time_limit_secs.unwrap_or(PAPER_TIME_LIMIT_SECS);
-            if ui
-                .add(bounded(
-                    &mut t,
-                    bounds::TIME_LIMIT_SECS,
-                    "time limit s",
-                    notes,
-                ))
-                .labelled_by(l)
-                .on_hover_text(hint)
-                .changed()
-            {
-                cfg.episode.time_limit_secs = Some(t);
-            }
-        });
+        // Kheperax's episode is counted in steps (the task's row), not seconds.
+        if cfg.task.is_homing() {
+            hint_row(ui, "time limit s", HINT_TIME_LIMIT, |ui, l, hint| {
+                let mut t = cfg.episode.time_limit_secs.unwrap_or(PAPER_TIME_LIMIT_SECS);
+                if ui
+                    .add(bounded(
+                        &mut t,
+                        bounds::TIME_LIMIT_SECS,
+                        "time limit s",
+                        notes,
+                    ))
+                    .labelled_by(l)
+                    .on_hover_text(hint)
+                    .changed()
+                {
+                    cfg.episode.time_limit_secs = Some(t);
+                }
+            });
+        }
         ui.label("noise");
         ui.horizontal_wrapped(|ui| {
             ui.checkbox(&mut cfg.noise.sensors, "sensors");

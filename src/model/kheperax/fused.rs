@@ -4,8 +4,9 @@
 /// detected at run time; `std` caches the answer), else as the rest of the crate is built.
 ///
 /// Only code inlined into `f` is compiled with FMA: `f` itself (a closure marked
-/// `#[inline(always)]`) and the episode's functions are marked `#[inline(always)]` for that. Either way the results are the same bits, since Rust's
-/// `mul_add` is a fused multiply-add whether it is an instruction or a library call.
+/// `#[inline(always)]`) and the episode's functions are marked `#[inline(always)]` for that.
+/// Either way the results are the same bits, since Rust's `mul_add` is a fused multiply-add
+/// whether it is an instruction or a library call.
 #[inline(always)]
 pub fn with_fused_multiply_add<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]

@@ -203,19 +203,14 @@ pub(super) fn experiment_grid_ui(
             } else {
                 "auto (on)"
             };
-            egui::ComboBox::from_id_salt("line-smoothing")
-                .selected_text(match settings.line_smoothing {
-                    LineSmoothing::Auto => auto,
-                    LineSmoothing::On => "on",
-                    LineSmoothing::Off => "off",
-                })
-                .show_ui(ui, |ui| {
-                    let s = &mut settings.line_smoothing;
-                    ui.selectable_value(s, LineSmoothing::Auto, auto);
-                    ui.selectable_value(s, LineSmoothing::On, "on");
-                    ui.selectable_value(s, LineSmoothing::Off, "off");
-                })
-                .response
+            let name = |s| match s {
+                LineSmoothing::Auto => auto,
+                LineSmoothing::On => "on",
+                LineSmoothing::Off => "off",
+            };
+            let choices = [LineSmoothing::Auto, LineSmoothing::On, LineSmoothing::Off];
+            let combo = egui::ComboBox::from_id_salt("line-smoothing");
+            choice_combo(ui, combo, &mut settings.line_smoothing, choices, name)
                 .labelled_by(l)
                 .on_hover_text(
                     "Anti-aliased edges: auto is on with a GPU, off on a software renderer \

@@ -395,6 +395,80 @@ fn generated_training_mazes_are_redrawn_every_k_generations_the_same_for_any_thr
     assert_eq!(fronts, fronts2, "and the same results");
 }
 
+#[test]
+fn families_of_generated_mazes_join_the_sample_after_the_first_spec_which_they_leave_as_it_was() {
+    let dir = scratch("families");
+    let first = "\n[evolution.generated]\ncount = 2\nresample_every = 1\n\n[evolution.generated.spec]\nkind = \"mixed\"\n";
+    let family = "\n[[evolution.generated.families]]\ncount = 1\n\n[evolution.generated.families.spec]\nkind = \"partitions\"\nwidth_m = 2.0\nheight_m = 1.0\n";
+    let first_sample = |extra: &str| {
+        let e = load_without_robustness(&config(&dir, extra), on_threads(1, Some(1)));
+        let mut sample = None;
+        run_watching_run_0(&e, |g| {
+            if g.generation == 0 {
+                sample = g.sample.as_ref().map(|s| {
+                    s.iter()
+                        .map(|m| (m.stem.clone(), (*m.maze).clone()))
+                        .collect::<Vec<_>>()
+                });
+            }
+        });
+        (
+            e.config.episodes_per_evaluation(),
+            sample.expect("a generated sample"),
+        )
+    };
+    let (episodes_alone, alone) = first_sample(first);
+    let (episodes, with_family) = first_sample(&format!("{first}{family}"));
+    assert_eq!(alone.len(), 2);
+    assert_eq!(with_family.len(), 3, "2 of the spec, 1 of the family");
+    assert_eq!(
+        episodes,
+        episodes_alone + 1,
+        "the family's maze is driven too"
+    );
+    assert_eq!(
+        with_family[..2],
+        alone[..],
+        "the first spec's mazes as without families"
+    );
+    let (stem, serpentine) = &with_family[2];
+    assert_eq!(stem, "gen-e0-2");
+    assert!(serpentine.problems().is_empty(), "a valid maze");
+    assert_eq!(
+        (serpentine.arena.width_m, serpentine.arena.height_m),
+        (2.0, 1.0),
+        "the family's size"
+    );
+    assert!(
+        alone.iter().all(|(_, m)| m.arena.width_m == 1.0),
+        "the first spec's 1-m arenas"
+    );
+    // A family's bad values are refused and named.
+    let bad = config(
+        &dir,
+        &format!(
+            "{first}\n[[evolution.generated.families]]\ncount = 0\n\n[evolution.generated.families.spec]\nwidth_m = 0.1\n"
+        ),
+    );
+    assert_refused(
+        &bad,
+        &[
+            "evolution.generated.families[0].count must be from 1",
+            "evolution.generated.families[0].spec: width_m",
+        ],
+    );
+    let too_many = config(
+        &dir,
+        &format!("{first}\n[[evolution.generated.families]]\ncount = 15\n"),
+    );
+    assert_refused(
+        &too_many,
+        &[
+            "evolution.generated (count and the families' counts together) must be from 1 to 16, got 17",
+        ],
+    );
+}
+
 /// A small experiment with memory and novelty switched on.
 fn memory_and_novelty(dir: &Path) -> PathBuf {
     config(

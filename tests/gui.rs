@@ -1503,6 +1503,7 @@ fn a_recurrent_run_in_generated_mazes_shows_its_sample_and_draws_its_memory_and_
             count: 3,
             resample_every: 1,
             spec: Default::default(),
+            families: Vec::new(),
         });
     }
     h.step();

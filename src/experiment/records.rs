@@ -279,9 +279,9 @@ pub struct Origin {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeneratedOrigin {
-    /// Mazes per evaluation.
+    /// Mazes per evaluation (every family's).
     pub count: usize,
-    /// What kind of maze.
+    /// What kind of maze (`[evolution.generated.spec]`'s, the first family).
     pub kind: MazeKind,
     /// Generations between two samples.
     pub resample_every: usize,

@@ -59,9 +59,10 @@ impl<'a> TrainingMazes<'a> {
         let Some(g) = &self.experiment.config.evolution.generated else {
             return Ok(Vec::new());
         };
-        let spec = self.experiment.config.generator_spec(g.spec);
-        (0..g.count)
-            .map(|k| {
+        g.specs()
+            .enumerate()
+            .map(|(k, spec)| {
+                let spec = self.experiment.config.generator_spec(spec);
                 let seed = derive_seed(run_seed, &[GENERATED_MAZES_PATH, epoch as u64, k as u64]);
                 generate(&spec, seed).map(|m| NamedMaze {
                     stem: format!("gen-e{epoch}-{k}"),

@@ -36,7 +36,11 @@ impl ExperimentConfig {
             self.concurrent_runs,
             bounds::CONCURRENT_RUNS,
         );
-        let generated = self.evolution.generated.as_ref().map_or(0, |g| g.count);
+        let generated = self
+            .evolution
+            .generated
+            .as_ref()
+            .map_or(0, |g| g.total_count());
         if self.evolution.mazes.is_empty() && generated == 0 {
             out.push(
                 "evolution.mazes must name at least one maze (or ask for evolution.generated ones)"
@@ -70,6 +74,29 @@ impl ExperimentConfig {
                     .into_iter()
                     .map(|p| format!("evolution.generated.spec: {p}")),
             );
+            for (i, f) in g.families.iter().enumerate() {
+                let key = format!("evolution.generated.families[{i}]");
+                check_count(
+                    &mut out,
+                    &format!("{key}.count"),
+                    f.count,
+                    bounds::GENERATED_MAZES,
+                );
+                out.extend(
+                    self.generator_spec(f.spec)
+                        .problems()
+                        .into_iter()
+                        .map(|p| format!("{key}.spec: {p}")),
+                );
+            }
+            if !g.families.is_empty() {
+                check_count(
+                    &mut out,
+                    "evolution.generated (count and the families' counts together)",
+                    g.total_count(),
+                    bounds::GENERATED_MAZES,
+                );
+            }
         }
         if let Some(v) = &self.evolution.validation {
             check_count(
@@ -203,7 +230,11 @@ impl ExperimentConfig {
     /// The episodes one evaluation of an individual drives: every training maze, named and
     /// generated, `evolution.episodes_per_maze` times — the count the runs add up.
     pub fn episodes_per_evaluation(&self) -> u64 {
-        let generated = self.evolution.generated.as_ref().map_or(0, |g| g.count);
+        let generated = self
+            .evolution
+            .generated
+            .as_ref()
+            .map_or(0, |g| g.total_count());
         ((self.evolution.mazes.len() + generated) * self.evolution.episodes_per_maze.max(1)) as u64
     }
 

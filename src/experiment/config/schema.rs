@@ -93,6 +93,40 @@ pub struct GeneratedTraining {
     /// overrides its time limit when set.
     #[serde(default)]
     pub spec: crate::model::maze::generate::GeneratorSpec,
+    /// More families of generated mazes beside `spec`'s `count` (`[[evolution.generated.families]]`),
+    /// each with its own count and spec: serpentines of several sizes beside the mixed 1-m
+    /// layouts, say. Their mazes come after `spec`'s in each sample (empty, the default: `spec`'s
+    /// alone).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub families: Vec<MazeFamily>,
+}
+
+/// A family of generated training mazes: how many of each sample, and what they are.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MazeFamily {
+    /// Mazes of this family per evaluation.
+    pub count: usize,
+    /// What to generate (as [`GeneratedTraining::spec`], the episode's time limit overriding).
+    #[serde(default)]
+    pub spec: crate::model::maze::generate::GeneratorSpec,
+}
+
+impl GeneratedTraining {
+    /// The generated mazes of a sample: `spec`'s `count`, then each family's.
+    pub fn total_count(&self) -> usize {
+        self.count + self.families.iter().map(|f| f.count).sum::<usize>()
+    }
+
+    /// The spec of each maze of a sample, in order (`spec` for the first `count`, then each
+    /// family's).
+    pub fn specs(&self) -> impl Iterator<Item = crate::model::maze::generate::GeneratorSpec> + '_ {
+        std::iter::repeat_n(self.spec, self.count).chain(
+            self.families
+                .iter()
+                .flat_map(|f| std::iter::repeat_n(f.spec, f.count)),
+        )
+    }
 }
 
 /// Validation mazes ([`crate::experiment::validation`], whose module doc has the rule): after a

@@ -58,7 +58,11 @@ impl ExperimentConfig {
                 ));
             }
             let mazes = self.evolution.mazes.len()
-                + self.evolution.generated.as_ref().map_or(0, |g| g.count);
+                + self
+                    .evolution
+                    .generated
+                    .as_ref()
+                    .map_or(0, |g| g.total_count());
             out.extend(
                 q.archive
                     .problems(&format!("{key}.archive"), self.descriptor().dims(mazes)),

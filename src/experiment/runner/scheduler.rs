@@ -76,7 +76,7 @@ pub fn origin(experiment: &Experiment) -> Origin {
             .generated
             .as_ref()
             .map(|g| GeneratedOrigin {
-                count: g.count,
+                count: g.total_count(),
                 kind: g.spec.kind,
                 resample_every: g.resample_every,
             }),

@@ -1,7 +1,7 @@
 //! The settings beyond the paper: the network and its direct links, the floor of hidden neurons, novelty, the progress bonus and its measure, generated training mazes, episodes per maze and validation (switched on with `generalise.toml`'s values).
 
-use crate::experiment::config::ProgressMeasure;
 use crate::experiment::config::{ExperimentConfig, bounds};
+use crate::experiment::config::{MazeFamily, ProgressMeasure};
 use crate::frontend::gui::fields::{FieldNotes, bounded};
 use crate::frontend::gui::panels::choice_combo;
 use crate::model::brain::NetworkKind;
@@ -221,6 +221,13 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                     row(ui, "layout", |ui, l| {
                         maze_kind_combo(ui, "generated-kind", &mut g.spec.kind, l);
                     });
+                    if !g.families.is_empty() {
+                        // Edited in the experiment file; shown so that the count above is not
+                        // read as the whole sample.
+                        row(ui, "and", |ui, l| {
+                            ui.label(families_text(&g.families)).labelled_by(l);
+                        });
+                    }
                 }
                 bounded_row(
                     ui,
@@ -285,4 +292,18 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                 }
             });
         });
+}
+
+/// The families of generated mazes beside the first, one line each: "2 × partitions, 2 × 1 m".
+fn families_text(families: &[MazeFamily]) -> String {
+    families
+        .iter()
+        .map(|f| {
+            format!(
+                "{} × {}, {} × {} m",
+                f.count, f.spec.kind, f.spec.width_m, f.spec.height_m
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }

@@ -84,7 +84,12 @@ pub fn switch_task(cfg: &mut ExperimentConfig, kheperax: bool) {
 
 /// The evolution mazes' count, as the descriptor's dimensions count them.
 fn descriptor_mazes(cfg: &ExperimentConfig) -> usize {
-    cfg.evolution.mazes.len() + cfg.evolution.generated.as_ref().map_or(0, |g| g.count)
+    cfg.evolution.mazes.len()
+        + cfg
+            .evolution
+            .generated
+            .as_ref()
+            .map_or(0, |g| g.total_count())
 }
 
 /// The most bins along each of `dims` dimensions that keep a grid within its cells' bound.

@@ -10,9 +10,11 @@ use egui_kittest::kittest::{NodeT, Queryable};
 use rf_homing::experiment::archive::ArchiveSnapshot;
 use rf_homing::experiment::config::Overrides;
 use rf_homing::frontend::gui::WorkbenchApp;
+use rf_homing::frontend::gui::command::{Command, EvolutionCommand};
 use rf_homing::frontend::gui::panels::archive::{ArchiveDrawn, cell_elites, elite_text};
 use rf_homing::frontend::gui::panels::evolution::{EXPORT_C_LABEL, EXPORT_ONNX_LABEL};
 use rf_homing::frontend::gui::settings::Tab;
+use rf_homing::output::export::{ExportError, ExportFormat};
 use rf_homing::session::Launch;
 
 mod common;
@@ -235,16 +237,35 @@ fn map_elites_on_kheperax_draws_its_archive_over_the_maze_and_a_clicked_cell_rep
     );
     save_screenshot(&mut h, "archive-map-elites-kheperax");
     hover_click_replay(&mut h, Some("replay-kheperax"));
-    // A Kheperax policy is not exported: the library's reason is shown, and nothing panics.
+    // A Kheperax policy is not exported: the buttons are off, the library's reason stands
+    // under them, and nothing is written.
     let dir = std::env::temp_dir().join(format!("rf-homing-gui-qd-export-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     h.state_mut().settings.export_path = dir.display().to_string();
     h.state_mut().settings.lower_view = rf_homing::frontend::gui::settings::LowerView::Controllers;
     h.run_steps(2);
+    let reason = ExportError::KheperaxPolicy.to_string();
+    for label in [EXPORT_C_LABEL, EXPORT_ONNX_LABEL] {
+        assert!(
+            h.get_by_label(label).accesskit_node().is_disabled(),
+            "{label} is off for a Kheperax policy"
+        );
+    }
+    assert!(shows(&h, &reason), "the reason beside the buttons");
     h.get_by_label(EXPORT_C_LABEL).click();
     h.run_steps(2);
-    let error = h.state().error.clone().expect("the export is refused");
-    assert!(error.to_lowercase().contains("kheperax"), "{error}");
+    assert!(!dir.exists(), "nothing written");
+    // Sent anyway (a stale click), the export fails beside the buttons, not in the general
+    // error area.
+    h.state_mut()
+        .push(Command::Evolution(EvolutionCommand::Export {
+            format: ExportFormat::C,
+            overwrite: false,
+        }));
+    h.run_steps(2);
+    assert_eq!(h.state().error, None);
+    let note = h.state().evolution.export_note.clone().expect("a note");
+    assert!(note.failed && note.text.contains(&reason), "{note:?}");
     assert!(!dir.exists(), "nothing written");
     save_screenshot(&mut h, "archive-export-refused");
 }

@@ -252,7 +252,7 @@ impl WorkbenchApp {
                         archive: keeps_archive.then_some((&mut self.archive_panel, plane)),
                         maze_view: &mut self.settings.maze_view,
                         export_path: &mut self.settings.export_path,
-                        export_note: self.evolution.export_note.as_deref(),
+                        export_note: self.evolution.export_note.as_ref(),
                     },
                     &mut self.commands,
                 ));

@@ -8,12 +8,13 @@ use crate::frontend::gui::canvas::{
     maze_thumbnail_ui, palette, trajectory_shapes,
 };
 use crate::frontend::gui::command::{Command, EvolutionCommand};
+use crate::frontend::gui::controller::evolution::ExportNote;
 use crate::frontend::gui::layout::{EvolutionLayout, Lower, in_rect};
 use crate::frontend::gui::raster::{RasterLayer, content_key};
 use crate::frontend::gui::settings::{LowerView, MazeView};
 use crate::frontend::gui::view::{CurrentSample, ExperimentView};
 use crate::model::maze::Maze;
-use crate::output::export::ExportFormat;
+use crate::output::export::{ExportError, ExportFormat};
 
 use super::archive::{ArchiveDrawn, ArchivePanel, ArchiveShown, archive_ui};
 use super::heading_ui;
@@ -52,8 +53,8 @@ pub struct EvolutionPanel<'a> {
     pub maze_view: &'a mut MazeView,
     /// The folder the selected controller is exported to.
     pub export_path: &'a mut String,
-    /// What the last export wrote.
-    pub export_note: Option<&'a str>,
+    /// What the last export wrote, or why it failed.
+    pub export_note: Option<&'a ExportNote>,
 }
 
 /// Where the evolution tab drew its views this frame (tests aim the pointer with it).
@@ -330,7 +331,7 @@ fn sample_strip_ui(ui: &mut egui::Ui, sample: &CurrentSample) {
 /// The export row's folder and the note of what it last wrote.
 struct Export<'a> {
     path: &'a mut String,
-    note: Option<&'a str>,
+    note: Option<&'a ExportNote>,
 }
 
 /// The labels of the export buttons, by format.
@@ -338,10 +339,13 @@ pub const EXPORT_C_LABEL: &str = "Export C";
 /// See [`EXPORT_C_LABEL`].
 pub const EXPORT_ONNX_LABEL: &str = "Export ONNX";
 
-/// The selected controller's export to C or ONNX, into the folder typed.
+/// The selected controller's export to C or ONNX, into the folder typed; `refused`: why
+/// this experiment's controllers cannot be exported at all (Kheperax's policies), said on
+/// the disabled buttons and under them.
 fn export_ui(
     ui: &mut egui::Ui,
     selected: Option<ControllerKey>,
+    refused: Option<&str>,
     export: Export<'_>,
     out: &mut Vec<Command>,
 ) {
@@ -358,14 +362,18 @@ fn export_ui(
              --out writes it (created if needed; files already there are not written over \
              unasked)",
         );
-        let why_not =
-            "select a controller first: click it in the Pareto plot, this list or the archive";
+        let why_not = refused.unwrap_or(
+            "select a controller first: click it in the Pareto plot, this list or the archive",
+        );
         for (label, format) in [
             (EXPORT_C_LABEL, ExportFormat::C),
             (EXPORT_ONNX_LABEL, ExportFormat::Onnx),
         ] {
             if ui
-                .add_enabled(selected.is_some(), egui::Button::new(label))
+                .add_enabled(
+                    selected.is_some() && refused.is_none(),
+                    egui::Button::new(label),
+                )
                 .on_hover_text(match format {
                     ExportFormat::C => {
                         "a C99 .c and .h with a step(inputs, state, outputs) function"
@@ -384,9 +392,18 @@ fn export_ui(
             }
         }
     });
-    if let Some(n) = export.note {
-        ui.add(egui::Label::new(egui::RichText::new(n).weak().small()).truncate())
-            .on_hover_text(n);
+    let small = |text: &str| egui::RichText::new(text).small();
+    if let Some(why) = refused {
+        // Not an error of the user's: the experiment's kind, said once, in full.
+        ui.add(egui::Label::new(small(why).weak()).wrap());
+    } else if let Some(n) = export.note {
+        if n.failed {
+            ui.add(egui::Label::new(small(&n.text).color(ui.visuals().error_fg_color)).wrap());
+        } else {
+            // The files written: long paths, one line (the whole on hover).
+            ui.add(egui::Label::new(small(&n.text).weak()).truncate())
+                .on_hover_text(&n.text);
+        }
     }
 }
 
@@ -398,8 +415,13 @@ fn front_list_ui(
     out: &mut Vec<Command>,
 ) {
     heading_ui(ui, "Front controllers");
-    export_ui(ui, selected, export, out);
     let mut fronts = view.all_fronts();
+    // One experiment, one task: Kheperax's policies drive Kheperax's robot, not a Khepera.
+    let refused = fronts
+        .iter()
+        .any(|c| c.network.kind().is_kheperax())
+        .then(|| ExportError::KheperaxPolicy.to_string());
+    export_ui(ui, selected, refused.as_deref(), export, out);
     fronts.sort_by(|a, b| {
         a.key
             .run

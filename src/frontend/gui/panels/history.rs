@@ -8,7 +8,7 @@ use crate::frontend::gui::layout::room_for_y_title;
 use crate::frontend::gui::view::ExperimentView;
 use crate::output::style::run_color;
 
-use super::plot_key::{KeyMark, Y_AXIS_MIN_W, key_ui, nice_grid, tick_label};
+use super::plot_key::{KeyMark, Y_AXIS_MIN_W, key_ui, nice_grid, nice_x_grid, tick_label};
 
 /// What a history plot shows of a row.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -229,7 +229,7 @@ pub(super) fn metrics_ui(ui: &mut egui::Ui, view: &ExperimentView, show_fps: &mu
                     .height(height)
                     .include_x(0.0)
                     .include_x(x_last)
-                    .x_grid_spacer(nice_grid(1.0))
+                    .x_grid_spacer(nice_x_grid(1.0))
                     .y_grid_spacer(nice_grid(if empty { 1.0 } else { metric.least_step() }))
                     .custom_x_axes(vec![
                         AxisHints::new_x()

@@ -26,10 +26,35 @@ fn nice_at_least(v: f64) -> f64 {
 /// steps go by tens only, so an axis whose range spans slightly more than ten of its finest
 /// labelled steps was numbered once (a hypervolume from 0 to 9,000 showed only "0").
 pub fn nice_steps(input: &egui_plot::GridInput, least: f64) -> [f64; 3] {
-    // Lines at least 18 points apart (egui_plot's finest is 8): a line of text apart, so that
-    // egui_plot numbers the finest step (it skips labels closer than their height) and a
-    // plot a few lines high still shows two numbers.
-    let base = (input.base_step_size * 2.25).max(least);
+    // Lines at least 18 points apart: a line of text apart, so that egui_plot numbers the
+    // finest step (it skips labels closer than their height) and a plot a few lines high
+    // still shows two numbers.
+    steps_points_apart(input, least, 18.0)
+}
+
+/// egui_plot's finest grid spacing, points (`Plot::grid_spacing`'s default least): the
+/// distance [`egui_plot::GridInput::base_step_size`] stands for.
+const PLOT_MIN_GRID_SPACING_PT: f64 = 8.0;
+
+/// About how wide one digit of the axes' numbers is, points (egui's body font).
+const AXIS_DIGIT_W_PT: f64 = 7.0;
+
+/// An x axis's grid steps: as [`nice_steps`], with the finest step at least as wide as the
+/// axis's widest number and a digit's gap. egui_plot drops a number wider than its step, so
+/// a narrow plot of 1,600 evaluations numbered 200 to 1000 and left 1200–1600 bare.
+pub fn nice_x_steps(input: &egui_plot::GridInput, least: f64) -> [f64; 3] {
+    let widest = input.bounds.0.abs().max(input.bounds.1.abs());
+    let digits = if widest >= 1.0 {
+        widest.log10().floor() + 1.0
+    } else {
+        1.0
+    };
+    steps_points_apart(input, least, (digits + 1.0) * AXIS_DIGIT_W_PT)
+}
+
+/// [`nice_steps`] with the finest step at least `points` apart (and no finer than `least`).
+fn steps_points_apart(input: &egui_plot::GridInput, least: f64, points: f64) -> [f64; 3] {
+    let base = (input.base_step_size * points / PLOT_MIN_GRID_SPACING_PT).max(least);
     if !(base.is_finite() && base > 0.0) {
         return [1.0, 5.0, 10.0];
     }
@@ -54,6 +79,11 @@ pub fn tick_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f
 /// A grid spacer of [`nice_steps`].
 pub fn nice_grid(least: f64) -> impl Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
     egui_plot::uniform_grid_spacer(move |input| nice_steps(&input, least))
+}
+
+/// A grid spacer of [`nice_x_steps`].
+pub fn nice_x_grid(least: f64) -> impl Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
+    egui_plot::uniform_grid_spacer(move |input| nice_x_steps(&input, least))
 }
 
 /// How many runs' colours a key's dots show at most.
@@ -197,5 +227,27 @@ mod tests {
         assert_eq!(label(0.3, 0.1), "0.3");
         assert_eq!(label(25.0, 5.0), "25");
         assert_eq!(label(2000.0, 1000.0), "2000");
+    }
+
+    #[test]
+    fn an_x_axis_finest_step_is_as_wide_as_its_widest_number() {
+        // 1,600 evaluations over 200 points: 8 evaluations a point.
+        let input = |hi: f64| egui_plot::GridInput {
+            bounds: (0.0, hi),
+            base_step_size: hi / 200.0 * PLOT_MIN_GRID_SPACING_PT,
+        };
+        let [fine, ..] = nice_steps(&input(1600.0), 1.0);
+        let [x_fine, ..] = nice_x_steps(&input(1600.0), 1.0);
+        // A line of text apart: 18 points = 144 evaluations, so a step of 200 (25 points),
+        // narrower than "1200"'s four digits.
+        assert_eq!(fine, 200.0);
+        let points = |step: f64| step / 8.0;
+        assert!(points(x_fine) >= 5.0 * AXIS_DIGIT_W_PT, "{x_fine}");
+        assert_eq!(x_fine, 500.0);
+        // More digits, wider steps; counts never step by less than one.
+        let [x_fine_1e6, ..] = nice_x_steps(&input(1_000_000.0), 1.0);
+        assert!(x_fine_1e6 / 5000.0 >= 8.0 * AXIS_DIGIT_W_PT, "{x_fine_1e6}");
+        let [small, ..] = nice_x_steps(&input(3.0), 1.0);
+        assert_eq!(small, 1.0);
     }
 }

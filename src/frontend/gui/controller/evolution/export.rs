@@ -18,6 +18,15 @@ pub const NO_SELECTION_TO_EXPORT: &str =
 /// Why nothing is exported without a folder.
 pub const NO_EXPORT_FOLDER: &str = "type the folder to export to first";
 
+/// What the export row says under its buttons: what the last export wrote, or why it failed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ExportNote {
+    /// The words.
+    pub text: String,
+    /// Whether it says why nothing was written.
+    pub failed: bool,
+}
+
 impl EvolutionController {
     /// Exports the selected controller to `settings.export_path`; files of its name there are
     /// written over only with `overwrite` (else the user is asked first).
@@ -83,7 +92,10 @@ impl EvolutionController {
             .map(|p| p.display().to_string())
             .collect();
         self.status = format!("Exported {} to {}.", c.key, files.join(" and "));
-        self.export_note = Some(self.status.clone());
+        self.export_note = Some(ExportNote {
+            text: self.status.clone(),
+            failed: false,
+        });
         Ok(Vec::new())
     }
 }

@@ -29,6 +29,7 @@ mod results;
 #[cfg(test)]
 mod tests;
 
+pub use export::ExportNote;
 pub use results::{CloseQuestion, ResultsHome, resume_command};
 
 impl EvolutionCommand {
@@ -99,8 +100,8 @@ pub struct EvolutionController {
     pub status: String,
     /// What the last Load TOML or Save TOML did (the full path), shown under those buttons.
     pub config_note: Option<String>,
-    /// What the last export wrote, shown beside the export buttons.
-    pub export_note: Option<String>,
+    /// What the last export wrote, or why it failed, shown beside the export buttons.
+    pub export_note: Option<ExportNote>,
     /// The TOML file the settings were loaded from (or last saved to), as it was then:
     /// saved again, it keeps its comments.
     pub config_file: Option<crate::frontend::gui::files::LoadedToml>,
@@ -404,7 +405,16 @@ impl EvolutionController {
                 return Ok(vec![Command::Replay(ReplayCommand::Selected)]);
             }
             EvolutionCommand::Export { format, overwrite } => {
-                return self.export(cx.settings, format, overwrite);
+                // A failure is said beside the export buttons, where the user looks.
+                return Ok(self
+                    .export(cx.settings, format, overwrite)
+                    .unwrap_or_else(|why| {
+                        self.export_note = Some(ExportNote {
+                            text: format!("Not exported: {why}"),
+                            failed: true,
+                        });
+                        Vec::new()
+                    }));
             }
             EvolutionCommand::UseForEvolution(path) => {
                 cx.settings.config.evolution.mazes = vec![path.clone()];

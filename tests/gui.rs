@@ -1747,6 +1747,26 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     assert_eq!(h.state().error, None);
     click_in_view(&mut h, "Stop");
     run_until(&mut h, "the worker to stop", |app| !app.is_running());
+    // More families of generated mazes are edited in the file; the panel says they are there
+    // (and they are saved and loaded back with the rest).
+    if let Some(g) = h.state_mut().settings.config.evolution.generated.as_mut() {
+        g.families = vec![rf_homing::experiment::config::MazeFamily {
+            count: 1,
+            spec: rf_homing::model::maze::generate::GeneratorSpec {
+                kind: rf_homing::model::maze::generate::MazeKind::Partitions,
+                width_m: 2.0,
+                height_m: 1.0,
+                ..Default::default()
+            },
+        }];
+    }
+    h.step();
+    let families = "1 × partitions, 2 × 1 m";
+    scroll_to(&mut h, families);
+    assert!(
+        h.query_by_label(families).is_some(),
+        "the families beside the first spec"
+    );
     // Saved and loaded back as they are.
     click_in_view(&mut h, "Save TOML");
     // Said where the buttons are, with the whole path.
@@ -1761,7 +1781,8 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     assert!(
         text.contains("kind = \"recurrent\"")
             && text.contains("direct_links = true")
-            && text.contains("[novelty]"),
+            && text.contains("[novelty]")
+            && text.contains("[[evolution.generated.families]]"),
         "{text}"
     );
     h.state_mut().settings.config = rf_homing::experiment::config::ExperimentConfig::paper();

@@ -6,8 +6,8 @@
     /var/tmp/kheperax-venv/bin/python scripts/kheperax/parity_children.py results/kheperax-me-10 \
         --runs 0 1 2 3 4 5 6 7 8 9 --per-elite 2 --rf-homing /tmp/rf
 
-Each elite of the runs' archives (a results folder of kheperax-me.toml) gives `per-elite`
-children as MAP-Elites makes them (every gene plus N(0, 0.2^2), numpy's generator, seed 7).
+Each elite of the runs' archives (a results folder of kheperax-me.toml), or of a Kheperax
+repertoire saved by `run_me.py --repertoire-out`, gives `per-elite` children (0: itself) as MAP-Elites makes them (every gene plus N(0, 0.2^2), numpy's generator, seed 7).
 Kheperax's own scoring function scores them in the standard maze, and the rf_homing package's
 KheperaxSim (contact "kheperax-exact", 250 steps, KheperaxPolicy) drives each; prints how many
 descriptors and fitnesses are identical and in the same cell of the 50 x 50 grid. The
@@ -30,9 +30,15 @@ from jax.flatten_util import ravel_pytree  # noqa: E402
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("results", help="a results folder of kheperax-me.toml")
+    ap.add_argument(
+        "source",
+        help="a results folder of kheperax-me.toml, or a repertoire .npz of run_me.py "
+        "--repertoire-out (Kheperax's own elites)",
+    )
     ap.add_argument("--runs", nargs="+", type=int, default=[0])
-    ap.add_argument("--per-elite", type=int, default=2)
+    ap.add_argument(
+        "--per-elite", type=int, default=2, help="children of each elite (0: the elites themselves)"
+    )
     ap.add_argument("--iso-sigma", type=float, default=0.2)
     ap.add_argument("--rf-homing", default=None, help="a folder holding the rf_homing package")
     args = ap.parse_args()
@@ -40,15 +46,23 @@ def main() -> None:
         sys.path.insert(0, args.rf_homing)
     import rf_homing._core as rf
 
-    genes = []
-    for run in args.runs:
-        with open(os.path.join(args.results, "archive", f"run{run}.json")) as f:
-            genes += [e["genome"]["reals"] for e in json.load(f)["elites"]]
-    genes = np.asarray(genes, np.float64)
-    rng = np.random.default_rng(7)
-    children = np.repeat(genes, args.per_elite, axis=0)
-    children = (children + args.iso_sigma * rng.standard_normal(children.shape)).astype(np.float32)
-    print(f"children {len(children)} of {len(genes)} elites")
+    if args.source.endswith(".npz"):
+        rep = np.load(args.source)
+        genes = rep["genotypes"][rep["fitnesses"] > -np.inf].astype(np.float64)
+    else:
+        genes = []
+        for run in args.runs:
+            with open(os.path.join(args.source, "archive", f"run{run}.json")) as f:
+                genes += [e["genome"]["reals"] for e in json.load(f)["elites"]]
+        genes = np.asarray(genes, np.float64)
+    if args.per_elite == 0:
+        children = genes.astype(np.float32)
+    else:
+        rng = np.random.default_rng(7)
+        children = np.repeat(genes, args.per_elite, axis=0)
+        children = children + args.iso_sigma * rng.standard_normal(children.shape)
+        children = children.astype(np.float32)
+    print(f"policies {len(children)} from {len(genes)} elites")
 
     cfg = make_config("standard", episode_length=250, lasers_minus_one=True)
     env, policy_network, scoring_fn = make_task(cfg, jax.random.PRNGKey(0))

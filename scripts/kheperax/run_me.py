@@ -31,6 +31,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from common import jax, jnp, make_config, make_task, np  # noqa: E402
+from jax.flatten_util import ravel_pytree  # noqa: E402
 
 from qdax.core.containers.mapelites_repertoire import (  # noqa: E402
     compute_euclidean_centroids,
@@ -56,7 +57,7 @@ def main() -> None:
     ap.add_argument(
         "--repertoire-out",
         default=None,
-        help="optional .npz with the final repertoire (fitnesses, descriptors, centroids)",
+        help="optional .npz with the final repertoire (fitnesses, descriptors, centroids, genotypes)",
     )
     args = ap.parse_args()
 
@@ -205,6 +206,10 @@ def main() -> None:
             fitnesses=np.asarray(repertoire.fitnesses),
             descriptors=np.asarray(repertoire.descriptors),
             centroids=np.asarray(repertoire.centroids),
+            # each cell's genes in ravel_pytree order (= a Kheperax controller's `reals`)
+            genotypes=np.asarray(
+                jax.vmap(lambda g: ravel_pytree(g)[0])(repertoire.genotypes)
+            ),
         )
 
     print(

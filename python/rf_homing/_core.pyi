@@ -208,7 +208,8 @@ class HomingSim:
     def reset(self, seed: int) -> list[float]:
         """A fresh episode with noise from ``seed``; its first observation."""
     def step(self, left: float, right: float) -> tuple[list[float], float, bool]:
-        """Wheel commands as fractions of the motor limit → (observation, reward, truncated)."""
+        """Wheel commands as fractions of the motor limit → (observation, reward, truncated);
+        a NaN command raises ValueError."""
     def info(self) -> dict[str, Any]:
         """``f1``, ``time_secs``, ``steps``, ``reached_at_secs``, ``collisions``, ``pose``,
         ``ir_raw``, ``rf_signal``."""

@@ -96,6 +96,18 @@ fn maze_with_limit(maze: &PyMaze, time_limit_secs: Option<f64>) -> PyResult<Arc<
     Ok(m)
 }
 
+/// Wheel commands must be numbers: a NaN (a controller's bug, as a rule) is refused, naming
+/// the robot (`robot`: its index in a vector sim).
+fn check_commands(left: f64, right: f64, robot: Option<usize>) -> PyResult<()> {
+    if left.is_nan() || right.is_nan() {
+        let whose = robot.map_or(String::new(), |k| format!(" of robot {k}"));
+        return Err(bad(format!(
+            "the wheel commands{whose} (left {left}, right {right}) must be numbers, not NaN: they are fractions of the motor limit in [-1, 1]"
+        )));
+    }
+    Ok(())
+}
+
 /// One robot in one maze, stepped from Python: the backend of `RfHoming-v0`.
 #[pyclass(module = "rf_homing._core", name = "HomingSim")]
 pub struct HomingSim {
@@ -133,14 +145,15 @@ impl HomingSim {
     }
 
     /// One control step with the wheel commands as fractions of the motor limit (each in
-    /// [−1, 1]; beyond it is clamped, a non-finite one is 0): (next observation, reward,
+    /// [−1, 1]; beyond it is clamped; NaN is refused): (next observation, reward,
     /// truncated). The reward is this step's term of F1 divided by the time limit, so an
     /// episode's rewards sum to its F1.
-    fn step(&mut self, left: f64, right: f64) -> ([f64; OBSERVATION_SIZE], f64, bool) {
+    fn step(&mut self, left: f64, right: f64) -> PyResult<([f64; OBSERVATION_SIZE], f64, bool)> {
+        check_commands(left, right, None)?;
         let cell = self.cell.get_mut().unwrap_or_else(PoisonError::into_inner);
         let s = cell.step([left, right]);
         self.path.push(cell.borrow_dependent().pose());
-        (s.observation, s.reward, s.truncated)
+        Ok((s.observation, s.reward, s.truncated))
     }
 
     /// The episode so far: `f1` (F1 as the project scores it, exactly), `time_secs`,
@@ -280,7 +293,7 @@ impl VecHomingSim {
             py,
             &mut self.cells,
             actions,
-            |_, _| Ok(()),
+            |k, [left, right]: [f64; WHEELS]| check_commands(left, right, Some(k)),
             observations,
             rewards,
             truncated,

@@ -77,6 +77,20 @@ def test_seeding_truncation_and_rendering():
     assert frame.dtype == np.uint8 and frame.shape == (400, 400, 3) and frame.std() > 0
 
 
+def test_nan_wheel_commands_are_refused_naming_the_robot():
+    env = HomingEnv(time_limit_secs=2.0)
+    env.reset(seed=1)
+    with pytest.raises(ValueError, match="wheel commands .*must be numbers, not NaN"):
+        env.step([float("nan"), 0.0])
+    env.step([np.inf, -np.inf])  # beyond [-1, 1] is clamped to the motor limit
+    venv = HomingVectorEnv(3, time_limit_secs=2.0)
+    venv.reset(seed=1)
+    actions = np.zeros((3, 2))
+    actions[2, 1] = np.nan
+    with pytest.raises(ValueError, match="of robot 2"):
+        venv.step(actions)
+
+
 def test_the_vector_env_steps_the_single_envs_episodes():
     n = 6
     venv = HomingVectorEnv(n, time_limit_secs=3.0)

@@ -53,7 +53,10 @@ if ! "$VENV/bin/python" -c "import kheperax, qdax" 2>/dev/null; then
     fi
     echo "installing Kheperax into $VENV from $REQUIREMENTS"
     python3 -m venv "$VENV"
-    "$VENV/bin/pip" install --quiet -r "$REQUIREMENTS"
+    # The pins are a complete freeze whose declared dependencies conflict (chex 0.1.86 beside
+    # optax's and jax-tqdm's chex >= 0.1.87): pip's resolver refuses them, --no-deps installs
+    # them as pinned, and Kheperax imports and runs (docs/kheperax.md, section 0).
+    "$VENV/bin/pip" install --quiet --no-deps -r "$REQUIREMENTS"
     "$VENV/bin/python" -c "import kheperax, qdax"
 fi
 

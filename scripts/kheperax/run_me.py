@@ -27,6 +27,7 @@ import functools
 import os
 import sys
 import time
+from types import SimpleNamespace
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
@@ -42,8 +43,9 @@ from qdax.core.map_elites import MAPElites  # noqa: E402
 from qdax.utils.metrics import default_qd_metrics  # noqa: E402
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def parser(description=None) -> argparse.ArgumentParser:
+    """The example's settings as flags (the notebook's values by default)."""
+    ap = argparse.ArgumentParser(description=description or __doc__.split("\n")[0])
     ap.add_argument("--seed", type=int, default=42, help="the notebook uses 42")
     ap.add_argument("--evaluations", type=float, default=1e6)
     ap.add_argument("--batch-size", type=int, default=2048)
@@ -59,13 +61,13 @@ def main() -> None:
         default=None,
         help="optional .npz with the final repertoire (fitnesses, descriptors, centroids, genotypes)",
     )
-    args = ap.parse_args()
+    return ap
 
-    t_start = time.perf_counter()
+
+def build(args: argparse.Namespace) -> SimpleNamespace:
+    """Task, initial population, emitter, MAP-Elites and centroids, built as the notebook
+    builds them (cells 4-10), with the random key split in the notebook's order."""
     batch_size = args.batch_size
-    num_iterations = int(args.evaluations) // batch_size
-    grid_shape = (args.grid, args.grid)
-
     random_key = jax.random.PRNGKey(args.seed)
 
     # Task (notebook cell 6-7)
@@ -101,8 +103,30 @@ def main() -> None:
     # Centroids (cell 10)
     min_bd, max_bd = env.behavior_descriptor_limits
     centroids = compute_euclidean_centroids(
-        grid_shape=grid_shape, minval=min_bd, maxval=max_bd
+        grid_shape=(args.grid, args.grid), minval=min_bd, maxval=max_bd
     )
+    return SimpleNamespace(
+        env=env,
+        policy_network=policy_network,
+        scoring_fn=scoring_fn,
+        init_variables=init_variables,
+        emitter=mixing_emitter,
+        metrics_fn=metrics_fn,
+        map_elites=map_elites,
+        centroids=centroids,
+        random_key=random_key,
+    )
+
+
+def main() -> None:
+    args = parser().parse_args()
+
+    t_start = time.perf_counter()
+    batch_size = args.batch_size
+    num_iterations = int(args.evaluations) // batch_size
+    b = build(args)
+    map_elites, metrics_fn = b.map_elites, b.metrics_fn
+    init_variables, centroids, random_key = b.init_variables, b.centroids, b.random_key
     t_setup = time.perf_counter() - t_start
 
     # init: first call = compile + run; the second (identical, deterministic) call

@@ -265,6 +265,11 @@ fn finished_run_select_a_controller_and_replay_it() {
         h.state().evolution.view.robustness.is_some(),
         "the robustness table arrives"
     );
+    // The pointer off the controls, and frames enough for egui's hit test (last frame's
+    // rectangles): whether the Start button, enabled again at the end, is drawn hovered
+    // depended on which frame saw "Finished".
+    h.hover_at(Pos2::new(640.0, 790.0));
+    h.run_steps(3);
     // The two runs evolve side by side and their events arrive in either order; the final
     // picture differs by a handful of anti-aliased pixels (28 seen) from that alone.
     h.snapshot_options(

@@ -76,6 +76,8 @@ def main() -> None:
         help="ours: the experiment whose task scores the children",
     )
     args = ap.parse_args()
+    if args.repertoire_out:
+        ap.error("--repertoire-out is run_me.py's; this script writes the curve (--out) only")
     b = build(args)
     me = b.map_elites
     repertoire, emitter_state, key = me.init(b.init_variables, b.centroids, b.random_key)

@@ -19,6 +19,7 @@ warnings.filterwarnings("ignore")
 import jax  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
 import numpy as np  # noqa: E402
+from jax.flatten_util import ravel_pytree  # noqa: E402
 
 from kheperax.tasks.config import KheperaxConfig  # noqa: E402
 from kheperax.tasks.main import KheperaxTask  # noqa: E402
@@ -70,6 +71,27 @@ def make_task(cfg: KheperaxConfig, key=None):
     if key is None:
         key = jax.random.PRNGKey(0)  # unused by create_default_task
     return KheperaxTask.create_default_task(cfg, random_key=key)
+
+
+def score_flat_policies(genes, maze_name: str = "standard", batch: int = 2048):
+    """Kheperax's own scoring of policies given as flat parameter vectors (ravel_pytree
+    order, a Kheperax controller's `reals`), 250 steps, in batches of `batch` (the last one
+    padded with zero policies): (descriptors, fitnesses) as float32 arrays."""
+    cfg = make_config(maze_name, episode_length=250, lasers_minus_one=True)
+    env, policy_network, scoring_fn = make_task(cfg, jax.random.PRNGKey(0))
+    one = policy_network.init(jax.random.PRNGKey(0), jnp.zeros((env.observation_size,)))
+    _, unravel = ravel_pytree(one)
+    score = jax.jit(scoring_fn)
+    genes = np.asarray(genes, np.float32)
+    descriptors, fitnesses = [], []
+    for i in range(0, len(genes), batch):
+        chunk = genes[i : i + batch]
+        n = len(chunk)
+        padded = np.concatenate([chunk, np.zeros((batch - n, genes.shape[1]), np.float32)])
+        f, d, _, _ = score(jax.vmap(unravel)(jnp.asarray(padded)), jax.random.PRNGKey(1))
+        descriptors.append(np.asarray(d)[:n])
+        fitnesses.append(np.asarray(f)[:n])
+    return np.concatenate(descriptors), np.concatenate(fitnesses)
 
 
 def walls_as_lists(maze):

@@ -27,7 +27,6 @@ elapsed_s); the last line printed is the final coverage and QD-score.
 
 from __future__ import annotations
 
-import csv
 import os
 import sys
 import time
@@ -36,7 +35,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from common import jax, jnp, np  # noqa: E402
 from jax.flatten_util import ravel_pytree  # noqa: E402
-from run_me import build, parser  # noqa: E402
+from run_me import build, parser, write_curve  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
@@ -134,7 +133,17 @@ def main() -> None:
             return repertoire, emitter_state, metrics, key
 
     m0 = b.metrics_fn(repertoire)
-    rows = [(0, args.batch_size, float(m0["coverage"]), float(m0["qd_score"]), float(m0["max_fitness"]), 0.0)]
+    rows = [
+        dict(
+            iteration=0,
+            evaluations=args.batch_size,
+            coverage_pct=float(m0["coverage"]),
+            qd_score=float(m0["qd_score"]),
+            max_fitness=float(m0["max_fitness"]),
+            wall_s=0.0,
+            elapsed_s=0.0,
+        )
+    ]
     elapsed = 0.0
     for iteration in range(1, int(args.evaluations) // args.batch_size + 1):
         t0 = time.perf_counter()
@@ -142,18 +151,21 @@ def main() -> None:
         metrics = {k: float(v) for k, v in metrics.items()}  # blocks
         dt = time.perf_counter() - t0
         elapsed += dt
-        evaluations = args.batch_size * (iteration + 1)
-        rows.append((iteration, evaluations, metrics["coverage"], metrics["qd_score"], metrics["max_fitness"], dt))
+        rows.append(
+            dict(
+                iteration=iteration,
+                evaluations=args.batch_size * (iteration + 1),
+                coverage_pct=metrics["coverage"],
+                qd_score=metrics["qd_score"],
+                max_fitness=metrics["max_fitness"],
+                wall_s=dt,
+                elapsed_s=elapsed,
+            )
+        )
         if iteration % 20 == 0:
-            print(f"{args.mode} seed {args.seed}: {evaluations} evals, coverage {metrics['coverage']:.2f} %", flush=True)
+            print(f"{args.mode} seed {args.seed}: {rows[-1]['evaluations']} evals, coverage {metrics['coverage']:.2f} %", flush=True)
     if args.out:
-        with open(args.out, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["iteration", "evaluations", "coverage_pct", "qd_score", "max_fitness", "wall_s", "elapsed_s"])
-            total = 0.0
-            for it, ev, cov, qd, mf, dt in rows:
-                total += dt
-                w.writerow([it, ev, repr(cov), repr(qd), repr(mf), f"{dt:.6f}", f"{total:.6f}"])
+        write_curve(args.out, rows)
     last = rows[-1]
     if args.mode == "ours" and args.compare:
         n = args.batch_size * len(apart)
@@ -161,7 +173,10 @@ def main() -> None:
             f"children of {n}: descriptor apart from Kheperax's {sum(a for a, _ in apart)}, "
             f"fitness apart {sum(b for _, b in apart)}"
         )
-    print(f"final {args.mode} seed {args.seed}: evaluations {last[1]} coverage {last[2]!r} qd_score {last[3]!r}")
+    print(
+        f"final {args.mode} seed {args.seed}: evaluations {last['evaluations']} "
+        f"coverage {last['coverage_pct']!r} qd_score {last['qd_score']!r}"
+    )
 
 
 if __name__ == "__main__":

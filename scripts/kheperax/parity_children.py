@@ -24,8 +24,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from common import jax, jnp, make_config, make_task, np  # noqa: E402
-from jax.flatten_util import ravel_pytree  # noqa: E402
+from common import np, score_flat_policies  # noqa: E402
 
 
 def main() -> None:
@@ -64,20 +63,7 @@ def main() -> None:
         children = children.astype(np.float32)
     print(f"policies {len(children)} from {len(genes)} elites")
 
-    cfg = make_config("standard", episode_length=250, lasers_minus_one=True)
-    env, policy_network, scoring_fn = make_task(cfg, jax.random.PRNGKey(0))
-    one = policy_network.init(jax.random.PRNGKey(0), jnp.zeros((env.observation_size,)))
-    _, unravel = ravel_pytree(one)
-    batch, score = 2048, jax.jit(scoring_fn)
-    their_d, their_f = [], []
-    for i in range(0, len(children), batch):
-        chunk = children[i : i + batch]
-        n = len(chunk)
-        padded = np.concatenate([chunk, np.zeros((batch - n, children.shape[1]), np.float32)])
-        f, d, _, _ = score(jax.vmap(unravel)(jnp.asarray(padded)), jax.random.PRNGKey(1))
-        their_d.append(np.asarray(d)[:n])
-        their_f.append(np.asarray(f)[:n])
-    their_d, their_f = np.concatenate(their_d), np.concatenate(their_f)
+    their_d, their_f = score_flat_policies(children)
 
     maze = rf.load_mazes(["kheperax-standard"])[0]
     sim = rf.KheperaxSim(maze, "kheperax-exact", 250)

@@ -23,8 +23,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from common import jax, jnp, make_config, make_task, np  # noqa: E402
-from jax.flatten_util import ravel_pytree  # noqa: E402
+from common import np, score_flat_policies  # noqa: E402
 
 
 def main() -> None:
@@ -33,10 +32,6 @@ def main() -> None:
     ap.add_argument("runs", nargs="+", type=int, help="the runs whose archives to score")
     ap.add_argument("--grid", type=int, default=50)
     args = ap.parse_args()
-    cfg = make_config("standard", episode_length=250, lasers_minus_one=True)
-    env, policy_network, scoring_fn = make_task(cfg, jax.random.PRNGKey(0))
-    one = policy_network.init(jax.random.PRNGKey(0), jnp.zeros((env.observation_size,)))
-    _, unravel = ravel_pytree(one)
     genes, ours_d, ours_f = [], [], []
     for run in args.runs:
         with open(os.path.join(args.results, "archive", f"run{run}.json")) as f:
@@ -48,19 +43,7 @@ def main() -> None:
     genes = np.asarray(genes, np.float32)
     ours_d, ours_f = np.asarray(ours_d, np.float32), np.asarray(ours_f, np.float32)
     print(f"elites {len(genes)}; largest |gene| {np.abs(genes).max():.3f}; genes' sd {genes.std():.3f}")
-    batch = 2048
-    score = jax.jit(scoring_fn)
-    their_d, their_f = [], []
-    for i in range(0, len(genes), batch):
-        chunk = genes[i : i + batch]
-        n = len(chunk)
-        padded = np.concatenate([chunk, np.zeros((batch - n, genes.shape[1]), np.float32)])
-        fitnesses, descriptors, _, _ = score(
-            jax.vmap(unravel)(jnp.asarray(padded)), jax.random.PRNGKey(1)
-        )
-        their_d.append(np.asarray(descriptors)[:n])
-        their_f.append(np.asarray(fitnesses)[:n])
-    their_d, their_f = np.concatenate(their_d), np.concatenate(their_f)
+    their_d, their_f = score_flat_policies(genes)
     apart = np.abs(their_d - ours_d).max(axis=1)
     cell = lambda d: np.clip(np.floor(d * args.grid), 0, args.grid - 1).astype(int)  # noqa: E731
     pct = lambda mask: 100.0 * float(np.mean(mask))  # noqa: E731

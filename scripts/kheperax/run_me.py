@@ -118,6 +118,33 @@ def build(args: argparse.Namespace) -> SimpleNamespace:
     )
 
 
+CURVE_FIELDS = [
+    "iteration",
+    "evaluations",
+    "coverage_pct",
+    "qd_score",
+    "max_fitness",
+    "wall_s",
+    "elapsed_s",
+]
+
+
+def write_curve(path: str, rows: list[dict]) -> None:
+    """The per-iteration CSV: a row a dict of CURVE_FIELDS, seconds with 6 decimals, other
+    floats as repr (every bit kept)."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=CURVE_FIELDS)
+        w.writeheader()
+        for r in rows:
+            w.writerow(
+                {
+                    k: (f"{v:.6f}" if k.endswith("_s") else (repr(v) if isinstance(v, float) else v))
+                    for k, v in r.items()
+                }
+            )
+
+
 def main() -> None:
     args = parser().parse_args()
 
@@ -202,28 +229,7 @@ def main() -> None:
     total_evals = batch_size * (num_iterations + 1)
     wall_total = time.perf_counter() - t_start
     if args.out:
-        os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-        with open(args.out, "w", newline="") as fh:
-            w = csv.DictWriter(
-                fh,
-                fieldnames=[
-                    "iteration",
-                    "evaluations",
-                    "coverage_pct",
-                    "qd_score",
-                    "max_fitness",
-                    "wall_s",
-                    "elapsed_s",
-                ],
-            )
-            w.writeheader()
-            for r in rows:
-                w.writerow(
-                    {
-                        k: (f"{v:.6f}" if k.endswith("_s") else (repr(v) if isinstance(v, float) else v))
-                        for k, v in r.items()
-                    }
-                )
+        write_curve(args.out, rows)
     if args.repertoire_out:
         np.savez_compressed(
             args.repertoire_out,

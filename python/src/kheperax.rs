@@ -20,7 +20,7 @@ use rf_homing::model::sim::Pose2;
 
 use crate::maze::PyMaze;
 use crate::vector::{Robot, Stepped, WHEELS, reset_rows, run_constant_all, step_all};
-use crate::{bad, failed};
+use crate::{bad, failed, refuse_nan_commands};
 
 /// Every contact, the default first.
 const CONTACTS: [Contact; 2] = [Contact::Sliding, Contact::KheperaxExact];
@@ -70,12 +70,7 @@ fn steps_from(steps: Option<i64>) -> PyResult<usize> {
 /// A wheel command pair as the policy's float32 actions; NaN refused (Kheperax would carry it
 /// into the pose), anything else as Kheperax takes it (clipped to [−1, 1] by the step).
 fn action_of(left: f64, right: f64, robot: Option<usize>) -> PyResult<[f32; WHEELS]> {
-    if left.is_nan() || right.is_nan() {
-        let whose = robot.map_or(String::new(), |k| format!(" of robot {k}"));
-        return Err(bad(format!(
-            "the wheel commands{whose} (left {left}, right {right}) must be numbers, not NaN: Kheperax's actions lie in [-1, 1]"
-        )));
-    }
+    refuse_nan_commands(left, right, robot, "Kheperax's actions lie in [-1, 1]")?;
     Ok([left as f32, right as f32])
 }
 

@@ -18,6 +18,23 @@ pub(crate) fn bad(message: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(message.to_string())
 }
 
+/// Wheel commands must be numbers: a NaN (a controller's bug, as a rule) is refused, naming
+/// the robot (`robot`: its index in a vector sim) and what the commands are (`meaning`).
+pub(crate) fn refuse_nan_commands(
+    left: f64,
+    right: f64,
+    robot: Option<usize>,
+    meaning: &str,
+) -> PyResult<()> {
+    if left.is_nan() || right.is_nan() {
+        let whose = robot.map_or(String::new(), |k| format!(" of robot {k}"));
+        return Err(bad(format!(
+            "the wheel commands{whose} (left {left}, right {right}) must be numbers, not NaN: {meaning}"
+        )));
+    }
+    Ok(())
+}
+
 /// A failure while running or writing: `RuntimeError`.
 pub(crate) fn failed(message: impl std::fmt::Display) -> PyErr {
     PyRuntimeError::new_err(message.to_string())

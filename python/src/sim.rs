@@ -11,7 +11,7 @@ use rf_homing::model::sim::{Episode, Observation, Pose2, WheelSpeeds};
 
 use crate::maze::PyMaze;
 use crate::vector::{Robot, Stepped, WHEELS, reset_rows, run_constant_all, step_all};
-use crate::{bad, failed};
+use crate::{bad, failed, refuse_nan_commands};
 
 /// The maze and robot an episode borrows.
 pub(crate) struct Owned {
@@ -96,17 +96,8 @@ fn maze_with_limit(maze: &PyMaze, time_limit_secs: Option<f64>) -> PyResult<Arc<
     Ok(m)
 }
 
-/// Wheel commands must be numbers: a NaN (a controller's bug, as a rule) is refused, naming
-/// the robot (`robot`: its index in a vector sim).
-fn check_commands(left: f64, right: f64, robot: Option<usize>) -> PyResult<()> {
-    if left.is_nan() || right.is_nan() {
-        let whose = robot.map_or(String::new(), |k| format!(" of robot {k}"));
-        return Err(bad(format!(
-            "the wheel commands{whose} (left {left}, right {right}) must be numbers, not NaN: they are fractions of the motor limit in [-1, 1]"
-        )));
-    }
-    Ok(())
-}
+/// What the homing sim's wheel commands are, for [`refuse_nan_commands`]'s message.
+const COMMANDS_MEANING: &str = "they are fractions of the motor limit in [-1, 1]";
 
 /// One robot in one maze, stepped from Python: the backend of `RfHoming-v0`.
 #[pyclass(module = "rf_homing._core", name = "HomingSim")]
@@ -149,7 +140,7 @@ impl HomingSim {
     /// truncated). The reward is this step's term of F1 divided by the time limit, so an
     /// episode's rewards sum to its F1.
     fn step(&mut self, left: f64, right: f64) -> PyResult<([f64; OBSERVATION_SIZE], f64, bool)> {
-        check_commands(left, right, None)?;
+        refuse_nan_commands(left, right, None, COMMANDS_MEANING)?;
         let cell = self.cell.get_mut().unwrap_or_else(PoisonError::into_inner);
         let s = cell.step([left, right]);
         self.path.push(cell.borrow_dependent().pose());
@@ -293,7 +284,9 @@ impl VecHomingSim {
             py,
             &mut self.cells,
             actions,
-            |k, [left, right]: [f64; WHEELS]| check_commands(left, right, Some(k)),
+            |k, [left, right]: [f64; WHEELS]| {
+                refuse_nan_commands(left, right, Some(k), COMMANDS_MEANING)
+            },
             observations,
             rewards,
             truncated,

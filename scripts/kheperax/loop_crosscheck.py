@@ -35,7 +35,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from common import jax, jnp, np  # noqa: E402
 from jax.flatten_util import ravel_pytree  # noqa: E402
-from run_me import build, parser, write_curve  # noqa: E402
+from run_me import build, curve_row, parser, write_curve  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
@@ -132,18 +132,7 @@ def main() -> None:
             )
             return repertoire, emitter_state, metrics, key
 
-    m0 = b.metrics_fn(repertoire)
-    rows = [
-        dict(
-            iteration=0,
-            evaluations=args.batch_size,
-            coverage_pct=float(m0["coverage"]),
-            qd_score=float(m0["qd_score"]),
-            max_fitness=float(m0["max_fitness"]),
-            wall_s=0.0,
-            elapsed_s=0.0,
-        )
-    ]
+    rows = [curve_row(0, args.batch_size, b.metrics_fn(repertoire), 0.0, 0.0)]
     elapsed = 0.0
     for iteration in range(1, int(args.evaluations) // args.batch_size + 1):
         t0 = time.perf_counter()
@@ -151,17 +140,7 @@ def main() -> None:
         metrics = {k: float(v) for k, v in metrics.items()}  # blocks
         dt = time.perf_counter() - t0
         elapsed += dt
-        rows.append(
-            dict(
-                iteration=iteration,
-                evaluations=args.batch_size * (iteration + 1),
-                coverage_pct=metrics["coverage"],
-                qd_score=metrics["qd_score"],
-                max_fitness=metrics["max_fitness"],
-                wall_s=dt,
-                elapsed_s=elapsed,
-            )
-        )
+        rows.append(curve_row(iteration, args.batch_size, metrics, dt, elapsed))
         if iteration % 20 == 0:
             print(f"{args.mode} seed {args.seed}: {rows[-1]['evaluations']} evals, coverage {metrics['coverage']:.2f} %", flush=True)
     if args.out:

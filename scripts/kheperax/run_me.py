@@ -129,6 +129,20 @@ CURVE_FIELDS = [
 ]
 
 
+def curve_row(iteration: int, batch_size: int, metrics, wall_s: float, elapsed_s: float) -> dict:
+    """One row of the per-iteration CSV from QDax's metrics after `iteration` iterations
+    (0: the initial batch alone)."""
+    return dict(
+        iteration=iteration,
+        evaluations=batch_size * (iteration + 1),
+        coverage_pct=float(metrics["coverage"]),
+        qd_score=float(metrics["qd_score"]),
+        max_fitness=float(metrics["max_fitness"]),
+        wall_s=wall_s,
+        elapsed_s=elapsed_s,
+    )
+
+
 def write_curve(path: str, rows: list[dict]) -> None:
     """The per-iteration CSV: a row a dict of CURVE_FIELDS, seconds with 6 decimals, other
     floats as repr (every bit kept)."""
@@ -179,18 +193,7 @@ def main() -> None:
     t_update_compile = time.perf_counter() - t0
     jax_compile_s = (t_init_first - t_init_run) + t_update_compile
 
-    m0 = metrics_fn(repertoire)
-    rows = [
-        dict(
-            iteration=0,
-            evaluations=batch_size,
-            coverage_pct=float(m0["coverage"]),
-            qd_score=float(m0["qd_score"]),
-            max_fitness=float(m0["max_fitness"]),
-            wall_s=t_init_run,
-            elapsed_s=t_init_run,
-        )
-    ]
+    rows = [curve_row(0, batch_size, metrics_fn(repertoire), t_init_run, t_init_run)]
     elapsed = t_init_run
     print(
         f"init: compile+run {t_init_first:.2f} s, run {t_init_run:.3f} s; "
@@ -206,17 +209,7 @@ def main() -> None:
         metrics = {k: float(v) for k, v in metrics.items()}  # blocks
         dt = time.perf_counter() - t0
         elapsed += dt
-        rows.append(
-            dict(
-                iteration=iteration,
-                evaluations=batch_size * (iteration + 1),
-                coverage_pct=metrics["coverage"],
-                qd_score=metrics["qd_score"],
-                max_fitness=metrics["max_fitness"],
-                wall_s=dt,
-                elapsed_s=elapsed,
-            )
-        )
+        rows.append(curve_row(iteration, batch_size, metrics, dt, elapsed))
         if iteration % report_every == 0 or iteration == num_iterations:
             r = rows[-1]
             print(

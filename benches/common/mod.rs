@@ -10,7 +10,7 @@ use rapier2d::prelude::*;
 use rf_homing::experiment::records::FrontController;
 use rf_homing::model::maze::Maze;
 use rf_homing::model::robot::{KheperaGeometry, NUM_IR_SENSORS, RobotModel, khepera_ir_mounts};
-use rf_homing::model::sim::world::WALL_THICKNESS_M;
+use rf_homing::model::sim::world::{WALL_THICKNESS_M, robot_builders};
 use rf_homing::model::sim::{ContactModel, World};
 
 /// Steps per timed repetition.
@@ -183,19 +183,8 @@ pub fn bare_rapier(s: &Scenario) -> f64 {
                 None,
             );
         }
-        let start = s.maze.robot_start;
-        let (body, _) = physics.insert(
-            RigidBodyBuilder::dynamic()
-                .translation(Vector::new(
-                    start.position_m[0] as Real,
-                    start.position_m[1] as Real,
-                ))
-                .rotation(start.heading_deg.to_radians() as Real)
-                .can_sleep(false),
-            ColliderBuilder::ball(g.body_radius_m as Real)
-                .friction(0.0)
-                .restitution(0.0),
-        );
+        let (body, collider) = robot_builders(&s.maze.robot_start, g.body_radius_m);
+        let (body, _) = physics.insert(body, collider);
         let mut sum = 0.0;
         for k in 0..STEPS {
             let b = &physics.bodies[body];

@@ -4,7 +4,7 @@ use rapier2d::parry::query::{PointQuery, RayCast};
 use rapier2d::parry::shape::Cuboid;
 use rapier2d::prelude::*;
 
-use crate::model::maze::Maze;
+use crate::model::maze::{Maze, StartPose};
 use crate::model::robot::KheperaGeometry;
 
 /// Thickness of the boundary walls, metres; they lie outside the arena's inner rectangle, so
@@ -263,19 +263,8 @@ impl World {
                 })
             })
             .collect();
-        let start = maze.robot_start;
-        let (robot_body, robot_collider) = physics.insert(
-            RigidBodyBuilder::dynamic()
-                .translation(Vector::new(
-                    start.position_m[0] as Real,
-                    start.position_m[1] as Real,
-                ))
-                .rotation(start.heading_deg.to_radians() as Real)
-                .can_sleep(false),
-            ColliderBuilder::ball(geometry.body_radius_m as Real)
-                .friction(0.0)
-                .restitution(0.0),
-        );
+        let (body, collider) = robot_builders(&maze.robot_start, geometry.body_radius_m);
+        let (robot_body, robot_collider) = physics.insert(body, collider);
         // Build the broad phase now, so that the very first sensor reading sees the walls.
         physics.detect_collisions(&(), &());
         let pose = *physics.bodies[robot_body].position();
@@ -575,6 +564,27 @@ impl World {
         };
         toi.map(f64::from)
     }
+}
+
+/// The robot as rapier2d builds it: a dynamic ball of radius `body_radius_m` at the start
+/// pose, frictionless, with no bounce and never asleep (the benchmarks' bare rapier loop
+/// builds the same).
+pub fn robot_builders(
+    start: &StartPose,
+    body_radius_m: f64,
+) -> (RigidBodyBuilder, ColliderBuilder) {
+    (
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(
+                start.position_m[0] as Real,
+                start.position_m[1] as Real,
+            ))
+            .rotation(start.heading_deg.to_radians() as Real)
+            .can_sleep(false),
+        ColliderBuilder::ball(body_radius_m as Real)
+            .friction(0.0)
+            .restitution(0.0),
+    )
 }
 
 #[cfg(test)]

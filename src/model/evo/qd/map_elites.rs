@@ -1,34 +1,26 @@
 //! MAP-Elites (Mouret & Clune 2015) as QDax runs it: each generation a batch of children of elites drawn uniformly (with replacement) is evaluated; in each cell the batch's best child (the last of equals) replaces the elite if it is strictly fitter.
 
 use std::collections::BTreeMap;
-use std::sync::OnceLock;
 
 use super::super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot};
 use super::super::archive::ArchiveReport;
 use super::super::{EvaluationError, Genome, Individual, Problem, Sense};
-use super::metrics::{archive_metrics, ascending};
+use super::metrics::ascending;
+use super::shared::QdCore;
 use super::{QdSetup, Tessellation, children, initial_genomes, pick};
 
 /// MAP-Elites.
 #[derive(Debug)]
 pub struct MapElites {
-    setup: QdSetup,
-    /// Made on first use, from the problem's behaviour dimensions.
-    tessellation: OnceLock<Tessellation>,
+    core: QdCore,
 }
 
 impl MapElites {
     /// MAP-Elites with these settings.
     pub fn new(setup: QdSetup) -> Self {
         Self {
-            setup,
-            tessellation: OnceLock::new(),
+            core: QdCore::new(setup),
         }
-    }
-
-    fn tessellation(&self, dims: usize) -> &Tessellation {
-        self.tessellation
-            .get_or_init(|| Tessellation::new(&self.setup.params.archive, dims))
     }
 }
 
@@ -89,20 +81,20 @@ fn sense0<P: Problem>(problem: &P) -> Sense {
 
 impl<P: Problem> Algorithm<P> for MapElites {
     fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)> {
-        initial_genomes(&self.setup.params, problem, run_seed)
+        initial_genomes(&self.core.setup.params, problem, run_seed)
     }
 
     fn initial_survivors(&self, problem: &P, offspring: &[Evaluated<P::Artifact>]) -> Vec<Slot> {
-        let t = self.tessellation(problem.behaviour_dims());
+        let t = self.core.tessellation(problem.behaviour_dims());
         insert(Vec::new(), &offspring_candidates(t, problem, offspring)).0
     }
 
     fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError> {
         let problem = cx.evaluator.problem();
-        let t = self.tessellation(problem.behaviour_dims());
+        let t = self.core.tessellation(problem.behaviour_dims());
         let sense = sense0(problem);
         let elites = cx.population.len();
-        let children = children(&self.setup, cx, |n, rng| pick(elites, n, rng))?;
+        let children = children(&self.core.setup, cx, |n, rng| pick(elites, n, rng))?;
         let offspring = cx.evaluator.evaluate_all(children)?;
         let incumbents: Vec<Candidate> = cx
             .population
@@ -127,57 +119,7 @@ impl<P: Problem> Algorithm<P> for MapElites {
         problem: &P,
         population: &[Individual<P::Artifact>],
     ) -> Option<ArchiveReport> {
-        Some(report(
-            self.tessellation(problem.behaviour_dims()),
-            problem,
-            population,
-            self.setup.params.qd_offset,
-            false,
-        ))
-    }
-}
-
-/// An archive's report: its elites' cells and descriptors and its metrics (`fronts`: each
-/// cell holds a front, MOME).
-pub(super) fn report<P: Problem>(
-    t: &Tessellation,
-    problem: &P,
-    population: &[Individual<P::Artifact>],
-    qd_offset: f64,
-    fronts: bool,
-) -> ArchiveReport {
-    let descriptors: Vec<Vec<f64>> = population
-        .iter()
-        .map(|i| problem.behaviour(&i.artifact))
-        .collect();
-    let member_cells: Vec<usize> = descriptors.iter().map(|d| t.cell(d)).collect();
-    let k = problem.reported_objectives();
-    let senses = problem.senses();
-    let objectives: Vec<Vec<f64>> = population
-        .iter()
-        .map(|i| i.objectives[..k.min(i.objectives.len())].to_vec())
-        .collect();
-    let reference = problem.reference_point();
-    let (metrics, cell_values) = archive_metrics(
-        t.cells(),
-        &member_cells,
-        &objectives,
-        &senses[..k.min(senses.len())],
-        &reference[..k.min(reference.len())],
-        qd_offset,
-        fronts,
-    );
-    ArchiveReport {
-        grid_bins: match t {
-            Tessellation::Grid { bins } => Some(bins.clone()),
-            Tessellation::Cvt { .. } => None,
-        },
-        centres: (0..t.cells()).map(|c| t.centre(c)).collect(),
-        member_cells,
-        descriptors,
-        cell_values,
-        metrics,
-        genomes: Vec::new(),
+        Some(self.core.report(problem, population, false))
     }
 }
 

@@ -10,6 +10,7 @@
 pub mod map_elites;
 pub mod metrics;
 pub mod mome;
+mod shared;
 pub mod tessellation;
 pub mod variation;
 

@@ -1,35 +1,27 @@
 //! Multi-objective MAP-Elites (MOME, Pierrot et al. 2022) as QDax runs it: each cell keeps a Pareto front of at most `max_front` elites over the reported objectives; children, of elites drawn by a uniform cell then a uniform member, join their cell's front one at a time in batch order (the front recomputed, the newest dropped when it is full).
 
 use std::collections::BTreeMap;
-use std::sync::OnceLock;
 
 use super::super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot};
 use super::super::archive::ArchiveReport;
 use super::super::pareto::non_dominated;
 use super::super::{EvaluationError, Genome, Individual, Problem};
-use super::map_elites::report;
+use super::shared::QdCore;
 use super::{QdSetup, Tessellation, children, initial_genomes};
 use rand::RngExt;
 
 /// MOME.
 #[derive(Debug)]
 pub struct Mome {
-    setup: QdSetup,
-    tessellation: OnceLock<Tessellation>,
+    core: QdCore,
 }
 
 impl Mome {
     /// MOME with these settings.
     pub fn new(setup: QdSetup) -> Self {
         Self {
-            setup,
-            tessellation: OnceLock::new(),
+            core: QdCore::new(setup),
         }
-    }
-
-    fn tessellation(&self, dims: usize) -> &Tessellation {
-        self.tessellation
-            .get_or_init(|| Tessellation::new(&self.setup.params.archive, dims))
     }
 }
 
@@ -93,11 +85,11 @@ fn offspring_members<P: Problem>(
 
 impl<P: Problem> Algorithm<P> for Mome {
     fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)> {
-        initial_genomes(&self.setup.params, problem, run_seed)
+        initial_genomes(&self.core.setup.params, problem, run_seed)
     }
 
     fn initial_survivors(&self, problem: &P, offspring: &[Evaluated<P::Artifact>]) -> Vec<Slot> {
-        let t = self.tessellation(problem.behaviour_dims());
+        let t = self.core.tessellation(problem.behaviour_dims());
         let k = problem.reported_objectives();
         let batch = offspring_members(t, problem, offspring);
         let senses = problem.senses();
@@ -105,14 +97,14 @@ impl<P: Problem> Algorithm<P> for Mome {
             BTreeMap::new(),
             batch,
             &senses[..k],
-            self.setup.params.max_front,
+            self.core.setup.params.max_front,
         )
         .0
     }
 
     fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError> {
         let problem = cx.evaluator.problem();
-        let t = self.tessellation(problem.behaviour_dims());
+        let t = self.core.tessellation(problem.behaviour_dims());
         let k = problem.reported_objectives();
         let cells: Vec<usize> = cx
             .population
@@ -127,7 +119,7 @@ impl<P: Problem> Algorithm<P> for Mome {
         }
         let groups: Vec<&Vec<usize>> = by_cell.values().collect();
         // Each parent from a uniform cell, then a uniform member of its front.
-        let children = children(&self.setup, cx, |n, rng| {
+        let children = children(&self.core.setup, cx, |n, rng| {
             (0..n)
                 .map(|_| {
                     let group = groups[rng.random_range(0..groups.len())];
@@ -145,7 +137,12 @@ impl<P: Problem> Algorithm<P> for Mome {
         }
         let batch = offspring_members(t, problem, &offspring);
         let senses = problem.senses();
-        let (next, entered) = insert(fronts, batch, &senses[..k], self.setup.params.max_front);
+        let (next, entered) = insert(
+            fronts,
+            batch,
+            &senses[..k],
+            self.core.setup.params.max_front,
+        );
         Ok(Breeding {
             offspring,
             next,
@@ -158,13 +155,7 @@ impl<P: Problem> Algorithm<P> for Mome {
         problem: &P,
         population: &[Individual<P::Artifact>],
     ) -> Option<ArchiveReport> {
-        Some(report(
-            self.tessellation(problem.behaviour_dims()),
-            problem,
-            population,
-            self.setup.params.qd_offset,
-            true,
-        ))
+        Some(self.core.report(problem, population, true))
     }
 }
 

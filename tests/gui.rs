@@ -1772,6 +1772,14 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
         h.query_by_label(families).is_some(),
         "the families beside the first spec"
     );
+    // Which controllers the tests take: the global front alone, saved and loaded with the rest.
+    click_in_view(&mut h, "tested controllers");
+    click(&mut h, "the global front", 2);
+    assert_eq!(
+        h.state().settings.config.robustness.controllers,
+        rf_homing::experiment::config::TestedControllers::Global
+    );
+    assert!(h.query_by_label("Beyond the paper (8 on)").is_some());
     // Saved and loaded back as they are.
     click_in_view(&mut h, "Save TOML");
     // Said where the buttons are, with the whole path.
@@ -1787,7 +1795,8 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
         text.contains("kind = \"recurrent\"")
             && text.contains("direct_links = true")
             && text.contains("[novelty]")
-            && text.contains("[[evolution.generated.families]]"),
+            && text.contains("[[evolution.generated.families]]")
+            && text.contains("controllers = \"global\""),
         "{text}"
     );
     h.state_mut().settings.config = rf_homing::experiment::config::ExperimentConfig::paper();
@@ -1807,8 +1816,14 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
         h.step();
     }
     type_in_view(&mut h, "progress bonus", "0");
+    click_in_view(&mut h, "tested controllers");
+    click(&mut h, "every run's front", 2);
     h.step();
     let cfg = &h.state().settings.config;
+    assert_eq!(
+        cfg.robustness.controllers,
+        rf_homing::experiment::config::TestedControllers::Runs
+    );
     assert!(cfg.controller.is_paper() && cfg.novelty.is_none());
     assert!(cfg.evolution.generated.is_none() && cfg.evolution.validation.is_none());
     assert!(h.query_by_label("per evaluation").is_none());

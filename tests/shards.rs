@@ -1,4 +1,4 @@
-//! Beyond one machine: an experiment run as shards and merged is bit-identical to the same experiment on one machine; merge refuses mixed, incomplete, missing or duplicated shards, naming the folder; a sweep's jobs run one by one and merge into one folder per setting with a report; the shards' recordings share one recording id.
+//! Beyond one machine: an experiment run as shards and merged is bit-identical to the same experiment on one machine (with the global front alone tested too); merge refuses mixed, incomplete, missing or duplicated shards, naming the folder; a sweep's jobs run one by one and merge into one folder per setting with a report; the shards' recordings share one recording id.
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
@@ -172,4 +172,85 @@ fn a_sweep_runs_job_by_job_and_merges_into_settings_and_a_report() {
     let (a, b) = (summary(&single), summary(&merged.join("setting-3")));
     assert_eq!(a["runs"], b["runs"], "the same runs");
     assert_eq!(a["robustness"], b["robustness"], "the same trials");
+}
+
+/// `robustness.controllers = "global"`: the tests take the global front alone — in a run on one
+/// machine, after merging shards (which test every front they hold, the global front being the
+/// merge's to know), and in `evaluate` of either folder.
+#[test]
+fn with_global_tests_the_global_front_alone_is_tested_whole_merged_and_evaluated() {
+    let dir = scratch("global-tests");
+    let cfg = tiny_config(
+        &dir,
+        "global.toml",
+        &[
+            ("runs = 2", "runs = 3"),
+            ("trials = 1", "trials = 1\ncontrollers = \"global\""),
+        ],
+    );
+    let keys = |v: &serde_json::Value| -> std::collections::BTreeSet<(u64, u64)> {
+        v.as_array()
+            .expect("array")
+            .iter()
+            .map(|e| {
+                let c = &e["controller"];
+                (
+                    c["run"].as_u64().expect("run"),
+                    c["id"].as_u64().expect("id"),
+                )
+            })
+            .collect()
+    };
+    let whole = dir.join("whole");
+    run_ok(&mut headless(&cfg, &whole));
+    let w = summary(&whole);
+    let global = keys(&w["global_front"]);
+    let every_front: usize = w["runs"]
+        .as_array()
+        .expect("runs")
+        .iter()
+        .map(|r| r["front"].as_array().expect("front").len())
+        .sum();
+    assert!(
+        !global.is_empty() && global.len() < every_front,
+        "the test needs a global front smaller than the runs' fronts: {} of {every_front}",
+        global.len()
+    );
+    assert_eq!(
+        keys(&w["robustness"]),
+        global,
+        "the trials are the global front's"
+    );
+    assert_eq!(keys(&w["robustness_per_controller"]), global);
+    assert_eq!(
+        w["robustness"].as_array().expect("trials").len(),
+        global.len() * 2,
+        "one trial in each of the two test mazes"
+    );
+    let mut shards = Vec::new();
+    for i in 0..3 {
+        let out = dir.join(format!("shard-{i}"));
+        run_ok(headless(&cfg, &out).args(["--shard", &format!("{i}/3")]));
+        shards.push(out);
+    }
+    let merged = dir.join("merged");
+    run_ok(&mut merge(&merged, &[&shards[0], &shards[1], &shards[2]]));
+    let m = summary(&merged);
+    for key in [
+        "global_front",
+        "robustness",
+        "robustness_summary",
+        "robustness_per_controller",
+    ] {
+        assert_eq!(m[key], w[key], "merged: {key}");
+    }
+    for (name, folder) in [("whole", &whole), ("merged", &merged)] {
+        let evaluation = dir.join(format!("evaluation-{name}"));
+        run_ok(&mut evaluate(folder, &evaluation));
+        assert_eq!(
+            summary(&evaluation)["robustness"],
+            w["robustness"],
+            "{name}"
+        );
+    }
 }

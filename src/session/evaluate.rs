@@ -8,7 +8,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use super::{Notice, OutMode, SessionError, check_out_over_inputs, open_logger, prepare_folder};
-use crate::experiment::config::bounds;
+use crate::experiment::config::{TestedControllers, bounds};
 use crate::experiment::mazes::{NamedMaze, check_distinct_stems, expand_maze_refs};
 use crate::experiment::records::{ControllerKey, FrontController, Score};
 use crate::experiment::robustness::{
@@ -196,8 +196,23 @@ impl EvaluateRequest {
                         stride_steps: c.episode.trajectory_stride_steps,
                     });
                 }
+                // The controllers its experiment tested: every run's front, or the global one.
+                let global: Vec<_> = loaded
+                    .summary
+                    .global_front
+                    .iter()
+                    .map(|e| e.controller)
+                    .collect();
+                let only_global =
+                    loaded.summary.config.robustness.controllers == TestedControllers::Global;
+                let tested = |c: &FrontController| !only_global || global.contains(&c.key);
                 for (_, front) in loaded.fronts {
-                    controllers.extend(front.into_iter().map(|c| (c, name.clone())));
+                    controllers.extend(
+                        front
+                            .into_iter()
+                            .filter(|c| tested(c))
+                            .map(|c| (c, name.clone())),
+                    );
                 }
             } else if is_archive_file(source) {
                 // A quality-diversity run's archive: every elite of every cell.

@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::{OutMode, SessionError, check_out_over_inputs, prepare_folder, write_results};
-use crate::experiment::config::Experiment;
+use crate::experiment::config::{Experiment, TestedControllers};
 use crate::experiment::generation::{HistoryRow, RunRecord};
 use crate::experiment::records::FrontController;
 use crate::experiment::robustness::{Protocol, Trial, summarise};
@@ -381,7 +381,13 @@ fn assemble(shards: Vec<ShardFolder>) -> Result<Assembled, SessionError> {
     runs.sort_by_key(|r| r.run);
     // The robustness tables as the whole experiment makes them: its controllers in run
     // order, each trial in its place.
-    let controllers = front_controllers(&runs);
+    // With `robustness.controllers = "global"` the shards tested every front they held; the
+    // global front's trials are kept.
+    let global = global_front(&runs);
+    let controllers = match experiment.config.robustness.controllers {
+        TestedControllers::Runs => front_controllers(&runs),
+        TestedControllers::Global => global.clone(),
+    };
     let robustness = experiment.config.robustness.enabled.then(|| {
         let model = robot_model(experiment.config.noise);
         let protocol = Protocol {
@@ -420,7 +426,7 @@ fn assemble(shards: Vec<ShardFolder>) -> Result<Assembled, SessionError> {
         None => None,
     };
     let outcome = Outcome {
-        global_front: global_front(&runs),
+        global_front: global,
         runs,
         robustness,
         interrupted: false,

@@ -17,7 +17,7 @@ pub use overrides::Overrides;
 pub use schema::{
     Aggregate, ConfigError, ConfigSource, ControllerSettings, EpisodeSettings, EvolutionSettings,
     ExperimentConfig, GeneratedTraining, MazeFamily, ProgressMeasure, RobustnessSettings,
-    ValidationSettings, read_config_text,
+    TestedControllers, ValidationSettings, read_config_text,
 };
 pub use task::{
     Descriptor, DescriptorPlane, KheperaxSettings, TaskSettings, bounds as task_bounds,

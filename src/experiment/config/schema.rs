@@ -170,6 +170,40 @@ pub struct RobustnessSettings {
     /// Run them at all.
     #[serde(default = "yes")]
     pub enabled: bool,
+    /// Which controllers are tested (and evaluated by `rf-homing evaluate`): every run's final
+    /// front (the paper's protocol, the default) or the global front alone.
+    #[serde(default, skip_serializing_if = "TestedControllers::is_default")]
+    pub controllers: TestedControllers,
+}
+
+/// Which controllers the robustness tests take.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TestedControllers {
+    /// Every controller of every run's final front, in run order (the paper's protocol).
+    #[default]
+    Runs,
+    /// The global front alone: chosen across the runs, on validation success when the fronts
+    /// were validated (`evolution.validation`), else on (F1, F2). A sharded experiment's shards
+    /// test their runs' fronts and `merge` keeps the global front's trials.
+    Global,
+}
+
+impl TestedControllers {
+    /// Its name in files and menus.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Runs => "runs",
+            Self::Global => "global",
+        }
+    }
+
+    /// Every choice, in menu order.
+    pub const ALL: [Self; 2] = [Self::Runs, Self::Global];
+
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 fn default_concurrent_runs() -> usize {

@@ -11,6 +11,7 @@ use super::events::{Event, Outcome, RunError};
 use super::run::{RunParts, run_one};
 use super::shard::ShardSpec;
 use crate::experiment::config::Experiment;
+use crate::experiment::config::TestedControllers;
 use crate::experiment::generation::{RunContext, RunRecord};
 use crate::experiment::records::{ControllerKey, FrontController, GeneratedOrigin, Origin};
 use crate::experiment::robustness::{Protocol, RobustnessResults, Trial, TrialJob, summarise};
@@ -263,7 +264,11 @@ pub fn run_experiment(
     // On (F1, F2) whatever else a run optimised: novelties of different runs do not compare.
     outcome.global_front = global_front(&outcome.runs);
     if cfg.robustness.enabled && !outcome.interrupted && !control.is_stopped() {
-        let controllers = front_controllers(&outcome.runs);
+        // A shard tests every front it holds (the global front is the merge's to know).
+        let controllers = match (cfg.robustness.controllers, setup.shard) {
+            (TestedControllers::Global, None) => outcome.global_front.clone(),
+            _ => front_controllers(&outcome.runs),
+        };
         let protocol = Protocol {
             controllers: &controllers,
             mazes: &experiment.test_mazes,

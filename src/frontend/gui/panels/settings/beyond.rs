@@ -1,7 +1,7 @@
-//! The settings beyond the paper: the network and its direct links, the floor of hidden neurons, novelty, the progress bonus and its measure, generated training mazes, episodes per maze and validation (switched on with `generalise.toml`'s values).
+//! The settings beyond the paper: the network and its direct links, the floor of hidden neurons, novelty, the progress bonus and its measure, generated training mazes, episodes per maze, validation (switched on with `generalise.toml`'s values) and which controllers the tests take.
 
 use crate::experiment::config::{ExperimentConfig, bounds};
-use crate::experiment::config::{MazeFamily, ProgressMeasure};
+use crate::experiment::config::{MazeFamily, ProgressMeasure, TestedControllers};
 use crate::frontend::gui::fields::{FieldNotes, bounded};
 use crate::frontend::gui::panels::choice_combo;
 use crate::model::brain::NetworkKind;
@@ -36,6 +36,9 @@ const HINT_VALIDATION: &str =
     "choose each run's final front on success in generated mazes no run trains on";
 const HINT_HALL_EVERY: &str = "a hall of fame: also validate the fronts of every k-th generation (0: the last \
      population only)";
+const HINT_TESTED: &str = "which controllers the robustness tests (and Evaluate) take: every run's final front \
+     (the paper's protocol) or the global front alone, chosen across the runs (on validation \
+     success when validation is on)";
 const HINT_GUARD: &str = "the arena's guard: a controller's validation success is the lower of the generated \
      mazes' and the named training mazes'";
 
@@ -53,6 +56,7 @@ fn extras_on(cfg: &ExperimentConfig) -> usize {
         e.generated.is_some(),
         e.episodes_per_maze > 1,
         e.validation.is_some(),
+        cfg.robustness.controllers != TestedControllers::default(),
     ]
     .into_iter()
     .filter(|on| *on)
@@ -290,8 +294,29 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                         },
                     );
                 }
+                hint_row(ui, "tested controllers", HINT_TESTED, |ui, l, hint| {
+                    let combo = egui::ComboBox::from_id_salt("tested-controllers")
+                        .width(ui.available_width().clamp(COMBO_MIN_W, COMBO_MAX_W));
+                    choice_combo(
+                        ui,
+                        combo,
+                        &mut cfg.robustness.controllers,
+                        TestedControllers::ALL,
+                        tested_name,
+                    )
+                    .labelled_by(l)
+                    .on_hover_text(hint);
+                });
             });
         });
+}
+
+/// A choice of tested controllers as the menu says it.
+fn tested_name(t: TestedControllers) -> &'static str {
+    match t {
+        TestedControllers::Runs => "every run's front",
+        TestedControllers::Global => "the global front",
+    }
 }
 
 /// The families of generated mazes beside the first, one line each: "2 × partitions, 2 × 1 m".

@@ -1775,10 +1775,8 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     // Which controllers the tests take: the global front alone, saved and loaded with the rest.
     click_in_view(&mut h, "tested controllers");
     click(&mut h, "the global front", 2);
-    assert_eq!(
-        h.state().settings.config.robustness.controllers,
-        rf_homing::experiment::config::TestedControllers::Global
-    );
+    let tested = h.state().settings.config.robustness.controllers;
+    assert_eq!(tested.name(), "global");
     assert!(h.query_by_label("Beyond the paper (8 on)").is_some());
     // Saved and loaded back as they are.
     click_in_view(&mut h, "Save TOML");
@@ -1820,10 +1818,7 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     click(&mut h, "every run's front", 2);
     h.step();
     let cfg = &h.state().settings.config;
-    assert_eq!(
-        cfg.robustness.controllers,
-        rf_homing::experiment::config::TestedControllers::Runs
-    );
+    assert_eq!(cfg.robustness.controllers.name(), "runs");
     assert!(cfg.controller.is_paper() && cfg.novelty.is_none());
     assert!(cfg.evolution.generated.is_none() && cfg.evolution.validation.is_none());
     assert!(h.query_by_label("per evaluation").is_none());

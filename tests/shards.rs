@@ -38,7 +38,14 @@ fn recording_id(path: &Path) -> String {
 
 /// The tiny experiment with three runs, so that three shards each hold one.
 fn three_runs(dir: &Path) -> PathBuf {
-    tiny_config(dir, "three.toml", &[("runs = 2", "runs = 3")])
+    three_runs_with(dir, &[])
+}
+
+/// The tiny experiment with three runs and these edits besides.
+fn three_runs_with(dir: &Path, edits: &[(&str, &str)]) -> PathBuf {
+    let mut all = vec![("runs = 2", "runs = 3")];
+    all.extend_from_slice(edits);
+    tiny_config(dir, "three.toml", &all)
 }
 
 #[test]
@@ -180,13 +187,9 @@ fn a_sweep_runs_job_by_job_and_merges_into_settings_and_a_report() {
 #[test]
 fn with_global_tests_the_global_front_alone_is_tested_whole_merged_and_evaluated() {
     let dir = scratch("global-tests");
-    let cfg = tiny_config(
+    let cfg = three_runs_with(
         &dir,
-        "global.toml",
-        &[
-            ("runs = 2", "runs = 3"),
-            ("trials = 1", "trials = 1\ncontrollers = \"global\""),
-        ],
+        &[("trials = 1", "trials = 1\ncontrollers = \"global\"")],
     );
     let keys = |v: &serde_json::Value| -> std::collections::BTreeSet<(u64, u64)> {
         v.as_array()

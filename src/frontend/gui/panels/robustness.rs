@@ -26,7 +26,9 @@ pub(super) fn robustness_ui(ui: &mut egui::Ui, view: &ExperimentView) {
         }
         ui.add(
             egui::Label::new(
-                "After the last run, every front controller is tested in each test maze.",
+                "After the last run, the front controllers are tested in each test maze \
+                 (every run's front, or the global front alone: Beyond the paper, tested \
+                 controllers).",
             )
             .wrap(),
         );

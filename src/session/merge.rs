@@ -4,12 +4,12 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::{OutMode, SessionError, check_out_over_inputs, prepare_folder, write_results};
-use crate::experiment::config::{Experiment, TestedControllers};
+use crate::experiment::config::Experiment;
 use crate::experiment::generation::{HistoryRow, RunRecord};
 use crate::experiment::records::FrontController;
 use crate::experiment::robustness::{Protocol, Trial, summarise};
 use crate::experiment::runner::{
-    Checkpoints, Outcome, RunCheckpoint, front_controllers, global_front, robustness_seed,
+    Checkpoints, Outcome, RunCheckpoint, global_front, robustness_seed, tested_controllers,
 };
 use crate::experiment::sweep::SweepJob;
 use crate::experiment::task::robot_model;
@@ -384,10 +384,7 @@ fn assemble(shards: Vec<ShardFolder>) -> Result<Assembled, SessionError> {
     // With `robustness.controllers = "global"` the shards tested every front they held; the
     // global front's trials are kept.
     let global = global_front(&runs);
-    let controllers = match experiment.config.robustness.controllers {
-        TestedControllers::Runs => front_controllers(&runs),
-        TestedControllers::Global => global.clone(),
-    };
+    let controllers = tested_controllers(experiment.config.robustness.controllers, &runs, &global);
     let robustness = experiment.config.robustness.enabled.then(|| {
         let model = robot_model(experiment.config.noise);
         let protocol = Protocol {

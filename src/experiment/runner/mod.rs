@@ -15,5 +15,6 @@ pub use events::{Event, Outcome, RunError, ValidatedFront};
 pub use scheduler::{
     ROBUSTNESS_BATCH_TRIALS, RunOptions, Setup, front_controllers, global_front, origin,
     panic_message, robustness_seed, run, run_experiment, run_robustness, run_seed, run_with,
+    tested_controllers,
 };
 pub use shard::{ShardParseError, ShardProblem, ShardSpec, max_shards};

@@ -265,10 +265,11 @@ pub fn run_experiment(
     outcome.global_front = global_front(&outcome.runs);
     if cfg.robustness.enabled && !outcome.interrupted && !control.is_stopped() {
         // A shard tests every front it holds (the global front is the merge's to know).
-        let controllers = match (cfg.robustness.controllers, setup.shard) {
-            (TestedControllers::Global, None) => outcome.global_front.clone(),
-            _ => front_controllers(&outcome.runs),
+        let tested = match setup.shard {
+            None => cfg.robustness.controllers,
+            Some(_) => TestedControllers::Runs,
         };
+        let controllers = tested_controllers(tested, &outcome.runs, &outcome.global_front);
         let protocol = Protocol {
             controllers: &controllers,
             mazes: &experiment.test_mazes,
@@ -372,4 +373,17 @@ pub fn global_front(runs: &[RunRecord]) -> Vec<FrontController> {
 /// Every final-front controller of every run, in run order: the robustness candidates.
 pub fn front_controllers(runs: &[RunRecord]) -> Vec<FrontController> {
     runs.iter().flat_map(|r| r.front.iter().cloned()).collect()
+}
+
+/// The controllers the robustness tests take (`robustness.controllers`): every run's final
+/// front, in run order, or the global front (`global`) alone.
+pub fn tested_controllers(
+    tested: TestedControllers,
+    runs: &[RunRecord],
+    global: &[FrontController],
+) -> Vec<FrontController> {
+    match tested {
+        TestedControllers::Runs => front_controllers(runs),
+        TestedControllers::Global => global.to_vec(),
+    }
 }

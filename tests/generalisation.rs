@@ -284,8 +284,8 @@ fn assert_every_run_ends_with_a_front(e: &Experiment) {
 }
 
 impl Checkpoints for AllStates {
-    fn save_run(&self, c: &RunCheckpoint) -> Result<(), CheckpointWriteError> {
-        self.0.lock().unwrap().push(c.clone());
+    fn save_run(&self, c: RunCheckpoint) -> Result<(), CheckpointWriteError> {
+        self.0.lock().unwrap().push(c);
         Ok(())
     }
     fn save_trials(&self, _: &[Trial]) -> Result<(), CheckpointWriteError> {

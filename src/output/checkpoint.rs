@@ -1,7 +1,7 @@
 //! Checkpoints in a results folder — the experiment as started (its configuration, its mazes' contents, its identity, the runs it holds), each run's engine state after every generation, the robustness trials as they finish — and reading them back for `--resume`.
 //!
 //! Layout: `checkpoint/experiment.json`, `checkpoint/run<R>.json` (rewritten atomically each
-//! generation), `checkpoint/trials.jsonl` (one finished trial per line, appended and synced a
+//! generation, on a background thread: [`super::run_writer`]), `checkpoint/trials.jsonl` (one finished trial per line, appended and synced a
 //! batch at a time; a line torn by a crash is ignored).
 
 use std::collections::BTreeMap;
@@ -11,6 +11,7 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 
 use super::files::{AppendFile, WriteError, write_atomically};
+use super::run_writer::RunWriter;
 use crate::experiment::config::{ConfigSource, Experiment, ExperimentConfig};
 use crate::experiment::mazes::NamedMaze;
 use crate::experiment::robustness::Trial;
@@ -92,10 +93,11 @@ struct RunFile<'a> {
     run: &'a RunCheckpoint,
 }
 
-/// Writes an experiment's checkpoints into a results folder.
+/// Writes an experiment's checkpoints into a results folder: the run files on a background
+/// thread (dropping the writer writes what is still queued), the trials at once.
 pub struct CheckpointWriter {
     dir: PathBuf,
-    identity: String,
+    runs: RunWriter,
     trials: Mutex<AppendFile>,
 }
 
@@ -161,9 +163,26 @@ impl CheckpointWriter {
                 .map_err(|e| anyhow::anyhow!("cannot repair '{}': {e}", path.display()))?;
         }
         let trials = AppendFile::open(&path)?;
+        let identity = identity.to_owned();
+        let encode = move |checkpoint: &RunCheckpoint| {
+            let file = RunFile {
+                identity: &identity,
+                run: checkpoint,
+            };
+            let mut json = serde_json::to_vec(&file).map_err(std::io::Error::other)?;
+            json.push(b'\n');
+            Ok(json)
+        };
+        let write = |path: &PathBuf, bytes: &[u8]| Ok(write_atomically(path, bytes)?);
+        let runs = RunWriter::start(Box::new(encode), Box::new(write)).map_err(|e| {
+            anyhow::anyhow!(
+                "cannot start the checkpoint writer of '{}': {e}",
+                dir.display()
+            )
+        })?;
         Ok(Self {
             dir,
-            identity: identity.to_owned(),
+            runs,
             trials: Mutex::new(trials),
         })
     }
@@ -179,17 +198,13 @@ impl From<WriteError> for CheckpointWriteError {
 }
 
 impl Checkpoints for CheckpointWriter {
-    fn save_run(&self, checkpoint: &RunCheckpoint) -> Result<(), CheckpointWriteError> {
+    fn save_run(&self, checkpoint: RunCheckpoint) -> Result<(), CheckpointWriteError> {
         let path = self.dir.join(format!("run{}.json", checkpoint.run));
-        let file = RunFile {
-            identity: &self.identity,
-            run: checkpoint,
-        };
-        let json = serde_json::to_string(&file).map_err(|e| CheckpointWriteError {
-            path: path.clone(),
-            source: std::io::Error::other(e),
-        })? + "\n";
-        Ok(write_atomically(&path, json.as_bytes())?)
+        self.runs.queue(path, checkpoint)
+    }
+
+    fn flush_run(&self, run: usize) -> Result<(), CheckpointWriteError> {
+        self.runs.flush(run)
     }
 
     fn save_trials(&self, trials: &[Trial]) -> Result<(), CheckpointWriteError> {

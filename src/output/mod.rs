@@ -13,6 +13,7 @@ pub mod render;
 pub mod report;
 pub mod rerun_log;
 pub mod results;
+mod run_writer;
 pub mod style;
 pub mod summary;
 pub mod svg;

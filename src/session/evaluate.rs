@@ -123,7 +123,7 @@ pub struct EvaluationSummary {
 struct TrialCounter<'a>(&'a AtomicUsize);
 
 impl Checkpoints for TrialCounter<'_> {
-    fn save_run(&self, _: &RunCheckpoint) -> Result<(), CheckpointWriteError> {
+    fn save_run(&self, _: RunCheckpoint) -> Result<(), CheckpointWriteError> {
         Ok(())
     }
     fn save_trials(&self, trials: &[Trial]) -> Result<(), CheckpointWriteError> {

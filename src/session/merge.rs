@@ -461,8 +461,10 @@ fn write_merged(
     let writer_checkpoints =
         CheckpointWriter::start(out, &experiment, &all, None, None).map_err(|e| fail(&e))?;
     step()?;
-    for c in &checkpoints {
+    for c in checkpoints {
+        let run = c.run;
         writer_checkpoints.save_run(c).map_err(|e| fail(&e))?;
+        writer_checkpoints.flush_run(run).map_err(|e| fail(&e))?;
         step()?;
     }
     if let Some(r) = &outcome.robustness {

@@ -41,10 +41,22 @@ pub struct CheckpointWriteError {
 /// Where checkpoints go (the output layer writes them; the runner says when).
 pub trait Checkpoints: Sync {
     /// After each generation of a run, from the run's own thread, before its event is sent.
+    /// The checkpoint may be written later, on another thread (a newer one of the same run may
+    /// then replace it unwritten); [`Checkpoints::flush_run`] waits for it.
+    ///
+    /// # Errors
+    /// The file that could not be written (this checkpoint's, or an earlier one of the run's
+    /// written in the background).
+    fn save_run(&self, checkpoint: RunCheckpoint) -> Result<(), CheckpointWriteError>;
+
+    /// Waits until the run's last saved checkpoint is written: when the run's generations end
+    /// (finished or stopped), before its front is validated. Default: nothing to wait for.
     ///
     /// # Errors
     /// The file that could not be written.
-    fn save_run(&self, checkpoint: &RunCheckpoint) -> Result<(), CheckpointWriteError>;
+    fn flush_run(&self, _run: usize) -> Result<(), CheckpointWriteError> {
+        Ok(())
+    }
 
     /// After each batch of robustness trials, with that batch.
     ///

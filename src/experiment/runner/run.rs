@@ -117,7 +117,7 @@ pub(super) fn run_one(
                 keep_front(&mut hall, &report, engine.population(), g);
             }
             if let Some(c) = checkpoints {
-                c.save_run(&RunCheckpoint {
+                c.save_run(RunCheckpoint {
                     run,
                     seed: context.seed,
                     engine: engine.snapshot(),
@@ -134,6 +134,11 @@ pub(super) fn run_one(
             let g = generation.generation;
             let _ = tx.send(Event::Generation(Arc::new(generation)));
             crate::experiment::faults::after_generation(run, g);
+        }
+        // What a resume would start from is on disk before the run goes on or ends.
+        if let Some(c) = checkpoints {
+            c.flush_run(run)
+                .map_err(|source| RunError::Checkpoint { run, source })?;
         }
         // A finished run (now or before a resume: the same population, the same front).
         if let Some(v) =

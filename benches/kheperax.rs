@@ -91,7 +91,7 @@ fn main() {
         * 1e9;
     println!(
         "parts ({} walls): three lasers {:.0} ns, collision and bumpers {:.0} ns, policy {act:.0} ns",
-        world.walls.len(),
+        world.walls().len(),
         per_pose(lasers),
         per_pose(collision)
     );

@@ -88,14 +88,14 @@ fn world(doc: &Value) -> KheperaxWorld {
         ],
         start,
     );
-    assert_eq!(w.walls, walls, "the borders in Kheperax's order");
+    assert_eq!(w.walls(), walls, "the borders in Kheperax's order");
     if !doc["lasers_return_minus_one_if_out_of_range"]
         .as_bool()
         .unwrap()
     {
         w.out_of_range = rf_homing::model::kheperax::world::LASER_RANGE;
     }
-    w.laser_codegen = LaserCodegen::for_walls(w.walls.len());
+    w.laser_codegen = LaserCodegen::for_walls(w.walls().len());
     assert_eq!(
         w.laser_codegen == LaserCodegen::Wide,
         doc["maze"] == "quad_standard",

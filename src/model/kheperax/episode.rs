@@ -128,7 +128,7 @@ fn slide(world: &KheperaxWorld, from: Pose32, to: Pose32) -> (Pose32, bool, [f32
     let (dx, dy) = (to.x - from.x, to.y - from.y);
     // The wall nearest to the new pose gives the direction to slide along.
     let nearest = world
-        .walls
+        .walls()
         .iter()
         .min_by(|a, b| segment_distance(a, to).total_cmp(&segment_distance(b, to)));
     if let Some(w) = nearest {

@@ -85,7 +85,9 @@ impl LaserCodegen {
 #[derive(Clone, Debug, PartialEq)]
 pub struct KheperaxWorld {
     /// Every wall: the inside walls in order, then the borders (bottom, left, top, right).
-    pub walls: Vec<Segment>,
+    walls: Vec<Segment>,
+    /// The walls each test may reach from each part of the maze.
+    near: NearWalls,
     /// Where the robot starts.
     pub start: Pose32,
     /// What a laser reads beyond its reach.
@@ -142,6 +144,7 @@ impl KheperaxWorld {
             },
         ]);
         Self {
+            near: NearWalls::new(&walls),
             walls,
             start,
             out_of_range: LASER_OUT_OF_RANGE,
@@ -185,6 +188,11 @@ impl KheperaxWorld {
         world
     }
 
+    /// Every wall: the inside walls in order, then the borders (bottom, left, top, right).
+    pub fn walls(&self) -> &[Segment] {
+        &self.walls
+    }
+
     /// A position of this world in the maze frame, metres.
     pub fn to_maze_m(&self, x: f32, y: f32) -> [f64; 2] {
         [
@@ -200,7 +208,7 @@ impl KheperaxWorld {
     pub fn collides_and_bumpers(&self, p: Pose32) -> (bool, [f32; 2]) {
         let mut collides = false;
         let (mut first, mut second) = (false, false);
-        for w in &self.walls {
+        for w in self.near.touch(&self.walls, p) {
             if w.beyond(p.x, p.y, ROBOT_RADIUS + CULL_MARGIN) {
                 continue;
             }
@@ -248,7 +256,7 @@ impl KheperaxWorld {
             r += 1;
         }
         let mut nearest = [f32::INFINITY; 3];
-        for w in &self.walls {
+        for w in self.near.seen(&self.walls, p) {
             if w.beyond(x1, y1, LASER_RANGE + CULL_MARGIN) {
                 continue;
             }
@@ -289,9 +297,197 @@ impl KheperaxWorld {
     }
 }
 
+/// Cells along each side of [`NearWalls`]' grid.
+const NEAR_CELLS_PER_SIDE: usize = 16;
+
+/// How much a cell of [`NearWalls`] is widened when its walls are listed (maze units): far
+/// more than the float32 error of finding a pose's cell, so that a pose near a cell's edge
+/// still finds every wall it could reach among its cell's.
+const NEAR_CELL_SLACK: f32 = 1e-4;
+
+/// The walls that the lasers and the collision test may reach from each cell of a grid over
+/// the walls' bounding box: a wall left out of a cell's list lies [`Segment::beyond`] the
+/// test's reach from every point of the cell, so a test over the list finds what one over
+/// every wall finds, the same bits (its minimum and its flags do not depend on the order), in
+/// fewer walls. A pose outside the grid tests every wall.
+#[derive(Clone, Debug, PartialEq)]
+struct NearWalls {
+    /// The grid's lower corner.
+    origin: [f32; 2],
+    /// Cells per maze unit along x and y.
+    per_unit: [f32; 2],
+    /// Each cell's walls within the lasers' reach (row by row), as ranges into `seen_walls`.
+    seen_at: Vec<std::ops::Range<usize>>,
+    /// The walls of every cell within the lasers' reach, cell after cell.
+    seen_walls: Vec<Segment>,
+    /// Each cell's walls within the robot's radius, as ranges into `touch_walls`.
+    touch_at: Vec<std::ops::Range<usize>>,
+    /// The walls of every cell within the robot's radius, cell after cell.
+    touch_walls: Vec<Segment>,
+}
+
+impl NearWalls {
+    fn new(walls: &[Segment]) -> Self {
+        let (mut lo, mut hi) = ([f32::INFINITY; 2], [f32::NEG_INFINITY; 2]);
+        for w in walls {
+            lo = [lo[0].min(w.x1.min(w.x2)), lo[1].min(w.y1.min(w.y2))];
+            hi = [hi[0].max(w.x1.max(w.x2)), hi[1].max(w.y1.max(w.y2))];
+        }
+        let n = NEAR_CELLS_PER_SIDE;
+        let side = |k: usize| (hi[k] - lo[k]).max(f32::MIN_POSITIVE) / n as f32;
+        let (cell, per_unit) = if walls.is_empty() || !(lo[0].is_finite() && lo[1].is_finite()) {
+            ([0.0; 2], [0.0; 2])
+        } else {
+            ([side(0), side(1)], [1.0 / side(0), 1.0 / side(1)])
+        };
+        let mut out = Self {
+            origin: lo,
+            per_unit,
+            seen_at: Vec::with_capacity(n * n),
+            seen_walls: Vec::new(),
+            touch_at: Vec::with_capacity(n * n),
+            touch_walls: Vec::new(),
+        };
+        if per_unit == [0.0; 2] {
+            return out;
+        }
+        for row in 0..n {
+            for col in 0..n {
+                let x0 = lo[0] + cell[0] * col as f32 - NEAR_CELL_SLACK;
+                let y0 = lo[1] + cell[1] * row as f32 - NEAR_CELL_SLACK;
+                let (x1, y1) = (
+                    x0 + cell[0] + 2.0 * NEAR_CELL_SLACK,
+                    y0 + cell[1] + 2.0 * NEAR_CELL_SLACK,
+                );
+                // Beyond `reach` from every point of the cell: beyond it from the cell's
+                // nearest edge (float32 sums are monotonic in their terms).
+                let reachable = |w: &Segment, reach: f32| {
+                    !(x1 + reach < w.x1.min(w.x2)
+                        || x0 - reach > w.x1.max(w.x2)
+                        || y1 + reach < w.y1.min(w.y2)
+                        || y0 - reach > w.y1.max(w.y2))
+                };
+                let start = out.seen_walls.len();
+                out.seen_walls.extend(
+                    walls
+                        .iter()
+                        .filter(|w| reachable(w, LASER_RANGE + CULL_MARGIN)),
+                );
+                out.seen_at.push(start..out.seen_walls.len());
+                let start = out.touch_walls.len();
+                out.touch_walls.extend(
+                    walls
+                        .iter()
+                        .filter(|w| reachable(w, ROBOT_RADIUS + CULL_MARGIN)),
+                );
+                out.touch_at.push(start..out.touch_walls.len());
+            }
+        }
+        out
+    }
+
+    /// The index of the cell holding `p`, if it is in the grid.
+    #[inline(always)]
+    fn cell(&self, p: Pose32) -> Option<usize> {
+        let n = NEAR_CELLS_PER_SIDE;
+        let col = (p.x - self.origin[0]) * self.per_unit[0];
+        let row = (p.y - self.origin[1]) * self.per_unit[1];
+        // Also false for NaN and for an empty grid (`per_unit` 0 gives 0 for every pose, but
+        // then no cell was listed).
+        let inside = col >= 0.0 && col < n as f32 && row >= 0.0 && row < n as f32;
+        let k = row as usize * n + col as usize;
+        (inside && k < self.seen_at.len()).then_some(k)
+    }
+
+    /// The walls the lasers may reach from `p`.
+    #[inline(always)]
+    fn seen<'a>(&'a self, all: &'a [Segment], p: Pose32) -> &'a [Segment] {
+        match self.cell(p) {
+            Some(k) => &self.seen_walls[self.seen_at[k].clone()],
+            None => all,
+        }
+    }
+
+    /// The walls the robot's disc may touch at `p`.
+    #[inline(always)]
+    fn touch<'a>(&'a self, all: &'a [Segment], p: Pose32) -> &'a [Segment] {
+        match self.cell(p) {
+            Some(k) => &self.touch_walls[self.touch_at[k].clone()],
+            None => all,
+        }
+    }
+}
+
 /// Whether `c` lies strictly counter-clockwise of the line from `a` to `b` (a point on it
 /// counts as clockwise), as Kheperax's segment-intersection test computes it.
 #[inline(always)]
 fn ccw(ax: f32, ay: f32, bx: f32, by: f32, cx: f32, cy: f32) -> bool {
     (cy - ay) * (bx - ax) > (by - ay) * (cx - ax)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::rng::rng_from_seed;
+    use rand::RngExt;
+
+    /// Kheperax's quad standard maze (40 walls), from its maze file.
+    fn quad_standard() -> KheperaxWorld {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/mazes/kheperax/quad-standard.json"
+        );
+        KheperaxWorld::from_maze(&Maze::load(std::path::Path::new(path)).expect("maze"))
+    }
+
+    #[test]
+    fn every_wall_within_reach_of_a_pose_is_in_its_cells_list() {
+        let world = quad_standard();
+        assert!(world.walls().len() >= 40);
+        let mut rng = rng_from_seed(3);
+        let cell = 1.0 / (NEAR_CELLS_PER_SIDE as f32 * world.near.per_unit[0]);
+        let mut shorter = 0;
+        for k in 0..20_000 {
+            // Uniform poses, and poses on the cells' edges (within float32 error of them).
+            let (x, y) = if k % 2 == 0 {
+                (
+                    rng.random_range(0.0..1.0_f32),
+                    rng.random_range(0.0..1.0_f32),
+                )
+            } else {
+                let edge = |rng: &mut crate::model::rng::SimRng, axis: usize| {
+                    let i = rng.random_range(0..=NEAR_CELLS_PER_SIDE) as f32;
+                    let t = world.near.origin[axis] + i * cell;
+                    f32::from_bits((t.to_bits() as i64 + rng.random_range(-2..=2)) as u32)
+                };
+                (edge(&mut rng, 0), edge(&mut rng, 1))
+            };
+            let p = Pose32 { x, y, angle: 0.0 };
+            for (listed, reach) in [
+                (world.near.seen(world.walls(), p), LASER_RANGE + CULL_MARGIN),
+                (
+                    world.near.touch(world.walls(), p),
+                    ROBOT_RADIUS + CULL_MARGIN,
+                ),
+            ] {
+                for w in world.walls().iter().filter(|w| !w.beyond(x, y, reach)) {
+                    assert!(
+                        listed.contains(w),
+                        "{w:?} missing at ({x}, {y}), reach {reach}"
+                    );
+                }
+                shorter += usize::from(listed.len() < world.walls().len());
+            }
+        }
+        assert!(shorter > 30_000, "the lists leave walls out: {shorter}");
+        // Off the grid (and NaN), every wall.
+        for p in [(-10.0, 0.5), (0.5, 10.0), (f32::NAN, 0.5)] {
+            let p = Pose32 {
+                x: p.0,
+                y: p.1,
+                angle: 0.0,
+            };
+            assert_eq!(world.near.seen(world.walls(), p).len(), world.walls().len());
+        }
+    }
 }

@@ -316,14 +316,33 @@ struct NearWalls {
     origin: [f32; 2],
     /// Cells per maze unit along x and y.
     per_unit: [f32; 2],
-    /// Each cell's walls within the lasers' reach (row by row), as ranges into `seen_walls`.
-    seen_at: Vec<std::ops::Range<usize>>,
-    /// The walls of every cell within the lasers' reach, cell after cell.
-    seen_walls: Vec<Segment>,
-    /// Each cell's walls within the robot's radius, as ranges into `touch_walls`.
-    touch_at: Vec<std::ops::Range<usize>>,
-    /// The walls of every cell within the robot's radius, cell after cell.
-    touch_walls: Vec<Segment>,
+    /// Each cell's walls within the lasers' reach.
+    seen: CellLists,
+    /// Each cell's walls within the robot's radius.
+    touch: CellLists,
+}
+
+/// A list of walls for each cell of [`NearWalls`]' grid (row by row), kept as ranges into one
+/// list of every cell's walls, cell after cell.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct CellLists {
+    at: Vec<std::ops::Range<usize>>,
+    walls: Vec<Segment>,
+}
+
+impl CellLists {
+    /// Lists the next cell's walls.
+    fn push(&mut self, walls: impl Iterator<Item = Segment>) {
+        let start = self.walls.len();
+        self.walls.extend(walls);
+        self.at.push(start..self.walls.len());
+    }
+
+    /// Cell `k`'s walls.
+    #[inline(always)]
+    fn get(&self, k: usize) -> &[Segment] {
+        &self.walls[self.at[k].clone()]
+    }
 }
 
 impl NearWalls {
@@ -343,10 +362,8 @@ impl NearWalls {
         let mut out = Self {
             origin: lo,
             per_unit,
-            seen_at: Vec::with_capacity(n * n),
-            seen_walls: Vec::new(),
-            touch_at: Vec::with_capacity(n * n),
-            touch_walls: Vec::new(),
+            seen: CellLists::default(),
+            touch: CellLists::default(),
         };
         if per_unit == [0.0; 2] {
             return out;
@@ -367,20 +384,12 @@ impl NearWalls {
                         || y1 + reach < w.y1.min(w.y2)
                         || y0 - reach > w.y1.max(w.y2))
                 };
-                let start = out.seen_walls.len();
-                out.seen_walls.extend(
-                    walls
-                        .iter()
-                        .filter(|w| reachable(w, LASER_RANGE + CULL_MARGIN)),
-                );
-                out.seen_at.push(start..out.seen_walls.len());
-                let start = out.touch_walls.len();
-                out.touch_walls.extend(
-                    walls
-                        .iter()
-                        .filter(|w| reachable(w, ROBOT_RADIUS + CULL_MARGIN)),
-                );
-                out.touch_at.push(start..out.touch_walls.len());
+                for (lists, reach) in [
+                    (&mut out.seen, LASER_RANGE + CULL_MARGIN),
+                    (&mut out.touch, ROBOT_RADIUS + CULL_MARGIN),
+                ] {
+                    lists.push(walls.iter().copied().filter(|w| reachable(w, reach)));
+                }
             }
         }
         out
@@ -396,25 +405,19 @@ impl NearWalls {
         // then no cell was listed).
         let inside = col >= 0.0 && col < n as f32 && row >= 0.0 && row < n as f32;
         let k = row as usize * n + col as usize;
-        (inside && k < self.seen_at.len()).then_some(k)
+        (inside && k < self.seen.at.len()).then_some(k)
     }
 
     /// The walls the lasers may reach from `p`.
     #[inline(always)]
     fn seen<'a>(&'a self, all: &'a [Segment], p: Pose32) -> &'a [Segment] {
-        match self.cell(p) {
-            Some(k) => &self.seen_walls[self.seen_at[k].clone()],
-            None => all,
-        }
+        self.cell(p).map_or(all, |k| self.seen.get(k))
     }
 
     /// The walls the robot's disc may touch at `p`.
     #[inline(always)]
     fn touch<'a>(&'a self, all: &'a [Segment], p: Pose32) -> &'a [Segment] {
-        match self.cell(p) {
-            Some(k) => &self.touch_walls[self.touch_at[k].clone()],
-            None => all,
-        }
+        self.cell(p).map_or(all, |k| self.touch.get(k))
     }
 }
 

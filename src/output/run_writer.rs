@@ -131,12 +131,22 @@ fn write_until_closed(shared: &Shared, encode: &Encode, write: &Write) {
         };
         state.writing = Some(run);
         drop(state);
-        let outcome = encode(&checkpoint)
-            .map_err(|source| CheckpointWriteError {
+        // A panic in the encoder or the writer is the run's failed write, not a thread gone
+        // with `writing` still set (which `flush` would wait on for ever).
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            encode(&checkpoint)
+                .map_err(|source| CheckpointWriteError {
+                    path: path.clone(),
+                    source,
+                })
+                .and_then(|bytes| write(&path, &bytes))
+        }))
+        .unwrap_or_else(|_| {
+            Err(CheckpointWriteError {
                 path: path.clone(),
-                source,
+                source: std::io::Error::other("the checkpoint writer panicked"),
             })
-            .and_then(|bytes| write(&path, &bytes));
+        });
         state = shared.lock();
         state.writing = None;
         if let Err(e) = outcome {
@@ -212,6 +222,20 @@ mod tests {
             "in order, none twice: {written:?}"
         );
         assert!(written.len() < 50, "a queued checkpoint was replaced");
+    }
+
+    #[test]
+    fn a_writer_that_panics_fails_the_write_instead_of_hanging_the_flush() {
+        let writer = RunWriter::start(
+            Box::new(|_| Ok(Vec::new())),
+            Box::new(|_, _| panic!("a bug in the writer")),
+        )
+        .expect("thread");
+        writer
+            .queue(PathBuf::from("run0.json"), checkpoint(0, 0))
+            .expect("queued");
+        let e = writer.flush(0).expect_err("the panic is the run's failure");
+        assert!(e.source.to_string().contains("panicked"), "{e}");
     }
 
     #[test]

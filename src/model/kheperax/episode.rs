@@ -126,9 +126,11 @@ fn slide(world: &KheperaxWorld, from: Pose32, to: Pose32) -> (Pose32, bool, [f32
         return (to, false, bumpers);
     }
     let (dx, dy) = (to.x - from.x, to.y - from.y);
-    // The wall nearest to the new pose gives the direction to slide along.
+    // The wall nearest to the new pose gives the direction to slide along. It touches the
+    // disc, so it is among the touchable walls, which keep their order: the first nearest of
+    // them is the first nearest of all.
     let nearest = world
-        .walls()
+        .touchable_walls(to)
         .iter()
         .min_by(|a, b| segment_distance(a, to).total_cmp(&segment_distance(b, to)));
     if let Some(w) = nearest {

@@ -193,6 +193,13 @@ impl KheperaxWorld {
         &self.walls
     }
 
+    /// The walls the robot's disc may touch at `p`: a list that holds, in their order, every
+    /// wall within the robot's radius of `p` (and perhaps a few more; every wall off the grid).
+    #[inline(always)]
+    pub(super) fn touchable_walls(&self, p: Pose32) -> &[Segment] {
+        self.near.touch(&self.walls, p)
+    }
+
     /// A position of this world in the maze frame, metres.
     pub fn to_maze_m(&self, x: f32, y: f32) -> [f64; 2] {
         [
@@ -208,7 +215,7 @@ impl KheperaxWorld {
     pub fn collides_and_bumpers(&self, p: Pose32) -> (bool, [f32; 2]) {
         let mut collides = false;
         let (mut first, mut second) = (false, false);
-        for w in self.near.touch(&self.walls, p) {
+        for w in self.touchable_walls(p) {
             if w.beyond(p.x, p.y, ROBOT_RADIUS + CULL_MARGIN) {
                 continue;
             }

@@ -183,7 +183,13 @@ fn pde_counts_every_evaluation_including_rejected_children() {
 
 #[test]
 fn bundled_experiments_are_valid() {
-    for name in ["paper", "robust", "generalise", "generalise-mome"] {
+    for name in [
+        "paper",
+        "robust",
+        "generalise",
+        "generalise-pde",
+        "generalise-mome",
+    ] {
         let path = repo(&format!("assets/experiments/{name}.toml"));
         let e = Experiment::load(Some(&path), &Overrides::default())
             .unwrap_or_else(|err| panic!("{err}"));
@@ -195,13 +201,13 @@ fn bundled_experiments_are_valid() {
         (10, 100, 30),
         "the paper's Table 1"
     );
-    let generalise = ExperimentConfig::generalise();
+    let generalise = ExperimentConfig::generalise_pde();
     assert!(
         generalise.novelty.is_some()
             && generalise.evolution.generated.is_some()
             && generalise.evolution.validation.is_some()
             && !generalise.controller.is_paper(),
-        "the compiled-in generalise.toml holds every setting the GUI switches on from it"
+        "the compiled-in generalise-pde.toml holds every setting the GUI switches on from it"
     );
     assert!(
         (paper.pde.crossover_rate - 0.7).abs() < 1e-12

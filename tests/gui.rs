@@ -1638,7 +1638,7 @@ fn click_in_view(h: &mut Harness<'static, WorkbenchApp>, label: &str) {
     h.step();
 }
 
-/// The settings beyond the paper: switched on in the panel they take `generalise.toml`'s
+/// The settings beyond the paper: switched on in the panel they take `generalise-pde.toml`'s
 /// values, Start accepts them, Save TOML writes them and Load TOML reads them back; a loaded
 /// configuration's extras show on the closed section's header.
 #[test]
@@ -1659,7 +1659,7 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
         h.step();
     }
     h.step();
-    let mut generalise = rf_homing::experiment::config::ExperimentConfig::generalise();
+    let mut generalise = rf_homing::experiment::config::ExperimentConfig::generalise_pde();
     // Its periods, clamped to the tiny experiment's 3 generations.
     let generations = 3;
     assert_eq!(h.state().settings.config.generations, generations);

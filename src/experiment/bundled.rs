@@ -60,9 +60,10 @@ pub fn mazes() -> impl Iterator<Item = &'static BundledMaze> {
 /// The paper's experiment (its Table 1), the default configuration.
 pub const PAPER_TOML: &str = include_str!("../../assets/experiments/paper.toml");
 
-/// The configuration of controllers that generalise (issue 14): the settings the GUI switches
-/// on beyond the paper come from it.
-pub const GENERALISE_TOML: &str = include_str!("../../assets/experiments/generalise.toml");
+/// The configuration of controllers that generalise with PDE and novelty (issue 14; it was
+/// `generalise.toml` until issue 28): the settings the GUI switches on beyond the paper come from
+/// it.
+pub const GENERALISE_PDE_TOML: &str = include_str!("../../assets/experiments/generalise-pde.toml");
 
 /// Kheperax's MAP-Elites example, setting for setting (issue 26): the GUI takes Kheperax's
 /// task, policy, mazes and episode from it when the task is switched to Kheperax's.

@@ -470,18 +470,18 @@ impl ExperimentConfig {
         .expect("bundled paper.toml parses")
     }
 
-    /// The bundled `generalise.toml` (memory, novelty, generated mazes, validation): where the
-    /// GUI takes each setting beyond the paper from when it is switched on.
+    /// The bundled `generalise-pde.toml` (memory, novelty, generated mazes, validation): where
+    /// the GUI takes each setting beyond the paper from when it is switched on.
     ///
     /// # Panics
     /// Never: the bundled file is checked by the tests.
-    pub fn generalise() -> Self {
+    pub fn generalise_pde() -> Self {
         #[allow(clippy::expect_used)] // compiled-in asset, covered by tests
         Self::from_toml_str(
-            crate::experiment::bundled::GENERALISE_TOML,
+            crate::experiment::bundled::GENERALISE_PDE_TOML,
             &ConfigSource::Bundled,
         )
-        .expect("bundled generalise.toml parses")
+        .expect("bundled generalise-pde.toml parses")
     }
 
     /// The bundled `kheperax-me.toml` (Kheperax's MAP-Elites example): where the GUI takes

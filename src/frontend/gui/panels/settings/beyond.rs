@@ -1,4 +1,4 @@
-//! The settings beyond the paper: the network and its direct links, the floor of hidden neurons, novelty, the progress bonus and its measure, generated training mazes, episodes per maze, validation (switched on with `generalise.toml`'s values) and which controllers the tests take.
+//! The settings beyond the paper: the network and its direct links, the floor of hidden neurons, novelty, the progress bonus and its measure, generated training mazes, episodes per maze, validation (switched on with `generalise-pde.toml`'s values) and which controllers the tests take.
 
 use crate::experiment::config::{ExperimentConfig, bounds};
 use crate::experiment::config::{MazeFamily, ProgressMeasure, TestedControllers};
@@ -86,11 +86,11 @@ fn maze_kind_combo(ui: &mut egui::Ui, id: &str, kind: &mut MazeKind, label: egui
     choice_combo(ui, combo, kind, kinds, MazeKind::name).labelled_by(label);
 }
 
-/// The settings beyond the paper (`generalise.toml`'s ingredients, REPRODUCTION.md): the
+/// The settings beyond the paper (`generalise-pde.toml`'s ingredients, REPRODUCTION.md): the
 /// network and its direct links, the floor of hidden neurons, novelty, the progress bonus and
 /// its measure, generated training mazes, episodes per maze and validation. The sections
 /// switched on by a tick (novelty, generated mazes, validation) take their values from the
-/// bundled `generalise.toml`; the paper's settings are every one off.
+/// bundled `generalise-pde.toml`; the paper's settings are every one off.
 pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldNotes) {
     let on = extras_on(cfg);
     egui::CollapsingHeader::new(format!("Beyond the paper ({on} on)"))
@@ -147,8 +147,11 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                         .on_hover_text(hint)
                         .changed()
                     {
-                        cfg.novelty = novelty
-                            .then(|| ExperimentConfig::generalise().novelty.unwrap_or_default());
+                        cfg.novelty = novelty.then(|| {
+                            ExperimentConfig::generalise_pde()
+                                .novelty
+                                .unwrap_or_default()
+                        });
                     }
                 });
                 hint_row(ui, "progress bonus", HINT_PROGRESS_BONUS, |ui, l, hint| {
@@ -195,7 +198,7 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                             // Clamped to this experiment's generations, as the field would be.
                             let generations = cfg.generations.max(1);
                             cfg.evolution.generated = generated
-                                .then(|| ExperimentConfig::generalise().evolution.generated)
+                                .then(|| ExperimentConfig::generalise_pde().evolution.generated)
                                 .flatten()
                                 .map(|mut g| {
                                     g.resample_every = g.resample_every.min(generations);
@@ -252,7 +255,7 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                         let named = !cfg.evolution.mazes.is_empty();
                         let generations = cfg.generations;
                         cfg.evolution.validation = validated
-                            .then(|| ExperimentConfig::generalise().evolution.validation)
+                            .then(|| ExperimentConfig::generalise_pde().evolution.validation)
                             .flatten()
                             .map(|mut v| {
                                 v.with_training_mazes &= named;

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -114,22 +115,27 @@ def global_front(summary: dict, trial: dict) -> bool:
 FIGURES = ["arena", "O", "T", "8", "S", "held-out", "60 mazes"]
 
 
+def percent(value: float) -> str:
+    """A success rate for the table; a maze the experiment did not test is a dash."""
+    return "–" if math.isnan(value) else f"{value:.1f}"
+
+
 def table(title: str, rows: list[tuple[int, dict]]) -> str:
     head = ["seed", *FIGURES, "front: controllers, largest", "episodes", "wall s"]
     lines = [f"{title}", "", "| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for seed, f in rows:
         cells = [str(seed)]
         for name in FIGURES:
-            cell = f"{f[name]:.1f}"
+            cell = percent(f[name])
             if name + " 3x" in f:
-                cell += f" ({f[name + ' 3x']:.1f})"
+                cell += f" ({percent(f[name + ' 3x'])})"
             cells.append(cell)
         cells += [f"{f['controllers']}, {f['largest']}", f"{f['episodes']:,}", f"{f['wall s']:.0f}"]
         lines.append("| " + " | ".join(cells) + " |")
     for name, reduce in (("mean", lambda v: sum(v) / len(v)), ("min", min),
                          ("spread (max − min)", lambda v: max(v) - min(v))):
         cells = [f"**{name}** of {len(rows)}"]
-        cells += [f"{reduce([f[n] for _, f in rows]):.1f}" for n in FIGURES]
+        cells += [percent(reduce([f[n] for _, f in rows])) for n in FIGURES]
         largest = [f["largest"] for _, f in rows]
         cells += [f"largest of all: {max(largest)}" if name == "mean" else "", "", ""]
         lines.append("| " + " | ".join(cells) + " |")

@@ -32,6 +32,8 @@ TEST_MAZES = [("arena", "arena"), ("O", "o-maze"), ("T", "t-maze"), ("8", "8-maz
 GENERATED_COUNT = 60
 GENERATED_SEED = 31337
 GENERATED_KIND = "mixed"
+# The two evaluations of each results folder: their table column and their folder's suffix.
+EVALUATIONS = [("held-out", "held"), ("60 mazes", "60")]
 
 
 def default_binary() -> Path:
@@ -71,6 +73,11 @@ def evaluation(binary: Path, results: Path, mazes: Path, out: Path) -> None:
     run(command + ["--force"] if out.exists() else command)
 
 
+def evaluation_folder(results: Path, suffix: str) -> Path:
+    """Where the evaluation of a results folder with that suffix is written."""
+    return results.parent / f"{results.name}-{suffix}"
+
+
 def key(controller: dict) -> tuple[int, int]:
     return (controller["run"], controller["id"])
 
@@ -85,15 +92,16 @@ def success(trials: list[dict], maze: str | None = None, extended: bool = False)
 
 
 def row(folder: Path, keep) -> dict:
-    """One seed's figures over the trials of the controllers `keep` accepts."""
+    """One seed's figures over the trials of the controllers `keep(summary)` accepts."""
     summary = json.loads((folder / "summary.json").read_text())
+    keep = keep(summary)
     figures = {}
-    own = [t for t in summary["robustness"] if keep(summary, t)]
+    own = [t for t in summary["robustness"] if keep(t)]
     for label, stem in TEST_MAZES:
         figures[label] = success(own, stem)
-    for label, suffix in (("held-out", "held"), ("60 mazes", "60")):
-        evaluated = json.loads((folder.parent / f"{folder.name}-{suffix}" / "summary.json").read_text())
-        trials = [t for t in evaluated["robustness"] if keep(summary, t)]
+    for label, suffix in EVALUATIONS:
+        evaluated = json.loads((evaluation_folder(folder, suffix) / "summary.json").read_text())
+        trials = [t for t in evaluated["robustness"] if keep(t)]
         figures[label] = success(trials)
         figures[label + " 3x"] = success(trials, extended=True)
     controllers = {key(t["controller"]): t["evolved"]["hidden_neurons"] for t in own}
@@ -104,12 +112,15 @@ def row(folder: Path, keep) -> dict:
     return figures
 
 
-def tested(_summary: dict, _trial: dict) -> bool:
-    return True
+def tested(_summary: dict):
+    """Every tested controller's trials."""
+    return lambda _trial: True
 
 
-def global_front(summary: dict, trial: dict) -> bool:
-    return key(trial["controller"]) in {key(c["controller"]) for c in summary["global_front"]}
+def global_front(summary: dict):
+    """The trials of the global front's controllers."""
+    front = {key(c["controller"]) for c in summary["global_front"]}
+    return lambda trial: key(trial["controller"]) in front
 
 
 FIGURES = ["arena", "O", "T", "8", "S", "held-out", "60 mazes"]
@@ -162,12 +173,12 @@ def main() -> int:
         for seed in args.seeds:
             out = args.results / f"{args.tag}-{seed}"
             experiment(args.bin, args.config, seed, out)
-            evaluation(args.bin, out, held_out, args.results / f"{out.name}-held")
-            evaluation(args.bin, out, generated, args.results / f"{out.name}-60")
+            for (_, suffix), mazes in zip(EVALUATIONS, (held_out, generated)):
+                evaluation(args.bin, out, mazes, evaluation_folder(out, suffix))
     folders = []
     for seed in args.seeds:
         folder = args.results / f"{args.tag}-{seed}"
-        parts = [folder, folder.parent / f"{folder.name}-held", folder.parent / f"{folder.name}-60"]
+        parts = [folder, *(evaluation_folder(folder, suffix) for _, suffix in EVALUATIONS)]
         missing = [p.name for p in parts if not complete(p)]
         if missing:
             print(f"seed {seed} left out: {', '.join(missing)} not complete", file=sys.stderr)

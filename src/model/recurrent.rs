@@ -70,6 +70,9 @@ pub struct RecurrentNetwork {
     /// Direct input → output weights, when the genome has them.
     w_direct: Option<SMatrix<f64, NUM_OUTPUTS, NUM_INPUTS>>,
     mask: SVector<f64, MAX_HIDDEN>,
+    /// The switched-on neurons, increasing; the first `active_count` entries count.
+    active: [u8; MAX_HIDDEN],
+    active_count: usize,
     /// Each neuron's α = 1/τ (1 for every neuron of an Elman network).
     rate: SVector<f64, MAX_HIDDEN>,
 }
@@ -106,11 +109,19 @@ impl RecurrentNetwork {
         let (layers, recurrent) = Layers::decode(reals);
         let w_recurrent = SMatrix::<f64, MAX_HIDDEN, MAX_HIDDEN>::from_row_slice(recurrent);
         let mask = switch_mask(bits);
+        let mut active = [0u8; MAX_HIDDEN];
+        let mut active_count = 0;
+        for (h, _) in bits.iter().enumerate().filter(|(_, b)| **b) {
+            active[active_count] = h as u8;
+            active_count += 1;
+        }
         Some(Self {
             layers,
             w_recurrent,
             w_direct: None,
             mask,
+            active,
+            active_count,
             rate: SVector::<f64, MAX_HIDDEN>::repeat(1.0),
         })
     }
@@ -128,8 +139,72 @@ impl RecurrentNetwork {
     /// One control step: the hidden outputs from the inputs and the last step's hidden outputs
     /// (`state`, which becomes this step's), and the two outputs in [0, 1]. A neuron of
     /// α = 1 (every Elman neuron) takes its new value outright; a slower one moves the share α
-    /// of the way towards it.
+    /// of the way towards it. `state` is what the last step left (zeros at an episode's
+    /// start): a switched-off neuron's entry is 0.
+    ///
+    /// The same arithmetic, bit for bit, as nalgebra's `σ(W_in·x + W_rec·h + b)`, the
+    /// blend, the mask, then `σ(W_out·h + W_direct·x + b_out)` (kept as the test's
+    /// reference): nalgebra sums each row's products from the first column on, and so do these
+    /// loops, over the switched-on neurons only. A switched-off neuron's state is exactly 0, so
+    /// its products are ±0 and leave out no bit of a sum but the sign of an all-zero one, which
+    /// σ does not see (`Network::forward_full` says the same of the feed-forward network).
     pub fn step(&self, inputs: &[f64; NUM_INPUTS], state: &mut HiddenState) -> [f64; NUM_OUTPUTS] {
+        let active = &self.active[..self.active_count];
+        let mut target = [0.0; MAX_HIDDEN];
+        for &h in active {
+            let h = usize::from(h);
+            let mut feed = self.layers.w_hidden[(h, 0)] * inputs[0];
+            for (j, x) in inputs.iter().enumerate().skip(1) {
+                feed += self.layers.w_hidden[(h, j)] * x;
+            }
+            let mut recurrent = None;
+            for &j in active {
+                let j = usize::from(j);
+                let term = self.w_recurrent[(h, j)] * state[j];
+                recurrent = Some(recurrent.map_or(term, |s| s + term));
+            }
+            target[h] = sigmoid(feed + recurrent.unwrap_or(0.0) + self.layers.b_hidden[h]);
+        }
+        let mut hidden = HiddenState::zeros();
+        for &h in active {
+            let h = usize::from(h);
+            let (t, a) = (target[h], self.rate[h]);
+            hidden[h] = if a == 1.0 {
+                t
+            } else {
+                state[h] + a * (t - state[h])
+            };
+        }
+        *state = hidden;
+        let mut out = [0.0; NUM_OUTPUTS];
+        for (k, o) in out.iter_mut().enumerate() {
+            let mut sum = None;
+            for &h in active {
+                let h = usize::from(h);
+                let term = self.layers.w_out[(k, h)] * hidden[h];
+                sum = Some(sum.map_or(term, |s| s + term));
+            }
+            let mut net = sum.unwrap_or(0.0);
+            if let Some(w) = &self.w_direct {
+                let mut direct = w[(k, 0)] * inputs[0];
+                for (j, x) in inputs.iter().enumerate().skip(1) {
+                    direct += w[(k, j)] * x;
+                }
+                net += direct;
+            }
+            *o = sigmoid(net + self.layers.b_out[k]);
+        }
+        out
+    }
+
+    /// [`Self::step`] as nalgebra's matrix products compute it over every neuron, the
+    /// reference its loops are tested against.
+    #[cfg(test)]
+    fn step_by_matrices(
+        &self,
+        inputs: &[f64; NUM_INPUTS],
+        state: &mut HiddenState,
+    ) -> [f64; NUM_OUTPUTS] {
         let x = SVector::<f64, NUM_INPUTS>::from_column_slice(inputs);
         let target = (self.layers.w_hidden * x + self.w_recurrent * *state + self.layers.b_hidden)
             .map(sigmoid);
@@ -194,5 +269,57 @@ fn split_direct(
             )),
         )),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::rng::rng_from_seed;
+    use rand::RngExt;
+
+    #[test]
+    fn the_step_over_switched_on_neurons_is_the_matrix_products_bit_for_bit() {
+        let mut rng = rng_from_seed(28);
+        for case in 0..400 {
+            let ctrnn = case % 2 == 1;
+            let direct = case % 4 >= 2;
+            let core = if ctrnn {
+                NUM_CTRNN_REAL_GENES
+            } else {
+                NUM_RECURRENT_REAL_GENES
+            };
+            let n = core + if direct { NUM_DIRECT_REAL_GENES } else { 0 };
+            // Weights up to ±5 (the genes' bounds) and, in one case of eight, up to ±60, so
+            // that some sigmoids saturate to exactly 0 or 1.
+            let scale = if case % 8 == 5 { 60.0 } else { 5.0 };
+            let reals: Vec<f64> = (0..n).map(|_| rng.random_range(-scale..scale)).collect();
+            // From every neuron off to every neuron on.
+            let on_share = f64::from(case % 5) / 4.0;
+            let bits: Vec<bool> = (0..MAX_HIDDEN).map(|_| rng.random_bool(on_share)).collect();
+            let net = if ctrnn {
+                RecurrentNetwork::from_ctrnn_genome(&reals, &bits)
+            } else {
+                RecurrentNetwork::from_genome(&reals, &bits)
+            }
+            .expect("genome");
+            let (mut fast, mut reference) = (HiddenState::zeros(), HiddenState::zeros());
+            for step in 0..60 {
+                let inputs: [f64; NUM_INPUTS] =
+                    std::array::from_fn(|_| rng.random_range(-1.0..2.0));
+                let a = net.step(&inputs, &mut fast);
+                let b = net.step_by_matrices(&inputs, &mut reference);
+                assert_eq!(
+                    a.map(f64::to_bits),
+                    b.map(f64::to_bits),
+                    "case {case}, step {step}: outputs"
+                );
+                assert_eq!(
+                    fast.map(f64::to_bits),
+                    reference.map(f64::to_bits),
+                    "case {case}, step {step}: state"
+                );
+            }
+        }
     }
 }

@@ -94,6 +94,12 @@ impl DistanceField {
                     continue;
                 }
                 let k = nr as usize * self.cols + nc as usize;
+                // The way to the centre is at least 0, and a float sum is at least either
+                // term of it when the other is at least 0: a cell whose own distance is no
+                // shorter than the best so far cannot lower it (nor can an unreachable one).
+                if self.distance_m[k] >= best {
+                    continue;
+                }
                 let centre = [
                     (nc as f64 + 0.5) * self.cell_m,
                     (nr as f64 + 0.5) * self.cell_m,
@@ -263,5 +269,57 @@ impl PartialOrd for Visit {
 impl Ord for Visit {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
         other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::rng::rng_from_seed;
+    use rand::RngExt;
+
+    /// [`DistanceField::distance_m`] over all nine cells, none skipped.
+    fn distance_over_every_cell(f: &DistanceField, p: [f64; 2]) -> f64 {
+        let c = ((p[0] / f.cell_m).floor() as i64).clamp(0, f.cols as i64 - 1);
+        let r = ((p[1] / f.cell_m).floor() as i64).clamp(0, f.rows as i64 - 1);
+        let mut best = f64::INFINITY;
+        for nr in r - 1..=r + 1 {
+            for nc in c - 1..=c + 1 {
+                if nc < 0 || nr < 0 || nc >= f.cols as i64 || nr >= f.rows as i64 {
+                    continue;
+                }
+                let centre = [(nc as f64 + 0.5) * f.cell_m, (nr as f64 + 0.5) * f.cell_m];
+                let to_centre = (centre[0] - p[0]).hypot(centre[1] - p[1]);
+                best = best.min(f.distance_m[nr as usize * f.cols + nc as usize] + to_centre);
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn skipping_cells_that_cannot_be_nearer_changes_no_distance() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/mazes/s-maze.json");
+        let maze = Maze::load(std::path::Path::new(path)).expect("s-maze");
+        let field = DistanceField::new(&maze, 0.0285);
+        let mut rng = rng_from_seed(11);
+        let (mut finite, mut unreachable) = (0, 0);
+        for _ in 0..20_000 {
+            // Over the arena and a little beyond it (the clamped edge cells).
+            let p = [
+                rng.random_range(-0.05..maze.arena.width_m + 0.05),
+                rng.random_range(-0.05..maze.arena.height_m + 0.05),
+            ];
+            let (d, reference) = (field.distance_m(p), distance_over_every_cell(&field, p));
+            assert_eq!(d.to_bits(), reference.to_bits(), "{p:?}");
+            if d.is_finite() {
+                finite += 1;
+            } else {
+                unreachable += 1;
+            }
+        }
+        assert!(
+            finite > 10_000 && unreachable > 100,
+            "{finite}, {unreachable}"
+        );
     }
 }

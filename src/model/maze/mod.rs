@@ -23,6 +23,11 @@ pub const PAPER_EMITTER_RANGE_M: f64 = 0.3;
 /// The paper's evaluation time (60 s of simulated time).
 pub const PAPER_TIME_LIMIT_SECS: f64 = 60.0;
 
+/// How far beyond the emitter's range, relative to it, a point is surely out of range whatever
+/// the rounding of its distance ([`Maze::distance_to_emitter_for_receiver_m`]): a billionth,
+/// some ten million times the few units in the last place that the distance may err by.
+pub const OUT_OF_RANGE_SURE_REL: f64 = 1e-9;
+
 /// The bounds every maze is checked against before anything runs, so that no accepted file
 /// can exhaust time or memory: an hour of simulated time is 112,500 control steps (about a
 /// tenth of a second of CPU), a 10 m side is 500 cells of the reachability grid, and 200
@@ -432,6 +437,25 @@ impl Maze {
     pub fn distance_to_emitter_m(&self, point_m: [f64; 2]) -> f64 {
         (point_m[0] - self.emitter.position_m[0]).hypot(point_m[1] - self.emitter.position_m[1])
     }
+
+    /// [`Self::distance_to_emitter_m`] as the receiver needs it, for a step's sensing: the
+    /// same bits wherever the point may be within the emitter's range, and beyond
+    /// `(1 + OUT_OF_RANGE_SURE_REL)` times the range `√(dx² + dy²)`, a cheaper root within a
+    /// few units in the last place of it that is out of range all the same (`hypot` errs by
+    /// less than one unit, the sum of squares by under three: far less than the margin).
+    pub fn distance_to_emitter_for_receiver_m(&self, point_m: [f64; 2]) -> f64 {
+        let (dx, dy) = (
+            point_m[0] - self.emitter.position_m[0],
+            point_m[1] - self.emitter.position_m[1],
+        );
+        let squared_m2 = dx * dx + dy * dy;
+        let sure_m = self.emitter.range_m * (1.0 + OUT_OF_RANGE_SURE_REL);
+        if squared_m2 > sure_m * sure_m {
+            squared_m2.sqrt()
+        } else {
+            dx.hypot(dy)
+        }
+    }
 }
 
 fn inside(a: Arena, p: [f64; 2], margin: f64) -> bool {
@@ -481,6 +505,46 @@ mod tests {
     fn arena() -> Maze {
         let json = crate::experiment::bundled::maze_json("arena").unwrap_or_default();
         Maze::from_json_str(json, Path::new("mazes/arena.json")).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn the_receivers_distance_is_exact_near_the_range_and_out_of_range_beyond_it() {
+        use crate::model::rng::rng_from_seed;
+        use rand::RngExt;
+        let maze = arena();
+        let (e, range_m) = (maze.emitter.position_m, maze.emitter.range_m);
+        let mut rng = rng_from_seed(5);
+        let (mut exact, mut beyond) = (0, 0);
+        for k in 0..100_000 {
+            // Uniform over the arena, and on the range's circle within a few ulps of it.
+            let p = if k % 2 == 0 {
+                [rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)]
+            } else {
+                let a: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+                let r = range_m * (1.0 + rng.random_range(-3e-9..3e-9));
+                [e[0] + r * a.cos(), e[1] + r * a.sin()]
+            };
+            let (fast, reference) = (
+                maze.distance_to_emitter_for_receiver_m(p),
+                maze.distance_to_emitter_m(p),
+            );
+            assert_eq!(fast > range_m, reference > range_m, "{p:?}");
+            if fast.to_bits() == reference.to_bits() {
+                exact += 1;
+            } else {
+                assert!(
+                    reference > range_m * (1.0 + 0.5 * OUT_OF_RANGE_SURE_REL),
+                    "{p:?}"
+                );
+                assert!(
+                    (fast - reference).abs() <= 4.0 * f64::EPSILON * reference,
+                    "{p:?}"
+                );
+                beyond += 1;
+            }
+        }
+        // Both paths taken.
+        assert!(exact > 50_000 && beyond > 100, "{exact}, {beyond}");
     }
 
     #[test]

@@ -77,7 +77,8 @@ pub struct Episode<'a> {
     steps_heard: u32,
     was_in_contact: bool,
     /// From the robot's centre now to the emitter, metres (computed once per step: the
-    /// receiver reads it and the arrival test uses it).
+    /// receiver reads it and the arrival test uses it; exact within reach of the range,
+    /// `Maze::distance_to_emitter_for_receiver_m`).
     distance_to_emitter_m: f64,
     /// A reading [`Episode::observe`] made that no [`Episode::act`] has used yet.
     sensed: Option<Observation>,
@@ -256,7 +257,7 @@ impl<'a> Episode<'a> {
         self.was_in_contact = in_contact;
         self.distance_to_emitter_m = self
             .maze
-            .distance_to_emitter_m(self.world.robot_position_m());
+            .distance_to_emitter_for_receiver_m(self.world.robot_position_m());
         if self.reached_at_secs.is_none() && self.distance_to_emitter_m <= self.maze.emitter.range_m
         {
             self.reached_at_secs = Some(time_secs);

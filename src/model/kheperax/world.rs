@@ -88,6 +88,8 @@ pub struct KheperaxWorld {
     walls: Vec<Segment>,
     /// The walls each test may reach from each part of the maze.
     near: NearWalls,
+    /// Every wall in chunks of [`WALL_LANES`], for the lasers off the grid.
+    lanes: Vec<WallLanes>,
     /// Where the robot starts.
     pub start: Pose32,
     /// What a laser reads beyond its reach.
@@ -145,6 +147,7 @@ impl KheperaxWorld {
         ]);
         Self {
             near: NearWalls::new(&walls),
+            lanes: WallLanes::chunks(&walls),
             walls,
             start,
             out_of_range: LASER_OUT_OF_RANGE,
@@ -238,9 +241,11 @@ impl KheperaxWorld {
     }
 
     /// The three lasers at `p`: the distance from the centre to the nearest wall each ray
-    /// crosses within [`LASER_RANGE`], or [`Self::out_of_range`]. Walls out of reach are
-    /// skipped, and the side of each wall the centre lies on, the same for the three rays, is
-    /// found once: the same bits as testing every wall with every ray.
+    /// crosses within [`LASER_RANGE`], or [`Self::out_of_range`]. Only the walls of the
+    /// pose's cell are tested, [`WALL_LANES`] at a time, and the side of each wall the centre
+    /// lies on, the same for the three rays, is found once: the same bits as testing every wall
+    /// with every ray (a wall out of reach is never crossed, and a minimum does not depend on
+    /// the order).
     #[inline(always)]
     pub fn lasers(&self, p: Pose32) -> [f32; 3] {
         let (x1, y1) = (p.x, p.y);
@@ -263,19 +268,124 @@ impl KheperaxWorld {
             r += 1;
         }
         let mut nearest = [f32::INFINITY; 3];
-        for w in self.near.seen(&self.walls, p) {
-            if w.beyond(x1, y1, LASER_RANGE + CULL_MARGIN) {
-                continue;
+        for c in self.near.seen_lanes(&self.lanes, p) {
+            // Lane by lane, so that the compiler tests a chunk of walls in one vector
+            // instruction each; `&`, not `&&`, to leave it no branch.
+            let mut start_side = [false; WALL_LANES];
+            let mut l = 0;
+            while l < WALL_LANES {
+                start_side[l] = ccw(x1, y1, c.x1[l], c.y1[l], c.x2[l], c.y2[l]);
+                l += 1;
             }
-            let (x3, y3, x4, y4) = (w.x1, w.y1, w.x2, w.y2);
-            let start_side = ccw(x1, y1, x3, y3, x4, y4);
             let mut r = 0;
             while r < rays.len() {
                 let (x2, y2, dx12, dy12, c12) = rays[r];
+                let mut hit = [false; WALL_LANES];
+                let mut any = false;
+                for l in 0..WALL_LANES {
+                    let (x3, y3, x4, y4) = (c.x1[l], c.y1[l], c.x2[l], c.y2[l]);
+                    hit[l] = (start_side[l] != ccw(x2, y2, x3, y3, x4, y4))
+                        & (ccw(x1, y1, x2, y2, x3, y3) != ccw(x1, y1, x2, y2, x4, y4));
+                    any |= hit[l];
+                }
+                // The few lanes that cross, one by one.
+                let mut l = 0;
+                while any && l < WALL_LANES {
+                    if hit[l] {
+                        let (x3, y3, x4, y4) = (c.x1[l], c.y1[l], c.x2[l], c.y2[l]);
+                        let (dx34, dy34) = (x3 - x4, y3 - y4);
+                        let d = dx12.mul_add(dy34, -(dy12 * dx34));
+                        let c34 = x3.mul_add(y4, -(y3 * x4));
+                        let ix = c12.mul_add(dx34, -(dx12 * c34)) / d;
+                        let iy = c12.mul_add(dy34, -(dy12 * c34)) / d;
+                        let (vx, vy) = (x1 - ix, y1 - iy);
+                        let squared = match self.laser_codegen {
+                            LaserCodegen::Narrow => vx * vx + vy * vy,
+                            LaserCodegen::Wide => vx.mul_add(vx, vy * vy),
+                        };
+                        nearest[r] = nearest[r].min(squared.sqrt());
+                    }
+                    l += 1;
+                }
                 r += 1;
-                let hit = start_side != ccw(x2, y2, x3, y3, x4, y4)
+            }
+        }
+        let mut out = [self.out_of_range; 3];
+        let mut r = 0;
+        while r < out.len() {
+            let m = nearest[r].max(0.0);
+            if !(m.is_infinite() || m > LASER_RANGE) {
+                out[r] = m;
+            }
+            r += 1;
+        }
+        out
+    }
+}
+
+/// Walls the lasers test at once: eight float32 lanes, one AVX register (two SSE ones).
+pub const WALL_LANES: usize = 8;
+
+/// [`WALL_LANES`] walls, each end's coordinates side by side; a chunk's unused lanes hold a
+/// wall of no length, which no ray crosses (its two ends lie on the same side of every ray).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct WallLanes {
+    x1: [f32; WALL_LANES],
+    y1: [f32; WALL_LANES],
+    x2: [f32; WALL_LANES],
+    y2: [f32; WALL_LANES],
+}
+
+impl WallLanes {
+    /// The walls in chunks, in their order, the last one filled up with walls of no length.
+    fn chunks(walls: &[Segment]) -> Vec<Self> {
+        walls
+            .chunks(WALL_LANES)
+            .map(|chunk| {
+                let at = |l: usize| {
+                    chunk.get(l).copied().unwrap_or(Segment {
+                        x1: 0.0,
+                        y1: 0.0,
+                        x2: 0.0,
+                        y2: 0.0,
+                    })
+                };
+                Self {
+                    x1: std::array::from_fn(|l| at(l).x1),
+                    y1: std::array::from_fn(|l| at(l).y1),
+                    x2: std::array::from_fn(|l| at(l).x2),
+                    y2: std::array::from_fn(|l| at(l).y2),
+                }
+            })
+            .collect()
+    }
+}
+
+impl KheperaxWorld {
+    /// [`Self::lasers`] as Kheperax computes them: every ray against every wall, one at a
+    /// time, none culled (the reference the lanes are tested against).
+    #[cfg(test)]
+    fn lasers_every_wall(&self, p: Pose32) -> [f32; 3] {
+        let (x1, y1) = (p.x, p.y);
+        let mut out = [self.out_of_range; 3];
+        for (r, o) in out.iter_mut().enumerate() {
+            let a = p.angle + LASER_ANGLES_RAD[r];
+            let (x2, y2) = match self.laser_codegen {
+                LaserCodegen::Narrow => {
+                    (x1 + LASER_RANGE * a.cos(), LASER_RANGE.mul_add(a.sin(), y1))
+                }
+                LaserCodegen::Wide => (
+                    LASER_RANGE.mul_add(a.cos(), x1),
+                    LASER_RANGE.mul_add(a.sin(), y1),
+                ),
+            };
+            let (dx12, dy12, c12) = (x1 - x2, y1 - y2, x1.mul_add(y2, -(y1 * x2)));
+            let mut nearest = f32::INFINITY;
+            for w in &self.walls {
+                let (x3, y3, x4, y4) = (w.x1, w.y1, w.x2, w.y2);
+                let crosses = ccw(x1, y1, x3, y3, x4, y4) != ccw(x2, y2, x3, y3, x4, y4)
                     && ccw(x1, y1, x2, y2, x3, y3) != ccw(x1, y1, x2, y2, x4, y4);
-                if !hit {
+                if !crosses {
                     continue;
                 }
                 let (dx34, dy34) = (x3 - x4, y3 - y4);
@@ -288,17 +398,12 @@ impl KheperaxWorld {
                     LaserCodegen::Narrow => vx * vx + vy * vy,
                     LaserCodegen::Wide => vx.mul_add(vx, vy * vy),
                 };
-                nearest[r - 1] = nearest[r - 1].min(squared.sqrt());
+                nearest = nearest.min(squared.sqrt());
             }
-        }
-        let mut out = [self.out_of_range; 3];
-        let mut r = 0;
-        while r < out.len() {
-            let m = nearest[r].max(0.0);
+            let m = nearest.max(0.0);
             if !(m.is_infinite() || m > LASER_RANGE) {
-                out[r] = m;
+                *o = m;
             }
-            r += 1;
         }
         out
     }
@@ -325,6 +430,10 @@ struct NearWalls {
     per_unit: [f32; 2],
     /// Each cell's walls within the lasers' reach.
     seen: CellLists,
+    /// The same lists in chunks of [`WALL_LANES`]: cell `k`'s are `seen_lanes[seen_at[k]]`.
+    seen_lanes: Vec<WallLanes>,
+    /// Where each cell's chunks lie in `seen_lanes`.
+    seen_at: Vec<std::ops::Range<usize>>,
     /// Each cell's walls within the robot's radius.
     touch: CellLists,
 }
@@ -370,6 +479,8 @@ impl NearWalls {
             origin: lo,
             per_unit,
             seen: CellLists::default(),
+            seen_lanes: Vec::new(),
+            seen_at: Vec::new(),
             touch: CellLists::default(),
         };
         if per_unit == [0.0; 2] {
@@ -399,6 +510,11 @@ impl NearWalls {
                 }
             }
         }
+        for k in 0..out.seen.at.len() {
+            let start = out.seen_lanes.len();
+            out.seen_lanes.extend(WallLanes::chunks(out.seen.get(k)));
+            out.seen_at.push(start..out.seen_lanes.len());
+        }
         out
     }
 
@@ -416,9 +532,16 @@ impl NearWalls {
     }
 
     /// The walls the lasers may reach from `p`.
-    #[inline(always)]
+    #[cfg(test)]
     fn seen<'a>(&'a self, all: &'a [Segment], p: Pose32) -> &'a [Segment] {
         self.cell(p).map_or(all, |k| self.seen.get(k))
+    }
+
+    /// [`Self::seen`] in chunks of [`WALL_LANES`] (`all`: every wall's chunks).
+    #[inline(always)]
+    fn seen_lanes<'a>(&'a self, all: &'a [WallLanes], p: Pose32) -> &'a [WallLanes] {
+        self.cell(p)
+            .map_or(all, |k| &self.seen_lanes[self.seen_at[k].clone()])
     }
 
     /// The walls the robot's disc may touch at `p`.
@@ -448,6 +571,41 @@ mod tests {
             "/mazes/kheperax/quad-standard.json"
         );
         KheperaxWorld::from_maze(&Maze::load(std::path::Path::new(path)).expect("maze"))
+    }
+
+    #[test]
+    fn the_lasers_by_cell_and_lanes_read_what_every_wall_one_by_one_reads() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/mazes/kheperax");
+        let mut rng = rng_from_seed(26);
+        let mut hits = 0;
+        for name in [
+            "standard",
+            "pointmaze",
+            "snake",
+            "quad-standard",
+            "quad-pointmaze",
+            "quad-snake",
+        ] {
+            let path = std::path::Path::new(dir).join(format!("{name}.json"));
+            let world = KheperaxWorld::from_maze(&Maze::load(&path).expect("maze"));
+            assert!(world.walls().len() > WALL_LANES || name == "pointmaze" || name == "snake");
+            for _ in 0..20_000 {
+                // Over the maze, a little beyond its borders (every wall), and NaN-free.
+                let p = Pose32 {
+                    x: rng.random_range(-0.1..1.1_f32),
+                    y: rng.random_range(-0.1..1.1_f32),
+                    angle: rng.random_range(-PI..PI),
+                };
+                let (lanes, reference) = (world.lasers(p), world.lasers_every_wall(p));
+                assert_eq!(
+                    lanes.map(f32::to_bits),
+                    reference.map(f32::to_bits),
+                    "{name} at {p:?}"
+                );
+                hits += reference.iter().filter(|&&d| d >= 0.0).count();
+            }
+        }
+        assert!(hits > 100_000, "the lasers hit walls: {hits}");
     }
 
     #[test]

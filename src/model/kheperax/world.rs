@@ -254,17 +254,7 @@ impl KheperaxWorld {
         let mut rays = [(0.0, 0.0, 0.0, 0.0, 0.0); 3];
         let mut r = 0;
         while r < rays.len() {
-            let a = p.angle + LASER_ANGLES_RAD[r];
-            let (x2, y2) = match self.laser_codegen {
-                LaserCodegen::Narrow => {
-                    (x1 + LASER_RANGE * a.cos(), LASER_RANGE.mul_add(a.sin(), y1))
-                }
-                LaserCodegen::Wide => (
-                    LASER_RANGE.mul_add(a.cos(), x1),
-                    LASER_RANGE.mul_add(a.sin(), y1),
-                ),
-            };
-            rays[r] = (x2, y2, x1 - x2, y1 - y2, x1.mul_add(y2, -(y1 * x2)));
+            rays[r] = self.ray(p, r);
             r += 1;
         }
         let mut nearest = [f32::INFINITY; 3];
@@ -279,7 +269,7 @@ impl KheperaxWorld {
             }
             let mut r = 0;
             while r < rays.len() {
-                let (x2, y2, dx12, dy12, c12) = rays[r];
+                let (x2, y2, ..) = rays[r];
                 let mut hit = [false; WALL_LANES];
                 let mut any = false;
                 for l in 0..WALL_LANES {
@@ -292,18 +282,14 @@ impl KheperaxWorld {
                 let mut l = 0;
                 while any && l < WALL_LANES {
                     if hit[l] {
-                        let (x3, y3, x4, y4) = (c.x1[l], c.y1[l], c.x2[l], c.y2[l]);
-                        let (dx34, dy34) = (x3 - x4, y3 - y4);
-                        let d = dx12.mul_add(dy34, -(dy12 * dx34));
-                        let c34 = x3.mul_add(y4, -(y3 * x4));
-                        let ix = c12.mul_add(dx34, -(dx12 * c34)) / d;
-                        let iy = c12.mul_add(dy34, -(dy12 * c34)) / d;
-                        let (vx, vy) = (x1 - ix, y1 - iy);
-                        let squared = match self.laser_codegen {
-                            LaserCodegen::Narrow => vx * vx + vy * vy,
-                            LaserCodegen::Wide => vx.mul_add(vx, vy * vy),
+                        let wall = Segment {
+                            x1: c.x1[l],
+                            y1: c.y1[l],
+                            x2: c.x2[l],
+                            y2: c.y2[l],
                         };
-                        nearest[r] = nearest[r].min(squared.sqrt());
+                        let d = self.crossing_distance(rays[r], x1, y1, &wall);
+                        nearest[r] = nearest[r].min(d);
                     }
                     l += 1;
                 }
@@ -320,6 +306,47 @@ impl KheperaxWorld {
             r += 1;
         }
         out
+    }
+
+    /// Laser `r` at `p`: its end, its start minus its end, and its cross term
+    /// `x1·y2 − y1·x2`, as XLA compiled them for this maze.
+    #[inline(always)]
+    fn ray(&self, p: Pose32, r: usize) -> (f32, f32, f32, f32, f32) {
+        let (x1, y1) = (p.x, p.y);
+        let a = p.angle + LASER_ANGLES_RAD[r];
+        let (x2, y2) = match self.laser_codegen {
+            LaserCodegen::Narrow => (x1 + LASER_RANGE * a.cos(), LASER_RANGE.mul_add(a.sin(), y1)),
+            LaserCodegen::Wide => (
+                LASER_RANGE.mul_add(a.cos(), x1),
+                LASER_RANGE.mul_add(a.sin(), y1),
+            ),
+        };
+        (x2, y2, x1 - x2, y1 - y2, x1.mul_add(y2, -(y1 * x2)))
+    }
+
+    /// The distance from the ray's start `(x1, y1)` to where it crosses `wall` (a wall the
+    /// crossing test found it crosses), as Kheperax's XLA:CPU build computes the intersection;
+    /// `ray` as [`Self::ray`] gives it.
+    #[inline(always)]
+    fn crossing_distance(
+        &self,
+        (_, _, dx12, dy12, c12): (f32, f32, f32, f32, f32),
+        x1: f32,
+        y1: f32,
+        wall: &Segment,
+    ) -> f32 {
+        let (x3, y3, x4, y4) = (wall.x1, wall.y1, wall.x2, wall.y2);
+        let (dx34, dy34) = (x3 - x4, y3 - y4);
+        let d = dx12.mul_add(dy34, -(dy12 * dx34));
+        let c34 = x3.mul_add(y4, -(y3 * x4));
+        let ix = c12.mul_add(dx34, -(dx12 * c34)) / d;
+        let iy = c12.mul_add(dy34, -(dy12 * c34)) / d;
+        let (vx, vy) = (x1 - ix, y1 - iy);
+        let squared = match self.laser_codegen {
+            LaserCodegen::Narrow => vx * vx + vy * vy,
+            LaserCodegen::Wide => vx.mul_add(vx, vy * vy),
+        };
+        squared.sqrt()
     }
 }
 
@@ -369,36 +396,16 @@ impl KheperaxWorld {
         let (x1, y1) = (p.x, p.y);
         let mut out = [self.out_of_range; 3];
         for (r, o) in out.iter_mut().enumerate() {
-            let a = p.angle + LASER_ANGLES_RAD[r];
-            let (x2, y2) = match self.laser_codegen {
-                LaserCodegen::Narrow => {
-                    (x1 + LASER_RANGE * a.cos(), LASER_RANGE.mul_add(a.sin(), y1))
-                }
-                LaserCodegen::Wide => (
-                    LASER_RANGE.mul_add(a.cos(), x1),
-                    LASER_RANGE.mul_add(a.sin(), y1),
-                ),
-            };
-            let (dx12, dy12, c12) = (x1 - x2, y1 - y2, x1.mul_add(y2, -(y1 * x2)));
+            let ray = self.ray(p, r);
+            let (x2, y2) = (ray.0, ray.1);
             let mut nearest = f32::INFINITY;
             for w in &self.walls {
                 let (x3, y3, x4, y4) = (w.x1, w.y1, w.x2, w.y2);
                 let crosses = ccw(x1, y1, x3, y3, x4, y4) != ccw(x2, y2, x3, y3, x4, y4)
                     && ccw(x1, y1, x2, y2, x3, y3) != ccw(x1, y1, x2, y2, x4, y4);
-                if !crosses {
-                    continue;
+                if crosses {
+                    nearest = nearest.min(self.crossing_distance(ray, x1, y1, w));
                 }
-                let (dx34, dy34) = (x3 - x4, y3 - y4);
-                let d = dx12.mul_add(dy34, -(dy12 * dx34));
-                let c34 = x3.mul_add(y4, -(y3 * x4));
-                let ix = c12.mul_add(dx34, -(dx12 * c34)) / d;
-                let iy = c12.mul_add(dy34, -(dy12 * c34)) / d;
-                let (vx, vy) = (x1 - ix, y1 - iy);
-                let squared = match self.laser_codegen {
-                    LaserCodegen::Narrow => vx * vx + vy * vy,
-                    LaserCodegen::Wide => vx.mul_add(vx, vy * vy),
-                };
-                nearest = nearest.min(squared.sqrt());
             }
             let m = nearest.max(0.0);
             if !(m.is_infinite() || m > LASER_RANGE) {
@@ -575,20 +582,13 @@ mod tests {
 
     #[test]
     fn the_lasers_by_cell_and_lanes_read_what_every_wall_one_by_one_reads() {
-        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/mazes/kheperax");
         let mut rng = rng_from_seed(26);
-        let mut hits = 0;
-        for name in [
-            "standard",
-            "pointmaze",
-            "snake",
-            "quad-standard",
-            "quad-pointmaze",
-            "quad-snake",
-        ] {
-            let path = std::path::Path::new(dir).join(format!("{name}.json"));
-            let world = KheperaxWorld::from_maze(&Maze::load(&path).expect("maze"));
-            assert!(world.walls().len() > WALL_LANES || name == "pointmaze" || name == "snake");
+        let (mut hits, mut more_than_a_chunk) = (0, 0);
+        for m in &crate::experiment::bundled::KHEPERAX_MAZES {
+            let maze = Maze::from_json_str(m.json, std::path::Path::new(m.file)).expect("maze");
+            let world = KheperaxWorld::from_maze(&maze);
+            more_than_a_chunk += usize::from(world.walls().len() > WALL_LANES);
+            let name = m.stem;
             for _ in 0..20_000 {
                 // Over the maze, a little beyond its borders (every wall), and NaN-free.
                 let p = Pose32 {
@@ -606,6 +606,10 @@ mod tests {
             }
         }
         assert!(hits > 100_000, "the lasers hit walls: {hits}");
+        assert!(
+            more_than_a_chunk >= 3,
+            "mazes of several chunks: {more_than_a_chunk}"
+        );
     }
 
     #[test]

@@ -363,20 +363,21 @@ struct WallLanes {
     y2: [f32; WALL_LANES],
 }
 
+/// What a chunk's unused lanes hold: a wall of no length.
+const NO_WALL: Segment = Segment {
+    x1: 0.0,
+    y1: 0.0,
+    x2: 0.0,
+    y2: 0.0,
+};
+
 impl WallLanes {
-    /// The walls in chunks, in their order, the last one filled up with walls of no length.
+    /// The walls in chunks, in their order, the last one filled up with [`NO_WALL`].
     fn chunks(walls: &[Segment]) -> Vec<Self> {
         walls
             .chunks(WALL_LANES)
             .map(|chunk| {
-                let at = |l: usize| {
-                    chunk.get(l).copied().unwrap_or(Segment {
-                        x1: 0.0,
-                        y1: 0.0,
-                        x2: 0.0,
-                        y2: 0.0,
-                    })
-                };
+                let at = |l: usize| chunk.get(l).copied().unwrap_or(NO_WALL);
                 Self {
                     x1: std::array::from_fn(|l| at(l).x1),
                     y1: std::array::from_fn(|l| at(l).y1),
@@ -435,36 +436,40 @@ struct NearWalls {
     origin: [f32; 2],
     /// Cells per maze unit along x and y.
     per_unit: [f32; 2],
-    /// Each cell's walls within the lasers' reach.
-    seen: CellLists,
-    /// The same lists in chunks of [`WALL_LANES`]: cell `k`'s are `seen_lanes[seen_at[k]]`.
-    seen_lanes: Vec<WallLanes>,
-    /// Where each cell's chunks lie in `seen_lanes`.
-    seen_at: Vec<std::ops::Range<usize>>,
+    /// Each cell's walls within the lasers' reach, in chunks of [`WALL_LANES`].
+    seen: CellLists<WallLanes>,
     /// Each cell's walls within the robot's radius.
-    touch: CellLists,
+    touch: CellLists<Segment>,
 }
 
-/// A list of walls for each cell of [`NearWalls`]' grid (row by row), kept as ranges into one
-/// list of every cell's walls, cell after cell.
-#[derive(Clone, Debug, Default, PartialEq)]
-struct CellLists {
+/// A list of walls (or of chunks of walls) for each cell of [`NearWalls`]' grid (row by row),
+/// kept as ranges into one list of every cell's, cell after cell.
+#[derive(Clone, Debug, PartialEq)]
+struct CellLists<T> {
     at: Vec<std::ops::Range<usize>>,
-    walls: Vec<Segment>,
+    items: Vec<T>,
 }
 
-impl CellLists {
-    /// Lists the next cell's walls.
-    fn push(&mut self, walls: impl Iterator<Item = Segment>) {
-        let start = self.walls.len();
-        self.walls.extend(walls);
-        self.at.push(start..self.walls.len());
+impl<T> CellLists<T> {
+    /// No cell listed.
+    fn new() -> Self {
+        Self {
+            at: Vec::new(),
+            items: Vec::new(),
+        }
     }
 
-    /// Cell `k`'s walls.
+    /// Lists the next cell's.
+    fn push(&mut self, items: impl IntoIterator<Item = T>) {
+        let start = self.items.len();
+        self.items.extend(items);
+        self.at.push(start..self.items.len());
+    }
+
+    /// Cell `k`'s.
     #[inline(always)]
-    fn get(&self, k: usize) -> &[Segment] {
-        &self.walls[self.at[k].clone()]
+    fn get(&self, k: usize) -> &[T] {
+        &self.items[self.at[k].clone()]
     }
 }
 
@@ -485,10 +490,8 @@ impl NearWalls {
         let mut out = Self {
             origin: lo,
             per_unit,
-            seen: CellLists::default(),
-            seen_lanes: Vec::new(),
-            seen_at: Vec::new(),
-            touch: CellLists::default(),
+            seen: CellLists::new(),
+            touch: CellLists::new(),
         };
         if per_unit == [0.0; 2] {
             return out;
@@ -509,18 +512,12 @@ impl NearWalls {
                         || y1 + reach < w.y1.min(w.y2)
                         || y0 - reach > w.y1.max(w.y2))
                 };
-                for (lists, reach) in [
-                    (&mut out.seen, LASER_RANGE + CULL_MARGIN),
-                    (&mut out.touch, ROBOT_RADIUS + CULL_MARGIN),
-                ] {
-                    lists.push(walls.iter().copied().filter(|w| reachable(w, reach)));
-                }
+                let within =
+                    |reach: f32| walls.iter().copied().filter(move |w| reachable(w, reach));
+                let seen: Vec<Segment> = within(LASER_RANGE + CULL_MARGIN).collect();
+                out.seen.push(WallLanes::chunks(&seen));
+                out.touch.push(within(ROBOT_RADIUS + CULL_MARGIN));
             }
-        }
-        for k in 0..out.seen.at.len() {
-            let start = out.seen_lanes.len();
-            out.seen_lanes.extend(WallLanes::chunks(out.seen.get(k)));
-            out.seen_at.push(start..out.seen_lanes.len());
         }
         out
     }
@@ -538,17 +535,31 @@ impl NearWalls {
         (inside && k < self.seen.at.len()).then_some(k)
     }
 
-    /// The walls the lasers may reach from `p`.
-    #[cfg(test)]
-    fn seen<'a>(&'a self, all: &'a [Segment], p: Pose32) -> &'a [Segment] {
+    /// The walls the lasers may reach from `p`, in chunks of [`WALL_LANES`] (`all`: every
+    /// wall's chunks).
+    #[inline(always)]
+    fn seen_lanes<'a>(&'a self, all: &'a [WallLanes], p: Pose32) -> &'a [WallLanes] {
         self.cell(p).map_or(all, |k| self.seen.get(k))
     }
 
-    /// [`Self::seen`] in chunks of [`WALL_LANES`] (`all`: every wall's chunks).
-    #[inline(always)]
-    fn seen_lanes<'a>(&'a self, all: &'a [WallLanes], p: Pose32) -> &'a [WallLanes] {
-        self.cell(p)
-            .map_or(all, |k| &self.seen_lanes[self.seen_at[k].clone()])
+    /// [`Self::seen_lanes`]' walls one by one, the unused lanes left out.
+    #[cfg(test)]
+    fn seen(&self, all: &[WallLanes], p: Pose32) -> Vec<Segment> {
+        let mut out = Vec::new();
+        for c in self.seen_lanes(all, p) {
+            for l in 0..WALL_LANES {
+                let w = Segment {
+                    x1: c.x1[l],
+                    y1: c.y1[l],
+                    x2: c.x2[l],
+                    y2: c.y2[l],
+                };
+                if w != NO_WALL {
+                    out.push(w);
+                }
+            }
+        }
+        out
     }
 
     /// The walls the robot's disc may touch at `p`.
@@ -636,9 +647,9 @@ mod tests {
             };
             let p = Pose32 { x, y, angle: 0.0 };
             for (listed, reach) in [
-                (world.near.seen(world.walls(), p), LASER_RANGE + CULL_MARGIN),
+                (world.near.seen(&world.lanes, p), LASER_RANGE + CULL_MARGIN),
                 (
-                    world.near.touch(world.walls(), p),
+                    world.near.touch(world.walls(), p).to_vec(),
                     ROBOT_RADIUS + CULL_MARGIN,
                 ),
             ] {
@@ -659,7 +670,7 @@ mod tests {
                 y: p.1,
                 angle: 0.0,
             };
-            assert_eq!(world.near.seen(world.walls(), p).len(), world.walls().len());
+            assert_eq!(world.near.seen(&world.lanes, p).len(), world.walls().len());
         }
     }
 }

@@ -1207,3 +1207,97 @@ fn a_stop_during_validation_ends_the_run_interrupted_and_a_resume_validates_it()
             .all(|c| c.validation.is_some())
     );
 }
+
+/// `--revalidate SOURCE` with the experiment file `cfg` into `out`.
+fn revalidate(cfg: &Path, source: &Path, out: &Path) -> std::process::Output {
+    common::headless(cfg, out)
+        .arg("--revalidate")
+        .arg(source)
+        .output()
+        .expect("runs")
+}
+
+/// [`revalidate`], which must succeed.
+fn revalidates(cfg: &Path, source: &Path, out: &Path) {
+    let run = revalidate(cfg, source, out);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
+#[test]
+fn revalidate_chooses_a_finished_experiment_again_as_a_fresh_run_of_the_new_choice_would() {
+    let dir = scratch("revalidate");
+    let written = |name: &str, extra: &str, trials: &str| {
+        let sub = dir.join(name);
+        std::fs::create_dir_all(&sub).expect("dir");
+        let cfg = config(&sub, extra);
+        let text = std::fs::read_to_string(&cfg).expect("cfg");
+        std::fs::write(&cfg, text.replace("trials = 2", trials)).expect("cfg");
+        cfg
+    };
+    let a = written(
+        "a",
+        "\n[evolution.validation]\ncount = 2\nhall_of_fame_every = 1\n",
+        "trials = 2",
+    );
+    // Another choice (more mazes, more episodes each, the training mazes beside them) and
+    // other tests (three trials a maze): the same evolution.
+    let b = written(
+        "b",
+        "\n[evolution.validation]\ncount = 3\nepisodes_per_maze = 2\nhall_of_fame_every = 1\nwith_training_mazes = true\n",
+        "trials = 3",
+    );
+    let (a_results, b_fresh) = (dir.join("a-results"), dir.join("b-fresh"));
+    headless(&a, &a_results);
+    headless(&b, &b_fresh);
+    let b_again = dir.join("b-again");
+    revalidates(&b, &a_results, &b_again);
+    assert_eq!(
+        common::summary_without_wall_time(&b_again),
+        common::summary_without_wall_time(&b_fresh),
+        "chosen again from a's checkpoints: what a fresh run of b gives"
+    );
+    let history = |d: &Path| std::fs::read_to_string(d.join("history.csv")).expect("history");
+    assert_eq!(history(&b_again), history(&b_fresh));
+    assert_eq!(history(&b_again), history(&a_results));
+    // Its own checkpoints are whole: back to a's choice from it, a's results.
+    let a_again = dir.join("a-again");
+    revalidates(&a, &b_again, &a_again);
+    assert_eq!(
+        common::summary_without_wall_time(&a_again),
+        common::summary_without_wall_time(&a_results)
+    );
+    // What would evolve otherwise is refused, naming the folder and the keys, and writes
+    // nothing.
+    let other = written(
+        "other",
+        "\n[evolution.validation]\ncount = 3\nhall_of_fame_every = 2\n",
+        "trials = 2",
+    );
+    let text = std::fs::read_to_string(&other).expect("cfg");
+    std::fs::write(&other, text.replace("generations = 3", "generations = 4")).expect("cfg");
+    let refused = dir.join("refused");
+    let run = revalidate(&other, &a_results, &refused);
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success());
+    for part in [
+        "--revalidate",
+        "a-results",
+        "generations",
+        "evolution.validation.hall_of_fame_every",
+        "the folder's seed is 7",
+    ] {
+        assert!(err.contains(part), "{part:?} in {err}");
+    }
+    assert!(!refused.join("summary.json").exists());
+    // Its own source as --out, a folder with no checkpoint: refused too.
+    let run = revalidate(&b, &a_results, &a_results);
+    assert!(!run.status.success());
+    assert!(String::from_utf8_lossy(&run.stderr).contains("an input of this command"));
+    let run = revalidate(&b, &dir.join("b"), &dir.join("nothing"));
+    assert!(!run.status.success());
+    assert!(String::from_utf8_lossy(&run.stderr).contains("no checkpoint there"));
+}

@@ -56,6 +56,12 @@ pub struct Cli {
     /// bit-identical to an uninterrupted run). A --config given must be the same experiment.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "force"])]
     pub resume: Option<PathBuf>,
+    /// Choose and test the finished experiment in DIR again under this configuration's
+    /// [evolution.validation] and [robustness], from DIR's checkpoints, without evolving again:
+    /// the results, in --out, are those a fresh run of this configuration gives (but the wall
+    /// time). Everything else must be DIR's experiment (its seed too: --seed).
+    #[arg(long, value_name = "DIR", requires = "headless", conflicts_with_all = ["resume", "shard", "init_from"])]
+    pub revalidate: Option<PathBuf>,
     /// Clear the results folder first if it holds an earlier experiment.
     #[arg(long)]
     pub force: bool,

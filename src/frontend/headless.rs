@@ -58,7 +58,11 @@ pub fn run(cli: &Cli) -> Exit {
             shard: cli.shard,
             sweep: None,
         };
-        match Session::open(experiment, &sinks, warn) {
+        let session = match &cli.revalidate {
+            Some(source) => Session::revalidate(source, experiment, &sinks, warn),
+            None => Session::open(experiment, &sinks, warn),
+        };
+        match session {
             Ok(s) => (s, dir),
             Err(e) => return bad_input(&e),
         }

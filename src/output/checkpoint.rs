@@ -240,6 +240,21 @@ pub struct Loaded {
     pub resume: Resume,
 }
 
+impl Loaded {
+    /// The first run the folder holds that has not done all its generations, with the
+    /// generations it has done (`None`: none).
+    pub fn unfinished_run(&self) -> Option<(usize, Option<usize>)> {
+        let total = self.experiment.config.generations;
+        self.runs
+            .iter()
+            .map(|&run| {
+                let done = self.resume.runs.get(&run).and_then(|c| c.engine.generation);
+                (run, done)
+            })
+            .find(|&(_, done)| done != Some(total))
+    }
+}
+
 /// Whether a results folder has checkpoints.
 pub fn exists(results_dir: &Path) -> bool {
     results_dir

@@ -64,19 +64,12 @@ fn read_shard(dir: &Path) -> Result<ShardFolder, SessionError> {
                 .map_or_else(String::new, |f| format!(" ({f})"))
         )));
     }
-    let total = checkpoint.experiment.config.generations;
-    for &run in &checkpoint.runs {
-        let generation = checkpoint
-            .resume
-            .runs
-            .get(&run)
-            .and_then(|c| c.engine.generation);
-        if generation != Some(total) {
-            return Err(bad(format!(
-                "'{name}' is incomplete: run {run} stopped at generation {} of {total}",
-                generation.map_or_else(|| "none".to_owned(), |g| g.to_string())
-            )));
-        }
+    if let Some((run, generation)) = checkpoint.unfinished_run() {
+        return Err(bad(format!(
+            "'{name}' is incomplete: run {run} stopped at generation {} of {}",
+            generation.map_or_else(|| "none".to_owned(), |g| g.to_string()),
+            checkpoint.experiment.config.generations
+        )));
     }
     Ok(ShardFolder {
         dir: dir.to_owned(),

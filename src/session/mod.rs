@@ -7,6 +7,7 @@
 
 pub mod evaluate;
 pub mod merge;
+pub mod revalidate;
 
 use std::path::{Path, PathBuf};
 

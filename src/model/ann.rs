@@ -38,11 +38,8 @@ pub fn sigmoid(x: f64) -> f64 {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Network {
     layers: Layers,
-    /// 1.0 for a switched-on neuron, 0.0 for a switched-off one.
-    mask: SVector<f64, MAX_HIDDEN>,
-    /// The switched-on neurons, increasing; the first `active_count` entries count.
-    active: [u8; MAX_HIDDEN],
-    active_count: usize,
+    /// The switched-on neurons.
+    active: SwitchedOn,
 }
 
 /// The paper's layers, decoded from the front of a genome (the recurrent networks' genomes
@@ -73,9 +70,50 @@ impl Layers {
     }
 }
 
-/// The switch bits as a mask: 1.0 for a switched-on neuron, 0.0 for a switched-off one.
-pub(crate) fn switch_mask(bits: &[bool]) -> SVector<f64, MAX_HIDDEN> {
-    SVector::from_iterator(bits.iter().map(|&b| if b { 1.0 } else { 0.0 }))
+/// The switched-on hidden neurons of a genome, in increasing order: what the forward passes
+/// loop over, and the one record of which neurons are on (the feed-forward and recurrent
+/// networks both keep it).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct SwitchedOn {
+    /// The first `count` entries are the neurons; the rest are 0.
+    ids: [u8; MAX_HIDDEN],
+    count: usize,
+}
+
+impl SwitchedOn {
+    /// From a genome's switch bits (at most [`MAX_HIDDEN`]).
+    pub(crate) fn from_bits(bits: &[bool]) -> Self {
+        let mut ids = [0u8; MAX_HIDDEN];
+        let mut count = 0;
+        for (h, _) in bits.iter().enumerate().filter(|(_, b)| **b) {
+            ids[count] = h as u8;
+            count += 1;
+        }
+        Self { ids, count }
+    }
+
+    /// The neurons, increasing.
+    #[inline]
+    pub(crate) fn as_slice(&self) -> &[u8] {
+        &self.ids[..self.count]
+    }
+
+    /// How many (the objective F2).
+    pub(crate) fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether neuron `h` is one of them.
+    pub(crate) fn contains(&self, h: usize) -> bool {
+        self.as_slice().iter().any(|&a| usize::from(a) == h)
+    }
+
+    /// As a mask: 1.0 for a switched-on neuron, 0.0 for a switched-off one (the matrix
+    /// references of the tests).
+    #[cfg(test)]
+    pub(crate) fn mask(&self) -> SVector<f64, MAX_HIDDEN> {
+        SVector::from_fn(|h, _| if self.contains(h) { 1.0 } else { 0.0 })
+    }
 }
 
 /// A genome that does not fit the layout.
@@ -103,29 +141,20 @@ impl Network {
             });
         }
         let (layers, _) = Layers::decode(reals);
-        let mask = switch_mask(bits);
-        let mut active = [0u8; MAX_HIDDEN];
-        let mut active_count = 0;
-        for (h, _) in bits.iter().enumerate().filter(|(_, b)| **b) {
-            active[active_count] = h as u8;
-            active_count += 1;
-        }
         Ok(Self {
             layers,
-            mask,
-            active,
-            active_count,
+            active: SwitchedOn::from_bits(bits),
         })
     }
 
     /// The number of switched-on hidden neurons (the objective F2).
     pub fn active_hidden(&self) -> usize {
-        self.active_count
+        self.active.len()
     }
 
     /// Whether hidden neuron `h` is switched on.
     pub fn is_active(&self, h: usize) -> bool {
-        self.mask.get(h).is_some_and(|&m| m > 0.0)
+        self.active.contains(h)
     }
 
     /// The hidden activations (0 for switched-off neurons) and the two outputs in [0, 1].
@@ -142,7 +171,7 @@ impl Network {
         inputs: &[f64; NUM_INPUTS],
     ) -> (SVector<f64, MAX_HIDDEN>, [f64; NUM_OUTPUTS]) {
         let mut hidden = SVector::<f64, MAX_HIDDEN>::zeros();
-        for &h in &self.active[..self.active_count] {
+        for &h in self.active.as_slice() {
             let h = usize::from(h);
             let mut sum = self.layers.w_hidden[(h, 0)] * inputs[0];
             for (j, x) in inputs.iter().enumerate().skip(1) {
@@ -153,7 +182,7 @@ impl Network {
         let mut out = [0.0; NUM_OUTPUTS];
         for (k, o) in out.iter_mut().enumerate() {
             let mut sum = None;
-            for &h in &self.active[..self.active_count] {
+            for &h in self.active.as_slice() {
                 let h = usize::from(h);
                 let term = self.layers.w_out[(k, h)] * hidden[h];
                 sum = Some(sum.map_or(term, |s| term + s));

@@ -26,7 +26,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::ann::{
-    Layers, MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, NUM_REAL_GENES, sigmoid, switch_mask,
+    Layers, MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS, NUM_REAL_GENES, SwitchedOn, sigmoid,
 };
 
 /// Real genes of a recurrent genome: the feed-forward ones and the recurrent weights.
@@ -69,10 +69,8 @@ pub struct RecurrentNetwork {
     w_recurrent: SMatrix<f64, MAX_HIDDEN, MAX_HIDDEN>,
     /// Direct input → output weights, when the genome has them.
     w_direct: Option<SMatrix<f64, NUM_OUTPUTS, NUM_INPUTS>>,
-    mask: SVector<f64, MAX_HIDDEN>,
-    /// The switched-on neurons, increasing; the first `active_count` entries count.
-    active: [u8; MAX_HIDDEN],
-    active_count: usize,
+    /// The switched-on neurons.
+    active: SwitchedOn,
     /// Each neuron's α = 1/τ (1 for every neuron of an Elman network).
     rate: SVector<f64, MAX_HIDDEN>,
 }
@@ -108,32 +106,23 @@ impl RecurrentNetwork {
         // The feed-forward layout first, then the recurrent weights.
         let (layers, recurrent) = Layers::decode(reals);
         let w_recurrent = SMatrix::<f64, MAX_HIDDEN, MAX_HIDDEN>::from_row_slice(recurrent);
-        let mask = switch_mask(bits);
-        let mut active = [0u8; MAX_HIDDEN];
-        let mut active_count = 0;
-        for (h, _) in bits.iter().enumerate().filter(|(_, b)| **b) {
-            active[active_count] = h as u8;
-            active_count += 1;
-        }
         Some(Self {
             layers,
             w_recurrent,
             w_direct: None,
-            mask,
-            active,
-            active_count,
+            active: SwitchedOn::from_bits(bits),
             rate: SVector::<f64, MAX_HIDDEN>::repeat(1.0),
         })
     }
 
     /// The number of switched-on hidden neurons (F2).
     pub fn active_hidden(&self) -> usize {
-        self.mask.iter().filter(|&&m| m > 0.0).count()
+        self.active.len()
     }
 
     /// Whether hidden neuron `h` is switched on.
     pub fn is_active(&self, h: usize) -> bool {
-        self.mask.get(h).is_some_and(|&m| m > 0.0)
+        self.active.contains(h)
     }
 
     /// One control step: the hidden outputs from the inputs and the last step's hidden outputs
@@ -149,7 +138,7 @@ impl RecurrentNetwork {
     /// its products are ±0 and leave out no bit of a sum but the sign of an all-zero one, which
     /// σ does not see (`Network::forward_full` says the same of the feed-forward network).
     pub fn step(&self, inputs: &[f64; NUM_INPUTS], state: &mut HiddenState) -> [f64; NUM_OUTPUTS] {
-        let active = &self.active[..self.active_count];
+        let active = self.active.as_slice();
         let mut target = [0.0; MAX_HIDDEN];
         for &h in active {
             let h = usize::from(h);
@@ -212,7 +201,7 @@ impl RecurrentNetwork {
             .zip_zip_map(&target, &self.rate, |h, t, a| {
                 if a == 1.0 { t } else { h + a * (t - h) }
             })
-            .component_mul(&self.mask);
+            .component_mul(&self.active.mask());
         *state = hidden;
         let net_out = match &self.w_direct {
             Some(w) => self.layers.w_out * hidden + w * x + self.layers.b_out,

@@ -213,7 +213,7 @@ fn evaluate_tests_controller_files_in_any_maze_and_refuses_ambiguous_sources() {
     assert!(err.contains("two mazes are named 's-maze'"), "{err}");
 }
 
-/// Every run checkpoint the runner saves (one per generation).
+/// Every run checkpoint the runner saves (one per generation: each is due).
 #[derive(Default)]
 struct AllStates(Mutex<Vec<RunCheckpoint>>);
 
@@ -232,6 +232,79 @@ impl AllStates {
             }
         }
         first
+    }
+}
+
+/// The run checkpoints saved when none is ever due ([`Checkpoints::due`] always false).
+#[derive(Default)]
+struct NeverDue(AllStates);
+
+impl Checkpoints for NeverDue {
+    fn save_run(&self, c: RunCheckpoint) -> Result<(), CheckpointWriteError> {
+        self.0.save_run(c)
+    }
+    fn due(&self, _run: usize) -> bool {
+        false
+    }
+    fn save_trials(&self, _: &[Trial]) -> Result<(), CheckpointWriteError> {
+        Ok(())
+    }
+}
+
+#[test]
+fn a_run_whose_checkpoints_are_not_due_saves_its_last_generation_when_it_ends_or_stops() {
+    let dir = scratch("never-due");
+    let e = load_without_robustness(&config(&dir, ""), on_threads(2, Some(4)));
+    let control = RunControl::default();
+    let (_, every) = run_saving_states(&e, &control, Default::default(), |_| {});
+    let every = every.all();
+    assert_eq!(
+        every.len(),
+        e.config.runs * 5,
+        "one a generation when every one is due"
+    );
+    let never = NeverDue::default();
+    let mut setup = Setup::new(&control);
+    setup.checkpoints = Some(&never);
+    runner::run_experiment(&e, setup, |_| {}).expect("runs");
+    let saved = never.0.all();
+    assert_eq!(saved.len(), e.config.runs, "one a run, at its end");
+    for c in &saved {
+        let last = every
+            .iter()
+            .rev()
+            .find(|k| k.run == c.run)
+            .expect("its run");
+        assert_eq!(c, last, "run {}: its last generation's state", c.run);
+        assert_eq!(c.engine.generation, Some(4));
+    }
+    // Stopped after a generation: the state it stopped in is saved, whichever that was.
+    let control = RunControl::default();
+    let never = NeverDue::default();
+    let mut setup = Setup::new(&control);
+    setup.checkpoints = Some(&never);
+    let outcome = runner::run_experiment(&e, setup, |ev| {
+        if let Event::Generation(g) = ev
+            && g.generation == 1
+        {
+            control.stop();
+        }
+    })
+    .expect("runs");
+    let saved = never.0.all();
+    assert!(!saved.is_empty(), "the stopped runs saved their state");
+    for c in &saved {
+        let run = outcome
+            .runs
+            .iter()
+            .find(|r| r.run == c.run)
+            .expect("its run");
+        assert_eq!(c.engine.generation, Some(run.generations), "run {}", c.run);
+        assert!(run.generations < 4, "run {} stopped early", c.run);
+        let same = every
+            .iter()
+            .find(|k| k.run == c.run && k.engine.generation == c.engine.generation);
+        assert_eq!(Some(c), same, "run {}: the state of its generation", c.run);
     }
 }
 

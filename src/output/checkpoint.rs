@@ -1,7 +1,8 @@
 //! Checkpoints in a results folder — the experiment as started (its configuration, its mazes' contents, its identity, the runs it holds), each run's engine state after every generation, the robustness trials as they finish — and reading them back for `--resume`.
 //!
-//! Layout: `checkpoint/experiment.json`, `checkpoint/run<R>.json` (rewritten atomically each
-//! generation, on a background thread: [`super::run_writer`]), `checkpoint/trials.jsonl` (one finished trial per line, appended and synced a
+//! Layout: `checkpoint/experiment.json`, `checkpoint/run<R>.json` (rewritten atomically after
+//! a generation at most every [`RUN_CHECKPOINT_INTERVAL`] and after the run's last, on a
+//! background thread: [`super::run_writer`]), `checkpoint/trials.jsonl` (one finished trial per line, appended and synced a
 //! batch at a time; a line torn by a crash is ignored).
 
 use std::collections::BTreeMap;
@@ -31,6 +32,12 @@ const TRIALS_FILE: &str = "trials.jsonl";
 pub const CHECKPOINT_FORMAT: &str = "rf-homing-checkpoint/2";
 /// Format 1, still read: its run files carry no identity, and are taken as they are.
 const CHECKPOINT_FORMAT_V1: &str = "rf-homing-checkpoint/1";
+/// The least time between two checkpoints of a run: a generation done sooner after the last
+/// checkpoint gets none (a kill then loses at most this much evolution, which `--resume`
+/// redoes to the same bits). Kheperax's example does a generation in about 40 ms and would
+/// otherwise rewrite its 2.8 MB archive each time; a run whose generations take longer than
+/// this is checkpointed after every one.
+pub const RUN_CHECKPOINT_INTERVAL: std::time::Duration = std::time::Duration::from_secs(1);
 /// The most bytes a checkpoint file may have (a run of the largest population allowed is
 /// about 60 MB); larger files are refused before they are read.
 pub const MAX_CHECKPOINT_FILE_BYTES: u64 = 512 * 1024 * 1024;
@@ -201,6 +208,10 @@ impl Checkpoints for CheckpointWriter {
     fn save_run(&self, checkpoint: RunCheckpoint) -> Result<(), CheckpointWriteError> {
         let path = self.dir.join(format!("run{}.json", checkpoint.run));
         self.runs.queue(path, checkpoint)
+    }
+
+    fn due(&self, run: usize) -> bool {
+        self.runs.due(run, RUN_CHECKPOINT_INTERVAL)
     }
 
     fn flush_run(&self, run: usize) -> Result<(), CheckpointWriteError> {

@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError};
 use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 use crate::experiment::runner::{CheckpointWriteError, RunCheckpoint};
 
@@ -22,6 +23,8 @@ struct State {
     writing: Option<usize>,
     /// The first failure of each run's writes, until the run hears of it.
     failed: BTreeMap<usize, CheckpointWriteError>,
+    /// When each run's last checkpoint was queued.
+    queued_at: BTreeMap<usize, Instant>,
     /// No more checkpoints: the thread ends once `pending` is empty.
     closed: bool,
 }
@@ -81,9 +84,19 @@ impl RunWriter {
             return Err(e);
         }
         state.pending.insert(run, (path, checkpoint));
+        state.queued_at.insert(run, Instant::now());
         drop(state);
         self.shared.work.notify_one();
         Ok(())
+    }
+
+    /// Whether the run has queued no checkpoint yet, or none for `interval`.
+    pub(super) fn due(&self, run: usize, interval: Duration) -> bool {
+        self.shared
+            .lock()
+            .queued_at
+            .get(&run)
+            .is_none_or(|at| at.elapsed() >= interval)
     }
 
     /// Waits until the run's last queued checkpoint is on disk.
@@ -222,6 +235,21 @@ mod tests {
             "in order, none twice: {written:?}"
         );
         assert!(written.len() < 50, "a queued checkpoint was replaced");
+    }
+
+    #[test]
+    fn a_run_is_due_a_checkpoint_at_first_and_again_only_once_the_interval_has_passed() {
+        let (writer, _log) = logging();
+        let interval = std::time::Duration::from_millis(200);
+        assert!(writer.due(0, interval), "a run that has saved nothing");
+        writer
+            .queue(PathBuf::from("run0.json"), checkpoint(0, 0))
+            .expect("queued");
+        assert!(!writer.due(0, interval), "just saved");
+        assert!(writer.due(2, interval), "another run keeps its own clock");
+        std::thread::sleep(interval);
+        assert!(writer.due(0, interval), "the interval has passed");
+        assert!(writer.due(0, std::time::Duration::ZERO));
     }
 
     #[test]

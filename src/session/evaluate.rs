@@ -126,6 +126,9 @@ impl Checkpoints for TrialCounter<'_> {
     fn save_run(&self, _: RunCheckpoint) -> Result<(), CheckpointWriteError> {
         Ok(())
     }
+    fn due(&self, _run: usize) -> bool {
+        false
+    }
     fn save_trials(&self, trials: &[Trial]) -> Result<(), CheckpointWriteError> {
         self.0.fetch_add(trials.len(), Ordering::Relaxed);
         Ok(())

@@ -9,8 +9,8 @@ use crate::experiment::robustness::Trial;
 use crate::experiment::validation::HallEntry;
 use crate::model::evo::EngineState;
 
-/// A run's checkpoint, written after each of its generations: its engine's state and its
-/// history so far.
+/// A run's checkpoint, written after its generations ([`Checkpoints::due`] says which, and
+/// always after the last it does): its engine's state and its history so far.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunCheckpoint {
@@ -48,6 +48,13 @@ pub trait Checkpoints: Sync {
     /// The file that could not be written (this checkpoint's, or an earlier one of the run's
     /// written in the background).
     fn save_run(&self, checkpoint: RunCheckpoint) -> Result<(), CheckpointWriteError>;
+
+    /// Whether a checkpoint of the run is wanted after the generation it has just done; when
+    /// not, the runner neither builds nor saves one, and saves the run's last state when its
+    /// generations end (finished or stopped). Default: after every generation.
+    fn due(&self, _run: usize) -> bool {
+        true
+    }
 
     /// Waits until the run's last saved checkpoint is written: when the run's generations end
     /// (finished or stopped), before its front is validated. Default: nothing to wait for.

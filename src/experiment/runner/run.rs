@@ -1,4 +1,4 @@
-//! One run's loop on its own thread: restore or start its engine, step it generation by generation (checkpoint, then event), resample its training mazes, validate its final front.
+//! One run's loop on its own thread: restore or start its engine, step it generation by generation (checkpoint when due, then event), resample its training mazes, validate its final front.
 
 use std::sync::Arc;
 
@@ -22,7 +22,7 @@ pub(super) struct RunParts<'a> {
 }
 
 /// One run, on its own thread: restores its checkpoint if it has one, then sends its events
-/// (a checkpoint written before each generation's), then `RunFinished`; returns its record and
+/// (a checkpoint, when due, saved before each generation's), then `RunFinished`; returns its record and
 /// whether it was stopped early.
 pub(super) fn run_one(
     experiment: &Experiment,
@@ -97,6 +97,15 @@ pub(super) fn run_one(
         }
         let first = engine.generation().map_or(0, |g| g + 1);
         let mut interrupted = false;
+        // A generation done whose checkpoint was not due.
+        let mut unsaved = false;
+        let checkpoint = |engine: &Engine<_>, history: &Vec<_>, hall: &Vec<_>| RunCheckpoint {
+            run,
+            seed: context.seed,
+            engine: engine.snapshot(),
+            history: history.clone(),
+            hall_of_fame: hall.clone(),
+        };
         for g in first..=cfg.generations {
             if !control.wait_turn() {
                 interrupted = true;
@@ -117,14 +126,13 @@ pub(super) fn run_one(
                 keep_front(&mut hall, &report, engine.population(), g);
             }
             if let Some(c) = checkpoints {
-                c.save_run(RunCheckpoint {
-                    run,
-                    seed: context.seed,
-                    engine: engine.snapshot(),
-                    history: history.clone(),
-                    hall_of_fame: hall.clone(),
-                })
-                .map_err(|source| RunError::Checkpoint { run, source })?;
+                if c.due(run) {
+                    c.save_run(checkpoint(&engine, &history, &hall))
+                        .map_err(|source| RunError::Checkpoint { run, source })?;
+                    unsaved = false;
+                } else {
+                    unsaved = true;
+                }
             }
             record.evaluations = generation.evaluations;
             record.generations = generation.generation;
@@ -135,8 +143,13 @@ pub(super) fn run_one(
             let _ = tx.send(Event::Generation(Arc::new(generation)));
             crate::experiment::faults::after_generation(run, g);
         }
-        // What a resume would start from is on disk before the run goes on or ends.
+        // What a resume would start from is on disk before the run goes on or ends: its last
+        // generation's state.
         if let Some(c) = checkpoints {
+            if unsaved {
+                c.save_run(checkpoint(&engine, &history, &hall))
+                    .map_err(|source| RunError::Checkpoint { run, source })?;
+            }
             c.flush_run(run)
                 .map_err(|source| RunError::Checkpoint { run, source })?;
         }

@@ -455,10 +455,10 @@ fn kheperax_score(
             }
         })
         .collect();
-    let fitness: Vec<f64> = episodes.iter().map(|e| e.fitness_f1).collect();
+    let fitness = episodes.iter().map(|e| e.fitness_f1);
     let f1 = match aggregate {
-        Aggregate::Mean => fitness.iter().sum::<f64>() / fitness.len().max(1) as f64,
-        Aggregate::Min => fitness.iter().copied().fold(f64::INFINITY, f64::min),
+        Aggregate::Mean => fitness.sum::<f64>() / episodes.len().max(1) as f64,
+        Aggregate::Min => fitness.fold(f64::INFINITY, f64::min),
     };
     Ok((
         Score {

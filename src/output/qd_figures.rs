@@ -266,9 +266,11 @@ mod tests {
 
     fn snapshot(values: Vec<Option<f64>>) -> ArchiveSnapshot {
         let bins = [2, 2];
-        let centres = (0..4)
-            .map(|c| vec![(c % 2) as f64 * 0.5 + 0.25, (c / 2) as f64 * 0.5 + 0.25])
-            .collect();
+        let centres = Arc::new(
+            (0..4)
+                .map(|c| vec![(c % 2) as f64 * 0.5 + 0.25, (c / 2) as f64 * 0.5 + 0.25])
+                .collect(),
+        );
         ArchiveSnapshot {
             run: 0,
             run_seed: 1,

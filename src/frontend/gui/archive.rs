@@ -55,7 +55,7 @@ pub fn tessellation_of(archive: &ArchiveSnapshot) -> Tessellation {
     match &archive.report.grid_bins {
         Some(bins) => Tessellation::Grid { bins: bins.clone() },
         None => Tessellation::Cvt {
-            centroids: archive.report.centres.clone(),
+            centroids: archive.report.centres.to_vec(),
         },
     }
 }

@@ -43,6 +43,26 @@ pub struct Evaluated<A> {
     pub seed: u64,
     /// What it gave.
     pub evaluation: Evaluation<A>,
+    /// The behaviour it showed ([`Problem::behaviour`] of its artifact), computed once, on the
+    /// evaluation's thread.
+    pub behaviour: Vec<f64>,
+}
+
+impl<A> Evaluated<A> {
+    /// An evaluation of `genome` with `seed`, its behaviour computed from its artifact.
+    pub fn new<P: Problem<Artifact = A>>(
+        problem: &P,
+        genome: Genome,
+        seed: u64,
+        evaluation: Evaluation<A>,
+    ) -> Self {
+        Self {
+            behaviour: problem.behaviour(&evaluation.artifact),
+            genome,
+            seed,
+            evaluation,
+        }
+    }
 }
 
 /// Evaluations on the engine's thread pool, counted. Results come back in the order asked
@@ -117,11 +137,8 @@ impl<'a, P: Problem> Evaluator<'a, P> {
             genomes
                 .into_par_iter()
                 .map(|(genome, seed)| {
-                    self.evaluate(&genome, seed).map(|evaluation| Evaluated {
-                        genome,
-                        seed,
-                        evaluation,
-                    })
+                    self.evaluate(&genome, seed)
+                        .map(|evaluation| Evaluated::new(self.problem, genome, seed, evaluation))
                 })
                 .collect()
         });

@@ -35,8 +35,9 @@ pub struct ArchiveReport {
     /// How the descriptor space is cut, for drawing: bins per dimension of a grid, or none
     /// for a CVT (then [`Self::centres`] place the cells).
     pub grid_bins: Option<Vec<usize>>,
-    /// Each cell's centre in descriptor space (`[0, 1]^d`).
-    pub centres: Vec<Vec<f64>>,
+    /// Each cell's centre in descriptor space (`[0, 1]^d`), shared by every report of the
+    /// archive.
+    pub centres: std::sync::Arc<Vec<Vec<f64>>>,
     /// The cell of each member of the population, in the population's order.
     pub member_cells: Vec<usize>,
     /// Each member's descriptor, in the population's order.

@@ -225,6 +225,7 @@ impl<P: Problem> Engine<P> {
             i.objectives = e.evaluation.objectives;
             i.eval_seed = e.seed;
             i.artifact = Arc::new(e.evaluation.artifact);
+            i.behaviour = e.behaviour;
         }
         self.pending_evaluations += evaluator.count();
         self.problem = problem;
@@ -343,6 +344,7 @@ impl<P: Problem> Engine<P> {
                 born: saved.born,
                 eval_seed: saved.eval_seed,
                 artifact: Arc::new(fresh.evaluation.artifact),
+                behaviour: fresh.behaviour,
             });
         }
         engine.population = population;
@@ -448,7 +450,7 @@ impl<P: Problem> Engine<P> {
         Some(
             self.population
                 .iter()
-                .map(|i| self.problem.behaviour(&i.artifact))
+                .map(|i| i.behaviour.clone())
                 .chain(self.archive.iter().cloned())
                 .collect(),
         )
@@ -460,9 +462,8 @@ impl<P: Problem> Engine<P> {
             return;
         };
         for (k, i) in self.population.iter_mut().enumerate() {
-            let behaviour = self.problem.behaviour(&i.artifact);
             if let Some(v) = i.objectives.get_mut(index) {
-                *v = super::novelty::novelty(&behaviour, reference, settings.k_nearest, Some(k));
+                *v = super::novelty::novelty(&i.behaviour, reference, settings.k_nearest, Some(k));
             }
         }
     }
@@ -474,7 +475,7 @@ impl<P: Problem> Engine<P> {
         };
         let reference: Vec<Vec<f64>> = offspring
             .iter()
-            .map(|o| self.problem.behaviour(&o.evaluation.artifact))
+            .map(|o| o.behaviour.clone())
             .chain(self.archive.iter().cloned())
             .collect();
         for (k, o) in offspring.iter_mut().enumerate() {
@@ -503,7 +504,7 @@ impl<P: Problem> Engine<P> {
                 .then(a.id.cmp(&b.id))
         });
         for i in born.into_iter().take(settings.archive_per_generation) {
-            self.archive.push(self.problem.behaviour(&i.artifact));
+            self.archive.push(i.behaviour.clone());
         }
         let excess = self.archive.len().saturating_sub(settings.archive_max);
         self.archive.drain(..excess);
@@ -524,21 +525,43 @@ impl<P: Problem> Engine<P> {
                     born,
                     eval_seed: o.seed,
                     artifact: Arc::new(o.evaluation.artifact),
+                    behaviour: o.behaviour,
                 }
             })
             .collect();
-        self.population = breeding
-            .next
+        if let Some(&slot) = breeding.next.iter().find(|&&slot| match slot {
+            Slot::Kept(i) => i >= self.population.len(),
+            Slot::Offspring(i) => i >= offspring.len(),
+        }) {
+            return Err(EngineError::NoSuchMember(slot));
+        }
+        // Each member is moved to its first slot and cloned for any later one.
+        let mut kept: Vec<Option<Individual<P::Artifact>>> = std::mem::take(&mut self.population)
             .into_iter()
-            .map(|slot| {
-                match slot {
-                    Slot::Kept(i) => self.population.get(i),
-                    Slot::Offspring(i) => offspring.get(i),
+            .map(Some)
+            .collect();
+        let mut born_now: Vec<Option<Individual<P::Artifact>>> =
+            offspring.into_iter().map(Some).collect();
+        let mut kept_at = vec![usize::MAX; kept.len()];
+        let mut born_at = vec![usize::MAX; born_now.len()];
+        let mut next: Vec<Individual<P::Artifact>> = Vec::with_capacity(breeding.next.len());
+        for slot in breeding.next {
+            let (source, at) = match slot {
+                Slot::Kept(i) => (&mut kept[i], &mut kept_at[i]),
+                Slot::Offspring(i) => (&mut born_now[i], &mut born_at[i]),
+            };
+            let member = match source.take() {
+                Some(m) => {
+                    *at = next.len();
+                    m
                 }
-                .cloned()
-                .ok_or(EngineError::NoSuchMember(slot))
-            })
-            .collect::<Result<_, _>>()?;
+                None => next[*at].clone(),
+            };
+            next.push(member);
+        }
+        self.population = next;
+        // The members left out are freed on the pool, beside the next generation, not here.
+        self.pool.spawn(move || drop((kept, born_now)));
         Ok(())
     }
 

@@ -147,6 +147,8 @@ pub struct Individual<A> {
     pub eval_seed: u64,
     /// What its evaluation kept.
     pub artifact: Arc<A>,
+    /// The behaviour its evaluation showed ([`Problem::behaviour`] of the artifact).
+    pub behaviour: Vec<f64>,
 }
 
 /// Whether `a` Pareto-dominates `b`: no worse in every objective, better in one.

@@ -357,11 +357,8 @@ impl<P: Problem> Algorithm<P> for Pde {
                 attempt += 1;
                 let wins = dominates(&evaluation.objectives, &survivors[a].objectives, cx.senses);
                 if wins || attempt >= u64::from(params.max_child_attempts) {
-                    let child = Evaluated {
-                        genome: child,
-                        seed: eval_seed,
-                        evaluation,
-                    };
+                    let child =
+                        Evaluated::new(cx.evaluator.problem(), child, eval_seed, evaluation);
                     return Ok((child, wins));
                 }
             }

@@ -75,6 +75,9 @@ const SUM_WINDOW: usize = 32;
 /// Lanes accumulating within a window.
 const SUM_LANES: usize = 8;
 
+/// Windows whose sums [`xla_sum`] keeps on the stack (more go to the heap).
+const STACK_WINDOWS: usize = 64;
+
 /// A pairwise tree sum of 2ⁿ values: `(v0 + v_h, v1 + v_{h+1}, …)` halving until one is left.
 #[inline(always)]
 fn tree_sum(v: &mut [f32]) -> f32 {
@@ -104,17 +107,24 @@ pub fn xla_sum(values: &[f32]) -> f32 {
             .copied()
             .unwrap_or(0.0)
     };
-    let mut sums: Vec<f32> = (0..windows)
-        .map(|w| {
-            let mut lanes = [0.0_f32; SUM_LANES];
-            for i in 0..SUM_WINDOW {
-                lanes[i % SUM_LANES] += at(w * SUM_WINDOW + i);
-            }
-            tree_sum(&mut lanes)
-        })
-        .collect();
-    sums.resize(windows.next_power_of_two(), 0.0);
-    tree_sum(&mut sums)
+    // The windows' sums on the stack up to 2,048 values (Kheperax's episodes: 250 or 1,000).
+    let padded = windows.next_power_of_two();
+    let mut on_stack = [0.0_f32; STACK_WINDOWS];
+    let mut on_heap = Vec::new();
+    let sums: &mut [f32] = if padded <= STACK_WINDOWS {
+        &mut on_stack[..padded]
+    } else {
+        on_heap.resize(padded, 0.0);
+        &mut on_heap
+    };
+    for (w, sum) in sums.iter_mut().take(windows).enumerate() {
+        let mut lanes = [0.0_f32; SUM_LANES];
+        for i in 0..SUM_WINDOW {
+            lanes[i % SUM_LANES] += at(w * SUM_WINDOW + i);
+        }
+        *sum = tree_sum(&mut lanes);
+    }
+    tree_sum(sums)
 }
 
 #[cfg(test)]
@@ -145,5 +155,8 @@ mod tests {
             "exact on integers"
         );
         assert_eq!(xla_sum(&[]), 0.0);
+        // More windows than the stack holds.
+        let v: Vec<f32> = (0..3000).map(|i| i as f32).collect();
+        assert_eq!(xla_sum(&v), (0..3000).sum::<i32>() as f32);
     }
 }

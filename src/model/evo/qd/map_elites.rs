@@ -7,7 +7,7 @@ use super::super::archive::ArchiveReport;
 use super::super::{EvaluationError, Genome, Individual, Problem, Sense};
 use super::metrics::ascending;
 use super::shared::QdCore;
-use super::{QdSetup, Tessellation, children, initial_genomes, pick};
+use super::{QdSetup, Tessellation, initial_genomes, offspring, pick};
 
 /// MAP-Elites.
 #[derive(Debug)]
@@ -68,7 +68,7 @@ fn offspring_candidates<P: Problem>(
         .iter()
         .enumerate()
         .map(|(k, o)| Candidate {
-            cell: t.cell(&problem.behaviour(&o.evaluation.artifact)),
+            cell: t.cell(&o.behaviour),
             fitness: ascending(o.evaluation.objectives[0], sense),
             slot: Slot::Offspring(k),
         })
@@ -94,14 +94,13 @@ impl<P: Problem> Algorithm<P> for MapElites {
         let t = self.core.tessellation(problem.behaviour_dims());
         let sense = sense0(problem);
         let elites = cx.population.len();
-        let children = children(&self.core.setup, cx, |n, rng| pick(elites, n, rng))?;
-        let offspring = cx.evaluator.evaluate_all(children)?;
+        let offspring = offspring(&self.core.setup, cx, |n, rng| pick(elites, n, rng))?;
         let incumbents: Vec<Candidate> = cx
             .population
             .iter()
             .enumerate()
             .map(|(i, e)| Candidate {
-                cell: t.cell(&problem.behaviour(&e.artifact)),
+                cell: t.cell(&e.behaviour),
                 fitness: ascending(e.objectives[0], sense),
                 slot: Slot::Kept(i),
             })

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 pub use tessellation::{Tessellation, TessellationSpec};
 pub use variation::{Variation, VariationKind};
 
-use super::algorithm::Generation;
+use super::algorithm::{Evaluated, Generation};
 use super::{EvaluationError, Genome, Problem};
 use crate::model::bounds::{check_count, check_real};
 use crate::model::rng::{SimRng, derive_seed, rng_from_seed};
@@ -194,14 +194,18 @@ fn child_streams(run_seed: u64, g: u64, k: usize) -> (SimRng, u64) {
 }
 
 /// A generation's batch of children ([`QdParams::batch_size`]), each from its own streams,
-/// made on the evaluation threads (the same for any number of them): the variation of the
-/// elites at the population indices `parents(n, rng)` draws (`n` the variation's number of
-/// parents), or a fresh draw while the archive is empty; each repaired by the problem.
-fn children<P: Problem>(
+/// made and evaluated on the evaluation threads in one pass (the same for any number of
+/// them): the variation of the elites at the population indices `parents(n, rng)` draws (`n`
+/// the variation's number of parents), or a fresh draw while the archive is empty; each
+/// repaired by the problem.
+///
+/// # Errors
+/// The first failed evaluation's, in batch order.
+fn offspring<P: Problem>(
     setup: &QdSetup,
     cx: &Generation<'_, P>,
     parents: impl Fn(usize, &mut SimRng) -> Vec<usize> + Sync + Send,
-) -> Result<Vec<(Genome, u64)>, EvaluationError> {
+) -> Result<Vec<Evaluated<P::Artifact>>, EvaluationError> {
     let problem = cx.evaluator.problem();
     let bounds = problem.real_bounds();
     let g = cx.generation as u64;
@@ -219,7 +223,8 @@ fn children<P: Problem>(
                 .child(&chosen, bounds, setup.params.bit_flip_rate, &mut rng)
         };
         problem.repair(&mut child);
-        Ok((child, seed))
+        let evaluation = cx.evaluator.evaluate(&child, seed)?;
+        Ok(Evaluated::new(problem, child, seed, evaluation))
     })
 }
 

@@ -7,7 +7,7 @@ use super::super::archive::ArchiveReport;
 use super::super::pareto::non_dominated;
 use super::super::{EvaluationError, Genome, Individual, Problem};
 use super::shared::QdCore;
-use super::{QdSetup, Tessellation, children, initial_genomes};
+use super::{QdSetup, Tessellation, initial_genomes, offspring};
 use rand::RngExt;
 
 /// MOME.
@@ -73,7 +73,7 @@ fn offspring_members<P: Problem>(
         .enumerate()
         .map(|(i, o)| {
             (
-                t.cell(&problem.behaviour(&o.evaluation.artifact)),
+                t.cell(&o.behaviour),
                 Member {
                     objectives: o.evaluation.objectives[..k].to_vec(),
                     slot: Slot::Offspring(i),
@@ -106,11 +106,7 @@ impl<P: Problem> Algorithm<P> for Mome {
         let problem = cx.evaluator.problem();
         let t = self.core.tessellation(problem.behaviour_dims());
         let k = problem.reported_objectives();
-        let cells: Vec<usize> = cx
-            .population
-            .iter()
-            .map(|e| t.cell(&problem.behaviour(&e.artifact)))
-            .collect();
+        let cells: Vec<usize> = cx.population.iter().map(|e| t.cell(&e.behaviour)).collect();
         // The population's members by cell (it is in cell order, but the grouping does not
         // rely on it).
         let mut by_cell: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
@@ -119,7 +115,7 @@ impl<P: Problem> Algorithm<P> for Mome {
         }
         let groups: Vec<&Vec<usize>> = by_cell.values().collect();
         // Each parent from a uniform cell, then a uniform member of its front.
-        let children = children(&self.core.setup, cx, |n, rng| {
+        let offspring = offspring(&self.core.setup, cx, |n, rng| {
             (0..n)
                 .map(|_| {
                     let group = groups[rng.random_range(0..groups.len())];
@@ -127,7 +123,6 @@ impl<P: Problem> Algorithm<P> for Mome {
                 })
                 .collect()
         })?;
-        let offspring = cx.evaluator.evaluate_all(children)?;
         let mut fronts: BTreeMap<usize, Vec<Member>> = BTreeMap::new();
         for (i, e) in cx.population.iter().enumerate() {
             fronts.entry(cells[i]).or_default().push(Member {

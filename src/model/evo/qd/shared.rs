@@ -1,6 +1,6 @@
 //! What MAP-Elites and MOME share: their settings, the tessellation made on first use from the problem's behaviour dimensions, and the report of an archive.
 
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use super::super::archive::ArchiveReport;
 use super::super::{Individual, Problem};
@@ -14,6 +14,8 @@ pub(super) struct QdCore {
     pub setup: QdSetup,
     /// Made on first use, from the problem's behaviour dimensions.
     tessellation: OnceLock<Tessellation>,
+    /// Its cells' centres, made with it.
+    centres: OnceLock<Arc<Vec<Vec<f64>>>>,
 }
 
 impl QdCore {
@@ -22,6 +24,7 @@ impl QdCore {
         Self {
             setup,
             tessellation: OnceLock::new(),
+            centres: OnceLock::new(),
         }
     }
 
@@ -38,8 +41,13 @@ impl QdCore {
         population: &[Individual<P::Artifact>],
         fronts: bool,
     ) -> ArchiveReport {
+        let t = self.tessellation(problem.behaviour_dims());
+        let centres = self
+            .centres
+            .get_or_init(|| Arc::new((0..t.cells()).map(|c| t.centre(c)).collect()));
         report(
-            self.tessellation(problem.behaviour_dims()),
+            t,
+            centres,
             problem,
             population,
             self.setup.params.qd_offset,
@@ -52,15 +60,13 @@ impl QdCore {
 /// cell holds a front, MOME).
 fn report<P: Problem>(
     t: &Tessellation,
+    centres: &Arc<Vec<Vec<f64>>>,
     problem: &P,
     population: &[Individual<P::Artifact>],
     qd_offset: f64,
     fronts: bool,
 ) -> ArchiveReport {
-    let descriptors: Vec<Vec<f64>> = population
-        .iter()
-        .map(|i| problem.behaviour(&i.artifact))
-        .collect();
+    let descriptors: Vec<Vec<f64>> = population.iter().map(|i| i.behaviour.clone()).collect();
     let member_cells: Vec<usize> = descriptors.iter().map(|d| t.cell(d)).collect();
     let k = problem.reported_objectives();
     let senses = problem.senses();
@@ -83,7 +89,7 @@ fn report<P: Problem>(
             Tessellation::Grid { bins } => Some(bins.clone()),
             Tessellation::Cvt { .. } => None,
         },
-        centres: (0..t.cells()).map(|c| t.centre(c)).collect(),
+        centres: centres.clone(),
         member_cells,
         descriptors,
         cell_values,

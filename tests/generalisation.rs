@@ -1,4 +1,4 @@
-//! The tools for generalisation research: `evaluate` reproduces an experiment's own robustness numbers bit for bit and tests any controller in any maze; generated training mazes are drawn afresh every k generations, the same for any thread count; `--init-from` starts the populations from an earlier front.
+//! The tools for generalisation research (and the runner's checkpoints they read: a run saves its last generation's state whether or not a checkpoint was due): `evaluate` reproduces an experiment's own robustness numbers bit for bit and tests any controller in any maze; generated training mazes are drawn afresh every k generations, the same for any thread count; `--init-from` starts the populations from an earlier front.
 
 #![allow(clippy::expect_used, clippy::unwrap_used)] // a panic is how a test reports failure
 
@@ -14,7 +14,7 @@ use rf_homing::experiment::robustness::Trial;
 use rf_homing::experiment::runner::{
     self, CheckpointWriteError, Checkpoints, Event, RunCheckpoint, Setup,
 };
-use rf_homing::model::evo::RunControl;
+use rf_homing::model::evo::{RunControl, RunState};
 
 /// Runs `rf-homing --headless` on `config` into `out`, which must succeed.
 fn headless(config: &Path, out: &Path) {
@@ -278,16 +278,19 @@ fn a_run_whose_checkpoints_are_not_due_saves_its_last_generation_when_it_ends_or
         assert_eq!(c, last, "run {}: its last generation's state", c.run);
         assert_eq!(c.engine.generation, Some(4));
     }
-    // Stopped after a generation: the state it stopped in is saved, whichever that was.
-    let control = RunControl::default();
+    // Paused after three generations in all, then stopped: the state each run stopped in is
+    // saved, whichever that was.
+    let control = RunControl::new(RunState::Paused { steps: 3 });
     let never = NeverDue::default();
     let mut setup = Setup::new(&control);
     setup.checkpoints = Some(&never);
+    let mut generations = 0;
     let outcome = runner::run_experiment(&e, setup, |ev| {
-        if let Event::Generation(g) = ev
-            && g.generation == 1
-        {
-            control.stop();
+        if let Event::Generation(_) = ev {
+            generations += 1;
+            if generations == 3 {
+                control.stop();
+            }
         }
     })
     .expect("runs");

@@ -1,4 +1,4 @@
-//! Checkpoints in a results folder — the experiment as started (its configuration, its mazes' contents, its identity, the runs it holds), each run's engine state after every generation, the robustness trials as they finish — and reading them back for `--resume`.
+//! Checkpoints in a results folder — the experiment as started (its configuration, its mazes' contents, its identity, the runs it holds), each run's engine state after its generations (at most once a second, and after its last), the robustness trials as they finish — and reading them back for `--resume`.
 //!
 //! Layout: `checkpoint/experiment.json`, `checkpoint/run<R>.json` (rewritten atomically after
 //! a generation at most every [`RUN_CHECKPOINT_INTERVAL`] and after the run's last, on a
@@ -33,8 +33,9 @@ pub const CHECKPOINT_FORMAT: &str = "rf-homing-checkpoint/2";
 /// Format 1, still read: its run files carry no identity, and are taken as they are.
 const CHECKPOINT_FORMAT_V1: &str = "rf-homing-checkpoint/1";
 /// The least time between two checkpoints of a run: a generation done sooner after the last
-/// checkpoint gets none (a kill then loses at most this much evolution, which `--resume`
-/// redoes to the same bits). Kheperax's example does a generation in about 40 ms and would
+/// checkpoint gets none (a kill then loses at most this much evolution and a generation,
+/// with what the writer had not yet written, which `--resume` redoes to the same bits; a
+/// paused run saves the state it pauses in). Kheperax's example does a generation in about 40 ms and would
 /// otherwise rewrite its 2.8 MB archive each time; a run whose generations take longer than
 /// this is checkpointed after every one.
 pub const RUN_CHECKPOINT_INTERVAL: std::time::Duration = std::time::Duration::from_secs(1);

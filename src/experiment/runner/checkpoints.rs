@@ -1,4 +1,4 @@
-//! What the runner checkpoints and resumes from: a run's state after each generation, the finished trials, and the trait through which the output layer writes them.
+//! What the runner checkpoints and resumes from: a run's state after its generations (those [`Checkpoints::due`] asks for, and its last), the finished trials, and the trait through which the output layer writes them.
 
 use std::collections::BTreeMap;
 
@@ -40,7 +40,8 @@ pub struct CheckpointWriteError {
 
 /// Where checkpoints go (the output layer writes them; the runner says when).
 pub trait Checkpoints: Sync {
-    /// After each generation of a run, from the run's own thread, before its event is sent.
+    /// After a generation of a run that [`Checkpoints::due`] asked for (and after the run's
+    /// last), from the run's own thread, before its event is sent.
     /// The checkpoint may be written later, on another thread (a newer one of the same run may
     /// then replace it unwritten); [`Checkpoints::flush_run`] waits for it.
     ///

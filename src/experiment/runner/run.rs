@@ -22,8 +22,9 @@ pub(super) struct RunParts<'a> {
 }
 
 /// One run, on its own thread: restores its checkpoint if it has one, then sends its events
-/// (a checkpoint, when due, saved before each generation's), then `RunFinished`; returns its record and
-/// whether it was stopped early.
+/// (a checkpoint, when due, saved before each generation's, and the last generation's state
+/// saved when its generations end), then `RunFinished`; returns its record and whether it was
+/// stopped early.
 pub(super) fn run_one(
     experiment: &Experiment,
     parts: RunParts<'_>,
@@ -106,18 +107,42 @@ pub(super) fn run_one(
             history: history.clone(),
             hall_of_fame: hall.clone(),
         };
+        // A step that failed: the engine is still at its last generation, whose state is saved
+        // before the run ends with the failure — unless the training mazes were changed for
+        // the step (the population then scored in mazes its generation does not draw).
+        let mut failure = None;
         for g in first..=cfg.generations {
+            if unsaved
+                && control.would_wait()
+                && let Some(c) = checkpoints
+            {
+                // Paused (in the GUI): the state it pauses in is saved, not left for later.
+                c.save_run(checkpoint(&engine, &history, &hall))
+                    .map_err(|source| RunError::Checkpoint { run, source })?;
+                unsaved = false;
+            }
             if !control.wait_turn() {
                 interrupted = true;
                 break;
             }
-            if training.epoch(g) != epoch {
-                epoch = training.epoch(g);
-                let (task, next) = training.task(context.seed, epoch).map_err(sample_error)?;
-                engine.change_problem(task).map_err(engine_error)?;
-                sample = next;
-            }
-            let report = engine.step().map_err(engine_error)?;
+            let stepped = (|| {
+                if training.epoch(g) != epoch {
+                    let (task, next) = training
+                        .task(context.seed, training.epoch(g))
+                        .map_err(sample_error)?;
+                    unsaved = false;
+                    engine.change_problem(task).map_err(engine_error)?;
+                    (epoch, sample) = (training.epoch(g), next);
+                }
+                engine.step().map_err(engine_error)
+            })();
+            let report = match stepped {
+                Ok(report) => report,
+                Err(e) => {
+                    failure = Some(e);
+                    break;
+                }
+            };
             let mut generation = GenerationRecord::from_report(context, &report)
                 .map_err(|source| RunError::Record { run, source })?;
             generation.sample.clone_from(&sample);
@@ -144,14 +169,20 @@ pub(super) fn run_one(
             crate::experiment::faults::after_generation(run, g);
         }
         // What a resume would start from is on disk before the run goes on or ends: its last
-        // generation's state.
+        // generation's state (also when a step failed; the step's error is the run's then).
         if let Some(c) = checkpoints {
-            if unsaved {
+            let saved = if unsaved {
                 c.save_run(checkpoint(&engine, &history, &hall))
-                    .map_err(|source| RunError::Checkpoint { run, source })?;
+            } else {
+                Ok(())
             }
-            c.flush_run(run)
-                .map_err(|source| RunError::Checkpoint { run, source })?;
+            .and_then(|()| c.flush_run(run));
+            if failure.is_none() {
+                saved.map_err(|source| RunError::Checkpoint { run, source })?;
+            }
+        }
+        if let Some(e) = failure {
+            return Err(e);
         }
         // A finished run (now or before a resume: the same population, the same front).
         if let Some(v) =

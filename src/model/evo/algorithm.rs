@@ -48,23 +48,6 @@ pub struct Evaluated<A> {
     pub behaviour: Vec<f64>,
 }
 
-impl<A> Evaluated<A> {
-    /// An evaluation of `genome` with `seed`, its behaviour computed from its artifact.
-    pub fn new<P: Problem<Artifact = A>>(
-        problem: &P,
-        genome: Genome,
-        seed: u64,
-        evaluation: Evaluation<A>,
-    ) -> Self {
-        Self {
-            behaviour: problem.behaviour(&evaluation.artifact),
-            genome,
-            seed,
-            evaluation,
-        }
-    }
-}
-
 /// Evaluations on the engine's thread pool, counted. Results come back in the order asked
 /// for, so they never depend on the number of threads.
 pub struct Evaluator<'a, P: Problem> {
@@ -102,24 +85,30 @@ impl<'a, P: Problem> Evaluator<'a, P> {
         self.count.load(Ordering::Relaxed)
     }
 
-    /// One evaluation, counted.
+    /// One evaluation, counted, with its behaviour (and its novelty against the reference,
+    /// when the evaluator has one).
     ///
     /// # Errors
     /// The problem's.
     pub fn evaluate(
         &self,
-        genome: &Genome,
+        genome: Genome,
         seed: u64,
-    ) -> Result<Evaluation<P::Artifact>, EvaluationError> {
+    ) -> Result<Evaluated<P::Artifact>, EvaluationError> {
         self.count.fetch_add(1, Ordering::Relaxed);
-        let mut evaluation = self.problem.evaluate(genome, seed)?;
+        let mut evaluation = self.problem.evaluate(&genome, seed)?;
+        let behaviour = self.problem.behaviour(&evaluation.artifact);
         if let Some((index, settings, reference)) = self.novelty
             && let Some(v) = evaluation.objectives.get_mut(index)
         {
-            let behaviour = self.problem.behaviour(&evaluation.artifact);
             *v = novelty(&behaviour, reference, settings.k_nearest, None);
         }
-        Ok(evaluation)
+        Ok(Evaluated {
+            genome,
+            seed,
+            evaluation,
+            behaviour,
+        })
     }
 
     /// Evaluates `(genome, seed)` pairs in parallel; the results in the same order. Every
@@ -136,10 +125,7 @@ impl<'a, P: Problem> Evaluator<'a, P> {
         let results: Vec<Result<_, _>> = self.pool.install(|| {
             genomes
                 .into_par_iter()
-                .map(|(genome, seed)| {
-                    self.evaluate(&genome, seed)
-                        .map(|evaluation| Evaluated::new(self.problem, genome, seed, evaluation))
-                })
+                .map(|(genome, seed)| self.evaluate(genome, seed))
                 .collect()
         });
         results.into_iter().collect()

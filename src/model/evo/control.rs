@@ -81,6 +81,11 @@ impl RunControl {
         *self.state.lock().unwrap_or_else(PoisonError::into_inner)
     }
 
+    /// Whether [`Self::wait_turn`] would block now (paused, no step asked for).
+    pub fn would_wait(&self) -> bool {
+        self.state() == RunState::Paused { steps: 0 }
+    }
+
     /// Whether a stop was asked for.
     pub fn is_stopped(&self) -> bool {
         self.state() == RunState::Stopped

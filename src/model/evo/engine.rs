@@ -536,26 +536,30 @@ impl<P: Problem> Engine<P> {
             return Err(EngineError::NoSuchMember(slot));
         }
         // Each member is moved to its first slot and cloned for any later one.
-        let mut kept: Vec<Option<Individual<P::Artifact>>> = std::mem::take(&mut self.population)
+        enum Source<A> {
+            /// Not placed yet.
+            Waiting(Individual<A>),
+            /// Placed at this index of the next population.
+            Placed(usize),
+        }
+        let mut kept: Vec<Source<P::Artifact>> = std::mem::take(&mut self.population)
             .into_iter()
-            .map(Some)
+            .map(Source::Waiting)
             .collect();
-        let mut born_now: Vec<Option<Individual<P::Artifact>>> =
-            offspring.into_iter().map(Some).collect();
-        let mut kept_at = vec![usize::MAX; kept.len()];
-        let mut born_at = vec![usize::MAX; born_now.len()];
+        let mut born_now: Vec<Source<P::Artifact>> =
+            offspring.into_iter().map(Source::Waiting).collect();
         let mut next: Vec<Individual<P::Artifact>> = Vec::with_capacity(breeding.next.len());
         for slot in breeding.next {
-            let (source, at) = match slot {
-                Slot::Kept(i) => (&mut kept[i], &mut kept_at[i]),
-                Slot::Offspring(i) => (&mut born_now[i], &mut born_at[i]),
+            let source = match slot {
+                Slot::Kept(i) => &mut kept[i],
+                Slot::Offspring(i) => &mut born_now[i],
             };
-            let member = match source.take() {
-                Some(m) => {
-                    *at = next.len();
-                    m
+            let member = match std::mem::replace(source, Source::Placed(next.len())) {
+                Source::Waiting(m) => m,
+                Source::Placed(first) => {
+                    *source = Source::Placed(first);
+                    next[first].clone()
                 }
-                None => next[*at].clone(),
             };
             next.push(member);
         }

@@ -27,7 +27,7 @@ use rand::{Rng, RngExt};
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot, random_population};
+use super::algorithm::{Algorithm, Breeding, Generation, Slot, random_population};
 use super::pareto::non_dominated_sort;
 use super::{EvaluationError, Genome, Problem, Sense, dominates};
 use crate::model::rng::{derive_seed, rng_from_seed};
@@ -353,12 +353,14 @@ impl<P: Problem> Algorithm<P> for Pde {
                 );
                 cx.evaluator.problem().repair(&mut child);
                 let eval_seed = derive_seed(seed, &[g, slot as u64, attempt]);
-                let evaluation = cx.evaluator.evaluate(&child, eval_seed)?;
+                let child = cx.evaluator.evaluate(child, eval_seed)?;
                 attempt += 1;
-                let wins = dominates(&evaluation.objectives, &survivors[a].objectives, cx.senses);
+                let wins = dominates(
+                    &child.evaluation.objectives,
+                    &survivors[a].objectives,
+                    cx.senses,
+                );
                 if wins || attempt >= u64::from(params.max_child_attempts) {
-                    let child =
-                        Evaluated::new(cx.evaluator.problem(), child, eval_seed, evaluation);
                     return Ok((child, wins));
                 }
             }

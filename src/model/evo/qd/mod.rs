@@ -223,8 +223,7 @@ fn offspring<P: Problem>(
                 .child(&chosen, bounds, setup.params.bit_flip_rate, &mut rng)
         };
         problem.repair(&mut child);
-        let evaluation = cx.evaluator.evaluate(&child, seed)?;
-        Ok(Evaluated::new(problem, child, seed, evaluation))
+        cx.evaluator.evaluate(child, seed)
     })
 }
 

@@ -115,6 +115,8 @@ def test_the_vector_env_steps_the_single_envs_episodes():
 
 
 def test_the_vector_env_releases_the_gil_while_it_steps():
-    venv = HomingVectorEnv(256)
+    # 1,024 robots: some 0.2 s of stepping here, four times the 0.05 s the check needs (256
+    # took 0.045-0.056 s, a clean clone's CI once under it).
+    venv = HomingVectorEnv(1024)
     venv.reset(seed=0)
     run_releasing_the_gil(lambda: venv._sim.run_constant(1875, 0.5, 0.4))

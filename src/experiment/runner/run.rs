@@ -47,6 +47,7 @@ pub(super) fn run_one(
     };
     let result = (|| {
         let engine_error = |source| RunError::Engine { run, source };
+        let checkpoint_error = |source| RunError::Checkpoint { run, source };
         let sample_error = |e: crate::model::maze::generate::GenerateError| RunError::Thread {
             run,
             message: format!("cannot generate its training mazes: {e}"),
@@ -118,7 +119,7 @@ pub(super) fn run_one(
             {
                 // Paused (in the GUI): the state it pauses in is saved, not left for later.
                 c.save_run(checkpoint(&engine, &history, &hall))
-                    .map_err(|source| RunError::Checkpoint { run, source })?;
+                    .map_err(checkpoint_error)?;
                 unsaved = false;
             }
             if !control.wait_turn() {
@@ -153,7 +154,7 @@ pub(super) fn run_one(
             if let Some(c) = checkpoints {
                 if c.due(run) {
                     c.save_run(checkpoint(&engine, &history, &hall))
-                        .map_err(|source| RunError::Checkpoint { run, source })?;
+                        .map_err(checkpoint_error)?;
                     unsaved = false;
                 } else {
                     unsaved = true;
@@ -178,7 +179,7 @@ pub(super) fn run_one(
             }
             .and_then(|()| c.flush_run(run));
             if failure.is_none() {
-                saved.map_err(|source| RunError::Checkpoint { run, source })?;
+                saved.map_err(checkpoint_error)?;
             }
         }
         if let Some(e) = failure {

@@ -1105,6 +1105,73 @@ fn check_validation(hall_every: usize) {
 }
 
 #[test]
+fn validation_families_follow_the_first_spec_which_they_leave_as_it_was() {
+    use rf_homing::experiment::validation::Validation;
+    let dir = scratch("validation-families");
+    let first = "\n[evolution.validation]\ncount = 3\n";
+    let family = "\n[[evolution.validation.families]]\ncount = 2\n\n[evolution.validation.families.spec]\nkind = \"mixed\"\nwidth_m = 1.5\nheight_m = 1.5\nmin_way_m = 1.0\n";
+    let alone = experiment_with(&dir, first);
+    let both = experiment_with(&dir, &format!("{first}{family}"));
+    let v = |e: &Experiment| Validation::new(e).expect("mazes").expect("asked for");
+    let (alone_v, both_v) = (v(&alone), v(&both));
+    assert_eq!(alone_v.mazes(), 3);
+    assert_eq!(both_v.mazes(), 5, "3 of the spec, 2 of the family");
+    assert_eq!(
+        both.config.validation_episodes_per_candidate(),
+        alone.config.validation_episodes_per_candidate() + 2,
+        "the family's mazes are driven too"
+    );
+    let mazes = |v: &Validation| {
+        v.generated_mazes()
+            .iter()
+            .map(|m| (**m).clone())
+            .collect::<Vec<_>>()
+    };
+    let (alone_m, both_m) = (mazes(&alone_v), mazes(&both_v));
+    assert_eq!(
+        both_m[..3],
+        alone_m[..],
+        "the first spec's mazes as without families"
+    );
+    for m in &both_m[3..] {
+        assert!(m.problems().is_empty(), "a valid maze");
+        assert_eq!(
+            (m.arena.width_m, m.arena.height_m),
+            (1.5, 1.5),
+            "the family's size"
+        );
+    }
+    assert_ne!(both_m[3], both_m[4], "each family maze its own draw");
+    assert!(
+        alone_m.iter().all(|m| m.arena.width_m == 1.0),
+        "the spec's 1-m arenas"
+    );
+    // A family's bad values are refused and named, and so is the total.
+    assert_refused(
+        &config(
+            &dir,
+            &format!(
+                "{first}\n[[evolution.validation.families]]\ncount = 0\n\n[evolution.validation.families.spec]\nwidth_m = 0.1\n"
+            ),
+        ),
+        &[
+            "evolution.validation.families[0].count must be from 1",
+            "evolution.validation.families[0].spec: width_m",
+            "experiment.toml",
+        ],
+    );
+    assert_refused(
+        &config(
+            &dir,
+            "\n[evolution.validation]\ncount = 300\n\n[[evolution.validation.families]]\ncount = 101\n",
+        ),
+        &[
+            "evolution.validation (count and the families' counts together) must be from 1 to 400, got 401",
+        ],
+    );
+}
+
+#[test]
 fn validation_settings_are_checked_and_named() {
     let dir = scratch("validation-bad");
     for (extra, expected) in [

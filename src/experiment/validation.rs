@@ -91,7 +91,8 @@ pub enum ValidationError {
 
 impl Validation {
     /// The validation mazes of an experiment (`None` when it asks for none), named
-    /// `val-<k>`, maze k drawn from the seed derived from the experiment's seed and k.
+    /// `val-<k>`, maze k (`spec`'s, then each family's) drawn from the seed derived from the
+    /// experiment's seed and k.
     ///
     /// # Errors
     /// A spec no draw can meet.
@@ -99,9 +100,11 @@ impl Validation {
         let Some(v) = &experiment.config.evolution.validation else {
             return Ok(None);
         };
-        let spec = experiment.config.generator_spec(v.spec);
-        let mut mazes = (0..v.count)
-            .map(|k| {
+        let mut mazes = v
+            .specs()
+            .enumerate()
+            .map(|(k, spec)| {
+                let spec = experiment.config.generator_spec(spec);
                 let seed = derive_seed(experiment.config.seed, &[VALIDATION_MAZES_PATH, k as u64]);
                 generate(&spec, seed).map(|m| NamedMaze {
                     stem: format!("val-{k}"),
@@ -122,7 +125,7 @@ impl Validation {
             task,
             mazes: count,
             episodes_per_candidate: experiment.config.validation_episodes_per_candidate(),
-            generated: v.count,
+            generated: v.total_count(),
         }))
     }
 
@@ -130,6 +133,12 @@ impl Validation {
     /// named training mazes).
     pub fn mazes(&self) -> usize {
         self.mazes
+    }
+
+    /// The generated validation mazes, in order (`spec`'s, then each family's): one episode's
+    /// worth of the task's mazes.
+    pub fn generated_mazes(&self) -> &[Arc<crate::model::maze::Maze>] {
+        &self.task.mazes[..self.generated]
     }
 
     /// The episodes validating a run's `candidates` costs.

@@ -32,8 +32,9 @@ pub const GENERATED_MAZES: RangeInclusive<usize> = 1..=16;
 pub const MIN_HIDDEN_NEURONS: RangeInclusive<usize> = 0..=crate::model::ann::MAX_HIDDEN;
 /// Episodes per maze in an evaluation.
 pub const EPISODES_PER_MAZE: RangeInclusive<usize> = 1..=100;
-/// Generated validation mazes (`evolution.validation.count`).
-pub const VALIDATION_MAZES: RangeInclusive<usize> = 1..=100;
+/// Generated validation mazes (`evolution.validation.count`, each family's count and all of
+/// them together).
+pub const VALIDATION_MAZES: RangeInclusive<usize> = 1..=400;
 /// The most episodes an experiment may take (`ExperimentConfig::most_episodes`): each key
 /// within its bound, their product could be 10¹⁵. 10¹⁰ 60-s episodes are some 230 core-days
 /// (about 2 ms each): days on a cluster, not centuries.

@@ -1,7 +1,7 @@
 //! A configuration's values checked against their bounds before anything runs: every problem named by its key, and what a too-large experiment would cost.
 
 use super::bounds;
-use super::schema::ExperimentConfig;
+use super::schema::{ExperimentConfig, MazeFamily};
 use crate::model::bounds::{check_count, check_real};
 use crate::model::evo::AlgorithmName;
 
@@ -74,29 +74,13 @@ impl ExperimentConfig {
                     .into_iter()
                     .map(|p| format!("evolution.generated.spec: {p}")),
             );
-            for (i, f) in g.families.iter().enumerate() {
-                let key = format!("evolution.generated.families[{i}]");
-                check_count(
-                    &mut out,
-                    &format!("{key}.count"),
-                    f.count,
-                    bounds::GENERATED_MAZES,
-                );
-                out.extend(
-                    self.generator_spec(f.spec)
-                        .problems()
-                        .into_iter()
-                        .map(|p| format!("{key}.spec: {p}")),
-                );
-            }
-            if !g.families.is_empty() {
-                check_count(
-                    &mut out,
-                    "evolution.generated (count and the families' counts together)",
-                    g.total_count(),
-                    bounds::GENERATED_MAZES,
-                );
-            }
+            self.check_families(
+                &mut out,
+                "evolution.generated",
+                &g.families,
+                g.total_count(),
+                bounds::GENERATED_MAZES,
+            );
         }
         if let Some(v) = &self.evolution.validation {
             check_count(
@@ -122,6 +106,13 @@ impl ExperimentConfig {
                     .problems()
                     .into_iter()
                     .map(|p| format!("evolution.validation.spec: {p}")),
+            );
+            self.check_families(
+                &mut out,
+                "evolution.validation",
+                &v.families,
+                v.total_count(),
+                bounds::VALIDATION_MAZES,
             );
             if v.with_training_mazes && self.evolution.mazes.is_empty() {
                 out.push(
@@ -238,6 +229,37 @@ impl ExperimentConfig {
         ((self.evolution.mazes.len() + generated) * self.evolution.episodes_per_maze.max(1)) as u64
     }
 
+    /// The problems of the families of generated mazes under `table` (`families[i].count`,
+    /// `families[i].spec`), and of their `total` with the first spec's count, each within
+    /// `range`.
+    fn check_families(
+        &self,
+        out: &mut Vec<String>,
+        table: &str,
+        families: &[MazeFamily],
+        total: usize,
+        range: std::ops::RangeInclusive<usize>,
+    ) {
+        for (i, f) in families.iter().enumerate() {
+            let key = format!("{table}.families[{i}]");
+            check_count(out, &format!("{key}.count"), f.count, range.clone());
+            out.extend(
+                self.generator_spec(f.spec)
+                    .problems()
+                    .into_iter()
+                    .map(|p| format!("{key}.spec: {p}")),
+            );
+        }
+        if !families.is_empty() {
+            check_count(
+                out,
+                &format!("{table} (count and the families' counts together)"),
+                total,
+                range,
+            );
+        }
+    }
+
     /// The episodes validating one candidate costs (`evolution.validation`): its generated
     /// mazes and, with `with_training_mazes`, the named ones, `episodes_per_maze` times each.
     pub fn validation_episodes_per_candidate(&self) -> u64 {
@@ -247,7 +269,7 @@ impl ExperimentConfig {
             } else {
                 0
             };
-            ((v.count + named) * v.episodes_per_maze.max(1)) as u64
+            ((v.total_count() + named) * v.episodes_per_maze.max(1)) as u64
         })
     }
 

@@ -101,7 +101,7 @@ pub struct GeneratedTraining {
     pub families: Vec<MazeFamily>,
 }
 
-/// A family of generated training mazes: how many of each sample, and what they are.
+/// A family of generated mazes (training or validation): how many, and what they are.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MazeFamily {
@@ -112,20 +112,37 @@ pub struct MazeFamily {
     pub spec: crate::model::maze::generate::GeneratorSpec,
 }
 
+impl MazeFamily {
+    /// The mazes of a first family (`count` of `spec`) and then `families`: how many in all.
+    pub fn total_count(count: usize, families: &[MazeFamily]) -> usize {
+        count + families.iter().map(|f| f.count).sum::<usize>()
+    }
+
+    /// The spec of each maze of a first family (`count` of `spec`) and then `families`, in
+    /// order.
+    pub fn specs(
+        spec: crate::model::maze::generate::GeneratorSpec,
+        count: usize,
+        families: &[MazeFamily],
+    ) -> impl Iterator<Item = crate::model::maze::generate::GeneratorSpec> + '_ {
+        std::iter::repeat_n(spec, count).chain(
+            families
+                .iter()
+                .flat_map(|f| std::iter::repeat_n(f.spec, f.count)),
+        )
+    }
+}
+
 impl GeneratedTraining {
     /// The generated mazes of a sample: `spec`'s `count`, then each family's.
     pub fn total_count(&self) -> usize {
-        self.count + self.families.iter().map(|f| f.count).sum::<usize>()
+        MazeFamily::total_count(self.count, &self.families)
     }
 
     /// The spec of each maze of a sample, in order (`spec` for the first `count`, then each
     /// family's).
     pub fn specs(&self) -> impl Iterator<Item = crate::model::maze::generate::GeneratorSpec> + '_ {
-        std::iter::repeat_n(self.spec, self.count).chain(
-            self.families
-                .iter()
-                .flat_map(|f| std::iter::repeat_n(f.spec, f.count)),
-        )
+        MazeFamily::specs(self.spec, self.count, &self.families)
     }
 }
 
@@ -157,6 +174,26 @@ pub struct ValidationSettings {
     /// overrides its time limit when set.
     #[serde(default)]
     pub spec: crate::model::maze::generate::GeneratorSpec,
+    /// More families of validation mazes beside `spec`'s `count`
+    /// (`[[evolution.validation.families]]`), each with its own count and spec: long ways in a
+    /// larger arena beside the 1-m layouts, say. Their mazes come after `spec`'s (`val-<count>`
+    /// on), so that `spec`'s are the same with or without them; success is over all of them
+    /// together (empty, the default: `spec`'s alone).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub families: Vec<MazeFamily>,
+}
+
+impl ValidationSettings {
+    /// The generated validation mazes: `spec`'s `count`, then each family's.
+    pub fn total_count(&self) -> usize {
+        MazeFamily::total_count(self.count, &self.families)
+    }
+
+    /// The spec of each generated validation maze, in order (`spec` for the first `count`,
+    /// then each family's).
+    pub fn specs(&self) -> impl Iterator<Item = crate::model::maze::generate::GeneratorSpec> + '_ {
+        MazeFamily::specs(self.spec, self.count, &self.families)
+    }
 }
 
 /// The robustness tests after evolution.

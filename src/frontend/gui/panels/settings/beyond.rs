@@ -275,6 +275,12 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                         bounds::VALIDATION_MAZES,
                         notes,
                     );
+                    if !v.families.is_empty() {
+                        // As the training families: edited in the experiment file, shown.
+                        row(ui, "and", |ui, l| {
+                            ui.label(families_text(&v.families)).labelled_by(l);
+                        });
+                    }
                     bounded_row(
                         ui,
                         "hall of fame every (generations)",

@@ -1765,12 +1765,29 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
             },
         }];
     }
+    // And so are the validation mazes' families.
+    if let Some(v) = h.state_mut().settings.config.evolution.validation.as_mut() {
+        v.families = vec![rf_homing::experiment::config::MazeFamily {
+            count: 2,
+            spec: rf_homing::model::maze::generate::GeneratorSpec {
+                width_m: 1.5,
+                height_m: 1.5,
+                ..Default::default()
+            },
+        }];
+    }
     h.step();
     let families = "1 × partitions, 2 × 1 m";
     scroll_to(&mut h, families);
     assert!(
         h.query_by_label(families).is_some(),
         "the families beside the first spec"
+    );
+    let validation_families = "2 × mixed, 1.5 × 1.5 m";
+    scroll_to(&mut h, validation_families);
+    assert!(
+        h.query_by_label(validation_families).is_some(),
+        "the validation families beside the validation count"
     );
     // Which controllers the tests take: the global front alone, saved and loaded with the rest.
     click_in_view(&mut h, "tested controllers");
@@ -1794,6 +1811,7 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
             && text.contains("direct_links = true")
             && text.contains("[novelty]")
             && text.contains("[[evolution.generated.families]]")
+            && text.contains("[[evolution.validation.families]]")
             && text.contains("controllers = \"global\""),
         "{text}"
     );

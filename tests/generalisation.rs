@@ -1238,7 +1238,33 @@ fn validated_fronts_are_saved_reported_and_reloaded_with_their_validation() {
     let report = std::fs::read_to_string(results.join("REPORT.md")).expect("report");
     assert!(report.contains("validation success %"), "{report}");
     assert!(
-        report.contains("chosen on 2 generated validation mazes"),
+        report.contains("chosen on 2 generated validation mazes (mixed, never trained on)"),
+        "{report}"
+    );
+    // With families, the report counts and names every validation maze.
+    let mut with_families = rf_homing::output::results::load_summary(&results).expect("summary");
+    let v = with_families
+        .config
+        .evolution
+        .validation
+        .as_mut()
+        .expect("validated");
+    v.families = vec![rf_homing::experiment::config::MazeFamily {
+        count: 3,
+        spec: rf_homing::model::maze::generate::GeneratorSpec {
+            width_m: 1.5,
+            height_m: 1.5,
+            ..Default::default()
+        },
+    }];
+    let rewritten = dir.join("report-with-families");
+    std::fs::create_dir_all(&rewritten).expect("dir");
+    rf_homing::output::report::write_report(&rewritten, &with_families, &[]).expect("report");
+    let report = std::fs::read_to_string(rewritten.join("REPORT.md")).expect("report");
+    assert!(
+        report.contains(
+            "chosen on 5 generated validation mazes (2 × mixed; 3 × mixed, 1.5 × 1.5 m, never trained on)"
+        ),
         "{report}"
     );
     // The episodes counted include validation's: 2 runs × 8 members × 2 mazes × 2 episodes.

@@ -254,10 +254,20 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
         } else {
             ""
         };
+        // With families, each named after the first spec's (`evolution.validation.families`).
+        let kinds = std::iter::once(if v.families.is_empty() {
+            v.spec.kind.to_string()
+        } else {
+            format!("{} × {}", v.count, v.spec.kind)
+        })
+        .chain(v.families.iter().map(ToString::to_string))
+        .collect::<Vec<_>>()
+        .join("; ");
         let _ = writeln!(
             s,
-            "Each run's final front was chosen on {} generated validation mazes ({}, never trained on){named}: {candidates} drove there, {} episode(s) per maze, and the front is the non-dominated set on (validation success, hidden neurons); the global front is merged on the same.\n",
-            v.count, v.spec.kind, v.episodes_per_maze
+            "Each run's final front was chosen on {} generated validation mazes ({kinds}, never trained on){named}: {candidates} drove there, {} episode(s) per maze, and the front is the non-dominated set on (validation success, hidden neurons); the global front is merged on the same.\n",
+            v.total_count(),
+            v.episodes_per_maze
         );
     }
     let _ = writeln!(

@@ -112,6 +112,17 @@ pub struct MazeFamily {
     pub spec: crate::model::maze::generate::GeneratorSpec,
 }
 
+/// "2 × partitions, 2 × 1 m": the count, the layout and the arena.
+impl std::fmt::Display for MazeFamily {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} × {}, {} × {} m",
+            self.count, self.spec.kind, self.spec.width_m, self.spec.height_m
+        )
+    }
+}
+
 impl MazeFamily {
     /// The mazes of a first family (`count` of `spec`) and then `families`: how many in all.
     pub fn total_count(count: usize, families: &[MazeFamily]) -> usize {

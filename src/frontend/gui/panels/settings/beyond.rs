@@ -332,12 +332,7 @@ fn tested_name(t: TestedControllers) -> &'static str {
 fn families_text(families: &[MazeFamily]) -> String {
     families
         .iter()
-        .map(|f| {
-            format!(
-                "{} × {}, {} × {} m",
-                f.count, f.spec.kind, f.spec.width_m, f.spec.height_m
-            )
-        })
+        .map(MazeFamily::to_string)
         .collect::<Vec<_>>()
         .join("\n")
 }

@@ -270,10 +270,12 @@ def test_the_vector_env_steps_the_single_envs_episodes_bit_for_bit():
 
 
 def test_the_vector_env_releases_the_gil_while_it_steps():
-    venv = KheperaxVectorEnv(1024, episode_steps=1000)
+    # 4,096 robots: some 0.2 s of stepping here, four times the 0.05 s the check needs (1,024
+    # took 0.047 s on a clean clone's CI, under it; as test_env.py's twin).
+    venv = KheperaxVectorEnv(4096, episode_steps=1000)
     venv.reset()
     made = run_releasing_the_gil(lambda: venv._sim.run_constant(1000, 0.5, 0.4))
-    assert made == 1024 * 1000
+    assert made == 4096 * 1000
 
 
 def test_the_homing_task_gives_its_descriptor_too():

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use super::config::Experiment;
+use super::config::{Experiment, MazeFamilies};
 use super::mazes::NamedMaze;
 use super::task::{HomingTask, homing_task_in};
 use crate::model::maze::generate::{GenerateError, generate};

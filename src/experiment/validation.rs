@@ -26,7 +26,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::config::Experiment;
+use super::config::{Experiment, MazeFamilies};
 use super::generation::RunContext;
 use super::mazes::NamedMaze;
 use super::records::{

@@ -3,6 +3,13 @@
 use std::fmt::Display;
 use std::ops::RangeInclusive;
 
+/// A probability or a rate: from 0 to 1.
+pub const PROBABILITY: RangeInclusive<f64> = 0.0..=1.0;
+
+/// A finite real of at least 0 (a spread, a distribution index; `check_real` turns away the
+/// infinite end).
+pub const NON_NEGATIVE: RangeInclusive<f64> = 0.0..=f64::INFINITY;
+
 /// Adds a problem to `out` when `v` lies outside `range`.
 pub fn check_count<T: PartialOrd + Display>(
     out: &mut Vec<String>,

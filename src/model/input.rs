@@ -65,6 +65,14 @@ pub fn read_bytes(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// Reads a maze, experiment or controller file: text of at most [`MAX_INPUT_FILE_BYTES`].
+///
+/// # Errors
+/// As [`read_text`].
+pub fn read_input(path: &Path) -> std::io::Result<String> {
+    read_text(path, MAX_INPUT_FILE_BYTES)
+}
+
 /// Reads a text file of at most `max_bytes`, as [`read_bytes`].
 ///
 /// # Errors

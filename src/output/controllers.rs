@@ -71,11 +71,10 @@ pub fn save_controller(path: &Path, c: &FrontController) -> Result<(), WriteErro
 /// # Errors
 /// A [`ControllerFileError`] naming the file.
 pub fn load_controller(path: &Path) -> Result<FrontController, ControllerFileError> {
-    let text = crate::model::input::read_text(path, crate::model::input::MAX_INPUT_FILE_BYTES)
-        .map_err(|source| ControllerFileError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+    let text = crate::model::input::read_input(path).map_err(|source| ControllerFileError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
     parse_controller(&text, path)
 }
 

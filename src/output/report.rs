@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::experiment::config::TaskSettings;
+use crate::experiment::config::{MazeFamilies, TaskSettings};
 use crate::experiment::paper::{self, display_name as paper_name};
 use crate::experiment::robustness::RobustnessResults;
 use crate::model::evo::archive::QdMetrics;

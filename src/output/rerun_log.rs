@@ -24,6 +24,26 @@ pub const APPLICATION_ID: &str = "rf-homing";
 /// The timeline of generations.
 pub const GENERATION_TIMELINE: &str = "generation";
 
+/// How a maze part's outline is drawn in the maze views.
+struct Outline {
+    /// Its colour.
+    color: [u8; 3],
+    /// Its line's radius, metres.
+    radius_m: f32,
+}
+
+/// The walls' outline.
+const WALL_OUTLINE: Outline = Outline {
+    color: [90, 90, 90],
+    radius_m: 0.005,
+};
+
+/// The obstacles' outline.
+const OBSTACLE_OUTLINE: Outline = Outline {
+    color: [120, 72, 40],
+    radius_m: 0.004,
+};
+
 /// Where the recording goes.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Destination {
@@ -125,12 +145,7 @@ impl RerunLogger {
                 .iter()
                 .map(|w| vec![view(w.from_m[0], w.from_m[1]), view(w.to_m[0], w.to_m[1])]),
         );
-        self.rec.log_static(
-            format!("{base}/walls"),
-            &rerun::LineStrips2D::new(strips)
-                .with_colors([Color::from_rgb(90, 90, 90)])
-                .with_radii([0.005]),
-        )?;
+        self.log_outlines(&format!("{base}/walls"), strips, WALL_OUTLINE)?;
         if !maze.obstacles.is_empty() {
             let polys: Vec<Vec<[f32; 2]>> = maze
                 .obstacles
@@ -142,12 +157,7 @@ impl RerunLogger {
                     p
                 })
                 .collect();
-            self.rec.log_static(
-                format!("{base}/obstacles"),
-                &rerun::LineStrips2D::new(polys)
-                    .with_colors([Color::from_rgb(120, 72, 40)])
-                    .with_radii([0.004]),
-            )?;
+            self.log_outlines(&format!("{base}/obstacles"), polys, OBSTACLE_OUTLINE)?;
         }
         let e = maze.emitter;
         self.rec.log_static(
@@ -177,6 +187,23 @@ impl RerunLogger {
             .with_origins([view(s.position_m[0], s.position_m[1])])
             .with_colors([Color::from_rgb(30, 30, 200)])
             .with_labels(["start"]),
+        )?;
+        Ok(())
+    }
+
+    /// Closed or open outlines of a maze's parts (metres, the view's frame), static.
+    fn log_outlines(
+        &self,
+        path: &str,
+        strips: impl IntoIterator<Item = Vec<[f32; 2]>>,
+        outline: Outline,
+    ) -> anyhow::Result<()> {
+        let [r, g, b] = outline.color;
+        self.rec.log_static(
+            path,
+            &rerun::LineStrips2D::new(strips)
+                .with_colors([Color::from_rgb(r, g, b)])
+                .with_radii([outline.radius_m]),
         )?;
         Ok(())
     }

@@ -1,7 +1,7 @@
 //! A configuration's values checked against their bounds before anything runs: every problem named by its key, and what a too-large experiment would cost.
 
 use super::bounds;
-use super::schema::{ExperimentConfig, MazeFamily};
+use super::schema::{ExperimentConfig, MazeFamilies};
 use crate::model::bounds::{check_count, check_real};
 use crate::model::evo::AlgorithmName;
 
@@ -55,38 +55,19 @@ impl ExperimentConfig {
             );
         }
         if let Some(g) = &self.evolution.generated {
-            check_count(
-                &mut out,
-                "evolution.generated.count",
-                g.count,
-                bounds::GENERATED_MAZES,
-            );
+            self.check_families(&mut out, "evolution.generated", g, bounds::GENERATED_MAZES);
             check_count(
                 &mut out,
                 "evolution.generated.resample_every",
                 g.resample_every,
                 1..=self.generations.max(1),
             );
-            // Checked as it will be used: with the episode's time limit, when set.
-            out.extend(
-                self.generator_spec(g.spec)
-                    .problems()
-                    .into_iter()
-                    .map(|p| format!("evolution.generated.spec: {p}")),
-            );
-            self.check_families(
-                &mut out,
-                "evolution.generated",
-                &g.families,
-                g.total_count(),
-                bounds::GENERATED_MAZES,
-            );
         }
         if let Some(v) = &self.evolution.validation {
-            check_count(
+            self.check_families(
                 &mut out,
-                "evolution.validation.count",
-                v.count,
+                "evolution.validation",
+                v,
                 bounds::VALIDATION_MAZES,
             );
             check_count(
@@ -100,19 +81,6 @@ impl ExperimentConfig {
                 "evolution.validation.hall_of_fame_every",
                 v.hall_of_fame_every,
                 0..=self.generations,
-            );
-            out.extend(
-                self.generator_spec(v.spec)
-                    .problems()
-                    .into_iter()
-                    .map(|p| format!("evolution.validation.spec: {p}")),
-            );
-            self.check_families(
-                &mut out,
-                "evolution.validation",
-                &v.families,
-                v.total_count(),
-                bounds::VALIDATION_MAZES,
             );
             if v.with_training_mazes && self.evolution.mazes.is_empty() {
                 out.push(
@@ -229,32 +197,37 @@ impl ExperimentConfig {
         ((self.evolution.mazes.len() + generated) * self.evolution.episodes_per_maze.max(1)) as u64
     }
 
-    /// The problems of the families of generated mazes under `table` (`families[i].count`,
-    /// `families[i].spec`), and of their `total` with the first spec's count, each within
-    /// `range`.
+    /// The problems of the mazes generated in families under `table`: the first family's
+    /// (`count`, `spec`), each further one's (`families[i].count`, `families[i].spec`), and
+    /// their total, each count within `range`. A spec is checked as it will be used: with the
+    /// episode's time limit, when set.
     fn check_families(
         &self,
         out: &mut Vec<String>,
         table: &str,
-        families: &[MazeFamily],
-        total: usize,
+        mazes: &impl MazeFamilies,
         range: std::ops::RangeInclusive<usize>,
     ) {
-        for (i, f) in families.iter().enumerate() {
+        let keys = std::iter::once((format!("{table}.count"), format!("{table}.spec")));
+        let more = (0..mazes.more().len()).map(|i| {
             let key = format!("{table}.families[{i}]");
-            check_count(out, &format!("{key}.count"), f.count, range.clone());
+            (format!("{key}.count"), format!("{key}.spec"))
+        });
+        let families = std::iter::once(mazes.first()).chain(mazes.more().iter().copied());
+        for ((count_key, spec_key), f) in keys.chain(more).zip(families) {
+            check_count(out, &count_key, f.count, range.clone());
             out.extend(
                 self.generator_spec(f.spec)
                     .problems()
                     .into_iter()
-                    .map(|p| format!("{key}.spec: {p}")),
+                    .map(|p| format!("{spec_key}: {p}")),
             );
         }
-        if !families.is_empty() {
+        if !mazes.more().is_empty() {
             check_count(
                 out,
                 &format!("{table} (count and the families' counts together)"),
-                total,
+                mazes.total_count(),
                 range,
             );
         }

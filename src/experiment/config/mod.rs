@@ -16,8 +16,8 @@ pub use experiment::Experiment;
 pub use overrides::Overrides;
 pub use schema::{
     Aggregate, ConfigError, ConfigSource, ControllerSettings, EpisodeSettings, EvolutionSettings,
-    ExperimentConfig, GeneratedTraining, MazeFamily, ProgressMeasure, RobustnessSettings,
-    TestedControllers, ValidationSettings, read_config_text,
+    ExperimentConfig, GeneratedTraining, MazeFamilies, MazeFamily, ProgressMeasure,
+    RobustnessSettings, TestedControllers, ValidationSettings, read_config_text,
 };
 pub use task::{
     Descriptor, DescriptorPlane, KheperaxSettings, TaskSettings, bounds as task_bounds,

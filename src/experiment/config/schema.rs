@@ -102,7 +102,7 @@ pub struct GeneratedTraining {
 }
 
 /// A family of generated mazes (training or validation): how many, and what they are.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MazeFamily {
     /// Mazes of this family per evaluation.
@@ -123,39 +123,49 @@ impl std::fmt::Display for MazeFamily {
     }
 }
 
-impl MazeFamily {
-    /// The mazes of a first family (`count` of `spec`) and then `families`: how many in all.
-    pub fn total_count(count: usize, families: &[MazeFamily]) -> usize {
-        count + families.iter().map(|f| f.count).sum::<usize>()
+/// Generated mazes drawn in families, as a training sample and the validation mazes both are:
+/// the first spec's `count`, then each further family's, in that order — the one home of how
+/// many there are and which spec each maze has.
+pub trait MazeFamilies {
+    /// The first family: `count` mazes of `spec`.
+    fn first(&self) -> MazeFamily;
+
+    /// The families after it (`families`).
+    fn more(&self) -> &[MazeFamily];
+
+    /// The mazes in all.
+    fn total_count(&self) -> usize {
+        self.first().count + self.more().iter().map(|f| f.count).sum::<usize>()
     }
 
-    /// The spec of each maze of a first family (`count` of `spec`) and then `families`, in
-    /// order.
-    pub fn specs(
-        spec: crate::model::maze::generate::GeneratorSpec,
-        count: usize,
-        families: &[MazeFamily],
-    ) -> impl Iterator<Item = crate::model::maze::generate::GeneratorSpec> + '_ {
-        std::iter::repeat_n(spec, count).chain(
-            families
-                .iter()
-                .flat_map(|f| std::iter::repeat_n(f.spec, f.count)),
-        )
+    /// The spec of each maze, in order.
+    fn specs(&self) -> impl Iterator<Item = crate::model::maze::generate::GeneratorSpec> + '_ {
+        std::iter::once(self.first())
+            .chain(self.more().iter().copied())
+            .flat_map(|f| std::iter::repeat_n(f.spec, f.count))
     }
 }
 
-impl GeneratedTraining {
-    /// The generated mazes of a sample: `spec`'s `count`, then each family's.
-    pub fn total_count(&self) -> usize {
-        MazeFamily::total_count(self.count, &self.families)
-    }
+/// Both tables that draw mazes in families keep the first one's `count` and `spec` beside
+/// their `families`.
+macro_rules! maze_families {
+    ($($table:ty),*) => {$(
+        impl MazeFamilies for $table {
+            fn first(&self) -> MazeFamily {
+                MazeFamily {
+                    count: self.count,
+                    spec: self.spec,
+                }
+            }
 
-    /// The spec of each maze of a sample, in order (`spec` for the first `count`, then each
-    /// family's).
-    pub fn specs(&self) -> impl Iterator<Item = crate::model::maze::generate::GeneratorSpec> + '_ {
-        MazeFamily::specs(self.spec, self.count, &self.families)
-    }
+            fn more(&self) -> &[MazeFamily] {
+                &self.families
+            }
+        }
+    )*};
 }
+
+maze_families!(GeneratedTraining, ValidationSettings);
 
 /// Validation mazes ([`crate::experiment::validation`], whose module doc has the rule): after a
 /// run's last generation its candidates (the last population, and the hall of fame's others)
@@ -181,8 +191,7 @@ pub struct ValidationSettings {
     /// named ones (default false).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub with_training_mazes: bool,
-    /// What to generate (kind, size, time limit…); the experiment's `episode.time_limit_secs`
-    /// overrides its time limit when set.
+    /// What to generate, as [`GeneratedTraining::spec`].
     #[serde(default)]
     pub spec: crate::model::maze::generate::GeneratorSpec,
     /// More families of validation mazes beside `spec`'s `count`
@@ -192,19 +201,6 @@ pub struct ValidationSettings {
     /// together (empty, the default: `spec`'s alone).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub families: Vec<MazeFamily>,
-}
-
-impl ValidationSettings {
-    /// The generated validation mazes: `spec`'s `count`, then each family's.
-    pub fn total_count(&self) -> usize {
-        MazeFamily::total_count(self.count, &self.families)
-    }
-
-    /// The spec of each generated validation maze, in order (`spec` for the first `count`,
-    /// then each family's).
-    pub fn specs(&self) -> impl Iterator<Item = crate::model::maze::generate::GeneratorSpec> + '_ {
-        MazeFamily::specs(self.spec, self.count, &self.families)
-    }
 }
 
 /// The robustness tests after evolution.
@@ -600,10 +596,8 @@ impl ExperimentConfig {
 /// # Errors
 /// [`ConfigError::Io`] when it cannot be read.
 pub fn read_config_text(path: &Path) -> Result<String, ConfigError> {
-    crate::model::input::read_text(path, crate::model::input::MAX_INPUT_FILE_BYTES).map_err(
-        |error| ConfigError::Io {
-            source_of: ConfigSource::File(path.to_owned()),
-            error,
-        },
-    )
+    crate::model::input::read_input(path).map_err(|error| ConfigError::Io {
+        source_of: ConfigSource::File(path.to_owned()),
+        error,
+    })
 }

@@ -1,6 +1,6 @@
 //! The checks of the task, the behaviour descriptor and the quality-diversity settings: Kheperax's task with Kheperax's policy only, a descriptor that fits the archive, novelty and QD not both.
 
-use super::schema::ExperimentConfig;
+use super::schema::{ExperimentConfig, MazeFamilies};
 use super::task::{Descriptor, TaskSettings, bounds};
 use crate::model::bounds::check_count;
 use crate::model::evo::AlgorithmName;

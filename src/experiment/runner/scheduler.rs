@@ -11,7 +11,7 @@ use super::events::{Event, Outcome, RunError};
 use super::run::{RunParts, run_one};
 use super::shard::ShardSpec;
 use crate::experiment::config::Experiment;
-use crate::experiment::config::TestedControllers;
+use crate::experiment::config::{MazeFamilies, TestedControllers};
 use crate::experiment::generation::{RunContext, RunRecord};
 use crate::experiment::records::{ControllerKey, FrontController, GeneratedOrigin, Origin};
 use crate::experiment::robustness::{Protocol, RobustnessResults, Trial, TrialJob, summarise};

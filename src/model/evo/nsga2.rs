@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::algorithm::{Algorithm, Breeding, Generation, Slot, random_population};
 use super::pareto::{crowding_distance, non_dominated_sort};
 use super::{EvaluationError, Genome, Problem, Sense};
+use crate::model::bounds::{NON_NEGATIVE, PROBABILITY, check_real};
 use crate::model::rng::{derive_seed, rng_from_seed};
 
 /// NSGA-II's parameters; defaults are the field's standard settings (REFERENCE.md).
@@ -49,22 +50,14 @@ impl Nsga2Params {
                 self.population
             ));
         }
-        for (name, v) in [
-            ("nsga2.crossover_rate", self.crossover_rate),
-            ("nsga2.mutation_rate", self.mutation_rate),
-            ("nsga2.bit_flip_rate", self.bit_flip_rate),
+        for (name, v, range) in [
+            ("nsga2.crossover_rate", self.crossover_rate, PROBABILITY),
+            ("nsga2.mutation_rate", self.mutation_rate, PROBABILITY),
+            ("nsga2.bit_flip_rate", self.bit_flip_rate, PROBABILITY),
+            ("nsga2.sbx_eta", self.sbx_eta, NON_NEGATIVE),
+            ("nsga2.mutation_eta", self.mutation_eta, NON_NEGATIVE),
         ] {
-            if !(0.0..=1.0).contains(&v) {
-                out.push(format!("{name} must be in [0, 1], got {v}"));
-            }
-        }
-        for (name, v) in [
-            ("nsga2.sbx_eta", self.sbx_eta),
-            ("nsga2.mutation_eta", self.mutation_eta),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                out.push(format!("{name} must be finite and ≥ 0, got {v}"));
-            }
+            check_real(&mut out, name, v, range);
         }
         out
     }

@@ -30,6 +30,7 @@ use serde::{Deserialize, Serialize};
 use super::algorithm::{Algorithm, Breeding, Generation, Slot, random_population};
 use super::pareto::non_dominated_sort;
 use super::{EvaluationError, Genome, Problem, Sense, dominates};
+use crate::model::bounds::{NON_NEGATIVE, PROBABILITY, check_real};
 use crate::model::rng::{derive_seed, rng_from_seed};
 
 /// PDE's parameters; the defaults are the paper's Table 1 plus our documented choices.
@@ -102,22 +103,15 @@ impl PdeParams {
                 self.population
             ));
         }
-        for (name, v) in [
-            ("pde.crossover_rate", self.crossover_rate),
-            ("pde.mutation_rate", self.mutation_rate),
-        ] {
-            if !(0.0..=1.0).contains(&v) {
-                out.push(format!("{name} must be in [0, 1], got {v}"));
-            }
-        }
         if !self.init_mean.is_finite() {
             out.push("pde.init_mean must be finite".to_owned());
         }
-        if !(self.init_std_dev.is_finite() && self.init_std_dev >= 0.0) {
-            out.push(format!(
-                "pde.init_std_dev must be finite and ≥ 0, got {}",
-                self.init_std_dev
-            ));
+        for (name, v, range) in [
+            ("pde.crossover_rate", self.crossover_rate, PROBABILITY),
+            ("pde.mutation_rate", self.mutation_rate, PROBABILITY),
+            ("pde.init_std_dev", self.init_std_dev, NON_NEGATIVE),
+        ] {
+            check_real(&mut out, name, v, range);
         }
         if self.min_survivors < 3 {
             out.push(format!(

@@ -216,11 +216,10 @@ impl Maze {
     /// # Errors
     /// A [`MazeError`] naming the file when it cannot be read, parsed or validated.
     pub fn load(path: &Path) -> Result<Self, MazeError> {
-        let text = crate::model::input::read_text(path, crate::model::input::MAX_INPUT_FILE_BYTES)
-            .map_err(|source| MazeError::Io {
-                path: path.to_owned(),
-                source,
-            })?;
+        let text = crate::model::input::read_input(path).map_err(|source| MazeError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
         Self::from_json_str(&text, path)
     }
 

@@ -13,7 +13,7 @@ use crate::model::kheperax::{KheperaxWorld, Mlp, NUM_HIDDEN, Pose32, Stepper};
 use crate::model::maze::Maze;
 use crate::model::sim::Pose2;
 
-use super::network::weight_stroke;
+use super::network::{network_area, weight_stroke};
 
 /// Kheperax's steps have no duration: the replay shows this many a second at speed 1×.
 pub const REPLAY_STEPS_PER_SEC: f64 = 10.0;
@@ -229,13 +229,7 @@ pub fn sensors_ui(ui: &mut egui::Ui, step: &KheperaxStep, index: usize) {
 /// The policy (five inputs, eight ReLU hidden neurons, two tanh outputs) with the step's
 /// activations.
 pub fn network_ui(ui: &mut egui::Ui, policy: &Mlp, step: Option<&KheperaxStep>) {
-    let w = ui.available_width().max(160.0);
-    let (rect, _) = ui.allocate_exact_size(
-        vec2(w, (w * 0.75).clamp(200.0, 420.0)),
-        egui::Sense::hover(),
-    );
-    let painter = ui.painter_at(rect);
-    let inner = rect.shrink2(vec2(60.0, 0.0));
+    let (painter, rect, inner) = network_area(ui, 200.0..=420.0, 60.0);
     let node = |x: f32, i: usize, n: usize| -> Pos2 {
         pos2(
             x,

@@ -6,6 +6,30 @@ use crate::model::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS};
 use crate::model::brain::Brain;
 use crate::model::recurrent::HiddenState;
 
+/// The least width of a network drawing, points.
+const NETWORK_MIN_WIDTH_PX: f32 = 160.0;
+
+/// A network drawing's height as a share of its width (before `height_px` bounds it).
+const NETWORK_HEIGHT_PER_WIDTH: f32 = 0.75;
+
+/// Room for a network drawing, as wide as the column and a little less high (it grows with
+/// the window, its height within `height_px`): its painter, its rect, and the rect less
+/// `side_margin_px` on the left and right (where the inputs' and outputs' names go).
+pub(super) fn network_area(
+    ui: &mut egui::Ui,
+    height_px: std::ops::RangeInclusive<f32>,
+    side_margin_px: f32,
+) -> (egui::Painter, egui::Rect, egui::Rect) {
+    let w = ui.available_width().max(NETWORK_MIN_WIDTH_PX);
+    let h = (w * NETWORK_HEIGHT_PER_WIDTH).clamp(*height_px.start(), *height_px.end());
+    let (rect, _) = ui.allocate_exact_size(vec2(w, h), egui::Sense::hover());
+    (
+        ui.painter_at(rect),
+        rect,
+        rect.shrink2(vec2(side_margin_px, 0.0)),
+    )
+}
+
 /// The network with its active hidden neurons and one step's activations (`inputs`,
 /// `hidden`, `outputs`).
 pub fn network_ui(
@@ -15,15 +39,8 @@ pub fn network_ui(
     hidden: HiddenState,
     outputs: [f64; NUM_OUTPUTS],
 ) {
-    // As wide as the column, a little less high: it grows with the window.
-    let w = ui.available_width().max(160.0);
-    let (rect, _) = ui.allocate_exact_size(
-        vec2(w, (w * 0.75).clamp(230.0, 480.0)),
-        egui::Sense::hover(),
-    );
-    let painter = ui.painter_at(rect);
     // Room for the input and output names outside their nodes.
-    let inner = rect.shrink2(vec2(34.0, 0.0));
+    let (painter, rect, inner) = network_area(ui, 230.0..=480.0, 34.0);
     let col = |k: f32| inner.left() + inner.width() * k;
     // Direct links pass in a band of their own under the columns.
     let band = if net.has_direct_links() {

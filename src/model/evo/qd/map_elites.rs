@@ -2,12 +2,11 @@
 
 use std::collections::BTreeMap;
 
-use super::super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot};
-use super::super::archive::ArchiveReport;
-use super::super::{EvaluationError, Genome, Individual, Problem, Sense};
+use super::super::algorithm::{Breeding, Evaluated, Generation, Slot};
+use super::super::{EvaluationError, Problem, Sense};
 use super::metrics::ascending;
-use super::shared::QdCore;
-use super::{QdSetup, Tessellation, initial_genomes, offspring, pick};
+use super::shared::{CellRule, QdCore};
+use super::{QdSetup, Tessellation, offspring, pick};
 
 /// MAP-Elites.
 #[derive(Debug)]
@@ -79,19 +78,28 @@ fn sense0<P: Problem>(problem: &P) -> Sense {
     problem.senses().first().copied().unwrap_or(Sense::Maximize)
 }
 
-impl<P: Problem> Algorithm<P> for MapElites {
-    fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)> {
-        initial_genomes(&self.core.setup.params, problem, run_seed)
+impl CellRule for MapElites {
+    const FRONTS: bool = false;
+
+    fn core(&self) -> &QdCore {
+        &self.core
     }
 
-    fn initial_survivors(&self, problem: &P, offspring: &[Evaluated<P::Artifact>]) -> Vec<Slot> {
-        let t = self.core.tessellation(problem.behaviour_dims());
+    fn first_archive<P: Problem>(
+        &self,
+        t: &Tessellation,
+        problem: &P,
+        offspring: &[Evaluated<P::Artifact>],
+    ) -> Vec<Slot> {
         insert(Vec::new(), &offspring_candidates(t, problem, offspring)).0
     }
 
-    fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError> {
+    fn next_archive<P: Problem>(
+        &self,
+        t: &Tessellation,
+        cx: &Generation<'_, P>,
+    ) -> Result<Breeding<P::Artifact>, EvaluationError> {
         let problem = cx.evaluator.problem();
-        let t = self.core.tessellation(problem.behaviour_dims());
         let sense = sense0(problem);
         let elites = cx.population.len();
         let offspring = offspring(&self.core.setup, cx, |n, rng| pick(elites, n, rng))?;
@@ -105,20 +113,8 @@ impl<P: Problem> Algorithm<P> for MapElites {
                 slot: Slot::Kept(i),
             })
             .collect();
-        let (next, entered) = insert(incumbents, &offspring_candidates(t, problem, &offspring));
-        Ok(Breeding {
-            offspring,
-            next,
-            children_dominating_parent: entered,
-        })
-    }
-
-    fn archive(
-        &self,
-        problem: &P,
-        population: &[Individual<P::Artifact>],
-    ) -> Option<ArchiveReport> {
-        Some(self.core.report(problem, population, false))
+        let archive = insert(incumbents, &offspring_candidates(t, problem, &offspring));
+        Ok(Breeding::inserted(offspring, archive))
     }
 }
 

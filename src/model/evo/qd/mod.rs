@@ -22,7 +22,7 @@ pub use variation::{Variation, VariationKind};
 
 use super::algorithm::{Evaluated, Generation};
 use super::{EvaluationError, Genome, Problem};
-use crate::model::bounds::{check_count, check_real};
+use crate::model::bounds::{PROBABILITY, check_count, check_real};
 use crate::model::rng::{SimRng, derive_seed, rng_from_seed};
 
 /// The bounds of the QD settings.
@@ -109,12 +109,8 @@ impl QdParams {
         ] {
             check_real(&mut out, &format!("{key}.{name}"), v, bounds::SIGMA);
         }
-        if !(0.0..=1.0).contains(&self.bit_flip_rate) {
-            out.push(format!(
-                "{key}.bit_flip_rate must be in [0, 1], got {}",
-                self.bit_flip_rate
-            ));
-        }
+        let bit_flip_key = format!("{key}.bit_flip_rate");
+        check_real(&mut out, &bit_flip_key, self.bit_flip_rate, PROBABILITY);
         if !self.qd_offset.is_finite() {
             out.push(format!("{key}.qd_offset must be a finite number"));
         }

@@ -2,12 +2,11 @@
 
 use std::collections::BTreeMap;
 
-use super::super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot};
-use super::super::archive::ArchiveReport;
+use super::super::algorithm::{Breeding, Evaluated, Generation, Slot};
 use super::super::pareto::non_dominated;
-use super::super::{EvaluationError, Genome, Individual, Problem};
-use super::shared::QdCore;
-use super::{QdSetup, Tessellation, initial_genomes, offspring};
+use super::super::{EvaluationError, Problem};
+use super::shared::{CellRule, QdCore};
+use super::{QdSetup, Tessellation, offspring};
 use rand::RngExt;
 
 /// MOME.
@@ -83,13 +82,19 @@ fn offspring_members<P: Problem>(
         .collect()
 }
 
-impl<P: Problem> Algorithm<P> for Mome {
-    fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)> {
-        initial_genomes(&self.core.setup.params, problem, run_seed)
+impl CellRule for Mome {
+    const FRONTS: bool = true;
+
+    fn core(&self) -> &QdCore {
+        &self.core
     }
 
-    fn initial_survivors(&self, problem: &P, offspring: &[Evaluated<P::Artifact>]) -> Vec<Slot> {
-        let t = self.core.tessellation(problem.behaviour_dims());
+    fn first_archive<P: Problem>(
+        &self,
+        t: &Tessellation,
+        problem: &P,
+        offspring: &[Evaluated<P::Artifact>],
+    ) -> Vec<Slot> {
         let k = problem.reported_objectives();
         let batch = offspring_members(t, problem, offspring);
         let senses = problem.senses();
@@ -102,9 +107,12 @@ impl<P: Problem> Algorithm<P> for Mome {
         .0
     }
 
-    fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError> {
+    fn next_archive<P: Problem>(
+        &self,
+        t: &Tessellation,
+        cx: &Generation<'_, P>,
+    ) -> Result<Breeding<P::Artifact>, EvaluationError> {
         let problem = cx.evaluator.problem();
-        let t = self.core.tessellation(problem.behaviour_dims());
         let k = problem.reported_objectives();
         let cells: Vec<usize> = cx.population.iter().map(|e| t.cell(&e.behaviour)).collect();
         // The population's members by cell (it is in cell order, but the grouping does not
@@ -132,25 +140,13 @@ impl<P: Problem> Algorithm<P> for Mome {
         }
         let batch = offspring_members(t, problem, &offspring);
         let senses = problem.senses();
-        let (next, entered) = insert(
+        let archive = insert(
             fronts,
             batch,
             &senses[..k],
             self.core.setup.params.max_front,
         );
-        Ok(Breeding {
-            offspring,
-            next,
-            children_dominating_parent: entered,
-        })
-    }
-
-    fn archive(
-        &self,
-        problem: &P,
-        population: &[Individual<P::Artifact>],
-    ) -> Option<ArchiveReport> {
-        Some(self.core.report(problem, population, true))
+        Ok(Breeding::inserted(offspring, archive))
     }
 }
 

@@ -1,15 +1,73 @@
-//! What MAP-Elites and MOME share: their settings, the tessellation made on first use from the problem's behaviour dimensions, and the report of an archive.
+//! What MAP-Elites and MOME share: their settings, the tessellation made on first use from the problem's behaviour dimensions, the report of an archive, and the one [`Algorithm`] implementation over the rule that tells them apart.
 
 use std::sync::{Arc, OnceLock};
 
+use super::super::algorithm::{Algorithm, Breeding, Evaluated, Generation, Slot};
 use super::super::archive::ArchiveReport;
-use super::super::{Individual, Problem};
+use super::super::{EvaluationError, Genome, Individual, Problem};
 use super::metrics::archive_metrics;
-use super::{QdSetup, Tessellation};
+use super::{QdSetup, Tessellation, initial_genomes};
+
+/// What tells MAP-Elites and MOME apart, how a cell keeps its elites: each implements this,
+/// and the [`Algorithm`] they share (random initial genomes, the archive's report) comes from
+/// it.
+pub trait CellRule: Send + Sync {
+    /// Each cell keeps a Pareto front (MOME), not one elite (MAP-Elites).
+    const FRONTS: bool;
+
+    /// The settings and the tessellation.
+    fn core(&self) -> &QdCore;
+
+    /// The first archive, over the cells of `t`: the evaluated initial genomes inserted into
+    /// empty cells.
+    fn first_archive<P: Problem>(
+        &self,
+        t: &Tessellation,
+        problem: &P,
+        offspring: &[Evaluated<P::Artifact>],
+    ) -> Vec<Slot>;
+
+    /// One generation over the cells of `t`: children of the archive's elites, inserted into
+    /// it.
+    ///
+    /// # Errors
+    /// A failed evaluation.
+    fn next_archive<P: Problem>(
+        &self,
+        t: &Tessellation,
+        cx: &Generation<'_, P>,
+    ) -> Result<Breeding<P::Artifact>, EvaluationError>;
+}
+
+impl<P: Problem, R: CellRule> Algorithm<P> for R {
+    fn initial_genomes(&self, problem: &P, run_seed: u64) -> Vec<(Genome, u64)> {
+        initial_genomes(&self.core().setup.params, problem, run_seed)
+    }
+
+    fn initial_survivors(&self, problem: &P, offspring: &[Evaluated<P::Artifact>]) -> Vec<Slot> {
+        let t = self.core().tessellation(problem.behaviour_dims());
+        self.first_archive(t, problem, offspring)
+    }
+
+    fn breed(&self, cx: &Generation<'_, P>) -> Result<Breeding<P::Artifact>, EvaluationError> {
+        let t = self
+            .core()
+            .tessellation(cx.evaluator.problem().behaviour_dims());
+        self.next_archive(t, cx)
+    }
+
+    fn archive(
+        &self,
+        problem: &P,
+        population: &[Individual<P::Artifact>],
+    ) -> Option<ArchiveReport> {
+        Some(self.core().report(problem, population, R::FRONTS))
+    }
+}
 
 /// A QD algorithm's settings and its tessellation.
 #[derive(Debug)]
-pub(super) struct QdCore {
+pub struct QdCore {
     /// The settings, with the variation resolved.
     pub setup: QdSetup,
     /// Made on first use, from the problem's behaviour dimensions.

@@ -15,6 +15,9 @@ use crate::model::maze::{Obstacle, bounds};
 
 use geometry::{Drag, Selection, Tool};
 
+/// What the evolution tab is asked to do with a saved maze's file.
+type MazeUse = fn(String) -> EvolutionCommand;
+
 /// The editor tab's own state: what is selected, the tool, the grid, the drag in progress
 /// and the canvas's pan and zoom (the maze and its file are the controller's).
 pub struct EditorPanel {
@@ -252,25 +255,23 @@ impl EditorPanel {
             let hover = file
                 .as_ref()
                 .map_or_else(String::new, |f| format!("the maze saved in {f}"));
-            if ui
-                .add_enabled(file.is_some(), egui::Button::new("Use for evolution"))
-                .on_hover_text(&hover)
-                .on_disabled_hover_text(why_not)
-                .clicked()
-                && let Some(f) = &file
-            {
-                out.push(Command::Evolution(EvolutionCommand::UseForEvolution(
-                    f.clone(),
-                )));
-            }
-            if ui
-                .add_enabled(file.is_some(), egui::Button::new("Add to robustness tests"))
-                .on_hover_text(&hover)
-                .on_disabled_hover_text(why_not)
-                .clicked()
-                && let Some(f) = &file
-            {
-                out.push(Command::Evolution(EvolutionCommand::UseForTests(f.clone())));
+            let uses = [
+                (
+                    "Use for evolution",
+                    EvolutionCommand::UseForEvolution as MazeUse,
+                ),
+                ("Add to robustness tests", EvolutionCommand::UseForTests),
+            ];
+            for (label, command) in uses {
+                if ui
+                    .add_enabled(file.is_some(), egui::Button::new(label))
+                    .on_hover_text(&hover)
+                    .on_disabled_hover_text(why_not)
+                    .clicked()
+                    && let Some(f) = &file
+                {
+                    out.push(Command::Evolution(command(f.clone())));
+                }
             }
         });
         if let Some(e) = doc.error.clone() {

@@ -228,13 +228,7 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                     row(ui, "layout", |ui, l| {
                         maze_kind_combo(ui, "generated-kind", &mut g.spec.kind, l);
                     });
-                    if !g.families.is_empty() {
-                        // Edited in the experiment file; shown so that the count above is not
-                        // read as the whole sample.
-                        row(ui, "and", |ui, l| {
-                            ui.label(families_text(&g.families)).labelled_by(l);
-                        });
-                    }
+                    families_row(ui, &g.families);
                 }
                 bounded_row(
                     ui,
@@ -275,12 +269,7 @@ pub(super) fn beyond_paper_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, not
                         bounds::VALIDATION_MAZES,
                         notes,
                     );
-                    if !v.families.is_empty() {
-                        // As the training families: edited in the experiment file, shown.
-                        row(ui, "and", |ui, l| {
-                            ui.label(families_text(&v.families)).labelled_by(l);
-                        });
-                    }
+                    families_row(ui, &v.families);
                     bounded_row(
                         ui,
                         "hall of fame every (generations)",
@@ -328,11 +317,19 @@ fn tested_name(t: TestedControllers) -> &'static str {
     }
 }
 
-/// The families of generated mazes beside the first, one line each: "2 × partitions, 2 × 1 m".
-fn families_text(families: &[MazeFamily]) -> String {
-    families
+/// The families of generated mazes beside the first (training or validation), one line each:
+/// "2 × partitions, 2 × 1 m". They are edited in the experiment file; the row shows them so
+/// that the count above is not read as the whole.
+fn families_row(ui: &mut egui::Ui, families: &[MazeFamily]) {
+    if families.is_empty() {
+        return;
+    }
+    let text = families
         .iter()
         .map(MazeFamily::to_string)
         .collect::<Vec<_>>()
-        .join("\n")
+        .join("\n");
+    row(ui, "and", |ui, l| {
+        ui.label(text).labelled_by(l);
+    });
 }

@@ -1,7 +1,7 @@
 //! The settings of the task and of the quality-diversity algorithms: the task (the paper's homing or Kheperax's maze benchmark, switched with Kheperax's policy, mazes and episode from `kheperax-me.toml`), the behaviour descriptor, the archive (a grid's bins or a CVT's centroids), the batch, iso+line's σs and MOME's front — each bounded as the validation bounds it.
 
 use crate::experiment::config::{
-    Descriptor, ExperimentConfig, KheperaxSettings, TaskSettings, task_bounds,
+    Descriptor, ExperimentConfig, KheperaxSettings, MazeFamilies, TaskSettings, task_bounds,
 };
 use crate::frontend::gui::fields::{FieldNotes, bounded};
 use crate::frontend::gui::panels::choice_combo;
@@ -122,17 +122,37 @@ fn descriptor_label(d: Descriptor) -> &'static str {
     }
 }
 
+/// A combo box between two options (listed in the order given), labelled `l` and hinted: the
+/// option the user chose, when it is not `now`.
+fn either_combo(
+    ui: &mut egui::Ui,
+    id_salt: &str,
+    l: egui::Id,
+    hint: &str,
+    now: bool,
+    options: [(bool, &'static str); 2],
+) -> Option<bool> {
+    let mut chosen = now;
+    let name = |v: bool| {
+        if v == options[0].0 {
+            options[0].1
+        } else {
+            options[1].1
+        }
+    };
+    let combo = egui::ComboBox::from_id_salt(id_salt);
+    choice_combo(ui, combo, &mut chosen, options.map(|(v, _)| v), name)
+        .labelled_by(l)
+        .on_hover_text(hint);
+    (chosen != now).then_some(chosen)
+}
+
 /// The task's rows: its kind and, for Kheperax's, its episode.
 pub(super) fn task_rows_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &FieldNotes) {
     hint_row(ui, "task", HINT_TASK, |ui, l, hint| {
-        let was = matches!(cfg.task, TaskSettings::Kheperax(_));
-        let mut kheperax = was;
-        let name = |k| if k { "Kheperax" } else { "homing" };
-        let combo = egui::ComboBox::from_id_salt("task-kind");
-        choice_combo(ui, combo, &mut kheperax, [false, true], name)
-            .labelled_by(l)
-            .on_hover_text(hint);
-        if kheperax != was {
+        let kheperax = matches!(cfg.task, TaskSettings::Kheperax(_));
+        let options = [(false, "homing"), (true, "Kheperax")];
+        if let Some(kheperax) = either_combo(ui, "task-kind", l, hint, kheperax, options) {
             switch_task(cfg, kheperax);
         }
     });
@@ -236,13 +256,8 @@ pub(super) fn qd_rows_ui(ui: &mut egui::Ui, cfg: &mut ExperimentConfig, notes: &
     );
     hint_row(ui, "archive", HINT_ARCHIVE, |ui, l, hint| {
         let grid = matches!(qd.archive, TessellationSpec::Grid { .. });
-        let mut want_grid = grid;
-        let name = |g| if g { "grid" } else { "CVT" };
-        let combo = egui::ComboBox::from_id_salt("archive-kind");
-        choice_combo(ui, combo, &mut want_grid, [true, false], name)
-            .labelled_by(l)
-            .on_hover_text(hint);
-        if want_grid != grid {
+        let options = [(true, "grid"), (false, "CVT")];
+        if let Some(want_grid) = either_combo(ui, "archive-kind", l, hint, grid, options) {
             qd.archive = if want_grid {
                 TessellationSpec::Grid {
                     bins: vec![most_bins(dims).min(50); dims],

@@ -158,6 +158,19 @@ mod tests {
     use super::*;
     use crate::model::sim::BaselineKind;
 
+    /// The inputs of a replay with nothing selected and no generated mazes.
+    fn nothing_selected<'a>(
+        settings: &'a Settings,
+        editor: &'a EditorController,
+    ) -> ReplayInputs<'a> {
+        ReplayInputs {
+            settings,
+            selected: None,
+            editor,
+            generated: &[],
+        }
+    }
+
     #[test]
     fn the_replay_commands_start_keep_and_refuse_without_a_window() {
         let mut settings = Settings {
@@ -166,12 +179,7 @@ mod tests {
         };
         let editor = EditorController::new("unused.json".to_owned());
         let mut replay = ReplayController::default();
-        let inputs = ReplayInputs {
-            settings: &settings,
-            selected: None,
-            editor: &editor,
-            generated: &[],
-        };
+        let inputs = nothing_selected(&settings, &editor);
         // Nothing selected: refused, said why, nothing shown.
         assert_eq!(
             replay.handle(ReplayCommand::Selected, &inputs),
@@ -192,12 +200,7 @@ mod tests {
         shown.speed = 8.0;
         // Again in another maze: the driver and the speed are kept.
         settings.replay_maze = "o-maze".to_owned();
-        let inputs = ReplayInputs {
-            settings: &settings,
-            selected: None,
-            editor: &editor,
-            generated: &[],
-        };
+        let inputs = nothing_selected(&settings, &editor);
         replay
             .handle(ReplayCommand::Again, &inputs)
             .expect("the O-maze");
@@ -208,12 +211,7 @@ mod tests {
         );
         // A maze that does not exist: refused, the replay shown kept.
         settings.replay_maze = "no-such-maze.json".to_owned();
-        let inputs = ReplayInputs {
-            settings: &settings,
-            selected: None,
-            editor: &editor,
-            generated: &[],
-        };
+        let inputs = nothing_selected(&settings, &editor);
         let err = replay
             .handle(ReplayCommand::Baseline, &inputs)
             .expect_err("no such maze");

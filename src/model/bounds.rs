@@ -27,14 +27,15 @@ pub fn check_count<T: PartialOrd + Display>(
 }
 
 /// Adds a problem to `out` when the real `v` lies outside `range` (NaN and infinities lie
-/// outside every range).
+/// outside every range; a range open above, `from..=f64::INFINITY`, is worded "at least").
 pub fn check_real(out: &mut Vec<String>, key: &str, v: f64, range: RangeInclusive<f64>) {
     if !(v.is_finite() && range.contains(&v)) {
-        out.push(format!(
-            "{key} must be from {} to {}, got {v}",
-            range.start(),
-            range.end()
-        ));
+        let (from, to) = (range.start(), range.end());
+        out.push(if to.is_infinite() {
+            format!("{key} must be a finite number of at least {from}, got {v}")
+        } else {
+            format!("{key} must be from {from} to {to}, got {v}")
+        });
     }
 }
 
@@ -51,12 +52,14 @@ mod tests {
         check_count(&mut out, "runs", 11, 1..=10);
         check_real(&mut out, "sigma", f64::NAN, 0.0..=1.0);
         check_real(&mut out, "sigma", f64::INFINITY, 0.0..=f64::INFINITY);
+        check_real(&mut out, "eta", -1.0, NON_NEGATIVE);
         assert_eq!(
             out,
             [
                 "runs must be from 1 to 10, got 11",
                 "sigma must be from 0 to 1, got NaN",
-                "sigma must be from 0 to inf, got inf",
+                "sigma must be a finite number of at least 0, got inf",
+                "eta must be a finite number of at least 0, got -1",
             ]
         );
     }

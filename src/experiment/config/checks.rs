@@ -55,21 +55,15 @@ impl ExperimentConfig {
             );
         }
         if let Some(g) = &self.evolution.generated {
-            self.check_families(&mut out, "evolution.generated", g, bounds::GENERATED_MAZES);
             check_count(
                 &mut out,
                 "evolution.generated.resample_every",
                 g.resample_every,
                 1..=self.generations.max(1),
             );
+            self.check_families(&mut out, "evolution.generated", g, bounds::GENERATED_MAZES);
         }
         if let Some(v) = &self.evolution.validation {
-            self.check_families(
-                &mut out,
-                "evolution.validation",
-                v,
-                bounds::VALIDATION_MAZES,
-            );
             check_count(
                 &mut out,
                 "evolution.validation.episodes_per_maze",
@@ -81,6 +75,12 @@ impl ExperimentConfig {
                 "evolution.validation.hall_of_fame_every",
                 v.hall_of_fame_every,
                 0..=self.generations,
+            );
+            self.check_families(
+                &mut out,
+                "evolution.validation",
+                v,
+                bounds::VALIDATION_MAZES,
             );
             if v.with_training_mazes && self.evolution.mazes.is_empty() {
                 out.push(

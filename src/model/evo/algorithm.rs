@@ -183,19 +183,6 @@ pub struct Breeding<A> {
     pub children_dominating_parent: u64,
 }
 
-impl<A> Breeding<A> {
-    /// A quality-diversity generation's: its offspring, and the archive after they were
-    /// inserted — its slots and how many children entered it (reported as
-    /// `children_dominating_parent`).
-    pub fn inserted(offspring: Vec<Evaluated<A>>, (next, entered): (Vec<Slot>, u64)) -> Self {
-        Self {
-            offspring,
-            next,
-            children_dominating_parent: entered,
-        }
-    }
-}
-
 /// An optimiser: its initial population and its rule for the next generation. Every random
 /// draw comes from streams seeded by the run's seed and a path, so that results are the same
 /// for any number of threads.

@@ -103,16 +103,21 @@ impl PdeParams {
                 self.population
             ));
         }
+        for (name, v) in [
+            ("pde.crossover_rate", self.crossover_rate),
+            ("pde.mutation_rate", self.mutation_rate),
+        ] {
+            check_real(&mut out, name, v, PROBABILITY);
+        }
         if !self.init_mean.is_finite() {
             out.push("pde.init_mean must be finite".to_owned());
         }
-        for (name, v, range) in [
-            ("pde.crossover_rate", self.crossover_rate, PROBABILITY),
-            ("pde.mutation_rate", self.mutation_rate, PROBABILITY),
-            ("pde.init_std_dev", self.init_std_dev, NON_NEGATIVE),
-        ] {
-            check_real(&mut out, name, v, range);
-        }
+        check_real(
+            &mut out,
+            "pde.init_std_dev",
+            self.init_std_dev,
+            NON_NEGATIVE,
+        );
         if self.min_survivors < 3 {
             out.push(format!(
                 "pde.min_survivors must be at least 3 (DE needs three parents), got {}",

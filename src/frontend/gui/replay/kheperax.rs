@@ -226,10 +226,15 @@ pub fn sensors_ui(ui: &mut egui::Ui, step: &KheperaxStep, index: usize) {
         });
 }
 
+/// The policy's drawing: its height's bounds, pixels, and the room left and right for the
+/// names of its inputs and outputs.
+const POLICY_HEIGHT_PX: std::ops::RangeInclusive<f32> = 200.0..=420.0;
+const POLICY_SIDE_PX: f32 = 60.0;
+
 /// The policy (five inputs, eight ReLU hidden neurons, two tanh outputs) with the step's
 /// activations.
 pub fn network_ui(ui: &mut egui::Ui, policy: &Mlp, step: Option<&KheperaxStep>) {
-    let (painter, rect, inner) = network_area(ui, 200.0..=420.0, 60.0);
+    let (painter, rect, inner) = network_area(ui, POLICY_HEIGHT_PX, POLICY_SIDE_PX);
     let node = |x: f32, i: usize, n: usize| -> Pos2 {
         pos2(
             x,

@@ -6,8 +6,13 @@ use crate::model::ann::{MAX_HIDDEN, NUM_INPUTS, NUM_OUTPUTS};
 use crate::model::brain::Brain;
 use crate::model::recurrent::HiddenState;
 
-/// The least width of a network drawing, points.
+/// The least width of a network drawing, pixels (egui's points).
 const NETWORK_MIN_WIDTH_PX: f32 = 160.0;
+
+/// The homing network's drawing: its height's bounds, pixels, and the room left and right
+/// for the names of its nine inputs and two outputs.
+const HOMING_NETWORK_HEIGHT_PX: std::ops::RangeInclusive<f32> = 230.0..=480.0;
+const HOMING_NETWORK_SIDE_PX: f32 = 34.0;
 
 /// A network drawing's height as a share of its width (before `height_px` bounds it).
 const NETWORK_HEIGHT_PER_WIDTH: f32 = 0.75;
@@ -40,7 +45,7 @@ pub fn network_ui(
     outputs: [f64; NUM_OUTPUTS],
 ) {
     // Room for the input and output names outside their nodes.
-    let (painter, rect, inner) = network_area(ui, 230.0..=480.0, 34.0);
+    let (painter, rect, inner) = network_area(ui, HOMING_NETWORK_HEIGHT_PX, HOMING_NETWORK_SIDE_PX);
     let col = |k: f32| inner.left() + inner.width() * k;
     // Direct links pass in a band of their own under the columns.
     let band = if net.has_direct_links() {

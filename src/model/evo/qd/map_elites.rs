@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use super::super::algorithm::{Breeding, Evaluated, Generation, Slot};
 use super::super::{EvaluationError, Problem, Sense};
 use super::metrics::ascending;
-use super::shared::{CellRule, QdCore};
+use super::shared::{CellRule, Inserted, QdCore};
 use super::{QdSetup, Tessellation, offspring, pick};
 
 /// MAP-Elites.
@@ -34,7 +34,7 @@ struct Candidate {
 /// QDax's insertion: in each cell the batch's best candidate (the last of equals) replaces the
 /// incumbent if it is strictly fitter (any finite fitness fills an empty cell). Returns the
 /// archive in cell order and how many of the batch entered it.
-fn insert(incumbents: Vec<Candidate>, batch: &[Candidate]) -> (Vec<Slot>, u64) {
+fn insert(incumbents: Vec<Candidate>, batch: &[Candidate]) -> Inserted {
     let mut cells: BTreeMap<usize, Candidate> =
         incumbents.into_iter().map(|c| (c.cell, c)).collect();
     let mut best: BTreeMap<usize, Candidate> = BTreeMap::new();
@@ -53,7 +53,10 @@ fn insert(incumbents: Vec<Candidate>, batch: &[Candidate]) -> (Vec<Slot>, u64) {
             entered += 1;
         }
     }
-    (cells.into_values().map(|c| c.slot).collect(), entered)
+    Inserted {
+        next: cells.into_values().map(|c| c.slot).collect(),
+        entered,
+    }
 }
 
 /// The offspring as candidates for their cells, in batch order.
@@ -91,7 +94,7 @@ impl CellRule for MapElites {
         problem: &P,
         offspring: &[Evaluated<P::Artifact>],
     ) -> Vec<Slot> {
-        insert(Vec::new(), &offspring_candidates(t, problem, offspring)).0
+        insert(Vec::new(), &offspring_candidates(t, problem, offspring)).next
     }
 
     fn next_archive<P: Problem>(
@@ -114,7 +117,7 @@ impl CellRule for MapElites {
             })
             .collect();
         let archive = insert(incumbents, &offspring_candidates(t, problem, &offspring));
-        Ok(Breeding::inserted(offspring, archive))
+        Ok(archive.breeding(offspring))
     }
 }
 
@@ -140,7 +143,7 @@ mod tests {
             c(5, -9.0, Slot::Offspring(3)), // an empty cell
             c(5, f64::NAN, Slot::Offspring(4)),
         ];
-        let (next, entered) = insert(incumbents, &batch);
+        let Inserted { next, entered } = insert(incumbents, &batch);
         assert_eq!(
             next,
             vec![Slot::Kept(0), Slot::Offspring(3), Slot::Offspring(2)],

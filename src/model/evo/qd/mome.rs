@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use super::super::algorithm::{Breeding, Evaluated, Generation, Slot};
 use super::super::pareto::non_dominated;
 use super::super::{EvaluationError, Problem};
-use super::shared::{CellRule, QdCore};
+use super::shared::{CellRule, Inserted, QdCore};
 use super::{QdSetup, Tessellation, offspring};
 use rand::RngExt;
 
@@ -31,14 +31,14 @@ struct Member {
     slot: Slot,
 }
 
-/// Adds candidates `(cell, member)` one at a time, in order, to the cells' fronts; returns
-/// the archive in cell order (each front in its order) and how many candidates stayed.
+/// Adds candidates `(cell, member)` one at a time, in order, to the cells' fronts: the
+/// archive in cell order (each front in its order), and how many candidates stayed.
 fn insert(
     mut fronts: BTreeMap<usize, Vec<Member>>,
     batch: Vec<(usize, Member)>,
     senses: &[crate::model::evo::Sense],
     max_front: usize,
-) -> (Vec<Slot>, u64) {
+) -> Inserted {
     for (cell, m) in batch {
         if m.objectives.iter().any(|v| !v.is_finite()) {
             continue;
@@ -56,7 +56,10 @@ fn insert(
         .iter()
         .filter(|s| matches!(s, Slot::Offspring(_)))
         .count() as u64;
-    (slots, entered)
+    Inserted {
+        next: slots,
+        entered,
+    }
 }
 
 /// The offspring as members for their cells' fronts (their reported objectives), in batch
@@ -104,7 +107,7 @@ impl CellRule for Mome {
             &senses[..k],
             self.core.setup.params.max_front,
         )
-        .0
+        .next
     }
 
     fn next_archive<P: Problem>(
@@ -146,7 +149,7 @@ impl CellRule for Mome {
             &senses[..k],
             self.core.setup.params.max_front,
         );
-        Ok(Breeding::inserted(offspring, archive))
+        Ok(archive.breeding(offspring))
     }
 }
 
@@ -175,7 +178,7 @@ mod tests {
             (4, m(3.0, 0.0, Slot::Offspring(1))),  // a third point: the front is full (2)
             (9, m(1.0, 1.0, Slot::Offspring(2))),  // a new cell
         ];
-        let (next, entered) = insert(fronts, batch, &senses, 2);
+        let Inserted { next, entered } = insert(fronts, batch, &senses, 2);
         assert_eq!(
             next,
             vec![Slot::Kept(1), Slot::Offspring(0), Slot::Offspring(2)]

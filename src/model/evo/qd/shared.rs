@@ -8,6 +8,27 @@ use super::super::{EvaluationError, Genome, Individual, Problem};
 use super::metrics::archive_metrics;
 use super::{QdSetup, Tessellation, initial_genomes};
 
+/// An archive after a batch of candidates was inserted into it.
+#[derive(Debug, PartialEq)]
+pub struct Inserted {
+    /// Its elites, cell by cell (a MOME cell's front in its order).
+    pub next: Vec<Slot>,
+    /// How many of the batch entered it.
+    pub entered: u64,
+}
+
+impl Inserted {
+    /// A generation's breeding: its offspring and this archive, the children that entered it
+    /// counted as `children_dominating_parent`.
+    pub fn breeding<A>(self, offspring: Vec<Evaluated<A>>) -> Breeding<A> {
+        Breeding {
+            offspring,
+            next: self.next,
+            children_dominating_parent: self.entered,
+        }
+    }
+}
+
 /// What tells MAP-Elites and MOME apart, how a cell keeps its elites: each implements this,
 /// and the [`Algorithm`] they share (random initial genomes, the archive's report) comes from
 /// it.

@@ -1249,14 +1249,12 @@ fn validated_fronts_are_saved_reported_and_reloaded_with_their_validation() {
         .validation
         .as_mut()
         .expect("validated");
-    v.families = vec![rf_homing::experiment::config::MazeFamily {
-        count: 3,
-        spec: rf_homing::model::maze::generate::GeneratorSpec {
-            width_m: 1.5,
-            height_m: 1.5,
-            ..Default::default()
-        },
-    }];
+    v.families = vec![common::maze_family(
+        3,
+        rf_homing::model::maze::generate::MazeKind::default(),
+        1.5,
+        1.5,
+    )];
     let rewritten = dir.join("report-with-families");
     std::fs::create_dir_all(&rewritten).expect("dir");
     rf_homing::output::report::write_report(&rewritten, &with_families, &[]).expect("report");

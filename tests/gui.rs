@@ -17,6 +17,7 @@ use rf_homing::session::Launch;
 mod common;
 use common::gui::click;
 use common::repo;
+use rf_homing::model::maze::generate::MazeKind;
 
 fn tiny_launch(generations: usize) -> Launch {
     Launch {
@@ -1755,26 +1756,11 @@ fn the_settings_beyond_the_paper_switch_on_save_and_load() {
     // More families of generated mazes are edited in the file; the panel says they are there
     // (and they are saved and loaded back with the rest).
     if let Some(g) = h.state_mut().settings.config.evolution.generated.as_mut() {
-        g.families = vec![rf_homing::experiment::config::MazeFamily {
-            count: 1,
-            spec: rf_homing::model::maze::generate::GeneratorSpec {
-                kind: rf_homing::model::maze::generate::MazeKind::Partitions,
-                width_m: 2.0,
-                height_m: 1.0,
-                ..Default::default()
-            },
-        }];
+        g.families = vec![common::maze_family(1, MazeKind::Partitions, 2.0, 1.0)];
     }
     // And so are the validation mazes' families.
     if let Some(v) = h.state_mut().settings.config.evolution.validation.as_mut() {
-        v.families = vec![rf_homing::experiment::config::MazeFamily {
-            count: 2,
-            spec: rf_homing::model::maze::generate::GeneratorSpec {
-                width_m: 1.5,
-                height_m: 1.5,
-                ..Default::default()
-            },
-        }];
+        v.families = vec![common::maze_family(2, MazeKind::default(), 1.5, 1.5)];
     }
     h.step();
     let families = "1 × partitions, 2 × 1 m";

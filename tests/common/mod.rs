@@ -10,6 +10,25 @@ use std::process::Command;
 #[cfg(feature = "gui")]
 pub mod gui;
 
+/// A family of `count` generated mazes of `kind` in a `width_m` × `height_m` arena, the rest
+/// of the spec the default.
+pub fn maze_family(
+    count: usize,
+    kind: rf_homing::model::maze::generate::MazeKind,
+    width_m: f64,
+    height_m: f64,
+) -> rf_homing::experiment::config::MazeFamily {
+    rf_homing::experiment::config::MazeFamily {
+        count,
+        spec: rf_homing::model::maze::generate::GeneratorSpec {
+            kind,
+            width_m,
+            height_m,
+            ..Default::default()
+        },
+    }
+}
+
 /// A path in the repository.
 pub fn repo(p: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p)

@@ -777,7 +777,16 @@ fn a_successful_load_clears_the_error_of_a_failed_one() {
         &mut h,
         std::path::Path::new("/nonexistent/rf-homing-results"),
     );
-    assert!(h.state().error.is_some(), "a missing folder is an error");
+    let e = h
+        .state()
+        .error
+        .clone()
+        .expect("a missing folder is an error");
+    // Said as what it is: nothing there, not a controller file that failed to read.
+    assert!(
+        e.contains("nothing at '/nonexistent/rf-homing-results'") && !e.contains("cannot read"),
+        "{e}"
+    );
     load_folder(&mut h, &dir);
     assert_eq!(h.state().error, None);
     assert!(h.query_by_label_contains("Error:").is_none());

@@ -463,6 +463,12 @@ fn a_fifo_or_a_folder_as_an_input_file_is_refused_without_hanging() {
             "{what}: names the file and the problem: {err}"
         );
         assert!(!out.exists(), "{what}: nothing written");
+        if what == "--maze" {
+            assert!(
+                err.contains("--maze: maze file"),
+                "the flag is named: {err}"
+            );
+        }
     }
     let folder = dir.join("a-folder.json");
     std::fs::create_dir_all(&folder).expect("folder");

@@ -88,6 +88,21 @@ pub fn display_name(stem: &str) -> &str {
     environment(stem).map_or(stem, |e| e.name)
 }
 
+/// Whether any of these mazes is one of the paper's environments, so that a robustness table
+/// of them sits beside its Table 3.
+pub fn beside_table3<'a>(stems: impl IntoIterator<Item = &'a str>) -> bool {
+    stems.into_iter().any(|s| environment(s).is_some())
+}
+
+/// A robustness table's title, naming the paper's Table 3 when it sits beside it.
+pub fn robustness_title(beside_table3: bool) -> &'static str {
+    if beside_table3 {
+        "Robustness (the paper's Table 3)"
+    } else {
+        "Robustness"
+    }
+}
+
 /// The paper's F1 at a front size, if its Table 2 has one.
 pub fn front_f1(hidden_neurons: usize) -> Option<f64> {
     GLOBAL_FRONT

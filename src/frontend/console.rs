@@ -3,7 +3,6 @@
 use std::path::Path;
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
-use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -127,7 +126,8 @@ pub fn stop_on_signal(control: &Arc<RunControl>, first: String, at_once: String)
     });
 }
 
-/// Runs an open session to its end with a progress bar (lines with `quiet`), signals handled,
+/// Runs an open session to its end with a progress bar (lines with `quiet` or when stderr is
+/// not a terminal), signals handled,
 /// and prints the tables; the exit code says how it ended.
 pub fn run_session(session: Session, dir: &Path, quiet: bool) -> Exit {
     let control = Arc::new(RunControl::default());
@@ -142,7 +142,10 @@ pub fn run_session(session: Session, dir: &Path, quiet: bool) -> Exit {
     let experiment = session.experiment();
     let testing = experiment.config.robustness.enabled;
     let mut progress = Progress::new(experiment);
-    let bar = if quiet {
+    // Lines in place of the bar with `quiet`, and wherever stderr is no terminal (a log, a
+    // batch job), where the bar would draw nothing.
+    let lines = quiet || !std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let bar = if lines {
         ProgressBar::hidden()
     } else {
         ProgressBar::new(progress.total_reports as u64)
@@ -168,7 +171,6 @@ pub fn run_session(session: Session, dir: &Path, quiet: bool) -> Exit {
     } else {
         4
     };
-    let started = Instant::now();
     let result = session.run(&control, RunOptions::default(), |notice| {
         let Notice::Event(event) = notice else {
             bar.suspend(|| warn(notice));
@@ -192,7 +194,7 @@ pub fn run_session(session: Session, dir: &Path, quiet: bool) -> Exit {
                     progress.total_evaluations(),
                     progress.best_f1
                 ));
-                if quiet && g.generation % 10 == 0 {
+                if lines && g.generation % 10 == 0 {
                     eprintln!(
                         "run {} generation {} evaluations {} best {fitness_label} {:.prec$}{archive}",
                         g.run,
@@ -212,14 +214,14 @@ pub fn run_session(session: Session, dir: &Path, quiet: bool) -> Exit {
                     v.candidates,
                     v.mazes
                 );
-                if quiet {
+                if lines {
                     eprintln!("{line}");
                 } else {
                     bar.set_message(line);
                 }
             }
             Event::RunFinished { .. } | Event::RunStarted { .. } => {
-                if progress.testing && !quiet {
+                if progress.testing && !lines {
                     bar.set_message("robustness tests…");
                 }
             }
@@ -236,15 +238,18 @@ pub fn run_session(session: Session, dir: &Path, quiet: bool) -> Exit {
     }
     if let Some(r) = &outcome.robustness {
         println!(
-            "Robustness (the paper's Table 3):\n\n{}",
+            "{}:\n\n{}",
+            report::robustness_title(r),
             report::robustness_markdown(r)
         );
     }
+    // The experiment's wall time, as summary.json and REPORT.md give it (writing them after
+    // is not counted).
+    let secs = outcome.wall_time_secs;
     println!(
-        "{} episodes in {:.1} s ({:.0} episodes/s); results in {}",
+        "{} episodes in {secs:.1} s ({:.0} episodes/s); results in {}",
         outcome.episodes,
-        started.elapsed().as_secs_f64(),
-        outcome.episodes as f64 / started.elapsed().as_secs_f64().max(1e-9),
+        outcome.episodes as f64 / secs.max(1e-9),
         dir.display()
     );
     if outcome.interrupted {

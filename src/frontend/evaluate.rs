@@ -82,10 +82,11 @@ pub fn run(args: &EvaluateArgs) -> Exit {
         "stopped at once; nothing written".to_owned(),
     );
     if !args.quiet {
+        let (controllers, mazes) = (evaluation.controllers.len(), evaluation.mazes.len());
         eprintln!(
-            "evaluating {} controllers in {} mazes, {} trials each…",
-            evaluation.controllers.len(),
-            evaluation.mazes.len(),
+            "evaluating {controllers} {} in {mazes} {}, {} trials each…",
+            report::plural(controllers, "controller", "controllers"),
+            report::plural(mazes, "maze", "mazes"),
             evaluation.trials
         );
     }
@@ -99,7 +100,8 @@ pub fn run(args: &EvaluateArgs) -> Exit {
     match result {
         Ok(done) => {
             println!(
-                "Robustness (the paper's Table 3):\n\n{}",
+                "{}:\n\n{}",
+                report::robustness_title(&done.results),
                 report::robustness_markdown(&done.results)
             );
             let secs = started.elapsed().as_secs_f64();

@@ -9,21 +9,32 @@ use crate::experiment::robustness::RobustnessResults;
 use crate::model::evo::archive::QdMetrics;
 use crate::output::summary::{FrontEntry, Summary};
 
+/// `one` for a count of 1, `many` for any other: "1 maze", "2 mazes".
+pub fn plural<'a>(n: usize, one: &'a str, many: &'a str) -> &'a str {
+    if n == 1 { one } else { many }
+}
+
 fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "–".to_owned(), |x| format!("{x:.digits$}"))
 }
 
-/// Table 3 beside the paper's: success rate and mean time per environment, within the maze's
-/// time limit (the paper's budget) and within 3× it.
+/// The robustness table: success rate and mean time per environment, within the maze's time
+/// limit (the paper's budget) and within 3× it, beside the paper's Table 3 when one of the
+/// mazes is the paper's.
 pub fn robustness_markdown(results: &RobustnessResults) -> String {
+    let beside = beside_table3(results);
     let mut s = String::from(
-        "| environment | success % | time s (successes) | time s (failures = limit) | success % within 3× limit | time s within 3× | trials | paper success % | paper time s |\n|---|---|---|---|---|---|---|---|---|\n",
+        "| environment | success % | time s (successes) | time s (failures = limit) | success % within 3× limit | time s within 3× | trials |",
     );
+    s.push_str(if beside {
+        " paper success % | paper time s |\n|---|---|---|---|---|---|---|---|---|\n"
+    } else {
+        "\n|---|---|---|---|---|---|---|\n"
+    });
     for m in &results.per_maze {
-        let paper = paper::environment(&m.maze);
-        let _ = writeln!(
+        let _ = write!(
             s,
-            "| {} | {:.2} | {} | {:.2} | {:.2} | {} | {} | {} | {} |",
+            "| {} | {:.2} | {} | {:.2} | {:.2} | {} | {} |",
             paper_name(&m.maze),
             m.success_rate,
             fmt_opt(m.mean_time_secs, 2),
@@ -31,11 +42,29 @@ pub fn robustness_markdown(results: &RobustnessResults) -> String {
             m.extended_success_rate,
             fmt_opt(m.extended_mean_time_secs, 2),
             m.trials,
-            fmt_opt(paper.map(|p| p.success_pct), 2),
-            fmt_opt(paper.map(|p| p.mean_time_secs), 3),
         );
+        if beside {
+            let paper = paper::environment(&m.maze);
+            let _ = write!(
+                s,
+                " {} | {} |",
+                fmt_opt(paper.map(|p| p.success_pct), 2),
+                fmt_opt(paper.map(|p| p.mean_time_secs), 3),
+            );
+        }
+        s.push('\n');
     }
     s
+}
+
+/// The robustness section's title over these results' mazes ([`paper::robustness_title`]).
+pub fn robustness_title(results: &RobustnessResults) -> &'static str {
+    paper::robustness_title(beside_table3(results))
+}
+
+/// Whether one of these results' mazes is the paper's, so that they sit beside its Table 3.
+pub fn beside_table3(results: &RobustnessResults) -> bool {
+    paper::beside_table3(results.per_maze.iter().map(|m| m.maze.as_str()))
 }
 
 /// Whether a summary's experiment is on the paper's homing task (so its tables sit beside the
@@ -297,7 +326,8 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
         };
         let _ = writeln!(
             s,
-            "## Robustness (the paper's Table 3)\n\n{} controllers × {} trials per environment.\n\n{}",
+            "## {}\n\n{} controllers × {} trials per environment.\n\n{}",
+            robustness_title(&r),
             summary.robustness_per_controller.len(),
             c.robustness.trials,
             robustness_markdown(&r)

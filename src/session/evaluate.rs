@@ -484,9 +484,11 @@ impl Evaluation {
         let figures = crate::output::figures::write_robustness(dir, results, &self.mazes)?;
         let mut md = String::from("# rf-homing evaluation\n\n");
         md.push_str(&format!(
-            "{} controllers × {} mazes × {} trials, seed {}{}.\n\nControllers from: {}.\n\n## Robustness (the paper's Table 3)\n\n{}\n",
+            "{} {} × {} {} × {} trials, seed {}{}.\n\nControllers from: {}.\n\n## {}\n\n{}\n",
             summary.controllers.len(),
+            report::plural(summary.controllers.len(), "controller", "controllers"),
             summary.mazes.len(),
+            report::plural(summary.mazes.len(), "maze", "mazes"),
             summary.trials,
             summary.seed,
             if summary.interrupted {
@@ -495,6 +497,7 @@ impl Evaluation {
                 ""
             },
             unique(summary.controllers.iter().map(|c| c.source.as_str())).join(", "),
+            report::robustness_title(results),
             report::robustness_markdown(results)
         ));
         for (file, caption) in &figures {

@@ -8,7 +8,12 @@ use crate::frontend::gui::view::ExperimentView;
 use super::heading_ui;
 
 pub(super) fn robustness_ui(ui: &mut egui::Ui, view: &ExperimentView) {
-    heading_ui(ui, "Robustness (the paper's Table 3)");
+    // Beside the paper's Table 3 until results show that none of their mazes is the paper's.
+    let beside_paper = view
+        .robustness
+        .as_deref()
+        .is_none_or(crate::output::report::beside_table3);
+    heading_ui(ui, paper::robustness_title(beside_paper));
     let Some(r) = &view.robustness else {
         if view
             .all_fronts()
@@ -38,7 +43,7 @@ pub(super) fn robustness_ui(ui: &mut egui::Ui, view: &ExperimentView) {
         .id_salt("robustness-scroll")
         .auto_shrink(false)
         .show(ui, |ui| {
-            robustness_table_ui(ui, "robustness", &r.per_maze, true);
+            robustness_table_ui(ui, "robustness", &r.per_maze, beside_paper);
         });
 }
 

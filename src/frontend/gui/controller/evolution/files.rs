@@ -145,6 +145,13 @@ impl EvolutionController {
                 ))),
             ])
         } else {
+            if !p.exists() {
+                return Err(format!(
+                    "nothing at '{}': name a results folder (an experiment run or saved \
+                     there) or a controller file",
+                    p.display()
+                ));
+            }
             let c = load_controller(&p).map_err(|e| e.to_string())?;
             if self.view.origin == ViewOrigin::Empty {
                 self.view.origin = ViewOrigin::Loaded;

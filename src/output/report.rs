@@ -342,3 +342,53 @@ pub fn write_report(dir: &Path, summary: &Summary, figures: &[(&str, &str)]) -> 
     crate::output::files::write_atomically(&dir.join("REPORT.md"), s.as_bytes())?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::robustness::MazeSummary;
+
+    fn results(stems: &[&str]) -> RobustnessResults {
+        let per_maze = stems
+            .iter()
+            .map(|s| MazeSummary {
+                maze: (*s).to_owned(),
+                success_rate: 50.0,
+                mean_time_secs: Some(20.0),
+                mean_time_failures_as_limit_secs: 40.0,
+                trials: 6,
+                extended_limit_secs: 180.0,
+                extended_success_rate: 100.0,
+                extended_mean_time_secs: Some(70.0),
+            })
+            .collect();
+        RobustnessResults {
+            per_maze,
+            ..RobustnessResults::default()
+        }
+    }
+
+    #[test]
+    fn a_robustness_table_sits_beside_table_3_only_when_one_of_its_mazes_is_the_papers() {
+        let columns = |md: &str| md.lines().next().map_or(0, |l| l.matches('|').count() - 1);
+        let held_out = results(&["mixed-0", "mixed-1"]);
+        let md = robustness_markdown(&held_out);
+        assert_eq!(robustness_title(&held_out), "Robustness");
+        assert!(!md.contains("paper"), "{md}");
+        assert!(md.lines().all(|l| l.matches('|').count() == 8), "{md}");
+        assert_eq!(columns(&md), 7);
+        let with_paper = results(&["mixed-0", "o-maze"]);
+        let md = robustness_markdown(&with_paper);
+        assert_eq!(
+            robustness_title(&with_paper),
+            "Robustness (the paper's Table 3)"
+        );
+        assert!(md.lines().all(|l| l.matches('|').count() == 10), "{md}");
+        let o = paper::environment("o-maze").expect("the paper's O-maze");
+        let row = format!(
+            "| Maze O | 50.00 | 20.00 | 40.00 | 100.00 | 70.00 | 6 | {:.2} |",
+            o.success_pct
+        );
+        assert!(md.contains(&row), "{md}");
+    }
+}

@@ -171,14 +171,17 @@ impl<'a> Episode<'a> {
         }
     }
 
-    /// [`Self::step`] without the record's pose (whose heading costs an `atan2`).
+    /// [`Self::step`] without the record's pose (whose heading costs an `atan2`). Inlined, so
+    /// that a caller that drops the reading (the episode's own loop) does not copy it.
+    #[inline]
     fn advance(&mut self, controller: &mut dyn Controller) -> (Observation, WheelSpeeds, f64) {
         let observation = match self.sensed.take() {
             Some(o) => o,
             None => self.sense_now(),
         };
         let asked = controller.wheel_speeds(&observation);
-        self.apply(observation, asked)
+        let (command, fitness_term) = self.apply(&observation, asked);
+        (observation, command, fitness_term)
     }
 
     /// The first half of a step, for a controller outside the episode's loop (the Python
@@ -202,7 +205,8 @@ impl<'a> Episode<'a> {
             Some(o) => o,
             None => self.sense_now(),
         };
-        self.apply(observation, asked)
+        let (command, fitness_term) = self.apply(&observation, asked);
+        (observation, command, fitness_term)
     }
 
     fn sense_now(&mut self) -> Observation {
@@ -217,18 +221,17 @@ impl<'a> Episode<'a> {
         )
     }
 
-    fn apply(
-        &mut self,
-        observation: Observation,
-        asked: WheelSpeeds,
-    ) -> (Observation, WheelSpeeds, f64) {
+    /// Scores and drives the wheel speeds asked for `observation`: the command (clamped to
+    /// the motor limit) and this step's term of F1's sum. The reading is borrowed, not
+    /// copied: it is most of a step's data, and the step costs a quarter of a microsecond.
+    fn apply(&mut self, observation: &Observation, asked: WheelSpeeds) -> (WheelSpeeds, f64) {
         let model = self.model;
         let limit = model.geometry.wheel_speed_limit_rad_per_s;
         let command = WheelSpeeds {
             left_rad_per_s: finite_or_zero(asked.left_rad_per_s).clamp(-limit, limit),
             right_rad_per_s: finite_or_zero(asked.right_rad_per_s).clamp(-limit, limit),
         };
-        let fitness_term = fitness_term(&observation, command, limit);
+        let fitness_term = fitness_term(observation, command, limit);
         self.fitness_sum += fitness_term;
         self.steps_near_wall += u32::from(observation.max_ir_norm() >= NEAR_WALL_IR_NORM);
         self.steps_heard += u32::from(observation.rf_signal > model.radio.signal_min);
@@ -262,7 +265,7 @@ impl<'a> Episode<'a> {
         {
             self.reached_at_secs = Some(time_secs);
         }
-        (observation, command, fitness_term)
+        (command, fitness_term)
     }
 
     /// F1 so far: the sum of the terms divided by the episode's full duration.

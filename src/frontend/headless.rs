@@ -20,13 +20,6 @@ pub fn run(cli: &Cli) -> Exit {
         Ok(l) => l,
         Err(msg) => return bad_input(&msg),
     };
-    // A bad maze given by the flag is said to be the flag's, not the configuration's.
-    if let Some(m) = &launch.overrides.maze {
-        let bundled = crate::experiment::bundled::maze_json(&m.display().to_string()).is_some();
-        if !bundled && let Err(e) = crate::model::maze::Maze::load(m) {
-            return bad_input(&format!("--maze: {e}"));
-        }
-    }
     let (session, dir) = if let Some(dir) = &cli.resume {
         // The folder's own experiment; a config named as well must be the same one.
         let mut others = launch.overrides.clone();

@@ -208,19 +208,16 @@ impl ExperimentConfig {
         mazes: &impl MazeFamilies,
         range: std::ops::RangeInclusive<usize>,
     ) {
-        let keys = std::iter::once((format!("{table}.count"), format!("{table}.spec")));
-        let more = (0..mazes.more().len()).map(|i| {
-            let key = format!("{table}.families[{i}]");
-            (format!("{key}.count"), format!("{key}.spec"))
-        });
-        let families = std::iter::once(mazes.first()).chain(mazes.more().iter().copied());
-        for ((count_key, spec_key), f) in keys.chain(more).zip(families) {
-            check_count(out, &count_key, f.count, range.clone());
+        let more = mazes.more().iter().enumerate();
+        let families = std::iter::once((table.to_owned(), mazes.first()))
+            .chain(more.map(|(i, f)| (format!("{table}.families[{i}]"), *f)));
+        for (key, f) in families {
+            check_count(out, &format!("{key}.count"), f.count, range.clone());
             out.extend(
                 self.generator_spec(f.spec)
                     .problems()
                     .into_iter()
-                    .map(|p| format!("{spec_key}: {p}")),
+                    .map(|p| format!("{key}.spec: {p}")),
             );
         }
         if !mazes.more().is_empty() {

@@ -127,7 +127,15 @@ impl Experiment {
             ),
             None => (ExperimentConfig::paper(), ConfigSource::Bundled),
         };
-        let problems = overrides.problems();
+        let mut problems = overrides.problems();
+        // A maze file given by `--maze` is the command line's: a bad one is said to be the
+        // flag's, not the configuration's it replaces.
+        if let Some(m) = &overrides.maze
+            && crate::experiment::bundled::maze_json(&m.display().to_string()).is_none()
+            && let Err(e) = crate::model::maze::Maze::load(m)
+        {
+            problems.push(format!("--maze: {e}"));
+        }
         if !problems.is_empty() {
             return Err(ConfigError::Invalid {
                 source_of: ConfigSource::CommandLine,
